@@ -1,0 +1,32 @@
+# selfright: template-vs-anchor validation harness for Xuan & Li's self-righting template.
+cmake_minimum_required(VERSION 3.21)
+project(selfright VERSION 0.1.0 LANGUAGES CXX)
+
+if(PROJECT_SOURCE_DIR STREQUAL PROJECT_BINARY_DIR)
+  message(FATAL_ERROR "In-source builds are blocked: use a preset (cmake --preset release).")
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(SELFRIGHT_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(SELFRIGHT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+include(cmake/warnings.cmake)
+include(cmake/sanitizers.cmake)
+include(cmake/dependencies.cmake)
+include(cmake/version.cmake)
+
+add_subdirectory(template)
+add_subdirectory(bullet_anchor)
+add_subdirectory(compare)
+
+if(PROJECT_IS_TOP_LEVEL)
+  include(CTest)
+  if(BUILD_TESTING)
+    add_subdirectory(tests)
+  endif()
+  add_subdirectory(bench)
+endif()

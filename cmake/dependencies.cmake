@@ -1,0 +1,26 @@
+# Every dependency comes from a Debian package through find_package (see README, Dependencies).
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+
+# Bullet: Debian ships a float and a float64 build. BulletConfig-float64.cmake only sets
+# variables, so we make an imported target here. BT_USE_DOUBLE_PRECISION is defined in this one
+# place, on the target, so every translation unit that sees a Bullet header agrees with the
+# library; tests/bullet_anchor/precision_test.cpp checks sizeof(btScalar) == 8.
+find_file(SELFRIGHT_BULLET_FLOAT64_CONFIG BulletConfig-float64.cmake
+  PATHS "/usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/bullet" /usr/lib/cmake/bullet
+  PATH_SUFFIXES cmake/bullet REQUIRED)
+include("${SELFRIGHT_BULLET_FLOAT64_CONFIG}")
+add_library(selfright_bullet INTERFACE)
+target_include_directories(selfright_bullet SYSTEM INTERFACE "${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR}")
+target_compile_definitions(selfright_bullet INTERFACE BT_USE_DOUBLE_PRECISION)
+foreach(lib BulletDynamics-float64 BulletCollision-float64 LinearMath-float64)
+  find_library(SELFRIGHT_${lib}_PATH NAMES ${lib} PATHS "${BULLET_ROOT_DIR}/${BULLET_LIBRARY_DIRS}" REQUIRED)
+  target_link_libraries(selfright_bullet INTERFACE "${SELFRIGHT_${lib}_PATH}")
+endforeach()
+
+if(PROJECT_IS_TOP_LEVEL)
+  find_package(GTest REQUIRED)
+  find_package(benchmark REQUIRED)
+endif()

@@ -1,0 +1,263 @@
+// selfright: the command line. Subcommands check, trial, run, barrier, design.
+// Exit codes: 0 success, 1 failure while running, 2 bad input (config, CLI, impossible values).
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <string>
+
+#include "compare/results.h"
+#include "dynamics/barrier.h"
+#include "dynamics/simulator.h"
+#include "model/config.h"
+#include "model/errors.h"
+#include "model/grid.h"
+#include "selfright/version.h"
+#include "sweep.h"
+
+namespace fs = std::filesystem;
+using namespace selfright;
+
+namespace {
+
+constexpr int kExitOk = 0, kExitFailure = 1, kExitBadInput = 2;
+
+std::string Mj(double joules) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%+10.3f", joules * 1e3);
+  return buf;
+}
+
+/// Loads the config (a file, or the embedded paper.toml) with command-line overrides.
+model::ExperimentSpec LoadSpec(const std::string& path, const model::ConfigOverrides& ov) {
+  return path.empty() ? model::LoadPaperConfig(ov) : model::LoadConfigFile(path, ov);
+}
+
+// ---------------------------------------------------------------- check
+int CmdCheck(const std::string& path) {
+  const model::ExperimentSpec spec = LoadSpec(path, {});
+  std::cout << model::FormatEffectiveConfig(spec);
+  std::cout << "# config_hash = " << model::ConfigHash(spec) << ", cells = " << model::CellCount(spec.grid) << "\n";
+  return kExitOk;
+}
+
+// ---------------------------------------------------------------- trial
+struct TrialArgs {
+  std::string config, engine = "template", trajectory;
+  std::optional<double> wing_deg, leg_deg, phase;
+  std::string control, integrator, airborne;
+  bool single_stroke = false, json = false;
+};
+
+int CmdTrial(const TrialArgs& a) {
+  model::ConfigOverrides ov;
+  auto num = [&](const std::optional<double>& v, const char* key, const char* flag) {
+    if (v) ov.push_back({key, model::FormatDouble(*v), flag});
+  };
+  num(a.wing_deg, "trial.wing_amplitude_deg", "--wing-amplitude-deg");
+  num(a.leg_deg, "trial.leg_amplitude_deg", "--leg-amplitude-deg");
+  num(a.phase, "trial.phase", "--phase");
+  if (!a.control.empty()) ov.push_back({"control.strategy", "\"" + a.control + "\"", "--control"});
+  if (!a.integrator.empty()) ov.push_back({"template.integrator", "\"" + a.integrator + "\"", "--integrator"});
+  if (!a.airborne.empty()) ov.push_back({"template.airborne_leg_rule", "\"" + a.airborne + "\"", "--airborne-leg-rule"});
+  if (a.single_stroke) ov.push_back({"control.single_stroke", "true", "--single-stroke"});
+  const model::ExperimentSpec spec = LoadSpec(a.config, ov);
+  if (a.engine != "template") {
+    throw model::InputError({model::InputProblem{"<command line>", 0, 0, "--engine", a.engine,
+                                                 "unknown engine (allowed: template; the Bullet anchor is not built yet)"}});
+  }
+  std::vector<model::TrajectorySample> traj;
+  const model::TrialResult r = tmpl::RunTemplateTrial(tmpl::MakeTrialSpec(spec, spec.point),
+                                                      a.trajectory.empty() ? nullptr : &traj);
+  if (!a.trajectory.empty()) compare::WriteFileAtomic(a.trajectory, compare::TrajectoryCsv(traj));
+  if (a.json) {
+    std::cout << compare::TrialJson(spec.point, r).dump(2) << "\n";
+  } else {
+    const model::EnergyBudget& b = r.budget;
+    std::printf("template trial: wing amplitude %g deg, leg amplitude %g deg, phase %g (%s%s%s)\n",
+                model::RadToDeg(spec.point.wing_amplitude), model::RadToDeg(spec.point.leg_amplitude),
+                spec.point.phase, model::IntegratorName(spec.template_settings.integrator),
+                spec.control.single_stroke ? ", single stroke" : "",
+                spec.control.strategy == model::ControlStrategy::kLegAfterCollision ? ", leg after collision" : "");
+    std::printf("outcome:   %s", model::OutcomeName(r.outcome));
+    if (r.t_success >= 0) std::printf(" (%s, t = %.6f s, leg stroke %d)", r.side.c_str(), r.t_success, r.success_stroke);
+    std::printf("\n           %s\n", r.reason.c_str());
+    std::printf("predicted: %s (Eq. 22: E_cum - E_barrier = %s mJ%s)\n", r.predicted_success ? "success" : "failure",
+                Mj(b.margin).c_str(), b.complete ? "" : ", budget window not complete");
+    std::printf("energy budget (mJ)\n");
+    std::printf("  W_wing      %s\n  W_leg       %s  (start %s, rotation %s, stop %s)\n", Mj(b.W_wing).c_str(),
+                Mj(b.W_leg).c_str(), Mj(b.W_start).c_str(), Mj(b.W_rotation).c_str(), Mj(b.W_stop).c_str());
+    std::printf("  W_leg_before%s\n  E_collision %s\n  E_cum       %s\n  E_barrier   %s\n", Mj(b.W_leg_before).c_str(),
+                Mj(b.E_collision).c_str(), Mj(b.E_cum).c_str(), Mj(b.E_barrier).c_str());
+    std::printf("ledger residual: %.3e J over %zu events, %ld steps\n", r.ledger.residual, r.events.size(), r.steps);
+    std::string special;
+    for (const auto& [k, v] : r.counts) {
+      if (v) special += " " + k + "=" + std::to_string(v);
+    }
+    std::printf("special cases:%s\n", special.empty() ? " none" : special.c_str());
+  }
+  return kExitOk;
+}
+
+// ---------------------------------------------------------------- run
+int CmdRun(const std::string& config, std::string out, int threads, bool quiet) {
+  const model::ExperimentSpec spec = LoadSpec(config, {});
+  const std::string started = compare::UtcNow();
+  if (out.empty()) {
+    std::string stamp = started;
+    stamp.erase(std::remove_if(stamp.begin(), stamp.end(), [](char c) { return c == ':' || c == '-'; }), stamp.end());
+    out = "results/" + spec.name + "-" + stamp;
+  }
+  if (fs::exists(out) && fs::exists(fs::path(out) / "manifest.json")) {
+    throw model::InputError({model::InputProblem{"<command line>", 0, 0, "--out", out,
+                                                 "already holds a finished run (allowed: a new or empty folder)"}});
+  }
+  fs::create_directories(out);
+  const int used = cli::ResolveThreads(threads);
+  const auto results = cli::RunTemplateSweep(spec, {used, !quiet});
+  std::string csv = compare::ResultsCsvHeader();
+  for (std::size_t c = 0; c < results.size(); ++c) csv += compare::ResultsCsvRow(c, model::CellPoint(spec.grid, c), results[c]);
+  compare::WriteFileAtomic((fs::path(out) / "results.csv").string(), csv);
+  // The manifest goes last: its presence marks the folder complete.
+  const auto manifest = compare::MakeManifest(cli::BuildInfo(), spec, used, started, compare::UtcNow(), results.size());
+  compare::WriteFileAtomic((fs::path(out) / "manifest.json").string(), manifest.dump(2) + "\n");
+  std::printf("%-8s %6s %10s %10s %12s %7s\n", "phase", "cells", "simulated", "predicted", "pred=sim", "errors");
+  for (const auto& s : compare::SummarizeByPhase(spec.grid, results)) {
+    std::printf("%-8g %6zu %10zu %10zu %11.1f%% %7zu\n", s.phase, s.cells, s.simulated, s.predicted,
+                100.0 * static_cast<double>(s.agree) / static_cast<double>(std::max<std::size_t>(1, s.cells)), s.errors);
+  }
+  std::printf("template sweep of %zu cells written to %s\n", results.size(), out.c_str());
+  return kExitOk;
+}
+
+// ---------------------------------------------------------------- barrier
+int CmdBarrier(const std::string& config, double wing_deg, double leg_deg) {
+  const model::ExperimentSpec spec = LoadSpec(config, {});
+  if (!(wing_deg > 0 && wing_deg < 90)) {
+    throw model::InputError({model::InputProblem{"<command line>", 0, 0, "--wing-angle-deg", model::FormatDouble(wing_deg),
+                                                 "outside the allowed range (allowed: (0, 90))"}});
+  }
+  if (!(std::abs(leg_deg) <= 180)) {
+    throw model::InputError({model::InputProblem{"<command line>", 0, 0, "--leg-angle-deg", model::FormatDouble(leg_deg),
+                                                 "outside the allowed range (allowed: [-180, 180])"}});
+  }
+  const auto& rb = spec.robot;
+  const tmpl::BarrierParams p{model::DegToRad(wing_deg), model::DegToRad(leg_deg), rb.body_mass, rb.leg_mass,
+                              rb.wing_length, rb.leg_length};
+  const tmpl::Barrier b = tmpl::CalcBarrier(p, rb.gravity);
+  std::printf("E_barrier = %.6f mJ (left %.6f mJ, right %.6f mJ) at theta_W = %g deg, theta_L = %g deg%s\n",
+              b.value * 1e3, b.left * 1e3, b.right * 1e3, wing_deg, leg_deg,
+              tmpl::IsFeasible(p) ? "" : " (CoM outside the tips: infeasible)");
+  const char* units[6] = {"J/rad", "J/rad", "J/kg", "J/kg", "J/m", "J/m"};
+  for (std::size_t k = 0; k < 6; ++k) {
+    std::printf("  dE_barrier/d%-8s = %+.6e %s\n", tmpl::kBarrierParamNames[k], b.gradient[k], units[k]);
+  }
+  return kExitOk;
+}
+
+// ---------------------------------------------------------------- design
+int CmdDesign(const std::string& config, long samples, std::uint64_t seed, const tmpl::DesignBounds& bounds) {
+  const model::ExperimentSpec spec = LoadSpec(config, {});
+  const tmpl::DesignVerdict v = tmpl::RunDesignAnalysis(spec.robot, bounds, samples, seed);
+  std::printf("Sec. VII design analysis: %ld feasible samples (%ld rejected), seed %llu\n", v.samples, v.rejected,
+              static_cast<unsigned long long>(seed));
+  std::printf("bounds: theta_W in (%g, %g) deg, |theta_L| <= %g deg, M, m, R, r in [%g, %g] x paper (log-uniform)\n",
+              model::RadToDeg(bounds.theta_w_lo), model::RadToDeg(bounds.theta_w_hi),
+              model::RadToDeg(bounds.theta_l_abs_max), bounds.scale_lo, bounds.scale_hi);
+  for (std::size_t k = 0; k < 6; ++k) {
+    std::printf("  %-8s min %+.4e  max %+.4e  -> %s\n", tmpl::kBarrierParamNames[k], v.min[k], v.max[k],
+                v.verdict[k].c_str());
+  }
+  return v.samples == samples ? kExitOk : kExitFailure;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"selfright: validation harness for Xuan & Li's self-righting template (SI units; "
+               "angles in degrees only in flags ending in -deg)"};
+  app.set_version_flag("--version", std::string("selfright ") + kVersion + " (git " + kGitCommit + ")");
+  app.require_subcommand(1);
+
+  std::string check_config;
+  auto* check = app.add_subcommand("check", "Validate a config; print the effective config (every default filled in)");
+  check->add_option("CONFIG", check_config, "experiment TOML file")->required();
+
+  TrialArgs ta;
+  auto* trial = app.add_subcommand("trial", "Run one trial and print its outcome and energy budget");
+  trial->add_option("--config", ta.config, "experiment TOML file (default: the embedded paper.toml)");
+  trial->add_option("--engine", ta.engine, "engine: template")->capture_default_str();
+  trial->add_option("--wing-amplitude-deg", ta.wing_deg, "wing opening amplitude A_W, deg, in (0, 90)");
+  trial->add_option("--leg-amplitude-deg", ta.leg_deg, "leg oscillation amplitude A_L, deg, in [0, 180)");
+  trial->add_option("--phase", ta.phase, "wing-leg phase, fraction of the leg period, in [0, 1)");
+  trial->add_option("--control", ta.control, "control strategy: none | leg_after_collision (Sec. VI)");
+  trial->add_option("--integrator", ta.integrator, "accurate | paper_euler (explicit Euler, dt = 1e-4 s)");
+  trial->add_option("--airborne-leg-rule", ta.airborne, "paper | angular_momentum (leg start/stop in the air)");
+  trial->add_flag("--single-stroke", ta.single_stroke, "leg holds after the first stroke after wing stop (Eq. 22)");
+  trial->add_flag("--json", ta.json, "print one JSON object instead of the table");
+  trial->add_option("--trajectory", ta.trajectory, "write the trajectory CSV to this file");
+
+  std::string run_config, run_out;
+  int run_threads = 0;
+  bool run_quiet = false;
+  auto* run = app.add_subcommand("run", "Run a config's grid into a results folder (default: the embedded paper.toml)");
+  run->add_option("CONFIG", run_config, "experiment TOML file");
+  run->add_option("--out", run_out, "results folder (default: results/NAME-UTCSTAMP)");
+  run->add_option("--threads", run_threads, "worker threads, 0 = all cores, in [0, 1024]")->check(CLI::Range(0, 1024));
+  run->add_flag("--quiet", run_quiet, "no progress on stderr");
+
+  std::string bar_config;
+  double bar_wing = 76, bar_leg = 40;
+  auto* barrier = app.add_subcommand("barrier", "E_barrier and its partial derivatives (Sec. V.A, VII)");
+  barrier->add_option("--config", bar_config, "robot parameters from this TOML file (default: paper.toml)");
+  barrier->add_option("--wing-angle-deg", bar_wing, "wing angle theta_W, deg, in (0, 90)")->capture_default_str();
+  barrier->add_option("--leg-angle-deg", bar_leg, "leg angle theta_L, deg, in [-180, 180]")->capture_default_str();
+
+  std::string des_config;
+  long des_samples = 100;
+  std::uint64_t des_seed = 1;
+  double des_leg_max = 90, des_lo = 0.25, des_hi = 4.0;
+  auto* design = app.add_subcommand("design", "Sec. VII: sign of each partial derivative of E_barrier over random designs");
+  design->add_option("--config", des_config, "robot parameters (default: paper.toml)");
+  design->add_option("--samples", des_samples, "feasible samples, in [1, 1e7]")->check(CLI::Range(1L, 10000000L))->capture_default_str();
+  design->add_option("--seed", des_seed, "random seed")->capture_default_str();
+  design->add_option("--leg-angle-max-deg", des_leg_max, "bound on |theta_L|, deg, in (0, 180]")->check(CLI::Range(1e-9, 180.0))->capture_default_str();
+  design->add_option("--scale-min", des_lo, "lower bound on M, m, R, r as a multiple of the paper's, in (0, 1]")->check(CLI::Range(1e-6, 1.0))->capture_default_str();
+  design->add_option("--scale-max", des_hi, "upper bound on M, m, R, r as a multiple of the paper's, in [1, 1e3]")->check(CLI::Range(1.0, 1e3))->capture_default_str();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "selfright: " << e.what() << " (see selfright --help)\n";
+    return kExitBadInput;
+  }
+  try {
+    if (*check) return CmdCheck(check_config);
+    if (*trial) return CmdTrial(ta);
+    if (*run) return CmdRun(run_config, run_out, run_threads, run_quiet);
+    if (*barrier) return CmdBarrier(bar_config, bar_wing, bar_leg);
+    if (*design) {
+      tmpl::DesignBounds b;
+      b.theta_l_abs_max = model::DegToRad(des_leg_max);
+      b.scale_lo = des_lo;
+      b.scale_hi = des_hi;
+      return CmdDesign(des_config, des_samples, des_seed, b);
+    }
+  } catch (const model::InputError& e) {
+    for (const auto& p : e.problems()) std::cerr << p.Format() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "selfright: error: " << e.what() << "\n";
+    return kExitFailure;
+  }
+  return kExitFailure;
+}

@@ -1,0 +1,172 @@
+// Results folders: atomic files, manifest, CSV and JSON records of trials.
+#include "results.h"
+
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <unistd.h>
+
+#include "model/config.h"
+#include "model/frames.h"
+#include "model/grid.h"
+
+namespace selfright::compare {
+
+using model::FormatDouble;
+
+void WriteFileAtomic(const std::string& path, const std::string& content) {
+  const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write " + tmp + ": " + std::strerror(errno));
+    out << content;
+    out.flush();
+    if (!out) throw std::runtime_error("write failed for " + tmp);
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    throw std::runtime_error("cannot rename " + tmp + " to " + path + ": " + std::strerror(errno));
+  }
+}
+
+std::string UtcNow() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+nlohmann::json MakeManifest(const nlohmann::json& build_info, const model::ExperimentSpec& spec, int threads,
+                            const std::string& started, const std::string& finished, std::size_t cells) {
+  nlohmann::json m = build_info;
+  m["experiment"] = spec.name;
+  m["config_hash"] = model::ConfigHash(spec);
+  m["effective_config_toml"] = model::FormatEffectiveConfig(spec);
+  m["threads"] = threads;
+  m["cells"] = cells;
+  m["started_utc"] = started;
+  m["finished_utc"] = finished;
+  m["files"] = {{"results.csv", "one row per cell and engine, keyed by cell_index"}};
+  return m;
+}
+
+namespace {
+const char* kCountColumns[] = {"ambiguous_contact_mode", "no_consistent_contact_mode", "ambiguous_impulse",
+                               "no_consistent_impulse",  "impulse_cone_exit",          "pivot_slip",
+                               "airborne_leg_events",    "rest_snaps",                 "control_deferred"};
+long CountOf(const model::TrialResult& r, const char* k) {
+  auto it = r.counts.find(k);
+  return it == r.counts.end() ? 0 : it->second;
+}
+std::string Quote(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+}  // namespace
+
+std::string ResultsCsvHeader() {
+  std::string h =
+      "cell_index,engine,wing_amplitude_deg,leg_amplitude_deg,phase,outcome,reason,side,t_success_s,"
+      "success_stroke,predicted_outcome,W_wing_J,W_leg_J,W_start_J,W_rotation_J,W_stop_J,W_leg_before_J,"
+      "E_collision_J,E_cum_J,E_barrier_J,margin_J,budget_complete,ledger_residual_J,events,steps,t_end_s";
+  for (const char* c : kCountColumns) h += std::string(",") + c;
+  return h + "\n";
+}
+
+std::string ResultsCsvRow(std::size_t cell, const model::TrialPoint& p, const model::TrialResult& r) {
+  const model::EnergyBudget& b = r.budget;
+  std::ostringstream os;
+  os << cell << "," << r.engine << "," << FormatDouble(std::round(model::RadToDeg(p.wing_amplitude) * 1e9) / 1e9)
+     << "," << FormatDouble(std::round(model::RadToDeg(p.leg_amplitude) * 1e9) / 1e9) << "," << FormatDouble(p.phase)
+     << "," << model::OutcomeName(r.outcome) << "," << Quote(r.reason) << "," << r.side << ","
+     << FormatDouble(r.t_success) << "," << r.success_stroke << "," << (r.predicted_success ? "success" : "failure");
+  for (double v : {b.W_wing, b.W_leg, b.W_start, b.W_rotation, b.W_stop, b.W_leg_before, b.E_collision, b.E_cum,
+                   b.E_barrier, b.margin}) {
+    os << "," << FormatDouble(v);
+  }
+  os << "," << (b.complete ? "true" : "false") << "," << FormatDouble(r.ledger.residual) << "," << r.events.size()
+     << "," << r.steps << "," << FormatDouble(r.t_end);
+  for (const char* c : kCountColumns) os << "," << CountOf(r, c);
+  os << "\n";
+  return os.str();
+}
+
+nlohmann::json TrialJson(const model::TrialPoint& p, const model::TrialResult& r) {
+  const model::EnergyBudget& b = r.budget;
+  nlohmann::json j;
+  j["engine"] = r.engine;
+  j["wing_amplitude_deg"] = model::RadToDeg(p.wing_amplitude);
+  j["leg_amplitude_deg"] = model::RadToDeg(p.leg_amplitude);
+  j["phase"] = p.phase;
+  j["outcome"] = model::OutcomeName(r.outcome);
+  j["reason"] = r.reason;
+  j["side"] = r.side.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.side);
+  j["t_success_s"] = r.t_success >= 0 ? nlohmann::json(r.t_success) : nlohmann::json(nullptr);
+  j["success_stroke"] = r.success_stroke;
+  j["predicted_outcome"] = r.predicted_success ? "success" : "failure";
+  j["energy"] = {{"W_wing_J", b.W_wing},         {"W_leg_J", b.W_leg},
+                 {"W_start_J", b.W_start},       {"W_rotation_J", b.W_rotation},
+                 {"W_stop_J", b.W_stop},         {"W_leg_before_J", b.W_leg_before},
+                 {"E_collision_J", b.E_collision}, {"E_cum_J", b.E_cum},
+                 {"E_barrier_J", b.E_barrier},   {"margin_J", b.margin},
+                 {"E0_J", b.E0},                 {"E_min_J", b.E_min},
+                 {"theta_L_end_deg", model::RadToDeg(b.theta_L_end)},
+                 {"budget_complete", b.complete}, {"ledger_residual_J", r.ledger.residual}};
+  j["ledger"] = {{"E_initial_J", r.ledger.E_initial},
+                 {"E_final_J", r.ledger.E_final},
+                 {"wing_motor_work_J", r.ledger.wing_motor_work},
+                 {"leg_motor_work_J", r.ledger.leg_motor_work},
+                 {"friction_work_J", r.ledger.friction_work},
+                 {"impact_work_J", r.ledger.impact_work},
+                 {"residual_J", r.ledger.residual}};
+  nlohmann::json ev = nlohmann::json::array();
+  for (const auto& e : r.events) {
+    ev.push_back({{"t_s", e.t}, {"kind", e.kind}, {"tip", e.tip}, {"dE_J", e.dE}, {"contact_work_J", e.contact_work},
+                  {"motor_work_J", e.motor_work}, {"modes_before", e.modes_before}, {"modes_after", e.modes_after}});
+  }
+  j["events"] = ev;
+  j["counts"] = r.counts;
+  j["t_end_s"] = r.t_end;
+  j["steps"] = r.steps;
+  return j;
+}
+
+std::string TrajectoryCsv(const std::vector<model::TrajectorySample>& samples) {
+  std::ostringstream os;
+  os << "t_s,mode,x_B_m,z_B_m,roll_deg,theta_W_deg,theta_L_deg,kinetic_J,potential_J,total_J\n";
+  for (const auto& s : samples) {
+    os << FormatDouble(s.t) << "," << s.mode << "," << FormatDouble(s.x_B) << "," << FormatDouble(s.z_B) << ","
+       << FormatDouble(model::RadToDeg(s.roll)) << "," << FormatDouble(model::RadToDeg(s.theta_W)) << ","
+       << FormatDouble(model::RadToDeg(s.theta_L)) << "," << FormatDouble(s.kinetic) << ","
+       << FormatDouble(s.potential) << "," << FormatDouble(s.kinetic + s.potential) << "\n";
+  }
+  return os.str();
+}
+
+std::vector<PhaseSummary> SummarizeByPhase(const model::GridSpec& grid,
+                                           const std::vector<model::TrialResult>& results) {
+  std::vector<PhaseSummary> out(grid.phase.size());
+  for (std::size_t i = 0; i < grid.phase.size(); ++i) out[i].phase = grid.phase[i];
+  const std::size_t per_phase = grid.wing_amplitude.size() * grid.leg_amplitude.size();
+  for (std::size_t c = 0; c < results.size(); ++c) {
+    PhaseSummary& s = out[c / per_phase];
+    const model::TrialResult& r = results[c];
+    ++s.cells;
+    const bool sim = model::IsSuccess(r.outcome);
+    s.simulated += sim;
+    s.predicted += r.predicted_success;
+    s.agree += sim == r.predicted_success;
+    s.errors += r.outcome == model::Outcome::kEventCap || r.outcome == model::Outcome::kNumericalFault;
+  }
+  return out;
+}
+
+}  // namespace selfright::compare

@@ -1,0 +1,45 @@
+// Results folders: atomically written files, manifest.json with provenance, CSV tables whose
+// column names carry units.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "model/experiment.h"
+#include "model/trial_result.h"
+
+namespace selfright::compare {
+
+/// Writes `content` to `path` via a temporary name in the same folder and a rename, so an
+/// interrupted run never leaves a file that looks whole. Throws std::runtime_error on I/O errors.
+void WriteFileAtomic(const std::string& path, const std::string& content);
+
+/// Current UTC time as ISO 8601 (seconds).
+std::string UtcNow();
+
+/// manifest.json for a results folder; `build_info` is the provenance of the build (CLI side).
+nlohmann::json MakeManifest(const nlohmann::json& build_info, const model::ExperimentSpec& spec, int threads,
+                            const std::string& started, const std::string& finished, std::size_t cells);
+
+/// The results.csv header (units in every numeric column name).
+std::string ResultsCsvHeader();
+/// One results.csv row for a cell.
+std::string ResultsCsvRow(std::size_t cell, const model::TrialPoint& point, const model::TrialResult& r);
+
+/// A trial as the JSON object of `selfright trial --json`.
+nlohmann::json TrialJson(const model::TrialPoint& point, const model::TrialResult& r);
+
+/// Trajectory CSV (t, mode, body x, z, roll, wing and leg angles, energies).
+std::string TrajectoryCsv(const std::vector<model::TrajectorySample>& samples);
+
+/// Per-phase summary of a template sweep: cells, simulated successes, predicted successes and
+/// how often the prediction (Eq. 22) matches the simulation.
+struct PhaseSummary {
+  double phase = 0;
+  std::size_t cells = 0, simulated = 0, predicted = 0, agree = 0, errors = 0;
+};
+std::vector<PhaseSummary> SummarizeByPhase(const model::GridSpec& grid,
+                                           const std::vector<model::TrialResult>& results);
+
+}  // namespace selfright::compare

@@ -1,0 +1,450 @@
+// Wing-tip contact problems by enumeration of tip modes; see contact.h and docs/template.md.
+#include "contact.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <tuple>
+
+namespace selfright::tmpl {
+
+namespace {
+
+using MatX = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 7, 7>;
+using VecX = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 7, 1>;
+
+constexpr std::array<TipMode, 4> kAllModes{TipMode::kStick, TipMode::kSlideNeg, TipMode::kSlidePos,
+                                           TipMode::kOff};
+
+/// Solves A x = b; both-stick systems are redundant (rank 6 of 7), so they take the minimum-norm
+/// least-squares solution and are accepted only when the residual vanishes.
+bool SolveSmall(const MatX& A, const VecX& b, bool redundant, VecX* x) {
+  if (redundant) {
+    Eigen::CompleteOrthogonalDecomposition<MatX> cod(A);
+    *x = cod.solve(b);
+  } else {
+    Eigen::FullPivLU<MatX> lu(A);
+    if (!lu.isInvertible()) return false;
+    *x = lu.solve(b);
+  }
+  // Consistency of the linear system itself (relative residual; 1e-9 is far above round-off of a
+  // 7x7 solve and far below any physical effect).
+  const double res = (A * *x - b).norm();
+  return std::isfinite(res) && res <= 1e-9 * (1.0 + b.norm() + A.norm() * x->norm());
+}
+
+bool BothStick(const TipModes& m) { return m[0] == TipMode::kStick && m[1] == TipMode::kStick; }
+
+/// Statically indeterminate split of the tangential force (or impulse) between two stuck tips:
+/// the total is determined, its split is not. Taken proportional to the normal components.
+void SplitTangential(std::array<Vec2, 2>& lam) {
+  const double n = lam[0].y() + lam[1].y();
+  const double t = lam[0].x() + lam[1].x();
+  if (n > 0) {
+    lam[0].x() = t * lam[0].y() / n;
+    lam[1].x() = t * lam[1].y() / n;
+  }
+}
+
+/// Assembles the rows and columns of the tip modes into [A; b], given the first 3 rows already
+/// hold the momentum or force balance. `v_rhs(i)` is the right-hand side of tip i's constraint.
+template <typename RhsFn>
+int AssembleTips(const Kinematics& k, const TipModes& modes, double mu, MatX& A, VecX& b, RhsFn rhs) {
+  int col = 3, row = 3;
+  for (std::size_t i = 0; i < 2; ++i) {
+    const TipKinematics& t = k.tip[i];
+    const Vec2 r = rhs(i);
+    switch (modes[i]) {
+      case TipMode::kOff:
+        break;
+      case TipMode::kStick:
+        A.block<3, 2>(0, col) = -t.J.transpose();
+        A.block<2, 3>(row, 0) = t.J;
+        b.segment<2>(row) = r;
+        col += 2;
+        row += 2;
+        break;
+      case TipMode::kSlideNeg:
+      case TipMode::kSlidePos: {
+        const Vec2 dir(-SlideSign(modes[i]) * mu, 1.0);  // f = -s mu F (eqs. 11-12)
+        A.block<3, 1>(0, col) = -t.J.transpose() * dir;
+        A.block<1, 3>(row, 0) = t.J.row(1);
+        b(row) = r.y();
+        col += 1;
+        row += 1;
+        break;
+      }
+    }
+  }
+  return col;
+}
+
+/// Reads the tip forces (or impulses) back from the solution vector.
+std::array<Vec2, 2> ReadTips(const TipModes& modes, double mu, const VecX& x) {
+  std::array<Vec2, 2> lam{Vec2::Zero(), Vec2::Zero()};
+  int col = 3;
+  for (std::size_t i = 0; i < 2; ++i) {
+    switch (modes[i]) {
+      case TipMode::kOff:
+        break;
+      case TipMode::kStick:
+        lam[i] = x.segment<2>(col);
+        col += 2;
+        break;
+      case TipMode::kSlideNeg:
+      case TipMode::kSlidePos:
+        lam[i] = Vec2(-SlideSign(modes[i]) * mu * x(col), x(col));
+        col += 1;
+        break;
+    }
+  }
+  return lam;
+}
+
+int Unknowns(const TipModes& modes) {
+  int n = 3;
+  for (TipMode m : modes) n += m == TipMode::kStick ? 2 : (m == TipMode::kOff ? 0 : 1);
+  return n;
+}
+
+}  // namespace
+
+const char* TipModeName(TipMode m) {
+  switch (m) {
+    case TipMode::kOff: return "off";
+    case TipMode::kStick: return "stick";
+    case TipMode::kSlideNeg: return "slide-";
+    case TipMode::kSlidePos: return "slide+";
+  }
+  return "?";
+}
+
+std::string ModesName(const TipModes& modes) {
+  return std::string(TipModeName(modes[0])) + "/" + TipModeName(modes[1]);
+}
+
+ContactTolerances ContactTolerances::For(const model::RobotParams& robot) {
+  const double weight = (robot.body_mass + robot.leg_mass) * robot.gravity;
+  const double speed = std::sqrt(robot.gravity * robot.wing_length);
+  return ContactTolerances{1e-9 * weight, 1e-9 * robot.gravity, 1e-9 * speed, 1e-9 * robot.wing_length,
+                           1e-12 * (robot.body_mass + robot.leg_mass) * speed};
+}
+
+bool Touching(const ContactTolerances& tol, const TipKinematics& t) {
+  return t.p.y() <= tol.height && t.v.y() <= tol.speed;
+}
+
+ContactSolution SolveContactModes(const model::RobotParams& robot, const Kinematics& k,
+                                  const Drive& drive, const TipModes& modes) {
+  ContactSolution sol;
+  const int n = Unknowns(modes);
+  MatX A = MatX::Zero(n, n);
+  VecX b = VecX::Zero(n);
+  A.block<3, 3>(0, 0) = k.mass;
+  b.head<3>() = k.h;
+  // Constraint rows: the tip's acceleration J qdd + c vanishes (stick) or its normal part does.
+  AssembleTips(k, modes, robot.friction, A, b, [&](std::size_t i) -> Vec2 { return -k.tip[i].c; });
+  VecX x;
+  if (!SolveSmall(A, b, BothStick(modes), &x)) return sol;
+  sol.solved = true;
+  sol.qdd = x.head<3>();
+  sol.force = ReadTips(modes, robot.friction, x);
+  if (BothStick(modes)) SplitTangential(sol.force);
+  const Vec2 g(0.0, -robot.gravity);
+  const Vec2 a_L = k.J_L * sol.qdd + k.c_L;
+  sol.leg_torque = CrossY(k.r_BL, robot.leg_mass * (a_L - g));
+  sol.leg_power = sol.leg_torque * drive.omega_l;
+  for (std::size_t i = 0; i < 2; ++i) {
+    const TipKinematics& t = k.tip[i];
+    sol.tip_accel[i] = t.J * sol.qdd + t.c;
+    // Massless wing: the motor torque balances the ground force's moment about B.
+    const double tau_w = -CrossY(t.r_BT, sol.force[i]);
+    sol.wing_power += tau_w * model::TipSign(static_cast<model::Tip>(i)) * drive.omega_w;
+    sol.friction_power += sol.force[i].x() * t.v.x();
+  }
+  return sol;
+}
+
+bool IsConsistent(const model::RobotParams& robot, const ContactTolerances& tol, const Kinematics& k,
+                  const TipModes& modes, const ContactSolution& sol, double* violation) {
+  *violation = sol.solved ? 0.0 : std::numeric_limits<double>::infinity();
+  if (!sol.solved) return false;
+  double v = 0;
+  const double mu = robot.friction;
+  if (BothStick(modes)) {
+    const double n = sol.force[0].y() + sol.force[1].y();
+    const double t = sol.force[0].x() + sol.force[1].x();
+    v = std::max(v, (std::abs(t) - mu * n - tol.force) / tol.force);
+  }
+  for (std::size_t i = 0; i < 2; ++i) {
+    const Vec2& f = sol.force[i];
+    switch (modes[i]) {
+      case TipMode::kOff:
+        if (Touching(tol, k.tip[i])) v = std::max(v, (-sol.tip_accel[i].y() - tol.accel) / tol.accel);
+        break;
+      case TipMode::kStick:
+        v = std::max(v, (-f.y() - tol.force) / tol.force);
+        if (!BothStick(modes)) v = std::max(v, (std::abs(f.x()) - mu * f.y() - tol.force) / tol.force);
+        break;
+      case TipMode::kSlideNeg:
+      case TipMode::kSlidePos: {
+        v = std::max(v, (-f.y() - tol.force) / tol.force);
+        const double s = SlideSign(modes[i]);
+        const double slip = k.tip[i].v.x();
+        if (std::abs(slip) <= tol.speed) {
+          v = std::max(v, (-s * sol.tip_accel[i].x() - tol.accel) / tol.accel);
+        } else {
+          v = std::max(v, (-s * slip - tol.speed) / tol.speed);
+        }
+        break;
+      }
+    }
+  }
+  *violation = std::max(0.0, v);
+  return v <= 0.0;
+}
+
+ModeChoice ChooseContactModes(const model::RobotParams& robot, const ContactTolerances& tol,
+                              const Kinematics& k, const Drive& drive,
+                              const std::array<int, 2>& exclude_mask) {
+  std::array<std::vector<TipMode>, 2> cand;
+  for (std::size_t i = 0; i < 2; ++i) {
+    const TipKinematics& t = k.tip[i];
+    if (!Touching(tol, t)) {
+      cand[i] = {TipMode::kOff};
+      continue;
+    }
+    const double slip = t.v.x();
+    for (TipMode m : kAllModes) {
+      if (exclude_mask[i] & (1 << static_cast<int>(m))) continue;
+      const bool moving = std::abs(slip) > tol.speed;
+      if (moving && m == TipMode::kStick) continue;  // a sliding tip cannot be stuck
+      // A moving tip slides along its motion only (friction opposes the slip).
+      if (moving && m == TipMode::kSlideNeg && slip > 0) continue;
+      if (moving && m == TipMode::kSlidePos && slip < 0) continue;
+      cand[i].push_back(m);
+    }
+    if (cand[i].empty()) cand[i] = {TipMode::kOff};
+  }
+  // Mirror-invariant priority among consistent solutions: fewest tips lifting, then most tips
+  // stuck ("stick if possible"), then the stick with the lowest friction use |f| / (mu F).
+  ModeChoice best;
+  std::tuple<int, int, double> best_key{99, 99, 0.0};
+  ModeChoice least_bad;
+  double least_violation = std::numeric_limits<double>::infinity();
+  for (TipMode ml : cand[0]) {
+    for (TipMode mr : cand[1]) {
+      const TipModes modes{ml, mr};
+      ContactSolution sol = SolveContactModes(robot, k, drive, modes);
+      double violation = 0;
+      const bool ok = IsConsistent(robot, tol, k, modes, sol, &violation);
+      if (!ok) {
+        if (violation < least_violation) {
+          least_violation = violation;
+          least_bad.modes = modes;
+          least_bad.solution = sol;
+        }
+        continue;
+      }
+      int offs = 0, sticks = 0;
+      double use = 0;
+      for (std::size_t i = 0; i < 2; ++i) {
+        if (modes[i] == TipMode::kOff && cand[i].size() > 1) ++offs;
+        if (modes[i] == TipMode::kStick) {
+          ++sticks;
+          const double cap = robot.friction * sol.force[i].y();
+          use = std::max(use, cap > 0 ? std::abs(sol.force[i].x()) / cap : 0.0);
+        }
+      }
+      const std::tuple<int, int, double> key{offs, -sticks, use};
+      ++best.consistent_count;
+      if (best.consistent_count == 1 || key < best_key) {
+        best_key = key;
+        best.modes = modes;
+        best.solution = sol;
+      }
+    }
+  }
+  if (best.consistent_count == 0) {
+    least_bad.fallback = true;
+    return least_bad;
+  }
+  return best;
+}
+
+ImpulseResult SolveImpulse(const model::RobotParams& robot, const ContactTolerances& tol,
+                           const Kinematics& k, const Drive& before, const Drive& after,
+                           ImpulseKind kind, int collider, model::AirborneLegRule airborne_rule) {
+  const double mu = robot.friction;
+  const double M = robot.body_mass, m = robot.leg_mass;
+  // Generalized momentum before, with the leg's pre-event rate: p- = mass qd- + m J_L^T b_L-.
+  const Vec3 p_minus = CalcGeneralizedMomentum(robot, k);
+  const Kinematics k_after_rates = CalcKinematics(robot, k.q, k.qd, after);  // same q, new rates
+  const Vec3 lhs_bias = m * k_after_rates.J_L.transpose() * k_after_rates.b_L;
+
+  std::array<bool, 2> touching{};
+  for (std::size_t i = 0; i < 2; ++i) {
+    touching[i] = static_cast<int>(i) == collider || k.tip[i].p.y() <= tol.height;
+  }
+
+  ImpulseResult best;
+  auto finish = [&](ImpulseResult& r) {
+    const Kinematics kp = CalcKinematics(robot, k.q, r.qd_plus, after);
+    r.dE = CalcKineticEnergy(robot, kp) - CalcKineticEnergy(robot, k);
+    if (r.paper_airborne) {
+      // The paper's rule needs an impulse no part of the robot supplies; its energy change is
+      // booked as leg motor work (docs/template.md).
+      r.motor_work_leg = r.dE;
+      return;
+    }
+    r.contact_work = 0;
+    for (std::size_t i = 0; i < 2; ++i) r.contact_work += r.impulse[i].dot(0.5 * (k.tip[i].v + kp.tip[i].v));
+    // Impulsive motor work, linear impulse path: angular impulse times the mean relative rate.
+    const double J_leg = CrossY(k.r_BL, m * (kp.v_L - k.v_L));
+    r.motor_work_leg = J_leg * 0.5 * (before.omega_l + after.omega_l);
+    r.motor_work_wing = 0;
+    for (std::size_t i = 0; i < 2; ++i) {
+      const double J_w = -CrossY(k.tip[i].r_BT, r.impulse[i]);
+      r.motor_work_wing += J_w * model::TipSign(static_cast<model::Tip>(i)) * 0.5 * (before.omega_w + after.omega_w);
+    }
+  };
+
+  if (!touching[0] && !touching[1]) {
+    best.modes = {TipMode::kOff, TipMode::kOff};
+    best.consistent_count = 1;
+    if (airborne_rule == model::AirborneLegRule::kPaper && before.omega_l != after.omega_l) {
+      // Eq. 17 with omega_B unchanged: CoM velocity and body roll rate kept, leg rate jumps.
+      best.paper_airborne = true;
+      const double phid = k.qd.z();
+      const Vec2 l1 = k_after_rates.J_L.col(2);
+      const Vec2 v_B = k.v_C - (m / (M + m)) * l1 * (phid + after.omega_l);
+      best.qd_plus = Vec3(v_B.x(), v_B.y(), phid);
+    } else {
+      // No external impulse: generalized momentum conserved (linear and angular about the CoM).
+      best.qd_plus = k.mass.fullPivLu().solve(p_minus - lhs_bias);
+    }
+    finish(best);
+    return best;
+  }
+
+  std::array<std::vector<TipMode>, 2> cand;
+  for (std::size_t i = 0; i < 2; ++i) {
+    if (!touching[i]) cand[i] = {TipMode::kOff};
+    else cand[i] = {kAllModes.begin(), kAllModes.end()};
+  }
+
+  using Key = std::tuple<int, int, int, double>;
+  Key best_key{};
+  ImpulseResult paper_rule;  // Eq. 21: the striking (or touching) tips fixed, the others free
+  bool paper_rule_solved = false;
+  for (TipMode ml : cand[0]) {
+    for (TipMode mr : cand[1]) {
+      const TipModes modes{ml, mr};
+      const int n = Unknowns(modes);
+      MatX A = MatX::Zero(n, n);
+      VecX b = VecX::Zero(n);
+      A.block<3, 3>(0, 0) = k.mass;
+      b.head<3>() = p_minus - lhs_bias;
+      // Tip velocity after: J qd+ + d+ = 0 (stick) or its normal part = 0 (slide).
+      AssembleTips(k, modes, mu, A, b, [&](std::size_t i) -> Vec2 { return -k_after_rates.tip[i].d; });
+      VecX x;
+      if (!SolveSmall(A, b, BothStick(modes), &x)) continue;
+      ImpulseResult r;
+      r.modes = modes;
+      r.qd_plus = x.head<3>();
+      r.impulse = ReadTips(modes, mu, x);
+      if (BothStick(modes)) SplitTangential(r.impulse);
+      const Kinematics kp = CalcKinematics(robot, k.q, r.qd_plus, after);
+      // Consistency: ground pushes, stays in the cone, slides along the post-event slip, a free
+      // touching tip does not move into the ground.
+      bool ok = true, cone_only = true;
+      for (std::size_t i = 0; i < 2; ++i) {
+        const Vec2& L = r.impulse[i];
+        switch (modes[i]) {
+          case TipMode::kOff:
+            if (touching[i] && kp.tip[i].v.y() < -tol.speed) ok = cone_only = false;
+            break;
+          case TipMode::kStick: {
+            if (L.y() < -tol.impulse) ok = cone_only = false;
+            const double t = BothStick(modes) ? std::abs(r.impulse[0].x() + r.impulse[1].x()) : std::abs(L.x());
+            const double nn = BothStick(modes) ? r.impulse[0].y() + r.impulse[1].y() : L.y();
+            if (t > mu * nn + tol.impulse) ok = false;
+            break;
+          }
+          case TipMode::kSlideNeg:
+          case TipMode::kSlidePos:
+            if (L.y() < -tol.impulse) ok = cone_only = false;
+            if (SlideSign(modes[i]) * kp.tip[i].v.x() < -tol.speed) ok = cone_only = false;
+            break;
+        }
+      }
+      const bool is_paper_rule = [&] {
+        for (std::size_t i = 0; i < 2; ++i) {
+          const bool fixed = kind == ImpulseKind::kActuation ? touching[i] : static_cast<int>(i) == collider;
+          if (fixed != (modes[i] == TipMode::kStick)) return false;
+          if (!fixed && modes[i] != TipMode::kOff) return false;
+        }
+        return true;
+      }();
+      if (kind == ImpulseKind::kRest && BothStick(modes)) {
+        // Rest threshold reached (Zeno guard): both tips fixed even if one normal impulse is
+        // slightly negative; its size is bounded by (M + m) v_rest (docs/template.md).
+        best = r;
+        best.consistent_count = 1;
+        best.rest_forced = !ok;
+        finish(best);
+        return best;
+      }
+      if (is_paper_rule) {
+        paper_rule = r;
+        paper_rule_solved = true;
+        if (!ok && cone_only) best.cone_exit = true;
+      }
+      if (!ok) continue;
+      // Priority (mirror-invariant, see docs/template.md).
+      int k1 = 0, k2 = 0, k3 = 0;
+      double use = 0;
+      for (std::size_t i = 0; i < 2; ++i) {
+        if (!touching[i]) continue;
+        const bool is_collider = static_cast<int>(i) == collider;
+        const TipMode md = modes[i];
+        const int off = md == TipMode::kOff, stick = md == TipMode::kStick;
+        if (kind == ImpulseKind::kActuation) {
+          k1 += off;
+          k2 -= stick;
+        } else if (is_collider) {
+          k1 += off;      // the striking tip keeps contact
+          k2 += !stick;   // and is fixed (Eq. 21) when the cone allows
+        } else if (kind == ImpulseKind::kRest) {
+          k3 += !stick;   // rest: the other tip fixed too
+        } else {
+          k3 += md == TipMode::kOff ? 0 : (stick ? 1 : 2);  // the old pivot lifts if it can
+        }
+        if (stick && r.impulse[i].y() > 0) use = std::max(use, std::abs(r.impulse[i].x()) / (mu * r.impulse[i].y()));
+      }
+      const Key key{k1, k2, k3, use};
+      ++best.consistent_count;
+      if (best.consistent_count == 1 || key < best_key) {
+        const bool cone_flag = best.cone_exit;
+        const int count = best.consistent_count;
+        best = r;
+        best.cone_exit = cone_flag;
+        best.consistent_count = count;
+        best_key = key;
+      }
+    }
+  }
+  if (best.consistent_count == 0) {
+    if (paper_rule_solved) {
+      best = paper_rule;
+    } else {
+      best.modes = {TipMode::kOff, TipMode::kOff};
+      best.qd_plus = k.mass.fullPivLu().solve(p_minus - lhs_bias);
+    }
+    best.fallback = true;
+  }
+  finish(best);
+  return best;
+}
+
+}  // namespace selfright::tmpl

@@ -1,0 +1,631 @@
+// TOML experiment configs: one schema table drives parsing, validation and printing.
+#include "config.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <limits>
+#include <set>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "errors.h"
+#include "selfright/paper_config.h"
+
+namespace selfright::model {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+enum class Kind { kDouble, kInt, kBool, kString, kAxis, kEngines };
+
+/// A numeric range with open or closed ends, printed in messages as e.g. "(0, 90)".
+struct Range {
+  double lo = -kInf, hi = kInf;
+  bool lo_closed = true, hi_closed = true;
+  bool Contains(double v) const {
+    if (std::isnan(v)) return false;
+    const bool ok_lo = lo_closed ? v >= lo : v > lo;
+    const bool ok_hi = hi_closed ? v <= hi : v < hi;
+    return ok_lo && ok_hi;
+  }
+  std::string Text() const {
+    std::string s = lo_closed ? "[" : "(";
+    s += std::isfinite(lo) ? FormatDouble(lo) : "-inf";
+    s += ", ";
+    s += std::isfinite(hi) ? FormatDouble(hi) : "inf";
+    s += hi_closed ? "]" : ")";
+    return s;
+  }
+};
+
+Range Open(double lo, double hi) { return {lo, hi, false, false}; }
+Range Closed(double lo, double hi) { return {lo, hi, true, true}; }
+Range ClosedOpen(double lo, double hi) { return {lo, hi, true, false}; }
+Range OpenClosed(double lo, double hi) { return {lo, hi, false, true}; }
+
+/// One config key: where it lives, its type, range, unit scale (file value * scale = SI) and
+/// accessors into the spec.
+struct KeySpec {
+  std::string table;
+  std::string name;
+  Kind kind;
+  Range range;
+  double scale = 1.0;
+  std::vector<std::string> choices;  ///< for kString
+  std::function<double&(ExperimentSpec&)> num;
+  std::function<std::vector<double>&(ExperimentSpec&)> axis;
+  std::function<std::string(const ExperimentSpec&)> get_text;
+  std::function<bool(ExperimentSpec&, const std::string&)> set_text;
+  std::function<bool&(ExperimentSpec&)> flag;
+  std::string Path() const { return table + "." + name; }
+};
+
+const std::vector<KeySpec>& Schema() {
+  static const std::vector<KeySpec> schema = [] {
+    std::vector<KeySpec> s;
+    const double deg = DegToRad(1.0);
+    auto dbl = [&](std::string t, std::string n, Range r, double scale,
+                   std::function<double&(ExperimentSpec&)> f) {
+      KeySpec k{std::move(t), std::move(n), Kind::kDouble, r, scale, {}, std::move(f), {}, {}, {}, {}};
+      s.push_back(std::move(k));
+    };
+    auto axis = [&](std::string n, Range r, double scale,
+                    std::function<std::vector<double>&(ExperimentSpec&)> f) {
+      KeySpec k{"grid", std::move(n), Kind::kAxis, r, scale, {}, {}, std::move(f), {}, {}, {}};
+      s.push_back(std::move(k));
+    };
+    auto text = [&](std::string t, std::string n, std::vector<std::string> choices,
+                    std::function<std::string(const ExperimentSpec&)> get,
+                    std::function<bool(ExperimentSpec&, const std::string&)> set) {
+      KeySpec k{std::move(t), std::move(n), Kind::kString, {}, 1.0, std::move(choices), {}, {},
+                std::move(get), std::move(set), {}};
+      s.push_back(std::move(k));
+    };
+    text("experiment", "name", {}, [](const ExperimentSpec& e) { return e.name; },
+         [](ExperimentSpec& e, const std::string& v) {
+           e.name = v;
+           return !v.empty() && v.find_first_of("/\\\n") == std::string::npos;
+         });
+    // Robot (Fig. 2A).
+    dbl("robot", "body_mass_kg", Open(0, kInf), 1, [](ExperimentSpec& e) -> double& { return e.robot.body_mass; });
+    dbl("robot", "leg_mass_kg", Open(0, kInf), 1, [](ExperimentSpec& e) -> double& { return e.robot.leg_mass; });
+    dbl("robot", "wing_length_m", Open(0, kInf), 1, [](ExperimentSpec& e) -> double& { return e.robot.wing_length; });
+    dbl("robot", "leg_length_m", Open(0, kInf), 1, [](ExperimentSpec& e) -> double& { return e.robot.leg_length; });
+    dbl("robot", "friction_coefficient", ClosedOpen(0, kInf), 1, [](ExperimentSpec& e) -> double& { return e.robot.friction; });
+    dbl("robot", "gravity_m_per_s2", Open(0, kInf), 1, [](ExperimentSpec& e) -> double& { return e.robot.gravity; });
+    dbl("robot", "body_roll_inertia_kg_m2", ClosedOpen(0, kInf), 1, [](ExperimentSpec& e) -> double& { return e.robot.body_roll_inertia; });
+    // Actuation (Fig. 1E, 2B).
+    dbl("actuation", "wing_opening_speed_deg_per_s", Open(0, kInf), deg, [](ExperimentSpec& e) -> double& { return e.actuation.wing_opening_speed; });
+    dbl("actuation", "wing_closing_speed_deg_per_s", Open(0, kInf), deg, [](ExperimentSpec& e) -> double& { return e.actuation.wing_closing_speed; });
+    dbl("actuation", "wing_hold_s", ClosedOpen(0, kInf), 1, [](ExperimentSpec& e) -> double& { return e.actuation.wing_hold; });
+    dbl("actuation", "wing_period_s", Open(0, kInf), 1, [](ExperimentSpec& e) -> double& { return e.actuation.wing_period; });
+    dbl("actuation", "leg_stroke_duration_s", Open(0, kInf), 1, [](ExperimentSpec& e) -> double& { return e.actuation.leg_stroke_duration; });
+    dbl("actuation", "leg_hold_s", ClosedOpen(0, kInf), 1, [](ExperimentSpec& e) -> double& { return e.actuation.leg_hold; });
+    dbl("actuation", "leg_period_s", Open(0, kInf), 1, [](ExperimentSpec& e) -> double& { return e.actuation.leg_period; });
+    // The single trial (used by `selfright trial` and as the point when nothing is swept).
+    dbl("trial", "wing_amplitude_deg", Open(0, 90), deg, [](ExperimentSpec& e) -> double& { return e.point.wing_amplitude; });
+    dbl("trial", "leg_amplitude_deg", ClosedOpen(0, 180), deg, [](ExperimentSpec& e) -> double& { return e.point.leg_amplitude; });
+    dbl("trial", "phase", ClosedOpen(0, 1), 1, [](ExperimentSpec& e) -> double& { return e.point.phase; });
+    // Grid axes: a list or {start, stop, step}.
+    axis("wing_amplitude_deg", Open(0, 90), deg, [](ExperimentSpec& e) -> std::vector<double>& { return e.grid.wing_amplitude; });
+    axis("leg_amplitude_deg", ClosedOpen(0, 180), deg, [](ExperimentSpec& e) -> std::vector<double>& { return e.grid.leg_amplitude; });
+    axis("phase", ClosedOpen(0, 1), 1, [](ExperimentSpec& e) -> std::vector<double>& { return e.grid.phase; });
+    // Template runner.
+    text("template", "integrator", {"accurate", "paper_euler"},
+         [](const ExperimentSpec& e) { return std::string(IntegratorName(e.template_settings.integrator)); },
+         [](ExperimentSpec& e, const std::string& v) {
+           if (v == "accurate") e.template_settings.integrator = Integrator::kAccurate;
+           else if (v == "paper_euler") e.template_settings.integrator = Integrator::kPaperEuler;
+           else return false;
+           return true;
+         });
+    dbl("template", "relative_tolerance", Closed(1e-14, 1e-3), 1, [](ExperimentSpec& e) -> double& { return e.template_settings.relative_tolerance; });
+    dbl("template", "absolute_tolerance", Closed(1e-16, 1e-3), 1, [](ExperimentSpec& e) -> double& { return e.template_settings.absolute_tolerance; });
+    dbl("template", "event_time_tolerance_s", Closed(1e-15, 1e-6), 1, [](ExperimentSpec& e) -> double& { return e.template_settings.event_time_tolerance; });
+    dbl("template", "euler_time_step_s", OpenClosed(0, 1e-2), 1, [](ExperimentSpec& e) -> double& { return e.template_settings.euler_time_step; });
+    text("template", "airborne_leg_rule", {"paper", "angular_momentum"},
+         [](const ExperimentSpec& e) { return std::string(AirborneLegRuleName(e.template_settings.airborne_leg_rule)); },
+         [](ExperimentSpec& e, const std::string& v) {
+           if (v == "paper") e.template_settings.airborne_leg_rule = AirborneLegRule::kPaper;
+           else if (v == "angular_momentum") e.template_settings.airborne_leg_rule = AirborneLegRule::kAngularMomentum;
+           else return false;
+           return true;
+         });
+    {
+      KeySpec k{"template", "max_events", Kind::kInt, Closed(10, 1e7), 1, {}, {}, {}, {}, {}, {}};
+      s.push_back(std::move(k));
+    }
+    dbl("template", "rest_speed_threshold", Closed(0, 1e-2), 1, [](ExperimentSpec& e) -> double& { return e.template_settings.rest_speed; });
+    // Control (Sec. VI) and the single-stroke counterfactual (Eq. 22).
+    text("control", "strategy", {"none", "leg_after_collision"},
+         [](const ExperimentSpec& e) { return std::string(ControlStrategyName(e.control.strategy)); },
+         [](ExperimentSpec& e, const std::string& v) {
+           if (v == "none") e.control.strategy = ControlStrategy::kNone;
+           else if (v == "leg_after_collision") e.control.strategy = ControlStrategy::kLegAfterCollision;
+           else return false;
+           return true;
+         });
+    {
+      KeySpec k{"control", "single_stroke", Kind::kBool, {}, 1, {}, {}, {}, {}, {},
+                [](ExperimentSpec& e) -> bool& { return e.control.single_stroke; }};
+      s.push_back(std::move(k));
+    }
+    {
+      KeySpec k{"engines", "run", Kind::kEngines, {}, 1, {"template"}, {}, {}, {}, {}, {}};
+      s.push_back(std::move(k));
+    }
+    {
+      KeySpec k{"output", "trajectories", Kind::kBool, {}, 1, {}, {}, {}, {}, {},
+                [](ExperimentSpec& e) -> bool& { return e.output.trajectories; }};
+      s.push_back(std::move(k));
+    }
+    return s;
+  }();
+  return schema;
+}
+
+std::size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t sub = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+std::string Nearest(const std::string& key, const std::vector<std::string>& known) {
+  std::string best;
+  std::size_t best_d = std::numeric_limits<std::size_t>::max();
+  for (const auto& k : known) {
+    const std::size_t d = EditDistance(key, k);
+    if (d < best_d) { best_d = d; best = k; }
+  }
+  return best;
+}
+
+std::string NodeText(const toml::node& n) {
+  std::ostringstream os;
+  n.visit([&](auto&& v) { os << v; });
+  std::string s = os.str();
+  if (s.size() > 60) s = s.substr(0, 57) + "...";
+  return s;
+}
+
+/// Collects problems against one source; nodes inserted from the command line have no source.
+class Problems {
+ public:
+  Problems(std::string file, const ConfigOverrides& overrides) : file_(std::move(file)) {
+    for (const auto& o : overrides) flags_[o.key] = o.flag;
+  }
+  void Add(const toml::source_region& where, std::string key, std::string value, std::string msg) {
+    InputProblem p;
+    if (where.begin.line == 0) {
+      p.file = "<command line>";
+      if (auto it = flags_.find(key); it != flags_.end() && !it->second.empty()) key = it->second + " (" + key + ")";
+    } else {
+      p.file = file_;
+      p.line = static_cast<long>(where.begin.line);
+      p.column = static_cast<long>(where.begin.column);
+    }
+    p.key = std::move(key);
+    p.value = std::move(value);
+    p.message = std::move(msg);
+    list_.push_back(std::move(p));
+  }
+  void AddNoPlace(std::string key, std::string value, std::string msg) {
+    InputProblem p{file_, 0, 0, std::move(key), std::move(value), std::move(msg)};
+    list_.push_back(std::move(p));
+  }
+  bool empty() const { return list_.empty(); }
+  std::vector<InputProblem> Take() { return std::move(list_); }
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+  std::map<std::string, std::string> flags_;
+  std::vector<InputProblem> list_;
+};
+
+bool ReadNumber(const toml::node& n, double* out) {
+  if (auto v = n.value<double>(); v && (n.is_floating_point() || n.is_integer())) {
+    *out = *v;
+    return true;
+  }
+  return false;
+}
+
+void ReadAxis(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Problems& probs) {
+  std::vector<double> values;
+  const std::string path = k.Path();
+  auto check = [&](double v, const toml::node& where) {
+    if (!k.range.Contains(v)) {
+      probs.Add(where.source(), path, NodeText(where), "outside the allowed range (allowed: " + k.range.Text() + ")");
+      return false;
+    }
+    return true;
+  };
+  if (const toml::array* arr = n.as_array()) {
+    if (arr->empty()) {
+      probs.Add(n.source(), path, "[]", "empty list (allowed: a non-empty list of numbers, or {start, stop, step})");
+      return;
+    }
+    for (const toml::node& e : *arr) {
+      double v = 0;
+      if (!ReadNumber(e, &v)) {
+        probs.Add(e.source(), path, NodeText(e), "not a number (allowed: numbers in " + k.range.Text() + ")");
+        continue;
+      }
+      if (check(v, e)) values.push_back(v);
+    }
+    for (std::size_t i = 1; i < values.size(); ++i) {
+      if (!(values[i] > values[i - 1])) {
+        probs.Add(n.source(), path, NodeText(n), "values must be strictly increasing");
+        break;
+      }
+    }
+  } else if (const toml::table* t = n.as_table()) {
+    double start = 0, stop = 0, step = 0;
+    bool ok = true;
+    for (auto&& [key, val] : *t) {
+      const std::string kk(key.str());
+      if (kk != "start" && kk != "stop" && kk != "step") {
+        probs.Add(key.source(), path + "." + kk, NodeText(val), "unknown key (allowed: start, stop, step)");
+        ok = false;
+      }
+    }
+    for (const char* part : {"start", "stop", "step"}) {
+      const toml::node* pn = t->get(part);
+      double v = 0;
+      if (!pn) {
+        probs.Add(n.source(), path + "." + part, "", "missing (a range needs start, stop and step)");
+        ok = false;
+      } else if (!ReadNumber(*pn, &v)) {
+        probs.Add(pn->source(), path + "." + part, NodeText(*pn), "not a number");
+        ok = false;
+      } else {
+        (std::string(part) == "start" ? start : std::string(part) == "stop" ? stop : step) = v;
+      }
+    }
+    if (!ok) return;
+    if (!(step > 0)) {
+      probs.Add(t->get("step")->source(), path + ".step", NodeText(*t->get("step")), "must be > 0 (allowed: (0, inf))");
+      return;
+    }
+    if (!(stop >= start)) {
+      probs.Add(t->get("stop")->source(), path + ".stop", NodeText(*t->get("stop")), "must be >= start = " + FormatDouble(start));
+      return;
+    }
+    // Values come from an integer count (start + k * step), never a running sum.
+    const double count_real = (stop - start) / step;
+    const double count = std::round(count_real);
+    if (std::abs(count_real - count) > 1e-9 * std::max(1.0, count)) {
+      probs.Add(t->get("step")->source(), path + ".step", NodeText(*t->get("step")),
+                "(stop - start) / step = " + FormatDouble(count_real) + " is not a whole number");
+      return;
+    }
+    if (count > 1e6) {
+      probs.Add(n.source(), path, NodeText(n), "more than 1e6 values on one axis");
+      return;
+    }
+    for (long i = 0; i <= static_cast<long>(count); ++i) {
+      const double v = i == static_cast<long>(count) ? stop : start + static_cast<double>(i) * step;
+      if (check(v, n)) values.push_back(v);
+    }
+  } else {
+    probs.Add(n.source(), path, NodeText(n), "wrong type (allowed: a list of numbers, or {start, stop, step})");
+    return;
+  }
+  for (double& v : values) v *= k.scale;
+  k.axis(spec) = std::move(values);
+}
+
+void ReadKey(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Problems& probs) {
+  const std::string path = k.Path();
+  switch (k.kind) {
+    case Kind::kDouble: {
+      double v = 0;
+      if (!ReadNumber(n, &v)) {
+        probs.Add(n.source(), path, NodeText(n), "wrong type: expected a number (allowed: " + k.range.Text() + ")");
+        return;
+      }
+      if (!k.range.Contains(v)) {
+        probs.Add(n.source(), path, NodeText(n), "outside the allowed range (allowed: " + k.range.Text() + ")");
+        return;
+      }
+      k.num(spec) = v * k.scale;
+      return;
+    }
+    case Kind::kInt: {
+      if (!n.is_integer()) {
+        probs.Add(n.source(), path, NodeText(n), "wrong type: expected an integer (allowed: " + k.range.Text() + ")");
+        return;
+      }
+      const double v = static_cast<double>(*n.value<int64_t>());
+      if (!k.range.Contains(v)) {
+        probs.Add(n.source(), path, NodeText(n), "outside the allowed range (allowed: " + k.range.Text() + ")");
+        return;
+      }
+      spec.template_settings.max_events = static_cast<long>(v);
+      return;
+    }
+    case Kind::kBool: {
+      if (!n.is_boolean()) {
+        probs.Add(n.source(), path, NodeText(n), "wrong type: expected true or false");
+        return;
+      }
+      k.flag(spec) = *n.value<bool>();
+      return;
+    }
+    case Kind::kString: {
+      if (!n.is_string()) {
+        probs.Add(n.source(), path, NodeText(n), "wrong type: expected a string");
+        return;
+      }
+      const std::string v = *n.value<std::string>();
+      if (!k.set_text(spec, v)) {
+        std::string allowed;
+        for (const auto& c : k.choices) allowed += (allowed.empty() ? "" : ", ") + ("\"" + c + "\"");
+        if (allowed.empty()) allowed = "a non-empty name without '/', '\\' or newlines";
+        probs.Add(n.source(), path, NodeText(n), "not an allowed value (allowed: " + allowed + ")");
+      }
+      return;
+    }
+    case Kind::kAxis:
+      ReadAxis(k, n, spec, probs);
+      return;
+    case Kind::kEngines: {
+      const toml::array* arr = n.as_array();
+      if (!arr || arr->empty()) {
+        probs.Add(n.source(), path, NodeText(n), "expected a non-empty list of engine names (allowed: \"template\")");
+        return;
+      }
+      spec.engines.clear();
+      for (const toml::node& e : *arr) {
+        if (e.is_string() && *e.value<std::string>() == "template") {
+          spec.engines.push_back(Engine::kTemplate);
+        } else {
+          probs.Add(e.source(), path, NodeText(e), "unknown engine (allowed: \"template\"; the Bullet anchor is not built yet)");
+        }
+      }
+      return;
+    }
+  }
+}
+
+void CrossFieldChecks(const toml::table& root, const ExperimentSpec& spec, Problems& probs) {
+  auto where = [&](const char* table, const char* key) {
+    if (auto t = root.get_as<toml::table>(table)) {
+      if (const toml::node* n = t->get(key)) return n->source();
+      return t->source();
+    }
+    return toml::source_region{};
+  };
+  const ActuationParams& a = spec.actuation;
+  // Leg: a half period is one stroke and one hold (Fig. 2B), so the period must be 2 (s + h).
+  const double leg_cycle = 2.0 * (a.leg_stroke_duration + a.leg_hold);
+  if (std::abs(leg_cycle - a.leg_period) > 1e-9 * a.leg_period) {
+    probs.Add(where("actuation", "leg_period_s"), "actuation.leg_period_s", FormatDouble(a.leg_period),
+              "must equal 2 * (leg_stroke_duration_s + leg_hold_s) = " + FormatDouble(leg_cycle) +
+                  " (a half period is one stroke then one hold)");
+  }
+  // Wing: opening + hold + closing at the largest amplitude used must fit in one wing period.
+  double a_max = spec.point.wing_amplitude;
+  for (double w : spec.grid.wing_amplitude) a_max = std::max(a_max, w);
+  const double busy = a_max / a.wing_opening_speed + a.wing_hold + a_max / a.wing_closing_speed;
+  if (busy > a.wing_period + 1e-12) {
+    probs.Add(where("actuation", "wing_period_s"), "actuation.wing_period_s", FormatDouble(a.wing_period),
+              "too short: opening + hold + closing at wing amplitude " + FormatDouble(RadToDeg(a_max)) +
+                  " deg takes " + FormatDouble(busy) + " s (allowed: >= " + FormatDouble(busy) + ")");
+  }
+}
+
+ExperimentSpec Load(const toml::table& root, Problems& probs) {
+  ExperimentSpec spec;
+  const auto& schema = Schema();
+  std::vector<std::string> known;
+  std::set<std::string> tables;
+  for (const auto& k : schema) {
+    known.push_back(k.Path());
+    tables.insert(k.table);
+  }
+  for (auto&& [tkey, tnode] : root) {
+    const std::string tname(tkey.str());
+    const toml::table* t = tnode.as_table();
+    if (!tables.count(tname) || !t) {
+      std::vector<std::string> tl(tables.begin(), tables.end());
+      probs.Add(tkey.source(), tname, t ? "" : NodeText(tnode),
+                std::string(t ? "unknown table" : "unknown top-level key") + " (did you mean [" + Nearest(tname, tl) + "]?)");
+      continue;
+    }
+    for (auto&& [key, val] : *t) {
+      const std::string path = tname + "." + std::string(key.str());
+      auto it = std::find_if(schema.begin(), schema.end(), [&](const KeySpec& k) { return k.Path() == path; });
+      if (it == schema.end()) {
+        probs.Add(key.source(), path, NodeText(val), "unknown key (did you mean " + Nearest(path, known) + "?)");
+        continue;
+      }
+      ReadKey(*it, val, spec, probs);
+    }
+  }
+  if (probs.empty()) CrossFieldChecks(root, spec, probs);
+  return spec;
+}
+
+void ApplyOverrides(toml::table& root, const ConfigOverrides& overrides, Problems& probs) {
+  for (const auto& [path, text, flag] : overrides) {
+    (void)flag;
+    const auto dot = path.find('.');
+    SELFRIGHT_DEMAND(dot != std::string::npos);
+    const std::string table = path.substr(0, dot), key = path.substr(dot + 1);
+    if (!root.contains(table)) root.insert(table, toml::table{});
+    toml::table* t = root.get_as<toml::table>(table);
+    if (!t) {
+      probs.AddNoPlace(path, text, "cannot override: [" + table + "] is not a table");
+      continue;
+    }
+    // Parse the text as a TOML value so "76" is a number and "\"accurate\"" or accurate a string.
+    try {
+      toml::table parsed = toml::parse("v = " + text);
+      t->insert_or_assign(key, *parsed.get("v"));
+    } catch (const toml::parse_error&) {
+      t->insert_or_assign(key, text);
+    }
+  }
+}
+
+ExperimentSpec LoadTable(toml::table root, const std::string& source, const ConfigOverrides& overrides) {
+  Problems probs(source, overrides);
+  ApplyOverrides(root, overrides, probs);
+  ExperimentSpec spec = Load(root, probs);
+  if (!probs.empty()) throw InputError(probs.Take());
+  return spec;
+}
+
+}  // namespace
+
+ExperimentSpec LoadConfigText(const std::string& text, const std::string& source_name,
+                              const ConfigOverrides& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse(text, source_name);
+  } catch (const toml::parse_error& e) {
+    InputProblem p{source_name, static_cast<long>(e.source().begin.line),
+                   static_cast<long>(e.source().begin.column), "", "",
+                   "TOML syntax error: " + std::string(e.description())};
+    throw InputError({p});
+  }
+  return LoadTable(std::move(root), source_name, overrides);
+}
+
+ExperimentSpec LoadConfigFile(const std::string& path, const ConfigOverrides& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw InputError({InputProblem{path, 0, 0, "", "", "cannot open the config file"}});
+  }
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return LoadConfigText(ss.str(), path, overrides);
+}
+
+std::string TomlppVersion() {
+  return std::to_string(TOML_LIB_MAJOR) + "." + std::to_string(TOML_LIB_MINOR) + "." + std::to_string(TOML_LIB_PATCH);
+}
+
+const char* PaperConfigText() { return kPaperConfigToml; }
+
+ExperimentSpec LoadPaperConfig(const ConfigOverrides& overrides) {
+  return LoadConfigText(kPaperConfigToml, "<embedded paper.toml>", overrides);
+}
+
+std::string FormatDouble(double v) {
+  char buf[64];
+  auto res = std::to_chars(buf, buf + sizeof buf, v);
+  std::string s(buf, res.ptr);
+  // TOML needs a digit after the point or an exponent for floats; integers print as integers,
+  // which TOML reads back as the same number.
+  if (s == "inf") return "inf";
+  return s;
+}
+
+std::string FormatEffectiveConfig(const ExperimentSpec& spec_in) {
+  ExperimentSpec spec = spec_in;
+  std::ostringstream os;
+  os << "# selfright effective config: every key, defaults filled in. SI units except _deg keys.\n";
+  std::string table;
+  for (const KeySpec& k : Schema()) {
+    if (k.table != table) {
+      table = k.table;
+      os << (os.tellp() > 0 ? "\n" : "") << "[" << table << "]\n";
+    }
+    os << k.name << " = ";
+    switch (k.kind) {
+      case Kind::kDouble: {
+        double v = k.num(spec) / k.scale;
+        // Degrees round-trip through the scale; print the shortest text of the degree value.
+        if (k.scale != 1.0) v = std::round(v * 1e9) / 1e9;
+        os << FormatDouble(v);
+        break;
+      }
+      case Kind::kInt:
+        os << spec.template_settings.max_events;
+        break;
+      case Kind::kBool:
+        os << (k.flag(spec) ? "true" : "false");
+        break;
+      case Kind::kString:
+        os << "\"" << k.get_text(spec) << "\"";
+        break;
+      case Kind::kAxis: {
+        os << "[";
+        const auto& vals = k.axis(spec);
+        for (std::size_t i = 0; i < vals.size(); ++i) {
+          double v = vals[i] / k.scale;
+          if (k.scale != 1.0) v = std::round(v * 1e9) / 1e9;
+          os << (i ? ", " : "") << FormatDouble(v);
+        }
+        os << "]";
+        break;
+      }
+      case Kind::kEngines: {
+        os << "[";
+        for (std::size_t i = 0; i < spec.engines.size(); ++i) os << (i ? ", " : "") << "\"" << EngineName(spec.engines[i]) << "\"";
+        os << "]";
+        break;
+      }
+    }
+    os << "\n";
+  }
+  return os.str();
+}
+
+std::string ConfigHash(const ExperimentSpec& spec) {
+  const std::string text = FormatEffectiveConfig(spec);
+  std::uint64_t h = 1469598103934665603ULL;
+  for (char c : text) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 1099511628211ULL;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+const char* IntegratorName(Integrator i) {
+  switch (i) {
+    case Integrator::kAccurate: return "accurate";
+    case Integrator::kPaperEuler: return "paper_euler";
+  }
+  return "?";
+}
+const char* AirborneLegRuleName(AirborneLegRule r) {
+  switch (r) {
+    case AirborneLegRule::kPaper: return "paper";
+    case AirborneLegRule::kAngularMomentum: return "angular_momentum";
+  }
+  return "?";
+}
+const char* ControlStrategyName(ControlStrategy c) {
+  switch (c) {
+    case ControlStrategy::kNone: return "none";
+    case ControlStrategy::kLegAfterCollision: return "leg_after_collision";
+  }
+  return "?";
+}
+const char* EngineName(Engine e) {
+  switch (e) {
+    case Engine::kTemplate: return "template";
+  }
+  return "?";
+}
+
+}  // namespace selfright::model

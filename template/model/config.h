@@ -1,0 +1,47 @@
+// Experiment configs: TOML (read with toml++) -> validated ExperimentSpec, and back to text.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+#include <string>
+
+#include "experiment.h"
+
+namespace selfright::model {
+
+/// A value given on the command line that overrides a config key; validated exactly like a file
+/// value and reported as "<command line>: --flag (key) = value: ...".
+struct ConfigOverride {
+  std::string key;   ///< dotted key, e.g. "trial.wing_amplitude_deg"
+  std::string text;  ///< the value as typed (parsed as a TOML value, else taken as a string)
+  std::string flag;  ///< e.g. "--wing-amplitude-deg"
+};
+using ConfigOverrides = std::vector<ConfigOverride>;
+
+/// Parses and validates a config file. Throws InputError listing every problem (unknown keys with
+/// a hint, wrong types, ranges, cross-field rules), each as FILE:LINE:COL: key = value: message.
+ExperimentSpec LoadConfigFile(const std::string& path, const ConfigOverrides& overrides = {});
+
+/// Same, from text; `source_name` is used in messages.
+ExperimentSpec LoadConfigText(const std::string& text, const std::string& source_name,
+                              const ConfigOverrides& overrides = {});
+
+/// The embedded default experiment (configs/paper.toml, compiled in).
+ExperimentSpec LoadPaperConfig(const ConfigOverrides& overrides = {});
+/// The embedded text itself.
+const char* PaperConfigText();
+
+/// The effective config as TOML with every key present (units in the key names, degrees at
+/// this boundary only). Loading this text gives back the same spec.
+std::string FormatEffectiveConfig(const ExperimentSpec& spec);
+
+/// FNV-1a 64-bit hash of the effective config text, as 16 hex digits.
+std::string ConfigHash(const ExperimentSpec& spec);
+
+/// The toml++ version this was built with, e.g. "3.3.0".
+std::string TomlppVersion();
+
+/// Shortest text that reads back as exactly `v` (std::to_chars).
+std::string FormatDouble(double v);
+
+}  // namespace selfright::model

@@ -1,0 +1,96 @@
+// Plain parameter aggregates of an experiment (robot, actuation, grid, engine settings), in SI
+// units and radians, with the paper's values as defaults (Xuan & Li, Sec. III and Fig. 2).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "frames.h"
+
+namespace selfright::model {
+
+/// Mass and geometry of the template (Fig. 2A). All SI.
+struct RobotParams {
+  double body_mass = 0.21;          ///< M, kg, > 0, Fig. 2A
+  double leg_mass = 0.05;           ///< m, kg, > 0, Fig. 2A
+  double wing_length = 0.12;        ///< R, m, > 0, Fig. 2A
+  double leg_length = 0.07;         ///< r, m, > 0, Fig. 2A
+  double friction = 1.0;            ///< mu, wing tip on ground, >= 0, Fig. 2A
+  double gravity = 9.81;            ///< g, m/s^2, > 0
+  double body_roll_inertia = 0.0;   ///< I_B about B, kg m^2, >= 0; 0 in the paper (point mass)
+};
+
+/// Prescribed motor profiles (Fig. 1E, 2B). Rates in rad/s, times in s.
+struct ActuationParams {
+  double wing_opening_speed = DegToRad(300.0);  ///< omega_W opening, rad/s, > 0, Sec. III
+  double wing_closing_speed = DegToRad(250.0);  ///< omega_W closing, rad/s, > 0, Sec. III
+  double wing_hold = 1.0;            ///< s, >= 0, time held fully open (not given in the paper)
+  double wing_period = 2.0;          ///< s, > 0, Sec. III; one attempt lasts one wing period
+  double leg_stroke_duration = 0.15; ///< s, > 0, Sec. III (constant, so omega_L = 2 A_L / 0.15 s)
+  double leg_hold = 0.25;            ///< s, >= 0, held at each extreme, Sec. V.B
+  double leg_period = 0.8;           ///< s, = 2 (stroke + hold), Sec. III
+};
+
+/// One point of the swept space: what a single trial needs beyond the robot and profiles.
+struct TrialPoint {
+  double wing_amplitude = DegToRad(76.0);  ///< A_W, rad, in (0, 90 deg), Fig. 1F
+  double leg_amplitude = DegToRad(40.0);   ///< A_L, rad, in [0, 180 deg)
+  double phase = 0.5;                      ///< phi = dt / T_leg, dimensionless, in [0, 1), Fig. 1E
+};
+
+/// The grid axes of a sweep; the cell index -> point mapping is in grid.h.
+struct GridSpec {
+  std::vector<double> wing_amplitude{DegToRad(76.0)};  ///< rad
+  std::vector<double> leg_amplitude{DegToRad(40.0)};   ///< rad
+  std::vector<double> phase{0.5};                      ///< dimensionless
+};
+
+enum class Integrator { kAccurate, kPaperEuler };
+/// What a leg motor start or stop does while no tip touches the ground (Eq. 17 is silent).
+enum class AirborneLegRule {
+  kPaper,            ///< body frame keeps its rotation rate, CoM velocity unchanged (Eq. 17)
+  kAngularMomentum,  ///< angular momentum about the CoM conserved (no external impulse)
+};
+enum class ControlStrategy { kNone, kLegAfterCollision };
+enum class Engine { kTemplate };
+
+/// Numerical settings of the template runner. Every tolerance has its reason in docs/template.md.
+struct TemplateSettings {
+  Integrator integrator = Integrator::kAccurate;
+  double relative_tolerance = 1e-11;  ///< Dormand-Prince local error, relative
+  double absolute_tolerance = 1e-13;  ///< Dormand-Prince local error, absolute (m, m/s, J)
+  double event_time_tolerance = 1e-12;  ///< s, width of the bracket each guard root is refined to
+  double euler_time_step = 1e-4;      ///< s, paper_euler step, Sec. IV (as the paper did)
+  AirborneLegRule airborne_leg_rule = AirborneLegRule::kPaper;
+  long max_events = 20000;            ///< cap on hybrid events per trial (ends with kEventCap)
+  double rest_speed = 1e-4;           ///< rest threshold on impact speed, in units of sqrt(g R)
+};
+
+struct ControlSettings {
+  ControlStrategy strategy = ControlStrategy::kNone;  ///< Sec. VI
+  bool single_stroke = false;  ///< leg holds after the first stroke after wing stop (Eq. 22's claim)
+};
+
+struct OutputSettings {
+  bool trajectories = false;  ///< write a trajectory CSV per cell (large)
+};
+
+/// A whole experiment: what a config file describes once validated.
+struct ExperimentSpec {
+  std::string name = "paper";
+  RobotParams robot;
+  ActuationParams actuation;
+  TrialPoint point;
+  GridSpec grid;
+  TemplateSettings template_settings;
+  ControlSettings control;
+  std::vector<Engine> engines{Engine::kTemplate};
+  OutputSettings output;
+};
+
+const char* IntegratorName(Integrator i);
+const char* AirborneLegRuleName(AirborneLegRule r);
+const char* ControlStrategyName(ControlStrategy c);
+const char* EngineName(Engine e);
+
+}  // namespace selfright::model

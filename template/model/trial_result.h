@@ -1,0 +1,84 @@
+// What one trial returns, shared by both runners: outcome with reason, energy budget (Sec. V),
+// ledger, event log and special-case counts.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace selfright::model {
+
+enum class Outcome {
+  kSuccess,              ///< CoM passed over a contact tip before the wings started to close
+  kSuccessWhileClosing,  ///< the same, but only while the wings were closing (its own outcome)
+  kFailure,              ///< the attempt ended (one wing period) without rolling over
+  kEventCap,             ///< more hybrid events than the cap: Zeno-like chatter
+  kNumericalFault,       ///< NaN, blow-up, integrator failure: see reason
+};
+
+const char* OutcomeName(Outcome o);
+inline bool IsSuccess(Outcome o) { return o == Outcome::kSuccess; }
+
+/// The paper's energy budget (Sec. V.B, Eq. 22), in J.
+struct EnergyBudget {
+  double W_wing = 0;        ///< E0 - E_min - W_leg_before
+  double W_leg = 0;         ///< W_start + W_rotation + W_stop of the first leg stroke
+  double W_start = 0;
+  double W_rotation = 0;
+  double W_stop = 0;
+  double W_leg_before = 0;  ///< leg work of the first stroke before wing opening stopped
+  double E_collision = 0;   ///< total energy lost at collisions from wing stop to the next stroke
+  double E_cum = 0;         ///< W_wing + W_leg - E_collision (Eq. 22)
+  double E_barrier = 0;     ///< lower of the left and right roll barriers (Fig. 4)
+  double margin = 0;        ///< E_cum - E_barrier
+  double E0 = 0;            ///< mechanical energy when wing opening stops
+  double E_min = 0;         ///< potential energy at rest on both tips (Fig. 5 minimum)
+  double theta_L_end = 0;   ///< rad, leg angle at the end of the first stroke
+  int first_stroke = -1;    ///< index of the first leg stroke in the profile
+  bool complete = false;    ///< false when the trial ended before the budget window closed
+};
+
+/// One hybrid event (x- / x+ notation): time, kind, tip, energy change and its split.
+struct EventRecord {
+  double t = 0;
+  std::string kind;     ///< collision, liftoff, stick, slip, slide_stop, wing_start, leg_start, ...
+  std::string tip;      ///< "left", "right", "both" or ""
+  double dE = 0;        ///< E+ - E-, J
+  double contact_work = 0;  ///< work of the ground's impulse (<= 0), J
+  double motor_work = 0;    ///< impulsive motor work, J
+  std::string modes_before, modes_after;
+};
+
+/// Energy ledger over the whole trial (J): E(t_end) - E(0) = motor work + friction + impulses.
+struct Ledger {
+  double E_initial = 0, E_final = 0;
+  double wing_motor_work = 0;   ///< continuous + impulsive
+  double leg_motor_work = 0;    ///< continuous + impulsive
+  double friction_work = 0;     ///< continuous sliding (<= 0)
+  double impact_work = 0;       ///< ground impulses (<= 0)
+  double residual = 0;          ///< E_final - E_initial - all of the above
+};
+
+struct TrialResult {
+  std::string engine = "template";
+  Outcome outcome = Outcome::kFailure;
+  std::string reason;
+  std::string side;           ///< "left", "right" or "" (no roll over)
+  double t_success = -1;      ///< s, -1 when none
+  int success_stroke = 0;     ///< 1 = within the first leg stroke's window, 2 = the next, ...
+  bool predicted_success = false;  ///< E_cum > E_barrier (Eq. 22)
+  EnergyBudget budget;
+  Ledger ledger;
+  std::vector<EventRecord> events;
+  std::map<std::string, long> counts;  ///< special cases, see docs/template.md
+  double t_end = 0;           ///< s, where the simulation stopped
+  long steps = 0;             ///< integrator steps taken
+};
+
+/// One trajectory sample (the --trajectory CSV row).
+struct TrajectorySample {
+  double t, x_B, z_B, roll, theta_W, theta_L, kinetic, potential;
+  std::string mode;
+};
+
+}  // namespace selfright::model
