@@ -59,7 +59,7 @@ nlohmann::json MakeManifest(const nlohmann::json& build_info, const model::Exper
 namespace {
 const char* kCountColumns[] = {"ambiguous_contact_mode", "no_consistent_contact_mode", "ambiguous_impulse",
                                "no_consistent_impulse",  "impulse_cone_exit",          "pivot_slip",
-                               "airborne_leg_events",    "rest_snaps",                 "control_deferred"};
+                               "airborne_leg_events",    "rest_snaps",                 "painleve_jam", "control_deferred"};
 long CountOf(const model::TrialResult& r, const char* k) {
   auto it = r.counts.find(k);
   return it == r.counts.end() ? 0 : it->second;

@@ -1,1 +1,40 @@
-# tests
+# Tests: GoogleTest suites mirroring the module tree, and CLI smoke tests.
+include(GoogleTest)
+
+function(selfright_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE selfright_cli GTest::gtest_main selfright_warnings selfright_options)
+  target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+  target_compile_definitions(${name} PRIVATE SELFRIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+selfright_test(config_test template/config_test.cpp)
+selfright_test(actuation_test template/actuation_test.cpp)
+selfright_test(contact_test template/contact_test.cpp)
+selfright_test(simulator_test template/simulator_test.cpp)
+selfright_test(barrier_test template/barrier_test.cpp)
+selfright_test(precision_test bullet_anchor/precision_test.cpp)
+selfright_test(results_test compare/results_test.cpp)
+
+# CLI smoke tests (plain add_test): help, version, a bad config, a tiny run end to end.
+set(SR $<TARGET_FILE:selfright>)
+add_test(NAME cli.help COMMAND ${SR} --help)
+set_tests_properties(cli.help PROPERTIES PASS_REGULAR_EXPRESSION "trial.*run.*barrier")
+add_test(NAME cli.trial_help COMMAND ${SR} trial --help)
+set_tests_properties(cli.trial_help PROPERTIES PASS_REGULAR_EXPRESSION "--wing-amplitude-deg.*deg, in \\(0, 90\\)")
+add_test(NAME cli.version COMMAND ${SR} --version)
+set_tests_properties(cli.version PROPERTIES PASS_REGULAR_EXPRESSION "selfright ${PROJECT_VERSION} \\(git [0-9a-f]")
+add_test(NAME cli.bad_config_exits_2
+  COMMAND sh -c "\"$1\" check \"$2\"; test $? -eq 2" sh ${SR} "${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_key.toml")
+add_test(NAME cli.bad_config_message COMMAND ${SR} check "${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_key.toml")
+set_tests_properties(cli.bad_config_message PROPERTIES WILL_FAIL FALSE
+  PASS_REGULAR_EXPRESSION "bad_key.toml:4:1: robot.leg_mas_kg = 0.05: unknown key \\(did you mean robot.leg_mass_kg\\?\\)")
+add_test(NAME cli.bad_flag_exits_2 COMMAND sh -c "\"$1\" trial --phase 1.5; test $? -eq 2" sh ${SR})
+add_test(NAME cli.check_paper COMMAND ${SR} check "${PROJECT_SOURCE_DIR}/configs/paper.toml")
+set_tests_properties(cli.check_paper PROPERTIES PASS_REGULAR_EXPRESSION "config_hash = [0-9a-f]+, cells = 80")
+add_test(NAME cli.trial_json COMMAND ${SR} trial --json --wing-amplitude-deg 76 --leg-amplitude-deg 40 --phase 0.5)
+set_tests_properties(cli.trial_json PROPERTIES PASS_REGULAR_EXPRESSION "\"E_barrier_J\": 0.00415")
+add_test(NAME cli.run_tiny COMMAND sh -c
+  "rm -rf \"$2\" && \"$1\" run \"$3\" --out \"$2\" --quiet && test -f \"$2/manifest.json\" && test $(wc -l < \"$2/results.csv\") -eq 3"
+  sh ${SR} "${CMAKE_CURRENT_BINARY_DIR}/tiny_run" "${CMAKE_CURRENT_SOURCE_DIR}/cli/tiny.toml")

@@ -226,8 +226,10 @@ ModeChoice ChooseContactModes(const model::RobotParams& robot, const ContactTole
     }
     if (cand[i].empty()) cand[i] = {TipMode::kOff};
   }
-  // Mirror-invariant priority among consistent solutions: fewest tips lifting, then most tips
-  // stuck ("stick if possible"), then the stick with the lowest friction use |f| / (mu F).
+  // Mirror-invariant priority among consistent solutions (Coulomb friction at zero slip can have
+  // several): fewest tips lifting, then fewest tips stuck (a stick that is not needed is not
+  // taken, so a symmetric problem keeps its symmetric, both-sliding solution), then the stick
+  // with the lowest friction use |f| / (mu F).
   ModeChoice best;
   std::tuple<int, int, double> best_key{99, 99, 0.0};
   ModeChoice least_bad;
@@ -256,7 +258,7 @@ ModeChoice ChooseContactModes(const model::RobotParams& robot, const ContactTole
           use = std::max(use, cap > 0 ? std::abs(sol.force[i].x()) / cap : 0.0);
         }
       }
-      const std::tuple<int, int, double> key{offs, -sticks, use};
+      const std::tuple<int, int, double> key{offs, sticks, use};
       ++best.consistent_count;
       if (best.consistent_count == 1 || key < best_key) {
         best_key = key;
@@ -380,7 +382,9 @@ ImpulseResult SolveImpulse(const model::RobotParams& robot, const ContactToleran
       }
       const bool is_paper_rule = [&] {
         for (std::size_t i = 0; i < 2; ++i) {
-          const bool fixed = kind == ImpulseKind::kActuation ? touching[i] : static_cast<int>(i) == collider;
+          const bool fixed = kind == ImpulseKind::kActuation || kind == ImpulseKind::kDoubleCollision
+                                 ? touching[i]
+                                 : static_cast<int>(i) == collider;
           if (fixed != (modes[i] == TipMode::kStick)) return false;
           if (!fixed && modes[i] != TipMode::kOff) return false;
         }
@@ -409,7 +413,7 @@ ImpulseResult SolveImpulse(const model::RobotParams& robot, const ContactToleran
         const bool is_collider = static_cast<int>(i) == collider;
         const TipMode md = modes[i];
         const int off = md == TipMode::kOff, stick = md == TipMode::kStick;
-        if (kind == ImpulseKind::kActuation) {
+        if (kind == ImpulseKind::kActuation || kind == ImpulseKind::kDoubleCollision) {
           k1 += off;
           k2 -= stick;
         } else if (is_collider) {

@@ -67,7 +67,12 @@ ModeChoice ChooseContactModes(const model::RobotParams& robot, const ContactTole
                               const std::array<int, 2>& exclude_mask);
 
 /// What an impulsive event is, for the order in which its candidate tip modes are tried.
-enum class ImpulseKind { kCollision, kActuation, kRest };
+enum class ImpulseKind {
+  kCollision,        ///< one tip strikes; the other, if on the ground, is the old pivot
+  kDoubleCollision,  ///< both tips arrive together (e.g. a symmetric landing)
+  kActuation,        ///< a motor starts or stops, or a Painleve jam
+  kRest,             ///< an impact below the rest speed with the other tip down: both fixed
+};
 
 struct ImpulseResult {
   Vec3 qd_plus = Vec3::Zero();

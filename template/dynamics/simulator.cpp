@@ -423,9 +423,18 @@ void Simulator::SelectModes(const std::array<int, 2>& exclude) {
   if (grounded() || done_) return;
   const Drive d = DriveAt(t_);
   const Kinematics k = CalcKinematics(robot_, q(), qd(), d);
-  const ModeChoice c = ChooseContactModes(robot_, tol_, k, d, exclude);
+  ModeChoice c = ChooseContactModes(robot_, tol_, k, d, exclude);
+  if (c.fallback) {
+    // Painleve inconsistency: no contact mode is consistent (a sliding tip with mu = 1 and no
+    // roll inertia). Resolved as an impact without collision: the touching tips are jammed by an
+    // impulse (stick first), then the modes are chosen again (docs/template.md).
+    Count("painleve_jam");
+    ApplyImpulse(d, d, ImpulseKind::kActuation, -1, "painleve_jam", "");
+    const Kinematics kj = CalcKinematics(robot_, q(), qd(), d);
+    c = ChooseContactModes(robot_, tol_, kj, d, {0, 0});
+    if (c.fallback) Count("no_consistent_contact_mode");
+  }
   if (c.consistent_count > 1) Count("ambiguous_contact_mode");
-  if (c.fallback) Count("no_consistent_contact_mode");
   if (c.modes != modes_) {
     model::EventRecord e;
     e.t = t_;
@@ -607,8 +616,14 @@ void Simulator::HandleGuard(const GuardValue& g) {
       // the ground ends the rocking on both tips (Zeno guard, docs/template.md).
       const double v_rest = spec_.settings.rest_speed * std::sqrt(robot_.gravity * robot_.wing_length);
       const bool rest = k.tip[other].p.y() <= tol_.height && std::abs(k.tip[ui].v.y()) < v_rest;
+      // Both tips arriving together (the other one in flight but already on the ground): a double
+      // collision, whose candidates are ordered without favouring either tip.
+      const bool together = !rest && modes_[other] == TipMode::kOff && k.tip[other].p.y() <= tol_.height &&
+                            k.tip[other].v.y() <= tol_.speed;
       if (rest) Count("rest_snaps");
-      ApplyImpulse(d, d, rest ? ImpulseKind::kRest : ImpulseKind::kCollision, g.tip, "collision", tip);
+      if (together) Count("double_collisions");
+      const ImpulseKind kind = rest ? ImpulseKind::kRest : together ? ImpulseKind::kDoubleCollision : ImpulseKind::kCollision;
+      ApplyImpulse(d, d, kind, g.tip, "collision", together ? "both" : tip);
       if (after_wing_stop_ && window_open_) res_.budget.E_collision -= last_impulse_.dE;
       // Sec. VI control: the leg stroke starts right after the first collision after wing stop.
       if (after_wing_stop_ && profile_.waiting_for_control() && !control_triggered_) {
@@ -748,7 +763,7 @@ void Simulator::Finalize() {
   }
   for (const char* c : {"ambiguous_contact_mode", "no_consistent_contact_mode", "ambiguous_impulse",
                         "no_consistent_impulse", "impulse_cone_exit", "pivot_slip", "airborne_leg_events",
-                        "rest_snaps", "rest_forced", "control_deferred", "wing_start_impulse"}) {
+                        "rest_snaps", "rest_forced", "painleve_jam", "double_collisions", "control_deferred", "wing_start_impulse"}) {
     res_.counts.emplace(c, 0);
   }
 }

@@ -89,7 +89,7 @@ ActuationProfile::ActuationProfile(const ActuationParams& act, const TrialPoint&
 
   // Leg (Fig. 2B, red): at t = 0 it is at 0 in the middle of its first stroke toward +A_L, so the
   // first piece is a half stroke; then hold, full stroke to the other side, hold, ...
-  leg_ = AngleSchedule(LegSequence(0.0, 0.0, 1.0, 0.5 * act.leg_stroke_duration, false));
+  leg_ = AngleSchedule(LegSequence(0.0, 0.0, act.leg_first_direction, 0.5 * act.leg_stroke_duration, false));
   RebuildStrokes();
   if (single_stroke_ || waiting_) {
     // Cut the schedule at the first stroke's stop (single stroke) or at the first stroke that
@@ -171,8 +171,8 @@ void ActuationProfile::StartLegStrokeAt(double t) {
   SELFRIGHT_DEMAND(LegHolding(t));
   waiting_ = false;
   const double angle = leg_.Angle(t);
-  // Toward the other extreme; from 0 (leg never moved) toward +A_L as at t = 0.
-  const double direction = angle > 0.0 ? -1.0 : 1.0;
+  // Toward the other extreme; from 0 (leg never moved) in the first stroke's direction.
+  const double direction = angle > 0.0 ? -1.0 : angle < 0.0 ? 1.0 : act_.leg_first_direction;
   const double a_l = point_.leg_amplitude;
   // The stroke keeps its speed 2 A_L / T_stroke, so a stroke from 0 lasts half as long.
   const double duration = a_l > 0.0 ? act_.leg_stroke_duration * std::abs(direction * a_l - angle) / (2.0 * a_l)

@@ -10,6 +10,7 @@
 #include <limits>
 #include <set>
 #include <sstream>
+#include <tuple>
 #include <toml++/toml.h>
 
 #include "errors.h"
@@ -107,6 +108,10 @@ const std::vector<KeySpec>& Schema() {
     dbl("actuation", "leg_stroke_duration_s", Open(0, kInf), 1, [](ExperimentSpec& e) -> double& { return e.actuation.leg_stroke_duration; });
     dbl("actuation", "leg_hold_s", ClosedOpen(0, kInf), 1, [](ExperimentSpec& e) -> double& { return e.actuation.leg_hold; });
     dbl("actuation", "leg_period_s", Open(0, kInf), 1, [](ExperimentSpec& e) -> double& { return e.actuation.leg_period; });
+    {
+      KeySpec k{"actuation", "leg_first_direction", Kind::kInt, Closed(-1, 1), 1, {}, {}, {}, {}, {}, {}};
+      s.push_back(std::move(k));
+    }
     // The single trial (used by `selfright trial` and as the point when nothing is swept).
     dbl("trial", "wing_amplitude_deg", Open(0, 90), deg, [](ExperimentSpec& e) -> double& { return e.point.wing_amplitude; });
     dbl("trial", "leg_amplitude_deg", ClosedOpen(0, 180), deg, [](ExperimentSpec& e) -> double& { return e.point.leg_amplitude; });
@@ -195,7 +200,13 @@ std::string Nearest(const std::string& key, const std::vector<std::string>& know
 
 std::string NodeText(const toml::node& n) {
   std::ostringstream os;
-  n.visit([&](auto&& v) { os << v; });
+  if (n.is_floating_point()) {
+    os << FormatDouble(*n.value<double>());
+  } else if (n.is_string()) {
+    os << '"' << *n.value<std::string>() << '"';
+  } else {
+    n.visit([&](auto&& v) { os << v; });
+  }
   std::string s = os.str();
   if (s.size() > 60) s = s.substr(0, 57) + "...";
   return s;
@@ -227,6 +238,18 @@ class Problems {
     list_.push_back(std::move(p));
   }
   bool empty() const { return list_.empty(); }
+  /// True when a problem was already reported for this table (cross-field rules skip it).
+  bool HasProblemIn(const std::string& table) const {
+    for (const auto& p : list_) {
+      if (p.key.rfind(table + ".", 0) == 0 || p.key.find("(" + table + ".") != std::string::npos) return true;
+    }
+    return false;
+  }
+  void Sort() {
+    std::stable_sort(list_.begin(), list_.end(), [](const InputProblem& a, const InputProblem& b) {
+      return std::tie(a.file, a.line, a.column) < std::tie(b.file, b.line, b.column);
+    });
+  }
   std::vector<InputProblem> Take() { return std::move(list_); }
   const std::string& file() const { return file_; }
 
@@ -249,7 +272,10 @@ void ReadAxis(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Probl
   const std::string path = k.Path();
   auto check = [&](double v, const toml::node& where) {
     if (!k.range.Contains(v)) {
-      probs.Add(where.source(), path, NodeText(where), "outside the allowed range (allowed: " + k.range.Text() + ")");
+      const bool from_range = where.is_table();
+      probs.Add(where.source(), path, from_range ? FormatDouble(v) : NodeText(where),
+                std::string(from_range ? "a value of the range is" : "is") + " outside the allowed range (allowed: " +
+                    k.range.Text() + ")");
       return false;
     }
     return true;
@@ -319,7 +345,8 @@ void ReadAxis(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Probl
     }
     for (long i = 0; i <= static_cast<long>(count); ++i) {
       const double v = i == static_cast<long>(count) ? stop : start + static_cast<double>(i) * step;
-      if (check(v, n)) values.push_back(v);
+      if (!check(v, n)) break;  // one message per range is enough
+      values.push_back(v);
     }
   } else {
     probs.Add(n.source(), path, NodeText(n), "wrong type (allowed: a list of numbers, or {start, stop, step})");
@@ -351,6 +378,14 @@ void ReadKey(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Proble
         return;
       }
       const double v = static_cast<double>(*n.value<int64_t>());
+      if (k.name == "leg_first_direction") {
+        if (v != 1 && v != -1) {
+          probs.Add(n.source(), path, NodeText(n), "not an allowed value (allowed: 1 or -1)");
+          return;
+        }
+        spec.actuation.leg_first_direction = v;
+        return;
+      }
       if (!k.range.Contains(v)) {
         probs.Add(n.source(), path, NodeText(n), "outside the allowed range (allowed: " + k.range.Text() + ")");
         return;
@@ -410,6 +445,7 @@ void CrossFieldChecks(const toml::table& root, const ExperimentSpec& spec, Probl
     }
     return toml::source_region{};
   };
+  if (probs.HasProblemIn("actuation")) return;
   const ActuationParams& a = spec.actuation;
   // Leg: a half period is one stroke and one hold (Fig. 2B), so the period must be 2 (s + h).
   const double leg_cycle = 2.0 * (a.leg_stroke_duration + a.leg_hold);
@@ -418,6 +454,7 @@ void CrossFieldChecks(const toml::table& root, const ExperimentSpec& spec, Probl
               "must equal 2 * (leg_stroke_duration_s + leg_hold_s) = " + FormatDouble(leg_cycle) +
                   " (a half period is one stroke then one hold)");
   }
+  if (probs.HasProblemIn("trial") || probs.HasProblemIn("grid")) return;
   // Wing: opening + hold + closing at the largest amplitude used must fit in one wing period.
   double a_max = spec.point.wing_amplitude;
   for (double w : spec.grid.wing_amplitude) a_max = std::max(a_max, w);
@@ -457,7 +494,7 @@ ExperimentSpec Load(const toml::table& root, Problems& probs) {
       ReadKey(*it, val, spec, probs);
     }
   }
-  if (probs.empty()) CrossFieldChecks(root, spec, probs);
+  CrossFieldChecks(root, spec, probs);
   return spec;
 }
 
@@ -487,7 +524,10 @@ ExperimentSpec LoadTable(toml::table root, const std::string& source, const Conf
   Problems probs(source, overrides);
   ApplyOverrides(root, overrides, probs);
   ExperimentSpec spec = Load(root, probs);
-  if (!probs.empty()) throw InputError(probs.Take());
+  if (!probs.empty()) {
+    probs.Sort();
+    throw InputError(probs.Take());
+  }
   return spec;
 }
 
@@ -557,7 +597,8 @@ std::string FormatEffectiveConfig(const ExperimentSpec& spec_in) {
         break;
       }
       case Kind::kInt:
-        os << spec.template_settings.max_events;
+        if (k.name == "leg_first_direction") os << static_cast<int>(spec.actuation.leg_first_direction);
+        else os << spec.template_settings.max_events;
         break;
       case Kind::kBool:
         os << (k.flag(spec) ? "true" : "false");

@@ -29,6 +29,7 @@ struct ActuationParams {
   double leg_stroke_duration = 0.15; ///< s, > 0, Sec. III (constant, so omega_L = 2 A_L / 0.15 s)
   double leg_hold = 0.25;            ///< s, >= 0, held at each extreme, Sec. V.B
   double leg_period = 0.8;           ///< s, = 2 (stroke + hold), Sec. III
+  double leg_first_direction = 1.0;  ///< +1: first stroke toward +theta_L (Fig. 1E); -1 mirrors it
 };
 
 /// One point of the swept space: what a single trial needs beyond the robot and profiles.

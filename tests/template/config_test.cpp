@@ -1,0 +1,144 @@
+// Config loader: the paper's values, and one test per kind of bad input (key and line named).
+#include "model/config.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "model/errors.h"
+#include "model/frames.h"
+#include "model/grid.h"
+
+namespace selfright::model {
+namespace {
+
+std::vector<InputProblem> ProblemsOf(const std::string& text) {
+  try {
+    LoadConfigText(text, "t.toml");
+  } catch (const InputError& e) {
+    return e.problems();
+  }
+  return {};
+}
+
+TEST(ConfigLoader, PaperConfigHasPaperValues) {
+  const ExperimentSpec s = LoadConfigFile(SELFRIGHT_SOURCE_DIR "/configs/paper.toml");
+  EXPECT_DOUBLE_EQ(s.robot.body_mass, 0.21);
+  EXPECT_DOUBLE_EQ(s.robot.leg_mass, 0.05);
+  EXPECT_DOUBLE_EQ(s.robot.wing_length, 0.12);
+  EXPECT_DOUBLE_EQ(s.robot.leg_length, 0.07);
+  EXPECT_DOUBLE_EQ(s.robot.friction, 1.0);
+  EXPECT_NEAR(s.actuation.wing_opening_speed, DegToRad(300), 1e-15);
+  EXPECT_NEAR(s.actuation.wing_closing_speed, DegToRad(250), 1e-15);
+  EXPECT_DOUBLE_EQ(s.actuation.leg_stroke_duration, 0.15);
+  EXPECT_DOUBLE_EQ(s.actuation.leg_period, 0.8);
+  EXPECT_DOUBLE_EQ(s.actuation.wing_period, 2.0);
+  ASSERT_EQ(s.grid.wing_amplitude.size(), 8u);  // 66..80 step 2 (Sec. III)
+  EXPECT_NEAR(s.grid.wing_amplitude.front(), DegToRad(66), 1e-15);
+  EXPECT_NEAR(s.grid.wing_amplitude.back(), DegToRad(80), 1e-15);
+  ASSERT_EQ(s.grid.leg_amplitude.size(), 5u);  // 20..60 step 10
+  EXPECT_EQ(CellCount(s.grid), 80u);
+}
+
+TEST(ConfigLoader, EmbeddedDefaultIsTheFileVerbatim) {
+  std::ifstream in(SELFRIGHT_SOURCE_DIR "/configs/paper.toml", std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  EXPECT_EQ(std::string(PaperConfigText()), ss.str());
+}
+
+TEST(ConfigLoader, EffectiveConfigRoundTrips) {
+  const ExperimentSpec s = LoadPaperConfig();
+  const std::string text = FormatEffectiveConfig(s);
+  const ExperimentSpec back = LoadConfigText(text, "effective.toml");
+  EXPECT_EQ(FormatEffectiveConfig(back), text);
+  EXPECT_EQ(ConfigHash(back), ConfigHash(s));
+}
+
+TEST(ConfigLoader, UnknownKeyNamesLineAndNearestKey) {
+  const auto p = ProblemsOf("[robot]\nbody_mass_kg = 0.2\nleg_mas_kg = 0.05\n");
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p[0].line, 3);
+  EXPECT_EQ(p[0].key, "robot.leg_mas_kg");
+  EXPECT_NE(p[0].message.find("robot.leg_mass_kg"), std::string::npos);
+}
+
+TEST(ConfigLoader, WrongTypeIsReported) {
+  const auto p = ProblemsOf("[robot]\nwing_length_m = \"long\"\n");
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p[0].line, 2);
+  EXPECT_EQ(p[0].key, "robot.wing_length_m");
+  EXPECT_NE(p[0].message.find("wrong type"), std::string::npos);
+}
+
+TEST(ConfigLoader, OutOfRangeNamesTheAllowedRange) {
+  const auto p = ProblemsOf("[trial]\nwing_amplitude_deg = 90\n");
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p[0].key, "trial.wing_amplitude_deg");
+  EXPECT_EQ(p[0].value, "90");
+  EXPECT_NE(p[0].message.find("(0, 90)"), std::string::npos);
+  EXPECT_EQ(p[0].Format(), "t.toml:2:22: trial.wing_amplitude_deg = 90: outside the allowed range (allowed: (0, 90))");
+}
+
+TEST(ConfigLoader, NegativeMassAndPhaseOfOneAreRejected) {
+  const auto p = ProblemsOf("[robot]\nbody_mass_kg = -0.1\n[trial]\nphase = 1.0\n");
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_EQ(p[0].key, "robot.body_mass_kg");
+  EXPECT_EQ(p[1].key, "trial.phase");
+  EXPECT_EQ(p[1].line, 4);
+}
+
+TEST(ConfigLoader, EveryProblemIsListedNotJustTheFirst) {
+  const auto p = ProblemsOf("[robot]\nbody_mass_kg = 0\nleg_mass_kg = 0\n[template]\nintegrator = \"rk4\"\n[nope]\n");
+  EXPECT_EQ(p.size(), 4u);
+}
+
+TEST(ConfigLoader, CrossFieldLegPeriodMustMatchStrokeAndHold) {
+  const auto p = ProblemsOf("[actuation]\nleg_period_s = 0.9\n");
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p[0].key, "actuation.leg_period_s");
+  EXPECT_EQ(p[0].line, 2);
+}
+
+TEST(ConfigLoader, CrossFieldWingMotionMustFitInItsPeriod) {
+  const auto p = ProblemsOf("[actuation]\nwing_hold_s = 1.9\n");
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p[0].key, "actuation.wing_period_s");
+}
+
+TEST(ConfigLoader, RangeAxesExpandFromAnIntegerCount) {
+  const ExperimentSpec s = LoadConfigText("[grid]\nphase = { start = 0.0, stop = 0.99, step = 0.01 }\n", "t.toml");
+  ASSERT_EQ(s.grid.phase.size(), 100u);
+  EXPECT_DOUBLE_EQ(s.grid.phase[37], 0.37);
+  const auto p = ProblemsOf("[grid]\nphase = { start = 0.0, stop = 0.5, step = 0.3 }\n");
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p[0].key, "grid.phase.step");
+}
+
+TEST(ConfigLoader, SyntaxErrorGivesLineAndColumn) {
+  const auto p = ProblemsOf("[robot]\nbody_mass_kg = = 1\n");
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p[0].line, 2);
+  EXPECT_NE(p[0].message.find("TOML syntax error"), std::string::npos);
+}
+
+TEST(ConfigLoader, CommandLineOverridesAreValidatedAndNamed) {
+  try {
+    LoadPaperConfig({{"trial.phase", "1.5", "--phase"}});
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    ASSERT_EQ(e.problems().size(), 1u);
+    EXPECT_EQ(e.problems()[0].file, "<command line>");
+    EXPECT_NE(e.problems()[0].key.find("--phase"), std::string::npos);
+  }
+  const ExperimentSpec s = LoadPaperConfig({{"trial.phase", "0.3", "--phase"}});
+  EXPECT_DOUBLE_EQ(s.point.phase, 0.3);
+}
+
+TEST(ConfigLoader, MissingFileIsAnInputError) {
+  EXPECT_THROW(LoadConfigFile("/nonexistent/x.toml"), InputError);
+}
+
+}  // namespace
+}  // namespace selfright::model

@@ -1,0 +1,278 @@
+// Whole trials of the template: each mode against a closed form, event times, the ledger, mirror
+// symmetry, the single-stroke counterfactual against Eq. 22, and paper_euler against accurate.
+#include "dynamics/simulator.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "../tolerances.h"
+#include "dynamics/contact.h"
+#include "dynamics/dopri5.h"
+#include "dynamics/kinematics.h"
+#include "model/actuation.h"
+#include "model/config.h"
+#include "model/frames.h"
+#include "model/grid.h"
+
+namespace selfright::tmpl {
+namespace {
+
+using model::DegToRad;
+
+TrialSpec Spec(double wing_deg, double leg_deg, double phase) {
+  model::ExperimentSpec e = model::LoadPaperConfig();
+  model::TrialPoint p{DegToRad(wing_deg), DegToRad(leg_deg), phase};
+  return MakeTrialSpec(e, p);
+}
+
+double CoMz(const model::RobotParams& rp, const model::TrajectorySample& s) {
+  const double M = rp.body_mass, m = rp.leg_mass;
+  const double zL = s.z_B + rp.leg_length * std::cos(s.roll + s.theta_L);
+  return (M * s.z_B + m * zL) / (M + m);
+}
+
+TEST(TemplateTrial, FreeFlightIsAParabolaAndTheLegDoesNoWork) {
+  const TrialSpec spec = Spec(76, 40, 0.5);
+  std::vector<model::TrajectorySample> traj;
+  const model::TrialResult r = RunTemplateTrial(spec, &traj);
+  ASSERT_GT(r.events.size(), 5u);
+  // Samples in flight (both tips off) after wing stop, 1 ms apart, leg rotating or not.
+  int checked = 0;
+  for (std::size_t i = 2; i < traj.size(); ++i) {
+    const auto &a = traj[i - 2], &b = traj[i - 1], &c = traj[i];
+    if (a.mode != "off/off" || b.mode != "off/off" || c.mode != "off/off") continue;
+    const double h1 = b.t - a.t, h2 = c.t - b.t;
+    if (std::abs(h1 - h2) > 1e-12 || h1 < 1e-4) continue;
+    const double acc = (CoMz(spec.robot, c) - 2 * CoMz(spec.robot, b) + CoMz(spec.robot, a)) / (h1 * h1);
+    EXPECT_NEAR(acc, -spec.robot.gravity, 1e-5);  // second difference of a parabola, round-off / h^2
+    EXPECT_NEAR(c.kinetic + c.potential, a.kinetic + a.potential, 1e-12);  // no work in the air
+    ++checked;
+  }
+  EXPECT_GT(checked, 10);
+}
+
+TEST(TemplateTrial, SymmetricOpeningHasNoLateralMotion) {
+  // Leg amplitude 0: the leg never moves; during opening z_B = R sin theta_W and x_B = 0.
+  const TrialSpec spec = Spec(70, 0, 0.3);
+  std::vector<model::TrajectorySample> traj;
+  const model::TrialResult r = RunTemplateTrial(spec, &traj);
+  int checked = 0;
+  for (const auto& s : traj) {
+    if (s.mode.find("slide") == std::string::npos) continue;
+    EXPECT_NEAR(s.x_B, 0.0, 1e-12);
+    EXPECT_NEAR(s.roll, 0.0, 1e-12);
+    EXPECT_NEAR(s.z_B, spec.robot.wing_length * std::sin(s.theta_W), 1e-10);
+    ++checked;
+  }
+  EXPECT_GT(checked, 10);
+  EXPECT_TRUE(r.side.empty());  // a symmetric robot does not roll over
+}
+
+TEST(TemplateTrial, BothTipsNeverStickWhileTheWingsOpen) {
+  for (double leg : {20.0, 40.0, 60.0}) {
+    std::vector<model::TrajectorySample> traj;
+    const TrialSpec spec = Spec(74, leg, 0.25);
+    RunTemplateTrial(spec, &traj);
+    const model::ActuationProfile prof(spec.actuation, spec.point, false, false);
+    for (const auto& s : traj) {
+      if (s.t > prof.t_wing_start() && s.t < prof.t_wing_stop()) {
+        EXPECT_NE(s.mode, "stick/stick") << s.t;
+      }
+    }
+  }
+}
+
+TEST(TemplateTrial, LandingTimeOfTheWingStopHopMatchesTheClosedForm) {
+  // Leg still: the body leaves with v_z = omega_W R cos(A_W) (Sec. IV.B.i) and both tips land
+  // when z_B returns to R sin(A_W): t = t_stop + 2 v_z / g.
+  const TrialSpec spec = Spec(76, 0, 0.5);
+  const model::TrialResult r = RunTemplateTrial(spec);
+  const model::ActuationProfile prof(spec.actuation, spec.point, false, false);
+  const double vz = spec.actuation.wing_opening_speed * spec.robot.wing_length * std::cos(spec.point.wing_amplitude);
+  const double t_land = prof.t_wing_stop() + 2 * vz / spec.robot.gravity;
+  double t_first = -1;
+  for (const auto& e : r.events) {
+    if (e.kind == "collision") {
+      t_first = e.t;
+      break;
+    }
+  }
+  EXPECT_NEAR(t_first, t_land, test::kEventTimeS);
+}
+
+TEST(TemplateTrial, PivotWithLegHeldIsARigidPendulumOfTheRightPeriod) {
+  // Turn gravity upward so that the robot standing on its right tip hangs below it: a compound
+  // pendulum of two point masses about the tip. Small-angle period 2 pi sqrt(I_A / (W d)).
+  model::RobotParams rp;
+  rp.gravity = -9.81;
+  const double tw = DegToRad(70), tl = DegToRad(25);
+  const Drive d{tw, 0, tl, 0};
+  auto pose = [&](double phi) {
+    const double b = phi + tw, R = rp.wing_length;
+    return Vec3(-R * std::cos(b), R * std::sin(b), phi);  // right tip at the origin
+  };
+  // Equilibrium: CoM straight below the tip (g points up, so "below" is +z). Find phi0.
+  auto com_x = [&](double phi) { return CalcKinematics(rp, pose(phi), Vec3::Zero(), d).p_C.x(); };
+  double lo = -1.5, hi = 1.5;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    ((com_x(lo) < 0) == (com_x(mid) < 0) ? lo : hi) = mid;
+  }
+  const double phi0 = 0.5 * (lo + hi), amp = 1e-3;
+  const Kinematics k0 = CalcKinematics(rp, pose(phi0), Vec3::Zero(), d);
+  const double I_A = rp.body_mass * k0.p_B.squaredNorm() + rp.leg_mass * k0.p_L.squaredNorm();
+  const double T = 2 * model::kPi * std::sqrt(I_A / ((rp.body_mass + rp.leg_mass) * 9.81 * k0.p_C.norm()));
+  // Integrate the stick mode on the right tip and time the zero crossings of phi - phi0.
+  auto rhs = [&](double, const StateVec& y) {
+    const Kinematics k = CalcKinematics(rp, y.segment<3>(0), y.segment<3>(3), d);
+    const ContactSolution s = SolveContactModes(rp, k, d, {TipMode::kOff, TipMode::kStick});
+    StateVec dy = StateVec::Zero();
+    dy.segment<3>(0) = y.segment<3>(3);
+    dy.segment<3>(3) = s.qdd;
+    return dy;
+  };
+  StateVec y = StateVec::Zero();
+  y.segment<3>(0) = pose(phi0 + amp);
+  double t = 0, last_cross = -1, first_cross = -1;
+  int crossings = 0;
+  const double h = T / 2000;
+  double e0 = 0;
+  for (int i = 0; i < 8000; ++i) {
+    StateVec y1, err;
+    Dopri5Step(rhs, t, y, h, &y1, &err);
+    if ((y(2) - phi0) * (y1(2) - phi0) < 0) {
+      const double tc = t + h * (y(2) - phi0) / (y(2) - y1(2));
+      if (first_cross < 0) first_cross = tc;
+      last_cross = tc;
+      ++crossings;
+    }
+    t += h;
+    y = y1;
+    const Kinematics k = CalcKinematics(rp, y.segment<3>(0), y.segment<3>(3), d);
+    const double e = CalcKineticEnergy(rp, k) + CalcPotentialEnergy(rp, k);
+    if (i == 0) e0 = e;
+    EXPECT_NEAR(e, e0, 1e-13);  // the pivot does no work, the held leg none either
+    EXPECT_NEAR((k.tip[1].p).norm(), 0, 1e-12);  // the tip stays fixed
+  }
+  ASSERT_GE(crossings, 6);
+  const double period = 2 * (last_cross - first_cross) / (crossings - 1);
+  EXPECT_NEAR(period, T, test::kSmallAnglePeriodRel * T);
+}
+
+TEST(TemplateTrial, LedgerClosesOnEveryCellOfThePaperGrid) {
+  const model::ExperimentSpec e = model::LoadPaperConfig();
+  for (std::size_t c = 0; c < model::CellCount(e.grid); ++c) {
+    const model::TrialResult r = RunTemplateTrial(MakeTrialSpec(e, model::CellPoint(e.grid, c)));
+    EXPECT_LT(std::abs(r.ledger.residual), test::kLedgerJ) << "cell " << c;
+    EXPECT_TRUE(r.outcome == model::Outcome::kSuccess || r.outcome == model::Outcome::kFailure ||
+                r.outcome == model::Outcome::kSuccessWhileClosing) << "cell " << c << ": " << r.reason;
+    for (const auto& ev : r.events) {
+      if (ev.kind == "collision") {
+        EXPECT_LE(ev.contact_work, 1e-15) << "cell " << c;  // the ground only takes energy
+      }
+    }
+  }
+}
+
+TEST(TemplateTrial, CollisionsWithMotorsHeldNeverGainEnergy) {
+  // Leg amplitude 0: no motor moves after wing stop, so each collision's energy change is the
+  // ground's work alone and must be <= 0.
+  for (double wing : {66.0, 72.0, 80.0}) {
+    const model::TrialResult r = RunTemplateTrial(Spec(wing, 0, 0.5));
+    int n = 0;
+    for (const auto& ev : r.events) {
+      if (ev.kind != "collision") continue;
+      EXPECT_LE(ev.dE, 1e-15);
+      ++n;
+    }
+    EXPECT_GT(n, 0);
+  }
+}
+
+TEST(TemplateTrial, MirroredLegProfileGivesTheMirroredSide) {
+  for (double leg : {30.0, 50.0}) {
+    for (double phase : {0.25, 0.5}) {
+      TrialSpec a = Spec(76, leg, phase), b = a;
+      b.actuation.leg_first_direction = -1;
+      const model::TrialResult ra = RunTemplateTrial(a), rb = RunTemplateTrial(b);
+      EXPECT_EQ(model::OutcomeName(ra.outcome), std::string(model::OutcomeName(rb.outcome)));
+      if (!ra.side.empty()) {
+        EXPECT_NE(ra.side, rb.side);
+      }
+      EXPECT_NEAR(ra.t_success, rb.t_success, 1e-9);
+      EXPECT_NEAR(ra.budget.E_cum, rb.budget.E_cum, 1e-9);
+    }
+  }
+}
+
+TEST(TemplateTrial, SingleStrokePredictionMatchesSimulationOnThePaperGrid) {
+  // Eq. 22 claims to predict exactly the single-stroke experiment; report the cells where not.
+  model::ExperimentSpec e = model::LoadPaperConfig();
+  e.control.single_stroke = true;
+  const std::size_t n = model::CellCount(e.grid);
+  std::size_t agree = 0;
+  for (std::size_t c = 0; c < n; ++c) {
+    const model::TrialPoint p = model::CellPoint(e.grid, c);
+    const model::TrialResult r = RunTemplateTrial(MakeTrialSpec(e, p));
+    const bool sim = r.outcome == model::Outcome::kSuccess;
+    if (sim == r.predicted_success) {
+      ++agree;
+    } else {
+      std::printf("disagreement: wing %g leg %g phase %g sim %s margin %.6f J\n", model::RadToDeg(p.wing_amplitude),
+                  model::RadToDeg(p.leg_amplitude), p.phase, model::OutcomeName(r.outcome), r.budget.margin);
+    }
+  }
+  // Measured: 80 of 80 (selfright run configs with single_stroke = true; docs/template.md).
+  EXPECT_GE(agree, n - 2);
+}
+
+TEST(TemplateTrial, PaperEulerIsComparedNotAssumedEqual) {
+  const model::ExperimentSpec e = model::LoadPaperConfig();
+  int same = 0, cells = 0;
+  for (double leg : {30.0, 50.0}) {
+    for (double wing : {70.0, 76.0}) {
+      TrialSpec acc = Spec(wing, leg, 0.5), eul = acc;
+      eul.settings.integrator = model::Integrator::kPaperEuler;
+      const model::TrialResult ra = RunTemplateTrial(acc), re = RunTemplateTrial(eul);
+      std::printf("wing %g leg %g: accurate %s E_cum %.6f J residual %.2e J | paper_euler %s E_cum %.6f J residual %.2e J\n",
+                  wing, leg, model::OutcomeName(ra.outcome), ra.budget.E_cum, ra.ledger.residual,
+                  model::OutcomeName(re.outcome), re.budget.E_cum, re.ledger.residual);
+      // Euler's energy error is first order in dt; the accurate mode's is at round-off.
+      EXPECT_GT(std::abs(re.ledger.residual), 1e3 * std::abs(ra.ledger.residual));
+      EXPECT_LT(std::abs(re.budget.E_cum - ra.budget.E_cum), 0.05);  // same physics, same magnitude
+      same += ra.outcome == re.outcome;
+      ++cells;
+    }
+  }
+  EXPECT_GT(cells, 0);
+  std::printf("paper_euler outcome equals accurate on %d of %d cells\n", same, cells);
+}
+
+TEST(TemplateTrial, ControlStartsTheLegRightAfterTheFirstCollision) {
+  TrialSpec spec = Spec(70, 40, 0.5);
+  spec.control.strategy = model::ControlStrategy::kLegAfterCollision;
+  const model::TrialResult r = RunTemplateTrial(spec);
+  double t_stop = -1, t_coll = -1, t_leg = -1;
+  for (const auto& e : r.events) {
+    if (e.kind == "wing_stop") t_stop = e.t;
+    if (t_stop >= 0 && t_coll < 0 && e.kind == "collision") t_coll = e.t;
+    if (t_coll >= 0 && t_leg < 0 && e.kind == "leg_start") t_leg = e.t;
+  }
+  ASSERT_GT(t_coll, 0);
+  EXPECT_DOUBLE_EQ(t_leg, t_coll);
+  EXPECT_LT(std::abs(r.ledger.residual), test::kLedgerJ);
+}
+
+TEST(TemplateTrial, SameTrialTwiceIsBitIdentical) {
+  const TrialSpec spec = Spec(74, 40, 0.25);
+  const model::TrialResult a = RunTemplateTrial(spec), b = RunTemplateTrial(spec);
+  EXPECT_EQ(a.t_end, b.t_end);
+  EXPECT_EQ(a.budget.E_cum, b.budget.E_cum);
+  EXPECT_EQ(a.ledger.residual, b.ledger.residual);
+  EXPECT_EQ(a.events.size(), b.events.size());
+}
+
+}  // namespace
+}  // namespace selfright::tmpl
