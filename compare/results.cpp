@@ -134,6 +134,19 @@ nlohmann::json TrialJson(const model::TrialPoint& p, const model::TrialResult& r
   }
   j["events"] = ev;
   j["counts"] = r.counts;
+  if (r.anchor.present) {
+    const auto& d = r.anchor;
+    j["anchor"] = {{"max_tracking_error_wing_deg", model::RadToDeg(d.max_tracking_error_wing)},
+                   {"max_tracking_error_leg_deg", model::RadToDeg(d.max_tracking_error_leg)},
+                   {"max_penetration_m", d.max_penetration},
+                   {"max_out_of_plane_m", d.max_out_of_plane},
+                   {"contact_onsets", d.contact_onsets},
+                   {"liftoffs", d.liftoffs},
+                   {"wing_motor_work_J", d.wing_motor_work},
+                   {"leg_motor_work_J", d.leg_motor_work},
+                   {"contact_onset_loss_J", d.contact_onset_loss},
+                   {"motor_ramp_s", d.ramp}};
+  }
   j["t_end_s"] = r.t_end;
   j["steps"] = r.steps;
   return j;

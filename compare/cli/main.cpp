@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 
+#include "bullet_anchor/anchor_trial.h"
 #include "compare/results.h"
 #include "dynamics/barrier.h"
 #include "dynamics/simulator.h"
@@ -65,21 +66,27 @@ int CmdTrial(const TrialArgs& a) {
   if (!a.airborne.empty()) ov.push_back({"template.airborne_leg_rule", "\"" + a.airborne + "\"", "--airborne-leg-rule"});
   if (a.single_stroke) ov.push_back({"control.single_stroke", "true", "--single-stroke"});
   const model::ExperimentSpec spec = LoadSpec(a.config, ov);
-  if (a.engine != "template") {
+  if (a.engine != "template" && a.engine != "bullet") {
     throw model::InputError({model::InputProblem{"<command line>", 0, 0, "--engine", a.engine,
-                                                 "unknown engine (allowed: template; the Bullet anchor is not built yet)"}});
+                                                 "unknown engine (allowed: template, bullet)"}});
+  }
+  if (a.engine == "bullet" && spec.control.strategy != model::ControlStrategy::kNone) {
+    throw model::InputError({model::InputProblem{"<command line>", 0, 0, "--control", a.control,
+                                                 "the Bullet anchor runs without control so far (allowed: none)"}});
   }
   std::vector<model::TrajectorySample> traj;
-  const model::TrialResult r = tmpl::RunTemplateTrial(tmpl::MakeTrialSpec(spec, spec.point),
-                                                      a.trajectory.empty() ? nullptr : &traj);
+  auto* tp = a.trajectory.empty() ? nullptr : &traj;
+  const model::TrialResult r = a.engine == "bullet"
+                                   ? anchor::RunAnchorTrial(anchor::MakeAnchorTrialSpec(spec, spec.point), tp)
+                                   : tmpl::RunTemplateTrial(tmpl::MakeTrialSpec(spec, spec.point), tp);
   if (!a.trajectory.empty()) compare::WriteFileAtomic(a.trajectory, compare::TrajectoryCsv(traj));
   if (a.json) {
     std::cout << compare::TrialJson(spec.point, r).dump(2) << "\n";
   } else {
     const model::EnergyBudget& b = r.budget;
-    std::printf("template trial: wing amplitude %g deg, leg amplitude %g deg, phase %g (%s%s%s)\n",
+    std::printf("%s trial: wing amplitude %g deg, leg amplitude %g deg, phase %g (%s%s%s)\n", r.engine.c_str(),
                 model::RadToDeg(spec.point.wing_amplitude), model::RadToDeg(spec.point.leg_amplitude),
-                spec.point.phase, model::IntegratorName(spec.template_settings.integrator),
+                spec.point.phase, r.engine == "bullet" ? "dt 1e-4 s" : model::IntegratorName(spec.template_settings.integrator),
                 spec.control.single_stroke ? ", single stroke" : "",
                 spec.control.strategy == model::ControlStrategy::kLegAfterCollision ? ", leg after collision" : "");
     std::printf("outcome:   %s", model::OutcomeName(r.outcome));
@@ -98,6 +105,13 @@ int CmdTrial(const TrialArgs& a) {
       if (v) special += " " + k + "=" + std::to_string(v);
     }
     std::printf("special cases:%s\n", special.empty() ? " none" : special.c_str());
+    if (r.anchor.present) {
+      const auto& d = r.anchor;
+      std::printf("anchor: max tracking error wing %.4f deg, leg %.4f deg; max penetration %.3f mm; out of plane %.2e m\n",
+                  model::RadToDeg(d.max_tracking_error_wing), model::RadToDeg(d.max_tracking_error_leg),
+                  d.max_penetration * 1e3, d.max_out_of_plane);
+      std::printf("        contact onsets %ld, lift-offs %ld, motor ramp %g s\n", d.contact_onsets, d.liftoffs, d.ramp);
+    }
   }
   return kExitOk;
 }
@@ -189,7 +203,7 @@ int main(int argc, char** argv) {
   TrialArgs ta;
   auto* trial = app.add_subcommand("trial", "Run one trial and print its outcome and energy budget");
   trial->add_option("--config", ta.config, "experiment TOML file (default: the embedded paper.toml)");
-  trial->add_option("--engine", ta.engine, "engine: template")->capture_default_str();
+  trial->add_option("--engine", ta.engine, "engine: template | bullet")->capture_default_str();
   trial->add_option("--wing-amplitude-deg", ta.wing_deg, "wing opening amplitude A_W, deg, in (0, 90)");
   trial->add_option("--leg-amplitude-deg", ta.leg_deg, "leg oscillation amplitude A_L, deg, in [0, 180)");
   trial->add_option("--phase", ta.phase, "wing-leg phase, fraction of the leg period, in [0, 1)");

@@ -39,6 +39,34 @@ double AngleSchedule::Angle(double t) const {
 
 double AngleSchedule::Rate(double t) const { return segments_[Find(t)].rate; }
 
+namespace {
+/// Angle with the convention that the robot is at rest before t = 0.
+double AngleAtRestBefore(const AngleSchedule& s, double t) {
+  return t < 0.0 ? s.segments().front().angle0 : s.Angle(t);
+}
+}  // namespace
+
+double AngleSchedule::Integral(double t) const {
+  if (t <= 0.0) return segments_.front().angle0 * t;
+  double sum = 0.0;
+  for (const ProfileSegment& s : segments_) {
+    if (s.t0 >= t) break;
+    const double end = std::min(t, s.t1), d = end - s.t0;
+    sum += s.angle0 * d + 0.5 * s.rate * d * d;
+  }
+  return sum;
+}
+
+double AngleSchedule::RampedAngle(double t, double ramp) const {
+  if (ramp <= 0.0) return Angle(t);
+  return (Integral(t + 0.5 * ramp) - Integral(t - 0.5 * ramp)) / ramp;
+}
+
+double AngleSchedule::RampedRate(double t, double ramp) const {
+  if (ramp <= 0.0) return Rate(t);
+  return (AngleAtRestBefore(*this, t + 0.5 * ramp) - AngleAtRestBefore(*this, t - 0.5 * ramp)) / ramp;
+}
+
 double AngleSchedule::RateBefore(double t) const {
   const std::size_t i = Find(t);
   if (segments_[i].t0 == t && i > 0) return segments_[i - 1].rate;

@@ -31,6 +31,13 @@ class AngleSchedule {
   double Rate(double t) const;
   /// Rate just before t (left limit).
   double RateBefore(double t) const;
+  /// Integral of the angle from 0 to t (rad s); before t = 0 the angle is the first segment's
+  /// start angle (at rest).
+  double Integral(double t) const;
+  /// The profile smoothed by a centred box of width `ramp` (s): every rate change becomes a
+  /// linear ramp over `ramp`, amplitudes and mean timing are kept. ramp = 0 is the profile.
+  double RampedAngle(double t, double ramp) const;
+  double RampedRate(double t, double ramp) const;
   /// First breakpoint strictly after t (infinity when none).
   double NextBreakpoint(double t) const;
   const std::vector<ProfileSegment>& segments() const { return segments_; }

@@ -146,6 +146,23 @@ const std::vector<KeySpec>& Schema() {
       s.push_back(std::move(k));
     }
     dbl("template", "rest_speed_threshold", Closed(0, 1e-2), 1, [](ExperimentSpec& e) -> double& { return e.template_settings.rest_speed; });
+    // Bullet anchor (issue 4).
+    dbl("bullet", "time_step_s", Closed(1e-6, 1e-2), 1, [](ExperimentSpec& e) -> double& { return e.bullet.time_step; });
+    {
+      KeySpec k{"bullet", "solver_iterations", Kind::kInt, Closed(1, 10000), 1, {}, {}, {}, {}, {}, {}};
+      s.push_back(std::move(k));
+    }
+    dbl("bullet", "erp", Closed(0, 1), 1, [](ExperimentSpec& e) -> double& { return e.bullet.erp; });
+    dbl("bullet", "cfm", Closed(0, 1), 1, [](ExperimentSpec& e) -> double& { return e.bullet.cfm; });
+    dbl("bullet", "split_impulse_penetration_threshold_m", Closed(-0.1, 0), 1, [](ExperimentSpec& e) -> double& { return e.bullet.split_penetration_threshold; });
+    dbl("bullet", "wing_mass_kg", Closed(1e-5, 1), 1, [](ExperimentSpec& e) -> double& { return e.bullet.wing_mass; });
+    dbl("bullet", "tip_radius_m", Closed(1e-4, 0.02), 1, [](ExperimentSpec& e) -> double& { return e.bullet.tip_radius; });
+    dbl("bullet", "ground_margin_m", Closed(0, 0.04), 1, [](ExperimentSpec& e) -> double& { return e.bullet.ground_margin; });
+    dbl("bullet", "motor_torque_cap_n_m", Open(0, 1e3), 1, [](ExperimentSpec& e) -> double& { return e.bullet.motor_torque_cap; });
+    dbl("bullet", "motor_ramp_s", Closed(0, 0.1), 1, [](ExperimentSpec& e) -> double& { return e.bullet.motor_ramp; });
+    dbl("bullet", "motor_position_gain", OpenClosed(0, 1), 1, [](ExperimentSpec& e) -> double& { return e.bullet.motor_position_gain; });
+    dbl("bullet", "success_hold_s", Closed(0, 1), 1, [](ExperimentSpec& e) -> double& { return e.bullet.success_hold; });
+    dbl("bullet", "max_penetration_m", Open(0, 0.1), 1, [](ExperimentSpec& e) -> double& { return e.bullet.max_penetration; });
     // Control (Sec. VI) and the single-stroke counterfactual (Eq. 22).
     text("control", "strategy", {"none", "leg_after_collision"},
          [](const ExperimentSpec& e) { return std::string(ControlStrategyName(e.control.strategy)); },
@@ -161,7 +178,7 @@ const std::vector<KeySpec>& Schema() {
       s.push_back(std::move(k));
     }
     {
-      KeySpec k{"engines", "run", Kind::kEngines, {}, 1, {"template"}, {}, {}, {}, {}, {}};
+      KeySpec k{"engines", "run", Kind::kEngines, {}, 1, {"template", "bullet"}, {}, {}, {}, {}, {}};
       s.push_back(std::move(k));
     }
     {
@@ -378,6 +395,14 @@ void ReadKey(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Proble
         return;
       }
       const double v = static_cast<double>(*n.value<int64_t>());
+      if (k.name == "solver_iterations") {
+        if (!k.range.Contains(v)) {
+          probs.Add(n.source(), path, NodeText(n), "outside the allowed range (allowed: " + k.range.Text() + ")");
+          return;
+        }
+        spec.bullet.solver_iterations = static_cast<int>(v);
+        return;
+      }
       if (k.name == "leg_first_direction") {
         if (v != 1 && v != -1) {
           probs.Add(n.source(), path, NodeText(n), "not an allowed value (allowed: 1 or -1)");
@@ -421,15 +446,19 @@ void ReadKey(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Proble
     case Kind::kEngines: {
       const toml::array* arr = n.as_array();
       if (!arr || arr->empty()) {
-        probs.Add(n.source(), path, NodeText(n), "expected a non-empty list of engine names (allowed: \"template\")");
+        probs.Add(n.source(), path, NodeText(n), "expected a non-empty list of engine names (allowed: \"template\", \"bullet\")");
         return;
       }
       spec.engines.clear();
       for (const toml::node& e : *arr) {
-        if (e.is_string() && *e.value<std::string>() == "template") {
-          spec.engines.push_back(Engine::kTemplate);
+        const std::string name = e.is_string() ? *e.value<std::string>() : "";
+        const Engine eng = name == "bullet" ? Engine::kBullet : Engine::kTemplate;
+        if (name != "template" && name != "bullet") {
+          probs.Add(e.source(), path, NodeText(e), "unknown engine (allowed: \"template\", \"bullet\")");
+        } else if (std::find(spec.engines.begin(), spec.engines.end(), eng) != spec.engines.end()) {
+          probs.Add(e.source(), path, NodeText(e), "engine listed twice");
         } else {
-          probs.Add(e.source(), path, NodeText(e), "unknown engine (allowed: \"template\"; the Bullet anchor is not built yet)");
+          spec.engines.push_back(eng);
         }
       }
       return;
@@ -598,6 +627,7 @@ std::string FormatEffectiveConfig(const ExperimentSpec& spec_in) {
       }
       case Kind::kInt:
         if (k.name == "leg_first_direction") os << static_cast<int>(spec.actuation.leg_first_direction);
+        else if (k.name == "solver_iterations") os << spec.bullet.solver_iterations;
         else os << spec.template_settings.max_events;
         break;
       case Kind::kBool:
@@ -665,6 +695,7 @@ const char* ControlStrategyName(ControlStrategy c) {
 const char* EngineName(Engine e) {
   switch (e) {
     case Engine::kTemplate: return "template";
+    case Engine::kBullet: return "bullet";
   }
   return "?";
 }

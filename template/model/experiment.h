@@ -53,7 +53,7 @@ enum class AirborneLegRule {
   kAngularMomentum,  ///< angular momentum about the CoM conserved (no external impulse)
 };
 enum class ControlStrategy { kNone, kLegAfterCollision };
-enum class Engine { kTemplate };
+enum class Engine { kTemplate, kBullet };
 
 /// Numerical settings of the template runner. Every tolerance has its reason in docs/template.md.
 struct TemplateSettings {
@@ -65,6 +65,23 @@ struct TemplateSettings {
   AirborneLegRule airborne_leg_rule = AirborneLegRule::kPaper;
   long max_events = 20000;            ///< cap on hybrid events per trial (ends with kEventCap)
   double rest_speed = 1e-4;           ///< rest threshold on impact speed, in units of sqrt(g R)
+};
+
+/// The Bullet anchor's settings (issue 4). Every value is recorded in the manifest.
+struct BulletSettings {
+  double time_step = 1e-4;           ///< s, fixed step: stepSimulation(dt, 0, dt)
+  int solver_iterations = 100;       ///< sequential impulse iterations, [1, 10000]
+  double erp = 0.2;                  ///< error reduction parameter (joints and contacts)
+  double cfm = 0.0;                  ///< constraint force mixing
+  double split_penetration_threshold = 0.0;  ///< m; Bullet's default -0.04 adds energy
+  double wing_mass = 0.002;          ///< kg, each wing (the template's wings are massless)
+  double tip_radius = 0.003;         ///< m, sphere at each wing tip (and the body and leg spheres)
+  double ground_margin = 0.0;        ///< m, collision margin of the ground plane
+  double motor_torque_cap = 50.0;    ///< N m, each joint motor (impulse cap = torque * dt)
+  double motor_ramp = 0.01;          ///< s, each motor velocity change is ramped over this time
+  double motor_position_gain = 1.0;  ///< fraction of a joint's position error corrected per step, (0, 1]
+  double success_hold = 0.03;        ///< s, CoM beyond the outer tip this long = success
+  double max_penetration = 0.005;    ///< m, deeper is a numerical fault
 };
 
 struct ControlSettings {
@@ -84,6 +101,7 @@ struct ExperimentSpec {
   TrialPoint point;
   GridSpec grid;
   TemplateSettings template_settings;
+  BulletSettings bullet;
   ControlSettings control;
   std::vector<Engine> engines{Engine::kTemplate};
   OutputSettings output;

@@ -59,6 +59,20 @@ struct Ledger {
   double residual = 0;          ///< E_final - E_initial - all of the above
 };
 
+/// What only the Bullet anchor measures (issue 4).
+struct AnchorDiagnostics {
+  double max_tracking_error_wing = 0;  ///< rad, worst |q - q_ref| of either wing joint
+  double max_tracking_error_leg = 0;   ///< rad
+  double max_penetration = 0;          ///< m, deepest tip sphere below the ground
+  double max_out_of_plane = 0;         ///< m, worst |y| of any body
+  long contact_onsets = 0, liftoffs = 0;
+  double wing_motor_work = 0, leg_motor_work = 0;  ///< J, sum of the joints' power
+  double contact_onset_loss = 0;       ///< J, energy change over the steps with a contact onset
+  double ramp = 0;                     ///< s, motor ramp used (0 = instantaneous)
+  double max_step_residual = 0;        ///< J, worst one-step energy balance error
+  bool present = false;
+};
+
 struct TrialResult {
   std::string engine = "template";
   Outcome outcome = Outcome::kFailure;
@@ -71,6 +85,7 @@ struct TrialResult {
   Ledger ledger;
   std::vector<EventRecord> events;
   std::map<std::string, long> counts;  ///< special cases, see docs/template.md
+  AnchorDiagnostics anchor;   ///< filled by the Bullet anchor only
   double t_end = 0;           ///< s, where the simulation stopped
   long steps = 0;             ///< integrator steps taken
 };
