@@ -36,7 +36,7 @@ set_tests_properties(cli.check_paper PROPERTIES PASS_REGULAR_EXPRESSION "config_
 add_test(NAME cli.trial_json COMMAND ${SR} trial --json --wing-amplitude-deg 76 --leg-amplitude-deg 40 --phase 0.5)
 set_tests_properties(cli.trial_json PROPERTIES PASS_REGULAR_EXPRESSION "\"E_barrier_J\": 0.00415")
 add_test(NAME cli.run_tiny COMMAND sh -c
-  "rm -rf \"$2\" && \"$1\" run \"$3\" --out \"$2\" --quiet && test -f \"$2/manifest.json\" && test $(wc -l < \"$2/results.csv\") -eq 3"
+  "rm -rf \"$2\" && \"$1\" run \"$3\" --out \"$2\" --quiet && test -f \"$2/manifest.json\" && test $(wc -l < \"$2/results.csv\") -eq 5"
   sh ${SR} "${CMAKE_CURRENT_BINARY_DIR}/tiny_run" "${CMAKE_CURRENT_SOURCE_DIR}/cli/tiny.toml")
 selfright_test(anchor_trial_test bullet_anchor/anchor_trial_test.cpp)
 add_test(NAME cli.trial_bullet_json COMMAND ${SR} trial --engine bullet --json --wing-amplitude-deg 76 --leg-amplitude-deg 40 --phase 0.5)

@@ -131,19 +131,34 @@ int CmdRun(const std::string& config, std::string out, int threads, bool quiet) 
   }
   fs::create_directories(out);
   const int used = cli::ResolveThreads(threads);
-  const auto results = cli::RunTemplateSweep(spec, {used, !quiet});
+  if (spec.control.strategy != model::ControlStrategy::kNone &&
+      std::find(spec.engines.begin(), spec.engines.end(), model::Engine::kBullet) != spec.engines.end()) {
+    throw model::InputError({model::InputProblem{config.empty() ? "<embedded paper.toml>" : config, 0, 0,
+                                                 "control.strategy", model::ControlStrategyName(spec.control.strategy),
+                                                 "the Bullet anchor runs without control so far (allowed: \"none\" "
+                                                 "when engines.run has \"bullet\")"}});
+  }
+  std::vector<std::vector<model::TrialResult>> all;
+  for (model::Engine e : spec.engines) all.push_back(cli::RunSweep(spec, e, {used, !quiet}));
+  // One row per cell and engine, cell-major, so the file is the same whatever the thread count.
   std::string csv = compare::ResultsCsvHeader();
-  for (std::size_t c = 0; c < results.size(); ++c) csv += compare::ResultsCsvRow(c, model::CellPoint(spec.grid, c), results[c]);
+  const std::size_t n = model::CellCount(spec.grid);
+  for (std::size_t c = 0; c < n; ++c) {
+    for (const auto& results : all) csv += compare::ResultsCsvRow(c, model::CellPoint(spec.grid, c), results[c]);
+  }
   compare::WriteFileAtomic((fs::path(out) / "results.csv").string(), csv);
   // The manifest goes last: its presence marks the folder complete.
-  const auto manifest = compare::MakeManifest(cli::BuildInfo(), spec, used, started, compare::UtcNow(), results.size());
+  const auto manifest = compare::MakeManifest(cli::BuildInfo(), spec, used, started, compare::UtcNow(), n);
   compare::WriteFileAtomic((fs::path(out) / "manifest.json").string(), manifest.dump(2) + "\n");
-  std::printf("%-8s %6s %10s %10s %12s %7s\n", "phase", "cells", "simulated", "predicted", "pred=sim", "errors");
-  for (const auto& s : compare::SummarizeByPhase(spec.grid, results)) {
-    std::printf("%-8g %6zu %10zu %10zu %11.1f%% %7zu\n", s.phase, s.cells, s.simulated, s.predicted,
-                100.0 * static_cast<double>(s.agree) / static_cast<double>(std::max<std::size_t>(1, s.cells)), s.errors);
+  std::printf("%-9s %-8s %6s %10s %10s %12s %7s\n", "engine", "phase", "cells", "simulated", "predicted", "pred=sim", "errors");
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    for (const auto& s : compare::SummarizeByPhase(spec.grid, all[k])) {
+      std::printf("%-9s %-8g %6zu %10zu %10zu %11.1f%% %7zu\n", model::EngineName(spec.engines[k]), s.phase, s.cells,
+                  s.simulated, s.predicted,
+                  100.0 * static_cast<double>(s.agree) / static_cast<double>(std::max<std::size_t>(1, s.cells)), s.errors);
+    }
   }
-  std::printf("template sweep of %zu cells written to %s\n", results.size(), out.c_str());
+  std::printf("sweep of %zu cells x %zu engines written to %s\n", n, all.size(), out.c_str());
   return kExitOk;
 }
 

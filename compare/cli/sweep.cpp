@@ -10,6 +10,7 @@
 #include <mutex>
 #include <thread>
 
+#include "bullet_anchor/anchor_trial.h"
 #include "bullet_anchor/precision.h"
 #include "dynamics/simulator.h"
 #include "model/config.h"
@@ -24,7 +25,7 @@ int ResolveThreads(int requested) {
   return hw > 0 ? static_cast<int>(hw) : 1;
 }
 
-std::vector<model::TrialResult> RunTemplateSweep(const model::ExperimentSpec& spec, const SweepOptions& opt) {
+std::vector<model::TrialResult> RunSweep(const model::ExperimentSpec& spec, model::Engine engine, const SweepOptions& opt) {
   const std::size_t n = model::CellCount(spec.grid);
   std::vector<model::TrialResult> results(n);
   std::atomic<std::size_t> next{0}, done{0};
@@ -36,13 +37,21 @@ std::vector<model::TrialResult> RunTemplateSweep(const model::ExperimentSpec& sp
   // order in which cells finish cannot change any result.
   auto worker = [&] {
     for (std::size_t c = next++; c < n; c = next++) {
-      results[c] = tmpl::RunTemplateTrial(tmpl::MakeTrialSpec(spec, model::CellPoint(spec.grid, c)));
+      const model::TrialPoint p = model::CellPoint(spec.grid, c);
+      switch (engine) {
+        case model::Engine::kTemplate:
+          results[c] = tmpl::RunTemplateTrial(tmpl::MakeTrialSpec(spec, p));
+          break;
+        case model::Engine::kBullet:
+          results[c] = anchor::RunAnchorTrial(anchor::MakeAnchorTrialSpec(spec, p));
+          break;
+      }
       const std::size_t d = ++done;
       if (show && (d % 16 == 0 || d == n)) {
         const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const double rate = static_cast<double>(d) / std::max(el, 1e-9);
         std::lock_guard<std::mutex> lock(print_mutex);
-        std::fprintf(stderr, "\r%zu/%zu cells, %.1f cells/s, %.0f s left   ", d, n, rate,
+        std::fprintf(stderr, "\r%s: %zu/%zu cells, %.1f cells/s, %.0f s left   ", model::EngineName(engine), d, n, rate,
                      static_cast<double>(n - d) / rate);
         if (d == n) std::fprintf(stderr, "\n");
       }

@@ -15,8 +15,11 @@ struct SweepOptions {
   bool progress = true;  ///< progress line on stderr (only when it is a terminal)
 };
 
-/// Runs the template on every cell; results[i] is cell i.
-std::vector<model::TrialResult> RunTemplateSweep(const model::ExperimentSpec& spec, const SweepOptions& opt);
+/// Runs one engine on every cell; results[i] is cell i.
+std::vector<model::TrialResult> RunSweep(const model::ExperimentSpec& spec, model::Engine engine, const SweepOptions& opt);
+inline std::vector<model::TrialResult> RunTemplateSweep(const model::ExperimentSpec& spec, const SweepOptions& opt) {
+  return RunSweep(spec, model::Engine::kTemplate, opt);
+}
 
 /// Thread count actually used for `requested` (0 = hardware concurrency, at least 1).
 int ResolveThreads(int requested);

@@ -39,11 +39,14 @@ struct TrialPoint {
   double phase = 0.5;                      ///< phi = dt / T_leg, dimensionless, in [0, 1), Fig. 1E
 };
 
-/// The grid axes of a sweep; the cell index -> point mapping is in grid.h.
+/// The grid axes of a sweep; the cell index -> point mapping is in grid.h. Defaults: the
+/// paper's Fig. 7 grid (Sec. III) at the example bad and good phases of Fig. 1F.
 struct GridSpec {
-  std::vector<double> wing_amplitude{DegToRad(76.0)};  ///< rad
-  std::vector<double> leg_amplitude{DegToRad(40.0)};   ///< rad
-  std::vector<double> phase{0.5};                      ///< dimensionless
+  std::vector<double> wing_amplitude{DegToRad(66.0), DegToRad(68.0), DegToRad(70.0), DegToRad(72.0),
+                                     DegToRad(74.0), DegToRad(76.0), DegToRad(78.0), DegToRad(80.0)};  ///< rad
+  std::vector<double> leg_amplitude{DegToRad(20.0), DegToRad(30.0), DegToRad(40.0), DegToRad(50.0),
+                                    DegToRad(60.0)};  ///< rad
+  std::vector<double> phase{0.25, 0.5};  ///< dimensionless
 };
 
 enum class Integrator { kAccurate, kPaperEuler };
@@ -103,7 +106,7 @@ struct ExperimentSpec {
   TemplateSettings template_settings;
   BulletSettings bullet;
   ControlSettings control;
-  std::vector<Engine> engines{Engine::kTemplate};
+  std::vector<Engine> engines{Engine::kTemplate, Engine::kBullet};
   OutputSettings output;
 };
 

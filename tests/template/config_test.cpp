@@ -142,3 +142,14 @@ TEST(ConfigLoader, MissingFileIsAnInputError) {
 
 }  // namespace
 }  // namespace selfright::model
+
+namespace selfright::model {
+namespace {
+
+TEST(ConfigLoader, StructDefaultsAreThePaperConfig) {
+  // A key left out of a config takes the struct default; those must be the paper's values.
+  EXPECT_EQ(FormatEffectiveConfig(LoadConfigText("", "empty.toml")), FormatEffectiveConfig(LoadPaperConfig()));
+}
+
+}  // namespace
+}  // namespace selfright::model
