@@ -413,8 +413,9 @@ model::TrialResult RunAnchorTrial(const AnchorTrialSpec& spec, std::vector<model
       if (v.length() > 100.0) finite = false;
     }
     D.max_penetration = std::max(D.max_penetration, worst);
-    D.max_tracking_error_wing = std::max({D.max_tracking_error_wing, std::abs(scene.JointAngle(kLeftWing) - w_ref),
-                                          std::abs(scene.JointAngle(kRightWing) - w_ref)});
+    D.max_tracking_error_wing_left = std::max(D.max_tracking_error_wing_left, std::abs(scene.JointAngle(kLeftWing) - w_ref));
+    D.max_tracking_error_wing_right = std::max(D.max_tracking_error_wing_right, std::abs(scene.JointAngle(kRightWing) - w_ref));
+    D.max_tracking_error_wing = std::max(D.max_tracking_error_wing_left, D.max_tracking_error_wing_right);
     D.max_tracking_error_leg = std::max(D.max_tracking_error_leg, std::abs(scene.JointAngle(kLeg) - l_ref));
     if (!finite) {
       res.outcome = model::Outcome::kNumericalFault;

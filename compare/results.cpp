@@ -137,6 +137,8 @@ nlohmann::json TrialJson(const model::TrialPoint& p, const model::TrialResult& r
   if (r.anchor.present) {
     const auto& d = r.anchor;
     j["anchor"] = {{"max_tracking_error_wing_deg", model::RadToDeg(d.max_tracking_error_wing)},
+                   {"max_tracking_error_wing_left_deg", model::RadToDeg(d.max_tracking_error_wing_left)},
+                   {"max_tracking_error_wing_right_deg", model::RadToDeg(d.max_tracking_error_wing_right)},
                    {"max_tracking_error_leg_deg", model::RadToDeg(d.max_tracking_error_leg)},
                    {"max_penetration_m", d.max_penetration},
                    {"max_out_of_plane_m", d.max_out_of_plane},

@@ -41,3 +41,6 @@ add_test(NAME cli.run_tiny COMMAND sh -c
 selfright_test(anchor_trial_test bullet_anchor/anchor_trial_test.cpp)
 add_test(NAME cli.trial_bullet_json COMMAND ${SR} trial --engine bullet --json --wing-amplitude-deg 76 --leg-amplitude-deg 40 --phase 0.5)
 set_tests_properties(cli.trial_bullet_json PROPERTIES PASS_REGULAR_EXPRESSION "\"anchor\": \\{.*\"max_tracking_error_leg_deg\"")
+add_test(NAME cli.barrier_flags COMMAND ${SR} barrier --wing-angle-deg 76 --leg-angle-deg 40 --body-mass-kg 0.21)
+set_tests_properties(cli.barrier_flags PROPERTIES PASS_REGULAR_EXPRESSION "E_barrier = 4.151490 mJ")
+add_test(NAME cli.barrier_bad_mass_exits_2 COMMAND sh -c "\"$1\" barrier --leg-mass-kg -1; test $? -eq 2" sh ${SR})

@@ -163,8 +163,8 @@ int CmdRun(const std::string& config, std::string out, int threads, bool quiet) 
 }
 
 // ---------------------------------------------------------------- barrier
-int CmdBarrier(const std::string& config, double wing_deg, double leg_deg) {
-  const model::ExperimentSpec spec = LoadSpec(config, {});
+int CmdBarrier(const std::string& config, double wing_deg, double leg_deg, const model::ConfigOverrides& robot) {
+  const model::ExperimentSpec spec = LoadSpec(config, robot);
   if (!(wing_deg > 0 && wing_deg < 90)) {
     throw model::InputError({model::InputProblem{"<command line>", 0, 0, "--wing-angle-deg", model::FormatDouble(wing_deg),
                                                  "outside the allowed range (allowed: (0, 90))"}});
@@ -244,6 +244,11 @@ int main(int argc, char** argv) {
   barrier->add_option("--config", bar_config, "robot parameters from this TOML file (default: paper.toml)");
   barrier->add_option("--wing-angle-deg", bar_wing, "wing angle theta_W, deg, in (0, 90)")->capture_default_str();
   barrier->add_option("--leg-angle-deg", bar_leg, "leg angle theta_L, deg, in [-180, 180]")->capture_default_str();
+  std::optional<double> bar_M, bar_m, bar_R, bar_r;
+  barrier->add_option("--body-mass-kg", bar_M, "body mass M, kg, > 0 (default: the config's)");
+  barrier->add_option("--leg-mass-kg", bar_m, "leg mass m, kg, > 0 (default: the config's)");
+  barrier->add_option("--wing-length-m", bar_R, "wing length R, m, > 0 (default: the config's)");
+  barrier->add_option("--leg-length-m", bar_r, "leg length r, m, > 0 (default: the config's)");
 
   std::string des_config;
   long des_samples = 100;
@@ -273,7 +278,17 @@ int main(int argc, char** argv) {
     if (*check) return CmdCheck(check_config);
     if (*trial) return CmdTrial(ta);
     if (*run) return CmdRun(run_config, run_out, run_threads, run_quiet);
-    if (*barrier) return CmdBarrier(bar_config, bar_wing, bar_leg);
+    if (*barrier) {
+      model::ConfigOverrides ov;
+      auto add = [&](const std::optional<double>& v, const char* key, const char* flag) {
+        if (v) ov.push_back({key, model::FormatDouble(*v), flag});
+      };
+      add(bar_M, "robot.body_mass_kg", "--body-mass-kg");
+      add(bar_m, "robot.leg_mass_kg", "--leg-mass-kg");
+      add(bar_R, "robot.wing_length_m", "--wing-length-m");
+      add(bar_r, "robot.leg_length_m", "--leg-length-m");
+      return CmdBarrier(bar_config, bar_wing, bar_leg, ov);
+    }
     if (*design) {
       tmpl::DesignBounds b;
       b.theta_l_abs_max = model::DegToRad(des_leg_max);

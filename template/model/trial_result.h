@@ -62,6 +62,7 @@ struct Ledger {
 /// What only the Bullet anchor measures (issue 4).
 struct AnchorDiagnostics {
   double max_tracking_error_wing = 0;  ///< rad, worst |q - q_ref| of either wing joint
+  double max_tracking_error_wing_left = 0, max_tracking_error_wing_right = 0;  ///< rad, per joint
   double max_tracking_error_leg = 0;   ///< rad
   double max_penetration = 0;          ///< m, deepest tip sphere below the ground
   double max_out_of_plane = 0;         ///< m, worst |y| of any body

@@ -265,6 +265,22 @@ TEST(TemplateTrial, ControlStartsTheLegRightAfterTheFirstCollision) {
   EXPECT_LT(std::abs(r.ledger.residual), test::kLedgerJ);
 }
 
+TEST(TemplateTrial, LedgerClosesWithRollInertiaAndTheAngularMomentumRule) {
+  // The options the paper does not take: a body roll inertia and momentum-conserving airborne
+  // leg events. Every cell of a small grid must still close its ledger and end with an outcome.
+  for (double leg : {30.0, 60.0}) {
+    for (double phase : {0.1, 0.25, 0.5, 0.8}) {
+      TrialSpec s = Spec(72, leg, phase);
+      s.robot.body_roll_inertia = 2e-5;  // ~ M (1 cm)^2
+      s.settings.airborne_leg_rule = model::AirborneLegRule::kAngularMomentum;
+      const model::TrialResult r = RunTemplateTrial(s);
+      EXPECT_LT(std::abs(r.ledger.residual), test::kLedgerJ) << leg << " " << phase;
+      EXPECT_NE(r.outcome, model::Outcome::kNumericalFault) << r.reason;
+      EXPECT_NE(r.outcome, model::Outcome::kEventCap);
+    }
+  }
+}
+
 TEST(TemplateTrial, SameTrialTwiceIsBitIdentical) {
   const TrialSpec spec = Spec(74, 40, 0.25);
   const model::TrialResult a = RunTemplateTrial(spec), b = RunTemplateTrial(spec);
