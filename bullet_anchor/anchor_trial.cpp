@@ -189,11 +189,14 @@ class Scene {
     }
     return v;
   }
-  btVector3 CoM() const {
+  btVector3 CoM() const { return MassWeighted([](const btRigidBody& b) { return b.getCenterOfMassPosition(); }); }
+  btVector3 CoMVelocity() const { return MassWeighted([](const btRigidBody& b) { return b.getLinearVelocity(); }); }
+  template <typename Fn>
+  btVector3 MassWeighted(const Fn& f) const {
     btVector3 c(0, 0, 0);
     double mt = 0;
     for (int i = 0; i < kParts; ++i) {
-      c += masses_[static_cast<std::size_t>(i)] * parts_[static_cast<std::size_t>(i)]->getCenterOfMassPosition();
+      c += masses_[static_cast<std::size_t>(i)] * f(*parts_[static_cast<std::size_t>(i)]);
       mt += masses_[static_cast<std::size_t>(i)];
     }
     return c / mt;
@@ -517,14 +520,7 @@ SceneProbe ProbeDrop(const AnchorTrialSpec& spec, double wing_angle, double heig
   const std::array<double, kParts> hold{0.0, wing_angle, wing_angle, 0.0};
   bool landed = false;
   double v_impact = 0, v_up = 0, z_low = std::numeric_limits<double>::infinity();
-  auto com_vz = [&] {
-    double p = 0, mt = 0;
-    for (int i = 0; i < kParts; ++i) {
-      p += scene.mass(i) * scene.part(i).getLinearVelocity().z();
-      mt += scene.mass(i);
-    }
-    return p / mt;
-  };
+  auto com_vz = [&] { return scene.CoMVelocity().z(); };
   for (long k = 0; k < static_cast<long>(std::round(duration / dt)); ++k) {
     scene.DriveMotors(hold, {0.0, 0.0, 0.0, 0.0}, dt);
     const double vz_before = com_vz();
@@ -561,14 +557,7 @@ SlopeProbe ProbeIncline(const AnchorTrialSpec& spec, double wing_angle, double i
   // settled); displacement of the CoM over the whole run.
   const long k_from = n / 5;
   double v_from = 0, t_from = 0;
-  auto com_vx = [&] {
-    double p = 0, mt = 0;
-    for (int i = 0; i < kParts; ++i) {
-      p += scene.mass(i) * scene.part(i).getLinearVelocity().x();
-      mt += scene.mass(i);
-    }
-    return p / mt;
-  };
+  auto com_vx = [&] { return scene.CoMVelocity().x(); };
   for (long k = 0; k < n; ++k) {
     scene.DriveMotors(hold, {0.0, 0.0, 0.0, 0.0}, dt);
     scene.Step(dt);
