@@ -120,6 +120,13 @@ class Simulator {
   void Count(const char* name, long n = 1) { res_.counts[name] += n; }
   void Finalize();
   void Succeed(int tip);
+  /// E_collision's window closes when the stroke after the first one starts, or would start:
+  /// the first stroke's stop plus one leg hold (Sec. V.B), so a single-stroke run and a whole
+  /// attempt share the same budget.
+  double WindowEnd() const {
+    if (budget_stroke_ < 0) return kInf;
+    return profile_.strokes()[static_cast<std::size_t>(budget_stroke_)].t_stop + spec_.actuation.leg_hold;
+  }
 
   const TrialSpec& spec_;
   const model::RobotParams& robot_;
@@ -624,7 +631,7 @@ void Simulator::HandleGuard(const GuardValue& g) {
       if (together) Count("double_collisions");
       const ImpulseKind kind = rest ? ImpulseKind::kRest : together ? ImpulseKind::kDoubleCollision : ImpulseKind::kCollision;
       ApplyImpulse(d, d, kind, g.tip, "collision", together ? "both" : tip);
-      if (after_wing_stop_ && window_open_) res_.budget.E_collision -= last_impulse_.dE;
+      if (after_wing_stop_ && window_open_ && t_ < WindowEnd()) res_.budget.E_collision -= last_impulse_.dE;
       // Sec. VI control: the leg stroke starts right after the first collision after wing stop.
       if (after_wing_stop_ && profile_.waiting_for_control() && !control_triggered_) {
         control_triggered_ = true;
