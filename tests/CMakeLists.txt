@@ -16,6 +16,7 @@ selfright_test(simulator_test template/simulator_test.cpp)
 selfright_test(barrier_test template/barrier_test.cpp)
 selfright_test(precision_test bullet_anchor/precision_test.cpp)
 selfright_test(results_test compare/results_test.cpp)
+selfright_test(agreement_test compare/agreement_test.cpp)
 
 # CLI smoke tests (plain add_test): help, version, a bad config, a tiny run end to end.
 set(SR $<TARGET_FILE:selfright>)
