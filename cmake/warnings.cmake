@@ -1,9 +1,11 @@
 # Warning flags and floating-point reproducibility, as INTERFACE targets linked privately.
+# -Wnull-dereference is left out: GCC 12 reports false positives inside inlined libstdc++ and
+# nlohmann::json code at -O1 and above.
 add_library(selfright_warnings INTERFACE)
 target_compile_options(selfright_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wsign-conversion -Wold-style-cast
   -Wnon-virtual-dtor -Woverloaded-virtual -Wdouble-promotion -Wimplicit-fallthrough
-  -Wnull-dereference -Wcast-align -Wunused -Wformat=2)
+  -Wcast-align -Wunused -Wformat=2)
 if(SELFRIGHT_WARNINGS_AS_ERRORS)
   target_compile_options(selfright_warnings INTERFACE -Werror)
 endif()

@@ -52,7 +52,11 @@ nlohmann::json MakeManifest(const nlohmann::json& build_info, const model::Exper
   m["cells"] = cells;
   m["started_utc"] = started;
   m["finished_utc"] = finished;
-  m["files"] = {{"results.csv", "one row per cell and engine, keyed by cell_index"}};
+  m["files"] = {{"results.csv", "one row per cell, engine and attempt, keyed by cell_index"},
+                {"agreement.json", "per map (phase) and pairing: counts, agreement, kappa, boundary offsets"},
+                {"report.md", "the same in words, with the figures"},
+                {"energy_comparison.csv", "W_wing, W_leg, E_collision of both engines per cell"},
+                {"figures/", "SVG overlays per phase"}};
   return m;
 }
 
@@ -74,17 +78,18 @@ std::string Quote(const std::string& s) {
 
 std::string ResultsCsvHeader() {
   std::string h =
-      "cell_index,engine,wing_amplitude_deg,leg_amplitude_deg,phase,outcome,reason,side,t_success_s,"
+      "cell_index,engine,attempt,wing_amplitude_deg,leg_amplitude_deg,phase,outcome,reason,side,t_success_s,"
       "success_stroke,predicted_outcome,W_wing_J,W_leg_J,W_start_J,W_rotation_J,W_stop_J,W_leg_before_J,"
       "E_collision_J,E_cum_J,E_barrier_J,margin_J,budget_complete,ledger_residual_J,events,steps,t_end_s";
   for (const char* c : kCountColumns) h += std::string(",") + c;
   return h + "\n";
 }
 
-std::string ResultsCsvRow(std::size_t cell, const model::TrialPoint& p, const model::TrialResult& r) {
+std::string ResultsCsvRow(std::size_t cell, const std::string& attempt, const model::TrialPoint& p,
+                          const model::TrialResult& r) {
   const model::EnergyBudget& b = r.budget;
   std::ostringstream os;
-  os << cell << "," << r.engine << "," << FormatDouble(std::round(model::RadToDeg(p.wing_amplitude) * 1e9) / 1e9)
+  os << cell << "," << r.engine << "," << attempt << "," << FormatDouble(std::round(model::RadToDeg(p.wing_amplitude) * 1e9) / 1e9)
      << "," << FormatDouble(std::round(model::RadToDeg(p.leg_amplitude) * 1e9) / 1e9) << "," << FormatDouble(p.phase)
      << "," << model::OutcomeName(r.outcome) << "," << Quote(r.reason) << "," << r.side << ","
      << FormatDouble(r.t_success) << "," << r.success_stroke << "," << (r.predicted_success ? "success" : "failure");

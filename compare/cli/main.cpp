@@ -17,6 +17,7 @@
 #include "model/errors.h"
 #include "model/grid.h"
 #include "selfright/version.h"
+#include "run_job.h"
 #include "sweep.h"
 
 namespace fs = std::filesystem;
@@ -117,20 +118,8 @@ int CmdTrial(const TrialArgs& a) {
 }
 
 // ---------------------------------------------------------------- run
-int CmdRun(const std::string& config, std::string out, int threads, bool quiet) {
+int CmdRun(const std::string& config, const cli::RunOptions& opt) {
   const model::ExperimentSpec spec = LoadSpec(config, {});
-  const std::string started = compare::UtcNow();
-  if (out.empty()) {
-    std::string stamp = started;
-    stamp.erase(std::remove_if(stamp.begin(), stamp.end(), [](char c) { return c == ':' || c == '-'; }), stamp.end());
-    out = "results/" + spec.name + "-" + stamp;
-  }
-  if (fs::exists(out) && fs::exists(fs::path(out) / "manifest.json")) {
-    throw model::InputError({model::InputProblem{"<command line>", 0, 0, "--out", out,
-                                                 "already holds a finished run (allowed: a new or empty folder)"}});
-  }
-  fs::create_directories(out);
-  const int used = cli::ResolveThreads(threads);
   if (spec.control.strategy != model::ControlStrategy::kNone &&
       std::find(spec.engines.begin(), spec.engines.end(), model::Engine::kBullet) != spec.engines.end()) {
     throw model::InputError({model::InputProblem{config.empty() ? "<embedded paper.toml>" : config, 0, 0,
@@ -138,28 +127,7 @@ int CmdRun(const std::string& config, std::string out, int threads, bool quiet) 
                                                  "the Bullet anchor runs without control so far (allowed: \"none\" "
                                                  "when engines.run has \"bullet\")"}});
   }
-  std::vector<std::vector<model::TrialResult>> all;
-  for (model::Engine e : spec.engines) all.push_back(cli::RunSweep(spec, e, {used, !quiet}));
-  // One row per cell and engine, cell-major, so the file is the same whatever the thread count.
-  std::string csv = compare::ResultsCsvHeader();
-  const std::size_t n = model::CellCount(spec.grid);
-  for (std::size_t c = 0; c < n; ++c) {
-    for (const auto& results : all) csv += compare::ResultsCsvRow(c, model::CellPoint(spec.grid, c), results[c]);
-  }
-  compare::WriteFileAtomic((fs::path(out) / "results.csv").string(), csv);
-  // The manifest goes last: its presence marks the folder complete.
-  const auto manifest = compare::MakeManifest(cli::BuildInfo(), spec, used, started, compare::UtcNow(), n);
-  compare::WriteFileAtomic((fs::path(out) / "manifest.json").string(), manifest.dump(2) + "\n");
-  std::printf("%-9s %-8s %6s %10s %10s %12s %7s\n", "engine", "phase", "cells", "simulated", "predicted", "pred=sim", "errors");
-  for (std::size_t k = 0; k < all.size(); ++k) {
-    for (const auto& s : compare::SummarizeByPhase(spec.grid, all[k])) {
-      std::printf("%-9s %-8g %6zu %10zu %10zu %11.1f%% %7zu\n", model::EngineName(spec.engines[k]), s.phase, s.cells,
-                  s.simulated, s.predicted,
-                  100.0 * static_cast<double>(s.agree) / static_cast<double>(std::max<std::size_t>(1, s.cells)), s.errors);
-    }
-  }
-  std::printf("sweep of %zu cells x %zu engines written to %s\n", n, all.size(), out.c_str());
-  return kExitOk;
+  return cli::RunJob(spec, opt);
 }
 
 // ---------------------------------------------------------------- barrier
@@ -237,6 +205,8 @@ int main(int argc, char** argv) {
   run->add_option("--out", run_out, "results folder (default: results/NAME-UTCSTAMP)");
   run->add_option("--threads", run_threads, "worker threads, 0 = all cores, in [0, 1024]")->check(CLI::Range(0, 1024));
   run->add_flag("--quiet", run_quiet, "no progress on stderr");
+  bool run_resume = false;
+  run->add_flag("--resume", run_resume, "finish an interrupted run in --out (same config only), skipping its finished cells");
 
   std::string bar_config;
   double bar_wing = 76, bar_leg = 40;
@@ -277,7 +247,7 @@ int main(int argc, char** argv) {
   try {
     if (*check) return CmdCheck(check_config);
     if (*trial) return CmdTrial(ta);
-    if (*run) return CmdRun(run_config, run_out, run_threads, run_quiet);
+    if (*run) return CmdRun(run_config, cli::RunOptions{run_out, run_threads, run_quiet, run_resume, run_config});
     if (*barrier) {
       model::ConfigOverrides ov;
       auto add = [&](const std::optional<double>& v, const char* key, const char* flag) {

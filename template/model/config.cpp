@@ -22,7 +22,7 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-enum class Kind { kDouble, kInt, kBool, kString, kAxis, kEngines };
+enum class Kind { kDouble, kInt, kBool, kString, kAxis, kEngines, kAttempts };
 
 /// A numeric range with open or closed ends, printed in messages as e.g. "(0, 90)".
 struct Range {
@@ -181,6 +181,18 @@ const std::vector<KeySpec>& Schema() {
       KeySpec k{"engines", "run", Kind::kEngines, {}, 1, {"template", "bullet"}, {}, {}, {}, {}, {}};
       s.push_back(std::move(k));
     }
+    {
+      KeySpec k{"engines", "attempts", Kind::kAttempts, {}, 1, {"whole", "single_stroke"}, {}, {}, {}, {}, {}};
+      s.push_back(std::move(k));
+    }
+    text("thresholds", "pairing", {"whole_attempt", "single_stroke", "prediction"},
+         [](const ExperimentSpec& e) { return e.thresholds.pairing; },
+         [](ExperimentSpec& e, const std::string& v) {
+           e.thresholds.pairing = v;
+           return v == "whole_attempt" || v == "single_stroke" || v == "prediction";
+         });
+    dbl("thresholds", "min_agreement", Closed(0, 1), 1, [](ExperimentSpec& e) -> double& { return e.thresholds.min_agreement; });
+    dbl("thresholds", "max_mean_abs_boundary_offset_deg", Closed(0, 180), 1, [](ExperimentSpec& e) -> double& { return e.thresholds.max_mean_abs_offset_deg; });
     {
       KeySpec k{"output", "trajectories", Kind::kBool, {}, 1, {}, {}, {}, {}, {},
                 [](ExperimentSpec& e) -> bool& { return e.output.trajectories; }};
@@ -443,6 +455,25 @@ void ReadKey(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Proble
     case Kind::kAxis:
       ReadAxis(k, n, spec, probs);
       return;
+    case Kind::kAttempts: {
+      const toml::array* arr = n.as_array();
+      if (!arr || arr->empty()) {
+        probs.Add(n.source(), path, NodeText(n), "expected a non-empty list (allowed: \"whole\", \"single_stroke\")");
+        return;
+      }
+      spec.attempts.clear();
+      for (const toml::node& e : *arr) {
+        const std::string name = e.is_string() ? *e.value<std::string>() : "";
+        if (name != "whole" && name != "single_stroke") {
+          probs.Add(e.source(), path, NodeText(e), "unknown attempt (allowed: \"whole\", \"single_stroke\")");
+        } else if (std::find(spec.attempts.begin(), spec.attempts.end(), name) != spec.attempts.end()) {
+          probs.Add(e.source(), path, NodeText(e), "attempt listed twice");
+        } else {
+          spec.attempts.push_back(name);
+        }
+      }
+      return;
+    }
     case Kind::kEngines: {
       const toml::array* arr = n.as_array();
       if (!arr || arr->empty()) {
@@ -650,6 +681,12 @@ std::string FormatEffectiveConfig(const ExperimentSpec& spec_in) {
       case Kind::kEngines: {
         os << "[";
         for (std::size_t i = 0; i < spec.engines.size(); ++i) os << (i ? ", " : "") << "\"" << EngineName(spec.engines[i]) << "\"";
+        os << "]";
+        break;
+      }
+      case Kind::kAttempts: {
+        os << "[";
+        for (std::size_t i = 0; i < spec.attempts.size(); ++i) os << (i ? ", " : "") << "\"" << spec.attempts[i] << "\"";
         os << "]";
         break;
       }

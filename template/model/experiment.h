@@ -96,6 +96,14 @@ struct OutputSettings {
   bool trajectories = false;  ///< write a trajectory CSV per cell (large)
 };
 
+/// Pass/fail thresholds `selfright run` checks after the comparison (CI agreement tests); the
+/// defaults never fail.
+struct AgreementThresholds {
+  std::string pairing = "whole_attempt";  ///< whole_attempt | single_stroke | prediction
+  double min_agreement = 0.0;             ///< per map, fraction of agreeing cells
+  double max_mean_abs_offset_deg = 180.0; ///< per map, mean |boundary offset|, deg
+};
+
 /// A whole experiment: what a config file describes once validated.
 struct ExperimentSpec {
   std::string name = "paper";
@@ -107,7 +115,10 @@ struct ExperimentSpec {
   BulletSettings bullet;
   ControlSettings control;
   std::vector<Engine> engines{Engine::kTemplate, Engine::kBullet};
+  /// What `selfright run` sweeps per engine: the whole attempt and/or the single stroke.
+  std::vector<std::string> attempts{"whole", "single_stroke"};
   OutputSettings output;
+  AgreementThresholds thresholds;
 };
 
 const char* IntegratorName(Integrator i);
