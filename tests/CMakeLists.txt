@@ -37,7 +37,7 @@ set_tests_properties(cli.check_paper PROPERTIES PASS_REGULAR_EXPRESSION "config_
 add_test(NAME cli.trial_json COMMAND ${SR} trial --json --wing-amplitude-deg 76 --leg-amplitude-deg 40 --phase 0.5)
 set_tests_properties(cli.trial_json PROPERTIES PASS_REGULAR_EXPRESSION "\"E_barrier_J\": 0.00415")
 add_test(NAME cli.run_tiny COMMAND sh -c
-  "rm -rf \"$2\" && \"$1\" run \"$3\" --out \"$2\" --quiet && test -f \"$2/manifest.json\" && test $(wc -l < \"$2/results.csv\") -eq 5"
+  "rm -rf \"$2\" && \"$1\" run \"$3\" --out \"$2\" --quiet && test -f \"$2/manifest.json\" && test $(wc -l < \"$2/results.csv\") -eq 9"
   sh ${SR} "${CMAKE_CURRENT_BINARY_DIR}/tiny_run" "${CMAKE_CURRENT_SOURCE_DIR}/cli/tiny.toml")
 selfright_test(anchor_trial_test bullet_anchor/anchor_trial_test.cpp)
 add_test(NAME cli.trial_bullet_json COMMAND ${SR} trial --engine bullet --json --wing-amplitude-deg 76 --leg-amplitude-deg 40 --phase 0.5)
@@ -45,3 +45,22 @@ set_tests_properties(cli.trial_bullet_json PROPERTIES PASS_REGULAR_EXPRESSION "\
 add_test(NAME cli.barrier_flags COMMAND ${SR} barrier --wing-angle-deg 76 --leg-angle-deg 40 --body-mass-kg 0.21)
 set_tests_properties(cli.barrier_flags PROPERTIES PASS_REGULAR_EXPRESSION "E_barrier = 4.151490 mJ")
 add_test(NAME cli.barrier_bad_mass_exits_2 COMMAND sh -c "\"$1\" barrier --leg-mass-kg -1; test $? -eq 2" sh ${SR})
+add_test(NAME cli.resume_after_kill COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/cli/resume_test.sh" ${SR}
+  "${CMAKE_CURRENT_SOURCE_DIR}/cli/resume.toml" "${CMAKE_CURRENT_BINARY_DIR}/resume_work")
+add_test(NAME cli.run_deterministic_across_threads COMMAND sh -c
+  "rm -rf \"$2\" && \"$1\" run \"$3\" --out \"$2/t1\" --threads 1 --quiet >/dev/null && \"$1\" run \"$3\" --out \"$2/t3\" --threads 3 --quiet >/dev/null && cmp \"$2/t1/results.csv\" \"$2/t3/results.csv\" && cmp \"$2/t1/agreement.json\" \"$2/t3/agreement.json\""
+  sh ${SR} "${CMAKE_CURRENT_BINARY_DIR}/threads_work" "${CMAKE_CURRENT_SOURCE_DIR}/cli/resume.toml")
+# Figures: every SVG of a run parses as an <svg> document with cells and markers, and a real
+# renderer (rsvg-convert, Debian's librsvg2-bin) draws it to a non-empty PNG.
+add_test(NAME cli.figures_render COMMAND sh -c
+  "rm -rf \"$2\" && \"$1\" run \"$3\" --out \"$2\" --quiet >/dev/null && for f in \"$2\"/figures/*.svg; do grep -q '<svg' \"$f\" && test $(grep -c \"class='cell'\" \"$f\") -eq 6 && grep -q \"class='marker'\" \"$f\" && rsvg-convert \"$f\" -o \"$f.png\" && test -s \"$f.png\" || exit 1; done && grep -q '\"boundary_offset_deg\"' \"$2/agreement.json\" && grep -q '\"kappa\"' \"$2/agreement.json\""
+  sh ${SR} "${CMAKE_CURRENT_BINARY_DIR}/figures_work" "${CMAKE_CURRENT_SOURCE_DIR}/cli/resume.toml")
+add_test(NAME cli.compare_folders COMMAND sh -c
+  "\"$1\" compare \"$2\" \"$2\" --engine-a bullet --engine-b bullet" sh ${SR} "${CMAKE_CURRENT_BINARY_DIR}/figures_work")
+set_tests_properties(cli.compare_folders PROPERTIES DEPENDS cli.figures_render PASS_REGULAR_EXPRESSION "0.5 +6 +1.000 +")
+add_test(NAME cli.convergence_tiny COMMAND ${SR} convergence "${CMAKE_CURRENT_SOURCE_DIR}/cli/tiny.toml" --quiet)
+set_tests_properties(cli.convergence_tiny PROPERTIES PASS_REGULAR_EXPRESSION "time_step/2.*iterations\\*2.*ramp\\*2")
+# CI boundary-agreement test: both engines on part of the Fig. 7 grid, thresholds in the config.
+add_test(NAME agreement.ci_grid COMMAND sh -c "rm -rf \"$2\" && \"$1\" run \"$3\" --out \"$2\" --quiet"
+  sh ${SR} "${CMAKE_CURRENT_BINARY_DIR}/agreement_work" "${PROJECT_SOURCE_DIR}/configs/ci_agreement.toml")
+set_tests_properties(agreement.ci_grid PROPERTIES LABELS agreement TIMEOUT 180)

@@ -17,6 +17,7 @@
 #include "model/errors.h"
 #include "model/grid.h"
 #include "selfright/version.h"
+#include "analysis_commands.h"
 #include "run_job.h"
 #include "sweep.h"
 
@@ -208,6 +209,24 @@ int main(int argc, char** argv) {
   bool run_resume = false;
   run->add_flag("--resume", run_resume, "finish an interrupted run in --out (same config only), skipping its finished cells");
 
+  cli::CompareOptions cmp;
+  auto* compare_cmd = app.add_subcommand("compare", "Agreement between two results folders on the same grid");
+  compare_cmd->add_option("DIR_A", cmp.dir_a, "results folder A")->required();
+  compare_cmd->add_option("DIR_B", cmp.dir_b, "results folder B")->required();
+  compare_cmd->add_option("--engine-a", cmp.engine_a, "engine of A's rows: template | bullet")->capture_default_str();
+  compare_cmd->add_option("--engine-b", cmp.engine_b, "engine of B's rows: template | bullet")->capture_default_str();
+  compare_cmd->add_option("--attempt", cmp.attempt, "A's rows: whole | single_stroke | prediction")->capture_default_str();
+  compare_cmd->add_option("--attempt-b", cmp.attempt_b, "B's rows: whole | single_stroke (default: as A; single_stroke for prediction)");
+  compare_cmd->add_option("--out", cmp.out, "also write agreement.json into this folder");
+
+  std::string conv_config;
+  cli::ConvergenceOptions conv;
+  auto* convergence = app.add_subcommand("convergence", "How far the anchor's maps move with time step, iterations and ramp");
+  convergence->add_option("CONFIG", conv_config, "experiment TOML file (default: the embedded paper.toml)");
+  convergence->add_option("--out", conv.out, "also write convergence.json into this folder");
+  convergence->add_option("--threads", conv.threads, "worker threads, 0 = all cores, in [0, 1024]")->check(CLI::Range(0, 1024));
+  convergence->add_flag("--quiet", conv.quiet, "no progress on stderr");
+
   std::string bar_config;
   double bar_wing = 76, bar_leg = 40;
   auto* barrier = app.add_subcommand("barrier", "E_barrier and its partial derivatives (Sec. V.A, VII)");
@@ -248,6 +267,19 @@ int main(int argc, char** argv) {
     if (*check) return CmdCheck(check_config);
     if (*trial) return CmdTrial(ta);
     if (*run) return CmdRun(run_config, cli::RunOptions{run_out, run_threads, run_quiet, run_resume, run_config});
+    if (*compare_cmd) {
+      for (const auto& [flag, v] : {std::pair<const char*, std::string>{"--engine-a", cmp.engine_a}, {"--engine-b", cmp.engine_b}}) {
+        if (v != "template" && v != "bullet") {
+          throw model::InputError({model::InputProblem{"<command line>", 0, 0, flag, v, "unknown engine (allowed: template, bullet)"}});
+        }
+      }
+      if (cmp.attempt != "whole" && cmp.attempt != "single_stroke" && cmp.attempt != "prediction") {
+        throw model::InputError({model::InputProblem{"<command line>", 0, 0, "--attempt", cmp.attempt,
+                                                     "unknown attempt (allowed: whole, single_stroke, prediction)"}});
+      }
+      return cli::CmdCompare(cmp);
+    }
+    if (*convergence) return cli::CmdConvergence(LoadSpec(conv_config, {}), conv);
     if (*barrier) {
       model::ConfigOverrides ov;
       auto add = [&](const std::optional<double>& v, const char* key, const char* flag) {

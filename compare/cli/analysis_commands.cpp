@@ -1,0 +1,163 @@
+// Folder-to-folder agreement and the anchor's numerical convergence.
+#include "analysis_commands.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "compare/agreement.h"
+#include "compare/report.h"
+#include "compare/results.h"
+#include "model/config.h"
+#include "model/errors.h"
+#include "model/grid.h"
+#include "sweep.h"
+
+namespace selfright::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::vector<compare::ResultRow> LoadRows(const std::string& dir, const char* flag) {
+  const fs::path p = fs::path(dir) / "results.csv";
+  std::ifstream in(p, std::ios::binary);
+  if (!in || !fs::exists(fs::path(dir) / "manifest.json")) {
+    throw model::InputError({model::InputProblem{"<command line>", 0, 0, flag, dir,
+                                                 "is not a finished results folder (needs results.csv and manifest.json)"}});
+  }
+  std::stringstream ss;
+  ss << in.rdbuf();
+  try {
+    return compare::ParseResultsCsv(ss.str());
+  } catch (const std::runtime_error& e) {
+    throw model::InputError({model::InputProblem{p.string(), 0, 0, "", "", e.what()}});
+  }
+}
+
+std::string Fmt(double v, int prec) {
+  if (std::isnan(v)) return "n/a";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.*f", prec, v);
+  return b;
+}
+
+nlohmann::json AgreementJson(double phase, const compare::Agreement& g) {
+  nlohmann::json offs = nlohmann::json::array();
+  for (double o : g.boundary_offset_deg) offs.push_back(std::isnan(o) ? nlohmann::json(nullptr) : nlohmann::json(o));
+  return {{"phase", phase},
+          {"cells", g.cells},
+          {"agree", g.both_succeed + g.both_fail},
+          {"agreement", std::isnan(g.agreement) ? nlohmann::json(nullptr) : nlohmann::json(g.agreement)},
+          {"kappa", std::isnan(g.kappa) ? nlohmann::json(nullptr) : nlohmann::json(g.kappa)},
+          {"a_only", g.a_only},
+          {"b_only", g.b_only},
+          {"boundary_offset_deg", offs},
+          {"mean_abs_boundary_offset_deg",
+           std::isnan(g.mean_abs_offset_deg) ? nlohmann::json(nullptr) : nlohmann::json(g.mean_abs_offset_deg)}};
+}
+
+}  // namespace
+
+int CmdCompare(const CompareOptions& opt) {
+  const auto a_rows = LoadRows(opt.dir_a, "DIR_A"), b_rows = LoadRows(opt.dir_b, "DIR_B");
+  const std::string att_b = !opt.attempt_b.empty() ? opt.attempt_b : opt.attempt == "prediction" ? "single_stroke" : opt.attempt;
+  const auto am = compare::MapsOf(a_rows, opt.engine_a, opt.attempt), bm = compare::MapsOf(b_rows, opt.engine_b, att_b);
+  if (am.empty() || bm.empty()) {
+    throw model::InputError({model::InputProblem{"<command line>", 0, 0, am.empty() ? "--engine-a" : "--engine-b",
+                                                 am.empty() ? opt.engine_a + "/" + opt.attempt : opt.engine_b + "/" + att_b,
+                                                 "no rows of that engine and attempt in the folder"}});
+  }
+  nlohmann::json maps = nlohmann::json::array();
+  std::printf("A = %s %s (%s), B = %s %s (%s)\n%-8s %6s %10s %7s %6s %6s %12s\n", opt.engine_a.c_str(), opt.attempt.c_str(),
+              opt.dir_a.c_str(), opt.engine_b.c_str(), att_b.c_str(), opt.dir_b.c_str(), "phase", "cells", "agreement", "kappa",
+              "A_only", "B_only", "offset_deg");
+  for (const auto& [phase, a] : am) {
+    auto it = bm.find(phase);
+    if (it == bm.end() || it->second.wing_deg != a.wing_deg || it->second.leg_deg != a.leg_deg) {
+      throw model::InputError({model::InputProblem{"<command line>", 0, 0, "DIR_B", opt.dir_b,
+                                                   "its grid differs from DIR_A's at phase " + model::FormatDouble(phase)}});
+    }
+    const auto ab = opt.attempt == "prediction" ? compare::MarginBoundary(a) : compare::OutcomeBoundary(a);
+    const compare::Agreement g = compare::Compare(a, it->second, ab, compare::OutcomeBoundary(it->second));
+    std::printf("%-8g %6zu %10s %7s %6zu %6zu %12s\n", phase, g.cells, Fmt(g.agreement, 3).c_str(), Fmt(g.kappa, 3).c_str(),
+                g.a_only, g.b_only, Fmt(g.mean_abs_offset_deg, 2).c_str());
+    maps.push_back(AgreementJson(phase, g));
+  }
+  if (!opt.out.empty()) {
+    fs::create_directories(opt.out);
+    const nlohmann::json j{{"a", {{"dir", opt.dir_a}, {"engine", opt.engine_a}, {"attempt", opt.attempt}}},
+                           {"b", {{"dir", opt.dir_b}, {"engine", opt.engine_b}, {"attempt", att_b}}},
+                           {"maps", maps}};
+    compare::WriteFileAtomic((fs::path(opt.out) / "agreement.json").string(), j.dump(2) + "\n");
+  }
+  return 0;
+}
+
+int CmdConvergence(const model::ExperimentSpec& spec, const ConvergenceOptions& opt) {
+  struct Variant {
+    std::string name;
+    model::BulletSettings settings;
+  };
+  const model::BulletSettings base = spec.bullet;
+  std::vector<Variant> variants{{"baseline", base}};
+  auto add = [&](const std::string& name, auto edit) {
+    model::BulletSettings s = base;
+    edit(s);
+    variants.push_back({name, s});
+  };
+  add("time_step/2", [](model::BulletSettings& s) { s.time_step *= 0.5; });
+  add("iterations*2", [](model::BulletSettings& s) { s.solver_iterations *= 2; });
+  add("iterations*5", [](model::BulletSettings& s) { s.solver_iterations *= 5; });
+  add("ramp/2", [](model::BulletSettings& s) { s.motor_ramp *= 0.5; });
+  add("ramp*2", [](model::BulletSettings& s) { s.motor_ramp *= 2.0; });
+  const int threads = ResolveThreads(opt.threads);
+  auto maps_of = [&](const model::BulletSettings& s) {
+    model::ExperimentSpec e = spec;
+    e.bullet = s;
+    e.control.single_stroke = false;
+    const auto results = RunSweep(e, model::Engine::kBullet, {threads, !opt.quiet});
+    std::vector<compare::ResultRow> rows;
+    for (std::size_t c = 0; c < results.size(); ++c) {
+      const model::TrialPoint p = model::CellPoint(e.grid, c);
+      compare::ResultRow r;
+      r.cell = c;
+      r.engine = "bullet";
+      r.attempt = "whole";
+      r.wing_deg = std::round(model::RadToDeg(p.wing_amplitude) * 1e9) / 1e9;
+      r.leg_deg = std::round(model::RadToDeg(p.leg_amplitude) * 1e9) / 1e9;
+      r.phase = p.phase;
+      r.outcome = model::OutcomeName(results[c].outcome);
+      rows.push_back(r);
+    }
+    return compare::MapsOf(rows, "bullet", "whole");
+  };
+  const auto baseline = maps_of(base);
+  nlohmann::json jv = nlohmann::json::array();
+  std::printf("%-14s %-8s %6s %10s %7s %12s\n", "variant", "phase", "cells", "agreement", "kappa", "offset_deg");
+  for (const Variant& v : variants) {
+    const auto maps = v.name == "baseline" ? baseline : maps_of(v.settings);
+    nlohmann::json per = nlohmann::json::array();
+    for (const auto& [phase, m] : maps) {
+      const auto& b = baseline.at(phase);
+      const compare::Agreement g = compare::Compare(b, m, compare::OutcomeBoundary(b), compare::OutcomeBoundary(m));
+      std::printf("%-14s %-8g %6zu %10s %7s %12s\n", v.name.c_str(), phase, g.cells, Fmt(g.agreement, 3).c_str(),
+                  Fmt(g.kappa, 3).c_str(), Fmt(g.mean_abs_offset_deg, 2).c_str());
+      per.push_back(AgreementJson(phase, g));
+    }
+    jv.push_back({{"variant", v.name},
+                  {"time_step_s", v.settings.time_step},
+                  {"solver_iterations", v.settings.solver_iterations},
+                  {"motor_ramp_s", v.settings.motor_ramp},
+                  {"maps", per}});
+  }
+  if (!opt.out.empty()) {
+    fs::create_directories(opt.out);
+    compare::WriteFileAtomic((fs::path(opt.out) / "convergence.json").string(),
+                             nlohmann::json{{"config_hash", model::ConfigHash(spec)}, {"variants", jv}}.dump(2) + "\n");
+  }
+  return 0;
+}
+
+}  // namespace selfright::cli

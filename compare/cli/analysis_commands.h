@@ -1,0 +1,29 @@
+// `selfright compare DIR_A DIR_B` and `selfright convergence CONFIG`.
+#pragma once
+
+#include <string>
+
+#include "model/experiment.h"
+
+namespace selfright::cli {
+
+struct CompareOptions {
+  std::string dir_a, dir_b;
+  std::string engine_a = "template", engine_b = "bullet";
+  std::string attempt = "whole";  ///< whole | single_stroke | prediction (for A)
+  std::string attempt_b;          ///< default: the same as A's ("single_stroke" when A is "prediction")
+  std::string out;                ///< optional: write agreement.json there
+};
+/// Agreement between two results folders on the same grid; exit code.
+int CmdCompare(const CompareOptions& opt);
+
+struct ConvergenceOptions {
+  std::string out;  ///< optional: write convergence.json there
+  int threads = 0;
+  bool quiet = false;
+};
+/// Runs the anchor (whole attempt) at several time steps, iteration counts and ramp times and
+/// reports how far each map moves from the baseline settings; exit code.
+int CmdConvergence(const model::ExperimentSpec& spec, const ConvergenceOptions& opt);
+
+}  // namespace selfright::cli

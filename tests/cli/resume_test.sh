@@ -1,0 +1,32 @@
+#!/bin/sh
+# Resume: a run killed part-way and resumed gives result files identical to an uninterrupted run;
+# a resume with another config is refused with exit 2.
+set -eu
+sr="$1"; cfg="$2"; work="$3"
+rm -rf "$work"; mkdir -p "$work"
+"$sr" run "$cfg" --out "$work/full" --quiet --threads 2 > /dev/null
+"$sr" run "$cfg" --out "$work/cut" --quiet --threads 1 > /dev/null &
+pid=$!
+# Wait until a few cells are appended, then kill the run without warning.
+i=0
+while [ "$(cat "$work/cut/cells.partial.csv" 2>/dev/null | wc -l)" -lt 4 ]; do
+  i=$((i + 1)); [ $i -lt 600 ] || { echo "run never appended cells"; kill -9 $pid; exit 1; }
+  sleep 0.05
+done
+kill -9 $pid; wait $pid 2>/dev/null || true
+test ! -f "$work/cut/manifest.json" || { echo "killed run left a manifest"; exit 1; }
+test ! -f "$work/cut/results.csv" || { echo "killed run left a results table"; exit 1; }
+before=$(wc -l < "$work/cut/cells.partial.csv")
+# A different config is refused.
+sed 's/^name = .*/name = "other"/' "$cfg" > "$work/other.toml"
+set +e
+"$sr" run "$work/other.toml" --out "$work/cut" --resume --quiet 2> "$work/err.txt"
+rc=$?
+set -e
+test $rc -eq 2 || { echo "resume with another config exited $rc"; exit 1; }
+grep -q "another config" "$work/err.txt"
+"$sr" run "$cfg" --out "$work/cut" --resume --quiet --threads 2 > /dev/null
+for f in results.csv agreement.json report.md energy_comparison.csv; do
+  cmp "$work/full/$f" "$work/cut/$f" || { echo "$f differs after resume"; exit 1; }
+done
+echo "resume: $before rows kept from the killed run; results identical"
