@@ -134,7 +134,8 @@ std::map<double, OutcomeMap> MapsOf(const std::vector<ResultRow>& rows, const st
   return out;
 }
 
-ReportFiles MakeReport(const std::vector<ResultRow>& rows, const std::string& title, const std::string& provenance_md) {
+ReportFiles MakeReport(const std::vector<ResultRow>& rows, const std::string& title, const std::string& provenance_md,
+                       const RefinedBoundaries& refined) {
   ReportFiles out;
   std::set<double> phases, wings, legs;
   for (const auto& r : rows) {
@@ -195,6 +196,26 @@ ReportFiles MakeReport(const std::vector<ResultRow>& rows, const std::string& ti
                        {"succeeds_in", d.a_success ? "template" : "anchor"},
                        {"distance_from_template_boundary_deg", JsonNum(d.distance_deg)}});
       }
+      // Refined anchor boundary (bisection along wing amplitude), when the run asked for it.
+      nlohmann::json refined_json = nullptr;
+      double refined_mean = kNaN;
+      if (auto it = refined.find({phase, p.b.attempt}); it != refined.end()) {
+        refined_json = nlohmann::json::array();
+        double rsum = 0;
+        int cnt = 0;
+        for (std::size_t l = 0; l < lv.size() && l < it->second.size(); ++l) {
+          const BoundaryPoint& rb = it->second[l];
+          const bool both = rb.kind == "crossing" && ab[l].kind == "crossing";
+          const double off = both ? rb.wing_deg - ab[l].wing_deg : kNaN;
+          if (both) {
+            rsum += std::abs(off);
+            ++cnt;
+          }
+          refined_json.push_back({{"leg_amplitude_deg", lv[l]}, {"anchor_boundary_deg", JsonNum(rb.wing_deg)},
+                                  {"anchor_boundary", rb.kind}, {"offset_deg", JsonNum(off)}});
+        }
+        if (cnt > 0) refined_mean = rsum / cnt;
+      }
       const std::size_t ts = g.both_succeed + g.a_only, as = g.both_succeed + g.b_only;
       jmaps.push_back({{"phase", phase}, {"pairing", p.name}, {"description", p.what}, {"cells", g.cells},
                        {"agree", g.both_succeed + g.both_fail}, {"agreement", JsonNum(g.agreement)},
@@ -202,7 +223,8 @@ ReportFiles MakeReport(const std::vector<ResultRow>& rows, const std::string& ti
                        {"template_only", g.a_only}, {"anchor_only", g.b_only}, {"template_successes", ts},
                        {"anchor_successes", as}, {"boundary_offset_deg", offs},
                        {"mean_abs_boundary_offset_deg", JsonNum(g.mean_abs_offset_deg)}, {"disagreements", dis},
-                       {"figure", fig}});
+                       {"refined_boundary_offset_deg", refined_json},
+                       {"refined_mean_abs_boundary_offset_deg", JsonNum(refined_mean)}, {"figure", fig}});
       md << "| " << p.what << " | " << g.cells << " | " << ts << " | " << as << " | " << Fmt(g.agreement) << " | "
          << Fmt(g.kappa) << " | " << g.a_only << " | " << g.b_only << " | " << Fmt(g.mean_abs_offset_deg, 2) << " |\n";
       std::snprintf(line, sizeof line, "%-14s %-6g %6zu %9zu %9zu %10s %7s %12s\n", p.name, phase, g.cells, ts, as,

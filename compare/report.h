@@ -40,6 +40,11 @@ struct ReportFiles {
 /// Builds maps per phase and the pairings whose two sides are present: whole attempt
 /// (template vs anchor), single stroke (template vs anchor), prediction (template's Eq. 22 vs
 /// the anchor's single stroke). `provenance_md` is appended to the report.
-ReportFiles MakeReport(const std::vector<ResultRow>& rows, const std::string& title, const std::string& provenance_md);
+/// Anchor boundaries refined by bisection (`selfright run --refine`), per (phase, attempt), one
+/// point per leg amplitude of the grid.
+using RefinedBoundaries = std::map<std::pair<double, std::string>, std::vector<BoundaryPoint>>;
+
+ReportFiles MakeReport(const std::vector<ResultRow>& rows, const std::string& title, const std::string& provenance_md,
+                       const RefinedBoundaries& refined = {});
 
 }  // namespace selfright::compare

@@ -64,3 +64,9 @@ set_tests_properties(cli.convergence_tiny PROPERTIES PASS_REGULAR_EXPRESSION "ti
 add_test(NAME agreement.ci_grid COMMAND sh -c "rm -rf \"$2\" && \"$1\" run \"$3\" --out \"$2\" --quiet"
   sh ${SR} "${CMAKE_CURRENT_BINARY_DIR}/agreement_work" "${PROJECT_SOURCE_DIR}/configs/ci_agreement.toml")
 set_tests_properties(agreement.ci_grid PROPERTIES LABELS agreement TIMEOUT 180)
+add_test(NAME cli.phase_leg_figure COMMAND sh -c
+  "rm -rf \"$2\" && \"$1\" run \"$3\" --out \"$2\" --quiet >/dev/null && test $(grep -c \"class='cell'\" \"$2/figures/phase_leg_template.svg\") -eq 9 && rsvg-convert \"$2/figures/phase_leg_template.svg\" -o \"$2/f.png\" && test -s \"$2/f.png\""
+  sh ${SR} "${CMAKE_CURRENT_BINARY_DIR}/phases_work" "${CMAKE_CURRENT_SOURCE_DIR}/cli/phases.toml")
+add_test(NAME cli.refine COMMAND sh -c
+  "rm -rf \"$2\" && \"$1\" run \"$3\" --out \"$2\" --quiet --refine 2 >/dev/null && grep -q '\"refined_mean_abs_boundary_offset_deg\": [0-9]' \"$2/agreement.json\""
+  sh ${SR} "${CMAKE_CURRENT_BINARY_DIR}/refine_work" "${CMAKE_CURRENT_SOURCE_DIR}/cli/resume.toml")

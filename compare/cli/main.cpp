@@ -208,6 +208,9 @@ int main(int argc, char** argv) {
   run->add_flag("--quiet", run_quiet, "no progress on stderr");
   bool run_resume = false;
   run->add_flag("--resume", run_resume, "finish an interrupted run in --out (same config only), skipping its finished cells");
+  int run_refine = 0;
+  run->add_option("--refine", run_refine, "bisection steps refining the anchor boundary per leg amplitude, in [0, 20] (0 = off)")
+      ->check(CLI::Range(0, 20));
 
   cli::CompareOptions cmp;
   auto* compare_cmd = app.add_subcommand("compare", "Agreement between two results folders on the same grid");
@@ -266,7 +269,7 @@ int main(int argc, char** argv) {
   try {
     if (*check) return CmdCheck(check_config);
     if (*trial) return CmdTrial(ta);
-    if (*run) return CmdRun(run_config, cli::RunOptions{run_out, run_threads, run_quiet, run_resume, run_config});
+    if (*run) return CmdRun(run_config, cli::RunOptions{run_out, run_threads, run_quiet, run_resume, run_refine, run_config});
     if (*compare_cmd) {
       for (const auto& [flag, v] : {std::pair<const char*, std::string>{"--engine-a", cmp.engine_a}, {"--engine-b", cmp.engine_b}}) {
         if (v != "template" && v != "bullet") {

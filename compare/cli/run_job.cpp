@@ -67,6 +67,44 @@ model::TrialResult RunCell(const model::ExperimentSpec& spec, const Sweep& s, st
   return {};
 }
 
+/// Bisection of the anchor's success boundary along wing amplitude at each leg amplitude and
+/// phase, for each anchor attempt: starts from the grid's last failure and the next amplitude
+/// (which succeeds) and halves the bracket `steps` times with fresh anchor trials.
+compare::RefinedBoundaries RefineAnchorBoundaries(const model::ExperimentSpec& spec, const std::vector<compare::ResultRow>& rows,
+                                                  int steps, int threads) {
+  compare::RefinedBoundaries out;
+  for (const std::string& attempt : spec.attempts) {
+    for (const auto& [phase, m] : compare::MapsOf(rows, "bullet", attempt)) {
+      std::vector<compare::BoundaryPoint> pts = compare::OutcomeBoundary(m);
+      std::vector<std::thread> pool;
+      std::atomic<std::size_t> next{0};
+      auto worker = [&] {
+        for (std::size_t l = next++; l < pts.size(); l = next++) {
+          if (pts[l].kind != "crossing") continue;
+          const double half_step = std::lower_bound(m.wing_deg.begin(), m.wing_deg.end(), pts[l].wing_deg) != m.wing_deg.end()
+                                       ? *std::lower_bound(m.wing_deg.begin(), m.wing_deg.end(), pts[l].wing_deg) - pts[l].wing_deg
+                                       : 0.0;
+          double lo = pts[l].wing_deg - half_step, hi = pts[l].wing_deg + half_step;  // fails at lo, succeeds at hi
+          for (int s = 0; s < steps; ++s) {
+            const double mid = 0.5 * (lo + hi);
+            model::ExperimentSpec e = spec;
+            e.control.single_stroke = attempt == "single_stroke";
+            const model::TrialPoint p{model::DegToRad(mid), model::DegToRad(m.leg_deg[l]), phase};
+            const model::TrialResult r = anchor::RunAnchorTrial(anchor::MakeAnchorTrialSpec(e, p));
+            (r.outcome == model::Outcome::kSuccess ? hi : lo) = mid;
+          }
+          pts[l].wing_deg = 0.5 * (lo + hi);
+        }
+      };
+      for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
+      worker();
+      for (auto& t : pool) t.join();
+      out[{phase, attempt}] = pts;
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
@@ -184,7 +222,18 @@ int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
   const nlohmann::json info = BuildInfo();
   prov << "## Provenance\n\nconfig_hash `" << hash << "`; selfright " << JsonString(info, "version") << " (git "
        << JsonString(info, "git_commit") << "); effective config and library versions in `manifest.json`.\n";
-  const compare::ReportFiles rep = compare::MakeReport(compare::ParseResultsCsv(csv), "selfright: " + spec.name, prov.str());
+  const std::vector<compare::ResultRow> rows = compare::ParseResultsCsv(csv);
+  compare::RefinedBoundaries refined;
+  if (opt.refine > 0) refined = RefineAnchorBoundaries(spec, rows, opt.refine, threads);
+  if (opt.refine > 0) {
+    prov << "\nAnchor boundaries refined by " << opt.refine << " bisection steps along wing amplitude per leg amplitude "
+         << "(`refined_boundary_offset_deg` in agreement.json).\n";
+  }
+  prov << "\nSettings: template integrator " << model::IntegratorName(spec.template_settings.integrator)
+       << "; anchor time step " << model::FormatDouble(spec.bullet.time_step) << " s, " << spec.bullet.solver_iterations
+       << " solver iterations, motor ramp " << model::FormatDouble(spec.bullet.motor_ramp) << " s, wing mass "
+       << model::FormatDouble(spec.bullet.wing_mass) << " kg (all settings: manifest.json).\n";
+  const compare::ReportFiles rep = compare::MakeReport(rows, "selfright: " + spec.name, prov.str(), refined);
   fs::create_directories(dir / "figures");
   for (const auto& [path, svg] : rep.figures) compare::WriteFileAtomic((dir / path).string(), svg);
   compare::WriteFileAtomic((dir / "agreement.json").string(), rep.agreement.dump(2) + "\n");

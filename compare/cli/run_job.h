@@ -13,6 +13,7 @@ struct RunOptions {
   int threads = 0;           ///< 0 = all cores
   bool quiet = false;
   bool resume = false;
+  int refine = 0;            ///< bisection steps of the anchor boundary per leg amplitude (0 = off)
   std::string config_label;  ///< the config's path (or the embedded default) for messages
 };
 
