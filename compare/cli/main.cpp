@@ -201,7 +201,7 @@ int main(int argc, char** argv) {
   std::string run_config, run_out;
   int run_threads = 0;
   bool run_quiet = false;
-  auto* run = app.add_subcommand("run", "Run a config's grid into a results folder (default: the embedded paper.toml)");
+  auto* run = app.add_subcommand("run", "Sweep every engine and attempt over a config's grid, compare them, write a results folder (default: the embedded paper.toml)");
   run->add_option("CONFIG", run_config, "experiment TOML file");
   run->add_option("--out", run_out, "results folder (default: results/NAME-UTCSTAMP)");
   run->add_option("--threads", run_threads, "worker threads, 0 = all cores, in [0, 1024]")->check(CLI::Range(0, 1024));
