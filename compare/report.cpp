@@ -70,7 +70,7 @@ std::vector<ResultRow> ParseResultsCsv(const std::string& text) {
   const auto head = SplitCsvLine(line);
   std::map<std::string, std::size_t> col;
   for (std::size_t i = 0; i < head.size(); ++i) col[head[i]] = i;
-  const char* need[] = {"cell_index", "engine", "attempt", "wing_amplitude_deg", "leg_amplitude_deg", "phase", "outcome",
+  const char* need[] = {"cell_index", "engine", "attempt", "wing_amplitude_deg", "leg_amplitude_deg", "phase", "setting", "outcome",
                         "predicted_outcome", "margin_J", "W_wing_J", "W_leg_J", "E_collision_J"};
   for (const char* n : need) {
     if (!col.count(n)) throw std::runtime_error(std::string("results table has no column ") + n);
@@ -90,6 +90,7 @@ std::vector<ResultRow> ParseResultsCsv(const std::string& text) {
       r.wing_deg = std::stod(f[col["wing_amplitude_deg"]]);
       r.leg_deg = std::stod(f[col["leg_amplitude_deg"]]);
       r.phase = std::stod(f[col["phase"]]);
+      r.setting = f[col["setting"]];
       r.outcome = f[col["outcome"]];
       r.predicted = f[col["predicted_outcome"]];
       r.margin_J = std::stod(f[col["margin_J"]]);
@@ -104,27 +105,28 @@ std::vector<ResultRow> ParseResultsCsv(const std::string& text) {
   return rows;
 }
 
-std::map<double, OutcomeMap> MapsOf(const std::vector<ResultRow>& rows, const std::string& engine, const std::string& attempt) {
+std::map<MapKey, OutcomeMap> MapsOf(const std::vector<ResultRow>& rows, const std::string& engine, const std::string& attempt) {
   std::set<double> wings, legs;
   for (const auto& r : rows) {
     wings.insert(r.wing_deg);
     legs.insert(r.leg_deg);
   }
   const std::vector<double> wv(wings.begin(), wings.end()), lv(legs.begin(), legs.end());
-  std::map<double, OutcomeMap> out;
+  std::map<MapKey, OutcomeMap> out;
   const bool prediction = attempt == "prediction";
   for (const auto& r : rows) {
     if (r.engine != engine || r.attempt != (prediction ? "whole" : attempt)) continue;
-    if (!out.count(r.phase)) {
+    const MapKey key{r.setting, r.phase};
+    if (!out.count(key)) {
       OutcomeMap m;
       m.phase = r.phase;
       m.wing_deg = wv;
       m.leg_deg = lv;
       m.outcome.assign(lv.size(), std::vector<int>(wv.size(), -1));
       m.margin.assign(lv.size(), std::vector<double>(wv.size(), kNaN));
-      out[r.phase] = m;
+      out[key] = m;
     }
-    OutcomeMap& m = out[r.phase];
+    OutcomeMap& m = out[key];
     const auto l = static_cast<std::size_t>(std::lower_bound(lv.begin(), lv.end(), r.leg_deg) - lv.begin());
     const auto w = static_cast<std::size_t>(std::lower_bound(wv.begin(), wv.end(), r.wing_deg) - wv.begin());
     const bool valid = r.outcome == "success" || r.outcome == "failure" || r.outcome == "success_while_closing";
@@ -138,18 +140,20 @@ ReportFiles MakeReport(const std::vector<ResultRow>& rows, const std::string& ti
                        const RefinedBoundaries& refined) {
   ReportFiles out;
   std::set<double> phases, wings, legs;
+  std::set<std::string> settings;
   for (const auto& r : rows) {
+    settings.insert(r.setting);
     phases.insert(r.phase);
     wings.insert(r.wing_deg);
     legs.insert(r.leg_deg);
   }
   const std::vector<double> wv(wings.begin(), wings.end()), lv(legs.begin(), legs.end());
   // Maps per (phase, engine, attempt), and the template's prediction.
-  std::map<double, std::map<Key, OutcomeMap>> maps;
+  std::map<MapKey, std::map<Key, OutcomeMap>> maps;
   for (const char* eng : {"template", "bullet"}) {
     for (const char* att : {"whole", "single_stroke", "prediction"}) {
       if (std::string(eng) == "bullet" && std::string(att) == "prediction") continue;
-      for (auto& [phase, m] : MapsOf(rows, eng, att)) maps[phase][Key{eng, att}] = m;
+      for (auto& [where, m] : MapsOf(rows, eng, att)) maps[where][Key{eng, att}] = m;
     }
   }
   struct Pairing {
@@ -169,12 +173,19 @@ ReportFiles MakeReport(const std::vector<ResultRow>& rows, const std::string& ti
      << "started to close. Boundary offset: anchor boundary minus template boundary, in degrees of wing amplitude "
      << "(positive: the anchor needs more).\n\n";
   char line[256];
-  std::snprintf(line, sizeof line, "%-14s %-6s %6s %9s %9s %10s %7s %12s\n", "pairing", "phase", "cells", "template", "anchor",
-                "agreement", "kappa", "offset_deg");
+  std::snprintf(line, sizeof line, "%-14s %-6s %6s %9s %9s %10s %7s %12s%s\n", "pairing", "phase", "cells", "template", "anchor",
+                "agreement", "kappa", "offset_deg", settings.size() > 1 ? "  setting" : "");
   sum << line;
-  for (const auto& [phase, byk] : maps) {
-    const std::string fig = "figures/phase_" + Fmt(phase, 4, true) + ".svg";
-    md << "## Phase " << Fmt(phase, 4, true) << "\n\n![phase " << Fmt(phase, 4, true) << "](" << fig << ")\n\n";
+  std::map<std::string, std::size_t> setting_index;
+  for (const auto& s : settings) setting_index.emplace(s, setting_index.size());
+  for (const auto& [where, byk] : maps) {
+    const double phase = where.second;
+    const std::string& setting = where.first;
+    const std::string tag = (settings.size() > 1 ? "s" + std::to_string(setting_index[setting]) + "_" : std::string()) +
+                            "phase_" + Fmt(phase, 4, true);
+    const std::string fig = "figures/" + tag + ".svg";
+    const std::string where_text = "phase " + Fmt(phase, 4, true) + (setting.empty() ? "" : ", " + setting);
+    md << "## " << where_text << "\n\n![" << where_text << "](" << fig << ")\n\n";
     md << "| pairing | cells | template successes | anchor successes | agreement | kappa | template only | anchor only | mean abs boundary offset (deg) |\n";
     md << "| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
     for (const Pairing& p : pairings) {
@@ -199,7 +210,7 @@ ReportFiles MakeReport(const std::vector<ResultRow>& rows, const std::string& ti
       // Refined anchor boundary (bisection along wing amplitude), when the run asked for it.
       nlohmann::json refined_json = nullptr;
       double refined_mean = kNaN;
-      if (auto it = refined.find({phase, p.b.attempt}); it != refined.end()) {
+      if (auto it = refined.find({where, p.b.attempt}); it != refined.end()) {
         refined_json = nlohmann::json::array();
         double rsum = 0;
         int cnt = 0;
@@ -217,7 +228,7 @@ ReportFiles MakeReport(const std::vector<ResultRow>& rows, const std::string& ti
         if (cnt > 0) refined_mean = rsum / cnt;
       }
       const std::size_t ts = g.both_succeed + g.a_only, as = g.both_succeed + g.b_only;
-      jmaps.push_back({{"phase", phase}, {"pairing", p.name}, {"description", p.what}, {"cells", g.cells},
+      jmaps.push_back({{"phase", phase}, {"setting", setting}, {"pairing", p.name}, {"description", p.what}, {"cells", g.cells},
                        {"agree", g.both_succeed + g.both_fail}, {"agreement", JsonNum(g.agreement)},
                        {"kappa", JsonNum(g.kappa)}, {"both_succeed", g.both_succeed}, {"both_fail", g.both_fail},
                        {"template_only", g.a_only}, {"anchor_only", g.b_only}, {"template_successes", ts},
@@ -227,8 +238,9 @@ ReportFiles MakeReport(const std::vector<ResultRow>& rows, const std::string& ti
                        {"refined_mean_abs_boundary_offset_deg", JsonNum(refined_mean)}, {"figure", fig}});
       md << "| " << p.what << " | " << g.cells << " | " << ts << " | " << as << " | " << Fmt(g.agreement) << " | "
          << Fmt(g.kappa) << " | " << g.a_only << " | " << g.b_only << " | " << Fmt(g.mean_abs_offset_deg, 2) << " |\n";
-      std::snprintf(line, sizeof line, "%-14s %-6g %6zu %9zu %9zu %10s %7s %12s\n", p.name, phase, g.cells, ts, as,
-                    Fmt(g.agreement).c_str(), Fmt(g.kappa).c_str(), Fmt(g.mean_abs_offset_deg, 2).c_str());
+      std::snprintf(line, sizeof line, "%-14s %-6g %6zu %9zu %9zu %10s %7s %12s%s\n", p.name, phase, g.cells, ts, as,
+                    Fmt(g.agreement).c_str(), Fmt(g.kappa).c_str(), Fmt(g.mean_abs_offset_deg, 2).c_str(),
+                    settings.size() > 1 ? ("  " + setting).c_str() : "");
       sum << line;
     }
     md << "\n";
@@ -241,18 +253,19 @@ ReportFiles MakeReport(const std::vector<ResultRow>& rows, const std::string& ti
     if (byk.count(tw)) lines.push_back({"template whole attempt", "black", true, OutcomeBoundary(byk.at(tw))});
     if (byk.count(bw)) lines.push_back({"anchor whole attempt", "#e08000", false, OutcomeBoundary(byk.at(bw))});
     if (byk.count(bs)) lines.push_back({"anchor single stroke", "#e08000", true, OutcomeBoundary(byk.at(bs))});
-    out.figures.push_back({fig, OverlaySvg("phase " + Fmt(phase, 4, true) + ": template margin, anchor outcomes", heat, marks,
+    out.figures.push_back({fig, OverlaySvg(where_text + ": template margin, anchor outcomes", heat, marks,
                                            byk.count(bw) ? "anchor" : "template", lines)});
   }
   // Phase x leg amplitude maps (Fig. 1F layout) when the grid has several phases.
-  if (phases.size() >= 3) {
+  if (phases.size() >= 3 && settings.size() == 1) {
+    const std::string only = *settings.begin();
     const std::vector<double> pv(phases.begin(), phases.end());
     const std::size_t w_mid = wv.size() / 2;
     for (const char* eng : {"template", "bullet"}) {
       std::vector<std::vector<int>> o(lv.size(), std::vector<int>(pv.size(), -1));
       bool any = false;
       for (std::size_t i = 0; i < pv.size(); ++i) {
-        const auto& byk = maps[pv[i]];
+        const auto& byk = maps[MapKey{only, pv[i]}];
         const Key k{eng, "whole"};
         if (!byk.count(k)) continue;
         any = true;

@@ -16,6 +16,7 @@ struct ResultRow {
   std::size_t cell = 0;
   std::string engine, attempt;  ///< "template"/"bullet", "whole"/"single_stroke"
   double wing_deg = 0, leg_deg = 0, phase = 0;
+  std::string setting;  ///< the cell's [grid.sweep] values, "" when none
   std::string outcome, predicted;
   double margin_J = 0, W_wing_J = 0, W_leg_J = 0, E_collision_J = 0;
 };
@@ -24,9 +25,12 @@ struct ResultRow {
 /// table, naming the line.
 std::vector<ResultRow> ParseResultsCsv(const std::string& text);
 
-/// Outcome maps per phase of the rows of one engine and attempt ("prediction" with engine
-/// "template" gives the Eq. 22 prediction from the whole-attempt rows).
-std::map<double, OutcomeMap> MapsOf(const std::vector<ResultRow>& rows, const std::string& engine, const std::string& attempt);
+/// Where a map sits: its [grid.sweep] setting and its phase.
+using MapKey = std::pair<std::string, double>;
+
+/// Outcome maps per (setting, phase) of the rows of one engine and attempt ("prediction" with
+/// engine "template" gives the Eq. 22 prediction from the whole-attempt rows).
+std::map<MapKey, OutcomeMap> MapsOf(const std::vector<ResultRow>& rows, const std::string& engine, const std::string& attempt);
 
 /// Everything the comparison writes.
 struct ReportFiles {
@@ -42,7 +46,7 @@ struct ReportFiles {
 /// the anchor's single stroke). `provenance_md` is appended to the report.
 /// Anchor boundaries refined by bisection (`selfright run --refine`), per (phase, attempt), one
 /// point per leg amplitude of the grid.
-using RefinedBoundaries = std::map<std::pair<double, std::string>, std::vector<BoundaryPoint>>;
+using RefinedBoundaries = std::map<std::pair<MapKey, std::string>, std::vector<BoundaryPoint>>;
 
 ReportFiles MakeReport(const std::vector<ResultRow>& rows, const std::string& title, const std::string& provenance_md,
                        const RefinedBoundaries& refined = {});

@@ -78,20 +78,20 @@ std::string Quote(const std::string& s) {
 
 std::string ResultsCsvHeader() {
   std::string h =
-      "cell_index,engine,attempt,wing_amplitude_deg,leg_amplitude_deg,phase,outcome,reason,side,t_success_s,"
+      "cell_index,engine,attempt,wing_amplitude_deg,leg_amplitude_deg,phase,setting,outcome,reason,side,t_success_s,"
       "success_stroke,predicted_outcome,W_wing_J,W_leg_J,W_start_J,W_rotation_J,W_stop_J,W_leg_before_J,"
       "E_collision_J,E_cum_J,E_barrier_J,margin_J,budget_complete,ledger_residual_J,events,steps,t_end_s";
   for (const char* c : kCountColumns) h += std::string(",") + c;
   return h + "\n";
 }
 
-std::string ResultsCsvRow(std::size_t cell, const std::string& attempt, const model::TrialPoint& p,
-                          const model::TrialResult& r) {
+std::string ResultsCsvRow(std::size_t cell, const std::string& attempt, const std::string& setting,
+                          const model::TrialPoint& p, const model::TrialResult& r) {
   const model::EnergyBudget& b = r.budget;
   std::ostringstream os;
   os << cell << "," << r.engine << "," << attempt << "," << FormatDouble(std::round(model::RadToDeg(p.wing_amplitude) * 1e9) / 1e9)
      << "," << FormatDouble(std::round(model::RadToDeg(p.leg_amplitude) * 1e9) / 1e9) << "," << FormatDouble(p.phase)
-     << "," << model::OutcomeName(r.outcome) << "," << Quote(r.reason) << "," << r.side << ","
+     << "," << Quote(setting) << "," << model::OutcomeName(r.outcome) << "," << Quote(r.reason) << "," << r.side << ","
      << FormatDouble(r.t_success) << "," << r.success_stroke << "," << (r.predicted_success ? "success" : "failure");
   for (double v : {b.W_wing, b.W_leg, b.W_start, b.W_rotation, b.W_stop, b.W_leg_before, b.E_collision, b.E_cum,
                    b.E_barrier, b.margin}) {

@@ -24,9 +24,10 @@ nlohmann::json MakeManifest(const nlohmann::json& build_info, const model::Exper
 
 /// The results.csv header (units in every numeric column name).
 std::string ResultsCsvHeader();
-/// One results.csv row for a cell; `attempt` is "whole" or "single_stroke".
-std::string ResultsCsvRow(std::size_t cell, const std::string& attempt, const model::TrialPoint& point,
-                          const model::TrialResult& r);
+/// One results.csv row for a cell; `attempt` is "whole" or "single_stroke", `setting` the cell's
+/// [grid.sweep] values ("key=value;...", "" when nothing else is swept).
+std::string ResultsCsvRow(std::size_t cell, const std::string& attempt, const std::string& setting,
+                          const model::TrialPoint& point, const model::TrialResult& r);
 
 /// A trial as the JSON object of `selfright trial --json`.
 nlohmann::json TrialJson(const model::TrialPoint& point, const model::TrialResult& r);

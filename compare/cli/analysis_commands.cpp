@@ -73,17 +73,20 @@ int CmdCompare(const CompareOptions& opt) {
   std::printf("A = %s %s (%s), B = %s %s (%s)\n%-8s %6s %10s %7s %6s %6s %12s\n", opt.engine_a.c_str(), opt.attempt.c_str(),
               opt.dir_a.c_str(), opt.engine_b.c_str(), att_b.c_str(), opt.dir_b.c_str(), "phase", "cells", "agreement", "kappa",
               "A_only", "B_only", "offset_deg");
-  for (const auto& [phase, a] : am) {
-    auto it = bm.find(phase);
+  for (const auto& [where, a] : am) {
+    const double phase = where.second;
+    auto it = bm.find(where);
     if (it == bm.end() || it->second.wing_deg != a.wing_deg || it->second.leg_deg != a.leg_deg) {
       throw model::InputError({model::InputProblem{"<command line>", 0, 0, "DIR_B", opt.dir_b,
                                                    "its grid differs from DIR_A's at phase " + model::FormatDouble(phase)}});
     }
     const auto ab = opt.attempt == "prediction" ? compare::MarginBoundary(a) : compare::OutcomeBoundary(a);
     const compare::Agreement g = compare::Compare(a, it->second, ab, compare::OutcomeBoundary(it->second));
-    std::printf("%-8g %6zu %10s %7s %6zu %6zu %12s\n", phase, g.cells, Fmt(g.agreement, 3).c_str(), Fmt(g.kappa, 3).c_str(),
-                g.a_only, g.b_only, Fmt(g.mean_abs_offset_deg, 2).c_str());
-    maps.push_back(AgreementJson(phase, g));
+    std::printf("%-8g %6zu %10s %7s %6zu %6zu %12s %s\n", phase, g.cells, Fmt(g.agreement, 3).c_str(), Fmt(g.kappa, 3).c_str(),
+                g.a_only, g.b_only, Fmt(g.mean_abs_offset_deg, 2).c_str(), where.first.c_str());
+    nlohmann::json j = AgreementJson(phase, g);
+    j["setting"] = where.first;
+    maps.push_back(j);
   }
   if (!opt.out.empty()) {
     fs::create_directories(opt.out);
@@ -128,6 +131,7 @@ int CmdConvergence(const model::ExperimentSpec& spec, const ConvergenceOptions& 
       r.wing_deg = std::round(model::RadToDeg(p.wing_amplitude) * 1e9) / 1e9;
       r.leg_deg = std::round(model::RadToDeg(p.leg_amplitude) * 1e9) / 1e9;
       r.phase = p.phase;
+      r.setting = model::CellSetting(e, c);
       r.outcome = model::OutcomeName(results[c].outcome);
       rows.push_back(r);
     }
@@ -139,12 +143,15 @@ int CmdConvergence(const model::ExperimentSpec& spec, const ConvergenceOptions& 
   for (const Variant& v : variants) {
     const auto maps = v.name == "baseline" ? baseline : maps_of(v.settings);
     nlohmann::json per = nlohmann::json::array();
-    for (const auto& [phase, m] : maps) {
-      const auto& b = baseline.at(phase);
+    for (const auto& [where, m] : maps) {
+      const double phase = where.second;
+      const auto& b = baseline.at(where);
       const compare::Agreement g = compare::Compare(b, m, compare::OutcomeBoundary(b), compare::OutcomeBoundary(m));
-      std::printf("%-14s %-8g %6zu %10s %7s %12s\n", v.name.c_str(), phase, g.cells, Fmt(g.agreement, 3).c_str(),
-                  Fmt(g.kappa, 3).c_str(), Fmt(g.mean_abs_offset_deg, 2).c_str());
-      per.push_back(AgreementJson(phase, g));
+      std::printf("%-14s %-8g %6zu %10s %7s %12s %s\n", v.name.c_str(), phase, g.cells, Fmt(g.agreement, 3).c_str(),
+                  Fmt(g.kappa, 3).c_str(), Fmt(g.mean_abs_offset_deg, 2).c_str(), where.first.c_str());
+      nlohmann::json j = AgreementJson(phase, g);
+      j["setting"] = where.first;
+      per.push_back(j);
     }
     jv.push_back({{"variant", v.name},
                   {"time_step_s", v.settings.time_step},

@@ -55,7 +55,7 @@ std::string JsonString(const nlohmann::json& j, const char* key) {
 }
 
 model::TrialResult RunCell(const model::ExperimentSpec& spec, const Sweep& s, std::size_t cell) {
-  model::ExperimentSpec e = spec;
+  model::ExperimentSpec e = model::SpecForCell(spec, cell);
   e.control.single_stroke = s.attempt == "single_stroke";
   const model::TrialPoint p = model::CellPoint(spec.grid, cell);
   switch (s.engine) {
@@ -74,7 +74,16 @@ compare::RefinedBoundaries RefineAnchorBoundaries(const model::ExperimentSpec& s
                                                   int steps, int threads) {
   compare::RefinedBoundaries out;
   for (const std::string& attempt : spec.attempts) {
-    for (const auto& [phase, m] : compare::MapsOf(rows, "bullet", attempt)) {
+    for (const auto& [where, m] : compare::MapsOf(rows, "bullet", attempt)) {
+      const double phase = where.second;
+      // The experiment at this map's setting: the first cell of the grid that has it.
+      model::ExperimentSpec at = spec;
+      for (const auto& r : rows) {
+        if (r.setting == where.first) {
+          at = model::SpecForCell(spec, r.cell);
+          break;
+        }
+      }
       std::vector<compare::BoundaryPoint> pts = compare::OutcomeBoundary(m);
       std::vector<std::thread> pool;
       std::atomic<std::size_t> next{0};
@@ -87,7 +96,7 @@ compare::RefinedBoundaries RefineAnchorBoundaries(const model::ExperimentSpec& s
           double lo = pts[l].wing_deg - half_step, hi = pts[l].wing_deg + half_step;  // fails at lo, succeeds at hi
           for (int s = 0; s < steps; ++s) {
             const double mid = 0.5 * (lo + hi);
-            model::ExperimentSpec e = spec;
+            model::ExperimentSpec e = at;
             e.control.single_stroke = attempt == "single_stroke";
             const model::TrialPoint p{model::DegToRad(mid), model::DegToRad(m.leg_deg[l]), phase};
             const model::TrialResult r = anchor::RunAnchorTrial(anchor::MakeAnchorTrialSpec(e, p));
@@ -99,7 +108,7 @@ compare::RefinedBoundaries RefineAnchorBoundaries(const model::ExperimentSpec& s
       for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
       worker();
       for (auto& t : pool) t.join();
-      out[{phase, attempt}] = pts;
+      out[{where, attempt}] = pts;
     }
   }
   return out;
@@ -188,7 +197,8 @@ int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
       const Job job = jobs[j];
       const Sweep& s = sweeps[job.sweep];
       const model::TrialResult r = RunCell(spec, s, job.cell);
-      const std::string row = compare::ResultsCsvRow(job.cell, s.attempt, model::CellPoint(spec.grid, job.cell), r);
+      const std::string row = compare::ResultsCsvRow(job.cell, s.attempt, model::CellSetting(spec, job.cell),
+                                                     model::CellPoint(spec.grid, job.cell), r);
       std::lock_guard<std::mutex> lock(mu);
       // One write and a flush per finished cell: an interruption loses at most the cells running.
       append << row;

@@ -38,12 +38,13 @@ std::vector<model::TrialResult> RunSweep(const model::ExperimentSpec& spec, mode
   auto worker = [&] {
     for (std::size_t c = next++; c < n; c = next++) {
       const model::TrialPoint p = model::CellPoint(spec.grid, c);
+      const model::ExperimentSpec e = model::SpecForCell(spec, c);
       switch (engine) {
         case model::Engine::kTemplate:
-          results[c] = tmpl::RunTemplateTrial(tmpl::MakeTrialSpec(spec, p));
+          results[c] = tmpl::RunTemplateTrial(tmpl::MakeTrialSpec(e, p));
           break;
         case model::Engine::kBullet:
-          results[c] = anchor::RunAnchorTrial(anchor::MakeAnchorTrialSpec(spec, p));
+          results[c] = anchor::RunAnchorTrial(anchor::MakeAnchorTrialSpec(e, p));
           break;
       }
       const std::size_t d = ++done;

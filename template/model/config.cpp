@@ -14,6 +14,7 @@
 #include <toml++/toml.h>
 
 #include "errors.h"
+#include "grid.h"
 #include "selfright/paper_config.h"
 
 namespace selfright::model {
@@ -218,6 +219,10 @@ std::size_t EditDistance(const std::string& a, const std::string& b) {
 }
 
 std::string Nearest(const std::string& key, const std::vector<std::string>& known) {
+  // A known key that the typed one begins (a truncated name) is the best hint.
+  for (const auto& k : known) {
+    if (key.size() >= 3 && k.rfind(key, 0) == 0) return k;
+  }
   std::string best;
   std::size_t best_d = std::numeric_limits<std::size_t>::max();
   for (const auto& k : known) {
@@ -229,7 +234,11 @@ std::string Nearest(const std::string& key, const std::vector<std::string>& know
 
 std::string NodeText(const toml::node& n) {
   std::ostringstream os;
-  if (n.is_floating_point()) {
+  if (const toml::array* arr = n.as_array()) {
+    os << "[";
+    for (std::size_t i = 0; i < arr->size(); ++i) os << (i ? ", " : "") << NodeText(*arr->get(i));
+    os << "]";
+  } else if (n.is_floating_point()) {
     os << FormatDouble(*n.value<double>());
   } else if (n.is_string()) {
     os << '"' << *n.value<std::string>() << '"';
@@ -267,6 +276,7 @@ class Problems {
     list_.push_back(std::move(p));
   }
   bool empty() const { return list_.empty(); }
+  std::size_t size() const { return list_.size(); }
   /// True when a problem was already reported for this table (cross-field rules skip it).
   bool HasProblemIn(const std::string& table) const {
     for (const auto& p : list_) {
@@ -497,6 +507,66 @@ void ReadKey(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Proble
   }
 }
 
+const KeySpec* FindKey(const std::string& path) {
+  for (const KeySpec& k : Schema()) {
+    if (k.Path() == path) return &k;
+  }
+  return nullptr;
+}
+
+/// [grid.sweep]: "table.key" = [values...] for any numeric key outside [trial] and [grid].
+void ReadSweep(const toml::node& n, ExperimentSpec& spec, Problems& probs) {
+  const toml::table* t = n.as_table();
+  if (!t) {
+    probs.Add(n.source(), "grid.sweep", NodeText(n), "expected a table of \"table.key\" = [values] entries");
+    return;
+  }
+  std::vector<std::string> numeric;
+  for (const KeySpec& k : Schema()) {
+    if (k.kind == Kind::kDouble && k.table != "trial" && k.table != "grid") numeric.push_back(k.Path());
+  }
+  std::vector<std::pair<toml::source_index, GridSpec::Swept>> listed;
+  for (auto&& [key, val] : *t) {
+    const std::string name(key.str());
+    const std::string path = "grid.sweep." + name;
+    const KeySpec* ks = FindKey(name);
+    if (ks && (ks->table == "trial" || ks->table == "grid")) {
+      probs.Add(key.source(), path, NodeText(val), "wing amplitude, leg amplitude and phase are the grid's own axes: list "
+                                                   "their values in [grid] (allowed here: numeric keys of other tables)");
+      continue;
+    }
+    if (!ks || ks->kind != Kind::kDouble) {
+      probs.Add(key.source(), path, NodeText(val),
+                "not a sweepable key: a numeric key outside [trial] and [grid] (did you mean " + Nearest(name, numeric) + "?)");
+      continue;
+    }
+    const toml::array* arr = val.as_array();
+    if (!arr || arr->empty()) {
+      probs.Add(val.source(), path, NodeText(val), "expected a non-empty list of numbers");
+      continue;
+    }
+    GridSpec::Swept s{name, {}};
+    bool ok = true;
+    for (const toml::node& e : *arr) {
+      double v = 0;
+      if (!ReadNumber(e, &v) || !ks->range.Contains(v)) {
+        probs.Add(e.source(), path, NodeText(e), "not a number in the key's range (allowed: " + ks->range.Text() + ")");
+        ok = false;
+        continue;
+      }
+      if (!s.values.empty() && !(v > s.values.back())) {
+        probs.Add(e.source(), path, NodeText(e), "values must be strictly increasing");
+        ok = false;
+      }
+      s.values.push_back(v);
+    }
+    if (ok) listed.emplace_back(key.source().begin.line, std::move(s));
+  }
+  // TOML tables are unordered (toml++ sorts keys): keep the order in which the file lists them.
+  std::stable_sort(listed.begin(), listed.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (auto& [line, s] : listed) spec.grid.sweep.push_back(std::move(s));
+}
+
 void CrossFieldChecks(const toml::table& root, const ExperimentSpec& spec, Problems& probs) {
   auto where = [&](const char* table, const char* key) {
     if (auto t = root.get_as<toml::table>(table)) {
@@ -505,7 +575,20 @@ void CrossFieldChecks(const toml::table& root, const ExperimentSpec& spec, Probl
     }
     return toml::source_region{};
   };
-  if (probs.HasProblemIn("actuation")) return;
+  if (probs.HasProblemIn("actuation") || probs.HasProblemIn("grid")) return;
+  // Cross-field rules must hold for every swept setting: check each combination.
+  std::size_t combos = 1;
+  for (const auto& s : spec.grid.sweep) combos *= s.values.size();
+  for (std::size_t i = 0; i < combos && i < 4096; ++i) {
+    ExperimentSpec one = SpecForCell(spec, i * BaseCellCount(spec.grid));
+    one.grid.sweep.clear();
+    if (combos > 1) {
+      const std::size_t before = probs.size();
+      CrossFieldChecks(root, one, probs);
+      if (probs.size() > before) return;
+    }
+  }
+  if (combos > 1) return;
   const ActuationParams& a = spec.actuation;
   // Leg: a half period is one stroke and one hold (Fig. 2B), so the period must be 2 (s + h).
   const double leg_cycle = 2.0 * (a.leg_stroke_duration + a.leg_hold);
@@ -538,6 +621,7 @@ ExperimentSpec Load(const toml::table& root, Problems& probs) {
   for (auto&& [tkey, tnode] : root) {
     const std::string tname(tkey.str());
     const toml::table* t = tnode.as_table();
+    if (tname == "grid" && t && t->contains("sweep")) ReadSweep(*t->get("sweep"), spec, probs);
     if (!tables.count(tname) || !t) {
       std::vector<std::string> tl(tables.begin(), tables.end());
       probs.Add(tkey.source(), tname, t ? "" : NodeText(tnode),
@@ -546,6 +630,7 @@ ExperimentSpec Load(const toml::table& root, Problems& probs) {
     }
     for (auto&& [key, val] : *t) {
       const std::string path = tname + "." + std::string(key.str());
+      if (path == "grid.sweep") continue;  // read above
       auto it = std::find_if(schema.begin(), schema.end(), [&](const KeySpec& k) { return k.Path() == path; });
       if (it == schema.end()) {
         probs.Add(key.source(), path, NodeText(val), "unknown key (did you mean " + Nearest(path, known) + "?)");
@@ -615,6 +700,26 @@ ExperimentSpec LoadConfigFile(const std::string& path, const ConfigOverrides& ov
   std::stringstream ss;
   ss << in.rdbuf();
   return LoadConfigText(ss.str(), path, overrides);
+}
+
+ExperimentSpec SpecForCell(const ExperimentSpec& spec, std::size_t cell) {
+  ExperimentSpec e = spec;
+  if (spec.grid.sweep.empty()) return e;
+  const std::vector<double> v = CellSweepValues(spec.grid, cell);
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const KeySpec* k = FindKey(spec.grid.sweep[i].key);
+    SELFRIGHT_DEMAND(k != nullptr && k->kind == Kind::kDouble);
+    k->num(e) = v[i] * k->scale;
+  }
+  return e;
+}
+
+std::string CellSetting(const ExperimentSpec& spec, std::size_t cell) {
+  if (spec.grid.sweep.empty()) return "";
+  const std::vector<double> v = CellSweepValues(spec.grid, cell);
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ";" : "") + spec.grid.sweep[i].key + "=" + FormatDouble(v[i]);
+  return s;
 }
 
 std::string TomlppVersion() {
@@ -692,6 +797,14 @@ std::string FormatEffectiveConfig(const ExperimentSpec& spec_in) {
       }
     }
     os << "\n";
+  }
+  if (!spec.grid.sweep.empty()) {
+    os << "\n[grid.sweep]\n";
+    for (const auto& s : spec.grid.sweep) {
+      os << "\"" << s.key << "\" = [";
+      for (std::size_t i = 0; i < s.values.size(); ++i) os << (i ? ", " : "") << FormatDouble(s.values[i]);
+      os << "]\n";
+    }
   }
   return os.str();
 }

@@ -35,6 +35,11 @@ const char* PaperConfigText();
 /// this boundary only). Loading this text gives back the same spec.
 std::string FormatEffectiveConfig(const ExperimentSpec& spec);
 
+/// The experiment as it applies to one cell: [grid.sweep] values set on their keys.
+ExperimentSpec SpecForCell(const ExperimentSpec& spec, std::size_t cell);
+/// "key=value;key=value" of the cell's [grid.sweep] values ("" when nothing else is swept).
+std::string CellSetting(const ExperimentSpec& spec, std::size_t cell);
+
 /// FNV-1a 64-bit hash of the effective config text, as 16 hex digits.
 std::string ConfigHash(const ExperimentSpec& spec);
 

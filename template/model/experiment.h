@@ -47,6 +47,13 @@ struct GridSpec {
   std::vector<double> leg_amplitude{DegToRad(20.0), DegToRad(30.0), DegToRad(40.0), DegToRad(50.0),
                                     DegToRad(60.0)};  ///< rad
   std::vector<double> phase{0.25, 0.5};  ///< dimensionless
+  /// Further swept parameters ([grid.sweep]): any numeric config key outside [trial] and
+  /// [grid], with values in the key's file units. They vary slowest in the cell index.
+  struct Swept {
+    std::string key;             ///< dotted config key, e.g. "robot.friction_coefficient"
+    std::vector<double> values;  ///< as written in the file (degrees for _deg keys)
+  };
+  std::vector<Swept> sweep;
 };
 
 enum class Integrator { kAccurate, kPaperEuler };

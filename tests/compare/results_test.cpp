@@ -41,7 +41,7 @@ TEST(ResultsFolder, AtomicWriteLeavesNoTemporary) {
 TEST(ResultsFolder, NumericColumnsCarryUnits) {
   std::stringstream ss(ResultsCsvHeader());
   std::string col;
-  const std::set<std::string> unitless{"cell_index", "engine", "attempt", "phase", "outcome", "reason", "side", "success_stroke",
+  const std::set<std::string> unitless{"cell_index", "engine", "attempt", "phase", "setting", "outcome", "reason", "side", "success_stroke",
                                        "predicted_outcome", "budget_complete", "events", "steps"};
   while (std::getline(ss, col, ',')) {
     if (!col.empty() && col.back() == '\n') col.pop_back();
@@ -62,7 +62,7 @@ TEST(Sweep, ResultsAreIdenticalWhateverTheThreadCount) {
   auto table = [&](int threads) {
     const auto r = cli::RunTemplateSweep(e, {threads, false});
     std::string csv = ResultsCsvHeader();
-    for (std::size_t c = 0; c < r.size(); ++c) csv += ResultsCsvRow(c, "whole", model::CellPoint(e.grid, c), r[c]);
+    for (std::size_t c = 0; c < r.size(); ++c) csv += ResultsCsvRow(c, "whole", "", model::CellPoint(e.grid, c), r[c]);
     return csv;
   };
   const std::string one = table(1);

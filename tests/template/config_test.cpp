@@ -153,3 +153,40 @@ TEST(ConfigLoader, StructDefaultsAreThePaperConfig) {
 
 }  // namespace
 }  // namespace selfright::model
+
+namespace selfright::model {
+namespace {
+
+TEST(GridSweep, AnyNumericKeyCanBeSweptAndVariesSlowest) {
+  const std::string text =
+      "[grid]\nwing_amplitude_deg = [70.0, 76.0]\nleg_amplitude_deg = [40.0]\nphase = [0.5]\n"
+      "[grid.sweep]\n\"robot.friction_coefficient\" = [0.6, 1.0]\n\"actuation.wing_opening_speed_deg_per_s\" = [250.0, 300.0, 350.0]\n";
+  const ExperimentSpec s = LoadConfigText(text, "t.toml");
+  ASSERT_EQ(s.grid.sweep.size(), 2u);
+  EXPECT_EQ(CellCount(s.grid), 2u * 2u * 3u);
+  // Cell 7 = sweep combination 3 (friction index 1, speed index 0), wing index 1.
+  EXPECT_DOUBLE_EQ(CellPoint(s.grid, 7).wing_amplitude, DegToRad(76.0));
+  const ExperimentSpec c7 = SpecForCell(s, 7);
+  EXPECT_DOUBLE_EQ(c7.robot.friction, 1.0);
+  EXPECT_NEAR(c7.actuation.wing_opening_speed, DegToRad(250.0), 1e-15);  // degrees converted once
+  EXPECT_EQ(CellSetting(s, 7), "robot.friction_coefficient=1;actuation.wing_opening_speed_deg_per_s=250");
+  EXPECT_EQ(CellSetting(LoadPaperConfig(), 3), "");
+  // The effective config keeps the sweep and reads back to the same experiment.
+  EXPECT_EQ(ConfigHash(LoadConfigText(FormatEffectiveConfig(s), "e.toml")), ConfigHash(s));
+}
+
+TEST(GridSweep, CrossFieldRulesHoldForEverySweptSetting) {
+  // Wing hold 1.5 s fits at 300 deg/s (0.27 + 1.5 + 0.32 s <= 2 s at 80 deg) only barely;
+  // at 150 deg/s opening it does not.
+  const auto text = "[actuation]\nwing_hold_s = 1.3\n[grid.sweep]\n\"actuation.wing_opening_speed_deg_per_s\" = [150.0, 300.0]\n";
+  try {
+    LoadConfigText(text, "t.toml");
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    ASSERT_EQ(e.problems().size(), 1u);
+    EXPECT_EQ(e.problems()[0].key, "actuation.wing_period_s");
+  }
+}
+
+}  // namespace
+}  // namespace selfright::model
