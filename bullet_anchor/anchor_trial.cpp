@@ -162,6 +162,7 @@ class Scene {
     }
   }
 
+  void BareStep(double dt) { world_.stepSimulation(dt, 0, dt); }
   void Step(double dt) {
     world_.stepSimulation(dt, 0, dt);
     for (int i = 0; i < kParts; ++i) {
@@ -494,6 +495,15 @@ model::TrialResult RunAnchorTrial(const AnchorTrialSpec& spec, std::vector<model
     res.success_stroke = n;
   }
   return res;
+}
+
+double BareStepLoop(const AnchorTrialSpec& spec, long steps) {
+  Scene scene(spec, 0.0, 0.0, 0.0, btVector3(0, 0, -spec.robot.gravity));
+  const double dt = spec.bullet.time_step;
+  const std::array<double, kParts> hold{0.0, 0.0, 0.0, 0.0};
+  scene.DriveMotors(hold, hold, dt);
+  for (long k = 0; k < steps; ++k) scene.BareStep(dt);
+  return scene.part(kBody).getCenterOfMassPosition().z();
 }
 
 SceneProbe ProbeRest(const AnchorTrialSpec& spec, double wing_angle, double duration) {

@@ -1,0 +1,254 @@
+// selfright benchmarks (Google Benchmark), and `selfright_bench --table`, which measures every
+// ratio of BENCHMARKS.md in one run on one machine and prints the table.
+#include <benchmark/benchmark.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "bullet_anchor/anchor_trial.h"
+#include "dynamics/simulator.h"
+#include "model/config.h"
+#include "model/grid.h"
+#include "run_job.h"
+#include "sweep.h"
+
+using namespace selfright;
+
+namespace {
+
+double Now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+model::ExperimentSpec Paper() { return model::LoadPaperConfig(); }
+
+std::vector<tmpl::TrialSpec> TemplateCells(model::Integrator integrator, double rtol = 0, double atol = 0) {
+  const model::ExperimentSpec e = Paper();
+  std::vector<tmpl::TrialSpec> cells;
+  for (std::size_t c = 0; c < model::CellCount(e.grid); ++c) {
+    tmpl::TrialSpec s = tmpl::MakeTrialSpec(e, model::CellPoint(e.grid, c));
+    s.settings.integrator = integrator;
+    if (rtol > 0) {
+      s.settings.relative_tolerance = rtol;
+      s.settings.absolute_tolerance = atol;
+    }
+    cells.push_back(s);
+  }
+  return cells;
+}
+
+anchor::AnchorTrialSpec AnchorCell(double wing, double leg, double phase) {
+  return anchor::MakeAnchorTrialSpec(Paper(), model::TrialPoint{model::DegToRad(wing), model::DegToRad(leg), phase});
+}
+
+// ------------------------------------------------------------------ Google Benchmark cases
+
+void BM_TemplateTrial(benchmark::State& state) {
+  const auto cells = TemplateCells(state.range(0) == 0 ? model::Integrator::kAccurate : model::Integrator::kPaperEuler);
+  for (auto _ : state) {
+    for (const auto& c : cells) benchmark::DoNotOptimize(tmpl::RunTemplateTrial(c).budget.E_cum);
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * static_cast<int64_t>(cells.size())));
+  state.SetLabel(state.range(0) == 0 ? "accurate, 80 paper cells" : "paper_euler, 80 paper cells");
+}
+BENCHMARK(BM_TemplateTrial)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+void BM_AnchorTrial(benchmark::State& state) {
+  const auto s = AnchorCell(66, 20, 0.5);  // a failing cell: the trial runs to the end
+  for (auto _ : state) benchmark::DoNotOptimize(anchor::RunAnchorTrial(s).steps);
+  state.SetLabel("full anchor trial (66, 20, 0.5)");
+}
+BENCHMARK(BM_AnchorTrial)->Unit(benchmark::kMillisecond);
+
+void BM_AnchorBareLoop(benchmark::State& state) {
+  const auto s = AnchorCell(66, 20, 0.5);
+  const long steps = anchor::RunAnchorTrial(s).steps;
+  for (auto _ : state) benchmark::DoNotOptimize(anchor::BareStepLoop(s, steps));
+  state.SetLabel("bare stepSimulation loop, same scene and steps");
+}
+BENCHMARK(BM_AnchorBareLoop)->Unit(benchmark::kMillisecond);
+
+// ------------------------------------------------------------------ the table
+
+long PeakRssKiB() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss;
+}
+
+/// Runs `selfright_bench --memory-probe N H` in a child and returns its peak RSS (KiB).
+long ProbeMemory(const char* self, long cells, double wing_hold) {
+  const std::string cmd = std::string(self) + " --memory-probe " + std::to_string(cells) + " " + std::to_string(wing_hold);
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return -1;
+  long kib = -1;
+  char line[512];
+  while (std::fgets(line, sizeof line, p)) {
+    long v = 0;
+    if (std::sscanf(line, "peak_rss_kib %ld", &v) == 1) kib = v;
+  }
+  pclose(p);
+  return kib;
+}
+
+/// Child side: a template-only `selfright run` of about `cells` cells into a temporary folder.
+int MemoryProbe(long cells, double wing_hold) {
+  model::ExperimentSpec e = Paper();
+  e.engines = {model::Engine::kTemplate};
+  e.attempts = {"whole"};
+  e.actuation.wing_hold = wing_hold;
+  e.actuation.wing_period = 2.0 + wing_hold;
+  const long side = std::max(1L, std::lround(std::sqrt(static_cast<double>(cells) / 10.0)));
+  e.grid.wing_amplitude.clear();
+  e.grid.leg_amplitude.clear();
+  e.grid.phase.clear();
+  for (long i = 0; i < side; ++i) {
+    e.grid.wing_amplitude.push_back(model::DegToRad(60.0 + 25.0 * static_cast<double>(i) / static_cast<double>(side)));
+    e.grid.leg_amplitude.push_back(model::DegToRad(10.0 + 50.0 * static_cast<double>(i) / static_cast<double>(side)));
+  }
+  for (int i = 0; i < 10; ++i) e.grid.phase.push_back(0.1 * i);
+  const auto dir = std::filesystem::temp_directory_path() / ("selfright_mem_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  cli::RunJob(e, cli::RunOptions{dir.string(), 2, true, false, 0, "memory probe"});
+  std::filesystem::remove_all(dir);
+  std::printf("peak_rss_kib %ld\n", PeakRssKiB());
+  return 0;
+}
+
+double TimeTemplate(const std::vector<tmpl::TrialSpec>& cells, int repeat, std::vector<model::TrialResult>* out) {
+  const double t0 = Now();
+  for (int r = 0; r < repeat; ++r) {
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      model::TrialResult res = tmpl::RunTemplateTrial(cells[i]);
+      if (out && r == 0) out->push_back(std::move(res));
+    }
+  }
+  return (Now() - t0) / repeat;
+}
+
+int Table(const char* self) {
+  std::printf("# selfright benchmark table\n\n");
+  char host[256] = "?";
+  gethostname(host, sizeof host);
+  std::printf("Machine: %u hardware threads (`nproc`), host %s. Command: `build/release/bench/selfright_bench --table`.\n\n",
+              std::thread::hardware_concurrency(), host);
+  std::printf("| measure | value | goal | met |\n| --- | --- | --- | --- |\n");
+
+  // Template: accurate vs paper_euler against a converged reference (accurate, rtol 1e-13).
+  std::vector<model::TrialResult> ref, acc, eul;
+  TimeTemplate(TemplateCells(model::Integrator::kAccurate, 1e-13, 1e-15), 1, &ref);
+  const double t_acc = TimeTemplate(TemplateCells(model::Integrator::kAccurate), 5, &acc);
+  const double t_eul = TimeTemplate(TemplateCells(model::Integrator::kPaperEuler), 2, &eul);
+  double e_acc = 0, e_eul = 0;
+  int same_acc = 0, same_eul = 0;
+  for (std::size_t i = 0; i < ref.size(); ++i) {
+    e_acc += std::abs(acc[i].budget.E_cum - ref[i].budget.E_cum) / static_cast<double>(ref.size());
+    e_eul += std::abs(eul[i].budget.E_cum - ref[i].budget.E_cum) / static_cast<double>(ref.size());
+    same_acc += acc[i].outcome == ref[i].outcome;
+    same_eul += eul[i].outcome == ref[i].outcome;
+  }
+  const double time_ratio = t_acc / t_eul, err_ratio = e_eul / std::max(e_acc, 1e-300);
+  std::printf("| template: accurate / paper_euler time, 80 paper cells | %.3f (%.1f ms vs %.1f ms per sweep) | <= 0.1 | %s |\n",
+              time_ratio, t_acc * 1e3, t_eul * 1e3, time_ratio <= 0.1 ? "yes" : "no");
+  std::printf("| template: mean |E_cum - reference|, paper_euler / accurate | %.3g (%.3g J vs %.3g J) | >= 1000 | %s |\n",
+              err_ratio, e_eul, e_acc, err_ratio >= 1000 ? "yes" : "no");
+  std::printf("| template: outcome equal to the reference's (accurate; paper_euler) | %d / %zu; %d / %zu | - | - |\n", same_acc,
+              ref.size(), same_eul, ref.size());
+
+  // Anchor: harness overhead per step against a bare stepSimulation loop on the same scene.
+  const auto as = AnchorCell(66, 20, 0.5);
+  double t_trial = 1e30, t_bare = 1e30;
+  long steps = 0;
+  for (int r = 0; r < 3; ++r) {
+    double t0 = Now();
+    steps = anchor::RunAnchorTrial(as).steps;
+    t_trial = std::min(t_trial, Now() - t0);
+    t0 = Now();
+    benchmark::DoNotOptimize(anchor::BareStepLoop(as, steps));
+    t_bare = std::min(t_bare, Now() - t0);
+  }
+  const double overhead = 100.0 * (t_trial / t_bare - 1.0);
+  std::printf("| anchor: harness overhead over a bare stepSimulation loop (%ld steps) | %.1f%% (%.0f ms vs %.0f ms) | <= 5%% | %s |\n",
+              steps, overhead, t_trial * 1e3, t_bare * 1e3, overhead <= 5 ? "yes" : "no");
+
+  // Sweeps: cells per second at 1 and 2 threads.
+  model::ExperimentSpec e = Paper();
+  double tpl[2], anc[2];
+  model::ExperimentSpec ea = e;
+  ea.grid.wing_amplitude = {model::DegToRad(70), model::DegToRad(74), model::DegToRad(78), model::DegToRad(80)};
+  ea.grid.leg_amplitude = {model::DegToRad(30), model::DegToRad(50)};
+  for (int th = 1; th <= 2; ++th) {
+    double t0 = Now();
+    for (int r = 0; r < 5; ++r) cli::RunSweep(e, model::Engine::kTemplate, {th, false});
+    tpl[th - 1] = 5.0 * static_cast<double>(model::CellCount(e.grid)) / (Now() - t0);
+    t0 = Now();
+    cli::RunSweep(ea, model::Engine::kBullet, {th, false});
+    anc[th - 1] = static_cast<double>(model::CellCount(ea.grid)) / (Now() - t0);
+  }
+  std::printf("| template sweep: cells/s at 1 and 2 threads | %.0f, %.0f (x%.2f) | >= x1.8 | %s |\n", tpl[0], tpl[1],
+              tpl[1] / tpl[0], tpl[1] / tpl[0] >= 1.8 ? "yes" : "no");
+  std::printf("| anchor sweep: cells/s at 1 and 2 threads | %.2f, %.2f (x%.2f) | >= x1.8 | %s |\n", anc[0], anc[1],
+              anc[1] / anc[0], anc[1] / anc[0] >= 1.8 ? "yes" : "no");
+
+  // Cost growth: time per trial as the simulated time grows (longer wing hold).
+  for (double hold : {0.5, 1.0, 2.0, 4.0}) {
+    std::vector<tmpl::TrialSpec> cells = TemplateCells(model::Integrator::kAccurate);
+    double sim = 0;
+    for (auto& c : cells) {
+      c.actuation.wing_hold = hold;
+      c.actuation.wing_period = 2.0 + hold;
+    }
+    std::vector<model::TrialResult> rs;
+    const double t = TimeTemplate(cells, 3, &rs);
+    for (const auto& r : rs) sim += r.t_end / static_cast<double>(rs.size());
+    anchor::AnchorTrialSpec a = as;
+    a.actuation.wing_hold = hold;
+    a.actuation.wing_period = 2.0 + hold;
+    const double t0 = Now();
+    const auto ar = anchor::RunAnchorTrial(a);
+    const double ta = Now() - t0;
+    std::printf("| cost growth, wing hold %.1f s: template %.2f ms per trial (mean simulated %.2f s); anchor %.0f ms for %.2f s | - | - | - |\n",
+                hold, 1e3 * t / static_cast<double>(cells.size()), sim, 1e3 * ta, ar.t_end);
+  }
+  // Cost growth with the grid: a template sweep of 80, 320 and 1280 cells.
+  for (int k : {1, 2, 4}) {
+    model::ExperimentSpec g = e;
+    std::vector<double> w, l;
+    for (int i = 0; i < 8 * k; ++i) w.push_back(model::DegToRad(66 + 14.0 * i / (8 * k - 1)));
+    for (int i = 0; i < 5 * k; ++i) l.push_back(model::DegToRad(20 + 40.0 * i / (5 * k - 1)));
+    g.grid.wing_amplitude = w;
+    g.grid.leg_amplitude = l;
+    const double t0 = Now();
+    cli::RunSweep(g, model::Engine::kTemplate, {2, false});
+    const double t = Now() - t0;
+    std::printf("| cost growth, template sweep of %zu cells (2 threads) | %.3f s, %.2f ms per cell | linear | - |\n",
+                model::CellCount(g.grid), t, 1e3 * t / static_cast<double>(model::CellCount(g.grid)));
+  }
+  // Memory: peak resident memory of template `selfright run`s, in child processes.
+  const long m10 = ProbeMemory(self, 10000, 1.0), m100 = ProbeMemory(self, 100000, 1.0), m10long = ProbeMemory(self, 10000, 4.0);
+  std::printf("| memory: peak RSS of a template run, 10k / 100k cells | %.1f MiB / %.1f MiB | grows with cells | - |\n",
+              static_cast<double>(m10) / 1024.0, static_cast<double>(m100) / 1024.0);
+  std::printf("| memory: 10k cells with 4x longer holds (more time steps) | %.1f MiB | same as 10k | %s |\n",
+              static_cast<double>(m10long) / 1024.0,
+              std::abs(static_cast<double>(m10long - m10)) <= 0.1 * static_cast<double>(m10) ? "yes" : "no");
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc >= 2 && std::string(argv[1]) == "--table") return Table(argv[0]);
+  if (argc >= 4 && std::string(argv[1]) == "--memory-probe") return MemoryProbe(std::atol(argv[2]), std::atof(argv[3]));
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
