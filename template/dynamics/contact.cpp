@@ -19,18 +19,25 @@ constexpr std::array<TipMode, 4> kAllModes{TipMode::kStick, TipMode::kSlideNeg, 
 /// Solves A x = b; both-stick systems are redundant (rank 6 of 7), so they take the minimum-norm
 /// least-squares solution and are accepted only when the residual vanishes.
 bool SolveSmall(const MatX& A, const VecX& b, bool redundant, VecX* x) {
-  if (redundant) {
-    Eigen::CompleteOrthogonalDecomposition<MatX> cod(A);
-    *x = cod.solve(b);
-  } else {
+  // Consistency of the linear system itself (relative residual; 1e-9 is far above round-off of a
+  // 7x7 solve and far below any physical effect).
+  auto consistent = [&] {
+    const double res = (A * *x - b).norm();
+    return std::isfinite(res) && res <= 1e-9 * (1.0 + b.norm() + A.norm() * x->norm());
+  };
+  if (!redundant) {
+    // Partial pivoting is enough for these small, well-scaled systems; a singular or badly
+    // conditioned one fails the residual check and goes to full pivoting.
+    *x = Eigen::PartialPivLU<MatX>(A).solve(b);
+    if (consistent()) return true;
     Eigen::FullPivLU<MatX> lu(A);
     if (!lu.isInvertible()) return false;
     *x = lu.solve(b);
+    return consistent();
   }
-  // Consistency of the linear system itself (relative residual; 1e-9 is far above round-off of a
-  // 7x7 solve and far below any physical effect).
-  const double res = (A * *x - b).norm();
-  return std::isfinite(res) && res <= 1e-9 * (1.0 + b.norm() + A.norm() * x->norm());
+  Eigen::CompleteOrthogonalDecomposition<MatX> cod(A);
+  *x = cod.solve(b);
+  return consistent();
 }
 
 bool BothStick(const TipModes& m) { return m[0] == TipMode::kStick && m[1] == TipMode::kStick; }

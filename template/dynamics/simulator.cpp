@@ -92,6 +92,7 @@ class Simulator {
 
   // --- continuous dynamics ---
   ContactSolution Solve(double t, const StateVec& y, const Kinematics& k) const;
+  ContactSolution SolveUncached(double t, const Kinematics& k) const;
   StateVec Rhs(double t, const StateVec& y) const;
   void Guards(double t, const StateVec& y, std::vector<GuardValue>* out) const;
   bool AllOff() const { return modes_[0] == TipMode::kOff && modes_[1] == TipMode::kOff; }
@@ -158,13 +159,36 @@ class Simulator {
   double pending_control_start_ = kInf;
   bool control_triggered_ = false;
   ImpulseResult last_impulse_;
+  // One-entry cache of the last contact solve (see Solve).
+  mutable bool cache_valid_ = false, cache_grounded_ = false;
+  mutable double cache_t_ = 0, cache_ww_ = 0, cache_wl_ = 0;
+  mutable StateVec cache_y_ = StateVec::Zero();
+  mutable TipModes cache_modes_{TipMode::kOff, TipMode::kOff};
+  mutable ContactSolution cache_sol_;
   // Flight phase origin (closed-form ballistic motion).
   double flight_t0_ = 0, flight_phi0_ = 0, flight_phid_ = 0;
   Vec2 flight_pC_ = Vec2::Zero(), flight_vC_ = Vec2::Zero();
 };
 
 ContactSolution Simulator::Solve(double t, const StateVec& y, const Kinematics& k) const {
-  (void)y;
+  // The guards at a step's end ask for the same (t, y, modes) as the step's last stage: reuse it.
+  if (cache_valid_ && t == cache_t_ && y == cache_y_ && modes_ == cache_modes_ && grounded() == cache_grounded_ &&
+      phase_omega_w_ == cache_ww_ && phase_omega_l_ == cache_wl_) {
+    return cache_sol_;
+  }
+  const ContactSolution sol = SolveUncached(t, k);
+  cache_valid_ = true;
+  cache_t_ = t;
+  cache_y_ = y;
+  cache_modes_ = modes_;
+  cache_grounded_ = grounded();
+  cache_ww_ = phase_omega_w_;
+  cache_wl_ = phase_omega_l_;
+  cache_sol_ = sol;
+  return sol;
+}
+
+ContactSolution Simulator::SolveUncached(double t, const Kinematics& k) const {
   if (grounded()) {
     // Before the wings open the body lies on the ground (B at z = 0 with the wings closed): the
     // ground holds it still and only the leg moves (docs/template.md).
@@ -262,12 +286,13 @@ std::optional<GuardValue> Simulator::AdvanceAccurate(double t_stop) {
   Guards(t_, y_, &g0);
   const std::vector<double> base = Baselines(g0);
   int rejects = 0;
+  StateVec f_here = Rhs(t_, y_);  // slope at the current state, reused as the next step's first stage
   while (t_ < t_stop) {
     double h = std::min(h_, t_stop - t_);
     const bool to_stop = t_stop - (t_ + h) < 1e-13;  // no sliver step before a breakpoint
     if (to_stop) h = t_stop - t_;
-    StateVec y1, err;
-    Dopri5Step(rhs, t_, y_, h, &y1, &err);
+    StateVec y1, err, f0, f1;
+    Dopri5Step(rhs, t_, y_, h, &y1, &err, &f0, &f1, &f_here);
     double en = 0;
     for (int i = 0; i < 9; ++i) {
       const double sc = st.absolute_tolerance + st.relative_tolerance * std::max(std::abs(y_(i)), std::abs(y1(i)));
@@ -285,15 +310,15 @@ std::optional<GuardValue> Simulator::AdvanceAccurate(double t_stop) {
     Guards(t_ + h, y1, &g1);
     double t_hit = kInf;
     std::optional<GuardValue> hit;
+    std::size_t j_hit = 0;
     for (std::size_t j = 0; j < g1.size(); ++j) {
       const double eps = g1[j].eps;
       if (!(g0[j].g - base[j] >= -eps && g1[j].g - base[j] < -eps)) continue;
-      // Isolate: G(tau) from a fresh step of length tau - t_ (no longer than the accepted one).
+      // Isolate on the step's cubic Hermite interpolant first (no integration per evaluation);
+      // the crossing is then confirmed with a real step below.
       auto G = [&](double tau) {
-        StateVec ys, es;
-        Dopri5Step(rhs, t_, y_, tau - t_, &ys, &es);
         std::vector<GuardValue> gs;
-        Guards(tau, ys, &gs);
+        Guards(tau, HermiteAt(y_, f0, y1, f1, h, (tau - t_) / h), &gs);
         return gs[j].g - base[j] + eps;
       };
       const double tr = IsolateCrossing(G, t_, t_ + h, g0[j].g - base[j] + eps, g1[j].g - base[j] + eps,
@@ -301,11 +326,31 @@ std::optional<GuardValue> Simulator::AdvanceAccurate(double t_stop) {
       if (tr < t_hit) {
         t_hit = tr;
         hit = g1[j];
+        j_hit = j;
       }
     }
     if (hit) {
-      StateVec ys, es;
-      Dopri5Step(rhs, t_, y_, t_hit - t_, &ys, &es);
+      // Confirm with the integrator itself: a fresh step of length t_hit - t_ (no longer than
+      // the accepted one). If the real guard has not crossed yet, finish the isolation on real
+      // steps between there and the step's end.
+      const double eps = g1[j_hit].eps;
+      auto G_real = [&](double tau, StateVec* ys) {
+        StateVec es;
+        Dopri5Step(rhs, t_, y_, tau - t_, ys, &es);
+        std::vector<GuardValue> gs;
+        Guards(tau, *ys, &gs);
+        return gs[j_hit].g - base[j_hit] + eps;
+      };
+      StateVec ys;
+      const double g_hit = G_real(t_hit, &ys);
+      if (!(g_hit < 0)) {
+        auto G = [&](double tau) {
+          StateVec yy;
+          return G_real(tau, &yy);
+        };
+        t_hit = IsolateCrossing(G, t_hit, t_ + h, g_hit, g1[j_hit].g - base[j_hit] + eps, st.event_time_tolerance);
+        G_real(t_hit, &ys);
+      }
       t_ = t_hit;
       y_ = ys;
       Record();
@@ -314,6 +359,7 @@ std::optional<GuardValue> Simulator::AdvanceAccurate(double t_stop) {
     t_ += h;
     if (to_stop) t_ = t_stop;
     y_ = y1;
+    f_here = f1;
     g0.swap(g1);
     Record();
     const double grow = std::min(5.0, 0.9 * std::pow(std::max(en, 1e-10), -0.2));
