@@ -157,7 +157,7 @@ int Table(const char* self) {
   const double time_ratio = t_acc / t_eul, err_ratio = e_eul / std::max(e_acc, 1e-300);
   std::printf("| template: accurate / paper_euler time, 80 paper cells | %.3f (%.1f ms vs %.1f ms per sweep) | <= 0.1 | %s |\n",
               time_ratio, t_acc * 1e3, t_eul * 1e3, time_ratio <= 0.1 ? "yes" : "no");
-  std::printf("| template: mean |E_cum - reference|, paper_euler / accurate | %.3g (%.3g J vs %.3g J) | >= 1000 | %s |\n",
+  std::printf("| template: mean abs(E_cum - reference), paper_euler / accurate | %.3g (%.3g J vs %.3g J) | >= 1000 | %s |\n",
               err_ratio, e_eul, e_acc, err_ratio >= 1000 ? "yes" : "no");
   std::printf("| template: outcome equal to the reference's (accurate; paper_euler) | %d / %zu; %d / %zu | - | - |\n", same_acc,
               ref.size(), same_eul, ref.size());

@@ -70,3 +70,6 @@ add_test(NAME cli.phase_leg_figure COMMAND sh -c
 add_test(NAME cli.refine COMMAND sh -c
   "rm -rf \"$2\" && \"$1\" run \"$3\" --out \"$2\" --quiet --refine 2 >/dev/null && grep -q '\"refined_mean_abs_boundary_offset_deg\": [0-9]' \"$2/agreement.json\""
   sh ${SR} "${CMAKE_CURRENT_BINARY_DIR}/refine_work" "${CMAKE_CURRENT_SOURCE_DIR}/cli/resume.toml")
+# Benchmark smoke test: the binary runs (timings are never asserted; see BENCHMARKS.md).
+add_test(NAME bench.smoke COMMAND selfright_bench --benchmark_filter=BM_TemplateTrial/0 --benchmark_min_time=0.01)
+set_tests_properties(bench.smoke PROPERTIES PASS_REGULAR_EXPRESSION "BM_TemplateTrial/0")
