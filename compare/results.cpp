@@ -171,22 +171,4 @@ std::string TrajectoryCsv(const std::vector<model::TrajectorySample>& samples) {
   return os.str();
 }
 
-std::vector<PhaseSummary> SummarizeByPhase(const model::GridSpec& grid,
-                                           const std::vector<model::TrialResult>& results) {
-  std::vector<PhaseSummary> out(grid.phase.size());
-  for (std::size_t i = 0; i < grid.phase.size(); ++i) out[i].phase = grid.phase[i];
-  const std::size_t per_phase = grid.wing_amplitude.size() * grid.leg_amplitude.size();
-  for (std::size_t c = 0; c < results.size(); ++c) {
-    PhaseSummary& s = out[c / per_phase];
-    const model::TrialResult& r = results[c];
-    ++s.cells;
-    const bool sim = model::IsSuccess(r.outcome);
-    s.simulated += sim;
-    s.predicted += r.predicted_success;
-    s.agree += sim == r.predicted_success;
-    s.errors += r.outcome == model::Outcome::kEventCap || r.outcome == model::Outcome::kNumericalFault;
-  }
-  return out;
-}
-
 }  // namespace selfright::compare

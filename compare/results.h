@@ -35,13 +35,4 @@ nlohmann::json TrialJson(const model::TrialPoint& point, const model::TrialResul
 /// Trajectory CSV (t, mode, body x, z, roll, wing and leg angles, energies).
 std::string TrajectoryCsv(const std::vector<model::TrajectorySample>& samples);
 
-/// Per-phase summary of a template sweep: cells, simulated successes, predicted successes and
-/// how often the prediction (Eq. 22) matches the simulation.
-struct PhaseSummary {
-  double phase = 0;
-  std::size_t cells = 0, simulated = 0, predicted = 0, agree = 0, errors = 0;
-};
-std::vector<PhaseSummary> SummarizeByPhase(const model::GridSpec& grid,
-                                           const std::vector<model::TrialResult>& results);
-
 }  // namespace selfright::compare

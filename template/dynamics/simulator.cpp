@@ -146,7 +146,7 @@ class Simulator {
   model::TrialResult res_;
 
   // Impulsive work, summed over the trial (J).
-  double imp_wing_ = 0, imp_leg_ = 0, imp_contact_ = 0, imp_other_ = 0;
+  double imp_wing_ = 0, imp_leg_ = 0, imp_contact_ = 0;
 
   // Budget bookkeeping (Sec. V.B).
   bool after_wing_stop_ = false;
