@@ -95,6 +95,8 @@ class Simulator {
   ContactSolution SolveUncached(double t, const Kinematics& k) const;
   StateVec Rhs(double t, const StateVec& y) const;
   void Guards(double t, const StateVec& y, std::vector<GuardValue>* out) const;
+  /// The value of one guard of the current mode (the same as Guards() computes for it).
+  double GuardValueAt(const GuardValue& which, double t, const StateVec& y) const;
   bool AllOff() const { return modes_[0] == TipMode::kOff && modes_[1] == TipMode::kOff; }
 
   /// Advances to t_stop or the first guard crossing; returns the guard that fired, if any.
@@ -253,6 +255,30 @@ void Simulator::Guards(double t, const StateVec& y, std::vector<GuardValue>* out
   }
 }
 
+double Simulator::GuardValueAt(const GuardValue& which, double t, const StateVec& y) const {
+  // Kinematic guards need no contact solve; force guards do (and hit the solve cache when they can).
+  const Kinematics k = KinAt(t, y);
+  const auto ui = static_cast<std::size_t>(std::max(which.tip, 0));
+  const double s = model::TipSign(static_cast<model::Tip>(ui));
+  switch (which.kind) {
+    case GuardKind::kCollision:
+      return k.tip[ui].p.y();
+    case GuardKind::kSlideStop:
+      return SlideSign(modes_[ui]) * k.tip[ui].v.x();
+    case GuardKind::kSuccess:
+      return -s * (k.p_C.x() - k.tip[ui].p.x());
+    case GuardKind::kLiftoff:
+    case GuardKind::kSlip:
+    case GuardKind::kConeTotal:
+      break;
+  }
+  const ContactSolution sol = Solve(t, y, k);
+  if (which.kind == GuardKind::kLiftoff) return sol.force[ui].y();
+  if (which.kind == GuardKind::kSlip) return robot_.friction * sol.force[ui].y() - std::abs(sol.force[ui].x());
+  const double n = sol.force[0].y() + sol.force[1].y(), tt = sol.force[0].x() + sol.force[1].x();
+  return robot_.friction * n - std::abs(tt);
+}
+
 namespace {
 /// Illinois (modified regula falsi) root of G on [a, b] with G(a) >= 0 > G(b); returns the end of
 /// the final bracket on the crossed side, within `tol` of the root.
@@ -317,9 +343,7 @@ std::optional<GuardValue> Simulator::AdvanceAccurate(double t_stop) {
       // Isolate on the step's cubic Hermite interpolant first (no integration per evaluation);
       // the crossing is then confirmed with a real step below.
       auto G = [&](double tau) {
-        std::vector<GuardValue> gs;
-        Guards(tau, HermiteAt(y_, f0, y1, f1, h, (tau - t_) / h), &gs);
-        return gs[j].g - base[j] + eps;
+        return GuardValueAt(g1[j], tau, HermiteAt(y_, f0, y1, f1, h, (tau - t_) / h)) - base[j] + eps;
       };
       const double tr = IsolateCrossing(G, t_, t_ + h, g0[j].g - base[j] + eps, g1[j].g - base[j] + eps,
                                         st.event_time_tolerance);
@@ -336,10 +360,8 @@ std::optional<GuardValue> Simulator::AdvanceAccurate(double t_stop) {
       const double eps = g1[j_hit].eps;
       auto G_real = [&](double tau, StateVec* ys) {
         StateVec es;
-        Dopri5Step(rhs, t_, y_, tau - t_, ys, &es);
-        std::vector<GuardValue> gs;
-        Guards(tau, *ys, &gs);
-        return gs[j_hit].g - base[j_hit] + eps;
+        Dopri5Step(rhs, t_, y_, tau - t_, ys, &es, nullptr, nullptr, &f0);
+        return GuardValueAt(g1[j_hit], tau, *ys) - base[j_hit] + eps;
       };
       StateVec ys;
       const double g_hit = G_real(t_hit, &ys);
