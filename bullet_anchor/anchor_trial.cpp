@@ -162,7 +162,6 @@ class Scene {
     }
   }
 
-  void BareStep(double dt) { world_.stepSimulation(dt, 0, dt); }
   void Step(double dt) {
     world_.stepSimulation(dt, 0, dt);
     for (int i = 0; i < kParts; ++i) {
@@ -498,11 +497,18 @@ model::TrialResult RunAnchorTrial(const AnchorTrialSpec& spec, std::vector<model
 }
 
 double BareStepLoop(const AnchorTrialSpec& spec, long steps) {
+  // The same scene driven by the same motor commands (the scene's input), and nothing else: no
+  // energies, joint or contact work, contact events, diagnostics or outcome checks.
   Scene scene(spec, 0.0, 0.0, 0.0, btVector3(0, 0, -spec.robot.gravity));
-  const double dt = spec.bullet.time_step;
-  const std::array<double, kParts> hold{0.0, 0.0, 0.0, 0.0};
-  scene.DriveMotors(hold, hold, dt);
-  for (long k = 0; k < steps; ++k) scene.BareStep(dt);
+  const model::ActuationProfile prof(spec.actuation, spec.point, spec.control.single_stroke, false);
+  const double dt = spec.bullet.time_step, ramp = spec.bullet.motor_ramp;
+  for (long k = 0; k < steps; ++k) {
+    const double t = static_cast<double>(k) * dt, t1 = t + dt;
+    const double w = prof.wing().RampedAngle(t1, ramp), l = prof.leg().RampedAngle(t1, ramp);
+    const double wr = (w - prof.wing().RampedAngle(t, ramp)) / dt, lr = (l - prof.leg().RampedAngle(t, ramp)) / dt;
+    scene.DriveMotors({0.0, w, w, l}, {0.0, wr, wr, lr}, dt);
+    scene.Step(dt);
+  }
   return scene.part(kBody).getCenterOfMassPosition().z();
 }
 

@@ -26,9 +26,9 @@ model::TrialResult RunAnchorTrial(const AnchorTrialSpec& spec,
                                   std::vector<model::TrajectorySample>* trajectory = nullptr,
                                   int sample_every = 10);
 
-/// The same scene as a trial, stepped `steps` times with nothing else per step than the motor
-/// commands and stepSimulation: the baseline of the harness-overhead benchmark. Returns the body's
-/// final height (so the work cannot be optimised away).
+/// The same scene as a trial, stepped `steps` times with nothing else per step than the same
+/// motor commands and stepSimulation: the baseline of the harness-overhead benchmark. Returns the
+/// body's final height (so the work cannot be optimised away).
 double BareStepLoop(const AnchorTrialSpec& spec, long steps);
 
 /// Scene-level checks used by the tests (each builds a fresh world).
