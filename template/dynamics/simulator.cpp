@@ -103,6 +103,7 @@ class Simulator {
   std::optional<GuardValue> AdvanceAccurate(double t_stop);
   std::optional<GuardValue> AdvanceFlight(double t_stop);
   std::optional<GuardValue> AdvanceEuler(double t_stop);
+  void AdvanceGrounded(double t_stop);
   StateVec FlightState(double t) const;
 
   // --- events ---
@@ -457,6 +458,17 @@ std::optional<GuardValue> Simulator::AdvanceFlight(double t_stop) {
   return std::nullopt;
 }
 
+void Simulator::AdvanceGrounded(double t_stop) {
+  // Body held by the ground, leg at a constant rate about the fixed B: the leg's kinetic energy
+  // is constant, so the motor's work is the leg's potential energy change (closed form), and no
+  // guard is active. One step to the next breakpoint.
+  const double psi0 = profile_.leg().Angle(t_), psi1 = profile_.leg().Angle(t_stop);
+  y_(kLegWork) += robot_.leg_mass * robot_.gravity * robot_.leg_length * (std::cos(psi1) - std::cos(psi0));
+  t_ = t_stop;
+  ++res_.steps;
+  Record();
+}
+
 std::optional<GuardValue> Simulator::AdvanceEuler(double t_stop) {
   // Explicit Euler at a fixed step, events checked at the end of each step (Sec. IV). Time is
   // k * dt from an integer count.
@@ -764,7 +776,9 @@ model::TrialResult Simulator::Run() {
     std::optional<GuardValue> g;
     if (spec_.settings.integrator == model::Integrator::kPaperEuler) {
       g = AdvanceEuler(t_stop);
-    } else if (!grounded() && AllOff()) {
+    } else if (grounded()) {
+      AdvanceGrounded(t_stop);
+    } else if (AllOff()) {
       g = AdvanceFlight(t_stop);
     } else {
       g = AdvanceAccurate(t_stop);
