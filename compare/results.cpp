@@ -152,6 +152,7 @@ nlohmann::json TrialJson(const model::TrialPoint& p, const model::TrialResult& r
                    {"wing_motor_work_J", d.wing_motor_work},
                    {"leg_motor_work_J", d.leg_motor_work},
                    {"contact_onset_loss_J", d.contact_onset_loss},
+                   {"max_step_energy_residual_J", d.max_step_residual},
                    {"motor_ramp_s", d.ramp}};
   }
   j["t_end_s"] = r.t_end;

@@ -395,6 +395,33 @@ void ReadAxis(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Probl
   k.axis(spec) = std::move(values);
 }
 
+/// A non-empty list of distinct names from `k.choices` (engines.run, engines.attempts); every
+/// problem is reported and an empty result means "keep the default".
+std::vector<std::string> ReadNameList(const KeySpec& k, const toml::node& n, Problems& probs) {
+  std::string allowed;
+  for (const auto& ch : k.choices) allowed += (allowed.empty() ? "" : ", ") + ("\"" + ch + "\"");
+  const toml::array* arr = n.as_array();
+  if (!arr || arr->empty()) {
+    probs.Add(n.source(), k.Path(), NodeText(n), "expected a non-empty list (allowed: " + allowed + ")");
+    return {};
+  }
+  std::vector<std::string> names;
+  bool ok = true;
+  for (const toml::node& e : *arr) {
+    const std::string name = e.is_string() ? *e.value<std::string>() : "";
+    if (std::find(k.choices.begin(), k.choices.end(), name) == k.choices.end()) {
+      probs.Add(e.source(), k.Path(), NodeText(e), "unknown name (allowed: " + allowed + ")");
+      ok = false;
+    } else if (std::find(names.begin(), names.end(), name) != names.end()) {
+      probs.Add(e.source(), k.Path(), NodeText(e), "listed twice");
+      ok = false;
+    } else {
+      names.push_back(name);
+    }
+  }
+  return ok ? names : std::vector<std::string>{};
+}
+
 void ReadKey(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Problems& probs) {
   const std::string path = k.Path();
   switch (k.kind) {
@@ -465,42 +492,14 @@ void ReadKey(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Proble
     case Kind::kAxis:
       ReadAxis(k, n, spec, probs);
       return;
-    case Kind::kAttempts: {
-      const toml::array* arr = n.as_array();
-      if (!arr || arr->empty()) {
-        probs.Add(n.source(), path, NodeText(n), "expected a non-empty list (allowed: \"whole\", \"single_stroke\")");
-        return;
-      }
-      spec.attempts.clear();
-      for (const toml::node& e : *arr) {
-        const std::string name = e.is_string() ? *e.value<std::string>() : "";
-        if (name != "whole" && name != "single_stroke") {
-          probs.Add(e.source(), path, NodeText(e), "unknown attempt (allowed: \"whole\", \"single_stroke\")");
-        } else if (std::find(spec.attempts.begin(), spec.attempts.end(), name) != spec.attempts.end()) {
-          probs.Add(e.source(), path, NodeText(e), "attempt listed twice");
-        } else {
-          spec.attempts.push_back(name);
-        }
-      }
-      return;
-    }
+    case Kind::kAttempts:
     case Kind::kEngines: {
-      const toml::array* arr = n.as_array();
-      if (!arr || arr->empty()) {
-        probs.Add(n.source(), path, NodeText(n), "expected a non-empty list of engine names (allowed: \"template\", \"bullet\")");
-        return;
-      }
-      spec.engines.clear();
-      for (const toml::node& e : *arr) {
-        const std::string name = e.is_string() ? *e.value<std::string>() : "";
-        const Engine eng = name == "bullet" ? Engine::kBullet : Engine::kTemplate;
-        if (name != "template" && name != "bullet") {
-          probs.Add(e.source(), path, NodeText(e), "unknown engine (allowed: \"template\", \"bullet\")");
-        } else if (std::find(spec.engines.begin(), spec.engines.end(), eng) != spec.engines.end()) {
-          probs.Add(e.source(), path, NodeText(e), "engine listed twice");
-        } else {
-          spec.engines.push_back(eng);
-        }
+      const std::vector<std::string> names = ReadNameList(k, n, probs);
+      if (k.kind == Kind::kAttempts) {
+        if (!names.empty()) spec.attempts = names;
+      } else if (!names.empty()) {
+        spec.engines.clear();
+        for (const auto& name : names) spec.engines.push_back(name == "bullet" ? Engine::kBullet : Engine::kTemplate);
       }
       return;
     }
