@@ -116,7 +116,7 @@ int MemoryProbe(long cells, double wing_hold) {
   for (int i = 0; i < 10; ++i) e.grid.phase.push_back(0.1 * i);
   const auto dir = std::filesystem::temp_directory_path() / ("selfright_mem_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
-  cli::RunJob(e, cli::RunOptions{dir.string(), 2, true, false, 0, "memory probe"});
+  cli::RunJob(e, cli::RunOptions{dir.string(), 2, true, false, 0, "memory probe", {}});
   std::filesystem::remove_all(dir);
   std::printf("peak_rss_kib %ld\n", PeakRssKiB());
   return 0;

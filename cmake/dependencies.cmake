@@ -24,3 +24,9 @@ if(PROJECT_IS_TOP_LEVEL)
   find_package(GTest REQUIRED)
   find_package(benchmark REQUIRED)
 endif()
+
+# MPI for one big sweep over many ranks (`mpirun -np P selfright run`): optional, off by default;
+# Debian's libopenmpi-dev and openmpi-bin. Without it, shards (`run --shard K/N`) still scale out.
+if(SELFRIGHT_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()

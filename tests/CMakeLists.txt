@@ -70,6 +70,20 @@ add_test(NAME cli.phase_leg_figure COMMAND sh -c
 add_test(NAME cli.refine COMMAND sh -c
   "rm -rf \"$2\" && \"$1\" run \"$3\" --out \"$2\" --quiet --refine 2 >/dev/null && grep -q '\"refined_mean_abs_boundary_offset_deg\": [0-9]' \"$2/agreement.json\""
   sh ${SR} "${CMAKE_CURRENT_BINARY_DIR}/refine_work" "${CMAKE_CURRENT_SOURCE_DIR}/cli/resume.toml")
+# Scale-out: shards merged equal a single run; merge refuses gaps, duplicates, other configs.
+add_test(NAME scaleout.shards_merge COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/cli/shard_merge_test.sh" ${SR}
+  "${CMAKE_CURRENT_SOURCE_DIR}/cli/resume.toml" "${CMAKE_CURRENT_BINARY_DIR}/shards_work")
+set_tests_properties(scaleout.shards_merge PROPERTIES LABELS scaleout)
+add_test(NAME scaleout.slurm_scripts COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/cli/slurm_scripts_test.sh" ${SR}
+  "${CMAKE_CURRENT_SOURCE_DIR}/cli/resume.toml" "${CMAKE_CURRENT_BINARY_DIR}/slurm_work" "${PROJECT_SOURCE_DIR}/docs/cluster")
+set_tests_properties(scaleout.slurm_scripts PROPERTIES LABELS scaleout)
+add_test(NAME cli.bad_shard_exits_2 COMMAND sh -c "\"$1\" run --shard 3/3 --out \"$2\"; test $? -eq 2 && test ! -e \"$2\""
+  sh ${SR} "${CMAKE_CURRENT_BINARY_DIR}/bad_shard_work")
+if(SELFRIGHT_MPI)
+  add_test(NAME scaleout.mpirun_np3 COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi_test.sh" ${SR}
+    "${CMAKE_CURRENT_SOURCE_DIR}/cli/resume.toml" "${CMAKE_CURRENT_BINARY_DIR}/mpi_work")
+  set_tests_properties(scaleout.mpirun_np3 PROPERTIES LABELS scaleout TIMEOUT 600)
+endif()
 # Benchmark smoke test: the binary runs (timings are never asserted; see BENCHMARKS.md).
 add_test(NAME bench.smoke COMMAND selfright_bench --benchmark_filter=BM_TemplateTrial/0 --benchmark_min_time=0.01)
 set_tests_properties(bench.smoke PROPERTIES PASS_REGULAR_EXPRESSION "BM_TemplateTrial/0")

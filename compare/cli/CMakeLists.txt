@@ -4,6 +4,14 @@ target_include_directories(selfright_cli PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(selfright_cli PUBLIC selfright_template selfright_anchor selfright_compare selfright_model
   nlohmann_json::nlohmann_json PRIVATE selfright_generated selfright_warnings selfright_options)
 
+# The cluster layer: MPI (Debian's OpenMPI) only with SELFRIGHT_MPI=ON; otherwise a world of one.
+if(SELFRIGHT_MPI)
+  target_sources(selfright_cli PRIVATE cluster_mpi.cpp)
+  target_link_libraries(selfright_cli PRIVATE MPI::MPI_CXX)
+else()
+  target_sources(selfright_cli PRIVATE cluster_serial.cpp)
+endif()
+
 add_executable(selfright main.cpp)
 target_link_libraries(selfright PRIVATE selfright_cli CLI11::CLI11 selfright_generated selfright_warnings selfright_options)
 set_target_properties(selfright PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")

@@ -18,6 +18,7 @@
 #include "model/grid.h"
 #include "selfright/version.h"
 #include "analysis_commands.h"
+#include "cluster.h"
 #include "run_job.h"
 #include "sweep.h"
 
@@ -174,7 +175,9 @@ int CmdDesign(const std::string& config, long samples, std::uint64_t seed, const
 
 }  // namespace
 
-int main(int argc, char** argv) {
+/// The command line proper; main() wraps it in the MPI world (a world of one without mpirun).
+int Main(int argc, char** argv) {
+  const cli::cluster::World world = cli::cluster::Current();
   CLI::App app{"selfright: validation harness for Xuan & Li's self-righting template (SI units; "
                "angles in degrees only in flags ending in -deg)"};
   app.set_version_flag("--version", std::string("selfright ") + kVersion + " (git " + kGitCommit + ")");
@@ -210,6 +213,16 @@ int main(int argc, char** argv) {
   run->add_flag("--resume", run_resume, "finish an interrupted run in --out (same config only), skipping its finished cells");
   int run_refine = 0;
   run->add_option("--refine", run_refine, "bisection steps refining the anchor boundary per leg amplitude, in [0, 20] (0 = off)")
+      ->check(CLI::Range(0, 20));
+  std::string run_shard;
+  run->add_option("--shard", run_shard, "K/N: run only the cells c with c % N == K (0 <= K < N), for a cluster job array; join with merge");
+
+  cli::MergeOptions merge_opt;
+  auto* merge = app.add_subcommand("merge", "Join the shard folders of run --shard K/N into one results folder and report");
+  merge->add_option("SHARD_DIR", merge_opt.shards, "finished shard folders (all N of them)")->required();
+  merge->add_option("--out", merge_opt.out, "the merged results folder (a new folder)")->required();
+  merge->add_option("--threads", merge_opt.threads, "worker threads for --refine, 0 = all cores, in [0, 1024]")->check(CLI::Range(0, 1024));
+  merge->add_option("--refine", merge_opt.refine, "bisection steps refining the anchor boundary, in [0, 20] (0 = off)")
       ->check(CLI::Range(0, 20));
 
   cli::CompareOptions cmp;
@@ -263,13 +276,24 @@ int main(int argc, char** argv) {
   } catch (const CLI::Success& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "selfright: " << e.what() << " (see selfright --help)\n";
+    if (world.rank == 0) std::cerr << "selfright: " << e.what() << " (see selfright --help)\n";
     return kExitBadInput;
   }
+  // Under mpirun every rank parses the same command line; ranks > 0 only run cells for rank 0.
+  if (world.rank > 0) return *run ? cli::RunJobWorker() : kExitBadInput;
   try {
+    if (world.size > 1 && !*run) {
+      throw model::InputError({model::InputProblem{"<command line>", 0, 0, "mpirun", std::to_string(world.size) + " ranks",
+                                                   "only `selfright run` uses MPI (allowed: run)"}});
+    }
     if (*check) return CmdCheck(check_config);
     if (*trial) return CmdTrial(ta);
-    if (*run) return CmdRun(run_config, cli::RunOptions{run_out, run_threads, run_quiet, run_resume, run_refine, run_config});
+    if (*run) {
+      cli::RunOptions ro{run_out, run_threads, run_quiet, run_resume, run_refine, run_config, {}};
+      if (!run_shard.empty()) ro.shard = cli::ParseShard(run_shard);
+      return CmdRun(run_config, ro);
+    }
+    if (*merge) return cli::MergeJob(merge_opt);
     if (*compare_cmd) {
       for (const auto& [flag, v] : {std::pair<const char*, std::string>{"--engine-a", cmp.engine_a}, {"--engine-b", cmp.engine_b}}) {
         if (v != "template" && v != "bullet") {
@@ -309,4 +333,11 @@ int main(int argc, char** argv) {
     return kExitFailure;
   }
   return kExitFailure;
+}
+
+int main(int argc, char** argv) {
+  cli::cluster::Start(&argc, &argv);
+  const int rc = Main(argc, argv);
+  cli::cluster::Finish();
+  return rc;
 }

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -23,6 +24,7 @@
 #include "model/config.h"
 #include "model/errors.h"
 #include "model/grid.h"
+#include "cluster.h"
 #include "sweep.h"
 
 namespace selfright::cli {
@@ -54,6 +56,14 @@ std::string JsonString(const nlohmann::json& j, const char* key) {
   return *it->get_ptr<const std::string*>();
 }
 
+std::vector<Sweep> SweepsOf(const model::ExperimentSpec& spec) {
+  std::vector<Sweep> sweeps;
+  for (model::Engine e : spec.engines) {
+    for (const std::string& a : spec.attempts) sweeps.push_back({e, a});
+  }
+  return sweeps;
+}
+
 model::TrialResult RunCell(const model::ExperimentSpec& spec, const Sweep& s, std::size_t cell) {
   model::ExperimentSpec e = model::SpecForCell(spec, cell);
   e.control.single_stroke = s.attempt == "single_stroke";
@@ -65,6 +75,51 @@ model::TrialResult RunCell(const model::ExperimentSpec& spec, const Sweep& s, st
       return anchor::RunAnchorTrial(anchor::MakeAnchorTrialSpec(e, p));
   }
   return {};
+}
+
+/// The results.csv row of one cell of one sweep.
+std::string CellRow(const model::ExperimentSpec& spec, const Sweep& s, std::size_t cell) {
+  const model::TrialResult r = RunCell(spec, s, cell);
+  return compare::ResultsCsvRow(cell, s.attempt, model::CellSetting(spec, cell), model::CellPoint(spec.grid, cell), r);
+}
+
+using RowKey = std::tuple<std::size_t, std::string, std::string>;  // cell, engine, attempt
+
+/// The key of a results.csv row (its first three fields), or nullopt for a damaged line.
+std::optional<RowKey> KeyOfRow(const std::string& line) {
+  std::istringstream ls(line);
+  std::string cell, engine, attempt;
+  std::getline(ls, cell, ',');
+  std::getline(ls, engine, ',');
+  std::getline(ls, attempt, ',');
+  if (cell.empty() || cell.find_first_not_of("0123456789") != std::string::npos || !ls) return std::nullopt;
+  return RowKey{std::stoul(cell), engine, attempt};
+}
+
+/// The complete lines of a text (a last line without its newline is dropped).
+std::vector<std::string> CompleteLines(const std::string& text) {
+  std::vector<std::string> out;
+  std::size_t pos = 0;
+  for (std::size_t nl = text.find('\n'); nl != std::string::npos; nl = text.find('\n', pos)) {
+    out.push_back(text.substr(pos, nl + 1 - pos));
+    pos = nl + 1;
+  }
+  return out;
+}
+
+/// "3, 7-9, 12" for sorted cell indices; the first `limit` runs, then "and N more".
+std::string CellList(const std::vector<std::size_t>& cells, std::size_t limit = 12) {
+  std::string out;
+  std::size_t runs = 0, i = 0;
+  for (; i < cells.size() && runs < limit; ++runs) {
+    std::size_t j = i;
+    while (j + 1 < cells.size() && cells[j + 1] == cells[j] + 1) ++j;
+    if (!out.empty()) out += ", ";
+    out += std::to_string(cells[i]) + (j > i ? "-" + std::to_string(cells[j]) : "");
+    i = j + 1;
+  }
+  if (i < cells.size()) out += " and " + std::to_string(cells.size() - i) + " more";
+  return out;
 }
 
 /// Bisection of the anchor's success boundary along wing amplitude at each leg amplitude and
@@ -116,127 +171,39 @@ compare::RefinedBoundaries RefineAnchorBoundaries(const model::ExperimentSpec& s
 
 }  // namespace
 
-int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
-  const std::string hash = model::ConfigHash(spec);
-  std::string out = opt.out;
-  const std::string started = compare::UtcNow();
-  if (out.empty()) {
-    std::string stamp = started;
-    stamp.erase(std::remove_if(stamp.begin(), stamp.end(), [](char c) { return c == ':' || c == '-'; }), stamp.end());
-    out = "results/" + spec.name + "-" + stamp;
-  }
-  const fs::path dir(out), partial = dir / "cells.partial.csv", marker = dir / "run.json";
-  if (fs::exists(dir / "manifest.json")) throw FolderError(out, "already holds a finished run (allowed: a new folder)");
-  if (opt.resume) {
-    if (!fs::exists(marker)) throw FolderError(out, "holds no interrupted run to resume (no run.json)");
-    const auto m = nlohmann::json::parse(Slurp(marker), nullptr, false);
-    const std::string was = m.is_discarded() ? std::string("unreadable") : JsonString(m, "config_hash");
-    if (was != hash) {
-      throw FolderError(out, "was started with another config (config_hash " + was + ", this config " + hash +
-                                 "); resume it with the same config");
-    }
-  } else if (fs::exists(marker)) {
-    throw FolderError(out, "holds an interrupted run (allowed: --resume with the same config, or a new folder)");
-  }
-  fs::create_directories(dir);
-  if (!opt.resume) {
-    const nlohmann::json m{{"config_hash", hash}, {"started_utc", started}, {"effective_config_toml", model::FormatEffectiveConfig(spec)}};
-    compare::WriteFileAtomic(marker.string(), m.dump(2) + "\n");
-  }
 
-  std::vector<Sweep> sweeps;
-  for (model::Engine e : spec.engines) {
-    for (const std::string& a : spec.attempts) sweeps.push_back({e, a});
-  }
-  const std::size_t n = model::CellCount(spec.grid);
-  // Rows already finished (complete lines only: a line cut by an interruption is dropped).
-  std::map<std::tuple<std::size_t, std::string, std::string>, std::string> done;
-  if (opt.resume && fs::exists(partial)) {
-    const std::string text = Slurp(partial);
-    std::size_t pos = 0;
-    while (true) {
-      const std::size_t nl = text.find('\n', pos);
-      if (nl == std::string::npos) break;
-      const std::string line = text.substr(pos, nl + 1 - pos);
-      pos = nl + 1;
-      std::istringstream ls(line);
-      std::string cell, engine, attempt;
-      std::getline(ls, cell, ',');
-      std::getline(ls, engine, ',');
-      std::getline(ls, attempt, ',');
-      try {
-        done[{std::stoul(cell), engine, attempt}] = line;
-      } catch (const std::logic_error&) {
-        // A damaged line is simply run again.
-      }
-    }
-    // Rewrite the partial file with complete lines only, so appends start on a fresh line.
-    std::string clean;
-    for (const auto& [k, line] : done) clean += line;
-    compare::WriteFileAtomic(partial.string(), clean);
-  }
-  struct Job {
-    std::size_t cell, sweep;
+Shard ParseShard(const std::string& text) {
+  const auto bad = [&](const std::string& why) {
+    return model::InputError({model::InputProblem{"<command line>", 0, 0, "--shard", text, why}});
   };
-  std::vector<Job> jobs;
-  for (std::size_t c = 0; c < n; ++c) {
-    for (std::size_t s = 0; s < sweeps.size(); ++s) {
-      if (!done.count({c, model::EngineName(sweeps[s].engine), sweeps[s].attempt})) jobs.push_back({c, s});
-    }
-  }
-  const int threads = ResolveThreads(opt.threads);
-  const bool show = !opt.quiet && ::isatty(STDERR_FILENO);
-  std::mutex mu;
-  std::ofstream append(partial, std::ios::binary | std::ios::app);
-  if (!append) throw std::runtime_error("cannot append to " + partial.string());
-  std::atomic<std::size_t> next{0};
-  std::size_t finished = 0;
-  const auto t0 = std::chrono::steady_clock::now();
-  auto worker = [&] {
-    for (std::size_t j = next++; j < jobs.size(); j = next++) {
-      const Job job = jobs[j];
-      const Sweep& s = sweeps[job.sweep];
-      const model::TrialResult r = RunCell(spec, s, job.cell);
-      const std::string row = compare::ResultsCsvRow(job.cell, s.attempt, model::CellSetting(spec, job.cell),
-                                                     model::CellPoint(spec.grid, job.cell), r);
-      std::lock_guard<std::mutex> lock(mu);
-      // One write and a flush per finished cell: an interruption loses at most the cells running.
-      append << row;
-      append.flush();
-      done[{job.cell, model::EngineName(s.engine), s.attempt}] = row;
-      ++finished;
-      if (show) {
-        const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        const double rate = static_cast<double>(finished) / std::max(el, 1e-9);
-        std::fprintf(stderr, "\r%zu/%zu trials, %.1f trials/s, %.0f s left   ", finished, jobs.size(), rate,
-                     static_cast<double>(jobs.size() - finished) / rate);
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  append.close();
-  if (show) std::fprintf(stderr, "\n");
+  const std::size_t slash = text.find('/');
+  const std::string k = text.substr(0, slash), n = slash == std::string::npos ? "" : text.substr(slash + 1);
+  const auto digits = [](const std::string& s) { return !s.empty() && s.size() <= 7 && s.find_first_not_of("0123456789") == std::string::npos; };
+  if (!digits(k) || !digits(n)) throw bad("not K/N (allowed: K/N with 0 <= K < N, 1 <= N <= 1000000)");
+  const Shard s{std::stoul(k), std::stoul(n)};
+  if (s.count < 1 || s.count > kMaxShards) throw bad("N outside the allowed range (allowed: 1 <= N <= 1000000)");
+  if (s.index >= s.count) throw bad("K outside the allowed range (allowed: 0 <= K < N = " + n + ")");
+  return s;
+}
 
-  // results.csv in a fixed order: cell, then sweep (engine, attempt) as configured.
-  std::string csv = compare::ResultsCsvHeader();
-  for (std::size_t c = 0; c < n; ++c) {
-    for (const Sweep& s : sweeps) csv += done.at({c, model::EngineName(s.engine), s.attempt});
-  }
+namespace {
+
+/// The comparison stage of a finished run: results.csv, maps, pairings, figures, report,
+/// thresholds, then manifest.json last (it marks the folder complete). Shared by run and merge,
+/// so a merged folder is made by the same code as a single-machine one.
+int FinishRun(const model::ExperimentSpec& spec, const fs::path& dir, const std::string& csv, int refine, int threads,
+              const std::string& started, const nlohmann::json& extra_manifest) {
   compare::WriteFileAtomic((dir / "results.csv").string(), csv);
-
-  // The comparison: maps, pairings, figures, report.
+  const std::string hash = model::ConfigHash(spec);
   std::ostringstream prov;
   const nlohmann::json info = BuildInfo();
   prov << "## Provenance\n\nconfig_hash `" << hash << "`; selfright " << JsonString(info, "version") << " (git "
        << JsonString(info, "git_commit") << "); effective config and library versions in `manifest.json`.\n";
   const std::vector<compare::ResultRow> rows = compare::ParseResultsCsv(csv);
   compare::RefinedBoundaries refined;
-  if (opt.refine > 0) refined = RefineAnchorBoundaries(spec, rows, opt.refine, threads);
-  if (opt.refine > 0) {
-    prov << "\nAnchor boundaries refined by " << opt.refine << " bisection steps along wing amplitude per leg amplitude "
+  if (refine > 0) {
+    refined = RefineAnchorBoundaries(spec, rows, refine, threads);
+    prov << "\nAnchor boundaries refined by " << refine << " bisection steps along wing amplitude per leg amplitude "
          << "(`refined_boundary_offset_deg` in agreement.json).\n";
   }
   prov << "\nSettings: template integrator " << model::IntegratorName(spec.template_settings.integrator)
@@ -250,7 +217,7 @@ int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
   compare::WriteFileAtomic((dir / "energy_comparison.csv").string(), rep.energy_csv);
   compare::WriteFileAtomic((dir / "report.md").string(), rep.markdown);
 
-  // Threshold checks (CI agreement tests), then the manifest last: it marks the folder complete.
+  // Threshold checks (CI agreement tests).
   int rc = 0;
   std::string threshold_lines;
   for (const auto& m : rep.agreement["maps"]) {
@@ -270,14 +237,271 @@ int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
                          " deg > " + model::FormatDouble(spec.thresholds.max_mean_abs_offset_deg) + " deg\n";
     }
   }
-  const auto manifest = compare::MakeManifest(BuildInfo(), spec, threads, started, compare::UtcNow(), n);
+  const std::size_t n = model::CellCount(spec.grid);
+  nlohmann::json manifest = compare::MakeManifest(BuildInfo(), spec, threads, started, compare::UtcNow(), n);
+  manifest.update(extra_manifest);
   compare::WriteFileAtomic((dir / "manifest.json").string(), manifest.dump(2) + "\n");
-  fs::remove(partial);
-  fs::remove(marker);
   std::printf("%s", rep.summary.c_str());
   if (!threshold_lines.empty()) std::fprintf(stderr, "%s", threshold_lines.c_str());
-  std::printf("%zu cells x %zu sweeps; report: %s\n", n, sweeps.size(), (dir / "report.md").string().c_str());
+  std::printf("%zu cells x %zu sweeps; report: %s\n", n, SweepsOf(spec).size(), (dir / "report.md").string().c_str());
   return rc;
+}
+
+/// A folder a new results set may be written into: not one holding a finished run.
+void RequireFreshFolder(const fs::path& dir, const std::string& flag) {
+  if (fs::exists(dir / "manifest.json")) {
+    throw model::InputError({model::InputProblem{"<command line>", 0, 0, flag, dir.string(),
+                                                 "already holds a finished run (allowed: a new folder)"}});
+  }
+}
+
+nlohmann::json ShardJson(const Shard& s, std::size_t cells) {
+  return {{"index", s.index}, {"count", s.count}, {"cells", cells}};
+}
+
+}  // namespace
+
+int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
+  const std::string hash = model::ConfigHash(spec);
+  const Shard shard = opt.shard;
+  const bool sharded = shard.count > 1;
+  std::string out = opt.out;
+  const std::string started = compare::UtcNow();
+  if (out.empty()) {
+    std::string stamp = started;
+    stamp.erase(std::remove_if(stamp.begin(), stamp.end(), [](char c) { return c == ':' || c == '-'; }), stamp.end());
+    out = "results/" + spec.name + "-" + stamp + (sharded ? "-shard" + std::to_string(shard.index) : "");
+  }
+  const fs::path dir(out), partial = dir / "cells.partial.csv", marker = dir / "run.json";
+  RequireFreshFolder(dir, "--out");
+  const std::string shard_text = std::to_string(shard.index) + "/" + std::to_string(shard.count);
+  if (opt.resume) {
+    if (!fs::exists(marker)) throw FolderError(out, "holds no interrupted run to resume (no run.json)");
+    const auto m = nlohmann::json::parse(Slurp(marker), nullptr, false);
+    const std::string was = m.is_discarded() ? std::string("unreadable") : JsonString(m, "config_hash");
+    if (was != hash) {
+      throw FolderError(out, "was started with another config (config_hash " + was + ", this config " + hash +
+                                 "); resume it with the same config");
+    }
+    const std::string was_shard = m.is_discarded() ? std::string() : JsonString(m, "shard");
+    if (was_shard != shard_text) {
+      throw FolderError(out, "was started as shard " + was_shard + ", not " + shard_text + "; resume it with --shard " + was_shard);
+    }
+  } else if (fs::exists(marker)) {
+    throw FolderError(out, "holds an interrupted run (allowed: --resume with the same config, or a new folder)");
+  }
+  fs::create_directories(dir);
+  if (!opt.resume) {
+    const nlohmann::json m{{"config_hash", hash}, {"shard", shard_text}, {"started_utc", started},
+                           {"effective_config_toml", model::FormatEffectiveConfig(spec)}};
+    compare::WriteFileAtomic(marker.string(), m.dump(2) + "\n");
+  }
+
+  const std::vector<Sweep> sweeps = SweepsOf(spec);
+  const std::size_t n = model::CellCount(spec.grid);
+  // Rows already finished (complete lines only: a line cut by an interruption is dropped).
+  std::map<RowKey, std::string> done;
+  if (opt.resume && fs::exists(partial)) {
+    for (const std::string& line : CompleteLines(Slurp(partial))) {
+      if (const auto key = KeyOfRow(line)) done[*key] = line;  // a damaged line is simply run again
+    }
+    // Rewrite the partial file with complete lines only, so appends start on a fresh line.
+    std::string clean;
+    for (const auto& [k, line] : done) clean += line;
+    compare::WriteFileAtomic(partial.string(), clean);
+  }
+  std::vector<cluster::Job> jobs;
+  std::vector<std::size_t> mine;  // this shard's cells
+  for (std::size_t c = shard.index; c < n; c += shard.count) {
+    mine.push_back(c);
+    for (std::size_t s = 0; s < sweeps.size(); ++s) {
+      if (!done.count({c, model::EngineName(sweeps[s].engine), sweeps[s].attempt})) jobs.push_back({c, s});
+    }
+  }
+  const int threads = ResolveThreads(opt.threads);
+  const bool show = !opt.quiet && ::isatty(STDERR_FILENO);
+  std::mutex mu;
+  std::ofstream append(partial, std::ios::binary | std::ios::app);
+  if (!append) throw std::runtime_error("cannot append to " + partial.string());
+  std::size_t finished = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto record = [&](std::size_t j, const std::string& row) {
+    const cluster::Job job = jobs[j];
+    const Sweep& s = sweeps[job.second];
+    std::lock_guard<std::mutex> lock(mu);
+    // One write and a flush per finished cell: an interruption loses at most the cells running.
+    append << row;
+    append.flush();
+    done[{job.first, model::EngineName(s.engine), s.attempt}] = row;
+    ++finished;
+    if (show) {
+      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double rate = static_cast<double>(finished) / std::max(el, 1e-9);
+      std::fprintf(stderr, "\r%zu/%zu trials, %.1f trials/s, %.0f s left   ", finished, jobs.size(), rate,
+                   static_cast<double>(jobs.size() - finished) / rate);
+    }
+  };
+  if (cluster::Current().size > 1) {
+    // Under mpirun: the other ranks run the cells, one at a time each; this rank writes.
+    cluster::ShareConfig(model::FormatEffectiveConfig(spec));
+    cluster::HandOut(jobs, record);
+  } else {
+    std::atomic<std::size_t> next{0};
+    auto worker = [&] {
+      for (std::size_t j = next++; j < jobs.size(); j = next++) {
+        record(j, CellRow(spec, sweeps[jobs[j].second], jobs[j].first));
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
+    worker();
+    for (auto& t : pool) t.join();
+  }
+  append.close();
+  if (show) std::fprintf(stderr, "\n");
+
+  // results.csv in a fixed order: cell, then sweep (engine, attempt) as configured.
+  std::string csv = compare::ResultsCsvHeader();
+  for (std::size_t c : mine) {
+    for (const Sweep& s : sweeps) csv += done.at({c, model::EngineName(s.engine), s.attempt});
+  }
+  nlohmann::json extra = nlohmann::json::object();
+  if (cluster::Current().size > 1) extra["mpi_ranks"] = cluster::Current().size;
+  int rc = 0;
+  if (sharded) {
+    // A shard is a table of its cells and a manifest that says which; `selfright merge` makes
+    // the report from all shards (a partial map would be misleading).
+    compare::WriteFileAtomic((dir / "results.csv").string(), csv);
+    nlohmann::json manifest = compare::MakeManifest(BuildInfo(), spec, threads, started, compare::UtcNow(), n);
+    manifest.update(extra);
+    manifest["shard"] = ShardJson(shard, mine.size());
+    manifest["files"] = {{"results.csv", "this shard's rows only; `selfright merge` joins the shards"}};
+    compare::WriteFileAtomic((dir / "manifest.json").string(), manifest.dump(2) + "\n");
+    std::printf("shard %s: %zu of %zu cells x %zu sweeps in %s; join the shards with selfright merge\n",
+                shard_text.c_str(), mine.size(), n, sweeps.size(), dir.string().c_str());
+  } else {
+    rc = FinishRun(spec, dir, csv, opt.refine, threads, started, extra);
+  }
+  fs::remove(partial);
+  fs::remove(marker);
+  return rc;
+}
+
+int RunJobWorker() {
+  const std::string text = cluster::ShareConfig("");
+  if (text.empty()) return 0;  // rank 0 stopped before handing anything out
+  const model::ExperimentSpec spec = model::LoadConfigText(text, "<effective config from rank 0>");
+  const std::vector<Sweep> sweeps = SweepsOf(spec);
+  cluster::Serve([&](const cluster::Job& job) { return CellRow(spec, sweeps.at(job.second), job.first); });
+  return 0;
+}
+
+int MergeJob(const MergeOptions& opt) {
+  const std::string started = compare::UtcNow();
+  const auto bad = [](const std::string& dir, const std::string& why) {
+    return model::InputError({model::InputProblem{"<command line>", 0, 0, "shard folder", dir, why}});
+  };
+  if (opt.shards.empty()) throw bad("(none)", "no shard folders given (allowed: one or more finished shard folders)");
+  struct ShardFolder {
+    std::string dir;
+    nlohmann::json manifest;
+  };
+  std::vector<ShardFolder> folders;
+  for (const std::string& d : opt.shards) {
+    const fs::path m = fs::path(d) / "manifest.json";
+    if (!fs::exists(m)) {
+      throw bad(d, fs::exists(fs::path(d) / "run.json") ? "holds an unfinished shard (finish it with run --resume)"
+                                                         : "holds no finished shard (no manifest.json)");
+    }
+    auto j = nlohmann::json::parse(Slurp(m), nullptr, false);
+    if (j.is_discarded() || JsonString(j, "config_hash").empty() || JsonString(j, "effective_config_toml").empty()) {
+      throw bad(d, "manifest.json is unreadable or lacks config_hash / effective_config_toml");
+    }
+    folders.push_back({d, std::move(j)});
+  }
+  const std::string hash = JsonString(folders[0].manifest, "config_hash");
+  for (const auto& f : folders) {
+    if (JsonString(f.manifest, "config_hash") != hash) {
+      throw bad(f.dir, "was run with another config (config_hash " + JsonString(f.manifest, "config_hash") + ", " +
+                           folders[0].dir + " has " + hash + "); every shard must come from the same config");
+    }
+  }
+  const model::ExperimentSpec spec =
+      model::LoadConfigText(JsonString(folders[0].manifest, "effective_config_toml"), folders[0].dir + "/manifest.json");
+  if (model::ConfigHash(spec) != hash) {
+    throw bad(folders[0].dir, "manifest's effective config does not give its config_hash back (built by another selfright version?)");
+  }
+  const std::vector<Sweep> sweeps = SweepsOf(spec);
+  const std::size_t n = model::CellCount(spec.grid);
+  std::map<RowKey, std::pair<std::string, std::size_t>> rows;  // row, folder index
+  std::vector<model::InputProblem> problems;
+  std::map<std::pair<std::size_t, std::size_t>, std::set<std::size_t>> duplicates;  // (first, second folder) -> cells
+  std::map<std::size_t, std::set<std::size_t>> foreign;                              // folder -> cells not in the grid
+  for (std::size_t i = 0; i < folders.size(); ++i) {
+    const fs::path table = fs::path(folders[i].dir) / "results.csv";
+    if (!fs::exists(table)) throw bad(folders[i].dir, "has no results.csv");
+    const std::vector<std::string> lines = CompleteLines(Slurp(table));
+    if (lines.empty() || lines[0] != compare::ResultsCsvHeader()) {
+      throw bad(folders[i].dir, "results.csv does not start with this selfright's header");
+    }
+    for (std::size_t l = 1; l < lines.size(); ++l) {
+      const auto key = KeyOfRow(lines[l]);
+      if (!key) throw bad(folders[i].dir, "results.csv line " + std::to_string(l + 1) + " is damaged");
+      const std::size_t cell = std::get<0>(*key);
+      const bool known = cell < n && std::any_of(sweeps.begin(), sweeps.end(), [&](const Sweep& s) {
+        return model::EngineName(s.engine) == std::get<1>(*key) && s.attempt == std::get<2>(*key);
+      });
+      if (!known) {
+        foreign[i].insert(cell);
+        continue;
+      }
+      const auto [it, fresh] = rows.emplace(*key, std::make_pair(lines[l], i));
+      if (!fresh) duplicates[{it->second.second, i}].insert(cell);
+    }
+  }
+  for (const auto& [i, cells] : foreign) {
+    problems.push_back({"<command line>", 0, 0, "shard folder", folders[i].dir,
+                        "rows outside this config's grid or sweeps: cells " +
+                            CellList(std::vector<std::size_t>(cells.begin(), cells.end()))});
+  }
+  for (const auto& [pair, cells] : duplicates) {
+    problems.push_back({"<command line>", 0, 0, "shard folder", folders[pair.second].dir,
+                        "duplicates cells already in " + folders[pair.first].dir + ": " +
+                            CellList(std::vector<std::size_t>(cells.begin(), cells.end()))});
+  }
+  std::vector<std::size_t> missing;
+  for (std::size_t c = 0; c < n; ++c) {
+    for (const Sweep& s : sweeps) {
+      if (!rows.count({c, model::EngineName(s.engine), s.attempt})) {
+        missing.push_back(c);
+        break;
+      }
+    }
+  }
+  if (!missing.empty()) {
+    problems.push_back({"<command line>", 0, 0, "shard folders", std::to_string(folders.size()) + " given",
+                        "cells missing from every shard (a shard not given or not finished?): " + CellList(missing) +
+                            " of " + std::to_string(n)});
+  }
+  if (!problems.empty()) throw model::InputError(problems);
+
+  const fs::path dir(opt.out);
+  RequireFreshFolder(dir, "--out");
+  if (fs::exists(dir / "run.json")) throw FolderError(opt.out, "holds an interrupted run (allowed: a new folder)");
+  fs::create_directories(dir);
+  std::string csv = compare::ResultsCsvHeader();
+  for (std::size_t c = 0; c < n; ++c) {
+    for (const Sweep& s : sweeps) csv += rows.at({c, model::EngineName(s.engine), s.attempt}).first;
+  }
+  nlohmann::json from = nlohmann::json::array();
+  for (const auto& f : folders) {
+    from.push_back({{"folder", f.dir},
+                    {"shard", f.manifest.contains("shard") ? f.manifest["shard"] : nlohmann::json()},
+                    {"git_commit", JsonString(f.manifest, "git_commit")},
+                    {"started_utc", JsonString(f.manifest, "started_utc")},
+                    {"finished_utc", JsonString(f.manifest, "finished_utc")}});
+  }
+  return FinishRun(spec, dir, csv, opt.refine, ResolveThreads(opt.threads), started, {{"merged_from", from}});
 }
 
 }  // namespace selfright::cli

@@ -1,12 +1,26 @@
 // `selfright run`: every (engine, attempt) sweep of a config into one results folder, appended per
-// cell as it finishes, resumable, then the comparison report.
+// cell as it finishes, resumable, then the comparison report. Also shards of a run for cluster
+// job arrays, `selfright merge` of the shards, and the MPI worker side.
 #pragma once
 
+#include <cstddef>
 #include <string>
+#include <vector>
 
 #include "model/experiment.h"
 
 namespace selfright::cli {
+
+/// Shard `index` of `count`: the cells c with c % count == index (a pure function of the cell
+/// index; round-robin, so every shard gets cells from all over the grid and a similar cost).
+struct Shard {
+  std::size_t index = 0;
+  std::size_t count = 1;  ///< 1 = the whole grid
+};
+
+/// Parses "K/N" (0 <= K < N, 1 <= N <= kMaxShards); throws InputError naming --shard.
+Shard ParseShard(const std::string& text);
+inline constexpr std::size_t kMaxShards = 1000000;
 
 struct RunOptions {
   std::string out;           ///< results folder ("" = results/NAME-UTCSTAMP)
@@ -15,10 +29,26 @@ struct RunOptions {
   bool resume = false;
   int refine = 0;            ///< bisection steps of the anchor boundary per leg amplitude (0 = off)
   std::string config_label;  ///< the config's path (or the embedded default) for messages
+  Shard shard;               ///< count > 1: run only this shard; no report (merge makes it)
 };
 
 /// Runs the job; returns the exit code (0 ok, 1 a threshold failed). Throws InputError (exit 2)
-/// for a folder that cannot be used (finished, or resumed with another config).
+/// for a folder that cannot be used (finished, or resumed with another config). Under mpirun
+/// this is rank 0's part: it hands the cells to the other ranks (RunJobWorker).
 int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt);
+
+/// Ranks > 0 under mpirun: run the cells rank 0 hands out until it says stop; exit code.
+int RunJobWorker();
+
+struct MergeOptions {
+  std::vector<std::string> shards;  ///< finished shard folders (from run --shard K/N)
+  std::string out;                  ///< the merged results folder (must not hold a finished run)
+  int threads = 0;                  ///< for --refine
+  int refine = 0;
+};
+/// Checks the shards (same config hash, every cell exactly once) and writes a results folder
+/// whose tables equal a single-machine run's, then the report; exit code as RunJob. Throws
+/// InputError naming the shard folder and cells on a mismatch, a gap or a duplicate.
+int MergeJob(const MergeOptions& opt);
 
 }  // namespace selfright::cli

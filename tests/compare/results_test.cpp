@@ -11,6 +11,8 @@
 
 #include "model/config.h"
 #include "model/grid.h"
+#include "model/errors.h"
+#include "run_job.h"
 #include "sweep.h"
 
 namespace selfright::compare {
@@ -69,6 +71,22 @@ TEST(Sweep, ResultsAreIdenticalWhateverTheThreadCount) {
   EXPECT_EQ(one, table(2));
   EXPECT_EQ(one, table(3));
   EXPECT_EQ(std::count(one.begin(), one.end(), '\n'), 1 + 2 * 5 * 2);
+}
+
+// --shard K/N: every cell lands in exactly one shard, and malformed or out-of-range shards are
+// input errors naming --shard.
+TEST(Shards, ParseAndPartition) {
+  const cli::Shard s = cli::ParseShard("2/5");
+  EXPECT_EQ(s.index, 2u);
+  EXPECT_EQ(s.count, 5u);
+  for (const char* bad : {"5/5", "1/0", "-1/3", "1", "a/b", "1/2/3", "", "/4", "1/10000000"}) {
+    try {
+      cli::ParseShard(bad);
+      ADD_FAILURE() << "accepted --shard " << bad;
+    } catch (const model::InputError& e) {
+      EXPECT_EQ(e.problems().at(0).key, "--shard") << bad;
+    }
+  }
 }
 
 }  // namespace
