@@ -302,8 +302,11 @@ model::TrialResult RunAnchorTrial(const AnchorTrialSpec& spec, std::vector<model
   res.engine = "bullet";
   const auto& bs = spec.bullet;
   const double dt = bs.time_step, ramp = bs.motor_ramp, a = bs.tip_radius, g = spec.robot.gravity;
-  // The control waits for a collision the anchor would have to detect; not offered yet.
-  model::ActuationProfile prof(spec.actuation, spec.point, spec.control.single_stroke, false);
+  // Sec. VI control: after wing stop the leg waits for the first wing-tip contact onset (the
+  // anchor's collision), then strokes. The motor ramp is a centred box filter, so a stroke whose
+  // ramp begins at the step that saw the contact starts nominally half a ramp later.
+  const bool controlled = spec.control.strategy == model::ControlStrategy::kLegAfterCollision;
+  model::ActuationProfile prof(spec.actuation, spec.point, spec.control.single_stroke, controlled);
   Scene scene(spec, 0.0, 0.0, 0.0, btVector3(0, 0, -g));
   const double pe_ref = g * a * (scene.mass(kBody) + scene.mass(kLeftWing) + scene.mass(kRightWing) + scene.mass(kLeg));
   auto energy = [&] { return scene.Kinetic() + scene.Potential() - pe_ref; };
@@ -322,18 +325,32 @@ model::TrialResult RunAnchorTrial(const AnchorTrialSpec& spec, std::vector<model
 
   // Budget windows (Sec. V.B) on the template's instants, widened by the ramp.
   const auto& strokes = prof.strokes();
-  const int k1 = prof.first_stroke();
   const double half = 0.5 * ramp;
   const double t_stop_wing = prof.t_wing_stop() + half;
-  double t_window_end = prof.t_end();
-  if (k1 >= 0 && static_cast<std::size_t>(k1 + 1) < strokes.size()) t_window_end = strokes[static_cast<std::size_t>(k1) + 1].t_start - half;
+  int k1 = -1;
+  double t_window_end = 0;
   model::EnergyBudget& B = res.budget;
-  B.first_stroke = k1;
+  const auto windows = [&] {  // again after the control changes the strokes
+    k1 = prof.first_stroke();
+    t_window_end = prof.t_end();
+    if (k1 >= 0 && static_cast<std::size_t>(k1 + 1) < strokes.size()) t_window_end = strokes[static_cast<std::size_t>(k1) + 1].t_start - half;
+    B.first_stroke = k1;
+  };
+  windows();
+  bool control_seen = false;
+  double control_start = std::numeric_limits<double>::infinity();
   double stroke_leg_work = 0;
   bool e0_taken = false;
 
   for (long k = 0; k < n_steps; ++k) {
     const double t = static_cast<double>(k) * dt, t1 = static_cast<double>(k + 1) * dt;
+    // The controlled stroke enters the profile before any command reads past its start
+    // (the command at t1 averages the profile over [t1 - ramp/2, t1 + ramp/2]).
+    if (t1 + half >= control_start - 1e-12) {
+      if (prof.LegHolding(control_start)) prof.StartLegStrokeAt(control_start);
+      control_start = std::numeric_limits<double>::infinity();
+      windows();
+    }
     // References at the end of the step (ramped profile, same schedules as the template).
     const double w_ref = prof.wing().RampedAngle(t1, ramp), l_ref = prof.leg().RampedAngle(t1, ramp);
     q_ref = {0.0, w_ref, w_ref, l_ref};
@@ -396,6 +413,18 @@ model::TrialResult RunAnchorTrial(const AnchorTrialSpec& spec, std::vector<model
         if (now[ui]) {
           ++D.contact_onsets;
           D.contact_onset_loss += ground_w;
+          const bool wing_tip = i == kLeftWing || i == kRightWing;
+          if (controlled && wing_tip && !control_seen && t1 > t_stop_wing && prof.waiting_for_control()) {
+            // The first collision after wing stop: stroke now, or right after a running stroke.
+            control_seen = true;
+            control_start = t1 + half;
+            for (const auto& st : strokes) {
+              if (st.t_start - half <= t1 && t1 < st.t_stop + half) {
+                control_start = std::max(control_start, st.t_stop);
+                ++res.counts["control_deferred"];
+              }
+            }
+          }
         } else {
           ++D.liftoffs;
         }

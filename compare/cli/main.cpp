@@ -73,10 +73,6 @@ int CmdTrial(const TrialArgs& a) {
     throw model::InputError({model::InputProblem{"<command line>", 0, 0, "--engine", a.engine,
                                                  "unknown engine (allowed: template, bullet)"}});
   }
-  if (a.engine == "bullet" && spec.control.strategy != model::ControlStrategy::kNone) {
-    throw model::InputError({model::InputProblem{"<command line>", 0, 0, "--control", a.control,
-                                                 "the Bullet anchor runs without control so far (allowed: none)"}});
-  }
   std::vector<model::TrajectorySample> traj;
   auto* tp = a.trajectory.empty() ? nullptr : &traj;
   const model::TrialResult r = a.engine == "bullet"
@@ -121,15 +117,7 @@ int CmdTrial(const TrialArgs& a) {
 
 // ---------------------------------------------------------------- run
 int CmdRun(const std::string& config, const cli::RunOptions& opt) {
-  const model::ExperimentSpec spec = LoadSpec(config, {});
-  if (spec.control.strategy != model::ControlStrategy::kNone &&
-      std::find(spec.engines.begin(), spec.engines.end(), model::Engine::kBullet) != spec.engines.end()) {
-    throw model::InputError({model::InputProblem{config.empty() ? "<embedded paper.toml>" : config, 0, 0,
-                                                 "control.strategy", model::ControlStrategyName(spec.control.strategy),
-                                                 "the Bullet anchor runs without control so far (allowed: \"none\" "
-                                                 "when engines.run has \"bullet\")"}});
-  }
-  return cli::RunJob(spec, opt);
+  return cli::RunJob(LoadSpec(config, {}), opt);
 }
 
 // ---------------------------------------------------------------- barrier

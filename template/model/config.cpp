@@ -7,6 +7,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <optional>
 #include <limits>
 #include <set>
 #include <sstream>
@@ -506,6 +507,13 @@ void ReadKey(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Proble
   }
 }
 
+/// Keys [grid.sweep] may vary: numbers, and strings with named choices, outside [trial] and
+/// [grid] (the experiment's name is not a setting).
+bool IsSweepable(const KeySpec& k) {
+  if (k.table == "trial" || k.table == "grid") return false;
+  return k.kind == Kind::kDouble || (k.kind == Kind::kString && !k.choices.empty());
+}
+
 const KeySpec* FindKey(const std::string& path) {
   for (const KeySpec& k : Schema()) {
     if (k.Path() == path) return &k;
@@ -520,9 +528,9 @@ void ReadSweep(const toml::node& n, ExperimentSpec& spec, Problems& probs) {
     probs.Add(n.source(), "grid.sweep", NodeText(n), "expected a table of \"table.key\" = [values] entries");
     return;
   }
-  std::vector<std::string> numeric;
+  std::vector<std::string> sweepable;
   for (const KeySpec& k : Schema()) {
-    if (k.kind == Kind::kDouble && k.table != "trial" && k.table != "grid") numeric.push_back(k.Path());
+    if (IsSweepable(k)) sweepable.push_back(k.Path());
   }
   std::vector<std::pair<toml::source_index, GridSpec::Swept>> listed;
   for (auto&& [key, val] : *t) {
@@ -534,17 +542,42 @@ void ReadSweep(const toml::node& n, ExperimentSpec& spec, Problems& probs) {
                                                    "their values in [grid] (allowed here: numeric keys of other tables)");
       continue;
     }
-    if (!ks || ks->kind != Kind::kDouble) {
+    if (!ks || !IsSweepable(*ks)) {
       probs.Add(key.source(), path, NodeText(val),
-                "not a sweepable key: a numeric key outside [trial] and [grid] (did you mean " + Nearest(name, numeric) + "?)");
+                "not a sweepable key: a numeric key, or a key with named choices, outside [trial] and [grid] (did you mean " +
+                    Nearest(name, sweepable) + "?)");
       continue;
     }
     const toml::array* arr = val.as_array();
     if (!arr || arr->empty()) {
-      probs.Add(val.source(), path, NodeText(val), "expected a non-empty list of numbers");
+      probs.Add(val.source(), path, NodeText(val),
+                ks->kind == Kind::kString ? "expected a non-empty list of strings" : "expected a non-empty list of numbers");
       continue;
     }
-    GridSpec::Swept s{name, {}};
+    if (ks->kind == Kind::kString) {
+      GridSpec::Swept s{name, {}, {}};
+      bool ok = true;
+      std::string allowed;
+      for (const auto& c : ks->choices) allowed += (allowed.empty() ? "" : ", ") + ("\"" + c + "\"");
+      for (const toml::node& e : *arr) {
+        const std::optional<std::string> v = e.value<std::string>();
+        if (!e.is_string() || std::find(ks->choices.begin(), ks->choices.end(), *v) == ks->choices.end()) {
+          probs.Add(e.source(), path, NodeText(e), "not one of the key's choices (allowed: " + allowed + ")");
+          ok = false;
+          continue;
+        }
+        if (std::find(s.choices.begin(), s.choices.end(), *v) != s.choices.end()) {
+          probs.Add(e.source(), path, NodeText(e), "listed twice (each value once)");
+          ok = false;
+          continue;
+        }
+        s.values.push_back(static_cast<double>(s.choices.size()));
+        s.choices.push_back(*v);
+      }
+      if (ok) listed.emplace_back(key.source().begin.line, std::move(s));
+      continue;
+    }
+    GridSpec::Swept s{name, {}, {}};
     bool ok = true;
     for (const toml::node& e : *arr) {
       double v = 0;
@@ -706,9 +739,15 @@ ExperimentSpec SpecForCell(const ExperimentSpec& spec, std::size_t cell) {
   if (spec.grid.sweep.empty()) return e;
   const std::vector<double> v = CellSweepValues(spec.grid, cell);
   for (std::size_t i = 0; i < v.size(); ++i) {
-    const KeySpec* k = FindKey(spec.grid.sweep[i].key);
-    SELFRIGHT_DEMAND(k != nullptr && k->kind == Kind::kDouble);
-    k->num(e) = v[i] * k->scale;
+    const GridSpec::Swept& sw = spec.grid.sweep[i];
+    const KeySpec* k = FindKey(sw.key);
+    SELFRIGHT_DEMAND(k != nullptr && IsSweepable(*k));
+    if (k->kind == Kind::kString) {
+      const bool set = k->set_text(e, sw.choices.at(static_cast<std::size_t>(v[i])));
+      SELFRIGHT_DEMAND(set);
+    } else {
+      k->num(e) = v[i] * k->scale;
+    }
   }
   return e;
 }
@@ -717,7 +756,10 @@ std::string CellSetting(const ExperimentSpec& spec, std::size_t cell) {
   if (spec.grid.sweep.empty()) return "";
   const std::vector<double> v = CellSweepValues(spec.grid, cell);
   std::string s;
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ";" : "") + spec.grid.sweep[i].key + "=" + FormatDouble(v[i]);
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const GridSpec::Swept& sw = spec.grid.sweep[i];
+    s += (i ? ";" : "") + sw.key + "=" + (sw.choices.empty() ? FormatDouble(v[i]) : sw.choices.at(static_cast<std::size_t>(v[i])));
+  }
   return s;
 }
 
@@ -801,7 +843,9 @@ std::string FormatEffectiveConfig(const ExperimentSpec& spec_in) {
     os << "\n[grid.sweep]\n";
     for (const auto& s : spec.grid.sweep) {
       os << "\"" << s.key << "\" = [";
-      for (std::size_t i = 0; i < s.values.size(); ++i) os << (i ? ", " : "") << FormatDouble(s.values[i]);
+      for (std::size_t i = 0; i < s.values.size(); ++i) {
+        os << (i ? ", " : "") << (s.choices.empty() ? FormatDouble(s.values[i]) : "\"" + s.choices[i] + "\"");
+      }
       os << "]\n";
     }
   }

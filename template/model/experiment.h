@@ -48,10 +48,13 @@ struct GridSpec {
                                     DegToRad(60.0)};  ///< rad
   std::vector<double> phase{0.25, 0.5};  ///< dimensionless
   /// Further swept parameters ([grid.sweep]): any numeric config key outside [trial] and
-  /// [grid], with values in the key's file units. They vary slowest in the cell index.
+  /// [grid], with values in the key's file units, or a key with named choices (e.g.
+  /// "control.strategy"). They vary slowest in the cell index.
   struct Swept {
-    std::string key;             ///< dotted config key, e.g. "robot.friction_coefficient"
-    std::vector<double> values;  ///< as written in the file (degrees for _deg keys)
+    std::string key;                 ///< dotted config key, e.g. "robot.friction_coefficient"
+    std::vector<double> values;      ///< as written in the file (degrees for _deg keys); for a
+                                     ///< choice key, 0, 1, ... indexing `choices`
+    std::vector<std::string> choices;  ///< a choice key's values as written; empty for numbers
   };
   std::vector<Swept> sweep;
 };

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <thread>
 
+#include "model/actuation.h"
 #include "model/config.h"
 #include "model/frames.h"
 
@@ -126,6 +127,48 @@ TEST(AnchorTrial, AgreesWithTheTemplateOnAGoodPhaseCell) {
   EXPECT_EQ(r.outcome, model::Outcome::kSuccess);
   EXPECT_EQ(r.side, "left");
   EXPECT_NEAR(r.t_success, 0.792, 0.02);
+}
+
+}  // namespace
+}  // namespace selfright::anchor
+
+namespace selfright::anchor {
+namespace {
+
+double LegAngleAt(const std::vector<model::TrajectorySample>& traj, double t) {
+  for (const auto& s : traj) {
+    if (s.t >= t - 1e-9) return s.theta_L;
+  }
+  return traj.back().theta_L;
+}
+
+// Sec. VI control in the anchor: after wing stop the leg holds until the first wing-tip contact
+// onset, then strokes at once (its ramp starts on the step after the contact). Without control
+// the same trial's leg is still holding then.
+TEST(AnchorTrial, ControlStartsTheLegStrokeAtTheFirstCollisionAfterWingStop) {
+  AnchorTrialSpec s = MakeAnchorTrialSpec(model::LoadPaperConfig(), model::TrialPoint{DegToRad(72), DegToRad(40), 0.5});
+  std::vector<model::TrajectorySample> free_traj, ctl_traj;
+  const model::TrialResult free_run = RunAnchorTrial(s, &free_traj, 1);
+  s.control.strategy = model::ControlStrategy::kLegAfterCollision;
+  const model::TrialResult ctl = RunAnchorTrial(s, &ctl_traj, 1);
+  const model::ActuationProfile prof(s.actuation, s.point, false, true);
+  const double t_stop = prof.t_wing_stop() + 0.5 * s.bullet.motor_ramp;
+  double t_c = -1;
+  for (const auto& e : ctl.events) {
+    if (e.t > t_stop && e.kind == "contact_onset" && (e.tip == "left" || e.tip == "right")) {
+      t_c = e.t;
+      break;
+    }
+  }
+  ASSERT_GT(t_c, 0) << "no wing-tip collision after wing stop";
+  EXPECT_EQ(ctl.counts.count("control_deferred"), 0u);  // the leg was holding: no deferral
+  const double before = LegAngleAt(ctl_traj, t_c - 0.005), at = LegAngleAt(ctl_traj, t_c);
+  const double after = LegAngleAt(ctl_traj, t_c + s.bullet.motor_ramp + 0.02);
+  EXPECT_LT(std::abs(at - before), DegToRad(0.5)) << "the leg moved before the collision";
+  EXPECT_GT(std::abs(after - at), DegToRad(3.0)) << "the leg did not stroke after the collision";
+  // Without control the leg is still holding over the same interval.
+  EXPECT_LT(std::abs(LegAngleAt(free_traj, t_c + s.bullet.motor_ramp + 0.02) - LegAngleAt(free_traj, t_c)), DegToRad(0.5));
+  EXPECT_NE(free_run.budget.W_start, ctl.budget.W_start);
 }
 
 }  // namespace

@@ -188,5 +188,28 @@ TEST(GridSweep, CrossFieldRulesHoldForEverySweptSetting) {
   }
 }
 
+TEST(GridSweep, ChoiceKeysCanBeSweptByName) {
+  const std::string text =
+      "[grid]\nwing_amplitude_deg = [76.0]\nleg_amplitude_deg = [40.0]\nphase = [0.5]\n"
+      "[grid.sweep]\n\"control.strategy\" = [\"none\", \"leg_after_collision\"]\n";
+  const ExperimentSpec s = LoadConfigText(text, "t.toml");
+  ASSERT_EQ(CellCount(s.grid), 2u);
+  EXPECT_EQ(SpecForCell(s, 0).control.strategy, ControlStrategy::kNone);
+  EXPECT_EQ(SpecForCell(s, 1).control.strategy, ControlStrategy::kLegAfterCollision);
+  EXPECT_EQ(CellSetting(s, 1), "control.strategy=leg_after_collision");
+  EXPECT_EQ(ConfigHash(LoadConfigText(FormatEffectiveConfig(s), "e.toml")), ConfigHash(s));
+  // A value that is not a choice, a repeated value, and a free-text key are each refused.
+  for (const std::string bad : {"\"control.strategy\" = [\"none\", \"sometimes\"]",
+                                "\"control.strategy\" = [\"none\", \"none\"]", "\"experiment.name\" = [\"a\", \"b\"]"}) {
+    try {
+      LoadConfigText("[grid.sweep]\n" + bad + "\n", "t.toml");
+      ADD_FAILURE() << "accepted " << bad;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.problems().size(), 1u) << bad;
+      EXPECT_EQ(e.problems()[0].key.rfind("grid.sweep.", 0), 0u) << bad;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace selfright::model
