@@ -11,6 +11,7 @@
 #include <tuple>
 
 #include "agreement.h"
+#include "analysis.h"
 #include "svg.h"
 
 namespace selfright::compare {
@@ -97,6 +98,12 @@ std::vector<ResultRow> ParseResultsCsv(const std::string& text) {
       r.W_wing_J = std::stod(f[col["W_wing_J"]]);
       r.W_leg_J = std::stod(f[col["W_leg_J"]]);
       r.E_collision_J = std::stod(f[col["E_collision_J"]]);
+      const auto opt = [&](const char* name) { return col.count(name) ? std::stod(f[col[name]]) : kNaN; };
+      r.W_start_J = opt("W_start_J");
+      r.W_rotation_J = opt("W_rotation_J");
+      r.W_stop_J = opt("W_stop_J");
+      r.E_cum_J = opt("E_cum_J");
+      r.E_barrier_J = opt("E_barrier_J");
       rows.push_back(r);
     } catch (const std::logic_error&) {
       throw std::runtime_error("results table line " + std::to_string(number) + " has a malformed number");
@@ -137,7 +144,7 @@ std::map<MapKey, OutcomeMap> MapsOf(const std::vector<ResultRow>& rows, const st
 }
 
 ReportFiles MakeReport(const std::vector<ResultRow>& rows, const std::string& title, const std::string& provenance_md,
-                       const RefinedBoundaries& refined) {
+                       const RefinedBoundaries& refined, const ReportOptions& options) {
   ReportFiles out;
   std::set<double> phases, wings, legs;
   std::set<std::string> settings;
@@ -295,8 +302,12 @@ ReportFiles MakeReport(const std::vector<ResultRow>& rows, const std::string& ti
   }
   out.energy_csv = ecsv.str();
   md << "Per-cell energy terms of both engines (W_wing, W_leg, E_collision): `energy_comparison.csv`.\n\n";
+  // The paper's claims, measured on these rows (compare/analysis.h).
+  const PaperAnalyses pa = AnalyseRows(rows, options.energy_figures);
+  md << pa.markdown;
+  for (auto& f : pa.figures) out.figures.push_back(f);
   md << provenance_md;
-  out.agreement = {{"maps", jmaps}};
+  out.agreement = {{"maps", jmaps}, {"analyses", pa.json}};
   out.markdown = md.str();
   out.summary = sum.str();
   return out;

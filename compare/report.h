@@ -19,6 +19,7 @@ struct ResultRow {
   std::string setting;  ///< the cell's [grid.sweep] values, "" when none
   std::string outcome, predicted;
   double margin_J = 0, W_wing_J = 0, W_leg_J = 0, E_collision_J = 0;
+  double W_start_J = 0, W_rotation_J = 0, W_stop_J = 0, E_cum_J = 0, E_barrier_J = 0;
 };
 
 /// Parses results.csv text (header names the columns). Throws std::runtime_error on a malformed
@@ -48,7 +49,12 @@ struct ReportFiles {
 /// point per leg amplitude of the grid.
 using RefinedBoundaries = std::map<std::pair<MapKey, std::string>, std::vector<BoundaryPoint>>;
 
+/// What the report adds beyond the comparison.
+struct ReportOptions {
+  bool energy_figures = false;  ///< a heatmap of each budget term per engine, setting and phase
+};
+
 ReportFiles MakeReport(const std::vector<ResultRow>& rows, const std::string& title, const std::string& provenance_md,
-                       const RefinedBoundaries& refined = {});
+                       const RefinedBoundaries& refined = {}, const ReportOptions& options = {});
 
 }  // namespace selfright::compare

@@ -30,3 +30,29 @@ std::string OutcomeGridSvg(const std::string& title, const std::string& x_label,
                            const std::vector<std::vector<int>>& outcome);
 
 }  // namespace selfright::compare
+
+namespace selfright::compare {
+
+/// A scalar field on a grid (values[y][x], NaN = no data): a diverging scale centred on zero
+/// when `signed_scale`, else white to dark red from the minimum to the maximum. `scale`
+/// multiplies the values for display (1e3: J shown in mJ), `unit` names the displayed unit.
+std::string HeatmapSvg(const std::string& title, const std::string& x_label, const std::vector<double>& x,
+                       const std::string& y_label, const std::vector<double>& y,
+                       const std::vector<std::vector<double>>& values, const std::string& unit, double scale,
+                       bool signed_scale);
+
+/// A line plot: curves (x, y) and labelled dots.
+struct Curve {
+  std::string label, colour;
+  bool dashed = false;
+  std::vector<std::pair<double, double>> points;
+};
+struct Dot {
+  std::string label, colour;
+  double x = 0, y = 0;
+};
+/// Axis limits: NaN = from the data; points outside [y_lo, y_hi] are drawn on the edge.
+std::string CurvesSvg(const std::string& title, const std::string& x_label, const std::string& y_label,
+                      const std::vector<Curve>& curves, const std::vector<Dot>& dots, double y_lo = kNaN, double y_hi = kNaN);
+
+}  // namespace selfright::compare

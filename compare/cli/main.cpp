@@ -19,6 +19,7 @@
 #include "selfright/version.h"
 #include "analysis_commands.h"
 #include "cluster.h"
+#include "experiments.h"
 #include "run_job.h"
 #include "sweep.h"
 
@@ -41,8 +42,8 @@ model::ExperimentSpec LoadSpec(const std::string& path, const model::ConfigOverr
 }
 
 // ---------------------------------------------------------------- check
-int CmdCheck(const std::string& path) {
-  const model::ExperimentSpec spec = LoadSpec(path, {});
+int CmdCheck(const std::string& path, const model::ConfigOverrides& sets) {
+  const model::ExperimentSpec spec = LoadSpec(path, sets);
   std::cout << model::FormatEffectiveConfig(spec);
   std::cout << "# config_hash = " << model::ConfigHash(spec) << ", cells = " << model::CellCount(spec.grid) << "\n";
   return kExitOk;
@@ -116,8 +117,29 @@ int CmdTrial(const TrialArgs& a) {
 }
 
 // ---------------------------------------------------------------- run
-int CmdRun(const std::string& config, const cli::RunOptions& opt) {
-  return cli::RunJob(LoadSpec(config, {}), opt);
+/// --set KEY=VALUE overrides: KEY a dotted config key, VALUE a TOML value.
+model::ConfigOverrides ParseSets(const std::vector<std::string>& sets) {
+  model::ConfigOverrides ov;
+  for (const std::string& s : sets) {
+    const std::size_t eq = s.find('=');
+    const std::string key = s.substr(0, eq);
+    if (eq == std::string::npos || key.find('.') == std::string::npos || key.front() == '.' || key.back() == '.') {
+      throw model::InputError({model::InputProblem{"<command line>", 0, 0, "--set", s,
+                                                   "not TABLE.KEY=VALUE (e.g. --set grid.phase=[0.5] or --set trial.phase=0.25)"}});
+    }
+    ov.push_back({key, s.substr(eq + 1), "--set"});
+  }
+  return ov;
+}
+
+int CmdRun(const std::string& config, const cli::RunOptions& opt, const model::ConfigOverrides& sets) {
+  const model::ExperimentSpec spec = LoadSpec(config, sets);
+  if (spec.analysis.kind != model::AnalysisKind::kSweep && cli::cluster::Current().size > 1) {
+    throw model::InputError({model::InputProblem{"<command line>", 0, 0, "mpirun", std::to_string(cli::cluster::Current().size) + " ranks",
+                                                 std::string("MPI spreads sweeps; analysis.kind = \"") +
+                                                     model::AnalysisKindName(spec.analysis.kind) + "\" runs in one process"}});
+  }
+  return cli::RunAnalysisJob(spec, opt);
 }
 
 // ---------------------------------------------------------------- barrier
@@ -174,6 +196,8 @@ int Main(int argc, char** argv) {
   std::string check_config;
   auto* check = app.add_subcommand("check", "Validate a config; print the effective config (every default filled in)");
   check->add_option("CONFIG", check_config, "experiment TOML file")->required();
+  std::vector<std::string> check_set;
+  check->add_option("--set", check_set, "TABLE.KEY=VALUE: override a config key with a TOML value; repeatable");
 
   TrialArgs ta;
   auto* trial = app.add_subcommand("trial", "Run one trial and print its outcome and energy budget");
@@ -202,6 +226,8 @@ int Main(int argc, char** argv) {
   int run_refine = 0;
   run->add_option("--refine", run_refine, "bisection steps refining the anchor boundary per leg amplitude, in [0, 20] (0 = off)")
       ->check(CLI::Range(0, 20));
+  std::vector<std::string> run_set;
+  run->add_option("--set", run_set, "TABLE.KEY=VALUE: override a config key with a TOML value, e.g. --set grid.phase=[0.5]; repeatable");
   std::string run_shard;
   run->add_option("--shard", run_shard, "K/N: run only the cells c with c % N == K (0 <= K < N), for a cluster job array; join with merge");
 
@@ -274,12 +300,12 @@ int Main(int argc, char** argv) {
       throw model::InputError({model::InputProblem{"<command line>", 0, 0, "mpirun", std::to_string(world.size) + " ranks",
                                                    "only `selfright run` uses MPI (allowed: run)"}});
     }
-    if (*check) return CmdCheck(check_config);
+    if (*check) return CmdCheck(check_config, ParseSets(check_set));
     if (*trial) return CmdTrial(ta);
     if (*run) {
       cli::RunOptions ro{run_out, run_threads, run_quiet, run_resume, run_refine, run_config, {}};
       if (!run_shard.empty()) ro.shard = cli::ParseShard(run_shard);
-      return CmdRun(run_config, ro);
+      return CmdRun(run_config, ro, ParseSets(run_set));
     }
     if (*merge) return cli::MergeJob(merge_opt);
     if (*compare_cmd) {

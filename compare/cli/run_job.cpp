@@ -210,9 +210,13 @@ int FinishRun(const model::ExperimentSpec& spec, const fs::path& dir, const std:
        << "; anchor time step " << model::FormatDouble(spec.bullet.time_step) << " s, " << spec.bullet.solver_iterations
        << " solver iterations, motor ramp " << model::FormatDouble(spec.bullet.motor_ramp) << " s, wing mass "
        << model::FormatDouble(spec.bullet.wing_mass) << " kg (all settings: manifest.json).\n";
-  const compare::ReportFiles rep = compare::MakeReport(rows, "selfright: " + spec.name, prov.str(), refined);
+  const compare::ReportFiles rep = compare::MakeReport(rows, "selfright: " + spec.name, prov.str(), refined,
+                                                       compare::ReportOptions{spec.analysis.energy_figures});
   fs::create_directories(dir / "figures");
-  for (const auto& [path, svg] : rep.figures) compare::WriteFileAtomic((dir / path).string(), svg);
+  for (const auto& [path, svg] : rep.figures) {
+    fs::create_directories((dir / path).parent_path());
+    compare::WriteFileAtomic((dir / path).string(), svg);
+  }
   compare::WriteFileAtomic((dir / "agreement.json").string(), rep.agreement.dump(2) + "\n");
   compare::WriteFileAtomic((dir / "energy_comparison.csv").string(), rep.energy_csv);
   compare::WriteFileAtomic((dir / "report.md").string(), rep.markdown);

@@ -78,8 +78,8 @@ const std::vector<KeySpec>& Schema() {
       s.push_back(std::move(k));
     };
     auto axis = [&](std::string n, Range r, double scale,
-                    std::function<std::vector<double>&(ExperimentSpec&)> f) {
-      KeySpec k{"grid", std::move(n), Kind::kAxis, r, scale, {}, {}, std::move(f), {}, {}, {}};
+                    std::function<std::vector<double>&(ExperimentSpec&)> f, std::string table = "grid") {
+      KeySpec k{std::move(table), std::move(n), Kind::kAxis, r, scale, {}, {}, std::move(f), {}, {}, {}};
       s.push_back(std::move(k));
     };
     auto text = [&](std::string t, std::string n, std::vector<std::string> choices,
@@ -200,6 +200,34 @@ const std::vector<KeySpec>& Schema() {
                 [](ExperimentSpec& e) -> bool& { return e.output.trajectories; }};
       s.push_back(std::move(k));
     }
+    // What `selfright run` does with the config (issue 6).
+    text("analysis", "kind", {"sweep", "barrier_map", "energy_landscape", "design"},
+         [](const ExperimentSpec& e) { return std::string(AnalysisKindName(e.analysis.kind)); },
+         [](ExperimentSpec& e, const std::string& v) {
+           if (v == "sweep") e.analysis.kind = AnalysisKind::kSweep;
+           else if (v == "barrier_map") e.analysis.kind = AnalysisKind::kBarrierMap;
+           else if (v == "energy_landscape") e.analysis.kind = AnalysisKind::kEnergyLandscape;
+           else if (v == "design") e.analysis.kind = AnalysisKind::kDesign;
+           else return false;
+           return true;
+         });
+    {
+      KeySpec k{"analysis", "energy_figures", Kind::kBool, {}, 1, {}, {}, {}, {}, {},
+                [](ExperimentSpec& e) -> bool& { return e.analysis.energy_figures; }};
+      s.push_back(std::move(k));
+    }
+    axis("barrier_wing_angle_deg", Open(0, 90), deg, [](ExperimentSpec& e) -> std::vector<double>& { return e.analysis.barrier_wing_angle; }, "analysis");
+    axis("barrier_leg_angle_deg", Closed(-180, 180), deg, [](ExperimentSpec& e) -> std::vector<double>& { return e.analysis.barrier_leg_angle; }, "analysis");
+    axis("landscape_phases", ClosedOpen(0, 1), 1, [](ExperimentSpec& e) -> std::vector<double>& { return e.analysis.landscape_phases; }, "analysis");
+    {
+      KeySpec k{"analysis", "design_samples", Kind::kInt, Closed(1, 1e7), 1, {}, {}, {}, {}, {}, {}};
+      s.push_back(std::move(k));
+    }
+    {
+      KeySpec k{"analysis", "design_seed", Kind::kInt, Closed(0, 9.007199254740992e15), 1, {}, {}, {}, {}, {}, {}};
+      s.push_back(std::move(k));
+    }
+    dbl("analysis", "design_relative_step", Closed(1e-6, 0.2), 1, [](ExperimentSpec& e) -> double& { return e.analysis.design_relative_step; });
     return s;
   }();
   return schema;
@@ -453,6 +481,14 @@ void ReadKey(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Proble
         spec.bullet.solver_iterations = static_cast<int>(v);
         return;
       }
+      if (k.table == "analysis") {
+        if (!k.range.Contains(v)) {
+          probs.Add(n.source(), path, NodeText(n), "outside the allowed range (allowed: " + k.range.Text() + ")");
+          return;
+        }
+        (k.name == "design_samples" ? spec.analysis.design_samples : spec.analysis.design_seed) = static_cast<long>(v);
+        return;
+      }
       if (k.name == "leg_first_direction") {
         if (v != 1 && v != -1) {
           probs.Add(n.source(), path, NodeText(n), "not an allowed value (allowed: 1 or -1)");
@@ -510,7 +546,7 @@ void ReadKey(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Proble
 /// Keys [grid.sweep] may vary: numbers, and strings with named choices, outside [trial] and
 /// [grid] (the experiment's name is not a setting).
 bool IsSweepable(const KeySpec& k) {
-  if (k.table == "trial" || k.table == "grid") return false;
+  if (k.table == "trial" || k.table == "grid" || k.table == "analysis") return false;
   return k.kind == Kind::kDouble || (k.kind == Kind::kString && !k.choices.empty());
 }
 
@@ -804,6 +840,8 @@ std::string FormatEffectiveConfig(const ExperimentSpec& spec_in) {
       }
       case Kind::kInt:
         if (k.name == "leg_first_direction") os << static_cast<int>(spec.actuation.leg_first_direction);
+        else if (k.name == "design_samples") os << spec.analysis.design_samples;
+        else if (k.name == "design_seed") os << spec.analysis.design_seed;
         else if (k.name == "solver_iterations") os << spec.bullet.solver_iterations;
         else os << spec.template_settings.max_events;
         break;
@@ -862,6 +900,16 @@ std::string ConfigHash(const ExperimentSpec& spec) {
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
   return buf;
+}
+
+const char* AnalysisKindName(AnalysisKind k) {
+  switch (k) {
+    case AnalysisKind::kSweep: return "sweep";
+    case AnalysisKind::kBarrierMap: return "barrier_map";
+    case AnalysisKind::kEnergyLandscape: return "energy_landscape";
+    case AnalysisKind::kDesign: return "design";
+  }
+  return "?";
 }
 
 const char* IntegratorName(Integrator i) {

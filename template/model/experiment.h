@@ -2,6 +2,7 @@
 // units and radians, with the paper's values as defaults (Xuan & Li, Sec. III and Fig. 2).
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -114,6 +115,33 @@ struct AgreementThresholds {
   double max_mean_abs_offset_deg = 180.0; ///< per map, mean |boundary offset|, deg
 };
 
+/// Degrees start, start + step, ..., stop (from an integer count, as config ranges are read),
+/// in radians.
+inline std::vector<double> DegRange(double start, double stop, double step) {
+  std::vector<double> v;
+  const long n = std::lround((stop - start) / step);
+  for (long i = 0; i <= n; ++i) v.push_back(DegToRad(i == n ? stop : start + static_cast<double>(i) * step));
+  return v;
+}
+
+/// What `selfright run` does with a config (issue 6: one config file per paper analysis).
+enum class AnalysisKind {
+  kSweep,            ///< engines x attempts over the grid, then the comparison (Figs. 1F, 6-9)
+  kBarrierMap,       ///< E_barrier over wing angle x leg angle (Fig. 4B); no trials
+  kEnergyLandscape,  ///< energy over the potential landscape vs body roll, per phase (Fig. 5)
+  kDesign,           ///< Sec. VII sign verdicts, and finite-difference sensitivity of E_cum
+};
+struct AnalysisSettings {
+  AnalysisKind kind = AnalysisKind::kSweep;
+  bool energy_figures = false;  ///< sweep: a heatmap of every budget term per engine and phase
+  std::vector<double> barrier_wing_angle = DegRange(5.0, 85.0, 5.0);   ///< rad (Fig. 4B axes)
+  std::vector<double> barrier_leg_angle = DegRange(-90.0, 90.0, 10.0); ///< rad
+  std::vector<double> landscape_phases{0.25, 0.5};  ///< Fig. 5 trials at [trial]'s amplitudes
+  long design_samples = 2000;                       ///< Sec. VII random designs
+  long design_seed = 1;
+  double design_relative_step = 0.01;  ///< central differences at p (1 +- h) for dE_cum/dp
+};
+
 /// A whole experiment: what a config file describes once validated.
 struct ExperimentSpec {
   std::string name = "paper";
@@ -129,11 +157,13 @@ struct ExperimentSpec {
   std::vector<std::string> attempts{"whole", "single_stroke"};
   OutputSettings output;
   AgreementThresholds thresholds;
+  AnalysisSettings analysis;
 };
 
 const char* IntegratorName(Integrator i);
 const char* AirborneLegRuleName(AirborneLegRule r);
 const char* ControlStrategyName(ControlStrategy c);
+const char* AnalysisKindName(AnalysisKind k);
 const char* EngineName(Engine e);
 
 }  // namespace selfright::model

@@ -1,0 +1,58 @@
+// The paper's claims measured on a results table (issue 6): which phases are good and bad,
+// how each budget term differs between them, whether success grows with both amplitudes, and
+// heatmaps of every budget term (Figs. 6, 8). Pure: rows in, JSON, Markdown and SVG out.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "report.h"
+
+namespace selfright::compare {
+
+/// One phase of one (setting, engine, attempt): successes among the cells with a valid outcome.
+struct PhaseScore {
+  double phase = 0;
+  std::size_t successes = 0, cells = 0;
+  double mean_margin_J = 0;  ///< mean E_cum - E_barrier over the cells
+};
+
+/// Phases ranked for one (setting, engine, attempt). Good: most successes (ties: larger mean
+/// margin, then the smaller phase); bad: fewest successes (ties: smaller mean margin, then the
+/// smaller phase).
+struct PhaseRanking {
+  std::string setting, engine, attempt;
+  std::vector<PhaseScore> phases;  ///< in phase order
+  double good = 0, bad = 0;
+};
+std::vector<PhaseRanking> RankPhases(const std::vector<ResultRow>& rows);
+
+/// One budget term at the good phase against the bad phase, cell by cell (same wing and leg
+/// amplitude and setting).
+struct TermContrast {
+  std::string term;
+  std::size_t cells = 0, good_greater = 0;
+  double mean_good_J = 0, mean_bad_J = 0, mean_abs_difference_J = 0;
+};
+std::vector<TermContrast> ContrastPhases(const std::vector<ResultRow>& rows, const PhaseRanking& ranking);
+
+/// Success against each amplitude in one map: a violation is a success followed by a failure
+/// one grid step further along the axis.
+struct Monotonicity {
+  std::string setting, engine, attempt;
+  double phase = 0;
+  std::size_t successes = 0, cells = 0, wing_violations = 0, leg_violations = 0;
+};
+std::vector<Monotonicity> CheckMonotonicity(const std::vector<ResultRow>& rows);
+
+struct PaperAnalyses {
+  nlohmann::json json;
+  std::string markdown;
+  std::vector<std::pair<std::string, std::string>> figures;
+};
+/// All of the above; `energy_figures` adds figures/energy/*.svg.
+PaperAnalyses AnalyseRows(const std::vector<ResultRow>& rows, bool energy_figures);
+
+}  // namespace selfright::compare

@@ -1,0 +1,439 @@
+// Barrier map, energy landscape and design analyses as results folders.
+#include "experiments.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "bullet_anchor/anchor_trial.h"
+#include "compare/results.h"
+#include "compare/svg.h"
+#include "dynamics/barrier.h"
+#include "dynamics/kinematics.h"
+#include "dynamics/simulator.h"
+#include "model/actuation.h"
+#include "model/config.h"
+#include "model/errors.h"
+#include "model/grid.h"
+#include "sweep.h"
+
+namespace selfright::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string G(double v, int digits = 6) {
+  char b[48];
+  std::snprintf(b, sizeof b, "%.*g", digits, v);
+  return b;
+}
+std::string Mj(double j) {
+  char b[48];
+  std::snprintf(b, sizeof b, "%.3f", j * 1e3);
+  return b;
+}
+
+model::InputError CommandLineError(const std::string& key, const std::string& value, const std::string& why) {
+  return model::InputError({model::InputProblem{"<command line>", 0, 0, key, value, why}});
+}
+
+/// The results folder of an analysis: files written as they are made, manifest.json last.
+class Folder {
+ public:
+  Folder(const model::ExperimentSpec& spec, const RunOptions& opt) : spec_(spec), started_(compare::UtcNow()) {
+    std::string out = opt.out;
+    if (out.empty()) {
+      std::string stamp = started_;
+      stamp.erase(std::remove_if(stamp.begin(), stamp.end(), [](char c) { return c == ':' || c == '-'; }), stamp.end());
+      out = "results/" + spec.name + "-" + stamp;
+    }
+    dir_ = out;
+    if (fs::exists(dir_ / "manifest.json")) throw CommandLineError("--out", out, "already holds a finished run (allowed: a new folder)");
+    if (fs::exists(dir_ / "run.json")) throw CommandLineError("--out", out, "holds an interrupted run (allowed: a new folder)");
+    fs::create_directories(dir_ / "figures");
+  }
+  void Write(const std::string& rel, const std::string& text) {
+    fs::create_directories((dir_ / rel).parent_path());
+    compare::WriteFileAtomic((dir_ / rel).string(), text);
+  }
+  void Finish(std::size_t cells, int threads, const nlohmann::json& files) {
+    nlohmann::json m = compare::MakeManifest(BuildInfo(), spec_, threads, started_, compare::UtcNow(), cells);
+    m["analysis"] = model::AnalysisKindName(spec_.analysis.kind);
+    m["files"] = files;
+    Write("manifest.json", m.dump(2) + "\n");
+  }
+  std::string Provenance() const {
+    const nlohmann::json info = BuildInfo();
+    return "## Provenance\n\nconfig_hash `" + model::ConfigHash(spec_) + "`; selfright " + info["version"].get<std::string>() +
+           " (git " + info["git_commit"].get<std::string>() + "); effective config in `manifest.json`.\n";
+  }
+  const fs::path& dir() const { return dir_; }
+
+ private:
+  const model::ExperimentSpec& spec_;
+  std::string started_;
+  fs::path dir_;
+};
+
+// ---------------------------------------------------------------- barrier map (Fig. 4B)
+int BarrierMap(const model::ExperimentSpec& spec, const RunOptions& opt) {
+  Folder f(spec, opt);
+  const auto& a = spec.analysis;
+  const auto& rb = spec.robot;
+  std::vector<double> wdeg, ldeg;
+  for (double w : a.barrier_wing_angle) wdeg.push_back(model::RadToDeg(w));
+  for (double l : a.barrier_leg_angle) ldeg.push_back(model::RadToDeg(l));
+  std::vector<std::vector<double>> value(ldeg.size(), std::vector<double>(wdeg.size()));
+  std::ostringstream csv;
+  csv << "wing_angle_deg,leg_angle_deg,E_barrier_J,E_barrier_left_J,E_barrier_right_J,feasible\n";
+  std::size_t infeasible = 0;
+  for (std::size_t l = 0; l < ldeg.size(); ++l) {
+    for (std::size_t w = 0; w < wdeg.size(); ++w) {
+      const tmpl::BarrierParams p{a.barrier_wing_angle[w], a.barrier_leg_angle[l], rb.body_mass, rb.leg_mass, rb.wing_length, rb.leg_length};
+      const tmpl::Barrier b = tmpl::CalcBarrier(p, rb.gravity);
+      const bool feasible = tmpl::IsFeasible(p);
+      infeasible += !feasible;
+      value[l][w] = b.value;
+      csv << model::FormatDouble(wdeg[w]) << "," << model::FormatDouble(ldeg[l]) << "," << model::FormatDouble(b.value) << ","
+          << model::FormatDouble(b.left) << "," << model::FormatDouble(b.right) << "," << (feasible ? "true" : "false") << "\n";
+    }
+  }
+  f.Write("barrier_map.csv", csv.str());
+  f.Write("figures/barrier_map.svg",
+          compare::HeatmapSvg("E_barrier (Fig. 4B): M " + G(rb.body_mass) + " kg, m " + G(rb.leg_mass) + " kg, R " + G(rb.wing_length) +
+                                  " m, r " + G(rb.leg_length) + " m",
+                              "wing angle theta_W (deg)", wdeg, "leg angle theta_L (deg)", ldeg, value, "E_barrier (mJ)", 1e3, false));
+  // The paper: the barrier decreases with both wing and leg angles (Fig. 4B), i.e. with
+  // theta_W and with |theta_L| (the lower side is the one the leg leans toward).
+  std::size_t w_steps = 0, w_down = 0, l_steps = 0, l_down = 0;
+  for (std::size_t l = 0; l < ldeg.size(); ++l) {
+    for (std::size_t w = 0; w + 1 < wdeg.size(); ++w, ++w_steps) w_down += value[l][w + 1] < value[l][w];
+  }
+  for (std::size_t w = 0; w < wdeg.size(); ++w) {
+    for (std::size_t l = 0; l + 1 < ldeg.size(); ++l) {
+      const bool outward = std::abs(ldeg[l + 1]) > std::abs(ldeg[l]);  // moving away from theta_L = 0
+      const std::size_t from = outward ? l : l + 1, to = outward ? l + 1 : l;
+      ++l_steps;
+      l_down += value[to][w] < value[from][w];
+    }
+  }
+  std::ostringstream md;
+  md << "# selfright: " << spec.name << " (potential energy barrier, Fig. 4B)\n\n![E_barrier](figures/barrier_map.svg)\n\n"
+     << "E_barrier over " << wdeg.size() << " wing angles (" << G(wdeg.front()) << " to " << G(wdeg.back()) << " deg) x " << ldeg.size()
+     << " leg angles (" << G(ldeg.front()) << " to " << G(ldeg.back()) << " deg); table: `barrier_map.csv`.\n\n"
+     << "| claim (Sec. V.A) | steps | holds |\n| --- | --- | --- |\n"
+     << "| decreases with wing angle | " << w_steps << " | " << w_down << " |\n"
+     << "| decreases with leg angle away from 0 (either side) | " << l_steps << " | " << l_down << " |\n\n"
+     << "Cells whose CoM lies outside the tips (infeasible, Sec. VII): " << infeasible << ".\n\n" << f.Provenance();
+  f.Write("report.md", md.str());
+  const nlohmann::json summary{{"wing_steps", w_steps}, {"wing_steps_decreasing", w_down}, {"leg_steps", l_steps},
+                               {"leg_steps_decreasing", l_down}, {"infeasible_cells", infeasible}};
+  f.Write("summary.json", summary.dump(2) + "\n");
+  f.Finish(wdeg.size() * ldeg.size(), 1,
+           {{"barrier_map.csv", "E_barrier and both sides per wing and leg angle"}, {"summary.json", "the monotonicity counts"},
+            {"report.md", "the figure and the paper's claim"}, {"figures/", "barrier_map.svg"}});
+  std::printf("barrier map: %zu x %zu angles; decreasing with wing angle on %zu of %zu steps, with |leg angle| on %zu of %zu; %s\n",
+              wdeg.size(), ldeg.size(), w_down, w_steps, l_down, l_steps, (f.dir() / "report.md").string().c_str());
+  return 0;
+}
+
+// ---------------------------------------------------------------- energy landscape (Fig. 5)
+// Fig. 5's window: the two humps of the landscape lie at +-(90 deg - theta_W), within 45 deg for
+// the paper's wing amplitudes (>= 66 deg, Fig. 7 grid).
+constexpr int kRollWindowDeg = 45;
+
+struct Instant {
+  const char* name;
+  double t;
+};
+
+/// Roll and energy at t, linear between the trajectory samples around it (the template records
+/// flight, which it solves in closed form, only at its ends; its energy is constant there).
+struct StateAt {
+  double roll = 0, energy = 0;
+};
+StateAt Interpolate(const std::vector<model::TrajectorySample>& traj, double t) {
+  const auto e = [](const model::TrajectorySample& s) { return s.kinetic + s.potential; };
+  if (t <= traj.front().t) return {traj.front().roll, e(traj.front())};
+  for (std::size_t i = 1; i < traj.size(); ++i) {
+    if (traj[i].t >= t) {
+      const auto &a = traj[i - 1], &b = traj[i];
+      const double u = b.t > a.t ? (t - a.t) / (b.t - a.t) : 1.0;
+      return {a.roll + u * (b.roll - a.roll), e(a) + u * (e(b) - e(a))};
+    }
+  }
+  return {traj.back().roll, e(traj.back())};
+}
+
+int EnergyLandscape(const model::ExperimentSpec& spec, const RunOptions& opt) {
+  Folder f(spec, opt);
+  std::ostringstream md, lcsv;
+  md << "# selfright: " << spec.name << " (energy landscape, Fig. 5)\n\nThe system's mechanical energy (red) over the potential "
+     << "energy landscape against body roll (blue: the landscape at the instant named, for the wing and leg angles of that "
+     << "instant; the robot resting on its lower wing tip). Wing amplitude " << G(model::RadToDeg(spec.point.wing_amplitude))
+     << " deg, leg amplitude " << G(model::RadToDeg(spec.point.leg_amplitude)) << " deg. Roll: positive clockwise as drawn.\n\n"
+     << "| engine | phase | outcome | E_cum - E_barrier (mJ) | E at wing stop (mJ) | E at collision (mJ) | E at leg stop (mJ) | figure |\n"
+     << "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  lcsv << "engine,phase,instant,t_s,roll_deg,potential_J\n";
+  nlohmann::json trials = nlohmann::json::array();
+  for (const model::Engine engine : spec.engines) {
+    for (const double phase : spec.analysis.landscape_phases) {
+      model::TrialPoint p = spec.point;
+      p.phase = phase;
+      std::vector<model::TrajectorySample> traj;
+      model::TrialResult r;
+      double wing_mass = 0, t_collision = -1;
+      const model::ActuationProfile prof(spec.actuation, p, spec.control.single_stroke, false);
+      const double half = engine == model::Engine::kBullet ? 0.5 * spec.bullet.motor_ramp : 0.0;
+      if (engine == model::Engine::kTemplate) {
+        r = tmpl::RunTemplateTrial(tmpl::MakeTrialSpec(spec, p), &traj);
+        for (const auto& e : r.events) {
+          if (e.kind == "collision" && e.t > prof.t_wing_stop()) {
+            t_collision = e.t;
+            break;
+          }
+        }
+      } else {
+        r = anchor::RunAnchorTrial(anchor::MakeAnchorTrialSpec(spec, p), &traj, 5);
+        wing_mass = spec.bullet.wing_mass;
+        for (const auto& e : r.events) {
+          if (e.kind == "contact_onset" && (e.tip == "left" || e.tip == "right") && e.t > prof.t_wing_stop() + half) {
+            t_collision = e.t;
+            break;
+          }
+        }
+      }
+      if (traj.empty()) continue;
+      const int k1 = prof.first_stroke();
+      const double t_leg_stop = k1 >= 0 ? prof.strokes()[static_cast<std::size_t>(k1)].t_stop + half : -1;
+      std::vector<Instant> instants{{"wing stop", prof.t_wing_stop() + half}};
+      if (t_collision > 0) instants.push_back({"collision", t_collision});
+      if (t_leg_stop > 0) instants.push_back({"leg stop", t_leg_stop});
+      const char* colours[] = {"#1f4e9e", "#4f8fd8", "#8cc0f0"};
+      std::vector<compare::Curve> curves;
+      std::vector<compare::Dot> dots;
+      std::map<std::string, double> energy_at;
+      for (std::size_t i = 0; i < instants.size(); ++i) {
+        const Instant& in = instants[i];
+        if (in.t > traj.back().t) continue;
+        const StateAt s = Interpolate(traj, in.t);
+        // The motor angles at the instant from the profiles both engines follow (the anchor's ramped).
+        const double tw = half > 0 ? prof.wing().RampedAngle(in.t, 2 * half) : prof.wing().Angle(in.t);
+        const double tl = half > 0 ? prof.leg().RampedAngle(in.t, 2 * half) : prof.leg().Angle(in.t);
+        compare::Curve c{std::string("landscape at ") + in.name, colours[i], i > 0, {}};
+        for (int d = -kRollWindowDeg; d <= kRollWindowDeg; ++d) {
+          const double roll = model::DegToRad(d);
+          const double pe = LandscapePotential(spec.robot, tw, tl, roll, wing_mass);
+          c.points.push_back({static_cast<double>(d), pe * 1e3});
+          lcsv << model::EngineName(engine) << "," << model::FormatDouble(phase) << "," << in.name << "," << model::FormatDouble(in.t)
+               << "," << d << "," << model::FormatDouble(pe) << "\n";
+        }
+        curves.push_back(std::move(c));
+        dots.push_back({std::string("energy at ") + in.name, i == 0 ? "#d01010" : i == 1 ? "#ff8080" : "#ffd0d0",
+                        model::RadToDeg(s.roll), s.energy * 1e3});
+        energy_at[in.name] = s.energy;
+      }
+      // The energy scale of the figure: the landscapes and the dots, not the climb from the closed
+      // wings at t = 0 (drawn on the bottom edge).
+      double y_lo = std::numeric_limits<double>::infinity(), y_hi = -y_lo;
+      for (const auto& c : curves) {
+        for (const auto& pt : c.points) y_lo = std::min(y_lo, pt.second), y_hi = std::max(y_hi, pt.second);
+      }
+      for (const auto& d : dots) y_lo = std::min(y_lo, d.y), y_hi = std::max(y_hi, d.y);
+      compare::Curve path{"mechanical energy (trajectory)", "#d01010", false, {}};
+      for (const auto& s : traj) {
+        if (std::abs(model::RadToDeg(s.roll)) <= kRollWindowDeg) path.points.push_back({model::RadToDeg(s.roll), (s.kinetic + s.potential) * 1e3});
+      }
+      curves.push_back(std::move(path));
+      const double pad = std::max(2.0, 0.05 * (y_hi - y_lo));
+      const std::string tag = std::string(model::EngineName(engine)) + "_phase_" + G(phase);
+      const std::string fig = "figures/landscape_" + tag + ".svg";
+      f.Write(fig, compare::CurvesSvg(std::string(model::EngineName(engine)) + ", phase " + G(phase) + ": " +
+                                          model::OutcomeName(r.outcome),
+                                      "body roll (deg)", "energy (mJ)", curves, dots, y_lo - pad, y_hi + pad));
+      f.Write("trajectory_" + tag + ".csv", compare::TrajectoryCsv(traj));
+      const auto e_at = [&](const char* k) { return energy_at.count(k) ? Mj(energy_at[k]) : std::string("n/a"); };
+      md << "| " << model::EngineName(engine) << " | " << G(phase) << " | " << model::OutcomeName(r.outcome) << " | "
+         << Mj(r.budget.margin) << " | " << e_at("wing stop") << " | " << e_at("collision") << " | " << e_at("leg stop") << " | ["
+         << tag << "](" << fig << ") |\n";
+      nlohmann::json j = compare::TrialJson(p, r);
+      j.erase("events");
+      trials.push_back(j);
+    }
+  }
+  md << "\nLandscapes: `landscape.csv`; trajectories: `trajectory_*.csv`; trials: `trials.json`. The anchor's landscape adds "
+        "its wing rods' mass at mid-wing.\n\n"
+     << f.Provenance();
+  f.Write("landscape.csv", lcsv.str());
+  f.Write("trials.json", trials.dump(2) + "\n");
+  f.Write("report.md", md.str());
+  f.Finish(trials.size(), 1,
+           {{"landscape.csv", "potential over body roll at each instant"}, {"trajectory_*.csv", "each trial's trajectory"},
+            {"trials.json", "each trial's outcome and budget"}, {"report.md", "figures and energies"}, {"figures/", "landscape_*.svg"}});
+  std::printf("energy landscape: %zu trials; %s\n", trials.size(), (f.dir() / "report.md").string().c_str());
+  return 0;
+}
+
+// ---------------------------------------------------------------- design (Sec. VII)
+struct DesignParam {
+  const char* name;  // as in the config
+  double model::RobotParams::*field;
+};
+const DesignParam kDesignParams[] = {{"body_mass_kg", &model::RobotParams::body_mass},
+                                     {"leg_mass_kg", &model::RobotParams::leg_mass},
+                                     {"wing_length_m", &model::RobotParams::wing_length},
+                                     {"leg_length_m", &model::RobotParams::leg_length}};
+
+int Design(const model::ExperimentSpec& spec, const RunOptions& opt) {
+  Folder f(spec, opt);
+  const auto& a = spec.analysis;
+  // 1. Sign verdicts of the partial derivatives of E_barrier (the paper's analysis).
+  const tmpl::DesignVerdict v =
+      tmpl::RunDesignAnalysis(spec.robot, tmpl::DesignBounds{}, a.design_samples, static_cast<std::uint64_t>(a.design_seed));
+  nlohmann::json verdicts = nlohmann::json::array();
+  for (std::size_t k = 0; k < 6; ++k) {
+    verdicts.push_back({{"parameter", tmpl::kBarrierParamNames[k]}, {"min", v.min[k]}, {"max", v.max[k]}, {"verdict", v.verdict[k]}});
+  }
+  // 2. Sensitivity of E_cum (and E_barrier, the margin) to each parameter over the grid, by
+  // central differences at p (1 +- h) of the template's whole attempt.
+  const double h = a.design_relative_step;
+  const std::size_t n = model::CellCount(spec.grid), np = std::size(kDesignParams);
+  struct Cell {
+    model::TrialResult base;
+    std::vector<model::TrialResult> up, down;
+  };
+  std::vector<Cell> cells(n);
+  std::atomic<std::size_t> next{0};
+  const int threads = ResolveThreads(opt.threads);
+  auto worker = [&] {
+    for (std::size_t c = next++; c < n; c = next++) {
+      const model::ExperimentSpec e = model::SpecForCell(spec, c);
+      const model::TrialPoint p = model::CellPoint(spec.grid, c);
+      cells[c].base = tmpl::RunTemplateTrial(tmpl::MakeTrialSpec(e, p));
+      for (const DesignParam& dp : kDesignParams) {
+        for (const double s : {1.0 + h, 1.0 - h}) {
+          model::ExperimentSpec x = e;
+          x.robot.*dp.field *= s;
+          (s > 1 ? cells[c].up : cells[c].down).push_back(tmpl::RunTemplateTrial(tmpl::MakeTrialSpec(x, p)));
+        }
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+
+  std::ostringstream csv;
+  csv << "cell_index,wing_amplitude_deg,leg_amplitude_deg,phase,parameter,outcome,outcome_changes,E_cum_J,dE_cum_dlnp_J,"
+         "dE_barrier_dlnp_J,dmargin_dlnp_J\n";
+  std::set<double> wings, legs, phases;
+  for (std::size_t c = 0; c < n; ++c) {
+    const model::TrialPoint p = model::CellPoint(spec.grid, c);
+    wings.insert(model::RadToDeg(p.wing_amplitude)), legs.insert(model::RadToDeg(p.leg_amplitude)), phases.insert(p.phase);
+  }
+  const std::vector<double> wv(wings.begin(), wings.end()), lv(legs.begin(), legs.end());
+  nlohmann::json sens = nlohmann::json::array();
+  std::ostringstream md;
+  md << "# selfright: " << spec.name << " (design, Sec. VII)\n\n## Partial derivatives of E_barrier\n\n" << v.samples
+     << " feasible random designs (seed " << a.design_seed << "; theta_W in (0, 90) deg, |theta_L| <= 90 deg, M, m, R, r in "
+     << "[0.25, 4] x the paper's, log-uniform).\n\n| parameter | min | max | verdict |\n| --- | --- | --- | --- |\n";
+  for (std::size_t k = 0; k < 6; ++k) {
+    md << "| " << tmpl::kBarrierParamNames[k] << " | " << G(v.min[k], 4) << " | " << G(v.max[k], 4) << " | " << v.verdict[k] << " |\n";
+  }
+  md << "\n## Sensitivity of E_cum over the grid (the paper did not study it)\n\ndE/d ln p = p dE/dp by central differences at "
+     << "p (1 +- " << G(h) << "), template whole attempt, " << n << " cells; in mJ per unit relative change of p. A cell whose "
+     << "outcome differs between p (1 - h), p and p (1 + h) straddles a boundary or an event change, where E_cum jumps.\n\n"
+     << "| parameter | cells | dE_cum/d ln p > 0 | median (mJ) | dE_barrier/d ln p > 0 | median (mJ) | d margin/d ln p > 0 | outcome changes |\n"
+     << "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  for (std::size_t k = 0; k < np; ++k) {
+    std::vector<double> de, db;
+    std::size_t pos_e = 0, pos_b = 0, pos_m = 0, changes = 0;
+    std::map<double, std::vector<std::vector<double>>> field;
+    for (double ph : phases) field[ph].assign(lv.size(), std::vector<double>(wv.size(), compare::kNaN));
+    for (std::size_t c = 0; c < n; ++c) {
+      const Cell& cl = cells[c];
+      const model::TrialPoint p = model::CellPoint(spec.grid, c);
+      const auto& up = cl.up[k].budget;
+      const auto& dn = cl.down[k].budget;
+      const double d_e = (up.E_cum - dn.E_cum) / (2 * h), d_b = (up.E_barrier - dn.E_barrier) / (2 * h),
+                   d_m = (up.margin - dn.margin) / (2 * h);
+      const bool change = cl.up[k].outcome != cl.base.outcome || cl.down[k].outcome != cl.base.outcome;
+      de.push_back(d_e), db.push_back(d_b);
+      pos_e += d_e > 0, pos_b += d_b > 0, pos_m += d_m > 0, changes += change;
+      const double wd = model::RadToDeg(p.wing_amplitude), ld = model::RadToDeg(p.leg_amplitude);
+      const auto l = static_cast<std::size_t>(std::lower_bound(lv.begin(), lv.end(), ld) - lv.begin());
+      const auto w = static_cast<std::size_t>(std::lower_bound(wv.begin(), wv.end(), wd) - wv.begin());
+      field[p.phase][l][w] = d_e;
+      csv << c << "," << model::FormatDouble(wd) << "," << model::FormatDouble(ld) << "," << model::FormatDouble(p.phase) << ","
+          << kDesignParams[k].name << "," << model::OutcomeName(cl.base.outcome) << "," << (change ? "true" : "false") << ","
+          << model::FormatDouble(cl.base.budget.E_cum) << "," << model::FormatDouble(d_e) << "," << model::FormatDouble(d_b) << ","
+          << model::FormatDouble(d_m) << "\n";
+    }
+    const auto median = [](std::vector<double> x) {
+      std::sort(x.begin(), x.end());
+      return x.empty() ? compare::kNaN : x.size() % 2 ? x[x.size() / 2] : 0.5 * (x[x.size() / 2 - 1] + x[x.size() / 2]);
+    };
+    const double me = median(de), mb = median(db);
+    md << "| " << kDesignParams[k].name << " | " << n << " | " << pos_e << " | " << Mj(me) << " | " << pos_b << " | " << Mj(mb) << " | "
+       << pos_m << " | " << changes << " |\n";
+    sens.push_back({{"parameter", kDesignParams[k].name}, {"cells", n}, {"dE_cum_positive", pos_e}, {"dE_cum_median_J", me},
+                    {"dE_barrier_positive", pos_b}, {"dE_barrier_median_J", mb}, {"dmargin_positive", pos_m},
+                    {"outcome_changes", changes}});
+    for (const auto& [ph, fl] : field) {
+      const std::string fig = std::string("figures/dEcum_dln_") + kDesignParams[k].name + "_phase_" + G(ph) + ".svg";
+      f.Write(fig, compare::HeatmapSvg(std::string("dE_cum / d ln ") + kDesignParams[k].name + ", phase " + G(ph), "wing opening amplitude (deg)",
+                                       wv, "leg oscillation amplitude (deg)", lv, fl, "mJ per unit ln p", 1e3, true));
+    }
+  }
+  md << "\nPer cell: `sensitivity.csv`; maps: `figures/dEcum_dln_*.svg`.\n\n" << f.Provenance();
+  f.Write("sensitivity.csv", csv.str());
+  f.Write("design.json", nlohmann::json{{"barrier_verdicts", verdicts}, {"samples", v.samples}, {"rejected", v.rejected},
+                                        {"sensitivity", sens}}.dump(2) + "\n");
+  f.Write("report.md", md.str());
+  f.Finish(n, threads, {{"design.json", "E_barrier verdicts and the E_cum sensitivity summary"},
+                        {"sensitivity.csv", "per cell and parameter"}, {"report.md", "tables"}, {"figures/", "dEcum_dln_*.svg"}});
+  std::printf("design: %ld designs; E_cum sensitivity over %zu cells x %zu parameters; %s\n", v.samples, n, np,
+              (f.dir() / "report.md").string().c_str());
+  return v.samples == a.design_samples ? 0 : 1;
+}
+
+}  // namespace
+
+double LandscapePotential(const model::RobotParams& robot, double theta_w, double theta_l, double roll, double wing_mass) {
+  const tmpl::Kinematics k = tmpl::CalcKinematics(robot, tmpl::Vec3(0, 0, roll), tmpl::Vec3::Zero(), tmpl::Drive{theta_w, 0, theta_l, 0});
+  const double lift = -std::min(k.tip[0].p.y(), k.tip[1].p.y());  // the lower tip on the ground
+  double pe = robot.gravity * (robot.body_mass * (k.p_B.y() + lift) + robot.leg_mass * (k.p_L.y() + lift));
+  for (const auto& tip : k.tip) pe += robot.gravity * wing_mass * (0.5 * (k.p_B.y() + tip.p.y()) + lift);
+  return pe;
+}
+
+int RunAnalysisJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
+  if (spec.analysis.kind == model::AnalysisKind::kSweep) return RunJob(spec, opt);
+  if (opt.shard.count > 1) {
+    throw CommandLineError("--shard", std::to_string(opt.shard.index) + "/" + std::to_string(opt.shard.count),
+                           std::string("shards split sweeps; analysis.kind = \"") + model::AnalysisKindName(spec.analysis.kind) +
+                               "\" runs whole (allowed: no --shard)");
+  }
+  if (opt.resume || opt.refine > 0) {
+    throw CommandLineError(opt.resume ? "--resume" : "--refine", opt.resume ? "true" : std::to_string(opt.refine),
+                           std::string("applies to sweeps only, not analysis.kind = \"") + model::AnalysisKindName(spec.analysis.kind) + "\"");
+  }
+  switch (spec.analysis.kind) {
+    case model::AnalysisKind::kBarrierMap: return BarrierMap(spec, opt);
+    case model::AnalysisKind::kEnergyLandscape: return EnergyLandscape(spec, opt);
+    case model::AnalysisKind::kDesign: return Design(spec, opt);
+    case model::AnalysisKind::kSweep: break;
+  }
+  return RunJob(spec, opt);  // not reached: sweeps return above
+}
+
+}  // namespace selfright::cli
