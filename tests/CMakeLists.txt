@@ -84,6 +84,10 @@ if(SELFRIGHT_MPI)
     "${CMAKE_CURRENT_SOURCE_DIR}/cli/resume.toml" "${CMAKE_CURRENT_BINARY_DIR}/mpi_work")
   set_tests_properties(scaleout.mpirun_np3 PROPERTIES LABELS scaleout TIMEOUT 600)
 endif()
+# Issue 6: the paper's analyses as config files; reduced versions run and their figures render.
+add_test(NAME experiments.configs_reduced COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/cli/experiments_test.sh" ${SR}
+  "${PROJECT_SOURCE_DIR}/configs" "${CMAKE_CURRENT_BINARY_DIR}/experiments_work")
+set_tests_properties(experiments.configs_reduced PROPERTIES LABELS experiments TIMEOUT 300)
 # Benchmark smoke test: the binary runs (timings are never asserted; see BENCHMARKS.md).
 add_test(NAME bench.smoke COMMAND selfright_bench --benchmark_filter=BM_TemplateTrial/0 --benchmark_min_time=0.01)
 set_tests_properties(bench.smoke PROPERTIES PASS_REGULAR_EXPRESSION "BM_TemplateTrial/0")

@@ -113,35 +113,55 @@ int BarrierMap(const model::ExperimentSpec& spec, const RunOptions& opt) {
                               "wing angle theta_W (deg)", wdeg, "leg angle theta_L (deg)", ldeg, value, "E_barrier (mJ)", 1e3, false));
   // The paper: the barrier decreases with both wing and leg angles (Fig. 4B), i.e. with
   // theta_W and with |theta_L| (the lower side is the one the leg leans toward).
-  std::size_t w_steps = 0, w_down = 0, l_steps = 0, l_down = 0;
+  // A rise smaller than kFlat counts as flat (a zero barrier on both sides of a step: the CoM
+  // already beyond the tip).
+  constexpr double kFlat = 1e-12;  // J
+  std::size_t w_steps = 0, w_rise = 0, w_flat = 0, l_steps = 0, l_rise = 0, l_flat = 0;
+  double first_leg_rise = compare::kNaN;  // smallest |theta_L| (deg) where a step away from 0 rises
   for (std::size_t l = 0; l < ldeg.size(); ++l) {
-    for (std::size_t w = 0; w + 1 < wdeg.size(); ++w, ++w_steps) w_down += value[l][w + 1] < value[l][w];
+    for (std::size_t w = 0; w + 1 < wdeg.size(); ++w, ++w_steps) {
+      const double d = value[l][w + 1] - value[l][w];
+      w_rise += d > kFlat, w_flat += std::abs(d) <= kFlat;
+    }
   }
   for (std::size_t w = 0; w < wdeg.size(); ++w) {
     for (std::size_t l = 0; l + 1 < ldeg.size(); ++l) {
       const bool outward = std::abs(ldeg[l + 1]) > std::abs(ldeg[l]);  // moving away from theta_L = 0
       const std::size_t from = outward ? l : l + 1, to = outward ? l + 1 : l;
+      const double d = value[to][w] - value[from][w];
       ++l_steps;
-      l_down += value[to][w] < value[from][w];
+      l_flat += std::abs(d) <= kFlat;
+      if (d > kFlat) {
+        ++l_rise;
+        if (std::isnan(first_leg_rise) || std::abs(ldeg[from]) < first_leg_rise) first_leg_rise = std::abs(ldeg[from]);
+      }
     }
   }
   std::ostringstream md;
   md << "# selfright: " << spec.name << " (potential energy barrier, Fig. 4B)\n\n![E_barrier](figures/barrier_map.svg)\n\n"
      << "E_barrier over " << wdeg.size() << " wing angles (" << G(wdeg.front()) << " to " << G(wdeg.back()) << " deg) x " << ldeg.size()
      << " leg angles (" << G(ldeg.front()) << " to " << G(ldeg.back()) << " deg); table: `barrier_map.csv`.\n\n"
-     << "| claim (Sec. V.A) | steps | holds |\n| --- | --- | --- |\n"
-     << "| decreases with wing angle | " << w_steps << " | " << w_down << " |\n"
-     << "| decreases with leg angle away from 0 (either side) | " << l_steps << " | " << l_down << " |\n\n"
-     << "Cells whose CoM lies outside the tips (infeasible, Sec. VII): " << infeasible << ".\n\n" << f.Provenance();
+     << "The paper (Sec. V.A): the barrier decreases with both wing and leg angles. Steps between neighbouring cells:\n\n"
+     << "| along | steps | falls | flat (both zero) | rises |\n| --- | --- | --- | --- | --- |\n"
+     << "| wing angle, increasing | " << w_steps << " | " << w_steps - w_rise - w_flat << " | " << w_flat << " | " << w_rise << " |\n"
+     << "| leg angle, away from 0 (either side) | " << l_steps << " | " << l_steps - l_rise - l_flat << " | " << l_flat << " | "
+     << l_rise << " |\n\n";
+  if (l_rise > 0) {
+    md << "The barrier rises again with the leg angle from |theta_L| = " << G(first_leg_rise)
+       << " deg on (at some wing angle): leaning the leg further lowers the resting CoM more than the crest.\n\n";
+  }
+  md << "Cells whose CoM lies outside the tips (infeasible, Sec. VII): " << infeasible << ".\n\n" << f.Provenance();
   f.Write("report.md", md.str());
-  const nlohmann::json summary{{"wing_steps", w_steps}, {"wing_steps_decreasing", w_down}, {"leg_steps", l_steps},
-                               {"leg_steps_decreasing", l_down}, {"infeasible_cells", infeasible}};
+  const nlohmann::json summary{{"wing_steps", w_steps},   {"wing_steps_rising", w_rise}, {"wing_steps_flat", w_flat},
+                               {"leg_steps", l_steps},    {"leg_steps_rising", l_rise},  {"leg_steps_flat", l_flat},
+                               {"first_leg_rise_abs_deg", std::isnan(first_leg_rise) ? nlohmann::json(nullptr) : nlohmann::json(first_leg_rise)},
+                               {"infeasible_cells", infeasible}};
   f.Write("summary.json", summary.dump(2) + "\n");
   f.Finish(wdeg.size() * ldeg.size(), 1,
            {{"barrier_map.csv", "E_barrier and both sides per wing and leg angle"}, {"summary.json", "the monotonicity counts"},
             {"report.md", "the figure and the paper's claim"}, {"figures/", "barrier_map.svg"}});
-  std::printf("barrier map: %zu x %zu angles; decreasing with wing angle on %zu of %zu steps, with |leg angle| on %zu of %zu; %s\n",
-              wdeg.size(), ldeg.size(), w_down, w_steps, l_down, l_steps, (f.dir() / "report.md").string().c_str());
+  std::printf("barrier map: %zu x %zu angles; rises with wing angle on %zu of %zu steps, with |leg angle| on %zu of %zu; %s\n",
+              wdeg.size(), ldeg.size(), w_rise, w_steps, l_rise, l_steps, (f.dir() / "report.md").string().c_str());
   return 0;
 }
 
