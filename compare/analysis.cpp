@@ -116,7 +116,11 @@ std::vector<TermContrast> ContrastPhases(const std::vector<ResultRow>& rows, con
 
 std::vector<Monotonicity> CheckMonotonicity(const std::vector<ResultRow>& rows) {
   std::set<std::pair<std::string, std::string>> present;
-  for (const auto& r : rows) present.insert({r.engine, r.attempt});
+  for (const auto& r : rows) {
+    present.insert({r.engine, r.attempt});
+    // The Eq. 22 budget's own verdict (E_cum > E_barrier) from the whole-attempt rows.
+    if (r.attempt == "whole") present.insert({r.engine, "prediction"});
+  }
   std::vector<Monotonicity> out;
   for (const auto& [engine, attempt] : present) {
     for (const auto& [where, m] : MapsOf(rows, engine, attempt)) {
@@ -202,7 +206,8 @@ PaperAnalyses AnalyseRows(const std::vector<ResultRow>& rows, bool energy_figure
   // Success against amplitude, per map.
   const std::vector<Monotonicity> mono = CheckMonotonicity(rows);
   nlohmann::json jm = nlohmann::json::array();
-  md << "### Success against both amplitudes\n\nA violation: a success with a failure one grid step further along the "
+  md << "### Success against both amplitudes\n\nSuccesses per map (attempt `prediction`: the Eq. 22 budget's verdict, "
+        "E_cum > E_barrier). A violation: a success with a failure one grid step further along the "
         "axis (more wing amplitude, or more leg amplitude).\n\n| setting | engine | attempt | phase | successes | wing violations "
         "| leg violations |\n| --- | --- | --- | --- | --- | --- | --- |\n";
   for (const Monotonicity& m : mono) {

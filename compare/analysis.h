@@ -39,7 +39,8 @@ struct TermContrast {
 std::vector<TermContrast> ContrastPhases(const std::vector<ResultRow>& rows, const PhaseRanking& ranking);
 
 /// Success against each amplitude in one map: a violation is a success followed by a failure
-/// one grid step further along the axis.
+/// one grid step further along the axis. Every (engine, attempt) present, plus (engine,
+/// "prediction"): the Eq. 22 verdict of the whole-attempt rows.
 struct Monotonicity {
   std::string setting, engine, attempt;
   double phase = 0;

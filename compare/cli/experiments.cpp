@@ -210,7 +210,7 @@ int EnergyLandscape(const model::ExperimentSpec& spec, const RunOptions& opt) {
       p.phase = phase;
       std::vector<model::TrajectorySample> traj;
       model::TrialResult r;
-      double wing_mass = 0, t_collision = -1;
+      double wing_mass = 0, t_collision = -1, collision_dE = 0;
       const model::ActuationProfile prof(spec.actuation, p, spec.control.single_stroke, false);
       const double half = engine == model::Engine::kBullet ? 0.5 * spec.bullet.motor_ramp : 0.0;
       if (engine == model::Engine::kTemplate) {
@@ -218,6 +218,7 @@ int EnergyLandscape(const model::ExperimentSpec& spec, const RunOptions& opt) {
         for (const auto& e : r.events) {
           if (e.kind == "collision" && e.t > prof.t_wing_stop()) {
             t_collision = e.t;
+            collision_dE = e.dE;
             break;
           }
         }
@@ -244,7 +245,10 @@ int EnergyLandscape(const model::ExperimentSpec& spec, const RunOptions& opt) {
       for (std::size_t i = 0; i < instants.size(); ++i) {
         const Instant& in = instants[i];
         if (in.t > traj.back().t) continue;
-        const StateAt s = Interpolate(traj, in.t);
+        StateAt s = Interpolate(traj, in.t);
+        // The template samples a collision's instant before its impulse: add the impulse's
+        // energy change (the anchor's sample is after the step that held the contact).
+        if (std::string(in.name) == "collision") s.energy += collision_dE;
         // The motor angles at the instant from the profiles both engines follow (the anchor's ramped).
         const double tw = half > 0 ? prof.wing().RampedAngle(in.t, 2 * half) : prof.wing().Angle(in.t);
         const double tl = half > 0 ? prof.leg().RampedAngle(in.t, 2 * half) : prof.leg().Angle(in.t);

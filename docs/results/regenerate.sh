@@ -1,0 +1,30 @@
+#!/bin/sh
+# Reruns every issue-6 experiment into results/paper_analyses/NAME (about 10 min on 2 cores) and
+# renders the figures docs/results.md shows into docs/results/*.png. Usage, from the repository
+# root after the quick start's build:  sh docs/results/regenerate.sh [path/to/selfright]
+set -eu
+sr="${1:-build/release/selfright}"
+out=results/paper_analyses
+mkdir -p "$out"
+for name in phase_sweep phase_sweep_anchor barrier_map energy_landscape energy_contributions energy_budget control design; do
+  rm -rf "$out/$name"
+  echo "== $name"
+  "$sr" run "configs/$name.toml" --out "$out/$name" --quiet | tail -n 3
+done
+# One figure per experiment (the SVGs are the results; the PNGs are for reading on a forge).
+png() { rsvg-convert "$out/$1" -o "docs/results/$2.png"; }
+png phase_sweep/figures/phase_leg_template.svg phase_sweep_template
+png phase_sweep_anchor/figures/phase_leg_bullet.svg phase_sweep_anchor
+png barrier_map/figures/barrier_map.svg barrier_map
+for p in 0.03 0.73; do
+  png "energy_landscape/figures/landscape_template_phase_$p.svg" "landscape_template_$p"
+  png "energy_landscape/figures/landscape_bullet_phase_$p.svg" "landscape_bullet_$p"
+  for t in W_wing W_leg E_collision W_start W_rotation W_stop; do
+    png "energy_contributions/figures/energy/template_phase_${p}_$t.svg" "contrib_template_${p}_$t"
+  done
+  png "energy_budget/figures/phase_$p.svg" "budget_$p"
+done
+png control/figures/s0_phase_0.03.svg control_none_0.03
+png control/figures/s1_phase_0.03.svg control_on_0.03
+png design/figures/dEcum_dln_leg_length_m_phase_0.03.svg design_leg_length_0.03
+echo "figures in docs/results/; numbers in $out/*/report.md"
