@@ -161,6 +161,23 @@ int Table(const char* self) {
               err_ratio, e_eul, e_acc, err_ratio >= 1000 ? "yes" : "no");
   std::printf("| template: outcome equal to the reference's (accurate; paper_euler) | %d / %zu; %d / %zu | - | - |\n", same_acc,
               ref.size(), same_eul, ref.size());
+  // The accurate mode's speed-accuracy trade: looser tolerances than the default (rtol 1e-11,
+  // atol 1e-13, chosen for a ledger closing to ~1e-13 J), against the same Euler run.
+  for (const double rtol : {1e-10, 1e-9, 1e-8}) {
+    std::vector<model::TrialResult> loose;
+    const double t_loose = TimeTemplate(TemplateCells(model::Integrator::kAccurate, rtol, rtol * 1e-2), 5, &loose);
+    double e_loose = 0, ledger = 0;
+    int same = 0;
+    for (std::size_t i = 0; i < ref.size(); ++i) {
+      e_loose += std::abs(loose[i].budget.E_cum - ref[i].budget.E_cum) / static_cast<double>(ref.size());
+      ledger = std::max(ledger, std::abs(loose[i].ledger.residual));
+      same += loose[i].outcome == ref[i].outcome;
+    }
+    const double tr = t_loose / t_eul, er = e_eul / std::max(e_loose, 1e-300);
+    std::printf("| template at rtol %.0e, atol %.0e: time / paper_euler; paper_euler error / its error; worst ledger; outcomes as reference "
+                "| %.3f; %.3g; %.2g J; %d / %zu | <= 0.1; >= 1000 | %s |\n",
+                rtol, rtol * 1e-2, tr, er, ledger, same, ref.size(), tr <= 0.1 && er >= 1000 ? "yes" : "no");
+  }
 
   // Anchor: harness overhead per step against a bare stepSimulation loop on the same scene.
   const auto as = AnchorCell(66, 20, 0.5);

@@ -141,18 +141,98 @@ bool Touching(const ContactTolerances& tol, const TipKinematics& t) {
   return t.p.y() <= tol.height && t.v.y() <= tol.speed;
 }
 
+namespace {
+
+/// Solves the contact system of non-redundant modes by its Schur complement: with constraint
+/// columns G (A's upper right block is -G) and rows H, qdd = M^-1 (h + G lambda) and
+/// (H M^-1 G) lambda = r - H M^-1 h. M is the 3x3 SPD mass matrix (Cholesky) and H M^-1 G has at
+/// most 3 rows here, so everything is fixed-size: the same solution as the full LU of A at a
+/// fraction of the cost (about half of a trial's time went into that LU). The same residual
+/// test as SolveSmall guards it; false sends the caller to the full system.
+bool SolveBySchur(const Kinematics& k, const TipModes& modes, double mu, VecX* x) {
+  Eigen::Matrix<double, 3, 3> G = Eigen::Matrix<double, 3, 3>::Zero();
+  Eigen::Matrix<double, 3, 3> H = Eigen::Matrix<double, 3, 3>::Zero();
+  Vec3 r = Vec3::Zero();
+  int nc = 0;
+  for (std::size_t i = 0; i < 2; ++i) {
+    const TipKinematics& t = k.tip[i];
+    switch (modes[i]) {
+      case TipMode::kOff:
+        break;
+      case TipMode::kStick:
+        if (nc + 2 > 3) return false;
+        G.block<3, 2>(0, nc) = t.J.transpose();
+        H.block<2, 3>(nc, 0) = t.J;
+        r.segment<2>(nc) = -t.c;
+        nc += 2;
+        break;
+      case TipMode::kSlideNeg:
+      case TipMode::kSlidePos: {
+        const Vec2 dir(-SlideSign(modes[i]) * mu, 1.0);
+        G.col(nc) = t.J.transpose() * dir;
+        H.row(nc) = t.J.row(1);
+        r(nc) = -t.c.y();
+        nc += 1;
+        break;
+      }
+    }
+  }
+  const Eigen::LLT<Mat3> llt(k.mass);
+  if (llt.info() != Eigen::Success) return false;
+  const Vec3 minv_h = llt.solve(k.h);
+  const Mat3 minv_g = llt.solve(G);
+  Vec3 lam = Vec3::Zero();
+  switch (nc) {
+    case 0:
+      break;
+    case 1: {
+      const double s11 = H.row(0).dot(minv_g.col(0));
+      lam(0) = (r(0) - H.row(0).dot(minv_h)) / s11;
+      break;
+    }
+    case 2: {
+      const Eigen::Matrix2d S = H.topRows<2>() * minv_g.leftCols<2>();
+      lam.head<2>() = S.partialPivLu().solve(r.head<2>() - H.topRows<2>() * minv_h);
+      break;
+    }
+    default: {
+      const Mat3 S = H * minv_g;
+      lam = S.partialPivLu().solve(r - H * minv_h);
+      break;
+    }
+  }
+  const Vec3 qdd = minv_h + minv_g.leftCols(nc) * lam.head(nc);
+  // Residual of the full system A x = b, with A's norm from its blocks (as SolveSmall).
+  const double res = std::sqrt((k.mass * qdd - G.leftCols(nc) * lam.head(nc) - k.h).squaredNorm() +
+                               (H.topRows(nc) * qdd - r.head(nc)).squaredNorm());
+  const double a_norm = std::sqrt(k.mass.squaredNorm() + G.leftCols(nc).squaredNorm() + H.topRows(nc).squaredNorm());
+  const double b_norm = std::sqrt(k.h.squaredNorm() + r.head(nc).squaredNorm());
+  const double x_norm = std::sqrt(qdd.squaredNorm() + lam.head(nc).squaredNorm());
+  if (!(std::isfinite(res) && res <= 1e-9 * (1.0 + b_norm + a_norm * x_norm))) return false;
+  x->resize(3 + nc);
+  x->head<3>() = qdd;
+  x->tail(nc) = lam.head(nc);
+  return true;
+}
+
+}  // namespace
+
 ContactSolution SolveContactModes(const model::RobotParams& robot, const Kinematics& k,
                                   const Drive& drive, const TipModes& modes) {
   ContactSolution sol;
-  const int n = Unknowns(modes);
-  MatX A = MatX::Zero(n, n);
-  VecX b = VecX::Zero(n);
-  A.block<3, 3>(0, 0) = k.mass;
-  b.head<3>() = k.h;
-  // Constraint rows: the tip's acceleration J qdd + c vanishes (stick) or its normal part does.
-  AssembleTips(k, modes, robot.friction, A, b, [&](std::size_t i) -> Vec2 { return -k.tip[i].c; });
   VecX x;
-  if (!SolveSmall(A, b, BothStick(modes), &x)) return sol;
+  if (BothStick(modes) || !SolveBySchur(k, modes, robot.friction, &x)) {
+    // Both tips stuck (statically indeterminate: minimum-norm solve), or the Schur complement
+    // failed its residual test: the full system.
+    const int n = Unknowns(modes);
+    MatX A = MatX::Zero(n, n);
+    VecX b = VecX::Zero(n);
+    A.block<3, 3>(0, 0) = k.mass;
+    b.head<3>() = k.h;
+    // Constraint rows: the tip's acceleration J qdd + c vanishes (stick) or its normal part does.
+    AssembleTips(k, modes, robot.friction, A, b, [&](std::size_t i) -> Vec2 { return -k.tip[i].c; });
+    if (!SolveSmall(A, b, BothStick(modes), &x)) return sol;
+  }
   sol.solved = true;
   sol.qdd = x.head<3>();
   sol.force = ReadTips(modes, robot.friction, x);
