@@ -145,7 +145,7 @@ namespace {
 
 /// Solves the contact system of non-redundant modes by its Schur complement: with constraint
 /// columns G (A's upper right block is -G) and rows H, qdd = M^-1 (h + G lambda) and
-/// (H M^-1 G) lambda = r - H M^-1 h. M is the 3x3 SPD mass matrix (Cholesky) and H M^-1 G has at
+/// (H M^-1 G) lambda = r - H M^-1 h. M is the 3x3 SPD mass matrix and H M^-1 G has at
 /// most 3 rows here, so everything is fixed-size: the same solution as the full LU of A at a
 /// fraction of the cost (about half of a trial's time went into that LU). The same residual
 /// test as SolveSmall guards it; false sends the caller to the full system.
@@ -177,10 +177,15 @@ bool SolveBySchur(const Kinematics& k, const TipModes& modes, double mu, VecX* x
       }
     }
   }
-  const Eigen::LLT<Mat3> llt(k.mass);
-  if (llt.info() != Eigen::Success) return false;
-  const Vec3 minv_h = llt.solve(k.h);
-  const Mat3 minv_g = llt.solve(G);
+  // M^-1 in closed form (Eigen's 3x3 cofactor inverse): cheaper than a Cholesky with a matrix
+  // right-hand side, and M is SPD with a determinant far from zero (masses and inertia > 0).
+  Mat3 minv;
+  double det = 0;
+  bool invertible = false;
+  k.mass.computeInverseAndDetWithCheck(minv, det, invertible, 1e-300);
+  if (!invertible || !(det > 0)) return false;
+  const Vec3 minv_h = minv * k.h;
+  const Mat3 minv_g = minv * G;
   Vec3 lam = Vec3::Zero();
   switch (nc) {
     case 0:
