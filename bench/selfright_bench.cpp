@@ -163,7 +163,7 @@ int Table(const char* self) {
               ref.size(), same_eul, ref.size());
   // The accurate mode's speed-accuracy trade: looser tolerances than the default (rtol 1e-11,
   // atol 1e-13, chosen for a ledger closing to ~1e-13 J), against the same Euler run.
-  for (const double rtol : {1e-10, 1e-9, 1e-8}) {
+  for (const double rtol : {1e-10, 1e-9, 1e-8, 1e-7}) {
     std::vector<model::TrialResult> loose;
     const double t_loose = TimeTemplate(TemplateCells(model::Integrator::kAccurate, rtol, rtol * 1e-2), 5, &loose);
     double e_loose = 0, ledger = 0;
