@@ -22,6 +22,11 @@ bool Valid(const ResultRow& r) {
   return r.outcome == "success" || r.outcome == "failure" || r.outcome == "success_while_closing";
 }
 
+/// Energies closer than this are equal when ranking phases and counting "good > bad": far above
+/// the integrators' round-off (mirror-image phases, p and p + 0.5, differ by ~1e-12 J), far below
+/// any physical difference (the budget terms are mJ).
+constexpr double kEnergyTie = 1e-9;  // J
+
 const char* const kTerms[] = {"E_cum", "W_wing", "W_leg", "E_collision", "W_start", "W_rotation", "W_stop", "margin"};
 
 double TermOf(const ResultRow& r, const std::string& t) {
@@ -68,13 +73,16 @@ std::vector<PhaseRanking> RankPhases(const std::vector<ResultRow>& rows) {
       s.mean_margin_J /= static_cast<double>(std::max<std::size_t>(s.cells, 1));
       pr.phases.push_back(s);
     }
-    // Fractions, not counts, so a phase with a failed cell is not penalised twice.
+    // Fractions, not counts, so a phase with a failed cell is not penalised twice. Mirror-image
+    // phases tie to round-off: a tie within kEnergyTie goes to the later phase (phases ascend).
     const auto frac = [](const PhaseScore& s) { return static_cast<double>(s.successes) / static_cast<double>(s.cells); };
     const PhaseScore* good = &pr.phases.front();
     const PhaseScore* bad = &pr.phases.front();
     for (const PhaseScore& s : pr.phases) {
-      if (frac(s) > frac(*good) || (frac(s) == frac(*good) && s.mean_margin_J > good->mean_margin_J)) good = &s;
-      if (frac(s) < frac(*bad) || (frac(s) == frac(*bad) && s.mean_margin_J < bad->mean_margin_J)) bad = &s;
+      const bool good_tie = frac(s) == frac(*good) && std::abs(s.mean_margin_J - good->mean_margin_J) <= kEnergyTie;
+      if (frac(s) > frac(*good) || (frac(s) == frac(*good) && s.mean_margin_J > good->mean_margin_J + kEnergyTie) || good_tie) good = &s;
+      const bool bad_tie = frac(s) == frac(*bad) && std::abs(s.mean_margin_J - bad->mean_margin_J) <= kEnergyTie;
+      if (frac(s) < frac(*bad) || (frac(s) == frac(*bad) && s.mean_margin_J < bad->mean_margin_J - kEnergyTie) || bad_tie) bad = &s;
     }
     pr.good = good->phase;
     pr.bad = bad->phase;
@@ -100,7 +108,7 @@ std::vector<TermContrast> ContrastPhases(const std::vector<ResultRow>& rows, con
       const double a = TermOf(*gr, t), b = TermOf(*it->second, t);
       if (std::isnan(a) || std::isnan(b)) continue;
       ++c.cells;
-      c.good_greater += a > b;
+      c.good_greater += a > b + kEnergyTie;
       c.mean_good_J += a;
       c.mean_bad_J += b;
       c.mean_abs_difference_J += std::abs(a - b);
@@ -153,7 +161,8 @@ PaperAnalyses AnalyseRows(const std::vector<ResultRow>& rows, bool energy_figure
     if (pr.phases.size() < 2) continue;
     if (!any_ranking) {
       md << "### Good and bad phases\n\nGood: the phase with the largest success fraction (ties: larger mean E_cum - "
-            "E_barrier); bad: the smallest.\n\n| setting | engine | attempt | phases | good phase | successes | bad phase | "
+            "E_barrier); bad: the smallest; mean margins within 1e-9 J tie, and a tie goes to the later phase "
+            "(mirror-image phases, p and p + 0.5, tie).\n\n| setting | engine | attempt | phases | good phase | successes | bad phase | "
             "successes |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n";
       any_ranking = true;
     }
@@ -176,7 +185,7 @@ PaperAnalyses AnalyseRows(const std::vector<ResultRow>& rows, bool energy_figure
     const std::vector<TermContrast> cs = ContrastPhases(rows, pr);
     nlohmann::json terms = nlohmann::json::array();
     md << "### Good phase " << G(pr.good) << " vs bad phase " << G(pr.bad) << " (" << pr.engine << ", " << pr.attempt
-       << (pr.setting.empty() ? "" : ", " + pr.setting) << ")\n\n| term | cells | good > bad | mean at good (mJ) | mean at bad "
+       << (pr.setting.empty() ? "" : ", " + pr.setting) << ")\n\n| term | cells | good > bad (by > 1e-9 J) | mean at good (mJ) | mean at bad "
        << "(mJ) | mean abs difference (mJ) |\n| --- | --- | --- | --- | --- | --- |\n";
     for (const TermContrast& c : cs) {
       terms.push_back({{"term", c.term}, {"cells", c.cells}, {"good_greater", c.good_greater}, {"mean_good_J", c.mean_good_J},

@@ -19,9 +19,10 @@ struct PhaseScore {
   double mean_margin_J = 0;  ///< mean E_cum - E_barrier over the cells
 };
 
-/// Phases ranked for one (setting, engine, attempt). Good: most successes (ties: larger mean
-/// margin, then the smaller phase); bad: fewest successes (ties: smaller mean margin, then the
-/// smaller phase).
+/// Phases ranked for one (setting, engine, attempt). Good: the largest success fraction (ties:
+/// larger mean margin); bad: the smallest (ties: smaller mean margin). Margins within 1e-9 J
+/// tie (mirror-image phases p and p + 0.5 differ by round-off), and such a tie goes to the
+/// later phase, so the choice does not hang on round-off.
 struct PhaseRanking {
   std::string setting, engine, attempt;
   std::vector<PhaseScore> phases;  ///< in phase order
@@ -30,7 +31,7 @@ struct PhaseRanking {
 std::vector<PhaseRanking> RankPhases(const std::vector<ResultRow>& rows);
 
 /// One budget term at the good phase against the bad phase, cell by cell (same wing and leg
-/// amplitude and setting).
+/// amplitude and setting); good_greater counts cells where it is larger by more than 1e-9 J.
 struct TermContrast {
   std::string term;
   std::size_t cells = 0, good_greater = 0;

@@ -316,6 +316,9 @@ const DesignParam kDesignParams[] = {{"body_mass_kg", &model::RobotParams::body_
                                      {"wing_length_m", &model::RobotParams::wing_length},
                                      {"leg_length_m", &model::RobotParams::leg_length}};
 
+// dE/d ln p below this counts as zero: 1e-9 J, as the report's energy ties (compare/analysis.cpp).
+constexpr double kFlatDerivative = 1e-9;  // J per unit ln p
+
 int Design(const model::ExperimentSpec& spec, const RunOptions& opt) {
   Folder f(spec, opt);
   const auto& a = spec.analysis;
@@ -376,7 +379,7 @@ int Design(const model::ExperimentSpec& spec, const RunOptions& opt) {
   md << "\n## Sensitivity of E_cum over the grid (the paper did not study it)\n\ndE/d ln p = p dE/dp by central differences at "
      << "p (1 +- " << G(h) << "), template whole attempt, " << n << " cells; in mJ per unit relative change of p. A cell whose "
      << "outcome differs between p (1 - h), p and p (1 + h) straddles a boundary or an event change, where E_cum jumps.\n\n"
-     << "| parameter | cells | dE_cum/d ln p > 0 | median (mJ) | dE_barrier/d ln p > 0 | median (mJ) | d margin/d ln p > 0 | outcome changes |\n"
+     << "| parameter | cells | dE_cum/d ln p > 0 (by > 1e-9 J) | median (mJ) | dE_barrier/d ln p > 0 | median (mJ) | d margin/d ln p > 0 | outcome changes |\n"
      << "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
   for (std::size_t k = 0; k < np; ++k) {
     std::vector<double> de, db;
@@ -392,7 +395,8 @@ int Design(const model::ExperimentSpec& spec, const RunOptions& opt) {
                    d_m = (up.margin - dn.margin) / (2 * h);
       const bool change = cl.up[k].outcome != cl.base.outcome || cl.down[k].outcome != cl.base.outcome;
       de.push_back(d_e), db.push_back(d_b);
-      pos_e += d_e > 0, pos_b += d_b > 0, pos_m += d_m > 0, changes += change;
+      // A derivative within kFlatDerivative of zero is no sign (round-off of equal energies).
+      pos_e += d_e > kFlatDerivative, pos_b += d_b > kFlatDerivative, pos_m += d_m > kFlatDerivative, changes += change;
       const double wd = model::RadToDeg(p.wing_amplitude), ld = model::RadToDeg(p.leg_amplitude);
       const auto l = static_cast<std::size_t>(std::lower_bound(lv.begin(), lv.end(), ld) - lv.begin());
       const auto w = static_cast<std::size_t>(std::lower_bound(wv.begin(), wv.end(), wd) - wv.begin());

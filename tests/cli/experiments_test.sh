@@ -26,13 +26,13 @@ test -f "$work/phase_sweep/figures/phase_leg_template.svg"
 run phase_sweep_anchor "Good and bad phases" 2 --set 'grid.leg_amplitude_deg=[40.0]' --set 'grid.phase=[0.0, 0.25, 0.5]'
 test -f "$work/phase_sweep_anchor/figures/phase_leg_bullet.svg"
 run barrier_map "leg angle, away from 0" 1 --set 'analysis.barrier_wing_angle_deg={ start = 10.0, stop = 80.0, step = 10.0 }'
-run energy_landscape "E at collision" 4 --set 'analysis.landscape_phases=[0.03, 0.71]'
+run energy_landscape "E at collision" 4 --set 'analysis.landscape_phases=[0.53, 0.71]'
 grep -q "class='curve'" "$work/energy_landscape/figures/landscape_bullet_phase_0.71.svg"
 run energy_contributions "Budget terms" 32 --set 'grid.wing_amplitude_deg=[70.0, 76.0]' --set 'grid.leg_amplitude_deg=[30.0, 50.0]' \
-  --set 'grid.phase=[0.03, 0.71]'
+  --set 'grid.phase=[0.53, 0.71]'
 test -f "$work/energy_contributions/figures/energy/bullet_phase_0.71_W_rotation.svg"
 run energy_budget "Good phase" 2 --set 'grid.wing_amplitude_deg=[70.0, 76.0]' --set 'grid.leg_amplitude_deg=[30.0, 50.0]' \
-  --set 'grid.phase=[0.03, 0.73]'
+  --set 'grid.phase=[0.53, 0.73]'
 run control "control.strategy=leg_after_collision" 2 --set 'grid.wing_amplitude_deg=[70.0, 76.0]' --set 'grid.leg_amplitude_deg=[30.0, 50.0]' \
   --set 'grid.phase=[0.71]'
 run design "Sensitivity of E_cum" 4 --set 'grid.wing_amplitude_deg=[70.0, 76.0]' --set 'grid.leg_amplitude_deg=[30.0, 50.0]' \
