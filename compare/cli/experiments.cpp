@@ -22,6 +22,7 @@
 #include "model/config.h"
 #include "model/errors.h"
 #include "model/grid.h"
+#include "cluster.h"
 #include "sweep.h"
 
 namespace selfright::cli {
@@ -48,16 +49,9 @@ model::InputError CommandLineError(const std::string& key, const std::string& va
 /// The results folder of an analysis: files written as they are made, manifest.json last.
 class Folder {
  public:
-  Folder(const model::ExperimentSpec& spec, const RunOptions& opt) : spec_(spec), started_(compare::UtcNow()) {
-    std::string out = opt.out;
-    if (out.empty()) {
-      std::string stamp = started_;
-      stamp.erase(std::remove_if(stamp.begin(), stamp.end(), [](char c) { return c == ':' || c == '-'; }), stamp.end());
-      out = "results/" + spec.name + "-" + stamp;
-    }
-    dir_ = out;
-    if (fs::exists(dir_ / "manifest.json")) throw CommandLineError("--out", out, "already holds a finished run (allowed: a new folder)");
-    if (fs::exists(dir_ / "run.json")) throw CommandLineError("--out", out, "holds an interrupted run (allowed: a new folder)");
+  Folder(const model::ExperimentSpec& spec, const RunOptions& opt)
+      : spec_(spec), started_(compare::UtcNow()), dir_(OutFolder(opt.out, spec, started_)) {
+    RequireNewFolder(dir_.string());
     fs::create_directories(dir_ / "figures");
   }
   void Write(const std::string& rel, const std::string& text) {
@@ -70,11 +64,7 @@ class Folder {
     m["files"] = files;
     Write("manifest.json", m.dump(2) + "\n");
   }
-  std::string Provenance() const {
-    const nlohmann::json info = BuildInfo();
-    return "## Provenance\n\nconfig_hash `" + model::ConfigHash(spec_) + "`; selfright " + info["version"].get<std::string>() +
-           " (git " + info["git_commit"].get<std::string>() + "); effective config in `manifest.json`.\n";
-  }
+  std::string Provenance() const { return ProvenanceMarkdown(spec_); }
   const fs::path& dir() const { return dir_; }
 
  private:
@@ -451,6 +441,11 @@ int RunAnalysisJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
                            std::string("shards split sweeps; analysis.kind = \"") + model::AnalysisKindName(spec.analysis.kind) +
                                "\" runs whole (allowed: no --shard)");
   }
+  if (cluster::Current().size > 1) {
+    throw CommandLineError("mpirun", std::to_string(cluster::Current().size) + " ranks",
+                           std::string("MPI spreads sweeps; analysis.kind = \"") + model::AnalysisKindName(spec.analysis.kind) +
+                               "\" runs in one process");
+  }
   if (opt.resume || opt.refine > 0) {
     throw CommandLineError(opt.resume ? "--resume" : "--refine", opt.resume ? "true" : std::to_string(opt.refine),
                            std::string("applies to sweeps only, not analysis.kind = \"") + model::AnalysisKindName(spec.analysis.kind) + "\"");
@@ -459,9 +454,9 @@ int RunAnalysisJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
     case model::AnalysisKind::kBarrierMap: return BarrierMap(spec, opt);
     case model::AnalysisKind::kEnergyLandscape: return EnergyLandscape(spec, opt);
     case model::AnalysisKind::kDesign: return Design(spec, opt);
-    case model::AnalysisKind::kSweep: break;
+    case model::AnalysisKind::kSweep: break;  // returned above
   }
-  return RunJob(spec, opt);  // not reached: sweeps return above
+  return 1;
 }
 
 }  // namespace selfright::cli

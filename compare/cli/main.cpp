@@ -133,13 +133,7 @@ model::ConfigOverrides ParseSets(const std::vector<std::string>& sets) {
 }
 
 int CmdRun(const std::string& config, const cli::RunOptions& opt, const model::ConfigOverrides& sets) {
-  const model::ExperimentSpec spec = LoadSpec(config, sets);
-  if (spec.analysis.kind != model::AnalysisKind::kSweep && cli::cluster::Current().size > 1) {
-    throw model::InputError({model::InputProblem{"<command line>", 0, 0, "mpirun", std::to_string(cli::cluster::Current().size) + " ranks",
-                                                 std::string("MPI spreads sweeps; analysis.kind = \"") +
-                                                     model::AnalysisKindName(spec.analysis.kind) + "\" runs in one process"}});
-  }
-  return cli::RunAnalysisJob(spec, opt);
+  return cli::RunAnalysisJob(LoadSpec(config, sets), opt);
 }
 
 // ---------------------------------------------------------------- barrier

@@ -172,16 +172,40 @@ compare::RefinedBoundaries RefineAnchorBoundaries(const model::ExperimentSpec& s
 }  // namespace
 
 
+std::string OutFolder(const std::string& out, const model::ExperimentSpec& spec, const std::string& started_utc,
+                      const std::string& suffix) {
+  if (!out.empty()) return out;
+  std::string stamp = started_utc;
+  stamp.erase(std::remove_if(stamp.begin(), stamp.end(), [](char c) { return c == ':' || c == '-'; }), stamp.end());
+  return "results/" + spec.name + "-" + stamp + suffix;
+}
+
+void RequireNewFolder(const std::string& dir, bool resumable) {
+  if (fs::exists(fs::path(dir) / "manifest.json")) throw FolderError(dir, "already holds a finished run (allowed: a new folder)");
+  if (!resumable && fs::exists(fs::path(dir) / "run.json")) {
+    throw FolderError(dir, "holds an interrupted run (allowed: a new folder)");
+  }
+}
+
+std::string ProvenanceMarkdown(const model::ExperimentSpec& spec) {
+  const nlohmann::json info = BuildInfo();
+  return "## Provenance\n\nconfig_hash `" + model::ConfigHash(spec) + "`; selfright " + JsonString(info, "version") + " (git " +
+         JsonString(info, "git_commit") + "); effective config and library versions in `manifest.json`.\n";
+}
+
 Shard ParseShard(const std::string& text) {
   const auto bad = [&](const std::string& why) {
     return model::InputError({model::InputProblem{"<command line>", 0, 0, "--shard", text, why}});
   };
   const std::size_t slash = text.find('/');
   const std::string k = text.substr(0, slash), n = slash == std::string::npos ? "" : text.substr(slash + 1);
-  const auto digits = [](const std::string& s) { return !s.empty() && s.size() <= 7 && s.find_first_not_of("0123456789") == std::string::npos; };
-  if (!digits(k) || !digits(n)) throw bad("not K/N (allowed: K/N with 0 <= K < N, 1 <= N <= 1000000)");
+  const std::string max = std::to_string(kMaxShards);
+  const auto digits = [&](const std::string& s) {
+    return !s.empty() && s.size() <= max.size() && s.find_first_not_of("0123456789") == std::string::npos;
+  };
+  if (!digits(k) || !digits(n)) throw bad("not K/N (allowed: K/N with 0 <= K < N, 1 <= N <= " + max + ")");
   const Shard s{std::stoul(k), std::stoul(n)};
-  if (s.count < 1 || s.count > kMaxShards) throw bad("N outside the allowed range (allowed: 1 <= N <= 1000000)");
+  if (s.count < 1 || s.count > kMaxShards) throw bad("N outside the allowed range (allowed: 1 <= N <= " + max + ")");
   if (s.index >= s.count) throw bad("K outside the allowed range (allowed: 0 <= K < N = " + n + ")");
   return s;
 }
@@ -194,11 +218,8 @@ namespace {
 int FinishRun(const model::ExperimentSpec& spec, const fs::path& dir, const std::string& csv, int refine, int threads,
               const std::string& started, const nlohmann::json& extra_manifest) {
   compare::WriteFileAtomic((dir / "results.csv").string(), csv);
-  const std::string hash = model::ConfigHash(spec);
   std::ostringstream prov;
-  const nlohmann::json info = BuildInfo();
-  prov << "## Provenance\n\nconfig_hash `" << hash << "`; selfright " << JsonString(info, "version") << " (git "
-       << JsonString(info, "git_commit") << "); effective config and library versions in `manifest.json`.\n";
+  prov << ProvenanceMarkdown(spec);
   const std::vector<compare::ResultRow> rows = compare::ParseResultsCsv(csv);
   compare::RefinedBoundaries refined;
   if (refine > 0) {
@@ -251,14 +272,6 @@ int FinishRun(const model::ExperimentSpec& spec, const fs::path& dir, const std:
   return rc;
 }
 
-/// A folder a new results set may be written into: not one holding a finished run.
-void RequireFreshFolder(const fs::path& dir, const std::string& flag) {
-  if (fs::exists(dir / "manifest.json")) {
-    throw model::InputError({model::InputProblem{"<command line>", 0, 0, flag, dir.string(),
-                                                 "already holds a finished run (allowed: a new folder)"}});
-  }
-}
-
 nlohmann::json ShardJson(const Shard& s, std::size_t cells) {
   return {{"index", s.index}, {"count", s.count}, {"cells", cells}};
 }
@@ -269,15 +282,10 @@ int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
   const std::string hash = model::ConfigHash(spec);
   const Shard shard = opt.shard;
   const bool sharded = shard.count > 1;
-  std::string out = opt.out;
   const std::string started = compare::UtcNow();
-  if (out.empty()) {
-    std::string stamp = started;
-    stamp.erase(std::remove_if(stamp.begin(), stamp.end(), [](char c) { return c == ':' || c == '-'; }), stamp.end());
-    out = "results/" + spec.name + "-" + stamp + (sharded ? "-shard" + std::to_string(shard.index) : "");
-  }
+  const std::string out = OutFolder(opt.out, spec, started, sharded ? "-shard" + std::to_string(shard.index) : "");
   const fs::path dir(out), partial = dir / "cells.partial.csv", marker = dir / "run.json";
-  RequireFreshFolder(dir, "--out");
+  RequireNewFolder(out, /*resumable=*/true);
   const std::string shard_text = std::to_string(shard.index) + "/" + std::to_string(shard.count);
   if (opt.resume) {
     if (!fs::exists(marker)) throw FolderError(out, "holds no interrupted run to resume (no run.json)");
@@ -490,8 +498,7 @@ int MergeJob(const MergeOptions& opt) {
   if (!problems.empty()) throw model::InputError(problems);
 
   const fs::path dir(opt.out);
-  RequireFreshFolder(dir, "--out");
-  if (fs::exists(dir / "run.json")) throw FolderError(opt.out, "holds an interrupted run (allowed: a new folder)");
+  RequireNewFolder(opt.out);
   fs::create_directories(dir);
   std::string csv = compare::ResultsCsvHeader();
   for (std::size_t c = 0; c < n; ++c) {

@@ -18,9 +18,9 @@ struct Shard {
   std::size_t count = 1;  ///< 1 = the whole grid
 };
 
+inline constexpr std::size_t kMaxShards = 1000000;
 /// Parses "K/N" (0 <= K < N, 1 <= N <= kMaxShards); throws InputError naming --shard.
 Shard ParseShard(const std::string& text);
-inline constexpr std::size_t kMaxShards = 1000000;
 
 struct RunOptions {
   std::string out;           ///< results folder ("" = results/NAME-UTCSTAMP)
@@ -36,6 +36,15 @@ struct RunOptions {
 /// for a folder that cannot be used (finished, or resumed with another config). Under mpirun
 /// this is rank 0's part: it hands the cells to the other ranks (RunJobWorker).
 int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt);
+
+/// `out`, or results/NAME-UTCSTAMP[suffix] when empty (`started_utc` as compare::UtcNow()).
+std::string OutFolder(const std::string& out, const model::ExperimentSpec& spec, const std::string& started_utc,
+                      const std::string& suffix = "");
+/// Throws InputError naming --out when `dir` holds a finished run (manifest.json) or, unless
+/// `resumable`, an interrupted one (run.json).
+void RequireNewFolder(const std::string& dir, bool resumable = false);
+/// The report's provenance section: config hash, version, commit.
+std::string ProvenanceMarkdown(const model::ExperimentSpec& spec);
 
 /// Ranks > 0 under mpirun: run the cells rank 0 hands out until it says stop; exit code.
 int RunJobWorker();
