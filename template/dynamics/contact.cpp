@@ -148,8 +148,11 @@ namespace {
 /// (H M^-1 G) lambda = r - H M^-1 h. M is the 3x3 SPD mass matrix and H M^-1 G has at
 /// most 3 rows here, so everything is fixed-size: the same solution as the full LU of A at a
 /// fraction of the cost (about half of a trial's time went into that LU). The same residual
-/// test as SolveSmall guards it; false sends the caller to the full system.
-bool SolveBySchur(const Kinematics& k, const TipModes& modes, double mu, VecX* x) {
+/// test as SolveSmall guards it; false sends the caller to the full system. The same system,
+/// with other right-hand sides, is the impulse balance of an event: `top` is the first three
+/// rows' right-hand side (k.h, or the momentum), `rhs(i)` tip i's constraint right-hand side.
+template <typename RhsFn>
+bool SolveBySchur(const Kinematics& k, const TipModes& modes, double mu, const Vec3& top, RhsFn rhs, VecX* x) {
   Eigen::Matrix<double, 3, 3> G = Eigen::Matrix<double, 3, 3>::Zero();
   Eigen::Matrix<double, 3, 3> H = Eigen::Matrix<double, 3, 3>::Zero();
   Vec3 r = Vec3::Zero();
@@ -163,7 +166,7 @@ bool SolveBySchur(const Kinematics& k, const TipModes& modes, double mu, VecX* x
         if (nc + 2 > 3) return false;
         G.block<3, 2>(0, nc) = t.J.transpose();
         H.block<2, 3>(nc, 0) = t.J;
-        r.segment<2>(nc) = -t.c;
+        r.segment<2>(nc) = rhs(i);
         nc += 2;
         break;
       case TipMode::kSlideNeg:
@@ -171,7 +174,7 @@ bool SolveBySchur(const Kinematics& k, const TipModes& modes, double mu, VecX* x
         const Vec2 dir(-SlideSign(modes[i]) * mu, 1.0);
         G.col(nc) = t.J.transpose() * dir;
         H.row(nc) = t.J.row(1);
-        r(nc) = -t.c.y();
+        r(nc) = rhs(i).y();
         nc += 1;
         break;
       }
@@ -184,7 +187,7 @@ bool SolveBySchur(const Kinematics& k, const TipModes& modes, double mu, VecX* x
   bool invertible = false;
   k.mass.computeInverseAndDetWithCheck(minv, det, invertible, 1e-300);
   if (!invertible || !(det > 0)) return false;
-  const Vec3 minv_h = minv * k.h;
+  const Vec3 minv_h = minv * top;
   const Mat3 minv_g = minv * G;
   Vec3 lam = Vec3::Zero();
   switch (nc) {
@@ -208,10 +211,10 @@ bool SolveBySchur(const Kinematics& k, const TipModes& modes, double mu, VecX* x
   }
   const Vec3 qdd = minv_h + minv_g.leftCols(nc) * lam.head(nc);
   // Residual of the full system A x = b, with A's norm from its blocks (as SolveSmall).
-  const double res = std::sqrt((k.mass * qdd - G.leftCols(nc) * lam.head(nc) - k.h).squaredNorm() +
+  const double res = std::sqrt((k.mass * qdd - G.leftCols(nc) * lam.head(nc) - top).squaredNorm() +
                                (H.topRows(nc) * qdd - r.head(nc)).squaredNorm());
   const double a_norm = std::sqrt(k.mass.squaredNorm() + G.leftCols(nc).squaredNorm() + H.topRows(nc).squaredNorm());
-  const double b_norm = std::sqrt(k.h.squaredNorm() + r.head(nc).squaredNorm());
+  const double b_norm = std::sqrt(top.squaredNorm() + r.head(nc).squaredNorm());
   const double x_norm = std::sqrt(qdd.squaredNorm() + lam.head(nc).squaredNorm());
   if (!(std::isfinite(res) && res <= 1e-9 * (1.0 + b_norm + a_norm * x_norm))) return false;
   x->resize(3 + nc);
@@ -226,7 +229,8 @@ ContactSolution SolveContactModes(const model::RobotParams& robot, const Kinemat
                                   const Drive& drive, const TipModes& modes) {
   ContactSolution sol;
   VecX x;
-  if (BothStick(modes) || !SolveBySchur(k, modes, robot.friction, &x)) {
+  auto tip_rhs = [&](std::size_t i) -> Vec2 { return -k.tip[i].c; };
+  if (BothStick(modes) || !SolveBySchur(k, modes, robot.friction, k.h, tip_rhs, &x)) {
     // Both tips stuck (statically indeterminate: minimum-norm solve), or the Schur complement
     // failed its residual test: the full system.
     const int n = Unknowns(modes);
@@ -235,7 +239,7 @@ ContactSolution SolveContactModes(const model::RobotParams& robot, const Kinemat
     A.block<3, 3>(0, 0) = k.mass;
     b.head<3>() = k.h;
     // Constraint rows: the tip's acceleration J qdd + c vanishes (stick) or its normal part does.
-    AssembleTips(k, modes, robot.friction, A, b, [&](std::size_t i) -> Vec2 { return -k.tip[i].c; });
+    AssembleTips(k, modes, robot.friction, A, b, tip_rhs);
     if (!SolveSmall(A, b, BothStick(modes), &x)) return sol;
   }
   sol.solved = true;
@@ -434,21 +438,27 @@ ImpulseResult SolveImpulse(const model::RobotParams& robot, const ContactToleran
   for (TipMode ml : cand[0]) {
     for (TipMode mr : cand[1]) {
       const TipModes modes{ml, mr};
-      const int n = Unknowns(modes);
-      MatX A = MatX::Zero(n, n);
-      VecX b = VecX::Zero(n);
-      A.block<3, 3>(0, 0) = k.mass;
-      b.head<3>() = p_minus - lhs_bias;
       // Tip velocity after: J qd+ + d+ = 0 (stick) or its normal part = 0 (slide).
-      AssembleTips(k, modes, mu, A, b, [&](std::size_t i) -> Vec2 { return -k_after_rates.tip[i].d; });
+      auto tip_rhs = [&](std::size_t i) -> Vec2 { return -k_after_rates.tip[i].d; };
+      const Vec3 top = p_minus - lhs_bias;
       VecX x;
-      if (!SolveSmall(A, b, BothStick(modes), &x)) continue;
+      if (BothStick(modes) || !SolveBySchur(k, modes, mu, top, tip_rhs, &x)) {
+        const int n = Unknowns(modes);
+        MatX A = MatX::Zero(n, n);
+        VecX b = VecX::Zero(n);
+        A.block<3, 3>(0, 0) = k.mass;
+        b.head<3>() = top;
+        AssembleTips(k, modes, mu, A, b, tip_rhs);
+        if (!SolveSmall(A, b, BothStick(modes), &x)) continue;
+      }
       ImpulseResult r;
       r.modes = modes;
       r.qd_plus = x.head<3>();
       r.impulse = ReadTips(modes, mu, x);
       if (BothStick(modes)) SplitTangential(r.impulse);
-      const Kinematics kp = CalcKinematics(robot, k.q, r.qd_plus, after);
+      // Tip velocities after (same q and drive as k_after_rates: v = J qd+ + d, no trigonometry).
+      std::array<Vec2, 2> v_plus;
+      for (std::size_t i = 0; i < 2; ++i) v_plus[i] = k_after_rates.tip[i].J * r.qd_plus + k_after_rates.tip[i].d;
       // Consistency: ground pushes, stays in the cone, slides along the post-event slip, a free
       // touching tip does not move into the ground.
       bool ok = true, cone_only = true;
@@ -456,7 +466,7 @@ ImpulseResult SolveImpulse(const model::RobotParams& robot, const ContactToleran
         const Vec2& L = r.impulse[i];
         switch (modes[i]) {
           case TipMode::kOff:
-            if (touching[i] && kp.tip[i].v.y() < -tol.speed) ok = cone_only = false;
+            if (touching[i] && v_plus[i].y() < -tol.speed) ok = cone_only = false;
             break;
           case TipMode::kStick: {
             if (L.y() < -tol.impulse) ok = cone_only = false;
@@ -468,7 +478,7 @@ ImpulseResult SolveImpulse(const model::RobotParams& robot, const ContactToleran
           case TipMode::kSlideNeg:
           case TipMode::kSlidePos:
             if (L.y() < -tol.impulse) ok = cone_only = false;
-            if (SlideSign(modes[i]) * kp.tip[i].v.x() < -tol.speed) ok = cone_only = false;
+            if (SlideSign(modes[i]) * v_plus[i].x() < -tol.speed) ok = cone_only = false;
             break;
         }
       }
