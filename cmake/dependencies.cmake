@@ -3,6 +3,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
+# Boost.Odeint (header-only, libboost-dev): the accurate template mode's Runge-Kutta-Fehlberg 7(8).
+find_package(Boost 1.74 REQUIRED CONFIG COMPONENTS headers)
 
 # Bullet: Debian ships a float and a float64 build. BulletConfig-float64.cmake only sets
 # variables, so we make an imported target here. BT_USE_DOUBLE_PRECISION is defined in this one

@@ -16,6 +16,7 @@ using TipModes = std::array<TipMode, 2>;  ///< indexed by model::Tip (left, righ
 const char* TipModeName(TipMode m);
 std::string ModesName(const TipModes& modes);  ///< "left/right", e.g. "stick/off"
 inline double SlideSign(TipMode m) { return m == TipMode::kSlidePos ? 1.0 : -1.0; }
+inline bool IsSliding(TipMode m) { return m == TipMode::kSlidePos || m == TipMode::kSlideNeg; }
 inline bool InContact(TipMode m) { return m != TipMode::kOff; }
 
 /// Named tolerances of the contact problem, all scaled by the robot (reasons in docs/template.md).

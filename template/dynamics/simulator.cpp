@@ -10,8 +10,8 @@
 
 #include "barrier.h"
 #include "contact.h"
-#include "dopri5.h"
 #include "kinematics.h"
+#include "rkf78.h"
 #include "model/actuation.h"
 #include "model/errors.h"
 
@@ -21,6 +21,11 @@ namespace {
 
 using model::Outcome;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+/// Longest correction step (s) event isolation takes by Heun's method instead of a full step.
+constexpr double kShortStep = 1e-6;
+/// Newton corrections on real steps before event isolation falls back to the Illinois method:
+/// from an interpolant root 1e-5 s off (the loosest tolerances), three reach kShortStep.
+constexpr int kNewtonSteps = 4;
 
 /// Guards: a signed margin that fires when it crosses below -eps (eps = 1e-3 of the matching
 /// contact tolerance, so the state after the event is well inside the tolerance bands).
@@ -101,6 +106,14 @@ class Simulator {
 
   /// Advances to t_stop or the first guard crossing; returns the guard that fired, if any.
   std::optional<GuardValue> AdvanceAccurate(double t_stop);
+  /// Moves (t_, y_) to within event_time_tolerance past the real crossing of `which` on the
+  /// step [t_, t_ + h] that ended at (y1, f1); t_est is the crossing on the step's interpolant.
+  double RefineOnRealSteps(const GuardValue& which, double base, double t_est, double h, const StateVec& y1,
+                           const StateVec& f0, const StateVec& f1, double g_start, double g_end);
+  /// Max over components of |e_i| / (atol + rtol max(|ya_i|, |yb_i|)): the step's error norm.
+  double ErrorNorm(const StateVec& e, const StateVec& ya, const StateVec& yb) const;
+  /// Starting step for a phase from (t_, y_) with slope f0 (one extra evaluation).
+  double StartingStep(const StateVec& f0) const;
   std::optional<GuardValue> AdvanceFlight(double t_stop);
   std::optional<GuardValue> AdvanceEuler(double t_stop);
   void AdvanceGrounded(double t_stop);
@@ -136,6 +149,7 @@ class Simulator {
   const model::RobotParams& robot_;
   ContactTolerances tol_;
   model::ActuationProfile profile_;
+  Rkf78 stepper_;
   std::vector<model::TrajectorySample>* trajectory_;
 
   double t_ = 0;
@@ -313,20 +327,24 @@ std::optional<GuardValue> Simulator::AdvanceAccurate(double t_stop) {
   Guards(t_, y_, &g0);
   const std::vector<double> base = Baselines(g0);
   int rejects = 0;
-  StateVec f_here = Rhs(t_, y_);  // slope at the current state, reused as the next step's first stage
+  StateVec f0 = Rhs(t_, y_);  // slope at the current state, reused as the next step's first stage
+  // A sliding tip's contact system H M^-1 G is not symmetric (the friction column), so it can be
+  // singular (Painleve) and the mode's dynamics can run into a pole past a guard. Fehlberg's
+  // error estimate sees only four of the 13 stages and can pass a step carried over from the
+  // previous phase that jumps into it (seen on the paper grid: a 17 ms first step past a slide
+  // stop). A phase with a sliding tip therefore starts from the starting-step estimate of
+  // Hairer, Norsett & Wanner (Solving ODEs I, II.4). Stick and free modes have an SPD system
+  // (G = H^T) and no poles; they keep the previous phase's step.
+  if (IsSliding(modes_[0]) || IsSliding(modes_[1])) h_ = std::min(h_, StartingStep(f0));
   while (t_ < t_stop) {
     double h = std::min(h_, t_stop - t_);
     const bool to_stop = t_stop - (t_ + h) < 1e-13;  // no sliver step before a breakpoint
     if (to_stop) h = t_stop - t_;
-    StateVec y1, err, f0, f1;
-    Dopri5Step(rhs, t_, y_, h, &y1, &err, &f0, &f1, &f_here);
-    double en = 0;
-    for (int i = 0; i < 9; ++i) {
-      const double sc = st.absolute_tolerance + st.relative_tolerance * std::max(std::abs(y_(i)), std::abs(y1(i)));
-      en = std::max(en, std::abs(err(i)) / sc);
-    }
+    StateVec y1, err;
+    stepper_.Step(rhs, t_, y_, f0, h, &y1, &err);
+    const double en = ErrorNorm(err, y_, y1);
     if (!std::isfinite(en) || en > 1.0) {
-      h_ = h * (std::isfinite(en) ? std::max(0.2, 0.9 * std::pow(en, -0.2)) : 0.1);
+      h_ = h * (std::isfinite(en) ? std::max(0.2, 0.9 * std::pow(en, -Rkf78::kErrorExponent)) : 0.1);
       if (h_ < 1e-15 || ++rejects > 100000) {
         Fault("integrator step size underflow at t = " + std::to_string(t_) + " s");
         return std::nullopt;
@@ -334,6 +352,7 @@ std::optional<GuardValue> Simulator::AdvanceAccurate(double t_stop) {
       continue;
     }
     ++res_.steps;
+    const StateVec f1 = Rhs(t_ + h, y1);
     Guards(t_ + h, y1, &g1);
     double t_hit = kInf;
     std::optional<GuardValue> hit;
@@ -341,8 +360,7 @@ std::optional<GuardValue> Simulator::AdvanceAccurate(double t_stop) {
     for (std::size_t j = 0; j < g1.size(); ++j) {
       const double eps = g1[j].eps;
       if (!(g0[j].g - base[j] >= -eps && g1[j].g - base[j] < -eps)) continue;
-      // Isolate on the step's cubic Hermite interpolant first (no integration per evaluation);
-      // the crossing is then confirmed with a real step below.
+      // Isolate on the step's interpolant first (no integration per evaluation).
       auto G = [&](double tau) {
         return GuardValueAt(g1[j], tau, HermiteAt(y_, f0, y1, f1, h, (tau - t_) / h)) - base[j] + eps;
       };
@@ -355,40 +373,115 @@ std::optional<GuardValue> Simulator::AdvanceAccurate(double t_stop) {
       }
     }
     if (hit) {
-      // Confirm with the integrator itself: a fresh step of length t_hit - t_ (no longer than
-      // the accepted one). If the real guard has not crossed yet, finish the isolation on real
-      // steps between there and the step's end.
-      const double eps = g1[j_hit].eps;
-      auto G_real = [&](double tau, StateVec* ys) {
-        StateVec es;
-        Dopri5Step(rhs, t_, y_, tau - t_, ys, &es, nullptr, nullptr, &f0);
-        return GuardValueAt(g1[j_hit], tau, *ys) - base[j_hit] + eps;
-      };
-      StateVec ys;
-      const double g_hit = G_real(t_hit, &ys);
-      if (!(g_hit < 0)) {
-        auto G = [&](double tau) {
-          StateVec yy;
-          return G_real(tau, &yy);
-        };
-        t_hit = IsolateCrossing(G, t_hit, t_ + h, g_hit, g1[j_hit].g - base[j_hit] + eps, st.event_time_tolerance);
-        G_real(t_hit, &ys);
-      }
-      t_ = t_hit;
-      y_ = ys;
+      t_hit = RefineOnRealSteps(*hit, base[j_hit], t_hit, h, y1, f0, f1, g0[j_hit].g, g1[j_hit].g);
       Record();
       return hit;
     }
     t_ += h;
     if (to_stop) t_ = t_stop;
     y_ = y1;
-    f_here = f1;
+    f0 = f1;
     g0.swap(g1);
     Record();
-    const double grow = std::min(5.0, 0.9 * std::pow(std::max(en, 1e-10), -0.2));
+    const double grow = std::min(5.0, 0.9 * std::pow(std::max(en, 1e-10), -Rkf78::kErrorExponent));
     if (!to_stop || h * grow > h_) h_ = h * grow;
   }
   return std::nullopt;
+}
+
+double Simulator::ErrorNorm(const StateVec& e, const StateVec& ya, const StateVec& yb) const {
+  const auto& st = spec_.settings;
+  double en = 0;
+  for (int i = 0; i < 9; ++i) {
+    const double sc = st.absolute_tolerance + st.relative_tolerance * std::max(std::abs(ya(i)), std::abs(yb(i)));
+    en = std::max(en, std::abs(e(i)) / sc);
+  }
+  return en;
+}
+
+double Simulator::StartingStep(const StateVec& f0) const {
+  // HNW I, II.4 (max norm, error order 7): an explicit Euler probe gives the second derivative.
+  const double d0 = ErrorNorm(y_, y_, y_), d1 = ErrorNorm(f0, y_, y_);
+  const double h0 = (d0 < 1e-5 || d1 < 1e-5) ? 1e-6 : 0.01 * d0 / d1;
+  const StateVec y1 = y_ + h0 * f0;
+  const double d2 = ErrorNorm(Rhs(t_ + h0, y1) - f0, y_, y_) / h0;
+  const double dm = std::max(d1, d2);
+  const double h1 = dm <= 1e-15 ? std::max(1e-6, 1e-3 * h0) : std::pow(0.01 / dm, Rkf78::kErrorExponent);
+  return std::min(100 * h0, h1);
+}
+
+double Simulator::RefineOnRealSteps(const GuardValue& which, double base, double t_est, double h,
+                                    const StateVec& y1, const StateVec& f0, const StateVec& f1, double g_start,
+                                    double g_end) {
+  // The interpolant's root t_est is off by its O(h^6) error. Real steps from the step's start
+  // (t_, y_) decide: a real step to t_est gives the guard's true value G there, and the guard's
+  // slope (from the interpolant, accurate to O(h^5)) turns it into the distance past the true
+  // root, G / slope to first order. A state past the root by at most event_time_tolerance is
+  // accepted; otherwise a short Heun step to half a tolerance past the root, else Newton
+  // corrections on real steps, then the Illinois method on real steps inside the bracket.
+  const double tol = spec_.settings.event_time_tolerance;
+  const double eps = which.eps;
+  auto rhs = [this](double t, const StateVec& y) { return Rhs(t, y); };
+  auto G_real = [&](double tau, StateVec* ys) {
+    StateVec es;
+    stepper_.Step(rhs, t_, y_, f0, tau - t_, ys, &es);
+    return GuardValueAt(which, tau, *ys) - base + eps;
+  };
+  auto G_interp = [&](double tau) {
+    return GuardValueAt(which, tau, HermiteAt(y_, f0, y1, f1, h, (tau - t_) / h)) - base + eps;
+  };
+  // Slope by a one-sided difference over 1e-6 of the step: truncation ~1e-6 relative, far above
+  // round-off for guards of this size.
+  const double dt_slope = 1e-6 * h;
+  const double slope = (G_interp(t_est) - G_interp(std::max(t_, t_est - dt_slope))) / std::min(dt_slope, t_est - t_);
+  double a = t_, b = t_ + h, Ga = g_start - base + eps, Gb = g_end - base + eps;
+  StateVec ys;
+  double t_try = t_est;
+  for (int newton = 0; newton < kNewtonSteps && slope < 0 && std::isfinite(slope); ++newton) {
+    const double Gt = G_real(t_try, &ys);
+    // The first real state is usually off the root by the interpolant's error (1e-10 to 1e-8 s
+    // at the default tolerances): a Heun step that short from it is exact far below the tolerances (local error
+    // delta^3 |y'''| / 12 < 1e-14 for delta <= kShortStep even at a jerk of 1e5 per s^3) and
+    // costs two evaluations instead of a 13-stage step from t_.
+    const double delta = -Gt / slope + 0.5 * tol;
+    if (std::abs(delta) <= kShortStep && !(Gt < 0 && Gt / slope <= tol)) {
+      const StateVec fs = Rhs(t_try, ys);
+      const StateVec yp = ys + delta * fs;
+      const StateVec yh = ys + 0.5 * delta * (fs + Rhs(t_try + delta, yp));
+      const double Gh = GuardValueAt(which, t_try + delta, yh) - base + eps;
+      if (Gh < 0 && Gh / slope <= tol) {
+        t_ = t_try + delta;
+        y_ = yh;
+        return t_;
+      }
+    }
+    if (Gt < 0) {
+      if (Gt / slope <= tol) {  // past the root by at most tol: take this state
+        t_ = t_try;
+        y_ = ys;
+        return t_;
+      }
+      b = t_try;
+      Gb = Gt;
+    } else {
+      a = t_try;
+      Ga = Gt;
+    }
+    // Newton step to just past the root (half a tolerance, so the guard has crossed).
+    t_try = t_try - Gt / slope + 0.5 * tol;
+    if (!(t_try > a && t_try <= b)) break;
+  }
+  if (b - a > tol) {
+    auto G = [&](double tau) {
+      StateVec yy;
+      return G_real(tau, &yy);
+    };
+    b = IsolateCrossing(G, a, b, Ga, Gb, tol);
+  }
+  G_real(b, &ys);
+  t_ = b;
+  y_ = ys;
+  return t_;
 }
 
 StateVec Simulator::FlightState(double t) const {

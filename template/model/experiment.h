@@ -72,8 +72,8 @@ enum class Engine { kTemplate, kBullet };
 /// Numerical settings of the template runner. Every tolerance has its reason in docs/template.md.
 struct TemplateSettings {
   Integrator integrator = Integrator::kAccurate;
-  double relative_tolerance = 1e-11;  ///< Dormand-Prince local error, relative
-  double absolute_tolerance = 1e-13;  ///< Dormand-Prince local error, absolute (m, m/s, J)
+  double relative_tolerance = 1e-11;  ///< Runge-Kutta-Fehlberg 7(8) local error, relative
+  double absolute_tolerance = 1e-13;  ///< Runge-Kutta-Fehlberg 7(8) local error, absolute (m, m/s, J)
   double event_time_tolerance = 1e-12;  ///< s, width of the bracket each guard root is refined to
   double euler_time_step = 1e-4;      ///< s, paper_euler step, Sec. IV (as the paper did)
   AirborneLegRule airborne_leg_rule = AirborneLegRule::kPaper;

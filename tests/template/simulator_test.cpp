@@ -9,7 +9,7 @@
 
 #include "../tolerances.h"
 #include "dynamics/contact.h"
-#include "dynamics/dopri5.h"
+#include "dynamics/rkf78.h"
 #include "dynamics/kinematics.h"
 #include "model/actuation.h"
 #include "model/config.h"
@@ -139,9 +139,10 @@ TEST(TemplateTrial, PivotWithLegHeldIsARigidPendulumOfTheRightPeriod) {
   int crossings = 0;
   const double h = T / 2000;
   double e0 = 0;
+  Rkf78 stepper;
   for (int i = 0; i < 8000; ++i) {
     StateVec y1, err;
-    Dopri5Step(rhs, t, y, h, &y1, &err);
+    stepper.Step(rhs, t, y, rhs(t, y), h, &y1, &err);
     if ((y(2) - phi0) * (y1(2) - phi0) < 0) {
       const double tc = t + h * (y(2) - phi0) / (y(2) - y1(2));
       if (first_cross < 0) first_cross = tc;
@@ -288,6 +289,68 @@ TEST(TemplateTrial, SameTrialTwiceIsBitIdentical) {
   EXPECT_EQ(a.budget.E_cum, b.budget.E_cum);
   EXPECT_EQ(a.ledger.residual, b.ledger.residual);
   EXPECT_EQ(a.events.size(), b.events.size());
+}
+
+TEST(TemplateTrial, EventTimesAgreeWithATightlyConvergedRun) {
+  // Event isolation ends on real steps (docs/template.md): every event of a rocking trial lands
+  // within the event-time contract of the same event in a run at 100x tighter tolerances, and
+  // E_cum agrees to far below a millijoule.
+  TrialSpec spec = Spec(74, 40, 0.25);
+  const model::TrialResult a = RunTemplateTrial(spec);
+  spec.settings.relative_tolerance = 1e-13;
+  spec.settings.absolute_tolerance = 1e-15;
+  const model::TrialResult b = RunTemplateTrial(spec);
+  ASSERT_EQ(a.events.size(), b.events.size());
+  int collisions = 0;
+  for (std::size_t i = 0; i < a.events.size(); ++i) {
+    EXPECT_EQ(a.events[i].kind, b.events[i].kind) << "event " << i;
+    EXPECT_NEAR(a.events[i].t, b.events[i].t, test::kEventTimeS) << "event " << i << " " << a.events[i].kind;
+    collisions += a.events[i].kind == "collision";
+  }
+  EXPECT_GE(collisions, 3);
+  EXPECT_NEAR(a.budget.E_cum, b.budget.E_cum, test::kLedgerJ);
+}
+
+TEST(TemplateTrial, EveryCollisionIsIsolatedAtTheGround) {
+  // The state a collision is applied to comes from real steps refined to the event-time
+  // tolerance: the striking tip lies at the guard (just below the ground), on every single-tip
+  // collision of the paper grid.
+  const model::ExperimentSpec e = model::LoadPaperConfig();
+  int collisions = 0;
+  for (std::size_t c = 0; c < model::CellCount(e.grid); ++c) {
+    const TrialSpec spec = MakeTrialSpec(e, model::CellPoint(e.grid, c));
+    std::vector<model::TrajectorySample> traj;
+    const model::TrialResult r = RunTemplateTrial(spec, &traj);
+    for (const auto& ev : r.events) {
+      if (ev.kind != "collision" || ev.tip == "both") continue;
+      const std::size_t tip = ev.tip == "left" ? 0 : 1;
+      for (const auto& s : traj) {
+        if (s.t != ev.t) continue;
+        const Kinematics k = CalcKinematics(spec.robot, Vec3(s.x_B, s.z_B, s.roll), Vec3::Zero(),
+                                            Drive{s.theta_W, 0.0, s.theta_L, 0.0});
+        EXPECT_LE(k.tip[tip].p.y(), 0.0) << "cell " << c << " t " << ev.t;
+        EXPECT_GT(k.tip[tip].p.y(), -test::kCollisionDepthM) << "cell " << c << " t " << ev.t;
+        ++collisions;
+        break;
+      }
+    }
+  }
+  EXPECT_GT(collisions, 500);
+}
+
+TEST(TemplateTrial, SlidingPhaseAfterALegStopDoesNotJumpIntoItsPole) {
+  // The leg stop at 1.275 s leaves the right tip sliding for 0.8 ms; a first step carried over
+  // from the pivot phase (17 ms) jumped past the slide stop into the sliding mode's Painleve pole
+  // and passed Fehlberg's error estimate (blow-up at rtol 1e-10). Sliding phases start from the
+  // starting-step estimate instead.
+  for (const double rtol : {1e-11, 1e-10, 1e-9}) {
+    TrialSpec spec = Spec(80, 30, 0.25);
+    spec.settings.relative_tolerance = rtol;
+    spec.settings.absolute_tolerance = rtol * 1e-2;
+    const model::TrialResult r = RunTemplateTrial(spec);
+    EXPECT_NE(r.outcome, model::Outcome::kNumericalFault) << "rtol " << rtol << ": " << r.reason;
+    EXPECT_LT(std::abs(r.ledger.residual), test::kLedgerJ) << "rtol " << rtol;
+  }
 }
 
 }  // namespace
