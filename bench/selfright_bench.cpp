@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "bullet_anchor/anchor_trial.h"
@@ -133,6 +134,20 @@ double TimeTemplate(const std::vector<tmpl::TrialSpec>& cells, int repeat, std::
   return (Now() - t0) / repeat;
 }
 
+/// Times two cell sets in interleaved rounds and keeps the fastest round of each: a busy machine
+/// can slow a round down but never speed one up, and interleaving exposes both sets to the same
+/// conditions. Results of the first round go to *out_a and *out_b.
+std::pair<double, double> TimeInterleaved(const std::vector<tmpl::TrialSpec>& a, const std::vector<tmpl::TrialSpec>& b,
+                                          int rounds, std::vector<model::TrialResult>* out_a,
+                                          std::vector<model::TrialResult>* out_b) {
+  double ta = 1e30, tb = 1e30;
+  for (int r = 0; r < rounds; ++r) {
+    ta = std::min(ta, TimeTemplate(a, 1, r == 0 ? out_a : nullptr));
+    tb = std::min(tb, TimeTemplate(b, 1, r == 0 ? out_b : nullptr));
+  }
+  return {ta, tb};
+}
+
 int Table(const char* self) {
   std::printf("# selfright benchmark table\n\n");
   char host[256] = "?";
@@ -144,8 +159,8 @@ int Table(const char* self) {
   // Template: accurate vs paper_euler against a converged reference (accurate, rtol 1e-13).
   std::vector<model::TrialResult> ref, acc, eul;
   TimeTemplate(TemplateCells(model::Integrator::kAccurate, 1e-13, 1e-15), 1, &ref);
-  const double t_acc = TimeTemplate(TemplateCells(model::Integrator::kAccurate), 5, &acc);
-  const double t_eul = TimeTemplate(TemplateCells(model::Integrator::kPaperEuler), 2, &eul);
+  const auto [t_acc, t_eul] = TimeInterleaved(TemplateCells(model::Integrator::kAccurate),
+                                              TemplateCells(model::Integrator::kPaperEuler), 5, &acc, &eul);
   double e_acc = 0, e_eul = 0;
   int same_acc = 0, same_eul = 0;
   for (std::size_t i = 0; i < ref.size(); ++i) {
@@ -165,7 +180,11 @@ int Table(const char* self) {
   // atol 1e-13, chosen for a ledger closing to ~1e-13 J), against the same Euler run.
   for (const double rtol : {1e-10, 1e-9, 1e-8, 1e-7}) {
     std::vector<model::TrialResult> loose;
-    const double t_loose = TimeTemplate(TemplateCells(model::Integrator::kAccurate, rtol, rtol * 1e-2), 5, &loose);
+    double t_loose = 1e30;
+    for (int r = 0; r < 5; ++r) {
+      t_loose = std::min(t_loose, TimeTemplate(TemplateCells(model::Integrator::kAccurate, rtol, rtol * 1e-2), 1,
+                                               r == 0 ? &loose : nullptr));
+    }
     double e_loose = 0, ledger = 0;
     int same = 0;
     for (std::size_t i = 0; i < ref.size(); ++i) {
@@ -183,7 +202,7 @@ int Table(const char* self) {
   const auto as = AnchorCell(66, 20, 0.5);
   double t_trial = 1e30, t_bare = 1e30;
   long steps = 0;
-  for (int r = 0; r < 3; ++r) {
+  for (int r = 0; r < 5; ++r) {
     double t0 = Now();
     steps = anchor::RunAnchorTrial(as).steps;
     t_trial = std::min(t_trial, Now() - t0);
@@ -201,13 +220,17 @@ int Table(const char* self) {
   model::ExperimentSpec ea = e;
   ea.grid.wing_amplitude = {model::DegToRad(70), model::DegToRad(74), model::DegToRad(78), model::DegToRad(80)};
   ea.grid.leg_amplitude = {model::DegToRad(30), model::DegToRad(50)};
-  for (int th = 1; th <= 2; ++th) {
-    double t0 = Now();
-    for (int r = 0; r < 5; ++r) cli::RunSweep(e, model::Engine::kTemplate, {th, false});
-    tpl[th - 1] = 5.0 * static_cast<double>(model::CellCount(e.grid)) / (Now() - t0);
-    t0 = Now();
-    cli::RunSweep(ea, model::Engine::kBullet, {th, false});
-    anc[th - 1] = static_cast<double>(model::CellCount(ea.grid)) / (Now() - t0);
+  // Fastest of 3 interleaved rounds per thread count (a busy second core shows as a slow round).
+  tpl[0] = tpl[1] = anc[0] = anc[1] = 0;
+  for (int round = 0; round < 3; ++round) {
+    for (int th = 1; th <= 2; ++th) {
+      double t0 = Now();
+      for (int r = 0; r < 5; ++r) cli::RunSweep(e, model::Engine::kTemplate, {th, false});
+      tpl[th - 1] = std::max(tpl[th - 1], 5.0 * static_cast<double>(model::CellCount(e.grid)) / (Now() - t0));
+      t0 = Now();
+      cli::RunSweep(ea, model::Engine::kBullet, {th, false});
+      anc[th - 1] = std::max(anc[th - 1], static_cast<double>(model::CellCount(ea.grid)) / (Now() - t0));
+    }
   }
   std::printf("| template sweep: cells/s at 1 and 2 threads | %.0f, %.0f (x%.2f) | >= x1.8 | %s |\n", tpl[0], tpl[1],
               tpl[1] / tpl[0], tpl[1] / tpl[0] >= 1.8 ? "yes" : "no");
