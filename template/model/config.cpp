@@ -89,6 +89,30 @@ const std::vector<KeySpec>& Schema() {
                 std::move(get), std::move(set), {}};
       s.push_back(std::move(k));
     };
+    // A key naming one of an enum's values (names[i] <-> values[i]); `field(e)` is the member,
+    // a generic lambda so the same accessor reads a const spec and writes a mutable one.
+    auto choice = [&](std::string t, std::string n, std::vector<std::string> names, auto values, auto field) {
+      text(std::move(t), std::move(n), names,
+           [=](const ExperimentSpec& e) {
+             for (std::size_t i = 0; i < values.size(); ++i) {
+               if (field(e) == values[i]) return names[i];
+             }
+             return std::string("?");
+           },
+           [=](ExperimentSpec& e, const std::string& v) {
+             for (std::size_t i = 0; i < names.size(); ++i) {
+               if (v == names[i]) {
+                 field(e) = values[i];
+                 return true;
+               }
+             }
+             return false;
+           });
+    };
+    auto flag = [&](std::string t, std::string n, std::function<bool&(ExperimentSpec&)> f) {
+      KeySpec k{std::move(t), std::move(n), Kind::kBool, {}, 1, {}, {}, {}, {}, {}, std::move(f)};
+      s.push_back(std::move(k));
+    };
     text("experiment", "name", {}, [](const ExperimentSpec& e) { return e.name; },
          [](ExperimentSpec& e, const std::string& v) {
            e.name = v;
@@ -123,26 +147,16 @@ const std::vector<KeySpec>& Schema() {
     axis("leg_amplitude_deg", ClosedOpen(0, 180), deg, [](ExperimentSpec& e) -> std::vector<double>& { return e.grid.leg_amplitude; });
     axis("phase", ClosedOpen(0, 1), 1, [](ExperimentSpec& e) -> std::vector<double>& { return e.grid.phase; });
     // Template runner.
-    text("template", "integrator", {"accurate", "paper_euler"},
-         [](const ExperimentSpec& e) { return std::string(IntegratorName(e.template_settings.integrator)); },
-         [](ExperimentSpec& e, const std::string& v) {
-           if (v == "accurate") e.template_settings.integrator = Integrator::kAccurate;
-           else if (v == "paper_euler") e.template_settings.integrator = Integrator::kPaperEuler;
-           else return false;
-           return true;
-         });
+    choice("template", "integrator", {"accurate", "paper_euler"},
+           std::vector{Integrator::kAccurate, Integrator::kPaperEuler},
+           [](auto& e) -> auto& { return e.template_settings.integrator; });
     dbl("template", "relative_tolerance", Closed(1e-14, 1e-3), 1, [](ExperimentSpec& e) -> double& { return e.template_settings.relative_tolerance; });
     dbl("template", "absolute_tolerance", Closed(1e-16, 1e-3), 1, [](ExperimentSpec& e) -> double& { return e.template_settings.absolute_tolerance; });
     dbl("template", "event_time_tolerance_s", Closed(1e-15, 1e-6), 1, [](ExperimentSpec& e) -> double& { return e.template_settings.event_time_tolerance; });
     dbl("template", "euler_time_step_s", OpenClosed(0, 1e-2), 1, [](ExperimentSpec& e) -> double& { return e.template_settings.euler_time_step; });
-    text("template", "airborne_leg_rule", {"paper", "angular_momentum"},
-         [](const ExperimentSpec& e) { return std::string(AirborneLegRuleName(e.template_settings.airborne_leg_rule)); },
-         [](ExperimentSpec& e, const std::string& v) {
-           if (v == "paper") e.template_settings.airborne_leg_rule = AirborneLegRule::kPaper;
-           else if (v == "angular_momentum") e.template_settings.airborne_leg_rule = AirborneLegRule::kAngularMomentum;
-           else return false;
-           return true;
-         });
+    choice("template", "airborne_leg_rule", {"paper", "angular_momentum"},
+           std::vector{AirborneLegRule::kPaper, AirborneLegRule::kAngularMomentum},
+           [](auto& e) -> auto& { return e.template_settings.airborne_leg_rule; });
     {
       KeySpec k{"template", "max_events", Kind::kInt, Closed(10, 1e7), 1, {}, {}, {}, {}, {}, {}};
       s.push_back(std::move(k));
@@ -166,19 +180,10 @@ const std::vector<KeySpec>& Schema() {
     dbl("bullet", "success_hold_s", Closed(0, 1), 1, [](ExperimentSpec& e) -> double& { return e.bullet.success_hold; });
     dbl("bullet", "max_penetration_m", Open(0, 0.1), 1, [](ExperimentSpec& e) -> double& { return e.bullet.max_penetration; });
     // Control (Sec. VI) and the single-stroke counterfactual (Eq. 22).
-    text("control", "strategy", {"none", "leg_after_collision"},
-         [](const ExperimentSpec& e) { return std::string(ControlStrategyName(e.control.strategy)); },
-         [](ExperimentSpec& e, const std::string& v) {
-           if (v == "none") e.control.strategy = ControlStrategy::kNone;
-           else if (v == "leg_after_collision") e.control.strategy = ControlStrategy::kLegAfterCollision;
-           else return false;
-           return true;
-         });
-    {
-      KeySpec k{"control", "single_stroke", Kind::kBool, {}, 1, {}, {}, {}, {}, {},
-                [](ExperimentSpec& e) -> bool& { return e.control.single_stroke; }};
-      s.push_back(std::move(k));
-    }
+    choice("control", "strategy", {"none", "leg_after_collision"},
+           std::vector{ControlStrategy::kNone, ControlStrategy::kLegAfterCollision},
+           [](auto& e) -> auto& { return e.control.strategy; });
+    flag("control", "single_stroke", [](ExperimentSpec& e) -> bool& { return e.control.single_stroke; });
     {
       KeySpec k{"engines", "run", Kind::kEngines, {}, 1, {"template", "bullet"}, {}, {}, {}, {}, {}};
       s.push_back(std::move(k));
@@ -195,27 +200,13 @@ const std::vector<KeySpec>& Schema() {
          });
     dbl("thresholds", "min_agreement", Closed(0, 1), 1, [](ExperimentSpec& e) -> double& { return e.thresholds.min_agreement; });
     dbl("thresholds", "max_mean_abs_boundary_offset_deg", Closed(0, 180), 1, [](ExperimentSpec& e) -> double& { return e.thresholds.max_mean_abs_offset_deg; });
-    {
-      KeySpec k{"output", "trajectories", Kind::kBool, {}, 1, {}, {}, {}, {}, {},
-                [](ExperimentSpec& e) -> bool& { return e.output.trajectories; }};
-      s.push_back(std::move(k));
-    }
+    flag("output", "trajectories", [](ExperimentSpec& e) -> bool& { return e.output.trajectories; });
     // What `selfright run` does with the config (issue 6).
-    text("analysis", "kind", {"sweep", "barrier_map", "energy_landscape", "design"},
-         [](const ExperimentSpec& e) { return std::string(AnalysisKindName(e.analysis.kind)); },
-         [](ExperimentSpec& e, const std::string& v) {
-           if (v == "sweep") e.analysis.kind = AnalysisKind::kSweep;
-           else if (v == "barrier_map") e.analysis.kind = AnalysisKind::kBarrierMap;
-           else if (v == "energy_landscape") e.analysis.kind = AnalysisKind::kEnergyLandscape;
-           else if (v == "design") e.analysis.kind = AnalysisKind::kDesign;
-           else return false;
-           return true;
-         });
-    {
-      KeySpec k{"analysis", "energy_figures", Kind::kBool, {}, 1, {}, {}, {}, {}, {},
-                [](ExperimentSpec& e) -> bool& { return e.analysis.energy_figures; }};
-      s.push_back(std::move(k));
-    }
+    choice("analysis", "kind", {"sweep", "barrier_map", "energy_landscape", "design"},
+           std::vector{AnalysisKind::kSweep, AnalysisKind::kBarrierMap, AnalysisKind::kEnergyLandscape,
+                       AnalysisKind::kDesign},
+           [](auto& e) -> auto& { return e.analysis.kind; });
+    flag("analysis", "energy_figures", [](ExperimentSpec& e) -> bool& { return e.analysis.energy_figures; });
     axis("barrier_wing_angle_deg", Open(0, 90), deg, [](ExperimentSpec& e) -> std::vector<double>& { return e.analysis.barrier_wing_angle; }, "analysis");
     axis("barrier_leg_angle_deg", Closed(-180, 180), deg, [](ExperimentSpec& e) -> std::vector<double>& { return e.analysis.barrier_leg_angle; }, "analysis");
     axis("landscape_phases", ClosedOpen(0, 1), 1, [](ExperimentSpec& e) -> std::vector<double>& { return e.analysis.landscape_phases; }, "analysis");
@@ -916,20 +907,6 @@ const char* IntegratorName(Integrator i) {
   switch (i) {
     case Integrator::kAccurate: return "accurate";
     case Integrator::kPaperEuler: return "paper_euler";
-  }
-  return "?";
-}
-const char* AirborneLegRuleName(AirborneLegRule r) {
-  switch (r) {
-    case AirborneLegRule::kPaper: return "paper";
-    case AirborneLegRule::kAngularMomentum: return "angular_momentum";
-  }
-  return "?";
-}
-const char* ControlStrategyName(ControlStrategy c) {
-  switch (c) {
-    case ControlStrategy::kNone: return "none";
-    case ControlStrategy::kLegAfterCollision: return "leg_after_collision";
   }
   return "?";
 }

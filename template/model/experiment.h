@@ -161,8 +161,6 @@ struct ExperimentSpec {
 };
 
 const char* IntegratorName(Integrator i);
-const char* AirborneLegRuleName(AirborneLegRule r);
-const char* ControlStrategyName(ControlStrategy c);
 const char* AnalysisKindName(AnalysisKind k);
 const char* EngineName(Engine e);
 
