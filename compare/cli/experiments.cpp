@@ -2,7 +2,6 @@
 #include "experiments.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -10,7 +9,6 @@
 #include <map>
 #include <set>
 #include <sstream>
-#include <thread>
 
 #include "bullet_anchor/anchor_trial.h"
 #include "compare/results.h"
@@ -328,26 +326,19 @@ int Design(const model::ExperimentSpec& spec, const RunOptions& opt) {
     std::vector<model::TrialResult> up, down;
   };
   std::vector<Cell> cells(n);
-  std::atomic<std::size_t> next{0};
   const int threads = ResolveThreads(opt.threads);
-  auto worker = [&] {
-    for (std::size_t c = next++; c < n; c = next++) {
-      const model::ExperimentSpec e = model::SpecForCell(spec, c);
-      const model::TrialPoint p = model::CellPoint(spec.grid, c);
-      cells[c].base = tmpl::RunTemplateTrial(tmpl::MakeTrialSpec(e, p));
-      for (const DesignParam& dp : kDesignParams) {
-        for (const double s : {1.0 + h, 1.0 - h}) {
-          model::ExperimentSpec x = e;
-          x.robot.*dp.field *= s;
-          (s > 1 ? cells[c].up : cells[c].down).push_back(tmpl::RunTemplateTrial(tmpl::MakeTrialSpec(x, p)));
-        }
+  ParallelFor(n, threads, [&](std::size_t c) {
+    const model::ExperimentSpec e = model::SpecForCell(spec, c);
+    const model::TrialPoint p = model::CellPoint(spec.grid, c);
+    cells[c].base = tmpl::RunTemplateTrial(tmpl::MakeTrialSpec(e, p));
+    for (const DesignParam& dp : kDesignParams) {
+      for (const double s : {1.0 + h, 1.0 - h}) {
+        model::ExperimentSpec x = e;
+        x.robot.*dp.field *= s;
+        (s > 1 ? cells[c].up : cells[c].down).push_back(tmpl::RunTemplateTrial(tmpl::MakeTrialSpec(x, p)));
       }
     }
-  };
-  std::vector<std::thread> pool;
-  for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
+  });
 
   std::ostringstream csv;
   csv << "cell_index,wing_amplitude_deg,leg_amplitude_deg,phase,parameter,outcome,outcome_changes,E_cum_J,dE_cum_dlnp_J,"

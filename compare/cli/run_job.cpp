@@ -4,7 +4,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -14,7 +13,6 @@
 #include <optional>
 #include <set>
 #include <sstream>
-#include <thread>
 #include <tuple>
 
 #include "bullet_anchor/anchor_trial.h"
@@ -140,29 +138,21 @@ compare::RefinedBoundaries RefineAnchorBoundaries(const model::ExperimentSpec& s
         }
       }
       std::vector<compare::BoundaryPoint> pts = compare::OutcomeBoundary(m);
-      std::vector<std::thread> pool;
-      std::atomic<std::size_t> next{0};
-      auto worker = [&] {
-        for (std::size_t l = next++; l < pts.size(); l = next++) {
-          if (pts[l].kind != "crossing") continue;
-          const double half_step = std::lower_bound(m.wing_deg.begin(), m.wing_deg.end(), pts[l].wing_deg) != m.wing_deg.end()
-                                       ? *std::lower_bound(m.wing_deg.begin(), m.wing_deg.end(), pts[l].wing_deg) - pts[l].wing_deg
-                                       : 0.0;
-          double lo = pts[l].wing_deg - half_step, hi = pts[l].wing_deg + half_step;  // fails at lo, succeeds at hi
-          for (int s = 0; s < steps; ++s) {
-            const double mid = 0.5 * (lo + hi);
-            model::ExperimentSpec e = at;
-            e.control.single_stroke = attempt == "single_stroke";
-            const model::TrialPoint p{model::DegToRad(mid), model::DegToRad(m.leg_deg[l]), phase};
-            const model::TrialResult r = anchor::RunAnchorTrial(anchor::MakeAnchorTrialSpec(e, p));
-            (r.outcome == model::Outcome::kSuccess ? hi : lo) = mid;
-          }
-          pts[l].wing_deg = 0.5 * (lo + hi);
+      ParallelFor(pts.size(), threads, [&](std::size_t l) {
+        if (pts[l].kind != "crossing") return;
+        const auto above = std::lower_bound(m.wing_deg.begin(), m.wing_deg.end(), pts[l].wing_deg);
+        const double half_step = above != m.wing_deg.end() ? *above - pts[l].wing_deg : 0.0;
+        double lo = pts[l].wing_deg - half_step, hi = pts[l].wing_deg + half_step;  // fails at lo, succeeds at hi
+        for (int s = 0; s < steps; ++s) {
+          const double mid = 0.5 * (lo + hi);
+          model::ExperimentSpec e = at;
+          e.control.single_stroke = attempt == "single_stroke";
+          const model::TrialPoint p{model::DegToRad(mid), model::DegToRad(m.leg_deg[l]), phase};
+          const model::TrialResult r = anchor::RunAnchorTrial(anchor::MakeAnchorTrialSpec(e, p));
+          (r.outcome == model::Outcome::kSuccess ? hi : lo) = mid;
         }
-      };
-      for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
-      worker();
-      for (auto& t : pool) t.join();
+        pts[l].wing_deg = 0.5 * (lo + hi);
+      });
       out[{where, attempt}] = pts;
     }
   }
@@ -358,16 +348,7 @@ int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
     cluster::ShareConfig(model::FormatEffectiveConfig(spec));
     cluster::HandOut(jobs, record);
   } else {
-    std::atomic<std::size_t> next{0};
-    auto worker = [&] {
-      for (std::size_t j = next++; j < jobs.size(); j = next++) {
-        record(j, CellRow(spec, sweeps[jobs[j].second], jobs[j].first));
-      }
-    };
-    std::vector<std::thread> pool;
-    for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
-    worker();
-    for (auto& t : pool) t.join();
+    ParallelFor(jobs.size(), threads, [&](std::size_t j) { record(j, CellRow(spec, sweeps[jobs[j].second], jobs[j].first)); });
   }
   append.close();
   if (show) std::fprintf(stderr, "\n");

@@ -25,43 +25,48 @@ int ResolveThreads(int requested) {
   return hw > 0 ? static_cast<int>(hw) : 1;
 }
 
-std::vector<model::TrialResult> RunSweep(const model::ExperimentSpec& spec, model::Engine engine, const SweepOptions& opt) {
-  const std::size_t n = model::CellCount(spec.grid);
-  std::vector<model::TrialResult> results(n);
-  std::atomic<std::size_t> next{0}, done{0};
-  const int threads = ResolveThreads(opt.threads);
-  const bool show = opt.progress && ::isatty(STDERR_FILENO);
-  const auto t0 = std::chrono::steady_clock::now();
-  std::mutex print_mutex;
-  // Each worker takes the next cell index; every trial is a pure function of its cell, so the
-  // order in which cells finish cannot change any result.
+void ParallelFor(std::size_t n, int threads, const std::function<void(std::size_t)>& body) {
+  std::atomic<std::size_t> next{0};
   auto worker = [&] {
-    for (std::size_t c = next++; c < n; c = next++) {
-      const model::TrialPoint p = model::CellPoint(spec.grid, c);
-      const model::ExperimentSpec e = model::SpecForCell(spec, c);
-      switch (engine) {
-        case model::Engine::kTemplate:
-          results[c] = tmpl::RunTemplateTrial(tmpl::MakeTrialSpec(e, p));
-          break;
-        case model::Engine::kBullet:
-          results[c] = anchor::RunAnchorTrial(anchor::MakeAnchorTrialSpec(e, p));
-          break;
-      }
-      const std::size_t d = ++done;
-      if (show && (d % 16 == 0 || d == n)) {
-        const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        const double rate = static_cast<double>(d) / std::max(el, 1e-9);
-        std::lock_guard<std::mutex> lock(print_mutex);
-        std::fprintf(stderr, "\r%s: %zu/%zu cells, %.1f cells/s, %.0f s left   ", model::EngineName(engine), d, n, rate,
-                     static_cast<double>(n - d) / rate);
-        if (d == n) std::fprintf(stderr, "\n");
-      }
-    }
+    for (std::size_t i = next++; i < n; i = next++) body(i);
   };
   std::vector<std::thread> pool;
   for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
   worker();
   for (auto& t : pool) t.join();
+}
+
+std::vector<model::TrialResult> RunSweep(const model::ExperimentSpec& spec, model::Engine engine, const SweepOptions& opt) {
+  const std::size_t n = model::CellCount(spec.grid);
+  std::vector<model::TrialResult> results(n);
+  std::atomic<std::size_t> done{0};
+  const int threads = ResolveThreads(opt.threads);
+  const bool show = opt.progress && ::isatty(STDERR_FILENO);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::mutex print_mutex;
+  // Every trial is a pure function of its cell, so the order in which cells finish cannot change
+  // any result.
+  ParallelFor(n, threads, [&](std::size_t c) {
+    const model::TrialPoint p = model::CellPoint(spec.grid, c);
+    const model::ExperimentSpec e = model::SpecForCell(spec, c);
+    switch (engine) {
+      case model::Engine::kTemplate:
+        results[c] = tmpl::RunTemplateTrial(tmpl::MakeTrialSpec(e, p));
+        break;
+      case model::Engine::kBullet:
+        results[c] = anchor::RunAnchorTrial(anchor::MakeAnchorTrialSpec(e, p));
+        break;
+    }
+    const std::size_t d = ++done;
+    if (show && (d % 16 == 0 || d == n)) {
+      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double rate = static_cast<double>(d) / std::max(el, 1e-9);
+      std::lock_guard<std::mutex> lock(print_mutex);
+      std::fprintf(stderr, "\r%s: %zu/%zu cells, %.1f cells/s, %.0f s left   ", model::EngineName(engine), d, n, rate,
+                   static_cast<double>(n - d) / rate);
+      if (d == n) std::fprintf(stderr, "\n");
+    }
+  });
   return results;
 }
 

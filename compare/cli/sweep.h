@@ -2,6 +2,7 @@
 // pool of threads, with results in cell order whatever the thread count.
 #pragma once
 
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <vector>
 
@@ -23,6 +24,11 @@ inline std::vector<model::TrialResult> RunTemplateSweep(const model::ExperimentS
 
 /// Thread count actually used for `requested` (0 = hardware concurrency, at least 1).
 int ResolveThreads(int requested);
+
+/// Calls body(i) for every i in [0, n) on `threads` threads (this one included), each taking the
+/// next index as it becomes free. body(i) must write only what belongs to i, so the result does
+/// not depend on the thread count or the order indices finish in.
+void ParallelFor(std::size_t n, int threads, const std::function<void(std::size_t)>& body);
 
 /// Provenance of this build (version, commit, compiler, libraries).
 nlohmann::json BuildInfo();
