@@ -223,25 +223,30 @@ bool SolveBySchur(const Kinematics& k, const TipModes& modes, double mu, const V
   return true;
 }
 
+/// The mode system [M -G; H 0] x = [top; rhs] of forces or impulses: by the Schur complement,
+/// else (both tips stuck, statically indeterminate: minimum-norm solve; or the Schur complement
+/// failed its residual test) the full system.
+template <typename RhsFn>
+bool SolveModeSystem(const Kinematics& k, const TipModes& modes, double mu, const Vec3& top, RhsFn rhs, VecX* x) {
+  if (!BothStick(modes) && SolveBySchur(k, modes, mu, top, rhs, x)) return true;
+  const int n = Unknowns(modes);
+  MatX A = MatX::Zero(n, n);
+  VecX b = VecX::Zero(n);
+  A.block<3, 3>(0, 0) = k.mass;
+  b.head<3>() = top;
+  AssembleTips(k, modes, mu, A, b, rhs);
+  return SolveSmall(A, b, BothStick(modes), x);
+}
+
 }  // namespace
 
 ContactSolution SolveContactModes(const model::RobotParams& robot, const Kinematics& k,
                                   const Drive& drive, const TipModes& modes) {
   ContactSolution sol;
   VecX x;
+  // Constraint rows: the tip's acceleration J qdd + c vanishes (stick) or its normal part does.
   auto tip_rhs = [&](std::size_t i) -> Vec2 { return -k.tip[i].c; };
-  if (BothStick(modes) || !SolveBySchur(k, modes, robot.friction, k.h, tip_rhs, &x)) {
-    // Both tips stuck (statically indeterminate: minimum-norm solve), or the Schur complement
-    // failed its residual test: the full system.
-    const int n = Unknowns(modes);
-    MatX A = MatX::Zero(n, n);
-    VecX b = VecX::Zero(n);
-    A.block<3, 3>(0, 0) = k.mass;
-    b.head<3>() = k.h;
-    // Constraint rows: the tip's acceleration J qdd + c vanishes (stick) or its normal part does.
-    AssembleTips(k, modes, robot.friction, A, b, tip_rhs);
-    if (!SolveSmall(A, b, BothStick(modes), &x)) return sol;
-  }
+  if (!SolveModeSystem(k, modes, robot.friction, k.h, tip_rhs, &x)) return sol;
   sol.solved = true;
   sol.qdd = x.head<3>();
   sol.force = ReadTips(modes, robot.friction, x);
@@ -435,22 +440,15 @@ ImpulseResult SolveImpulse(const model::RobotParams& robot, const ContactToleran
   Key best_key{};
   ImpulseResult paper_rule;  // Eq. 21: the striking (or touching) tips fixed, the others free
   bool paper_rule_solved = false;
+  // Momentum balance rows, and the tip velocity after: J qd+ + d+ = 0 (stick) or its normal part
+  // = 0 (slide).
+  const Vec3 top = p_minus - lhs_bias;
+  auto tip_rhs = [&](std::size_t i) -> Vec2 { return -k_after_rates.tip[i].d; };
   for (TipMode ml : cand[0]) {
     for (TipMode mr : cand[1]) {
       const TipModes modes{ml, mr};
-      // Tip velocity after: J qd+ + d+ = 0 (stick) or its normal part = 0 (slide).
-      auto tip_rhs = [&](std::size_t i) -> Vec2 { return -k_after_rates.tip[i].d; };
-      const Vec3 top = p_minus - lhs_bias;
       VecX x;
-      if (BothStick(modes) || !SolveBySchur(k, modes, mu, top, tip_rhs, &x)) {
-        const int n = Unknowns(modes);
-        MatX A = MatX::Zero(n, n);
-        VecX b = VecX::Zero(n);
-        A.block<3, 3>(0, 0) = k.mass;
-        b.head<3>() = top;
-        AssembleTips(k, modes, mu, A, b, tip_rhs);
-        if (!SolveSmall(A, b, BothStick(modes), &x)) continue;
-      }
+      if (!SolveModeSystem(k, modes, mu, top, tip_rhs, &x)) continue;
       ImpulseResult r;
       r.modes = modes;
       r.qd_plus = x.head<3>();
