@@ -10,6 +10,7 @@
 #include <tuple>
 
 #include "agreement.h"
+#include "format.h"
 #include "svg.h"
 
 namespace selfright::compare {
@@ -38,18 +39,6 @@ double TermOf(const ResultRow& r, const std::string& t) {
   if (t == "W_rotation") return r.W_rotation_J;
   if (t == "W_stop") return r.W_stop_J;
   return r.margin_J;
-}
-
-std::string Mj(double j) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.3f", j * 1e3);
-  return b;
-}
-
-std::string G(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%g", v);
-  return b;
 }
 
 std::string Where(const std::string& setting) { return setting.empty() ? "-" : setting; }

@@ -12,6 +12,7 @@
 
 #include "agreement.h"
 #include "analysis.h"
+#include "format.h"
 #include "svg.h"
 
 namespace selfright::compare {
@@ -44,15 +45,6 @@ std::vector<std::string> SplitCsvLine(const std::string& line) {
   }
   out.push_back(cur);
   return out;
-}
-
-/// Fixed (prec decimals) or, with general = true, shortest of %g with prec significant digits.
-std::string Fmt(double v, int prec = 3, bool general = false) {
-  if (std::isnan(v)) return "n/a";
-  char b[48];
-  if (general) std::snprintf(b, sizeof b, "%.*g", prec, v);
-  else std::snprintf(b, sizeof b, "%.*f", prec, v);
-  return b;
 }
 
 nlohmann::json JsonNum(double v) { return std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v); }

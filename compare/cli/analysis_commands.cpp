@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "compare/agreement.h"
+#include "compare/format.h"
 #include "compare/report.h"
 #include "compare/results.h"
 #include "model/config.h"
@@ -19,6 +20,8 @@ namespace selfright::cli {
 namespace fs = std::filesystem;
 
 namespace {
+
+using compare::Fmt;
 
 std::vector<compare::ResultRow> LoadRows(const std::string& dir, const char* flag) {
   const fs::path p = fs::path(dir) / "results.csv";
@@ -34,13 +37,6 @@ std::vector<compare::ResultRow> LoadRows(const std::string& dir, const char* fla
   } catch (const std::runtime_error& e) {
     throw model::InputError({model::InputProblem{p.string(), 0, 0, "", "", e.what()}});
   }
-}
-
-std::string Fmt(double v, int prec) {
-  if (std::isnan(v)) return "n/a";
-  char b[32];
-  std::snprintf(b, sizeof b, "%.*f", prec, v);
-  return b;
 }
 
 nlohmann::json AgreementJson(double phase, const compare::Agreement& g) {

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "bullet_anchor/anchor_trial.h"
+#include "compare/format.h"
 #include "compare/results.h"
 #include "compare/svg.h"
 #include "dynamics/barrier.h"
@@ -29,16 +30,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string G(double v, int digits = 6) {
-  char b[48];
-  std::snprintf(b, sizeof b, "%.*g", digits, v);
-  return b;
-}
-std::string Mj(double j) {
-  char b[48];
-  std::snprintf(b, sizeof b, "%.3f", j * 1e3);
-  return b;
-}
+using compare::G;
+using compare::Mj;
 
 model::InputError CommandLineError(const std::string& key, const std::string& value, const std::string& why) {
   return model::InputError({model::InputProblem{"<command line>", 0, 0, key, value, why}});
