@@ -22,6 +22,7 @@ include(cmake/version.cmake)
 
 add_subdirectory(template)
 add_subdirectory(bullet_anchor)
+add_subdirectory(mujoco_anchor)
 add_subdirectory(compare)
 
 if(PROJECT_IS_TOP_LEVEL)

@@ -15,10 +15,11 @@
 #include <utility>
 #include <vector>
 
-#include "bullet_anchor/anchor_trial.h"
+#include "bullet_anchor/bullet_engine.h"
 #include "dynamics/simulator.h"
 #include "model/config.h"
 #include "model/grid.h"
+#include "engines.h"
 #include "run_job.h"
 #include "sweep.h"
 
@@ -45,8 +46,29 @@ std::vector<tmpl::TrialSpec> TemplateCells(model::Integrator integrator, double 
   return cells;
 }
 
-anchor::AnchorTrialSpec AnchorCell(double wing, double leg, double phase) {
-  return anchor::MakeAnchorTrialSpec(Paper(), model::TrialPoint{model::DegToRad(wing), model::DegToRad(leg), phase});
+model::TrialPoint Point(double wing, double leg, double phase) {
+  return model::TrialPoint{model::DegToRad(wing), model::DegToRad(leg), phase};
+}
+
+/// Today's (before issue 13) Bullet solver: sequential impulse cut off at 100 iterations, split
+/// impulse on, cfm 0, and the trial starting at t = 0.
+model::ExperimentSpec LegacyBullet(model::ExperimentSpec e) {
+  e.bullet.solver = model::BulletSolver::kSequentialImpulse;
+  e.bullet.solver_iterations = 100;
+  e.bullet.split_impulse = true;
+  e.bullet.cfm = 0;
+  e.bullet.time_step = 1e-4;
+  e.anchor.start_before_ramp = false;
+  return e;
+}
+
+/// One Bullet trial of the experiment, timed (s).
+double TimeBullet(const model::ExperimentSpec& e, const model::TrialPoint& p, model::TrialResult* out = nullptr) {
+  const double t0 = Now();
+  model::TrialResult r = bullet_anchor::RunBulletTrial(e, p);
+  const double t = Now() - t0;
+  if (out) *out = std::move(r);
+  return t;
 }
 
 // ------------------------------------------------------------------ Google Benchmark cases
@@ -61,20 +83,21 @@ void BM_TemplateTrial(benchmark::State& state) {
 }
 BENCHMARK(BM_TemplateTrial)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
-void BM_AnchorTrial(benchmark::State& state) {
-  const auto s = AnchorCell(66, 20, 0.5);  // a failing cell: the trial runs to the end
-  for (auto _ : state) benchmark::DoNotOptimize(anchor::RunAnchorTrial(s).steps);
-  state.SetLabel("full anchor trial (66, 20, 0.5)");
+void BM_BulletTrial(benchmark::State& state) {
+  const model::ExperimentSpec e = state.range(0) == 0 ? Paper() : LegacyBullet(Paper());
+  for (auto _ : state) benchmark::DoNotOptimize(bullet_anchor::RunBulletTrial(e, Point(66, 20, 0.5)).steps);
+  state.SetLabel(state.range(0) == 0 ? "Bullet default, full trial (66, 20, 0.5)" : "Bullet legacy sequential impulse, (66, 20, 0.5)");
 }
-BENCHMARK(BM_AnchorTrial)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BulletTrial)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
-void BM_AnchorBareLoop(benchmark::State& state) {
-  const auto s = AnchorCell(66, 20, 0.5);
-  const long steps = anchor::RunAnchorTrial(s).steps;
-  for (auto _ : state) benchmark::DoNotOptimize(anchor::BareStepLoop(s, steps));
-  state.SetLabel("bare stepSimulation loop, same scene and steps");
+void BM_BulletBareLoop(benchmark::State& state) {
+  const model::ExperimentSpec e = Paper();
+  const model::AnchorTrialSpec s = model::MakeAnchorTrialSpec(e, Point(66, 20, 0.5));
+  const long steps = bullet_anchor::RunBulletTrial(e, s.point).steps;
+  for (auto _ : state) benchmark::DoNotOptimize(model::BareStepLoop(s, bullet_anchor::BulletFactory(s, e.bullet), steps));
+  state.SetLabel("bare Bullet step loop, same scene and steps");
 }
-BENCHMARK(BM_AnchorBareLoop)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BulletBareLoop)->Unit(benchmark::kMillisecond);
 
 // ------------------------------------------------------------------ the table
 
@@ -117,7 +140,12 @@ int MemoryProbe(long cells, double wing_hold) {
   for (int i = 0; i < 10; ++i) e.grid.phase.push_back(0.1 * i);
   const auto dir = std::filesystem::temp_directory_path() / ("selfright_mem_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
-  cli::RunJob(e, cli::RunOptions{dir.string(), 2, true, false, 0, "memory probe", {}});
+  cli::RunOptions ro;
+  ro.out = dir.string();
+  ro.threads = 2;
+  ro.quiet = true;
+  ro.config_label = "memory probe";
+  cli::RunJob(e, ro);
   std::filesystem::remove_all(dir);
   std::printf("peak_rss_kib %ld\n", PeakRssKiB());
   return 0;
@@ -198,21 +226,38 @@ int Table(const char* self) {
                 rtol, rtol * 1e-2, tr, er, ledger, same, ref.size(), tr <= 0.1 && er >= 1000 ? "yes" : "no");
   }
 
-  // Anchor: harness overhead per step against a bare stepSimulation loop on the same scene.
-  const auto as = AnchorCell(66, 20, 0.5);
+  // Anchor: harness overhead per step against a bare step loop on the same scene.
+  const model::ExperimentSpec pe = Paper();
+  const model::TrialPoint cell = Point(66, 20, 0.5);  // a failing cell: the trial runs to the end
+  const model::AnchorTrialSpec as = model::MakeAnchorTrialSpec(pe, cell);
   double t_trial = 1e30, t_bare = 1e30;
   long steps = 0;
   for (int r = 0; r < 5; ++r) {
-    double t0 = Now();
-    steps = anchor::RunAnchorTrial(as).steps;
-    t_trial = std::min(t_trial, Now() - t0);
-    t0 = Now();
-    benchmark::DoNotOptimize(anchor::BareStepLoop(as, steps));
+    model::TrialResult tr;
+    t_trial = std::min(t_trial, TimeBullet(pe, cell, &tr));
+    steps = tr.steps;
+    const double t0 = Now();
+    benchmark::DoNotOptimize(model::BareStepLoop(as, bullet_anchor::BulletFactory(as, pe.bullet), steps));
     t_bare = std::min(t_bare, Now() - t0);
   }
   const double overhead = 100.0 * (t_trial / t_bare - 1.0);
-  std::printf("| anchor: harness overhead over a bare stepSimulation loop (%ld steps) | %.1f%% (%.0f ms vs %.0f ms) | <= 5%% | %s |\n",
+  std::printf("| Bullet anchor: harness overhead over a bare step loop (%ld steps) | %.1f%% (%.0f ms vs %.0f ms) | <= 5%% | %s |\n",
               steps, overhead, t_trial * 1e3, t_bare * 1e3, overhead <= 5 ? "yes" : "no");
+  // Bullet default against today's solver (issue 13), interleaved, fastest of 3, on a failing
+  // cell (the whole 2.3 s attempt) and on the good-phase cell of the paper.
+  for (const model::TrialPoint& p : {cell, Point(76, 40, 0.5)}) {
+    double t_new = 1e30, t_old = 1e30;
+    model::TrialResult rn, ro;
+    for (int r = 0; r < 3; ++r) {
+      t_new = std::min(t_new, TimeBullet(pe, p, &rn));
+      t_old = std::min(t_old, TimeBullet(LegacyBullet(pe), p, &ro));
+    }
+    std::printf("| Bullet default (%s, dt %g s) / legacy sequential impulse (100 iterations, dt 1e-4 s), one trial at (%g, %g, %g) "
+                "| %.3f (%.0f ms for %.2f s vs %.0f ms for %.2f s) | <= 1 | %s |\n",
+                model::BulletSolverName(pe.bullet.solver), pe.bullet.time_step, model::RadToDeg(p.wing_amplitude),
+                model::RadToDeg(p.leg_amplitude), p.phase, t_new / t_old, t_new * 1e3, rn.t_end, t_old * 1e3, ro.t_end,
+                t_new <= t_old ? "yes" : "no");
+  }
 
   // Sweeps: cells per second at 1 and 2 threads.
   model::ExperimentSpec e = Paper();
@@ -248,12 +293,11 @@ int Table(const char* self) {
     std::vector<model::TrialResult> rs;
     const double t = TimeTemplate(cells, 3, &rs);
     for (const auto& r : rs) sim += r.t_end / static_cast<double>(rs.size());
-    anchor::AnchorTrialSpec a = as;
+    model::ExperimentSpec a = pe;
     a.actuation.wing_hold = hold;
     a.actuation.wing_period = 2.0 + hold;
-    const double t0 = Now();
-    const auto ar = anchor::RunAnchorTrial(a);
-    const double ta = Now() - t0;
+    model::TrialResult ar;
+    const double ta = TimeBullet(a, cell, &ar);
     std::printf("| cost growth, wing hold %.1f s: template %.2f ms per trial (mean simulated %.2f s); anchor %.0f ms for %.2f s | - | - | - |\n",
                 hold, 1e3 * t / static_cast<double>(cells.size()), sim, 1e3 * ta, ar.t_end);
   }

@@ -5,7 +5,7 @@
 
 #include <memory>
 
-namespace selfright::anchor {
+namespace selfright::bullet_anchor {
 
 static_assert(sizeof(btScalar) == 8, "Bullet must be used in double precision (BT_USE_DOUBLE_PRECISION)");
 
@@ -33,4 +33,4 @@ double BulletFreeFallDrop(double dt, int steps, double gravity) {
   return drop;
 }
 
-}  // namespace selfright::anchor
+}  // namespace selfright::bullet_anchor

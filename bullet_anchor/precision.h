@@ -3,7 +3,7 @@
 
 #include <cstddef>
 
-namespace selfright::anchor {
+namespace selfright::bullet_anchor {
 
 /// sizeof(btScalar) as compiled into the anchor (8 with BT_USE_DOUBLE_PRECISION).
 std::size_t BulletScalarBytes();
@@ -16,4 +16,4 @@ int BulletVersion();
 /// float/double mismatch between headers and library corrupts it.
 double BulletFreeFallDrop(double dt, int steps, double gravity);
 
-}  // namespace selfright::anchor
+}  // namespace selfright::bullet_anchor

@@ -32,3 +32,13 @@ endif()
 if(SELFRIGHT_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
 endif()
+
+# MuJoCo 2.2.2 (libmujoco-dev), the second anchor engine (issue 14). Debian's mujocoConfig.cmake
+# puts /usr/include/libqhull_r/ on the imported target's include path, a folder no installed
+# package provides, and CMake rejects an imported target with a missing include folder; so, as
+# for Bullet, we make the target here from the header and the library.
+find_path(SELFRIGHT_MUJOCO_INCLUDE mujoco/mujoco.h REQUIRED)
+find_library(SELFRIGHT_MUJOCO_LIBRARY NAMES mujoco REQUIRED)
+add_library(selfright_mujoco INTERFACE)
+target_include_directories(selfright_mujoco SYSTEM INTERFACE "${SELFRIGHT_MUJOCO_INCLUDE}")
+target_link_libraries(selfright_mujoco INTERFACE "${SELFRIGHT_MUJOCO_LIBRARY}")

@@ -1,4 +1,4 @@
-// Maps, pairings and the report of a results folder.
+// Maps, certainty, pairings, settings against settings, figures and the report of a results folder.
 #include "report.h"
 
 #include <algorithm>
@@ -49,10 +49,63 @@ std::vector<std::string> SplitCsvLine(const std::string& line) {
 
 nlohmann::json JsonNum(double v) { return std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v); }
 
-struct Key {
+/// An engine's attempt (and which rows): "whole", "single_stroke" or "prediction".
+struct Side {
   std::string engine, attempt;
-  bool operator<(const Key& o) const { return std::tie(engine, attempt) < std::tie(o.engine, o.attempt); }
+  bool operator<(const Side& o) const { return std::tie(engine, attempt) < std::tie(o.engine, o.attempt); }
+  std::string Name() const {
+    if (attempt == "prediction") return engine + " Eq. 22 prediction";
+    return engine + (attempt == "whole" ? " whole attempt" : " single stroke");
+  }
 };
+
+/// The colour and marker of each engine in every figure.
+std::string EngineColour(const std::string& e) {
+  if (e == "template") return "black";
+  if (e == "bullet") return "#e08000";
+  if (e == "mujoco") return "#2a7f3f";
+  return "#7a3fb0";
+}
+std::string EngineShape(const std::string& e) {
+  if (e == "bullet") return "circle";
+  if (e == "mujoco") return "square";
+  return "diamond";
+}
+
+/// Whether a cell's outcome counts: success or failure (a roll-over while closing counts as a
+/// failure here); a numerical fault or event cap has none.
+bool ValidOutcome(const std::string& o) { return o == "success" || o == "failure" || o == "success_while_closing"; }
+
+/// Cohen's kappa of an agreement restricted to a mask of cells.
+struct Counts {
+  std::size_t cells = 0, both_succeed = 0, both_fail = 0, a_only = 0, b_only = 0;
+  double agreement() const { return cells ? static_cast<double>(both_succeed + both_fail) / static_cast<double>(cells) : kNaN; }
+  double kappa() const { return CohensKappa(both_succeed, both_fail, a_only, b_only); }
+};
+Counts CountOn(const OutcomeMap& a, const OutcomeMap& b, const std::vector<std::vector<CellCertainty>>* mask) {
+  Counts c;
+  for (std::size_t l = 0; l < a.leg_deg.size(); ++l) {
+    for (std::size_t w = 0; w < a.wing_deg.size(); ++w) {
+      if (mask && !(*mask)[l][w].certain) continue;
+      const int x = a.at(l, w), y = b.at(l, w);
+      if (x < 0 || y < 0) continue;
+      ++c.cells;
+      if (x && y) ++c.both_succeed;
+      else if (!x && !y) ++c.both_fail;
+      else if (x) ++c.a_only;
+      else ++c.b_only;
+    }
+  }
+  return c;
+}
+
+nlohmann::json CountsJson(const Counts& c) {
+  return {{"cells", c.cells},         {"agree", c.both_succeed + c.both_fail}, {"agreement", JsonNum(c.agreement())},
+          {"kappa", JsonNum(c.kappa())}, {"both_succeed", c.both_succeed},     {"both_fail", c.both_fail},
+          {"a_only", c.a_only},       {"b_only", c.b_only}};
+}
+
+std::string Sig(double v) { return Fmt(v, 4, true); }
 
 }  // namespace
 
@@ -74,12 +127,16 @@ std::vector<ResultRow> ParseResultsCsv(const std::string& text) {
     ++number;
     if (line.empty()) continue;
     const auto f = SplitCsvLine(line);
-    if (f.size() != head.size()) throw std::runtime_error("results table line " + std::to_string(number) + " has " + std::to_string(f.size()) + " fields, not " + std::to_string(head.size()));
+    if (f.size() != head.size()) {
+      throw std::runtime_error("results table line " + std::to_string(number) + " has " + std::to_string(f.size()) + " fields, not " +
+                               std::to_string(head.size()));
+    }
     try {
       ResultRow r;
       r.cell = std::stoul(f[col["cell_index"]]);
       r.engine = f[col["engine"]];
       r.attempt = f[col["attempt"]];
+      r.variant = col.count("variant") ? f[col["variant"]] : "";
       r.wing_deg = std::stod(f[col["wing_amplitude_deg"]]);
       r.leg_deg = std::stod(f[col["leg_amplitude_deg"]]);
       r.phase = std::stod(f[col["phase"]]);
@@ -104,7 +161,8 @@ std::vector<ResultRow> ParseResultsCsv(const std::string& text) {
   return rows;
 }
 
-std::map<MapKey, OutcomeMap> MapsOf(const std::vector<ResultRow>& rows, const std::string& engine, const std::string& attempt) {
+std::map<MapKey, OutcomeMap> MapsOf(const std::vector<ResultRow>& rows, const std::string& engine, const std::string& attempt,
+                                    const std::string& variant) {
   std::set<double> wings, legs;
   for (const auto& r : rows) {
     wings.insert(r.wing_deg);
@@ -114,7 +172,7 @@ std::map<MapKey, OutcomeMap> MapsOf(const std::vector<ResultRow>& rows, const st
   std::map<MapKey, OutcomeMap> out;
   const bool prediction = attempt == "prediction";
   for (const auto& r : rows) {
-    if (r.engine != engine || r.attempt != (prediction ? "whole" : attempt)) continue;
+    if (r.engine != engine || r.variant != variant || r.attempt != (prediction ? "whole" : attempt)) continue;
     const MapKey key{r.setting, r.phase};
     if (!out.count(key)) {
       OutcomeMap m;
@@ -128,88 +186,271 @@ std::map<MapKey, OutcomeMap> MapsOf(const std::vector<ResultRow>& rows, const st
     OutcomeMap& m = out[key];
     const auto l = static_cast<std::size_t>(std::lower_bound(lv.begin(), lv.end(), r.leg_deg) - lv.begin());
     const auto w = static_cast<std::size_t>(std::lower_bound(wv.begin(), wv.end(), r.wing_deg) - wv.begin());
-    const bool valid = r.outcome == "success" || r.outcome == "failure" || r.outcome == "success_while_closing";
-    m.outcome[l][w] = prediction ? (r.predicted == "success" ? 1 : 0) : valid ? (r.outcome == "success" ? 1 : 0) : -1;
+    m.outcome[l][w] = prediction ? (r.predicted == "success" ? 1 : 0) : ValidOutcome(r.outcome) ? (r.outcome == "success" ? 1 : 0) : -1;
     m.margin[l][w] = r.margin_J;
   }
   return out;
 }
 
-ReportFiles MakeReport(const std::vector<ResultRow>& rows, const std::string& title, const std::string& provenance_md,
-                       const RefinedBoundaries& refined, const ReportOptions& options) {
+bool IsAnchorName(const std::string& engine) { return engine != "template"; }
+
+std::vector<std::string> EnginesOf(const std::vector<ResultRow>& rows) {
+  std::set<std::string> seen;
+  for (const auto& r : rows) seen.insert(r.engine);
+  std::vector<std::string> out;
+  for (const char* e : {"template", "bullet", "mujoco"}) {
+    if (seen.erase(e)) out.push_back(e);
+  }
+  out.insert(out.end(), seen.begin(), seen.end());
+  return out;
+}
+
+CertaintyMaps Certainty(const std::vector<ResultRow>& rows, const std::string& attempt_in) {
+  const std::string attempt = attempt_in == "prediction" ? "single_stroke" : attempt_in;
+  std::vector<std::string> anchors;
+  for (const std::string& e : EnginesOf(rows)) {
+    if (IsAnchorName(e)) anchors.push_back(e);
+  }
+  std::map<std::string, std::set<std::string>> variants;  // anchor -> variants in the rows
+  for (const auto& r : rows) {
+    if (IsAnchorName(r.engine) && !r.variant.empty() && r.attempt == attempt) variants[r.engine].insert(r.variant);
+  }
+  std::map<std::string, std::map<MapKey, OutcomeMap>> base;
+  std::map<std::pair<std::string, std::string>, std::map<MapKey, OutcomeMap>> var;
+  for (const std::string& a : anchors) {
+    base[a] = MapsOf(rows, a, attempt);
+    for (const std::string& v : variants[a]) var[{a, v}] = MapsOf(rows, a, attempt, v);
+  }
+  CertaintyMaps out;
+  std::set<MapKey> keys;
+  for (const auto& [a, maps] : base) {
+    for (const auto& [k, m] : maps) keys.insert(k);
+  }
+  for (const MapKey& k : keys) {
+    const OutcomeMap* any = nullptr;
+    for (const std::string& a : anchors) {
+      if (base[a].count(k)) any = &base[a].at(k);
+    }
+    std::vector<std::vector<CellCertainty>> c(any->leg_deg.size(), std::vector<CellCertainty>(any->wing_deg.size()));
+    for (std::size_t l = 0; l < any->leg_deg.size(); ++l) {
+      for (std::size_t w = 0; w < any->wing_deg.size(); ++w) {
+        std::string why;
+        int first = -2;
+        for (const std::string& a : anchors) {
+          const int o = base[a].count(k) ? base[a].at(k).at(l, w) : -1;
+          if (o < 0) {
+            why += (why.empty() ? "" : "; ") + a + " has no valid outcome";
+            continue;
+          }
+          if (first == -2) first = o;
+          else if (o != first && why.find("anchors disagree") == std::string::npos) why += (why.empty() ? "" : "; ") + std::string("anchors disagree");
+          for (const std::string& v : variants[a]) {
+            const auto& vm = var[{a, v}];
+            const int ov = vm.count(k) ? vm.at(k).at(l, w) : -1;
+            if (ov >= 0 && ov != o) why += (why.empty() ? "" : "; ") + a + " " + v + " differs";
+          }
+        }
+        c[l][w] = CellCertainty{why.empty() && first != -2, why.empty() && first == -2 ? "no anchor" : why};
+      }
+    }
+    out[k] = c;
+  }
+  return out;
+}
+
+std::vector<BoundaryShiftRow> BoundaryShifts(const OutcomeMap& a, const OutcomeMap& b, bool a_margin, bool b_margin) {
+  const auto ba = a_margin ? MarginBoundary(a) : OutcomeBoundary(a);
+  const auto bb = b_margin ? MarginBoundary(b) : OutcomeBoundary(b);
+  std::vector<BoundaryShiftRow> out;
+  for (std::size_t l = 0; l < a.leg_deg.size(); ++l) {
+    BoundaryShiftRow r;
+    r.leg_deg = a.leg_deg[l];
+    r.a = ba[l];
+    r.b = bb[l];
+    if (r.a.kind == "crossing" && r.b.kind == "crossing") r.shift_deg = r.b.wing_deg - r.a.wing_deg;
+    for (std::size_t w = 0; w < a.wing_deg.size() && l < b.leg_deg.size(); ++w) {
+      const int x = a.at(l, w), y = b.at(l, w);
+      if (x < 0 || y < 0) continue;
+      r.gained += (y == 1 && x == 0);
+      r.lost += (y == 0 && x == 1);
+    }
+    out.push_back(r);
+  }
+  return out;
+}
+
+std::string BoundaryShiftTable(const std::vector<BoundaryShiftRow>& rows, const std::string& a_name, const std::string& b_name) {
+  std::ostringstream os;
+  char line[256];
+  const auto where = [](const BoundaryPoint& p) { return p.kind == "crossing" ? Fmt(p.wing_deg, 2) : p.kind; };
+  std::snprintf(line, sizeof line, "  %8s %16s %16s %10s %7s %5s   (A = %s, B = %s)\n", "leg_deg", "A_boundary_deg", "B_boundary_deg",
+                "shift_deg", "gained", "lost", a_name.c_str(), b_name.c_str());
+  os << line;
+  for (const auto& r : rows) {
+    std::snprintf(line, sizeof line, "  %8s %16s %16s %10s %7zu %5zu\n", Sig(r.leg_deg).c_str(), where(r.a).c_str(), where(r.b).c_str(),
+                  std::isnan(r.shift_deg) ? "n/a" : (r.shift_deg >= 0 ? "+" + Fmt(r.shift_deg, 2) : Fmt(r.shift_deg, 2)).c_str(),
+                  r.gained, r.lost);
+    os << line;
+  }
+  return os.str();
+}
+
+ReportFiles MakeReport(const std::vector<ResultRow>& all_rows, const ReportContext& ctx) {
   ReportFiles out;
+  // The engines' own settings; variant rows only decide certainty.
+  std::vector<ResultRow> rows;
+  std::set<std::string> variant_names;
+  for (const auto& r : all_rows) {
+    if (r.variant.empty()) rows.push_back(r);
+    else variant_names.insert(r.engine + " " + r.variant);
+  }
   std::set<double> phases, wings, legs;
-  std::set<std::string> settings;
+  std::set<std::string> settings, attempts;
   for (const auto& r : rows) {
     settings.insert(r.setting);
     phases.insert(r.phase);
     wings.insert(r.wing_deg);
     legs.insert(r.leg_deg);
+    attempts.insert(r.attempt);
   }
   const std::vector<double> wv(wings.begin(), wings.end()), lv(legs.begin(), legs.end());
-  // Maps per (phase, engine, attempt), and the template's prediction.
-  std::map<MapKey, std::map<Key, OutcomeMap>> maps;
-  for (const char* eng : {"template", "bullet"}) {
+  const std::vector<std::string> engines = EnginesOf(rows);
+  std::vector<std::string> anchors;
+  for (const std::string& e : engines) {
+    if (IsAnchorName(e)) anchors.push_back(e);
+  }
+  const bool has_template = std::find(engines.begin(), engines.end(), "template") != engines.end();
+  // Maps per (setting, phase) and side.
+  std::map<MapKey, std::map<Side, OutcomeMap>> maps;
+  for (const std::string& e : engines) {
     for (const char* att : {"whole", "single_stroke", "prediction"}) {
-      if (std::string(eng) == "bullet" && std::string(att) == "prediction") continue;
-      for (auto& [where, m] : MapsOf(rows, eng, att)) maps[where][Key{eng, att}] = m;
+      for (auto& [where, m] : MapsOf(rows, e, att)) maps[where][Side{e, att}] = m;
     }
   }
+  std::map<std::string, CertaintyMaps> certainty;
+  for (const char* att : {"whole", "single_stroke"}) certainty[att] = Certainty(all_rows, att);
+  const auto certainty_of = [&](const std::string& attempt, const MapKey& k) -> const std::vector<std::vector<CellCertainty>>* {
+    const std::string a = attempt == "prediction" ? "single_stroke" : attempt;
+    auto it = certainty[a].find(k);
+    return it == certainty[a].end() ? nullptr : &it->second;
+  };
+
+  // Pairings: the template against each anchor, each anchor against each other.
   struct Pairing {
-    const char* name;
-    Key a, b;
-    const char* what;
+    std::string name;
+    Side a, b;
   };
-  const Pairing pairings[] = {
-      {"whole_attempt", {"template", "whole"}, {"bullet", "whole"}, "template whole attempt vs anchor whole attempt"},
-      {"single_stroke", {"template", "single_stroke"}, {"bullet", "single_stroke"}, "template single stroke vs anchor single stroke"},
-      {"prediction", {"template", "prediction"}, {"bullet", "single_stroke"}, "template Eq. 22 prediction vs anchor single stroke (Fig. 7)"},
-  };
-  nlohmann::json jmaps = nlohmann::json::array();
+  std::vector<Pairing> pairings;
+  for (const std::string& an : anchors) {
+    pairings.push_back({"whole_attempt", {"template", "whole"}, {an, "whole"}});
+    pairings.push_back({"single_stroke", {"template", "single_stroke"}, {an, "single_stroke"}});
+    pairings.push_back({"prediction", {"template", "prediction"}, {an, "single_stroke"}});
+  }
+  for (std::size_t i = 0; i < anchors.size(); ++i) {
+    for (std::size_t j = i + 1; j < anchors.size(); ++j) {
+      pairings.push_back({"whole_attempt", {anchors[i], "whole"}, {anchors[j], "whole"}});
+      pairings.push_back({"single_stroke", {anchors[i], "single_stroke"}, {anchors[j], "single_stroke"}});
+    }
+  }
+
+  nlohmann::json jmaps = nlohmann::json::array(), jcert = nlohmann::json::array();
   std::ostringstream md, sum;
-  md << "# " << title << "\n\nTemplate vs Bullet anchor over the grid: " << wv.size() << " wing x " << lv.size()
-     << " leg amplitudes x " << phases.size() << " phases. Success means the CoM passed over a wing tip before the wings "
-     << "started to close. Boundary offset: anchor boundary minus template boundary, in degrees of wing amplitude "
-     << "(positive: the anchor needs more).\n\n";
-  char line[256];
-  std::snprintf(line, sizeof line, "%-14s %-6s %6s %9s %9s %10s %7s %12s%s\n", "pairing", "phase", "cells", "template", "anchor",
-                "agreement", "kappa", "offset_deg", settings.size() > 1 ? "  setting" : "");
+  md << "# " << ctx.title << "\n\n";
+  for (const std::string& h : ctx.header) md << h << "  \n";
+  md << "\nEngines: " << [&] {
+    std::string s;
+    for (const auto& e : engines) s += (s.empty() ? "" : ", ") + e;
+    return s;
+  }() << "; attempts: " << [&] {
+    std::string s;
+    for (const auto& a : attempts) s += (s.empty() ? "" : ", ") + (a == "whole" ? std::string("whole attempt") : std::string("single stroke"));
+    return s;
+  }() << "; grid " << wv.size() << " wing x " << lv.size() << " leg amplitudes x " << phases.size() << " phases"
+     << (settings.size() > 1 ? " x " + std::to_string(settings.size()) + " settings" : std::string()) << ".\n\n";
+  md << "Success means the CoM passed over a wing tip before the wings started to close. A cell is *certain* where every "
+        "anchor has a valid outcome, the anchors agree with each other, and each keeps its outcome under its numerical "
+        "variants in this run ("
+     << (variant_names.empty() ? std::string("none were run") : [&] {
+          std::string s;
+          for (const auto& v : variant_names) s += (s.empty() ? "" : ", ") + v;
+          return s;
+        }())
+     << "); elsewhere *uncertain*: no template-anchor difference there can be blamed on either. Boundary offset: B's boundary "
+        "minus A's, in degrees of wing amplitude (positive: B needs more).\n\n";
+  if (anchors.size() < 2 && variant_names.empty() && !anchors.empty()) {
+    md << "With one anchor and no numerical variants, certainty is not established: every valid cell counts as certain.\n\n";
+  }
+
+  char line[512];
+  std::snprintf(line, sizeof line, "%-14s %-9s %-9s %-6s %6s %6s %6s %9s %7s %10s %8s %10s%s\n", "pairing", "A", "B", "phase", "cells",
+                "A_succ", "B_succ", "agreement", "kappa", "offset_deg", "certain", "agr_certn", settings.size() > 1 ? "  setting" : "");
   sum << line;
   std::map<std::string, std::size_t> setting_index;
   for (const auto& s : settings) setting_index.emplace(s, setting_index.size());
-  for (const auto& [where, byk] : maps) {
+  for (const auto& [where, bys] : maps) {
     const double phase = where.second;
     const std::string& setting = where.first;
-    const std::string tag = (settings.size() > 1 ? "s" + std::to_string(setting_index[setting]) + "_" : std::string()) +
-                            "phase_" + Fmt(phase, 4, true);
+    const std::string tag = (settings.size() > 1 ? "s" + std::to_string(setting_index[setting]) + "_" : std::string()) + "phase_" +
+                            Sig(phase);
     const std::string fig = "figures/" + tag + ".svg";
-    const std::string where_text = "phase " + Fmt(phase, 4, true) + (setting.empty() ? "" : ", " + setting);
-    md << "## " << where_text << "\n\n![" << where_text << "](" << fig << ")\n\n";
-    md << "| pairing | cells | template successes | anchor successes | agreement | kappa | template only | anchor only | mean abs boundary offset (deg) |\n";
-    md << "| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+    const std::string where_text = "phase " + Sig(phase) + (setting.empty() ? "" : ", " + setting);
+    md << "## " << where_text << "\n\n";
+    // Certainty of this map, per attempt.
+    for (const char* att : {"whole", "single_stroke"}) {
+      const auto* cm = certainty_of(att, where);
+      if (!cm || anchors.empty()) continue;
+      std::size_t n_certain = 0, n = 0;
+      nlohmann::json unc = nlohmann::json::array();
+      std::string listing;
+      for (std::size_t l = 0; l < lv.size(); ++l) {
+        for (std::size_t w = 0; w < wv.size(); ++w) {
+          ++n;
+          if ((*cm)[l][w].certain) {
+            ++n_certain;
+            continue;
+          }
+          unc.push_back({{"wing_amplitude_deg", wv[w]}, {"leg_amplitude_deg", lv[l]}, {"why", (*cm)[l][w].why}});
+          if (unc.size() <= 12) listing += (listing.empty() ? "" : ", ") + std::string("(") + Sig(wv[w]) + ", " + Sig(lv[l]) + ": " + (*cm)[l][w].why + ")";
+        }
+      }
+      jcert.push_back({{"setting", setting}, {"phase", phase}, {"attempt", att}, {"cells", n}, {"certain", n_certain},
+                       {"uncertain", n - n_certain}, {"uncertain_cells", unc}});
+      md << "Certain cells, " << (std::string(att) == "whole" ? "whole attempt" : "single stroke") << ": **" << n_certain << " of " << n
+         << "**" << (listing.empty() ? "" : "; uncertain (wing, leg deg): " + listing + (unc.size() > 12 ? ", ..." : "")) << ".\n\n";
+    }
+    md << "![" << where_text << "](" << fig << ")\n\n";
+    md << "| A | B | cells | A successes | B successes | agreement | kappa | A only | B only | mean abs boundary offset (deg) | "
+          "certain cells | agreement on certain | kappa on certain |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+    bool any_pairing = false;
     for (const Pairing& p : pairings) {
-      if (!byk.count(p.a) || !byk.count(p.b)) continue;
-      const OutcomeMap& a = byk.at(p.a);
-      const OutcomeMap& b = byk.at(p.b);
-      const auto ab = std::string(p.name) == "prediction" ? MarginBoundary(a) : OutcomeBoundary(a);
+      if (!bys.count(p.a) || !bys.count(p.b)) continue;
+      any_pairing = true;
+      const OutcomeMap& a = bys.at(p.a);
+      const OutcomeMap& b = bys.at(p.b);
+      const auto ab = p.a.attempt == "prediction" ? MarginBoundary(a) : OutcomeBoundary(a);
       const auto bb = OutcomeBoundary(b);
       const Agreement g = Compare(a, b, ab, bb);
+      const auto* cm = certainty_of(p.b.attempt, where);
+      const Counts all = CountOn(a, b, nullptr), cert = CountOn(a, b, cm);
       nlohmann::json offs = nlohmann::json::array();
       for (std::size_t l = 0; l < lv.size(); ++l) {
         offs.push_back({{"leg_amplitude_deg", lv[l]}, {"offset_deg", JsonNum(g.boundary_offset_deg[l])},
-                        {"template_boundary_deg", JsonNum(ab[l].wing_deg)}, {"template_boundary", ab[l].kind},
-                        {"anchor_boundary_deg", JsonNum(bb[l].wing_deg)}, {"anchor_boundary", bb[l].kind}});
+                        {"a_boundary_deg", JsonNum(ab[l].wing_deg)}, {"a_boundary", ab[l].kind},
+                        {"b_boundary_deg", JsonNum(bb[l].wing_deg)}, {"b_boundary", bb[l].kind}});
       }
       nlohmann::json dis = nlohmann::json::array();
       for (const auto& d : g.disagreements) {
+        const auto li = static_cast<std::size_t>(std::lower_bound(lv.begin(), lv.end(), d.leg_deg) - lv.begin());
+        const auto wi = static_cast<std::size_t>(std::lower_bound(wv.begin(), wv.end(), d.wing_deg) - wv.begin());
+        const bool certain = cm && (*cm)[li][wi].certain;
         dis.push_back({{"wing_amplitude_deg", d.wing_deg}, {"leg_amplitude_deg", d.leg_deg},
-                       {"succeeds_in", d.a_success ? "template" : "anchor"},
-                       {"distance_from_template_boundary_deg", JsonNum(d.distance_deg)}});
+                       {"succeeds_in", d.a_success ? p.a.engine : p.b.engine}, {"certain", certain},
+                       {"distance_from_a_boundary_deg", JsonNum(d.distance_deg)}});
       }
-      // Refined anchor boundary (bisection along wing amplitude), when the run asked for it.
+      // Refined boundary of B (bisection along wing amplitude), when the run asked for it.
       nlohmann::json refined_json = nullptr;
       double refined_mean = kNaN;
-      if (auto it = refined.find({where, p.b.attempt}); it != refined.end()) {
+      if (auto it = ctx.refined.find({where, p.b.engine + "/" + p.b.attempt}); it != ctx.refined.end()) {
         refined_json = nlohmann::json::array();
         double rsum = 0;
         int cnt = 0;
@@ -221,85 +462,254 @@ ReportFiles MakeReport(const std::vector<ResultRow>& rows, const std::string& ti
             rsum += std::abs(off);
             ++cnt;
           }
-          refined_json.push_back({{"leg_amplitude_deg", lv[l]}, {"anchor_boundary_deg", JsonNum(rb.wing_deg)},
-                                  {"anchor_boundary", rb.kind}, {"offset_deg", JsonNum(off)}});
+          refined_json.push_back({{"leg_amplitude_deg", lv[l]}, {"b_boundary_deg", JsonNum(rb.wing_deg)}, {"b_boundary", rb.kind},
+                                  {"offset_deg", JsonNum(off)}});
         }
         if (cnt > 0) refined_mean = rsum / cnt;
       }
-      const std::size_t ts = g.both_succeed + g.a_only, as = g.both_succeed + g.b_only;
-      jmaps.push_back({{"phase", phase}, {"setting", setting}, {"pairing", p.name}, {"description", p.what}, {"cells", g.cells},
-                       {"agree", g.both_succeed + g.both_fail}, {"agreement", JsonNum(g.agreement)},
-                       {"kappa", JsonNum(g.kappa)}, {"both_succeed", g.both_succeed}, {"both_fail", g.both_fail},
-                       {"template_only", g.a_only}, {"anchor_only", g.b_only}, {"template_successes", ts},
-                       {"anchor_successes", as}, {"boundary_offset_deg", offs},
-                       {"mean_abs_boundary_offset_deg", JsonNum(g.mean_abs_offset_deg)}, {"disagreements", dis},
+      const std::size_t as = all.both_succeed + all.a_only, bs = all.both_succeed + all.b_only;
+      jmaps.push_back({{"phase", phase},
+                       {"setting", setting},
+                       {"pairing", p.name},
+                       {"a", {{"engine", p.a.engine}, {"attempt", p.a.attempt}}},
+                       {"b", {{"engine", p.b.engine}, {"attempt", p.b.attempt}}},
+                       {"description", p.a.Name() + " vs " + p.b.Name()},
+                       {"cells", all.cells},
+                       {"agree", all.both_succeed + all.both_fail},
+                       {"agreement", JsonNum(all.agreement())},
+                       {"kappa", JsonNum(all.kappa())},
+                       {"both_succeed", all.both_succeed},
+                       {"both_fail", all.both_fail},
+                       {"a_only", all.a_only},
+                       {"b_only", all.b_only},
+                       {"a_successes", as},
+                       {"b_successes", bs},
+                       {"certain", CountsJson(cert)},
+                       {"uncertain_cells", all.cells - cert.cells},
+                       {"boundary_offset_deg", offs},
+                       {"mean_abs_boundary_offset_deg", JsonNum(g.mean_abs_offset_deg)},
+                       {"disagreements", dis},
                        {"refined_boundary_offset_deg", refined_json},
-                       {"refined_mean_abs_boundary_offset_deg", JsonNum(refined_mean)}, {"figure", fig}});
-      md << "| " << p.what << " | " << g.cells << " | " << ts << " | " << as << " | " << Fmt(g.agreement) << " | "
-         << Fmt(g.kappa) << " | " << g.a_only << " | " << g.b_only << " | " << Fmt(g.mean_abs_offset_deg, 2) << " |\n";
-      std::snprintf(line, sizeof line, "%-14s %-6g %6zu %9zu %9zu %10s %7s %12s%s\n", p.name, phase, g.cells, ts, as,
-                    Fmt(g.agreement).c_str(), Fmt(g.kappa).c_str(), Fmt(g.mean_abs_offset_deg, 2).c_str(),
-                    settings.size() > 1 ? ("  " + setting).c_str() : "");
+                       {"refined_mean_abs_boundary_offset_deg", JsonNum(refined_mean)},
+                       {"figure", fig}});
+      md << "| " << p.a.Name() << " | " << p.b.Name() << " | " << all.cells << " | " << as << " | " << bs << " | " << Fmt(all.agreement())
+         << " | " << Fmt(all.kappa()) << " | " << all.a_only << " | " << all.b_only << " | " << Fmt(g.mean_abs_offset_deg, 2) << " | "
+         << cert.cells << " | " << Fmt(cert.agreement()) << " | " << Fmt(cert.kappa()) << " |\n";
+      std::snprintf(line, sizeof line, "%-14s %-9s %-9s %-6s %6zu %6zu %6zu %9s %7s %10s %8zu %10s%s\n", p.name.c_str(),
+                    (p.a.engine + (p.a.attempt == "prediction" ? "*" : "")).c_str(), p.b.engine.c_str(), Sig(phase).c_str(),
+                    all.cells, as, bs, Fmt(all.agreement()).c_str(), Fmt(all.kappa()).c_str(), Fmt(g.mean_abs_offset_deg, 2).c_str(),
+                    cert.cells, Fmt(cert.agreement()).c_str(), settings.size() > 1 ? ("  " + setting).c_str() : "");
       sum << line;
     }
+    if (!any_pairing) {
+      // One engine only: its own maps, so the table is never empty.
+      for (const auto& [side, m] : bys) {
+        std::size_t s = 0, n = 0;
+        for (const auto& row : m.outcome) {
+          for (int o : row) {
+            n += o >= 0;
+            s += o == 1;
+          }
+        }
+        md << "| " << side.Name() << " | - | " << n << " | " << s << " | - | - | - | - | - | - | - | - | - |\n";
+        std::snprintf(line, sizeof line, "%-14s %-9s %-9s %-6s %6zu %6zu %6s %9s %7s %10s %8s %10s%s\n",
+                      side.attempt == "whole" ? "whole_attempt" : side.attempt.c_str(), side.engine.c_str(), "-", Sig(phase).c_str(), n,
+                      s, "-", "-", "-", "-", "-", "-", settings.size() > 1 ? ("  " + setting).c_str() : "");
+        sum << line;
+      }
+    }
     md << "\n";
-    // Figure: template margin heatmap, anchor whole-attempt outcomes, boundary lines.
-    const Key tw{"template", "whole"}, bw{"bullet", "whole"}, bs{"bullet", "single_stroke"}, ts{"template", "single_stroke"};
-    const OutcomeMap heat = byk.count(tw) ? byk.at(tw) : byk.begin()->second;
-    const OutcomeMap& marks = byk.count(bw) ? byk.at(bw) : heat;
-    std::vector<BoundaryLine> lines;
-    lines.push_back({"template Eq. 22 (margin = 0)", "black", false, MarginBoundary(heat)});
-    if (byk.count(tw)) lines.push_back({"template whole attempt", "black", true, OutcomeBoundary(byk.at(tw))});
-    if (byk.count(bw)) lines.push_back({"anchor whole attempt", "#e08000", false, OutcomeBoundary(byk.at(bw))});
-    if (byk.count(bs)) lines.push_back({"anchor single stroke", "#e08000", true, OutcomeBoundary(byk.at(bs))});
-    out.figures.push_back({fig, OverlaySvg(where_text + ": template margin, anchor outcomes", heat, marks,
-                                           byk.count(bw) ? "anchor" : "template", lines)});
+
+    // Figure: a margin heatmap (the template's Eq. 22 when it ran), each anchor's outcomes as
+    // markers, boundary lines of what ran, uncertain cells hatched.
+    const std::string marker_attempt = attempts.count("whole") ? "whole" : "single_stroke";
+    OverlaySpec spec;
+    spec.wing_deg = wv;
+    spec.leg_deg = lv;
+    const Side heat_side = has_template ? Side{"template", attempts.count("whole") ? "whole" : "single_stroke"}
+                                        : Side{anchors.empty() ? engines.front() : anchors.front(), marker_attempt};
+    if (bys.count(heat_side)) {
+      spec.has_heat = true;
+      spec.heat = bys.at(heat_side).margin;
+      spec.heat_label = heat_side.engine + " E_cum - E_barrier (mJ)";
+    }
+    std::string title = where_text + ": ";
+    if (spec.has_heat) title += heat_side.engine + " margin";
+    for (const std::string& e : anchors) {
+      const Side s{e, marker_attempt};
+      if (!bys.count(s)) continue;
+      spec.markers.push_back({s.Name(), EngineShape(e), bys.at(s)});
+    }
+    if (anchors.empty() && bys.count(Side{"template", marker_attempt})) {
+      spec.markers.push_back({Side{"template", marker_attempt}.Name(), EngineShape("template"), bys.at(Side{"template", marker_attempt})});
+    }
+    if (!spec.markers.empty()) {
+      title += spec.has_heat ? ", " : "";
+      std::string who;
+      for (const auto& m : spec.markers) who += (who.empty() ? "" : ", ") + m.label;
+      title += who + " outcomes";
+    }
+    if (has_template && bys.count(Side{"template", "prediction"}) && attempts.count("whole")) {
+      spec.lines.push_back({"template Eq. 22 boundary (margin = 0)", "#7a7a7a", false, MarginBoundary(bys.at(Side{"template", "prediction"}))});
+    }
+    for (const std::string& e : engines) {
+      for (const char* att : {"whole", "single_stroke"}) {
+        const Side s{e, att};
+        if (!bys.count(s)) continue;
+        spec.lines.push_back({s.Name() + " boundary", EngineColour(e), std::string(att) == "single_stroke", OutcomeBoundary(bys.at(s))});
+      }
+    }
+    if (const auto* cm = certainty_of(marker_attempt, where); cm && (anchors.size() > 1 || !variant_names.empty())) {
+      spec.uncertain.assign(lv.size(), std::vector<bool>(wv.size(), false));
+      for (std::size_t l = 0; l < lv.size(); ++l) {
+        for (std::size_t w = 0; w < wv.size(); ++w) spec.uncertain[l][w] = !(*cm)[l][w].certain;
+      }
+      spec.uncertain_label = "uncertain (" + std::string(marker_attempt == "whole" ? "whole attempt" : "single stroke") + ")";
+    }
+    spec.title = title;
+    out.figures.push_back({fig, OverlaySvg(spec, ctx.style)});
   }
+
+  // Settings against the first setting ([grid.sweep]), per engine, attempt and phase: the signed
+  // boundary shift per leg amplitude, cells gained and lost, against the anchors' numerical
+  // uncertainty (the largest shift any variant of that anchor shows at that leg amplitude).
+  nlohmann::json jset = nlohmann::json::array();
+  if (settings.size() > 1) {
+    const std::string s0 = *settings.begin();
+    md << "## Settings against " << (s0.empty() ? "-" : s0) << "\n\nSigned boundary shift of each setting against the first, in "
+          "degrees of wing amplitude (positive: the setting needs more), with the cells it gains and loses. For an anchor, a "
+          "shift is *beyond its numerical uncertainty* when it exceeds the largest shift of that anchor's own numerical variants "
+          "at the same leg amplitude and setting (none run: not judged).\n\n";
+    for (const std::string& e : engines) {
+      for (const char* att : {"whole", "single_stroke", "prediction"}) {
+        if (std::string(att) == "prediction" && e != "template") continue;
+        const auto em = MapsOf(rows, e, att);
+        std::set<double> ph;
+        for (const auto& [k, m] : em) ph.insert(k.second);
+        for (double phase : ph) {
+          if (!em.count({s0, phase})) continue;
+          const OutcomeMap& base = em.at({s0, phase});
+          std::vector<Curve> curves;
+          for (const std::string& s : settings) {
+            if (!em.count({s, phase})) continue;
+            const OutcomeMap& m = em.at({s, phase});
+            const bool from_margin = std::string(att) == "prediction";
+            const auto shifts = BoundaryShifts(base, m, from_margin, from_margin);
+            // The anchor's own numerical uncertainty at this setting and phase, per leg.
+            std::vector<double> unc(lv.size(), kNaN);
+            if (IsAnchorName(e)) {
+              std::set<std::string> vs;
+              for (const auto& r : all_rows) {
+                if (r.engine == e && !r.variant.empty()) vs.insert(r.variant);
+              }
+              for (const std::string& v : vs) {
+                const auto vm = MapsOf(all_rows, e, att, v);
+                if (!vm.count({s, phase})) continue;
+                const auto vb = OutcomeBoundary(vm.at({s, phase})), mb = OutcomeBoundary(m);
+                for (std::size_t l = 0; l < lv.size(); ++l) {
+                  const double d = vb[l].kind == "crossing" && mb[l].kind == "crossing" ? std::abs(vb[l].wing_deg - mb[l].wing_deg)
+                                   : vb[l].kind == mb[l].kind                           ? 0.0
+                                                                                       : kNaN;
+                  unc[l] = std::isnan(unc[l]) ? d : std::max(unc[l], d);
+                }
+              }
+            }
+            nlohmann::json jrows = nlohmann::json::array();
+            if (s != s0) {
+              md << "### " << Side{e, att}.Name() << ", phase " << Sig(phase) << ": " << s << " against " << (s0.empty() ? "-" : s0)
+                 << "\n\n| leg amplitude (deg) | boundary " << s0 << " (deg) | boundary " << s << " (deg) | shift (deg) | gained | lost | "
+                    "anchor's numerical uncertainty (deg) | beyond it |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+            }
+            for (std::size_t l = 0; l < shifts.size(); ++l) {
+              const auto& r = shifts[l];
+              const bool judged = IsAnchorName(e) && !std::isnan(unc[l]) && !std::isnan(r.shift_deg);
+              const bool beyond = judged && std::abs(r.shift_deg) > unc[l];
+              jrows.push_back({{"leg_amplitude_deg", r.leg_deg}, {"base_boundary_deg", JsonNum(r.a.wing_deg)}, {"base_boundary", r.a.kind},
+                               {"boundary_deg", JsonNum(r.b.wing_deg)}, {"boundary", r.b.kind}, {"shift_deg", JsonNum(r.shift_deg)},
+                               {"gained", r.gained}, {"lost", r.lost}, {"numerical_uncertainty_deg", JsonNum(unc[l])},
+                               {"beyond_uncertainty", judged ? nlohmann::json(beyond) : nlohmann::json(nullptr)}});
+              if (s != s0) {
+                const auto bnd = [](const BoundaryPoint& p) { return p.kind == "crossing" ? Fmt(p.wing_deg, 2) : p.kind; };
+                md << "| " << Sig(r.leg_deg) << " | " << bnd(r.a) << " | " << bnd(r.b) << " | "
+                   << (std::isnan(r.shift_deg) ? std::string("n/a") : (r.shift_deg >= 0 ? "+" : "") + Fmt(r.shift_deg, 2)) << " | "
+                   << r.gained << " | " << r.lost << " | " << (IsAnchorName(e) ? Fmt(unc[l], 2) : std::string("-")) << " | "
+                   << (judged ? (beyond ? "yes" : "no") : "-") << " |\n";
+              }
+            }
+            if (s != s0) md << "\n";
+            jset.push_back({{"engine", e}, {"attempt", att}, {"phase", phase}, {"base_setting", s0}, {"setting", s}, {"rows", jrows}});
+            Curve c{s.empty() ? "-" : s, "", false, {}};
+            const auto mb = from_margin ? MarginBoundary(m) : OutcomeBoundary(m);
+            for (std::size_t l = 0; l < lv.size(); ++l) {
+              if (mb[l].kind == "crossing") c.points.push_back({lv[l], mb[l].wing_deg});
+            }
+            curves.push_back(c);
+          }
+          static const char* kPalette[] = {"black", "#e08000", "#2a7f3f", "#1f4e9e", "#b0263a", "#7a3fb0"};
+          for (std::size_t i = 0; i < curves.size(); ++i) {
+            curves[i].colour = kPalette[i % 6];
+            curves[i].dashed = i >= 6;
+          }
+          const std::string f = "figures/settings_" + e + "_" + att + "_phase_" + Sig(phase) + ".svg";
+          out.figures.push_back({f, CurvesSvg(Side{e, att}.Name() + " boundary per setting, phase " + Sig(phase),
+                                              "leg oscillation amplitude (deg)", "boundary wing amplitude (deg)", curves, {}, kNaN, kNaN,
+                                              ctx.style)});
+          md << "![" << Side{e, att}.Name() << " boundary per setting, phase " << Sig(phase) << "](" << f << ")\n\n";
+        }
+      }
+    }
+  }
+
   // Phase x leg amplitude maps (Fig. 1F layout) when the grid has several phases.
   if (phases.size() >= 3 && settings.size() == 1) {
     const std::string only = *settings.begin();
     const std::vector<double> pv(phases.begin(), phases.end());
     const std::size_t w_mid = wv.size() / 2;
-    for (const char* eng : {"template", "bullet"}) {
+    for (const std::string& eng : engines) {
       std::vector<std::vector<int>> o(lv.size(), std::vector<int>(pv.size(), -1));
       bool any = false;
       for (std::size_t i = 0; i < pv.size(); ++i) {
-        const auto& byk = maps[MapKey{only, pv[i]}];
-        const Key k{eng, "whole"};
-        if (!byk.count(k)) continue;
+        const auto& bys = maps[MapKey{only, pv[i]}];
+        const Side k{eng, "whole"};
+        if (!bys.count(k)) continue;
         any = true;
-        for (std::size_t l = 0; l < lv.size(); ++l) o[l][i] = byk.at(k).outcome[l][w_mid];
+        for (std::size_t l = 0; l < lv.size(); ++l) o[l][i] = bys.at(k).outcome[l][w_mid];
       }
       if (!any) continue;
-      const std::string fig = std::string("figures/phase_leg_") + eng + ".svg";
-      out.figures.push_back({fig, OutcomeGridSvg(std::string(eng) + " outcomes at wing amplitude " + Fmt(wv[w_mid], 4, true) + " deg",
-                                                 "phase", pv, "leg oscillation amplitude (deg)", lv, o)});
+      const std::string fig = "figures/phase_leg_" + eng + ".svg";
+      out.figures.push_back({fig, OutcomeGridSvg(eng + " whole-attempt outcomes at wing amplitude " + Sig(wv[w_mid]) + " deg", "phase",
+                                                 pv, "leg oscillation amplitude (deg)", lv, o, ctx.style)});
       md << "## Phase x leg amplitude (" << eng << ")\n\n![" << eng << "](" << fig << ")\n\n";
     }
   }
-  // Energy terms of the whole attempt, template vs anchor, per cell.
+  // Energy terms of the whole attempt per cell, one column per engine (its own settings).
   std::ostringstream ecsv;
-  ecsv << "cell_index,phase,wing_amplitude_deg,leg_amplitude_deg,template_W_wing_J,anchor_W_wing_J,template_W_leg_J,"
-          "anchor_W_leg_J,template_E_collision_J,anchor_E_collision_J\n";
-  std::map<std::size_t, std::pair<const ResultRow*, const ResultRow*>> pairs;
+  ecsv << "cell_index,setting,phase,wing_amplitude_deg,leg_amplitude_deg";
+  for (const std::string& e : engines) ecsv << "," << e << "_W_wing_J," << e << "_W_leg_J," << e << "_E_collision_J";
+  ecsv << "\n";
+  std::map<std::size_t, std::map<std::string, const ResultRow*>> per_cell;
   for (const auto& r : rows) {
-    if (r.attempt != "whole") continue;
-    (r.engine == "template" ? pairs[r.cell].first : pairs[r.cell].second) = &r;
+    if (r.attempt == "whole") per_cell[r.cell][r.engine] = &r;
   }
-  for (const auto& [cell, pr] : pairs) {
-    if (!pr.first || !pr.second) continue;
-    const ResultRow &t = *pr.first, &b = *pr.second;
-    ecsv << cell << "," << t.phase << "," << t.wing_deg << "," << t.leg_deg << "," << t.W_wing_J << "," << b.W_wing_J << ","
-         << t.W_leg_J << "," << b.W_leg_J << "," << t.E_collision_J << "," << b.E_collision_J << "\n";
+  for (const auto& [cell, byeng] : per_cell) {
+    const ResultRow& any = *byeng.begin()->second;
+    ecsv << cell << "," << (any.setting.find_first_of(",\"") == std::string::npos ? any.setting : "\"" + any.setting + "\"") << ","
+         << any.phase << "," << any.wing_deg << "," << any.leg_deg;
+    for (const std::string& e : engines) {
+      auto it = byeng.find(e);
+      if (it == byeng.end()) ecsv << ",,,";
+      else ecsv << "," << it->second->W_wing_J << "," << it->second->W_leg_J << "," << it->second->E_collision_J;
+    }
+    ecsv << "\n";
   }
   out.energy_csv = ecsv.str();
-  md << "Per-cell energy terms of both engines (W_wing, W_leg, E_collision): `energy_comparison.csv`.\n\n";
+  if (!per_cell.empty()) md << "Per-cell energy terms of every engine's whole attempt (W_wing, W_leg, E_collision): `energy_comparison.csv`.\n\n";
   // The paper's claims, measured on these rows (compare/analysis.h).
-  const PaperAnalyses pa = AnalyseRows(rows, options.energy_figures);
+  const PaperAnalyses pa = AnalyseRows(rows, ctx.energy_figures);
   md << pa.markdown;
   for (auto& f : pa.figures) out.figures.push_back(f);
-  md << provenance_md;
-  out.agreement = {{"maps", jmaps}, {"analyses", pa.json}};
+  md << ctx.provenance_md;
+  out.agreement = {{"maps", jmaps}, {"certainty", jcert}, {"settings", jset}, {"analyses", pa.json}};
   out.markdown = md.str();
   out.summary = sum.str();
   return out;

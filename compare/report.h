@@ -1,20 +1,22 @@
-// From result rows to maps, pairings, agreement.json, report.md and figures (pure).
+// From result rows to maps, pairings, certainty, agreement.json, report.md and figures (pure).
 #pragma once
 
 #include <map>
 #include <nlohmann/json.hpp>
-
-#include "agreement.h"
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "agreement.h"
+#include "svg.h"
 
 namespace selfright::compare {
 
 /// One results.csv row, the columns the comparison reads.
 struct ResultRow {
   std::size_t cell = 0;
-  std::string engine, attempt;  ///< "template"/"bullet", "whole"/"single_stroke"
+  std::string engine, attempt;  ///< "template"/"bullet"/"mujoco", "whole"/"single_stroke"
+  std::string variant;          ///< "" for the engine's own settings, else an anchor variant ("time_step/2")
   double wing_deg = 0, leg_deg = 0, phase = 0;
   std::string setting;  ///< the cell's [grid.sweep] values, "" when none
   std::string outcome, predicted;
@@ -29,9 +31,39 @@ std::vector<ResultRow> ParseResultsCsv(const std::string& text);
 /// Where a map sits: its [grid.sweep] setting and its phase.
 using MapKey = std::pair<std::string, double>;
 
-/// Outcome maps per (setting, phase) of the rows of one engine and attempt ("prediction" with
-/// engine "template" gives the Eq. 22 prediction from the whole-attempt rows).
-std::map<MapKey, OutcomeMap> MapsOf(const std::vector<ResultRow>& rows, const std::string& engine, const std::string& attempt);
+/// Outcome maps per (setting, phase) of the rows of one engine, attempt and variant
+/// ("prediction" gives the Eq. 22 prediction from the whole-attempt rows).
+std::map<MapKey, OutcomeMap> MapsOf(const std::vector<ResultRow>& rows, const std::string& engine, const std::string& attempt,
+                                    const std::string& variant = "");
+
+/// Engines in the rows, in the order template, bullet, mujoco (then any other, sorted).
+std::vector<std::string> EnginesOf(const std::vector<ResultRow>& rows);
+bool IsAnchorName(const std::string& engine);
+
+/// Whether the anchors are sure of a cell (issue 14): certain where every anchor has a valid
+/// outcome, the anchors agree with each other and each keeps its outcome under every numerical
+/// variant in the rows; otherwise uncertain, with the reason.
+struct CellCertainty {
+  bool certain = false;
+  std::string why;  ///< empty when certain
+};
+/// Per (setting, phase): [leg][wing] of the attempt's maps ("prediction" uses single_stroke).
+using CertaintyMaps = std::map<MapKey, std::vector<std::vector<CellCertainty>>>;
+CertaintyMaps Certainty(const std::vector<ResultRow>& rows, const std::string& attempt);
+
+/// Anchor boundaries refined by bisection (`selfright run --refine`), per ((setting, phase),
+/// engine + "/" + attempt), one point per leg amplitude of the grid.
+using RefinedBoundaries = std::map<std::pair<MapKey, std::string>, std::vector<BoundaryPoint>>;
+
+/// What the report says about how it was made, beside the rows (issue 16).
+struct ReportContext {
+  std::string title;                   ///< e.g. "selfright: paper"
+  std::vector<std::string> header;     ///< lines under the title: what ran, every override and swept setting
+  std::string provenance_md;           ///< appended at the end
+  RefinedBoundaries refined;
+  bool energy_figures = false;         ///< a heatmap of each budget term per engine, setting and phase
+  FigureStyle style;
+};
 
 /// Everything the comparison writes.
 struct ReportFiles {
@@ -42,19 +74,23 @@ struct ReportFiles {
   std::string summary;                                       ///< the short stdout table
 };
 
-/// Builds maps per phase and the pairings whose two sides are present: whole attempt
-/// (template vs anchor), single stroke (template vs anchor), prediction (template's Eq. 22 vs
-/// the anchor's single stroke). `provenance_md` is appended to the report.
-/// Anchor boundaries refined by bisection (`selfright run --refine`), per (phase, attempt), one
-/// point per leg amplitude of the grid.
-using RefinedBoundaries = std::map<std::pair<MapKey, std::string>, std::vector<BoundaryPoint>>;
+/// Maps per (setting, phase); pairings whose two sides are present: the template against each
+/// anchor (whole attempt, single stroke, and the Eq. 22 prediction against the anchor's single
+/// stroke) and each anchor against each other; every one on all cells and on the certain cells;
+/// settings against the first setting when [grid.sweep] varies one; figures; the paper analyses.
+ReportFiles MakeReport(const std::vector<ResultRow>& rows, const ReportContext& context);
 
-/// What the report adds beyond the comparison.
-struct ReportOptions {
-  bool energy_figures = false;  ///< a heatmap of each budget term per engine, setting and phase
+/// One leg amplitude's boundaries in two maps and what moved between them.
+struct BoundaryShiftRow {
+  double leg_deg = 0;
+  BoundaryPoint a, b;
+  double shift_deg = kNaN;  ///< b - a (NaN unless both cross)
+  std::size_t gained = 0, lost = 0;  ///< cells that succeed in b but not a, and the other way
 };
-
-ReportFiles MakeReport(const std::vector<ResultRow>& rows, const std::string& title, const std::string& provenance_md,
-                       const RefinedBoundaries& refined = {}, const ReportOptions& options = {});
+/// Per leg amplitude of two maps on the same grid (a margin map for "prediction" boundaries).
+std::vector<BoundaryShiftRow> BoundaryShifts(const OutcomeMap& a, const OutcomeMap& b, bool a_from_margin = false,
+                                             bool b_from_margin = false);
+/// The rows as a fixed-width table (leg, boundary a, boundary b, signed shift, gained, lost).
+std::string BoundaryShiftTable(const std::vector<BoundaryShiftRow>& rows, const std::string& a_name, const std::string& b_name);
 
 }  // namespace selfright::compare

@@ -76,25 +76,30 @@ std::string Quote(const std::string& s) {
 }
 }  // namespace
 
-std::string ResultsCsvHeader() {
-  std::string h =
-      "cell_index,engine,attempt,wing_amplitude_deg,leg_amplitude_deg,phase,setting,outcome,reason,side,t_success_s,"
-      "success_stroke,predicted_outcome,W_wing_J,W_leg_J,W_start_J,W_rotation_J,W_stop_J,W_leg_before_J,"
-      "E_collision_J,E_cum_J,E_barrier_J,margin_J,budget_complete,ledger_residual_J,events,steps,t_end_s";
+std::string ResultsCsvHeader(const std::vector<std::string>& swept_keys) {
+  std::string h = "cell_index,engine,attempt,variant,wing_amplitude_deg,leg_amplitude_deg,phase,setting";
+  for (const std::string& k : swept_keys) h += "," + Quote(k);
+  h += ",outcome,reason,side,t_success_s,"
+       "success_stroke,predicted_outcome,W_wing_J,W_leg_J,W_start_J,W_rotation_J,W_stop_J,W_leg_before_J,"
+       "E_collision_J,E_cum_J,E_barrier_J,margin_J,E0_J,budget_complete,ledger_residual_J,events,steps,t_end_s";
   for (const char* c : kCountColumns) h += std::string(",") + c;
   return h + "\n";
 }
 
-std::string ResultsCsvRow(std::size_t cell, const std::string& attempt, const std::string& setting,
-                          const model::TrialPoint& p, const model::TrialResult& r) {
+std::string ResultsCsvRow(const RowContext& at, const model::TrialResult& r) {
   const model::EnergyBudget& b = r.budget;
+  const model::TrialPoint& p = at.point;
   std::ostringstream os;
-  os << cell << "," << r.engine << "," << attempt << "," << FormatDouble(std::round(model::RadToDeg(p.wing_amplitude) * 1e9) / 1e9)
-     << "," << FormatDouble(std::round(model::RadToDeg(p.leg_amplitude) * 1e9) / 1e9) << "," << FormatDouble(p.phase)
-     << "," << Quote(setting) << "," << model::OutcomeName(r.outcome) << "," << Quote(r.reason) << "," << r.side << ","
-     << FormatDouble(r.t_success) << "," << r.success_stroke << "," << (r.predicted_success ? "success" : "failure");
+  os << at.cell << "," << r.engine << "," << at.attempt << "," << Quote(at.variant) << ","
+     << FormatDouble(std::round(model::RadToDeg(p.wing_amplitude) * 1e9) / 1e9) << ","
+     << FormatDouble(std::round(model::RadToDeg(p.leg_amplitude) * 1e9) / 1e9) << "," << FormatDouble(p.phase) << ","
+     << Quote(at.setting);
+  for (const std::string& v : at.swept_values) os << "," << Quote(v);
+  os << "," << model::OutcomeName(r.outcome) << "," << Quote(r.reason) << "," << r.side << ","
+     << (r.t_success >= 0 ? FormatDouble(r.t_success) : std::string()) << "," << r.success_stroke << ","
+     << (r.predicted_success ? "success" : "failure");
   for (double v : {b.W_wing, b.W_leg, b.W_start, b.W_rotation, b.W_stop, b.W_leg_before, b.E_collision, b.E_cum,
-                   b.E_barrier, b.margin}) {
+                   b.E_barrier, b.margin, b.E0}) {
     os << "," << FormatDouble(v);
   }
   os << "," << (b.complete ? "true" : "false") << "," << FormatDouble(r.ledger.residual) << "," << r.events.size()
@@ -153,6 +158,8 @@ nlohmann::json TrialJson(const model::TrialPoint& p, const model::TrialResult& r
                    {"leg_motor_work_J", d.leg_motor_work},
                    {"contact_onset_loss_J", d.contact_onset_loss},
                    {"max_step_energy_residual_J", d.max_step_residual},
+                   {"solver_fallbacks", d.solver_fallbacks},
+                   {"solver_unsettled", d.solver_unsettled},
                    {"motor_ramp_s", d.ramp}};
   }
   j["t_end_s"] = r.t_end;

@@ -22,12 +22,20 @@ std::string UtcNow();
 nlohmann::json MakeManifest(const nlohmann::json& build_info, const model::ExperimentSpec& spec, int threads,
                             const std::string& started, const std::string& finished, std::size_t cells);
 
-/// The results.csv header (units in every numeric column name).
-std::string ResultsCsvHeader();
-/// One results.csv row for a cell; `attempt` is "whole" or "single_stroke", `setting` the cell's
-/// [grid.sweep] values ("key=value;...", "" when nothing else is swept).
-std::string ResultsCsvRow(std::size_t cell, const std::string& attempt, const std::string& setting,
-                          const model::TrialPoint& point, const model::TrialResult& r);
+/// The results.csv header (units in every numeric column name); `swept_keys` are the
+/// [grid.sweep] keys, each its own column after `setting`.
+std::string ResultsCsvHeader(const std::vector<std::string>& swept_keys = {});
+/// What a row is beside its trial: the cell, the attempt ("whole" or "single_stroke"), the
+/// anchor variant ("" for an engine's own settings, else e.g. "time_step/2"), the cell's
+/// [grid.sweep] setting ("key=value;...", "" when nothing else is swept) and its values as text.
+struct RowContext {
+  std::size_t cell = 0;
+  std::string attempt, variant, setting;
+  std::vector<std::string> swept_values;
+  model::TrialPoint point;
+};
+/// One results.csv row. A time the trial has not (t_success_s of a failure) is an empty field.
+std::string ResultsCsvRow(const RowContext& at, const model::TrialResult& r);
 
 /// A trial as the JSON object of `selfright trial --json`.
 nlohmann::json TrialJson(const model::TrialPoint& point, const model::TrialResult& r);

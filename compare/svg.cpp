@@ -1,4 +1,5 @@
-// SVG overlays: heatmap, markers, boundary polylines, axes, legend.
+// SVG figures: a layout sized by FigureStyle, heatmaps, markers, boundary polylines, axes with
+// thinned ticks, colour bars with round ticks, legends.
 #include "svg.h"
 
 #include <algorithm>
@@ -11,7 +12,10 @@ namespace selfright::compare {
 
 namespace {
 
-constexpr double kW = 760, kH = 520, kLeft = 80, kRight = 240, kTop = 50, kBottom = 60;
+/// CSS pixels per inch and per point: SVG lengths are in px at 96 per inch.
+constexpr double kPxPerIn = 96.0, kPxPerPt = 96.0 / 72.0;
+/// Width of an average character of DejaVu Sans, as a fraction of the font size (for layout).
+constexpr double kCharWidth = 0.6;
 
 std::string Num(double v) {
   char b[32];
@@ -21,7 +25,7 @@ std::string Num(double v) {
 
 std::string Tick(double v) {
   char b[32];
-  std::snprintf(b, sizeof b, "%g", v);
+  std::snprintf(b, sizeof b, "%g", std::abs(v) < 1e-12 ? 0.0 : v);
   return b;
 }
 
@@ -31,6 +35,7 @@ std::string Escape(const std::string& s) {
     if (c == '<') o += "&lt;";
     else if (c == '>') o += "&gt;";
     else if (c == '&') o += "&amp;";
+    else if (c == '\'') o += "&apos;";
     else o += c;
   }
   return o;
@@ -52,12 +57,75 @@ std::string Diverging(double v, double vmax) {
   return buf;
 }
 
-/// Cell geometry of a regular-ish grid: centres at the axis values, edges halfway between.
+/// Sequential colour: white (t = 0) to dark red (t = 1).
+std::string Sequential(double t) {
+  if (std::isnan(t)) return "#bbbbbb";
+  t = std::clamp(t, 0.0, 1.0);
+  const auto mix = [](double a, double b, double u) { return static_cast<int>(std::lround(a + (b - a) * u)); };
+  char buf[8];
+  std::snprintf(buf, sizeof buf, "#%02x%02x%02x", mix(255, 140, t), mix(255, 20, t), mix(255, 30, t));
+  return buf;
+}
+
+std::size_t MaxChars(const std::vector<std::string>& labels) {
+  std::size_t n = 0;
+  for (const auto& s : labels) n = std::max(n, s.size());
+  return n;
+}
+
+/// Where everything goes, from the style, the tick labels and the legend labels.
+struct Layout {
+  double W = 0, H = 0, fs = 0;      ///< px; fs the font size
+  double left = 0, right = 0, top = 0, bottom = 0;  ///< plot area edges
+  double legend_x = 0, legend_y = 0;  ///< legend's top-left
+  bool legend_below = false;
+  int legend_columns = 1;
+  double legend_column_w = 0;
+  /// Where legend entry i goes (its row's vertical centre), below the colour bar if any.
+  double EntryX(std::size_t i) const { return legend_x + static_cast<double>(i % static_cast<std::size_t>(legend_columns)) * legend_column_w; }
+  double EntryY(std::size_t i, double first_y) const {
+    return first_y + static_cast<double>(i / static_cast<std::size_t>(legend_columns)) * 1.5 * fs;
+  }
+  Layout(const FigureStyle& st, std::size_t y_tick_chars, std::size_t legend_chars, std::size_t legend_rows, bool colour_bar) {
+    W = std::clamp(st.width_in, 1.0, 20.0) * kPxPerIn;
+    fs = std::clamp(st.font_pt, 4.0, 24.0) * kPxPerPt;
+    const double legend_w = static_cast<double>(legend_chars) * kCharWidth * fs + 3.0 * fs;
+    left = fs * (2.2 + kCharWidth * static_cast<double>(std::max<std::size_t>(y_tick_chars, 2)));
+    top = 2.4 * fs;
+    legend_below = legend_w > 0.4 * W;
+    const double plot_h = 0.55 * W;  // aspect of the plot area (cells near square on the paper grid)
+    if (!legend_below) {
+      right = W - legend_w - fs;
+      legend_x = right + 1.5 * fs;
+      legend_y = top;
+      H = top + std::min(plot_h, W * 0.62) + 3.2 * fs;
+      bottom = H - 3.2 * fs;
+      // The legend must fit beside the plot: grow the figure if it does not.
+      const double need = legend_y + static_cast<double>(legend_rows) * 1.5 * fs + (colour_bar ? 9.0 * fs : 0.0) + fs;
+      if (need > H) {
+        H = need;
+        bottom = H - 3.2 * fs;
+      }
+    } else {
+      // Below the plot, in as many columns as fit, the colour bar first.
+      right = W - 1.5 * fs;
+      bottom = top + std::min(0.7 * W, plot_h + 0.15 * W);
+      legend_x = left;
+      legend_y = bottom + 3.6 * fs;
+      legend_column_w = legend_w;
+      legend_columns = std::max(1, static_cast<int>((W - left) / legend_w));
+      const double rows = std::ceil(static_cast<double>(legend_rows) / legend_columns);
+      H = legend_y + (colour_bar ? 9.0 * fs : 0.0) + rows * 1.5 * fs + fs;
+    }
+  }
+};
+
+/// Cell geometry: centres at the axis values, edges halfway between.
 struct Axis {
   std::vector<double> v;
   double lo, hi;  // outer edges (data units)
   double px0, px1;
-  explicit Axis(std::vector<double> values, double p0, double p1) : v(std::move(values)), px0(p0), px1(p1) {
+  Axis(std::vector<double> values, double p0, double p1) : v(std::move(values)), px0(p0), px1(p1) {
     const double step = v.size() > 1 ? v[1] - v[0] : 1.0;
     const double step_hi = v.size() > 1 ? v[v.size() - 1] - v[v.size() - 2] : 1.0;
     lo = v.front() - 0.5 * step;
@@ -70,109 +138,244 @@ struct Axis {
   }
 };
 
-void Axes(std::ostringstream& os, const Axis& x, const Axis& y, const std::string& xl, const std::string& yl) {
-  os << "<rect x='" << Num(kLeft) << "' y='" << Num(kTop) << "' width='" << Num(kW - kLeft - kRight) << "' height='"
-     << Num(kH - kTop - kBottom) << "' fill='none' stroke='black'/>\n";
-  for (double t : x.v) {
-    os << "<line x1='" << Num(x.Px(t)) << "' y1='" << Num(kH - kBottom) << "' x2='" << Num(x.Px(t)) << "' y2='"
-       << Num(kH - kBottom + 5) << "' stroke='black'/>";
-    os << "<text x='" << Num(x.Px(t)) << "' y='" << Num(kH - kBottom + 18) << "' font-size='11' text-anchor='middle'>"
-       << Tick(t) << "</text>\n";
-  }
-  for (double t : y.v) {
-    os << "<line x1='" << Num(kLeft - 5) << "' y1='" << Num(y.Px(t)) << "' x2='" << Num(kLeft) << "' y2='" << Num(y.Px(t))
-       << "' stroke='black'/>";
-    os << "<text x='" << Num(kLeft - 8) << "' y='" << Num(y.Px(t) + 4) << "' font-size='11' text-anchor='end'>" << Tick(t)
-       << "</text>\n";
-  }
-  os << "<text x='" << Num(0.5 * (kLeft + kW - kRight)) << "' y='" << Num(kH - 15)
-     << "' font-size='13' text-anchor='middle'>" << Escape(xl) << "</text>\n";
-  os << "<text x='20' y='" << Num(0.5 * (kTop + kH - kBottom)) << "' font-size='13' text-anchor='middle' transform='rotate(-90 20 "
-     << Num(0.5 * (kTop + kH - kBottom)) << ")'>" << Escape(yl) << "</text>\n";
+std::vector<std::string> Labels(const std::vector<double>& v) {
+  std::vector<std::string> out;
+  for (double x : v) out.push_back(Tick(x));
+  return out;
 }
 
-std::string Header(const std::string& title) {
+void Axes(std::ostringstream& os, const Layout& L, const Axis& x, const Axis& y, const std::string& xl, const std::string& yl) {
+  os << "<rect x='" << Num(L.left) << "' y='" << Num(L.top) << "' width='" << Num(L.right - L.left) << "' height='"
+     << Num(L.bottom - L.top) << "' fill='none' stroke='black'/>\n";
+  const auto xs = Labels(x.v), ys = Labels(y.v);
+  for (std::size_t i : ThinTicks(x.v.size(), std::abs(x.Px(x.v.back()) - x.Px(x.v.front())), MaxChars(xs), L.fs)) {
+    const double px = x.Px(x.v[i]);
+    os << "<line class='tick' x1='" << Num(px) << "' y1='" << Num(L.bottom) << "' x2='" << Num(px) << "' y2='"
+       << Num(L.bottom + 0.4 * L.fs) << "' stroke='black'/><text class='xtick' x='" << Num(px) << "' y='" << Num(L.bottom + 1.4 * L.fs)
+       << "' font-size='" << Num(L.fs) << "' text-anchor='middle'>" << xs[i] << "</text>\n";
+  }
+  // Vertical labels need only their height apart: one line of text.
+  for (std::size_t i : ThinTicks(y.v.size(), std::abs(y.Px(y.v.back()) - y.Px(y.v.front())), 1, L.fs / kCharWidth)) {
+    const double py = y.Px(y.v[i]);
+    os << "<line class='tick' x1='" << Num(L.left - 0.4 * L.fs) << "' y1='" << Num(py) << "' x2='" << Num(L.left) << "' y2='"
+       << Num(py) << "' stroke='black'/><text class='ytick' x='" << Num(L.left - 0.6 * L.fs) << "' y='" << Num(py + 0.35 * L.fs)
+       << "' font-size='" << Num(L.fs) << "' text-anchor='end'>" << ys[i] << "</text>\n";
+  }
+  os << "<text x='" << Num(0.5 * (L.left + L.right)) << "' y='" << Num(L.bottom + 2.7 * L.fs) << "' font-size='" << Num(L.fs)
+     << "' text-anchor='middle'>" << Escape(xl) << "</text>\n";
+  const double yc = 0.5 * (L.top + L.bottom), xlab = 0.9 * L.fs;
+  os << "<text x='" << Num(xlab) << "' y='" << Num(yc) << "' font-size='" << Num(L.fs) << "' text-anchor='middle' transform='rotate(-90 "
+     << Num(xlab) << " " << Num(yc) << ")'>" << Escape(yl) << "</text>\n";
+}
+
+std::string Header(const Layout& L, const std::string& title) {
   std::ostringstream os;
-  os << "<?xml version='1.0' encoding='UTF-8'?>\n<svg xmlns='http://www.w3.org/2000/svg' width='" << kW << "' height='" << kH
-     << "' viewBox='0 0 " << kW << " " << kH << "' font-family='DejaVu Sans, sans-serif'>\n";
+  const double w_in = L.W / kPxPerIn, h_in = L.H / kPxPerIn;
+  os << "<?xml version='1.0' encoding='UTF-8'?>\n<svg xmlns='http://www.w3.org/2000/svg' width='" << Num(w_in) << "in' height='"
+     << Num(h_in) << "in' viewBox='0 0 " << Num(L.W) << " " << Num(L.H) << "' font-family='DejaVu Sans, sans-serif'>\n";
   os << "<rect width='100%' height='100%' fill='white'/>\n";
-  os << "<text x='" << Num(0.5 * kW) << "' y='28' font-size='15' text-anchor='middle'>" << Escape(title) << "</text>\n";
+  os << "<text class='title' x='" << Num(0.5 * L.W) << "' y='" << Num(1.4 * L.fs) << "' font-size='" << Num(1.1 * L.fs)
+     << "' text-anchor='middle'>" << Escape(title) << "</text>\n";
   return os.str();
+}
+
+/// A vertical colour bar at (x, y) with round ticks; `colour(v)` paints value v (display units).
+template <typename ColourFn>
+void ColourBar(std::ostringstream& os, const Layout& L, double x, double y, double lo, double hi, const std::string& label,
+               const ColourFn& colour) {
+  os << "<text class='colourbar-label' x='" << Num(x) << "' y='" << Num(y + 0.8 * L.fs) << "' font-size='" << Num(L.fs) << "'>"
+     << Escape(label) << "</text>\n";
+  const double y0 = y + 1.4 * L.fs, h = 6.5 * L.fs, bw = 1.2 * L.fs;
+  const int steps = 40;
+  for (int i = 0; i < steps; ++i) {
+    const double v = hi - (hi - lo) * (i + 0.5) / steps;
+    os << "<rect x='" << Num(x) << "' y='" << Num(y0 + h * i / steps) << "' width='" << Num(bw) << "' height='" << Num(h / steps + 0.3)
+       << "' fill='" << colour(v) << "'/>";
+  }
+  os << "\n<rect x='" << Num(x) << "' y='" << Num(y0) << "' width='" << Num(bw) << "' height='" << Num(h)
+     << "' fill='none' stroke='black' stroke-width='0.5'/>\n";
+  for (double t : NiceTicks(lo, hi, std::max(2, static_cast<int>(h / (1.3 * L.fs))))) {
+    const double py = y0 + (hi - t) / (hi - lo) * h;
+    os << "<line x1='" << Num(x + bw) << "' y1='" << Num(py) << "' x2='" << Num(x + bw + 0.3 * L.fs) << "' y2='" << Num(py)
+       << "' stroke='black' stroke-width='0.5'/><text class='colourbar-tick' x='" << Num(x + bw + 0.5 * L.fs) << "' y='"
+       << Num(py + 0.35 * L.fs) << "' font-size='" << Num(0.9 * L.fs) << "'>" << Tick(t) << "</text>";
+  }
+  os << "\n";
+}
+
+void MarkerShape(std::ostringstream& os, const std::string& shape, double cx, double cy, double r, bool filled, const char* cls) {
+  const std::string fill = filled ? "black" : "white";
+  if (shape == "square") {
+    os << "<rect class='" << cls << "' x='" << Num(cx - 0.85 * r) << "' y='" << Num(cy - 0.85 * r) << "' width='" << Num(1.7 * r)
+       << "' height='" << Num(1.7 * r) << "' stroke='black' stroke-width='1.2' fill='" << fill << "'/>";
+  } else if (shape == "diamond") {
+    os << "<polygon class='" << cls << "' points='" << Num(cx) << "," << Num(cy - r) << " " << Num(cx + r) << "," << Num(cy) << " "
+       << Num(cx) << "," << Num(cy + r) << " " << Num(cx - r) << "," << Num(cy) << "' stroke='black' stroke-width='1.2' fill='" << fill
+       << "'/>";
+  } else {
+    os << "<circle class='" << cls << "' cx='" << Num(cx) << "' cy='" << Num(cy) << "' r='" << Num(r)
+       << "' stroke='black' stroke-width='1.2' fill='" << fill << "'/>";
+  }
+}
+
+bool Drawable(const BoundaryLine& b) {
+  for (const auto& p : b.points) {
+    if (p.kind == "crossing") return true;
+  }
+  return false;
 }
 
 }  // namespace
 
-std::string OverlaySvg(const std::string& title, const OutcomeMap& heat, const OutcomeMap& markers,
-                       const std::string& marker_label, const std::vector<BoundaryLine>& lines) {
+std::vector<double> NiceTicks(double lo, double hi, int max_ticks) {
+  std::vector<double> out;
+  if (!(hi > lo) || max_ticks < 2) return {lo};
+  const double raw = (hi - lo) / (max_ticks - 1);
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = mag;
+  for (double m : {1.0, 2.0, 5.0, 10.0}) {
+    step = m * mag;
+    if ((hi - lo) / step <= max_ticks - 1) break;
+  }
+  for (double t = std::ceil(lo / step - 1e-9) * step; t <= hi + 1e-9 * step; t += step) out.push_back(std::abs(t) < 1e-12 * step ? 0.0 : t);
+  return out;
+}
+
+std::vector<std::size_t> ThinTicks(std::size_t count, double span_px, std::size_t max_chars, double font_px) {
+  std::vector<std::size_t> out;
+  if (count == 0) return out;
+  const double spacing = count > 1 ? span_px / static_cast<double>(count - 1) : span_px;
+  const double need = (static_cast<double>(max_chars) * kCharWidth + 1.0) * font_px;
+  const std::size_t stride = spacing >= need || count == 1 ? 1 : static_cast<std::size_t>(std::ceil(need / std::max(spacing, 1e-9)));
+  for (std::size_t i = 0; i < count; i += stride) out.push_back(i);
+  return out;
+}
+
+std::string OverlaySvg(const OverlaySpec& sp, const FigureStyle& style) {
+  // Legend entries (what is drawn, and nothing else).
+  std::vector<std::string> legend;
+  for (const MarkerSet& m : sp.markers) {
+    legend.push_back(m.label + ": success");
+    legend.push_back(m.label + ": failure");
+  }
+  std::vector<const BoundaryLine*> lines;
+  for (const BoundaryLine& b : sp.lines) {
+    if (Drawable(b)) {
+      lines.push_back(&b);
+      legend.push_back(b.label);
+    }
+  }
+  bool any_uncertain = false;
+  for (const auto& row : sp.uncertain) {
+    for (bool u : row) any_uncertain = any_uncertain || u;
+  }
+  if (any_uncertain) legend.push_back(sp.uncertain_label);
+  std::size_t legend_chars = MaxChars(legend);
+  if (sp.has_heat) legend_chars = std::max(legend_chars, sp.heat_label.size());
+  const Layout L(style, MaxChars(Labels(sp.leg_deg)), legend_chars, legend.size(), sp.has_heat);
   std::ostringstream os;
-  os << Header(title);
-  // y axis: leg amplitude upward (larger values on top).
-  const Axis x(heat.wing_deg, kLeft, kW - kRight), y(heat.leg_deg, kH - kBottom, kTop);
+  os << Header(L, sp.title);
+  os << "<defs><pattern id='hatch' width='6' height='6' patternUnits='userSpaceOnUse' patternTransform='rotate(45)'>"
+        "<line x1='0' y1='0' x2='0' y2='6' stroke='#555555' stroke-width='1.2'/></pattern></defs>\n";
+  const Axis x(sp.wing_deg, L.left, L.right), y(sp.leg_deg, L.bottom, L.top);
   double vmax = 0;
-  for (const auto& row : heat.margin) {
-    for (double v : row) {
-      if (!std::isnan(v)) vmax = std::max(vmax, std::abs(v));
-    }
-  }
-  if (vmax <= 0) vmax = 1e-3;
-  for (std::size_t l = 0; l < heat.leg_deg.size(); ++l) {
-    for (std::size_t w = 0; w < heat.wing_deg.size(); ++w) {
-      const double x0 = x.Px(x.Edge(w, false)), x1 = x.Px(x.Edge(w, true));
-      const double y0 = y.Px(y.Edge(l, true)), y1 = y.Px(y.Edge(l, false));
-      os << "<rect class='cell' x='" << Num(x0) << "' y='" << Num(y0) << "' width='" << Num(x1 - x0) << "' height='"
-         << Num(y1 - y0) << "' fill='" << Diverging(heat.margin[l][w], vmax) << "'><title>margin "
-         << Num(heat.margin[l][w] * 1e3) << " mJ</title></rect>\n";
-    }
-  }
-  for (std::size_t l = 0; l < markers.leg_deg.size() && l < heat.leg_deg.size(); ++l) {
-    for (std::size_t w = 0; w < markers.wing_deg.size() && w < heat.wing_deg.size(); ++w) {
-      const int o = markers.at(l, w);
-      const double cx = x.Px(heat.wing_deg[w]), cy = y.Px(heat.leg_deg[l]);
-      if (o < 0) {
-        os << "<text class='marker' x='" << Num(cx) << "' y='" << Num(cy + 4) << "' font-size='12' text-anchor='middle'>?</text>\n";
-      } else {
-        os << "<circle class='marker' cx='" << Num(cx) << "' cy='" << Num(cy) << "' r='6' stroke='black' stroke-width='1.5' fill='"
-           << (o == 1 ? "black" : "none") << "'/>\n";
+  if (sp.has_heat) {
+    for (const auto& row : sp.heat) {
+      for (double v : row) {
+        if (!std::isnan(v)) vmax = std::max(vmax, std::abs(v));
       }
     }
   }
-  for (const BoundaryLine& b : lines) {
+  if (vmax <= 0) vmax = 1e-3;
+  const double cell_w = std::abs(x.Px(x.Edge(0, true)) - x.Px(x.Edge(0, false)));
+  const double cell_h = std::abs(y.Px(y.Edge(0, true)) - y.Px(y.Edge(0, false)));
+  for (std::size_t l = 0; l < sp.leg_deg.size(); ++l) {
+    for (std::size_t w = 0; w < sp.wing_deg.size(); ++w) {
+      const double x0 = x.Px(x.Edge(w, false)), x1 = x.Px(x.Edge(w, true));
+      const double y0 = y.Px(y.Edge(l, true)), y1 = y.Px(y.Edge(l, false));
+      const double v = sp.has_heat ? sp.heat[l][w] : kNaN;
+      os << "<rect class='cell' x='" << Num(x0) << "' y='" << Num(y0) << "' width='" << Num(x1 - x0) << "' height='" << Num(y1 - y0)
+         << "' fill='" << (sp.has_heat ? Diverging(v, vmax) : std::string("white")) << "' stroke='#dddddd' stroke-width='0.4'><title>"
+         << Tick(sp.wing_deg[w]) << " deg, " << Tick(sp.leg_deg[l]) << " deg"
+         << (sp.has_heat ? (std::isnan(v) ? std::string(": no margin") : ": margin " + Num(v * 1e3) + " mJ") : std::string())
+         << "</title></rect>\n";
+      if (!sp.uncertain.empty() && sp.uncertain[l][w]) {
+        os << "<rect class='uncertain' x='" << Num(x0) << "' y='" << Num(y0) << "' width='" << Num(x1 - x0) << "' height='"
+           << Num(y1 - y0) << "' fill='url(#hatch)' fill-opacity='0.55'/>\n";
+      }
+    }
+  }
+  // Markers side by side in each cell.
+  const double r = std::min({0.22 * cell_w / std::max<std::size_t>(1, sp.markers.size()) * 1.6, 0.28 * cell_h, 0.55 * L.fs});
+  for (std::size_t s = 0; s < sp.markers.size(); ++s) {
+    const MarkerSet& m = sp.markers[s];
+    const double dx = (static_cast<double>(s) - 0.5 * static_cast<double>(sp.markers.size() - 1)) * 2.6 * r;
+    for (std::size_t l = 0; l < m.map.leg_deg.size() && l < sp.leg_deg.size(); ++l) {
+      for (std::size_t w = 0; w < m.map.wing_deg.size() && w < sp.wing_deg.size(); ++w) {
+        const int o = m.map.at(l, w);
+        const double cx = x.Px(sp.wing_deg[w]) + dx, cy = y.Px(sp.leg_deg[l]);
+        if (o < 0) {
+          os << "<text class='marker' x='" << Num(cx) << "' y='" << Num(cy + 0.35 * L.fs) << "' font-size='" << Num(L.fs)
+             << "' text-anchor='middle'>?</text>\n";
+        } else {
+          MarkerShape(os, m.shape, cx, cy, r, o == 1, "marker");
+          os << "\n";
+        }
+      }
+    }
+  }
+  for (const BoundaryLine* b : lines) {
     std::ostringstream pts;
     int n = 0;
-    for (std::size_t l = 0; l < b.points.size() && l < heat.leg_deg.size(); ++l) {
-      if (b.points[l].kind != "crossing") continue;
-      pts << Num(x.Px(b.points[l].wing_deg)) << "," << Num(y.Px(heat.leg_deg[l])) << " ";
+    for (std::size_t l = 0; l < b->points.size() && l < sp.leg_deg.size(); ++l) {
+      if (b->points[l].kind != "crossing") continue;
+      pts << Num(x.Px(b->points[l].wing_deg)) << "," << Num(y.Px(sp.leg_deg[l])) << " ";
       ++n;
     }
-    if (n == 0) continue;
-    os << "<polyline class='boundary' points='" << pts.str() << "' fill='none' stroke='" << b.colour
-       << "' stroke-width='2.5'" << (b.dashed ? " stroke-dasharray='6,4'" : "") << "/>\n";
-  }
-  Axes(os, x, y, "wing opening amplitude (deg)", "leg oscillation amplitude (deg)");
-  // Legend: colour bar and entries.
-  const double lx = kW - kRight + 20;
-  os << "<text x='" << Num(lx) << "' y='" << Num(kTop + 10) << "' font-size='12'>E_cum - E_barrier (mJ)</text>\n";
-  for (int i = 0; i <= 10; ++i) {
-    const double v = vmax * (1.0 - 0.2 * i);
-    os << "<rect x='" << Num(lx) << "' y='" << Num(kTop + 20 + 12 * i) << "' width='18' height='12' fill='" << Diverging(v, vmax)
-       << "'/>";
-    if (i % 5 == 0) {
-      os << "<text x='" << Num(lx + 24) << "' y='" << Num(kTop + 30 + 12 * i) << "' font-size='11'>" << Num(v * 1e3)
-         << "</text>";
+    if (n == 1) {
+      // A boundary on one row only: a vertical mark across that row, so that it shows.
+      for (std::size_t l = 0; l < b->points.size() && l < sp.leg_deg.size(); ++l) {
+        if (b->points[l].kind != "crossing") continue;
+        const double px = x.Px(b->points[l].wing_deg);
+        pts.str("");
+        pts << Num(px) << "," << Num(y.Px(y.Edge(l, false))) << " " << Num(px) << "," << Num(y.Px(y.Edge(l, true)));
+      }
     }
-    os << "\n";
+    os << "<polyline class='boundary' points='" << pts.str() << "' fill='none' stroke='" << b->colour << "' stroke-width='"
+       << Num(0.22 * L.fs) << "'" << (b->dashed ? " stroke-dasharray='6,4'" : "") << "><title>" << Escape(b->label)
+       << "</title></polyline>\n";
   }
-  double ly = kTop + 170;
-  os << "<circle cx='" << Num(lx + 9) << "' cy='" << Num(ly) << "' r='6' fill='black'/><text x='" << Num(lx + 22) << "' y='"
-     << Num(ly + 4) << "' font-size='11'>" << Escape(marker_label) << ": success</text>\n";
-  ly += 20;
-  os << "<circle cx='" << Num(lx + 9) << "' cy='" << Num(ly) << "' r='6' fill='none' stroke='black' stroke-width='1.5'/><text x='"
-     << Num(lx + 22) << "' y='" << Num(ly + 4) << "' font-size='11'>" << Escape(marker_label) << ": failure</text>\n";
-  for (const BoundaryLine& b : lines) {
-    ly += 20;
-    os << "<line x1='" << Num(lx) << "' y1='" << Num(ly) << "' x2='" << Num(lx + 18) << "' y2='" << Num(ly) << "' stroke='"
-       << b.colour << "' stroke-width='2.5'" << (b.dashed ? " stroke-dasharray='6,4'" : "") << "/><text x='" << Num(lx + 22)
-       << "' y='" << Num(ly + 4) << "' font-size='11'>" << Escape(b.label) << "</text>\n";
+  Axes(os, L, x, y, "wing opening amplitude (deg)", "leg oscillation amplitude (deg)");
+  // Legend: colour bar, then one entry per drawn thing.
+  double first_y = L.legend_y;
+  if (sp.has_heat) {
+    ColourBar(os, L, L.legend_x, L.legend_y, -vmax * 1e3, vmax * 1e3, sp.heat_label, [&](double v) { return Diverging(v, vmax * 1e3); });
+    first_y += 9.0 * L.fs;
+  }
+  std::size_t item = 0;
+  const auto entry = [&](const std::string& text) {
+    const double ex = L.EntryX(item), ey = L.EntryY(item, first_y);
+    os << "<text class='legend' x='" << Num(ex + 2.0 * L.fs) << "' y='" << Num(ey + 0.35 * L.fs) << "' font-size='" << Num(L.fs)
+       << "'>" << Escape(text) << "</text>\n";
+    ++item;
+  };
+  for (const MarkerSet& m : sp.markers) {
+    for (const bool success : {true, false}) {
+      MarkerShape(os, m.shape, L.EntryX(item) + 0.7 * L.fs, L.EntryY(item, first_y), 0.45 * L.fs, success, "legend-marker");
+      entry(m.label + (success ? ": success" : ": failure"));
+    }
+  }
+  for (const BoundaryLine* b : lines) {
+    const double ex = L.EntryX(item), ey = L.EntryY(item, first_y);
+    os << "<line x1='" << Num(ex) << "' y1='" << Num(ey) << "' x2='" << Num(ex + 1.5 * L.fs) << "' y2='" << Num(ey) << "' stroke='"
+       << b->colour << "' stroke-width='" << Num(0.22 * L.fs) << "'" << (b->dashed ? " stroke-dasharray='6,4'" : "") << "/>";
+    entry(b->label);
+  }
+  if (any_uncertain) {
+    const double ex = L.EntryX(item), ey = L.EntryY(item, first_y);
+    os << "<rect x='" << Num(ex) << "' y='" << Num(ey - 0.5 * L.fs) << "' width='" << Num(1.4 * L.fs) << "' height='" << Num(L.fs)
+       << "' fill='url(#hatch)' stroke='#555555' stroke-width='0.5'/>";
+    entry(sp.uncertain_label);
   }
   os << "</svg>\n";
   return os.str();
@@ -180,50 +383,40 @@ std::string OverlaySvg(const std::string& title, const OutcomeMap& heat, const O
 
 std::string OutcomeGridSvg(const std::string& title, const std::string& x_label, const std::vector<double>& xv,
                            const std::string& y_label, const std::vector<double>& yv,
-                           const std::vector<std::vector<int>>& outcome) {
+                           const std::vector<std::vector<int>>& outcome, const FigureStyle& style) {
+  const Layout L(style, MaxChars(Labels(yv)), 8, 2, false);
   std::ostringstream os;
-  os << Header(title);
-  const Axis x(xv, kLeft, kW - kRight), y(yv, kH - kBottom, kTop);
+  os << Header(L, title);
+  const Axis x(xv, L.left, L.right), y(yv, L.bottom, L.top);
   for (std::size_t l = 0; l < yv.size(); ++l) {
     for (std::size_t i = 0; i < xv.size(); ++i) {
       const double x0 = x.Px(x.Edge(i, false)), x1 = x.Px(x.Edge(i, true));
       const double y0 = y.Px(y.Edge(l, true)), y1 = y.Px(y.Edge(l, false));
       const int o = outcome[l][i];
-      os << "<rect class='cell' x='" << Num(x0) << "' y='" << Num(y0) << "' width='" << Num(x1 - x0) << "' height='"
-         << Num(y1 - y0) << "' fill='" << (o == 1 ? "white" : o == 0 ? "black" : "#bbbbbb") << "' stroke='#888888' stroke-width='0.3'/>\n";
+      os << "<rect class='cell' x='" << Num(x0) << "' y='" << Num(y0) << "' width='" << Num(x1 - x0) << "' height='" << Num(y1 - y0)
+         << "' fill='" << (o == 1 ? "white" : o == 0 ? "black" : "#bbbbbb") << "' stroke='#888888' stroke-width='0.3'/>\n";
     }
   }
-  Axes(os, x, y, x_label, y_label);
-  const double lx = kW - kRight + 20;
-  os << "<rect x='" << Num(lx) << "' y='" << Num(kTop + 10) << "' width='14' height='14' fill='white' stroke='black'/><text x='"
-     << Num(lx + 20) << "' y='" << Num(kTop + 21) << "' font-size='11'>success</text>\n";
-  os << "<rect x='" << Num(lx) << "' y='" << Num(kTop + 30) << "' width='14' height='14' fill='black'/><text x='" << Num(lx + 20)
-     << "' y='" << Num(kTop + 41) << "' font-size='11'>failure</text>\n";
+  Axes(os, L, x, y, x_label, y_label);
+  const double lx = L.legend_x, ly = L.legend_y;
+  os << "<rect x='" << Num(lx) << "' y='" << Num(ly) << "' width='" << Num(L.fs) << "' height='" << Num(L.fs)
+     << "' fill='white' stroke='black'/><text class='legend' x='" << Num(lx + 1.5 * L.fs) << "' y='" << Num(ly + 0.85 * L.fs)
+     << "' font-size='" << Num(L.fs) << "'>success</text>\n";
+  os << "<rect x='" << Num(lx) << "' y='" << Num(ly + 1.5 * L.fs) << "' width='" << Num(L.fs) << "' height='" << Num(L.fs)
+     << "' fill='black'/><text class='legend' x='" << Num(lx + 1.5 * L.fs) << "' y='" << Num(ly + 2.35 * L.fs) << "' font-size='"
+     << Num(L.fs) << "'>failure</text>\n";
   os << "</svg>\n";
   return os.str();
 }
 
-namespace {
-
-/// Sequential colour: white (t = 0) to dark red (t = 1).
-std::string Sequential(double t) {
-  if (std::isnan(t)) return "#bbbbbb";
-  t = std::clamp(t, 0.0, 1.0);
-  const auto mix = [](double a, double b, double u) { return static_cast<int>(std::lround(a + (b - a) * u)); };
-  char buf[8];
-  std::snprintf(buf, sizeof buf, "#%02x%02x%02x", mix(255, 140, t), mix(255, 20, t), mix(255, 30, t));
-  return buf;
-}
-
-}  // namespace
-
 std::string HeatmapSvg(const std::string& title, const std::string& x_label, const std::vector<double>& xv,
                        const std::string& y_label, const std::vector<double>& yv,
                        const std::vector<std::vector<double>>& values, const std::string& unit, double scale,
-                       bool signed_scale) {
+                       bool signed_scale, const FigureStyle& style) {
+  const Layout L(style, MaxChars(Labels(yv)), std::max<std::size_t>(unit.size(), 8), 0, true);
   std::ostringstream os;
-  os << Header(title);
-  const Axis x(xv, kLeft, kW - kRight), y(yv, kH - kBottom, kTop);
+  os << Header(L, title);
+  const Axis x(xv, L.left, L.right), y(yv, L.bottom, L.top);
   double lo = std::numeric_limits<double>::infinity(), hi = -lo, amax = 0;
   for (const auto& row : values) {
     for (double v : row) {
@@ -235,7 +428,8 @@ std::string HeatmapSvg(const std::string& title, const std::string& x_label, con
   }
   if (!(hi >= lo)) lo = hi = 0;
   if (amax <= 0) amax = 1;
-  const double span = hi > lo ? hi - lo : 1.0;
+  if (!(hi > lo)) hi = lo + 1;
+  const double span = hi - lo;
   const auto colour = [&](double v) {
     if (std::isnan(v)) return std::string("#bbbbbb");
     return signed_scale ? Diverging(v, amax) : Sequential((v - lo) / span);
@@ -245,28 +439,24 @@ std::string HeatmapSvg(const std::string& title, const std::string& x_label, con
       const double x0 = x.Px(x.Edge(i, false)), x1 = x.Px(x.Edge(i, true));
       const double y0 = y.Px(y.Edge(l, true)), y1 = y.Px(y.Edge(l, false));
       const double v = values[l][i] * scale;
-      os << "<rect class='cell' x='" << Num(x0) << "' y='" << Num(y0) << "' width='" << Num(x1 - x0) << "' height='"
-         << Num(y1 - y0) << "' fill='" << colour(v) << "'><title>" << Escape(std::isnan(v) ? std::string("no data") : Num(v) + " " + unit)
+      os << "<rect class='cell' x='" << Num(x0) << "' y='" << Num(y0) << "' width='" << Num(x1 - x0) << "' height='" << Num(y1 - y0)
+         << "' fill='" << colour(v) << "'><title>" << Escape(std::isnan(v) ? std::string("no data") : Num(v) + " " + unit)
          << "</title></rect>\n";
     }
   }
-  Axes(os, x, y, x_label, y_label);
-  const double lx = kW - kRight + 20;
-  os << "<text x='" << Num(lx) << "' y='" << Num(kTop + 10) << "' font-size='12'>" << Escape(unit) << "</text>\n";
-  for (int i = 0; i <= 10; ++i) {
-    const double v = signed_scale ? amax * (1.0 - 0.2 * i) : hi - span * 0.1 * i;
-    os << "<rect x='" << Num(lx) << "' y='" << Num(kTop + 20 + 12 * i) << "' width='18' height='12' fill='" << colour(v) << "'/>";
-    if (i % 5 == 0) os << "<text x='" << Num(lx + 24) << "' y='" << Num(kTop + 30 + 12 * i) << "' font-size='11'>" << Num(v) << "</text>";
-    os << "\n";
-  }
+  Axes(os, L, x, y, x_label, y_label);
+  if (signed_scale) ColourBar(os, L, L.legend_x, L.legend_y, -amax, amax, unit, colour);
+  else ColourBar(os, L, L.legend_x, L.legend_y, lo, hi, unit, colour);
   os << "</svg>\n";
   return os.str();
 }
 
 std::string CurvesSvg(const std::string& title, const std::string& x_label, const std::string& y_label,
-                      const std::vector<Curve>& curves, const std::vector<Dot>& dots, double y_min, double y_max) {
-  std::ostringstream os;
-  os << Header(title);
+                      const std::vector<Curve>& curves, const std::vector<Dot>& dots, double y_min, double y_max,
+                      const FigureStyle& style) {
+  std::vector<std::string> legend;
+  for (const Curve& c : curves) legend.push_back(c.label);
+  for (const Dot& d : dots) legend.push_back(d.label);
   double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo, y_lo = x_lo, y_hi = -x_lo;
   const auto take = [&](double px, double py) {
     if (!std::isfinite(px) || !std::isfinite(py)) return;
@@ -282,40 +472,50 @@ std::string CurvesSvg(const std::string& title, const std::string& x_label, cons
   y_lo -= pad, y_hi += pad;
   if (!std::isnan(y_min)) y_lo = y_min;
   if (!std::isnan(y_max)) y_hi = y_max;
-  const double X0 = kLeft, X1 = kW - kRight, Y0 = kH - kBottom, Y1 = kTop;
+  const std::vector<double> yt = NiceTicks(y_lo, y_hi, 6), xt = NiceTicks(x_lo, x_hi, 8);
+  const Layout L(style, MaxChars(Labels(yt)), MaxChars(legend), legend.size(), false);
+  std::ostringstream os;
+  os << Header(L, title);
+  const double X0 = L.left, X1 = L.right, Y0 = L.bottom, Y1 = L.top;
   const auto PX = [&](double v) { return X0 + (v - x_lo) / (x_hi - x_lo) * (X1 - X0); };
   const auto PY = [&](double v) { return Y0 + (std::clamp(v, y_lo, y_hi) - y_lo) / (y_hi - y_lo) * (Y1 - Y0); };
   os << "<rect x='" << Num(X0) << "' y='" << Num(Y1) << "' width='" << Num(X1 - X0) << "' height='" << Num(Y0 - Y1)
      << "' fill='none' stroke='black'/>\n";
-  for (int i = 0; i <= 5; ++i) {
-    const double tx = x_lo + (x_hi - x_lo) * i / 5.0, ty = y_lo + (y_hi - y_lo) * i / 5.0;
-    os << "<text x='" << Num(PX(tx)) << "' y='" << Num(Y0 + 18) << "' font-size='11' text-anchor='middle'>" << Tick(std::round(tx * 100) / 100)
-       << "</text><text x='" << Num(X0 - 8) << "' y='" << Num(PY(ty) + 4) << "' font-size='11' text-anchor='end'>"
-       << Tick(std::round(ty * 100) / 100) << "</text>\n";
+  const auto xl = Labels(xt);
+  for (std::size_t i : ThinTicks(xt.size(), X1 - X0, MaxChars(xl), L.fs)) {
+    os << "<text class='xtick' x='" << Num(PX(xt[i])) << "' y='" << Num(Y0 + 1.4 * L.fs) << "' font-size='" << Num(L.fs)
+       << "' text-anchor='middle'>" << xl[i] << "</text>";
   }
-  os << "<text x='" << Num(0.5 * (X0 + X1)) << "' y='" << Num(kH - 15) << "' font-size='13' text-anchor='middle'>" << Escape(x_label)
-     << "</text>\n<text x='20' y='" << Num(0.5 * (Y0 + Y1)) << "' font-size='13' text-anchor='middle' transform='rotate(-90 20 "
+  for (double t : yt) {
+    os << "<text class='ytick' x='" << Num(X0 - 0.6 * L.fs) << "' y='" << Num(PY(t) + 0.35 * L.fs) << "' font-size='" << Num(L.fs)
+       << "' text-anchor='end'>" << Tick(t) << "</text>";
+  }
+  os << "\n<text x='" << Num(0.5 * (X0 + X1)) << "' y='" << Num(Y0 + 2.7 * L.fs) << "' font-size='" << Num(L.fs)
+     << "' text-anchor='middle'>" << Escape(x_label) << "</text>\n<text x='" << Num(0.9 * L.fs) << "' y='" << Num(0.5 * (Y0 + Y1))
+     << "' font-size='" << Num(L.fs) << "' text-anchor='middle' transform='rotate(-90 " << Num(0.9 * L.fs) << " "
      << Num(0.5 * (Y0 + Y1)) << ")'>" << Escape(y_label) << "</text>\n";
-  double ly = kTop + 10;
-  const double lx = kW - kRight + 20;
+  double ly = L.legend_y;
+  const double lx = L.legend_x;
   for (const Curve& c : curves) {
     std::ostringstream pts;
     for (const auto& [px, py] : c.points) {
       if (std::isfinite(px) && std::isfinite(py)) pts << Num(PX(px)) << "," << Num(PY(py)) << " ";
     }
-    os << "<polyline class='curve' points='" << pts.str() << "' fill='none' stroke='" << c.colour << "' stroke-width='1.8'"
-       << (c.dashed ? " stroke-dasharray='6,4'" : "") << "/>\n";
-    os << "<line x1='" << Num(lx) << "' y1='" << Num(ly) << "' x2='" << Num(lx + 18) << "' y2='" << Num(ly) << "' stroke='" << c.colour
-       << "' stroke-width='2'" << (c.dashed ? " stroke-dasharray='6,4'" : "") << "/><text x='" << Num(lx + 22) << "' y='"
-       << Num(ly + 4) << "' font-size='10'>" << Escape(c.label) << "</text>\n";
-    ly += 16;
+    os << "<polyline class='curve' points='" << pts.str() << "' fill='none' stroke='" << c.colour << "' stroke-width='"
+       << Num(0.18 * L.fs) << "'" << (c.dashed ? " stroke-dasharray='6,4'" : "") << "/>\n";
+    os << "<line x1='" << Num(lx) << "' y1='" << Num(ly) << "' x2='" << Num(lx + 1.5 * L.fs) << "' y2='" << Num(ly) << "' stroke='"
+       << c.colour << "' stroke-width='" << Num(0.2 * L.fs) << "'" << (c.dashed ? " stroke-dasharray='6,4'" : "")
+       << "/><text class='legend' x='" << Num(lx + 2.0 * L.fs) << "' y='" << Num(ly + 0.35 * L.fs) << "' font-size='" << Num(L.fs)
+       << "'>" << Escape(c.label) << "</text>\n";
+    ly += 1.5 * L.fs;
   }
   for (const Dot& d : dots) {
-    os << "<circle class='dot' cx='" << Num(PX(d.x)) << "' cy='" << Num(PY(d.y)) << "' r='4.5' fill='" << d.colour
+    os << "<circle class='dot' cx='" << Num(PX(d.x)) << "' cy='" << Num(PY(d.y)) << "' r='" << Num(0.4 * L.fs) << "' fill='" << d.colour
        << "' stroke='black'/>\n";
-    os << "<circle cx='" << Num(lx + 9) << "' cy='" << Num(ly) << "' r='4.5' fill='" << d.colour << "' stroke='black'/><text x='"
-       << Num(lx + 22) << "' y='" << Num(ly + 4) << "' font-size='10'>" << Escape(d.label) << "</text>\n";
-    ly += 16;
+    os << "<circle cx='" << Num(lx + 0.7 * L.fs) << "' cy='" << Num(ly) << "' r='" << Num(0.4 * L.fs) << "' fill='" << d.colour
+       << "' stroke='black'/><text class='legend' x='" << Num(lx + 2.0 * L.fs) << "' y='" << Num(ly + 0.35 * L.fs) << "' font-size='"
+       << Num(L.fs) << "'>" << Escape(d.label) << "</text>\n";
+    ly += 1.5 * L.fs;
   }
   os << "</svg>\n";
   return os.str();

@@ -1,5 +1,7 @@
-// A small SVG writer for the overlay figures (no figure library in Debian is worth its weight
-// for one heatmap with markers and lines).
+// A small SVG writer for the report's figures (heatmaps with markers and boundary lines, outcome
+// grids, line plots). Sized for a paper: a width in inches and a font size in points, ticks
+// thinned so their labels never overlap, colour bars with round tick values. PNG and PDF copies
+// come from compare/render.h.
 #pragma once
 
 #include <string>
@@ -9,7 +11,13 @@
 
 namespace selfright::compare {
 
-/// One line drawn over the map: a boundary, x = wing amplitude per leg amplitude.
+/// Size of a figure as it will be printed (issue 16): single column 3.5 in, double 7 in.
+struct FigureStyle {
+  double width_in = 7.0;  ///< in, (0, 20]
+  double font_pt = 9.0;   ///< pt, text at that width, [4, 24]
+};
+
+/// One line drawn over a map: a boundary, x = wing amplitude per leg amplitude.
 struct BoundaryLine {
   std::string label;
   std::string colour;  ///< SVG colour
@@ -17,21 +25,34 @@ struct BoundaryLine {
   std::vector<BoundaryPoint> points;  ///< per leg amplitude of the map
 };
 
-/// Heatmap of `heat` (its margin, shown in mJ on a diverging scale centred on zero), `markers`'
-/// outcomes as cell markers (filled: success, open: failure), and the boundary lines. Axes in
-/// degrees: wing amplitude (x) and leg amplitude (y).
-std::string OverlaySvg(const std::string& title, const OutcomeMap& heat, const OutcomeMap& markers,
-                       const std::string& marker_label, const std::vector<BoundaryLine>& lines);
+/// Outcomes of one engine and attempt drawn as markers (filled: success, open: failure, "?": no
+/// valid outcome).
+struct MarkerSet {
+  std::string label;   ///< e.g. "bullet whole attempt"
+  std::string shape;   ///< "circle", "square" or "diamond"
+  OutcomeMap map;
+};
+
+/// A map figure: an optional heatmap of one map's margin (mJ, diverging, zero white), marker
+/// sets side by side in each cell, boundary lines, and uncertain cells hatched.
+struct OverlaySpec {
+  std::string title;
+  std::vector<double> wing_deg, leg_deg;  ///< the grid (x and y)
+  bool has_heat = false;
+  std::string heat_label;                 ///< colour bar title, e.g. "template E_cum - E_barrier (mJ)"
+  std::vector<std::vector<double>> heat;  ///< [leg][wing], J
+  std::vector<MarkerSet> markers;
+  std::vector<BoundaryLine> lines;        ///< a line with no crossing on the grid is left out, legend too
+  std::vector<std::vector<bool>> uncertain;  ///< [leg][wing]; empty: none marked
+  std::string uncertain_label = "uncertain cell";
+};
+std::string OverlaySvg(const OverlaySpec& spec, const FigureStyle& style = {});
 
 /// Outcome map with arbitrary axes (e.g. phase x leg amplitude, Fig. 1F): white success, black
 /// failure, grey no data.
 std::string OutcomeGridSvg(const std::string& title, const std::string& x_label, const std::vector<double>& x,
                            const std::string& y_label, const std::vector<double>& y,
-                           const std::vector<std::vector<int>>& outcome);
-
-}  // namespace selfright::compare
-
-namespace selfright::compare {
+                           const std::vector<std::vector<int>>& outcome, const FigureStyle& style = {});
 
 /// A scalar field on a grid (values[y][x], NaN = no data): a diverging scale centred on zero
 /// when `signed_scale`, else white to dark red from the minimum to the maximum. `scale`
@@ -39,7 +60,7 @@ namespace selfright::compare {
 std::string HeatmapSvg(const std::string& title, const std::string& x_label, const std::vector<double>& x,
                        const std::string& y_label, const std::vector<double>& y,
                        const std::vector<std::vector<double>>& values, const std::string& unit, double scale,
-                       bool signed_scale);
+                       bool signed_scale, const FigureStyle& style = {});
 
 /// A line plot: curves (x, y) and labelled dots.
 struct Curve {
@@ -53,6 +74,14 @@ struct Dot {
 };
 /// Axis limits: NaN = from the data; points outside [y_lo, y_hi] are drawn on the edge.
 std::string CurvesSvg(const std::string& title, const std::string& x_label, const std::string& y_label,
-                      const std::vector<Curve>& curves, const std::vector<Dot>& dots, double y_lo = kNaN, double y_hi = kNaN);
+                      const std::vector<Curve>& curves, const std::vector<Dot>& dots, double y_lo = kNaN, double y_hi = kNaN,
+                      const FigureStyle& style = {});
+
+/// Round tick values covering [lo, hi] (steps of 1, 2 or 5 times a power of ten), at most
+/// `max_ticks` of them.
+std::vector<double> NiceTicks(double lo, double hi, int max_ticks);
+/// Every `stride`-th value of `values` starting with the first, so that labels of `max_chars`
+/// characters at `font_px` fit in `span_px` without overlapping.
+std::vector<std::size_t> ThinTicks(std::size_t count, double span_px, std::size_t max_chars, double font_px);
 
 }  // namespace selfright::compare

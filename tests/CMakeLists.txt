@@ -39,7 +39,7 @@ set_tests_properties(cli.trial_json PROPERTIES PASS_REGULAR_EXPRESSION "\"E_barr
 add_test(NAME cli.run_tiny COMMAND sh -c
   "rm -rf \"$2\" && \"$1\" run \"$3\" --out \"$2\" --quiet && test -f \"$2/manifest.json\" && test $(wc -l < \"$2/results.csv\") -eq 9"
   sh ${SR} "${CMAKE_CURRENT_BINARY_DIR}/tiny_run" "${CMAKE_CURRENT_SOURCE_DIR}/cli/tiny.toml")
-selfright_test(anchor_trial_test bullet_anchor/anchor_trial_test.cpp)
+selfright_test(bullet_engine_test bullet_anchor/bullet_engine_test.cpp)
 add_test(NAME cli.trial_bullet_json COMMAND ${SR} trial --engine bullet --json --wing-amplitude-deg 76 --leg-amplitude-deg 40 --phase 0.5)
 set_tests_properties(cli.trial_bullet_json PROPERTIES PASS_REGULAR_EXPRESSION "\"anchor\": \\{.*\"max_tracking_error_leg_deg\"")
 add_test(NAME cli.barrier_flags COMMAND ${SR} barrier --wing-angle-deg 76 --leg-angle-deg 40 --body-mass-kg 0.21)
@@ -59,7 +59,7 @@ add_test(NAME cli.compare_folders COMMAND sh -c
   "\"$1\" compare \"$2\" \"$2\" --engine-a bullet --engine-b bullet" sh ${SR} "${CMAKE_CURRENT_BINARY_DIR}/figures_work")
 set_tests_properties(cli.compare_folders PROPERTIES DEPENDS cli.figures_render PASS_REGULAR_EXPRESSION "0.5 +6 +1.000 +")
 add_test(NAME cli.convergence_tiny COMMAND ${SR} convergence "${CMAKE_CURRENT_SOURCE_DIR}/cli/tiny.toml" --quiet)
-set_tests_properties(cli.convergence_tiny PROPERTIES PASS_REGULAR_EXPRESSION "time_step/2.*iterations\\*2.*ramp\\*2")
+set_tests_properties(cli.convergence_tiny PROPERTIES PASS_REGULAR_EXPRESSION "time_step/2.*time_step/4.*solver.*ramp/2.*ramp\\*2.*physical")
 # CI boundary-agreement test: both engines on part of the Fig. 7 grid, thresholds in the config.
 add_test(NAME agreement.ci_grid COMMAND sh -c "rm -rf \"$2\" && \"$1\" run \"$3\" --out \"$2\" --quiet"
   sh ${SR} "${CMAKE_CURRENT_BINARY_DIR}/agreement_work" "${PROJECT_SOURCE_DIR}/configs/ci_agreement.toml")
@@ -91,3 +91,12 @@ set_tests_properties(experiments.configs_reduced PROPERTIES LABELS experiments T
 # Benchmark smoke test: the binary runs (timings are never asserted; see BENCHMARKS.md).
 add_test(NAME bench.smoke COMMAND selfright_bench --benchmark_filter=BM_TemplateTrial/0 --benchmark_min_time=0.01)
 set_tests_properties(bench.smoke PROPERTIES PASS_REGULAR_EXPRESSION "BM_TemplateTrial/0")
+selfright_test(mujoco_engine_test mujoco_anchor/mujoco_engine_test.cpp)
+# Issue 13: the Bullet anchor's maps stay put when its solve is refined (time step /2, /4, a
+# tighter solve), on cells next to the good-phase boundary; the solver before issue 13 does not.
+add_test(NAME convergence.bullet_default COMMAND ${SR} convergence "${CMAKE_CURRENT_SOURCE_DIR}/cli/convergence.toml" --quiet)
+add_test(NAME convergence.bullet_legacy_moves COMMAND sh -c
+  "\"$1\" convergence \"$2\" --quiet --set 'bullet.solver=\"sequential_impulse\"' --set bullet.solver_iterations=100 --set bullet.solver_residual_threshold=0 --set bullet.split_impulse=true --set bullet.cfm=0 --set anchor.start_before_ramp=false; test $? -eq 1"
+  sh ${SR} "${CMAKE_CURRENT_SOURCE_DIR}/cli/convergence.toml")
+set_tests_properties(convergence.bullet_default convergence.bullet_legacy_moves PROPERTIES LABELS convergence TIMEOUT 180)
+selfright_test(anchor_protocol_test model/anchor_protocol_test.cpp)

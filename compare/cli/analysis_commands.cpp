@@ -1,4 +1,4 @@
-// Folder-to-folder agreement and the anchor's numerical convergence.
+// Folder-to-folder agreement.
 #include "analysis_commands.h"
 
 #include <cstdio>
@@ -90,75 +90,6 @@ int CmdCompare(const CompareOptions& opt) {
                            {"b", {{"dir", opt.dir_b}, {"engine", opt.engine_b}, {"attempt", att_b}}},
                            {"maps", maps}};
     compare::WriteFileAtomic((fs::path(opt.out) / "agreement.json").string(), j.dump(2) + "\n");
-  }
-  return 0;
-}
-
-int CmdConvergence(const model::ExperimentSpec& spec, const ConvergenceOptions& opt) {
-  struct Variant {
-    std::string name;
-    model::BulletSettings settings;
-  };
-  const model::BulletSettings base = spec.bullet;
-  std::vector<Variant> variants{{"baseline", base}};
-  auto add = [&](const std::string& name, auto edit) {
-    model::BulletSettings s = base;
-    edit(s);
-    variants.push_back({name, s});
-  };
-  add("time_step/2", [](model::BulletSettings& s) { s.time_step *= 0.5; });
-  add("iterations*2", [](model::BulletSettings& s) { s.solver_iterations *= 2; });
-  add("iterations*5", [](model::BulletSettings& s) { s.solver_iterations *= 5; });
-  add("ramp/2", [](model::BulletSettings& s) { s.motor_ramp *= 0.5; });
-  add("ramp*2", [](model::BulletSettings& s) { s.motor_ramp *= 2.0; });
-  const int threads = ResolveThreads(opt.threads);
-  auto maps_of = [&](const model::BulletSettings& s) {
-    model::ExperimentSpec e = spec;
-    e.bullet = s;
-    e.control.single_stroke = false;
-    const auto results = RunSweep(e, model::Engine::kBullet, {threads, !opt.quiet});
-    std::vector<compare::ResultRow> rows;
-    for (std::size_t c = 0; c < results.size(); ++c) {
-      const model::TrialPoint p = model::CellPoint(e.grid, c);
-      compare::ResultRow r;
-      r.cell = c;
-      r.engine = "bullet";
-      r.attempt = "whole";
-      r.wing_deg = std::round(model::RadToDeg(p.wing_amplitude) * 1e9) / 1e9;
-      r.leg_deg = std::round(model::RadToDeg(p.leg_amplitude) * 1e9) / 1e9;
-      r.phase = p.phase;
-      r.setting = model::CellSetting(e, c);
-      r.outcome = model::OutcomeName(results[c].outcome);
-      rows.push_back(r);
-    }
-    return compare::MapsOf(rows, "bullet", "whole");
-  };
-  const auto baseline = maps_of(base);
-  nlohmann::json jv = nlohmann::json::array();
-  std::printf("%-14s %-8s %6s %10s %7s %12s\n", "variant", "phase", "cells", "agreement", "kappa", "offset_deg");
-  for (const Variant& v : variants) {
-    const auto maps = v.name == "baseline" ? baseline : maps_of(v.settings);
-    nlohmann::json per = nlohmann::json::array();
-    for (const auto& [where, m] : maps) {
-      const double phase = where.second;
-      const auto& b = baseline.at(where);
-      const compare::Agreement g = compare::Compare(b, m, compare::OutcomeBoundary(b), compare::OutcomeBoundary(m));
-      std::printf("%-14s %-8g %6zu %10s %7s %12s %s\n", v.name.c_str(), phase, g.cells, Fmt(g.agreement, 3).c_str(),
-                  Fmt(g.kappa, 3).c_str(), Fmt(g.mean_abs_offset_deg, 2).c_str(), where.first.c_str());
-      nlohmann::json j = AgreementJson(phase, g);
-      j["setting"] = where.first;
-      per.push_back(j);
-    }
-    jv.push_back({{"variant", v.name},
-                  {"time_step_s", v.settings.time_step},
-                  {"solver_iterations", v.settings.solver_iterations},
-                  {"motor_ramp_s", v.settings.motor_ramp},
-                  {"maps", per}});
-  }
-  if (!opt.out.empty()) {
-    fs::create_directories(opt.out);
-    compare::WriteFileAtomic((fs::path(opt.out) / "convergence.json").string(),
-                             nlohmann::json{{"config_hash", model::ConfigHash(spec)}, {"variants", jv}}.dump(2) + "\n");
   }
   return 0;
 }

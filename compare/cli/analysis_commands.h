@@ -1,4 +1,4 @@
-// `selfright compare DIR_A DIR_B` and `selfright convergence CONFIG`.
+// `selfright compare DIR_A DIR_B`.
 #pragma once
 
 #include <string>
@@ -16,14 +16,5 @@ struct CompareOptions {
 };
 /// Agreement between two results folders on the same grid; exit code.
 int CmdCompare(const CompareOptions& opt);
-
-struct ConvergenceOptions {
-  std::string out;  ///< optional: write convergence.json there
-  int threads = 0;
-  bool quiet = false;
-};
-/// Runs the anchor (whole attempt) at several time steps, iteration counts and ramp times and
-/// reports how far each map moves from the baseline settings; exit code.
-int CmdConvergence(const model::ExperimentSpec& spec, const ConvergenceOptions& opt);
 
 }  // namespace selfright::cli

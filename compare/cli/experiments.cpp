@@ -10,7 +10,6 @@
 #include <set>
 #include <sstream>
 
-#include "bullet_anchor/anchor_trial.h"
 #include "compare/format.h"
 #include "compare/results.h"
 #include "compare/svg.h"
@@ -22,6 +21,7 @@
 #include "model/errors.h"
 #include "model/grid.h"
 #include "cluster.h"
+#include "engines.h"
 #include "sweep.h"
 
 namespace selfright::cli {
@@ -193,9 +193,9 @@ int EnergyLandscape(const model::ExperimentSpec& spec, const RunOptions& opt) {
       model::TrialResult r;
       double wing_mass = 0, t_collision = -1, collision_dE = 0;
       const model::ActuationProfile prof(spec.actuation, p, spec.control.single_stroke, false);
-      const double half = engine == model::Engine::kBullet ? 0.5 * spec.bullet.motor_ramp : 0.0;
+      const double half = IsAnchor(engine) ? 0.5 * spec.anchor.motor_ramp : 0.0;
       if (engine == model::Engine::kTemplate) {
-        r = tmpl::RunTemplateTrial(tmpl::MakeTrialSpec(spec, p), &traj);
+        r = RunEngineTrial(engine, spec, p, &traj);
         for (const auto& e : r.events) {
           if (e.kind == "collision" && e.t > prof.t_wing_stop()) {
             t_collision = e.t;
@@ -204,8 +204,8 @@ int EnergyLandscape(const model::ExperimentSpec& spec, const RunOptions& opt) {
           }
         }
       } else {
-        r = anchor::RunAnchorTrial(anchor::MakeAnchorTrialSpec(spec, p), &traj, 5);
-        wing_mass = spec.bullet.wing_mass;
+        r = RunEngineTrial(engine, spec, p, &traj, 5e-4);
+        wing_mass = spec.anchor.wing_mass;
         for (const auto& e : r.events) {
           if (e.kind == "contact_onset" && (e.tip == "left" || e.tip == "right") && e.t > prof.t_wing_stop() + half) {
             t_collision = e.t;

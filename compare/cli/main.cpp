@@ -9,7 +9,6 @@
 #include <optional>
 #include <string>
 
-#include "bullet_anchor/anchor_trial.h"
 #include "compare/results.h"
 #include "dynamics/barrier.h"
 #include "dynamics/simulator.h"
@@ -19,6 +18,8 @@
 #include "selfright/version.h"
 #include "analysis_commands.h"
 #include "cluster.h"
+#include "convergence.h"
+#include "engines.h"
 #include "experiments.h"
 #include "run_job.h"
 #include "sweep.h"
@@ -34,6 +35,19 @@ std::string Mj(double joules) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%+10.3f", joules * 1e3);
   return buf;
+}
+
+/// The command as typed, arguments quoted where a shell would need it (the manifest keeps it).
+std::string CommandLine(int argc, char** argv) {
+  std::string out;
+  for (int i = 0; i < argc; ++i) {
+    const std::string a = argv[i];
+    const bool plain = !a.empty() && a.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_./=:,+@%") == std::string::npos;
+    std::string q = "'";
+    for (char c : a) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    out += (i ? " " : "") + (plain ? a : q + "'");
+  }
+  return out;
 }
 
 /// Loads the config (a file, or the embedded paper.toml) with command-line overrides.
@@ -55,10 +69,13 @@ struct TrialArgs {
   std::optional<double> wing_deg, leg_deg, phase;
   std::string control, integrator, airborne;
   bool single_stroke = false, json = false;
+  std::vector<std::string> sets;  ///< --set TABLE.KEY=VALUE, applied before the flags above
 };
 
+model::ConfigOverrides ParseSets(const std::vector<std::string>& sets);
+
 int CmdTrial(const TrialArgs& a) {
-  model::ConfigOverrides ov;
+  model::ConfigOverrides ov = ParseSets(a.sets);
   auto num = [&](const std::optional<double>& v, const char* key, const char* flag) {
     if (v) ov.push_back({key, model::FormatDouble(*v), flag});
   };
@@ -70,15 +87,17 @@ int CmdTrial(const TrialArgs& a) {
   if (!a.airborne.empty()) ov.push_back({"template.airborne_leg_rule", "\"" + a.airborne + "\"", "--airborne-leg-rule"});
   if (a.single_stroke) ov.push_back({"control.single_stroke", "true", "--single-stroke"});
   const model::ExperimentSpec spec = LoadSpec(a.config, ov);
-  if (a.engine != "template" && a.engine != "bullet") {
+  if (a.engine != "template" && a.engine != "bullet" && a.engine != "mujoco") {
     throw model::InputError({model::InputProblem{"<command line>", 0, 0, "--engine", a.engine,
-                                                 "unknown engine (allowed: template, bullet)"}});
+                                                 "unknown engine (allowed: template, bullet, mujoco)"}});
   }
   std::vector<model::TrajectorySample> traj;
   auto* tp = a.trajectory.empty() ? nullptr : &traj;
-  const model::TrialResult r = a.engine == "bullet"
-                                   ? anchor::RunAnchorTrial(anchor::MakeAnchorTrialSpec(spec, spec.point), tp)
-                                   : tmpl::RunTemplateTrial(tmpl::MakeTrialSpec(spec, spec.point), tp);
+  const model::TrialResult r =
+      cli::RunEngineTrial(a.engine == "bullet"   ? model::Engine::kBullet
+                          : a.engine == "mujoco" ? model::Engine::kMujoco
+                                                 : model::Engine::kTemplate,
+                          spec, spec.point, tp);
   if (!a.trajectory.empty()) compare::WriteFileAtomic(a.trajectory, compare::TrajectoryCsv(traj));
   if (a.json) {
     std::cout << compare::TrialJson(spec.point, r).dump(2) << "\n";
@@ -206,6 +225,7 @@ int Main(int argc, char** argv) {
   trial->add_flag("--single-stroke", ta.single_stroke, "leg holds after the first stroke after wing stop (Eq. 22)");
   trial->add_flag("--json", ta.json, "print one JSON object instead of the table");
   trial->add_option("--trajectory", ta.trajectory, "write the trajectory CSV to this file");
+  trial->add_option("--set", ta.sets, "TABLE.KEY=VALUE: override a config key with a TOML value; repeatable");
 
   std::string run_config, run_out;
   int run_threads = 0;
@@ -245,11 +265,15 @@ int Main(int argc, char** argv) {
 
   std::string conv_config;
   cli::ConvergenceOptions conv;
-  auto* convergence = app.add_subcommand("convergence", "How far the anchor's maps move with time step, iterations and ramp");
+  auto* convergence = app.add_subcommand("convergence", "Each anchor's maps under numerical variants of its settings (time step /2, /4, tighter solve) and ramp variants, with a verdict per map; exit 1 when a numerical variant misses the bars");
   convergence->add_option("CONFIG", conv_config, "experiment TOML file (default: the embedded paper.toml)");
   convergence->add_option("--out", conv.out, "also write convergence.json into this folder");
   convergence->add_option("--threads", conv.threads, "worker threads, 0 = all cores, in [0, 1024]")->check(CLI::Range(0, 1024));
   convergence->add_flag("--quiet", conv.quiet, "no progress on stderr");
+  convergence->add_option("--refine", conv.refine, "bisection steps measuring each map's boundary shift, in [0, 20] (0 = grid boundaries)")
+      ->check(CLI::Range(0, 20));
+  std::vector<std::string> conv_set;
+  convergence->add_option("--set", conv_set, "TABLE.KEY=VALUE: override a config key with a TOML value; repeatable");
 
   std::string bar_config;
   double bar_wing = 76, bar_leg = 40;
@@ -297,7 +321,8 @@ int Main(int argc, char** argv) {
     if (*check) return CmdCheck(check_config, ParseSets(check_set));
     if (*trial) return CmdTrial(ta);
     if (*run) {
-      cli::RunOptions ro{run_out, run_threads, run_quiet, run_resume, run_refine, run_config, {}};
+      cli::RunOptions ro{run_out, run_threads, run_quiet, run_resume, run_refine,
+                         run_config.empty() ? std::string("<embedded paper.toml>") : run_config, {}, run_set, CommandLine(argc, argv)};
       if (!run_shard.empty()) ro.shard = cli::ParseShard(run_shard);
       return CmdRun(run_config, ro, ParseSets(run_set));
     }
@@ -314,7 +339,7 @@ int Main(int argc, char** argv) {
       }
       return cli::CmdCompare(cmp);
     }
-    if (*convergence) return cli::CmdConvergence(LoadSpec(conv_config, {}), conv);
+    if (*convergence) return cli::CmdConvergence(LoadSpec(conv_config, ParseSets(conv_set)), conv);
     if (*barrier) {
       model::ConfigOverrides ov;
       auto add = [&](const std::optional<double>& v, const char* key, const char* flag) {

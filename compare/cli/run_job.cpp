@@ -15,14 +15,15 @@
 #include <sstream>
 #include <tuple>
 
-#include "bullet_anchor/anchor_trial.h"
 #include "compare/report.h"
 #include "compare/results.h"
-#include "dynamics/simulator.h"
 #include "model/config.h"
 #include "model/errors.h"
 #include "model/grid.h"
 #include "cluster.h"
+#include "engines.h"
+#include "variants.h"
+#include "mujoco_anchor/mujoco_engine.h"
 #include "sweep.h"
 
 namespace selfright::cli {
@@ -31,9 +32,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
+/// One sweep over the grid: an engine, an attempt, and an anchor variant ("" for the engine's
+/// own settings).
 struct Sweep {
   model::Engine engine;
   std::string attempt;
+  std::string variant;
 };
 
 std::string Slurp(const fs::path& p) {
@@ -57,41 +61,63 @@ std::string JsonString(const nlohmann::json& j, const char* key) {
 std::vector<Sweep> SweepsOf(const model::ExperimentSpec& spec) {
   std::vector<Sweep> sweeps;
   for (model::Engine e : spec.engines) {
-    for (const std::string& a : spec.attempts) sweeps.push_back({e, a});
+    for (const std::string& a : spec.attempts) sweeps.push_back({e, a, ""});
+  }
+  // Every anchor's numerical variants (issue 14), after the engines' own sweeps.
+  for (model::Engine e : spec.engines) {
+    if (!IsAnchor(e)) continue;
+    for (const std::string& v : spec.anchor_variants) {
+      for (const std::string& a : spec.attempts) sweeps.push_back({e, a, v});
+    }
   }
   return sweeps;
 }
 
 model::TrialResult RunCell(const model::ExperimentSpec& spec, const Sweep& s, std::size_t cell) {
   model::ExperimentSpec e = model::SpecForCell(spec, cell);
+  if (!s.variant.empty()) e = ApplyAnchorVariant(e, s.engine, s.variant);
   e.control.single_stroke = s.attempt == "single_stroke";
   const model::TrialPoint p = model::CellPoint(spec.grid, cell);
-  switch (s.engine) {
-    case model::Engine::kTemplate:
-      return tmpl::RunTemplateTrial(tmpl::MakeTrialSpec(e, p));
-    case model::Engine::kBullet:
-      return anchor::RunAnchorTrial(anchor::MakeAnchorTrialSpec(e, p));
-  }
-  return {};
+  return RunEngineTrial(s.engine, e, p);
+}
+
+std::vector<std::string> SweptKeys(const model::ExperimentSpec& spec) {
+  std::vector<std::string> keys;
+  for (const auto& sw : spec.grid.sweep) keys.push_back(sw.key);
+  return keys;
 }
 
 /// The results.csv row of one cell of one sweep.
 std::string CellRow(const model::ExperimentSpec& spec, const Sweep& s, std::size_t cell) {
   const model::TrialResult r = RunCell(spec, s, cell);
-  return compare::ResultsCsvRow(cell, s.attempt, model::CellSetting(spec, cell), model::CellPoint(spec.grid, cell), r);
+  compare::RowContext at;
+  at.cell = cell;
+  at.attempt = s.attempt;
+  at.variant = s.variant;
+  at.setting = model::CellSetting(spec, cell);
+  at.point = model::CellPoint(spec.grid, cell);
+  const std::vector<double> v = model::CellSweepValues(spec.grid, cell);
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const auto& sw = spec.grid.sweep[i];
+    at.swept_values.push_back(sw.choices.empty() ? model::FormatDouble(v[i]) : sw.choices.at(static_cast<std::size_t>(v[i])));
+  }
+  return compare::ResultsCsvRow(at, r);
 }
 
-using RowKey = std::tuple<std::size_t, std::string, std::string>;  // cell, engine, attempt
+using RowKey = std::tuple<std::size_t, std::string, std::string, std::string>;  // cell, engine, attempt, variant
 
-/// The key of a results.csv row (its first three fields), or nullopt for a damaged line.
+RowKey KeyOf(std::size_t cell, const Sweep& s) { return {cell, model::EngineName(s.engine), s.attempt, s.variant}; }
+
+/// The key of a results.csv row (its first four fields), or nullopt for a damaged line.
 std::optional<RowKey> KeyOfRow(const std::string& line) {
   std::istringstream ls(line);
-  std::string cell, engine, attempt;
+  std::string cell, engine, attempt, variant;
   std::getline(ls, cell, ',');
   std::getline(ls, engine, ',');
   std::getline(ls, attempt, ',');
-  if (cell.empty() || cell.find_first_not_of("0123456789") != std::string::npos || !ls) return std::nullopt;
-  return RowKey{std::stoul(cell), engine, attempt};
+  std::getline(ls, variant, ',');
+  if (cell.empty() || cell.size() > 18 || cell.find_first_not_of("0123456789") != std::string::npos || !ls) return std::nullopt;
+  return RowKey{std::stoul(cell), engine, attempt, variant};
 }
 
 /// The complete lines of a text (a last line without its newline is dropped).
@@ -120,40 +146,43 @@ std::string CellList(const std::vector<std::size_t>& cells, std::size_t limit = 
   return out;
 }
 
-/// Bisection of the anchor's success boundary along wing amplitude at each leg amplitude and
-/// phase, for each anchor attempt: starts from the grid's last failure and the next amplitude
-/// (which succeeds) and halves the bracket `steps` times with fresh anchor trials.
+/// Bisection of each anchor's success boundary along wing amplitude at each leg amplitude and
+/// phase, for each attempt: starts from the grid's last failure and the next amplitude (which
+/// succeeds) and halves the bracket `steps` times with fresh trials of that anchor.
 compare::RefinedBoundaries RefineAnchorBoundaries(const model::ExperimentSpec& spec, const std::vector<compare::ResultRow>& rows,
                                                   int steps, int threads) {
   compare::RefinedBoundaries out;
-  for (const std::string& attempt : spec.attempts) {
-    for (const auto& [where, m] : compare::MapsOf(rows, "bullet", attempt)) {
-      const double phase = where.second;
-      // The experiment at this map's setting: the first cell of the grid that has it.
-      model::ExperimentSpec at = spec;
-      for (const auto& r : rows) {
-        if (r.setting == where.first) {
-          at = model::SpecForCell(spec, r.cell);
-          break;
+  for (model::Engine engine : spec.engines) {
+    if (!IsAnchor(engine)) continue;
+    for (const std::string& attempt : spec.attempts) {
+      for (const auto& [where, m] : compare::MapsOf(rows, model::EngineName(engine), attempt)) {
+        const double phase = where.second;
+        // The experiment at this map's setting: the first cell of the grid that has it.
+        model::ExperimentSpec at = spec;
+        for (const auto& r : rows) {
+          if (r.setting == where.first) {
+            at = model::SpecForCell(spec, r.cell);
+            break;
+          }
         }
+        std::vector<compare::BoundaryPoint> pts = compare::OutcomeBoundary(m);
+        ParallelFor(pts.size(), threads, [&](std::size_t l) {
+          if (pts[l].kind != "crossing") return;
+          const auto above = std::lower_bound(m.wing_deg.begin(), m.wing_deg.end(), pts[l].wing_deg);
+          const double half_step = above != m.wing_deg.end() ? *above - pts[l].wing_deg : 0.0;
+          double lo = pts[l].wing_deg - half_step, hi = pts[l].wing_deg + half_step;  // fails at lo, succeeds at hi
+          for (int s = 0; s < steps; ++s) {
+            const double mid = 0.5 * (lo + hi);
+            model::ExperimentSpec e = at;
+            e.control.single_stroke = attempt == "single_stroke";
+            const model::TrialPoint p{model::DegToRad(mid), model::DegToRad(m.leg_deg[l]), phase};
+            const model::TrialResult r = RunEngineTrial(engine, e, p);
+            (r.outcome == model::Outcome::kSuccess ? hi : lo) = mid;
+          }
+          pts[l].wing_deg = 0.5 * (lo + hi);
+        });
+        out[{where, std::string(model::EngineName(engine)) + "/" + attempt}] = pts;
       }
-      std::vector<compare::BoundaryPoint> pts = compare::OutcomeBoundary(m);
-      ParallelFor(pts.size(), threads, [&](std::size_t l) {
-        if (pts[l].kind != "crossing") return;
-        const auto above = std::lower_bound(m.wing_deg.begin(), m.wing_deg.end(), pts[l].wing_deg);
-        const double half_step = above != m.wing_deg.end() ? *above - pts[l].wing_deg : 0.0;
-        double lo = pts[l].wing_deg - half_step, hi = pts[l].wing_deg + half_step;  // fails at lo, succeeds at hi
-        for (int s = 0; s < steps; ++s) {
-          const double mid = 0.5 * (lo + hi);
-          model::ExperimentSpec e = at;
-          e.control.single_stroke = attempt == "single_stroke";
-          const model::TrialPoint p{model::DegToRad(mid), model::DegToRad(m.leg_deg[l]), phase};
-          const model::TrialResult r = anchor::RunAnchorTrial(anchor::MakeAnchorTrialSpec(e, p));
-          (r.outcome == model::Outcome::kSuccess ? hi : lo) = mid;
-        }
-        pts[l].wing_deg = 0.5 * (lo + hi);
-      });
-      out[{where, attempt}] = pts;
     }
   }
   return out;
@@ -175,6 +204,21 @@ void RequireNewFolder(const std::string& dir, bool resumable) {
   if (!resumable && fs::exists(fs::path(dir) / "run.json")) {
     throw FolderError(dir, "holds an interrupted run (allowed: a new folder)");
   }
+}
+
+std::vector<std::string> ReportHeader(const model::ExperimentSpec& spec, const std::string& config_label,
+                                      const std::vector<std::string>& overrides) {
+  std::vector<std::string> h;
+  h.push_back("Experiment `" + spec.name + "`" + (config_label.empty() ? std::string() : ", config " + config_label) + ".");
+  for (const std::string& o : overrides) h.push_back("Override: `--set " + o + "`.");
+  for (const auto& sw : spec.grid.sweep) {
+    std::string vals;
+    for (std::size_t i = 0; i < sw.values.size(); ++i) {
+      vals += (i ? ", " : "") + (sw.choices.empty() ? model::FormatDouble(sw.values[i]) : sw.choices[i]);
+    }
+    h.push_back("Swept setting: `" + sw.key + "` = " + vals + ".");
+  }
+  return h;
 }
 
 std::string ProvenanceMarkdown(const model::ExperimentSpec& spec) {
@@ -206,23 +250,28 @@ namespace {
 /// thresholds, then manifest.json last (it marks the folder complete). Shared by run and merge,
 /// so a merged folder is made by the same code as a single-machine one.
 int FinishRun(const model::ExperimentSpec& spec, const fs::path& dir, const std::string& csv, int refine, int threads,
-              const std::string& started, const nlohmann::json& extra_manifest) {
+              const std::string& started, const nlohmann::json& extra_manifest, const std::vector<std::string>& header) {
   compare::WriteFileAtomic((dir / "results.csv").string(), csv);
   std::ostringstream prov;
   prov << ProvenanceMarkdown(spec);
   const std::vector<compare::ResultRow> rows = compare::ParseResultsCsv(csv);
-  compare::RefinedBoundaries refined;
+  compare::ReportContext ctx;
   if (refine > 0) {
-    refined = RefineAnchorBoundaries(spec, rows, refine, threads);
+    ctx.refined = RefineAnchorBoundaries(spec, rows, refine, threads);
     prov << "\nAnchor boundaries refined by " << refine << " bisection steps along wing amplitude per leg amplitude "
          << "(`refined_boundary_offset_deg` in agreement.json).\n";
   }
-  prov << "\nSettings: template integrator " << model::IntegratorName(spec.template_settings.integrator)
-       << "; anchor time step " << model::FormatDouble(spec.bullet.time_step) << " s, " << spec.bullet.solver_iterations
-       << " solver iterations, motor ramp " << model::FormatDouble(spec.bullet.motor_ramp) << " s, wing mass "
-       << model::FormatDouble(spec.bullet.wing_mass) << " kg (all settings: manifest.json).\n";
-  const compare::ReportFiles rep = compare::MakeReport(rows, "selfright: " + spec.name, prov.str(), refined,
-                                                       compare::ReportOptions{spec.analysis.energy_figures});
+  prov << "\nSettings: template integrator " << model::IntegratorName(spec.template_settings.integrator) << "; Bullet "
+       << model::BulletSolverName(spec.bullet.solver) << ", time step " << model::FormatDouble(spec.bullet.time_step)
+       << " s; MuJoCo time step " << model::FormatDouble(spec.mujoco.time_step) << " s; anchor motor ramp "
+       << model::FormatDouble(spec.anchor.motor_ramp) << " s, wing mass " << model::FormatDouble(spec.anchor.wing_mass)
+       << " kg (every setting: manifest.json).\n";
+  ctx.title = "selfright: " + spec.name;
+  ctx.header = header;
+  ctx.provenance_md = prov.str();
+  ctx.energy_figures = spec.analysis.energy_figures;
+  ctx.style = compare::FigureStyle{spec.output.figure_width_in, spec.output.figure_font_pt};
+  const compare::ReportFiles rep = compare::MakeReport(rows, ctx);
   fs::create_directories(dir / "figures");
   for (const auto& [path, svg] : rep.figures) {
     fs::create_directories((dir / path).parent_path());
@@ -231,25 +280,33 @@ int FinishRun(const model::ExperimentSpec& spec, const fs::path& dir, const std:
   compare::WriteFileAtomic((dir / "agreement.json").string(), rep.agreement.dump(2) + "\n");
   compare::WriteFileAtomic((dir / "energy_comparison.csv").string(), rep.energy_csv);
   compare::WriteFileAtomic((dir / "report.md").string(), rep.markdown);
+  // The MuJoCo model as MuJoCo loads it, so MuJoCo's own tools can open what ran (issue 14).
+  if (std::find(spec.engines.begin(), spec.engines.end(), model::Engine::kMujoco) != spec.engines.end()) {
+    compare::WriteFileAtomic((dir / "mujoco_model.xml").string(),
+                             mujoco_anchor::ModelXml(model::MakeAnchorTrialSpec(spec, spec.point), spec.mujoco, {},
+                                                     {0.0, -spec.robot.gravity}));
+  }
 
-  // Threshold checks (CI agreement tests).
+  // Threshold checks (CI agreement tests): the template against each anchor, on the certain
+  // cells unless the config says all.
   int rc = 0;
   std::string threshold_lines;
   for (const auto& m : rep.agreement["maps"]) {
-    if (JsonString(m, "pairing") != spec.thresholds.pairing) continue;
-    const double agr = m["agreement"].is_null() ? 0.0 : m["agreement"].get<double>();
+    if (JsonString(m, "pairing") != spec.thresholds.pairing || JsonString(m["a"], "engine") != "template") continue;
+    const nlohmann::json& counts = spec.thresholds.certain_cells_only ? m["certain"] : m;
+    const double agr = counts["agreement"].is_null() ? 0.0 : counts["agreement"].get<double>();
+    const std::string what = "phase " + model::FormatDouble(m["phase"].get<double>()) + " " + spec.thresholds.pairing + " template vs " +
+                             JsonString(m["b"], "engine") + (spec.thresholds.certain_cells_only ? " (certain cells)" : "");
     if (agr < spec.thresholds.min_agreement) {
       rc = 1;
-      threshold_lines += "threshold failed: phase " + model::FormatDouble(m["phase"].get<double>()) + " " +
-                         spec.thresholds.pairing + " agreement " + model::FormatDouble(agr) + " < " +
+      threshold_lines += "threshold failed: " + what + " agreement " + model::FormatDouble(agr) + " < " +
                          model::FormatDouble(spec.thresholds.min_agreement) + "\n";
     }
     const auto& off = m["mean_abs_boundary_offset_deg"];
     if (!off.is_null() && off.get<double>() > spec.thresholds.max_mean_abs_offset_deg) {
       rc = 1;
-      threshold_lines += "threshold failed: phase " + model::FormatDouble(m["phase"].get<double>()) + " " +
-                         spec.thresholds.pairing + " mean |boundary offset| " + model::FormatDouble(off.get<double>()) +
-                         " deg > " + model::FormatDouble(spec.thresholds.max_mean_abs_offset_deg) + " deg\n";
+      threshold_lines += "threshold failed: " + what + " mean |boundary offset| " + model::FormatDouble(off.get<double>()) + " deg > " +
+                         model::FormatDouble(spec.thresholds.max_mean_abs_offset_deg) + " deg\n";
     }
   }
   const std::size_t n = model::CellCount(spec.grid);
@@ -317,49 +374,59 @@ int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
   for (std::size_t c = shard.index; c < n; c += shard.count) {
     mine.push_back(c);
     for (std::size_t s = 0; s < sweeps.size(); ++s) {
-      if (!done.count({c, model::EngineName(sweeps[s].engine), sweeps[s].attempt})) jobs.push_back({c, s});
+      if (!done.count(KeyOf(c, sweeps[s]))) jobs.push_back({c, s});
     }
   }
   const int threads = ResolveThreads(opt.threads);
-  const bool show = !opt.quiet && ::isatty(STDERR_FILENO);
   std::mutex mu;
   std::ofstream append(partial, std::ios::binary | std::ios::app);
   if (!append) throw std::runtime_error("cannot append to " + partial.string());
-  std::size_t finished = 0;
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto record = [&](std::size_t j, const std::string& row) {
+  // Progress: a start line, then lines a log can keep (issue 16); ETA per engine and variant.
+  const auto kind_of = [&](const Sweep& s) { return std::string(model::EngineName(s.engine)) + (s.variant.empty() ? "" : " " + s.variant); };
+  std::map<std::string, std::size_t> totals;
+  for (const cluster::Job& j : jobs) ++totals[kind_of(sweeps[j.second])];
+  std::string engines_text;
+  for (model::Engine e : spec.engines) engines_text += (engines_text.empty() ? "" : ", ") + std::string(model::EngineName(e));
+  Progress progress("selfright run: " + std::to_string(mine.size()) + " cells x " + std::to_string(sweeps.size()) + " sweeps (" +
+                        engines_text + "; " + std::to_string(spec.anchor_variants.size()) + " anchor variants) = " +
+                        std::to_string(jobs.size()) + " trials to run, " + std::to_string(threads) + " threads, into " + out,
+                    totals, threads, !opt.quiet);
+  const auto record = [&](std::size_t j, const std::string& row, double seconds) {
     const cluster::Job job = jobs[j];
     const Sweep& s = sweeps[job.second];
-    std::lock_guard<std::mutex> lock(mu);
-    // One write and a flush per finished cell: an interruption loses at most the cells running.
-    append << row;
-    append.flush();
-    done[{job.first, model::EngineName(s.engine), s.attempt}] = row;
-    ++finished;
-    if (show) {
-      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const double rate = static_cast<double>(finished) / std::max(el, 1e-9);
-      std::fprintf(stderr, "\r%zu/%zu trials, %.1f trials/s, %.0f s left   ", finished, jobs.size(), rate,
-                   static_cast<double>(jobs.size() - finished) / rate);
+    {
+      std::lock_guard<std::mutex> lock(mu);
+      // One write and a flush per finished cell: an interruption loses at most the cells running.
+      append << row;
+      append.flush();
+      done[KeyOf(job.first, s)] = row;
     }
+    progress.Done(kind_of(s), seconds);
   };
   if (cluster::Current().size > 1) {
     // Under mpirun: the other ranks run the cells, one at a time each; this rank writes.
     cluster::ShareConfig(model::FormatEffectiveConfig(spec));
-    cluster::HandOut(jobs, record);
+    cluster::HandOut(jobs, [&](std::size_t j, const std::string& row) { record(j, row, 0.0); });
   } else {
-    ParallelFor(jobs.size(), threads, [&](std::size_t j) { record(j, CellRow(spec, sweeps[jobs[j].second], jobs[j].first)); });
+    ParallelFor(jobs.size(), threads, [&](std::size_t j) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const std::string row = CellRow(spec, sweeps[jobs[j].second], jobs[j].first);
+      record(j, row, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    });
   }
   append.close();
-  if (show) std::fprintf(stderr, "\n");
+  progress.Finish();
 
   // results.csv in a fixed order: cell, then sweep (engine, attempt) as configured.
-  std::string csv = compare::ResultsCsvHeader();
+  std::string csv = compare::ResultsCsvHeader(SweptKeys(spec));
   for (std::size_t c : mine) {
-    for (const Sweep& s : sweeps) csv += done.at({c, model::EngineName(s.engine), s.attempt});
+    for (const Sweep& s : sweeps) csv += done.at(KeyOf(c, s));
   }
   nlohmann::json extra = nlohmann::json::object();
   if (cluster::Current().size > 1) extra["mpi_ranks"] = cluster::Current().size;
+  extra["config"] = opt.config_label;
+  extra["overrides"] = opt.overrides;
+  extra["command_line"] = opt.command_line;
   int rc = 0;
   if (sharded) {
     // A shard is a table of its cells and a manifest that says which; `selfright merge` makes
@@ -373,7 +440,7 @@ int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
     std::printf("shard %s: %zu of %zu cells x %zu sweeps in %s; join the shards with selfright merge\n",
                 shard_text.c_str(), mine.size(), n, sweeps.size(), dir.string().c_str());
   } else {
-    rc = FinishRun(spec, dir, csv, opt.refine, threads, started, extra);
+    rc = FinishRun(spec, dir, csv, opt.refine, threads, started, extra, ReportHeader(spec, opt.config_label, opt.overrides));
   }
   fs::remove(partial);
   fs::remove(marker);
@@ -434,7 +501,7 @@ int MergeJob(const MergeOptions& opt) {
     const fs::path table = fs::path(folders[i].dir) / "results.csv";
     if (!fs::exists(table)) throw bad(folders[i].dir, "has no results.csv");
     const std::vector<std::string> lines = CompleteLines(Slurp(table));
-    if (lines.empty() || lines[0] != compare::ResultsCsvHeader()) {
+    if (lines.empty() || lines[0] != compare::ResultsCsvHeader(SweptKeys(spec))) {
       throw bad(folders[i].dir, "results.csv does not start with this selfright's header");
     }
     for (std::size_t l = 1; l < lines.size(); ++l) {
@@ -442,7 +509,7 @@ int MergeJob(const MergeOptions& opt) {
       if (!key) throw bad(folders[i].dir, "results.csv line " + std::to_string(l + 1) + " is damaged");
       const std::size_t cell = std::get<0>(*key);
       const bool known = cell < n && std::any_of(sweeps.begin(), sweeps.end(), [&](const Sweep& s) {
-        return model::EngineName(s.engine) == std::get<1>(*key) && s.attempt == std::get<2>(*key);
+        return KeyOf(cell, s) == *key;
       });
       if (!known) {
         foreign[i].insert(cell);
@@ -465,7 +532,7 @@ int MergeJob(const MergeOptions& opt) {
   std::vector<std::size_t> missing;
   for (std::size_t c = 0; c < n; ++c) {
     for (const Sweep& s : sweeps) {
-      if (!rows.count({c, model::EngineName(s.engine), s.attempt})) {
+      if (!rows.count(KeyOf(c, s))) {
         missing.push_back(c);
         break;
       }
@@ -481,9 +548,9 @@ int MergeJob(const MergeOptions& opt) {
   const fs::path dir(opt.out);
   RequireNewFolder(opt.out);
   fs::create_directories(dir);
-  std::string csv = compare::ResultsCsvHeader();
+  std::string csv = compare::ResultsCsvHeader(SweptKeys(spec));
   for (std::size_t c = 0; c < n; ++c) {
-    for (const Sweep& s : sweeps) csv += rows.at({c, model::EngineName(s.engine), s.attempt}).first;
+    for (const Sweep& s : sweeps) csv += rows.at(KeyOf(c, s)).first;
   }
   nlohmann::json from = nlohmann::json::array();
   for (const auto& f : folders) {
@@ -493,7 +560,14 @@ int MergeJob(const MergeOptions& opt) {
                     {"started_utc", JsonString(f.manifest, "started_utc")},
                     {"finished_utc", JsonString(f.manifest, "finished_utc")}});
   }
-  return FinishRun(spec, dir, csv, opt.refine, ResolveThreads(opt.threads), started, {{"merged_from", from}});
+  std::vector<std::string> overrides;
+  if (folders[0].manifest.contains("overrides") && folders[0].manifest["overrides"].is_array()) {
+    for (const auto& o : folders[0].manifest["overrides"]) {
+      if (o.is_string()) overrides.push_back(o.get<std::string>());
+    }
+  }
+  return FinishRun(spec, dir, csv, opt.refine, ResolveThreads(opt.threads), started, {{"merged_from", from}},
+                   ReportHeader(spec, JsonString(folders[0].manifest, "config"), overrides));
 }
 
 }  // namespace selfright::cli

@@ -30,6 +30,8 @@ struct RunOptions {
   int refine = 0;            ///< bisection steps of the anchor boundary per leg amplitude (0 = off)
   std::string config_label;  ///< the config's path (or the embedded default) for messages
   Shard shard;               ///< count > 1: run only this shard; no report (merge makes it)
+  std::vector<std::string> overrides;  ///< the --set texts, as typed (the report and manifest show them)
+  std::string command_line;            ///< the command as run (the manifest keeps it)
 };
 
 /// Runs the job; returns the exit code (0 ok, 1 a threshold failed). Throws InputError (exit 2)
@@ -45,6 +47,10 @@ std::string OutFolder(const std::string& out, const model::ExperimentSpec& spec,
 void RequireNewFolder(const std::string& dir, bool resumable = false);
 /// The report's provenance section: config hash, version, commit.
 std::string ProvenanceMarkdown(const model::ExperimentSpec& spec);
+/// The report's header lines: the experiment and its config, every --set override and every
+/// swept setting (issue 16).
+std::vector<std::string> ReportHeader(const model::ExperimentSpec& spec, const std::string& config_label,
+                                      const std::vector<std::string>& overrides);
 
 /// Ranks > 0 under mpirun: run the cells rank 0 hands out until it says stop; exit code.
 int RunJobWorker();

@@ -10,12 +10,11 @@
 #include <mutex>
 #include <thread>
 
-#include "bullet_anchor/anchor_trial.h"
 #include "bullet_anchor/precision.h"
-#include "dynamics/simulator.h"
 #include "model/config.h"
 #include "model/grid.h"
 #include "selfright/version.h"
+#include "engines.h"
 
 namespace selfright::cli {
 
@@ -36,6 +35,65 @@ void ParallelFor(std::size_t n, int threads, const std::function<void(std::size_
   for (auto& t : pool) t.join();
 }
 
+Progress::Progress(const std::string& start_line, std::map<std::string, std::size_t> totals, int threads, bool enabled,
+                   double log_interval_s)
+    : totals_(std::move(totals)),
+      threads_(std::max(1, threads)),
+      enabled_(enabled),
+      tty_(::isatty(STDERR_FILENO) != 0),
+      log_interval_(log_interval_s),
+      start_(std::chrono::steady_clock::now()),
+      last_print_(start_) {
+  if (enabled_) std::fprintf(stderr, "%s\n", start_line.c_str());
+}
+
+void Progress::Done(const std::string& kind, double seconds) {
+  std::lock_guard<std::mutex> lock(mu_);
+  ++done_[kind];
+  cost_[kind] += seconds;
+  if (!enabled_) return;
+  const auto now = std::chrono::steady_clock::now();
+  const double since = std::chrono::duration<double>(now - last_print_).count();
+  if (since >= (tty_ ? 0.5 : log_interval_)) {
+    last_print_ = now;
+    Print(false);
+  }
+}
+
+void Progress::Finish() {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (enabled_) Print(true);
+}
+
+void Progress::Print(bool last) {
+  std::size_t done = 0, total = 0;
+  double all_cost = 0;
+  std::size_t all_done = 0;
+  for (const auto& [k, n] : totals_) {
+    total += n;
+    done += done_[k];
+    all_cost += cost_[k];
+    all_done += done_[k];
+  }
+  // Seconds of thread time left: each kind's remaining trials at its own measured mean cost (a
+  // kind with none finished yet at the mean of all finished trials).
+  const double mean_all = all_done ? all_cost / static_cast<double>(all_done) : 0.0;
+  double left = 0;
+  for (const auto& [k, n] : totals_) {
+    const std::size_t d = done_[k];
+    left += static_cast<double>(n - std::min(n, d)) * (d ? cost_[k] / static_cast<double>(d) : mean_all);
+  }
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const double eta = left / threads_;
+  if (tty_ && !last) {
+    std::fprintf(stderr, "\r%zu/%zu trials, %.0f s elapsed, about %.0f s left   ", done, total, elapsed, eta);
+  } else if (last) {
+    std::fprintf(stderr, "%s%zu/%zu trials in %.1f s\n", tty_ ? "\r" : "", done, total, elapsed);
+  } else {
+    std::fprintf(stderr, "progress: %zu/%zu trials, %.0f s elapsed, about %.0f s left\n", done, total, elapsed, eta);
+  }
+}
+
 std::vector<model::TrialResult> RunSweep(const model::ExperimentSpec& spec, model::Engine engine, const SweepOptions& opt) {
   const std::size_t n = model::CellCount(spec.grid);
   std::vector<model::TrialResult> results(n);
@@ -49,14 +107,7 @@ std::vector<model::TrialResult> RunSweep(const model::ExperimentSpec& spec, mode
   ParallelFor(n, threads, [&](std::size_t c) {
     const model::TrialPoint p = model::CellPoint(spec.grid, c);
     const model::ExperimentSpec e = model::SpecForCell(spec, c);
-    switch (engine) {
-      case model::Engine::kTemplate:
-        results[c] = tmpl::RunTemplateTrial(tmpl::MakeTrialSpec(e, p));
-        break;
-      case model::Engine::kBullet:
-        results[c] = anchor::RunAnchorTrial(anchor::MakeAnchorTrialSpec(e, p));
-        break;
-    }
+    results[c] = RunEngineTrial(engine, e, p);
     const std::size_t d = ++done;
     if (show && (d % 16 == 0 || d == n)) {
       const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -78,8 +129,8 @@ nlohmann::json BuildInfo() {
           {"libraries",
            {{"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) + "." +
                           std::to_string(EIGEN_MINOR_VERSION)},
-            {"bullet", std::to_string(anchor::BulletVersion() / 100) + "." +
-                           std::to_string(anchor::BulletVersion() % 100) + " (double precision)"},
+            {"bullet", std::to_string(bullet_anchor::BulletVersion() / 100) + "." +
+                           std::to_string(bullet_anchor::BulletVersion() % 100) + " (double precision)"},
             {"tomlplusplus", model::TomlppVersion()},
             {"nlohmann_json", std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." +
                                   std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." +

@@ -2,8 +2,12 @@
 // pool of threads, with results in cell order whatever the thread count.
 #pragma once
 
+#include <chrono>
 #include <functional>
+#include <map>
+#include <mutex>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
 #include "model/experiment.h"
@@ -29,6 +33,32 @@ int ResolveThreads(int requested);
 /// next index as it becomes free. body(i) must write only what belongs to i, so the result does
 /// not depend on the thread count or the order indices finish in.
 void ParallelFor(std::size_t n, int threads, const std::function<void(std::size_t)>& body);
+
+/// Progress of a batch of trials on stderr that works in a terminal and in a log (issue 16): a
+/// start line; then on a terminal one line rewritten in place at most twice a second, and
+/// otherwise a new line every `log_interval_s`; a last line when done. The ETA comes from the
+/// measured cost of finished trials per kind (engine), times the trials of that kind left, over
+/// the threads, so a cheap kind finishing first does not make it jump.
+class Progress {
+ public:
+  /// `totals`: trials per kind. Prints the start line unless disabled.
+  Progress(const std::string& start_line, std::map<std::string, std::size_t> totals, int threads, bool enabled,
+           double log_interval_s = 5.0);
+  /// One trial of `kind` finished after `seconds` of its thread's time. Thread-safe.
+  void Done(const std::string& kind, double seconds);
+  /// The last line (elapsed time).
+  void Finish();
+
+ private:
+  void Print(bool last);
+  std::map<std::string, std::size_t> totals_, done_;
+  std::map<std::string, double> cost_;
+  int threads_;
+  bool enabled_, tty_;
+  double log_interval_;
+  std::chrono::steady_clock::time_point start_, last_print_;
+  std::mutex mu_;
+};
 
 /// Provenance of this build (version, commit, compiler, libraries).
 nlohmann::json BuildInfo();

@@ -67,6 +67,12 @@ double AngleSchedule::RampedRate(double t, double ramp) const {
   return (AngleAtRestBefore(*this, t + 0.5 * ramp) - AngleAtRestBefore(*this, t - 0.5 * ramp)) / ramp;
 }
 
+double AngleSchedule::RampedAcceleration(double t, double ramp) const {
+  if (ramp <= 0.0) return 0.0;
+  const auto rate = [&](double u) { return u < 0.0 ? 0.0 : Rate(u); };  // at rest before t = 0
+  return (rate(t + 0.5 * ramp) - rate(t - 0.5 * ramp)) / ramp;
+}
+
 double AngleSchedule::RateBefore(double t) const {
   const std::size_t i = Find(t);
   if (segments_[i].t0 == t && i > 0) return segments_[i - 1].rate;

@@ -38,6 +38,9 @@ class AngleSchedule {
   /// linear ramp over `ramp`, amplitudes and mean timing are kept. ramp = 0 is the profile.
   double RampedAngle(double t, double ramp) const;
   double RampedRate(double t, double ramp) const;
+  /// Acceleration of the ramped profile: the rate change across the box over its width
+  /// (piecewise constant); 0 for ramp = 0, whose rate changes are impulsive.
+  double RampedAcceleration(double t, double ramp) const;
   /// First breakpoint strictly after t (infinity when none).
   double NextBreakpoint(double t) const;
   const std::vector<ProfileSegment>& segments() const { return segments_; }

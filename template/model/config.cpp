@@ -12,6 +12,7 @@
 #include <set>
 #include <sstream>
 #include <tuple>
+#include <type_traits>
 #include <toml++/toml.h>
 
 #include "errors.h"
@@ -24,7 +25,7 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-enum class Kind { kDouble, kInt, kBool, kString, kAxis, kEngines, kAttempts };
+enum class Kind { kDouble, kInt, kBool, kString, kAxis, kEngines, kAttempts, kVariants };
 
 /// A numeric range with open or closed ends, printed in messages as e.g. "(0, 90)".
 struct Range {
@@ -65,6 +66,8 @@ struct KeySpec {
   std::function<std::string(const ExperimentSpec&)> get_text;
   std::function<bool(ExperimentSpec&, const std::string&)> set_text;
   std::function<bool&(ExperimentSpec&)> flag;
+  std::function<long(const ExperimentSpec&)> get_int;  ///< for kInt
+  std::function<void(ExperimentSpec&, long)> set_int;  ///< for kInt
   std::string Path() const { return table + "." + name; }
 };
 
@@ -74,19 +77,19 @@ const std::vector<KeySpec>& Schema() {
     const double deg = DegToRad(1.0);
     auto dbl = [&](std::string t, std::string n, Range r, double scale,
                    std::function<double&(ExperimentSpec&)> f) {
-      KeySpec k{std::move(t), std::move(n), Kind::kDouble, r, scale, {}, std::move(f), {}, {}, {}, {}};
+      KeySpec k{std::move(t), std::move(n), Kind::kDouble, r, scale, {}, std::move(f), {}, {}, {}, {}, {}, {}};
       s.push_back(std::move(k));
     };
     auto axis = [&](std::string n, Range r, double scale,
                     std::function<std::vector<double>&(ExperimentSpec&)> f, std::string table = "grid") {
-      KeySpec k{std::move(table), std::move(n), Kind::kAxis, r, scale, {}, {}, std::move(f), {}, {}, {}};
+      KeySpec k{std::move(table), std::move(n), Kind::kAxis, r, scale, {}, {}, std::move(f), {}, {}, {}, {}, {}};
       s.push_back(std::move(k));
     };
     auto text = [&](std::string t, std::string n, std::vector<std::string> choices,
                     std::function<std::string(const ExperimentSpec&)> get,
                     std::function<bool(ExperimentSpec&, const std::string&)> set) {
       KeySpec k{std::move(t), std::move(n), Kind::kString, {}, 1.0, std::move(choices), {}, {},
-                std::move(get), std::move(set), {}};
+                std::move(get), std::move(set), {}, {}, {}};
       s.push_back(std::move(k));
     };
     // A key naming one of an enum's values (names[i] <-> values[i]); `field(e)` is the member,
@@ -110,7 +113,17 @@ const std::vector<KeySpec>& Schema() {
            });
     };
     auto flag = [&](std::string t, std::string n, std::function<bool&(ExperimentSpec&)> f) {
-      KeySpec k{std::move(t), std::move(n), Kind::kBool, {}, 1, {}, {}, {}, {}, {}, std::move(f)};
+      KeySpec k{std::move(t), std::move(n), Kind::kBool, {}, 1, {}, {}, {}, {}, {}, std::move(f), {}, {}};
+      s.push_back(std::move(k));
+    };
+    // An integer key; `field(e)` is the member (int, long or double), read and written as long.
+    auto integer = [&](std::string t, std::string n, Range r, auto field) {
+      KeySpec k{std::move(t), std::move(n), Kind::kInt, r, 1, {}, {}, {}, {}, {}, {},
+                [=](const ExperimentSpec& e) { return static_cast<long>(field(e)); },
+                [=](ExperimentSpec& e, long v) {
+                  using T = std::remove_reference_t<decltype(field(e))>;
+                  field(e) = static_cast<T>(v);
+                }};
       s.push_back(std::move(k));
     };
     text("experiment", "name", {}, [](const ExperimentSpec& e) { return e.name; },
@@ -134,10 +147,7 @@ const std::vector<KeySpec>& Schema() {
     dbl("actuation", "leg_stroke_duration_s", Open(0, kInf), 1, [](ExperimentSpec& e) -> double& { return e.actuation.leg_stroke_duration; });
     dbl("actuation", "leg_hold_s", ClosedOpen(0, kInf), 1, [](ExperimentSpec& e) -> double& { return e.actuation.leg_hold; });
     dbl("actuation", "leg_period_s", Open(0, kInf), 1, [](ExperimentSpec& e) -> double& { return e.actuation.leg_period; });
-    {
-      KeySpec k{"actuation", "leg_first_direction", Kind::kInt, Closed(-1, 1), 1, {}, {}, {}, {}, {}, {}};
-      s.push_back(std::move(k));
-    }
+    integer("actuation", "leg_first_direction", Closed(-1, 1), [](auto& e) -> auto& { return e.actuation.leg_first_direction; });
     // The single trial (used by `selfright trial` and as the point when nothing is swept).
     dbl("trial", "wing_amplitude_deg", Open(0, 90), deg, [](ExperimentSpec& e) -> double& { return e.point.wing_amplitude; });
     dbl("trial", "leg_amplitude_deg", ClosedOpen(0, 180), deg, [](ExperimentSpec& e) -> double& { return e.point.leg_amplitude; });
@@ -157,39 +167,63 @@ const std::vector<KeySpec>& Schema() {
     choice("template", "airborne_leg_rule", {"paper", "angular_momentum"},
            std::vector{AirborneLegRule::kPaper, AirborneLegRule::kAngularMomentum},
            [](auto& e) -> auto& { return e.template_settings.airborne_leg_rule; });
-    {
-      KeySpec k{"template", "max_events", Kind::kInt, Closed(10, 1e7), 1, {}, {}, {}, {}, {}, {}};
-      s.push_back(std::move(k));
-    }
+    integer("template", "max_events", Closed(10, 1e7), [](auto& e) -> auto& { return e.template_settings.max_events; });
     dbl("template", "rest_speed_threshold", Closed(0, 1e-2), 1, [](ExperimentSpec& e) -> double& { return e.template_settings.rest_speed; });
-    // Bullet anchor (issue 4).
+    // The "2-D" robot of every anchor and the rules both anchors measure it by (docs/anchor.md).
+    dbl("anchor", "wing_mass_kg", Closed(1e-5, 1), 1, [](ExperimentSpec& e) -> double& { return e.anchor.wing_mass; });
+    dbl("anchor", "tip_radius_m", Closed(1e-4, 0.02), 1, [](ExperimentSpec& e) -> double& { return e.anchor.tip_radius; });
+    dbl("anchor", "motor_ramp_s", Closed(0, 0.1), 1, [](ExperimentSpec& e) -> double& { return e.anchor.motor_ramp; });
+    dbl("anchor", "success_hold_s", Closed(0, 1), 1, [](ExperimentSpec& e) -> double& { return e.anchor.success_hold; });
+    dbl("anchor", "max_penetration_m", Open(0, 0.1), 1, [](ExperimentSpec& e) -> double& { return e.anchor.max_penetration; });
+    flag("anchor", "start_before_ramp", [](ExperimentSpec& e) -> bool& { return e.anchor.start_before_ramp; });
+    // Bullet anchor (issues 4, 13).
     dbl("bullet", "time_step_s", Closed(1e-6, 1e-2), 1, [](ExperimentSpec& e) -> double& { return e.bullet.time_step; });
-    {
-      KeySpec k{"bullet", "solver_iterations", Kind::kInt, Closed(1, 10000), 1, {}, {}, {}, {}, {}, {}};
-      s.push_back(std::move(k));
-    }
+    choice("bullet", "solver", {"mlcp_dantzig", "mlcp_coulomb", "sequential_impulse"},
+           std::vector{BulletSolver::kMlcpDantzig, BulletSolver::kMlcpCoulomb, BulletSolver::kSequentialImpulse},
+           [](auto& e) -> auto& { return e.bullet.solver; });
+    integer("bullet", "solver_iterations", Closed(1, 100000), [](auto& e) -> auto& { return e.bullet.solver_iterations; });
+    dbl("bullet", "solver_residual_threshold", Closed(0, 1), 1, [](ExperimentSpec& e) -> double& { return e.bullet.solver_residual_threshold; });
+    flag("bullet", "split_impulse", [](ExperimentSpec& e) -> bool& { return e.bullet.split_impulse; });
     dbl("bullet", "erp", Closed(0, 1), 1, [](ExperimentSpec& e) -> double& { return e.bullet.erp; });
     dbl("bullet", "cfm", Closed(0, 1), 1, [](ExperimentSpec& e) -> double& { return e.bullet.cfm; });
     dbl("bullet", "split_impulse_penetration_threshold_m", Closed(-0.1, 0), 1, [](ExperimentSpec& e) -> double& { return e.bullet.split_penetration_threshold; });
-    dbl("bullet", "wing_mass_kg", Closed(1e-5, 1), 1, [](ExperimentSpec& e) -> double& { return e.bullet.wing_mass; });
-    dbl("bullet", "tip_radius_m", Closed(1e-4, 0.02), 1, [](ExperimentSpec& e) -> double& { return e.bullet.tip_radius; });
     dbl("bullet", "ground_margin_m", Closed(0, 0.04), 1, [](ExperimentSpec& e) -> double& { return e.bullet.ground_margin; });
     dbl("bullet", "motor_torque_cap_n_m", Open(0, 1e3), 1, [](ExperimentSpec& e) -> double& { return e.bullet.motor_torque_cap; });
-    dbl("bullet", "motor_ramp_s", Closed(0, 0.1), 1, [](ExperimentSpec& e) -> double& { return e.bullet.motor_ramp; });
     dbl("bullet", "motor_position_gain", OpenClosed(0, 1), 1, [](ExperimentSpec& e) -> double& { return e.bullet.motor_position_gain; });
-    dbl("bullet", "success_hold_s", Closed(0, 1), 1, [](ExperimentSpec& e) -> double& { return e.bullet.success_hold; });
-    dbl("bullet", "max_penetration_m", Open(0, 0.1), 1, [](ExperimentSpec& e) -> double& { return e.bullet.max_penetration; });
+    // MuJoCo anchor (issue 14).
+    dbl("mujoco", "time_step_s", Closed(1e-7, 1e-2), 1, [](ExperimentSpec& e) -> double& { return e.mujoco.time_step; });
+    choice("mujoco", "integrator", {"implicit", "euler"}, std::vector{MujocoIntegrator::kImplicit, MujocoIntegrator::kEuler},
+           [](auto& e) -> auto& { return e.mujoco.integrator; });
+    choice("mujoco", "cone", {"elliptic", "pyramidal"}, std::vector{MujocoCone::kElliptic, MujocoCone::kPyramidal},
+           [](auto& e) -> auto& { return e.mujoco.cone; });
+    choice("mujoco", "solver", {"newton", "cg", "pgs"}, std::vector{MujocoSolver::kNewton, MujocoSolver::kCG, MujocoSolver::kPGS},
+           [](auto& e) -> auto& { return e.mujoco.solver; });
+    dbl("mujoco", "tolerance", Closed(0, 1e-2), 1, [](ExperimentSpec& e) -> double& { return e.mujoco.tolerance; });
+    integer("mujoco", "iterations", Closed(1, 100000), [](auto& e) -> auto& { return e.mujoco.iterations; });
+    dbl("mujoco", "impratio", Closed(1e-4, 1e4), 1, [](ExperimentSpec& e) -> double& { return e.mujoco.impratio; });
+    integer("mujoco", "noslip_iterations", Closed(0, 100000), [](auto& e) -> auto& { return e.mujoco.noslip_iterations; });
+    dbl("mujoco", "contact_time_constant_s", Closed(1e-7, 1), 1, [](ExperimentSpec& e) -> double& { return e.mujoco.contact_time_constant; });
+    dbl("mujoco", "contact_damping_ratio", Closed(0.01, 100), 1, [](ExperimentSpec& e) -> double& { return e.mujoco.contact_damping_ratio; });
+    dbl("mujoco", "contact_impedance_min", Open(0, 1), 1, [](ExperimentSpec& e) -> double& { return e.mujoco.contact_impedance_min; });
+    dbl("mujoco", "contact_impedance_max", Open(0, 1), 1, [](ExperimentSpec& e) -> double& { return e.mujoco.contact_impedance_max; });
+    dbl("mujoco", "contact_impedance_width_m", Open(0, 1), 1, [](ExperimentSpec& e) -> double& { return e.mujoco.contact_impedance_width; });
+    dbl("mujoco", "drive_time_constant_s", Closed(1e-7, 1), 1, [](ExperimentSpec& e) -> double& { return e.mujoco.drive_time_constant; });
+    dbl("mujoco", "drive_impedance", Open(0, 1), 1, [](ExperimentSpec& e) -> double& { return e.mujoco.drive_impedance; });
     // Control (Sec. VI) and the single-stroke counterfactual (Eq. 22).
     choice("control", "strategy", {"none", "leg_after_collision"},
            std::vector{ControlStrategy::kNone, ControlStrategy::kLegAfterCollision},
            [](auto& e) -> auto& { return e.control.strategy; });
     flag("control", "single_stroke", [](ExperimentSpec& e) -> bool& { return e.control.single_stroke; });
     {
-      KeySpec k{"engines", "run", Kind::kEngines, {}, 1, {"template", "bullet"}, {}, {}, {}, {}, {}};
+      KeySpec k{"engines", "run", Kind::kEngines, {}, 1, {"template", "bullet", "mujoco"}, {}, {}, {}, {}, {}, {}, {}};
       s.push_back(std::move(k));
     }
     {
-      KeySpec k{"engines", "attempts", Kind::kAttempts, {}, 1, {"whole", "single_stroke"}, {}, {}, {}, {}, {}};
+      KeySpec k{"engines", "attempts", Kind::kAttempts, {}, 1, {"whole", "single_stroke"}, {}, {}, {}, {}, {}, {}, {}};
+      s.push_back(std::move(k));
+    }
+    {
+      KeySpec k{"engines", "variants", Kind::kVariants, {}, 1, {"time_step/2", "time_step/4", "solver"}, {}, {}, {}, {}, {}, {}, {}};
       s.push_back(std::move(k));
     }
     text("thresholds", "pairing", {"whole_attempt", "single_stroke", "prediction"},
@@ -198,9 +232,12 @@ const std::vector<KeySpec>& Schema() {
            e.thresholds.pairing = v;
            return v == "whole_attempt" || v == "single_stroke" || v == "prediction";
          });
+    flag("thresholds", "certain_cells_only", [](ExperimentSpec& e) -> bool& { return e.thresholds.certain_cells_only; });
     dbl("thresholds", "min_agreement", Closed(0, 1), 1, [](ExperimentSpec& e) -> double& { return e.thresholds.min_agreement; });
     dbl("thresholds", "max_mean_abs_boundary_offset_deg", Closed(0, 180), 1, [](ExperimentSpec& e) -> double& { return e.thresholds.max_mean_abs_offset_deg; });
     flag("output", "trajectories", [](ExperimentSpec& e) -> bool& { return e.output.trajectories; });
+    dbl("output", "figure_width_in", Closed(1, 20), 1, [](ExperimentSpec& e) -> double& { return e.output.figure_width_in; });
+    dbl("output", "figure_font_pt", Closed(4, 24), 1, [](ExperimentSpec& e) -> double& { return e.output.figure_font_pt; });
     // What `selfright run` does with the config (issue 6).
     choice("analysis", "kind", {"sweep", "barrier_map", "energy_landscape", "design"},
            std::vector{AnalysisKind::kSweep, AnalysisKind::kBarrierMap, AnalysisKind::kEnergyLandscape,
@@ -210,14 +247,8 @@ const std::vector<KeySpec>& Schema() {
     axis("barrier_wing_angle_deg", Open(0, 90), deg, [](ExperimentSpec& e) -> std::vector<double>& { return e.analysis.barrier_wing_angle; }, "analysis");
     axis("barrier_leg_angle_deg", Closed(-180, 180), deg, [](ExperimentSpec& e) -> std::vector<double>& { return e.analysis.barrier_leg_angle; }, "analysis");
     axis("landscape_phases", ClosedOpen(0, 1), 1, [](ExperimentSpec& e) -> std::vector<double>& { return e.analysis.landscape_phases; }, "analysis");
-    {
-      KeySpec k{"analysis", "design_samples", Kind::kInt, Closed(1, 1e7), 1, {}, {}, {}, {}, {}, {}};
-      s.push_back(std::move(k));
-    }
-    {
-      KeySpec k{"analysis", "design_seed", Kind::kInt, Closed(0, 9.007199254740992e15), 1, {}, {}, {}, {}, {}, {}};
-      s.push_back(std::move(k));
-    }
+    integer("analysis", "design_samples", Closed(1, 1e7), [](auto& e) -> auto& { return e.analysis.design_samples; });
+    integer("analysis", "design_seed", Closed(0, 9.007199254740992e15), [](auto& e) -> auto& { return e.analysis.design_seed; });
     dbl("analysis", "design_relative_step", Closed(1e-6, 0.2), 1, [](ExperimentSpec& e) -> double& { return e.analysis.design_relative_step; });
     return s;
   }();
@@ -464,35 +495,15 @@ void ReadKey(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Proble
         return;
       }
       const double v = static_cast<double>(*n.value<int64_t>());
-      if (k.name == "solver_iterations") {
-        if (!k.range.Contains(v)) {
-          probs.Add(n.source(), path, NodeText(n), "outside the allowed range (allowed: " + k.range.Text() + ")");
-          return;
-        }
-        spec.bullet.solver_iterations = static_cast<int>(v);
-        return;
-      }
-      if (k.table == "analysis") {
-        if (!k.range.Contains(v)) {
-          probs.Add(n.source(), path, NodeText(n), "outside the allowed range (allowed: " + k.range.Text() + ")");
-          return;
-        }
-        (k.name == "design_samples" ? spec.analysis.design_samples : spec.analysis.design_seed) = static_cast<long>(v);
-        return;
-      }
-      if (k.name == "leg_first_direction") {
-        if (v != 1 && v != -1) {
-          probs.Add(n.source(), path, NodeText(n), "not an allowed value (allowed: 1 or -1)");
-          return;
-        }
-        spec.actuation.leg_first_direction = v;
+      if (k.name == "leg_first_direction" && v != 1 && v != -1) {
+        probs.Add(n.source(), path, NodeText(n), "not an allowed value (allowed: 1 or -1)");
         return;
       }
       if (!k.range.Contains(v)) {
         probs.Add(n.source(), path, NodeText(n), "outside the allowed range (allowed: " + k.range.Text() + ")");
         return;
       }
-      spec.template_settings.max_events = static_cast<long>(v);
+      k.set_int(spec, static_cast<long>(v));
       return;
     }
     case Kind::kBool: {
@@ -520,6 +531,16 @@ void ReadKey(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Proble
     case Kind::kAxis:
       ReadAxis(k, n, spec, probs);
       return;
+    case Kind::kVariants: {
+      // An empty list is allowed here: no variants, certainty from the anchors' agreement only.
+      if (const toml::array* arr = n.as_array(); arr && arr->empty()) {
+        spec.anchor_variants.clear();
+        return;
+      }
+      const std::vector<std::string> names = ReadNameList(k, n, probs);
+      if (!names.empty()) spec.anchor_variants = names;
+      return;
+    }
     case Kind::kAttempts:
     case Kind::kEngines: {
       const std::vector<std::string> names = ReadNameList(k, n, probs);
@@ -527,7 +548,9 @@ void ReadKey(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Proble
         if (!names.empty()) spec.attempts = names;
       } else if (!names.empty()) {
         spec.engines.clear();
-        for (const auto& name : names) spec.engines.push_back(name == "bullet" ? Engine::kBullet : Engine::kTemplate);
+        for (const auto& name : names) {
+          spec.engines.push_back(name == "bullet" ? Engine::kBullet : name == "mujoco" ? Engine::kMujoco : Engine::kTemplate);
+        }
       }
       return;
     }
@@ -830,11 +853,7 @@ std::string FormatEffectiveConfig(const ExperimentSpec& spec_in) {
         break;
       }
       case Kind::kInt:
-        if (k.name == "leg_first_direction") os << static_cast<int>(spec.actuation.leg_first_direction);
-        else if (k.name == "design_samples") os << spec.analysis.design_samples;
-        else if (k.name == "design_seed") os << spec.analysis.design_seed;
-        else if (k.name == "solver_iterations") os << spec.bullet.solver_iterations;
-        else os << spec.template_settings.max_events;
+        os << k.get_int(spec);
         break;
       case Kind::kBool:
         os << (k.flag(spec) ? "true" : "false");
@@ -862,6 +881,12 @@ std::string FormatEffectiveConfig(const ExperimentSpec& spec_in) {
       case Kind::kAttempts: {
         os << "[";
         for (std::size_t i = 0; i < spec.attempts.size(); ++i) os << (i ? ", " : "") << "\"" << spec.attempts[i] << "\"";
+        os << "]";
+        break;
+      }
+      case Kind::kVariants: {
+        os << "[";
+        for (std::size_t i = 0; i < spec.anchor_variants.size(); ++i) os << (i ? ", " : "") << "\"" << spec.anchor_variants[i] << "\"";
         os << "]";
         break;
       }
@@ -914,6 +939,15 @@ const char* EngineName(Engine e) {
   switch (e) {
     case Engine::kTemplate: return "template";
     case Engine::kBullet: return "bullet";
+    case Engine::kMujoco: return "mujoco";
+  }
+  return "?";
+}
+const char* BulletSolverName(BulletSolver s) {
+  switch (s) {
+    case BulletSolver::kMlcpDantzig: return "mlcp_dantzig";
+    case BulletSolver::kMlcpCoulomb: return "mlcp_coulomb";
+    case BulletSolver::kSequentialImpulse: return "sequential_impulse";
   }
   return "?";
 }

@@ -67,7 +67,13 @@ enum class AirborneLegRule {
   kAngularMomentum,  ///< angular momentum about the CoM conserved (no external impulse)
 };
 enum class ControlStrategy { kNone, kLegAfterCollision };
-enum class Engine { kTemplate, kBullet };
+enum class Engine { kTemplate, kBullet, kMujoco };
+/// How the Bullet anchor solves its joints and contacts each step (issue 13).
+enum class BulletSolver {
+  kSequentialImpulse,  ///< Bullet's projected Gauss-Seidel, cut off at solver_iterations (or the residual threshold)
+  kMlcpDantzig,        ///< btMLCPSolver + btDantzigSolver: a direct solve of the step's mixed LCP
+  kMlcpCoulomb,        ///< the same, re-solved until the friction bounds match its own normal impulses
+};
 
 /// Numerical settings of the template runner. Every tolerance has its reason in docs/template.md.
 struct TemplateSettings {
@@ -81,21 +87,51 @@ struct TemplateSettings {
   double rest_speed = 1e-4;           ///< rest threshold on impact speed, in units of sqrt(g R)
 };
 
-/// The Bullet anchor's settings (issue 4). Every value is recorded in the manifest.
-struct BulletSettings {
-  double time_step = 1e-4;           ///< s, fixed step: stepSimulation(dt, 0, dt)
-  int solver_iterations = 100;       ///< sequential impulse iterations, [1, 10000]
-  double erp = 0.2;                  ///< error reduction parameter (joints and contacts)
-  double cfm = 0.0;                  ///< constraint force mixing
-  double split_penetration_threshold = 0.0;  ///< m; Bullet's default -0.04 adds energy
-  double wing_mass = 0.002;          ///< kg, each wing (the template's wings are massless)
+/// The "2-D" robot that every anchor engine builds (docs/anchor.md), and the rules both anchors
+/// measure it by (issues 4, 13, 14). Every value is recorded in the manifest.
+struct AnchorSettings {
+  double wing_mass = 0.002;          ///< kg, each wing rod (the template's wings are massless)
   double tip_radius = 0.003;         ///< m, sphere at each wing tip (and the body and leg spheres)
-  double ground_margin = 0.0;        ///< m, collision margin of the ground plane
-  double motor_torque_cap = 50.0;    ///< N m, each joint motor (impulse cap = torque * dt)
-  double motor_ramp = 0.01;          ///< s, each motor velocity change is ramped over this time
-  double motor_position_gain = 1.0;  ///< fraction of a joint's position error corrected per step, (0, 1]
+  double motor_ramp = 0.01;          ///< s, each motor rate change is ramped over this time (the robot's motors take < 0.04 s, Sec. III)
   double success_hold = 0.03;        ///< s, CoM beyond the outer tip this long = success
   double max_penetration = 0.005;    ///< m, deeper is a numerical fault
+  bool start_before_ramp = true;     ///< the trial starts at -motor_ramp / 2, where the first ramp begins (false: at t = 0)
+};
+
+/// The Bullet anchor's numerical settings (issues 4, 13). Every value is recorded in the manifest.
+struct BulletSettings {
+  double time_step = 1e-4;           ///< s, fixed step: stepSimulation(dt, 0, dt)
+  BulletSolver solver = BulletSolver::kMlcpCoulomb;
+  int solver_iterations = 10000;     ///< sequential impulse iteration cap (also the MLCPs' fallback), [1, 100000]
+  double solver_residual_threshold = 1e-12;  ///< sequential impulse: stop below this least-squares residual (0 = run every iteration)
+  bool split_impulse = false;        ///< penetration recovery by a separate position solve
+  double erp = 0.2;                  ///< error reduction parameter (joints and contacts)
+  double cfm = 1e-10;                ///< constraint force mixing (regularizes the MLCP)
+  double split_penetration_threshold = 0.0;  ///< m; Bullet's default -0.04 adds energy
+  double ground_margin = 0.0;        ///< m, collision margin of the ground plane
+  double motor_torque_cap = 50.0;    ///< N m, each joint motor (impulse cap = torque * dt)
+  double motor_position_gain = 1.0;  ///< fraction of a joint's position error corrected per step, (0, 1]
+};
+
+/// The MuJoCo anchor's numerical settings (issue 14). Every value is recorded in the manifest.
+enum class MujocoIntegrator { kEuler, kImplicit };
+enum class MujocoCone { kPyramidal, kElliptic };
+enum class MujocoSolver { kNewton, kCG, kPGS };
+struct MujocoSettings {
+  double time_step = 5e-5;           ///< s
+  MujocoIntegrator integrator = MujocoIntegrator::kImplicit;
+  MujocoCone cone = MujocoCone::kElliptic;
+  MujocoSolver solver = MujocoSolver::kNewton;
+  double tolerance = 1e-12;          ///< solver tolerance
+  int iterations = 100;              ///< solver iteration cap
+  double impratio = 10.0;            ///< ratio of friction to normal impedance (MuJoCo's impratio)
+  int noslip_iterations = 0;         ///< MuJoCo's no-slip post-pass on friction (0: off)
+  double contact_time_constant = 4e-4;  ///< s, solref[0] of the wing-ground contacts (8 dt)
+  double contact_damping_ratio = 5.0;   ///< solref[1]
+  double contact_impedance_min = 0.99, contact_impedance_max = 0.999;  ///< solimp[0], solimp[1]
+  double contact_impedance_width = 0.001;  ///< m, solimp[2]
+  double drive_time_constant = 2e-4; ///< s, solref[0] of the joint drives (equality constraints)
+  double drive_impedance = 0.9999;   ///< solimp[0] = solimp[1] of the joint drives
 };
 
 struct ControlSettings {
@@ -105,12 +141,15 @@ struct ControlSettings {
 
 struct OutputSettings {
   bool trajectories = false;  ///< write a trajectory CSV per cell (large)
+  double figure_width_in = 7.0;  ///< in: 3.5 a single column, 7 a double (issue 16)
+  double figure_font_pt = 9.0;   ///< pt, the figures' text at that width
 };
 
 /// Pass/fail thresholds `selfright run` checks after the comparison (CI agreement tests); the
 /// defaults never fail.
 struct AgreementThresholds {
-  std::string pairing = "whole_attempt";  ///< whole_attempt | single_stroke | prediction
+  std::string pairing = "whole_attempt";  ///< whole_attempt | single_stroke | prediction (template against each anchor)
+  bool certain_cells_only = true;         ///< judge agreement on the certain cells (issue 14), else on all
   double min_agreement = 0.0;             ///< per map, fraction of agreeing cells
   double max_mean_abs_offset_deg = 180.0; ///< per map, mean |boundary offset|, deg
 };
@@ -150,11 +189,16 @@ struct ExperimentSpec {
   TrialPoint point;
   GridSpec grid;
   TemplateSettings template_settings;
+  AnchorSettings anchor;
   BulletSettings bullet;
+  MujocoSettings mujoco;
   ControlSettings control;
-  std::vector<Engine> engines{Engine::kTemplate, Engine::kBullet};
+  std::vector<Engine> engines{Engine::kTemplate, Engine::kBullet, Engine::kMujoco};
   /// What `selfright run` sweeps per engine: the whole attempt and/or the single stroke.
   std::vector<std::string> attempts{"whole", "single_stroke"};
+  /// Numerical variants `selfright run` adds for every anchor, to tell certain cells from
+  /// uncertain ones (issue 14): "time_step/2", "time_step/4", "solver".
+  std::vector<std::string> anchor_variants{"time_step/2"};
   OutputSettings output;
   AgreementThresholds thresholds;
   AnalysisSettings analysis;
@@ -163,5 +207,6 @@ struct ExperimentSpec {
 const char* IntegratorName(Integrator i);
 const char* AnalysisKindName(AnalysisKind k);
 const char* EngineName(Engine e);
+const char* BulletSolverName(BulletSolver s);
 
 }  // namespace selfright::model

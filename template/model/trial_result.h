@@ -71,6 +71,8 @@ struct AnchorDiagnostics {
   double contact_onset_loss = 0;       ///< J, energy change over the steps with a contact onset
   double ramp = 0;                     ///< s, motor ramp used (0 = instantaneous)
   double max_step_residual = 0;        ///< J, worst one-step energy balance error
+  long solver_fallbacks = 0;           ///< steps whose direct solve failed (Bullet fell back to iterating)
+  long solver_unsettled = 0;           ///< steps whose friction bounds did not settle (Bullet's Coulomb MLCP)
   bool present = false;
 };
 

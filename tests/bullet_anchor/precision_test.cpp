@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-namespace selfright::anchor {
+namespace selfright::bullet_anchor {
 namespace {
 
 TEST(BulletPrecision, ScalarIsDouble) { EXPECT_EQ(BulletScalarBytes(), 8u); }
@@ -19,4 +19,4 @@ TEST(BulletPrecision, FreeFallMatchesSymplecticEulerInDouble) {
 TEST(BulletPrecision, VersionIsDebians324) { EXPECT_EQ(BulletVersion(), 324); }
 
 }  // namespace
-}  // namespace selfright::anchor
+}  // namespace selfright::bullet_anchor

@@ -10,7 +10,7 @@ for f in "$configs"/*.toml; do "$sr" check "$f" > /dev/null || { echo "$f does n
 run() {  # run NAME PATTERN MIN_FIGURES [--set ...]: reduced run of configs/NAME.toml
   name="$1"; pattern="$2"; min="$3"; shift 3
   out="$work/$name"
-  "$sr" run "$configs/$name.toml" --out "$out" --quiet "$@" > "$work/$name.log" || { echo "$name exited $?"; cat "$work/$name.log"; exit 1; }
+  "$sr" run "$configs/$name.toml" --out "$out" --quiet --set 'engines.variants=[]' "$@" > "$work/$name.log" || { echo "$name exited $?"; cat "$work/$name.log"; exit 1; }
   test -f "$out/manifest.json" || { echo "$name: no manifest"; exit 1; }
   grep -q "$pattern" "$out/report.md" || { echo "$name: report lacks '$pattern'"; exit 1; }
   n=0

@@ -43,7 +43,7 @@ TEST(ResultsFolder, AtomicWriteLeavesNoTemporary) {
 TEST(ResultsFolder, NumericColumnsCarryUnits) {
   std::stringstream ss(ResultsCsvHeader());
   std::string col;
-  const std::set<std::string> unitless{"cell_index", "engine", "attempt", "phase", "setting", "outcome", "reason", "side", "success_stroke",
+  const std::set<std::string> unitless{"cell_index", "engine", "attempt", "variant", "phase", "setting", "outcome", "reason", "side", "success_stroke",
                                        "predicted_outcome", "budget_complete", "events", "steps"};
   while (std::getline(ss, col, ',')) {
     if (!col.empty() && col.back() == '\n') col.pop_back();
@@ -64,13 +64,40 @@ TEST(Sweep, ResultsAreIdenticalWhateverTheThreadCount) {
   auto table = [&](int threads) {
     const auto r = cli::RunTemplateSweep(e, {threads, false});
     std::string csv = ResultsCsvHeader();
-    for (std::size_t c = 0; c < r.size(); ++c) csv += ResultsCsvRow(c, "whole", "", model::CellPoint(e.grid, c), r[c]);
+    for (std::size_t c = 0; c < r.size(); ++c) {
+      RowContext at;
+      at.cell = c;
+      at.attempt = "whole";
+      at.point = model::CellPoint(e.grid, c);
+      csv += ResultsCsvRow(at, r[c]);
+    }
     return csv;
   };
   const std::string one = table(1);
   EXPECT_EQ(one, table(2));
   EXPECT_EQ(one, table(3));
   EXPECT_EQ(std::count(one.begin(), one.end(), '\n'), 1 + 2 * 5 * 2);
+}
+
+TEST(ResultsFolder, AFailureHasNoSuccessTime) {
+  // Issue 16: a failure's t_success_s is an empty field (NaN to a CSV reader), not -1.
+  model::TrialResult fail;
+  fail.outcome = model::Outcome::kFailure;
+  model::TrialResult ok = fail;
+  ok.outcome = model::Outcome::kSuccess;
+  ok.t_success = 0.75;
+  RowContext at;
+  at.attempt = "whole";
+  const auto field = [&](const model::TrialResult& r) {
+    std::stringstream head(ResultsCsvHeader()), row(ResultsCsvRow(at, r));
+    std::string h, v;
+    while (std::getline(head, h, ',') && std::getline(row, v, ',')) {
+      if (h == "t_success_s") return v;
+    }
+    return std::string("<missing>");
+  };
+  EXPECT_EQ(field(fail), "");
+  EXPECT_EQ(field(ok), "0.75");
 }
 
 // --shard K/N: every cell lands in exactly one shard, and malformed or out-of-range shards are

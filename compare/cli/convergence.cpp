@@ -1,0 +1,306 @@
+// The anchors' numerical convergence: variant maps against the default's, boundary shifts,
+// flipped cells tested for sensitivity, a verdict per map.
+#include "convergence.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <tuple>
+
+#include "compare/agreement.h"
+#include "compare/format.h"
+#include "compare/report.h"
+#include "compare/results.h"
+#include "model/config.h"
+#include "model/errors.h"
+#include "model/grid.h"
+#include "engines.h"
+#include "sweep.h"
+#include "variants.h"
+
+namespace selfright::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using compare::Fmt;
+
+/// One trial to run: an anchor under a variant ("" = its default), an attempt, a cell, and an
+/// optional amplitude perturbation (deg) for the sensitivity test.
+struct Job {
+  model::Engine engine;
+  std::string variant;
+  std::string attempt;
+  std::size_t cell;
+  double d_wing_deg = 0, d_leg_deg = 0;
+};
+
+int OutcomeCode(const model::TrialResult& r) {
+  if (r.outcome == model::Outcome::kSuccess) return 1;
+  if (r.outcome == model::Outcome::kFailure || r.outcome == model::Outcome::kSuccessWhileClosing) return 0;
+  return -1;
+}
+
+model::TrialResult RunJob(const model::ExperimentSpec& spec, const Job& j) {
+  model::ExperimentSpec e = model::SpecForCell(spec, j.cell);
+  if (!j.variant.empty()) e = ApplyAnchorVariant(e, j.engine, j.variant);
+  e.control.single_stroke = j.attempt == "single_stroke";
+  model::TrialPoint p = model::CellPoint(spec.grid, j.cell);
+  p.wing_amplitude += model::DegToRad(j.d_wing_deg);
+  p.leg_amplitude += model::DegToRad(j.d_leg_deg);
+  return RunEngineTrial(j.engine, e, p);
+}
+
+/// Runs the jobs on the pool with progress; outcome codes in job order.
+std::vector<int> RunJobs(const model::ExperimentSpec& spec, const std::vector<Job>& jobs, int threads, bool quiet,
+                         const std::string& what) {
+  std::map<std::string, std::size_t> totals;
+  const auto kind = [](const Job& j) { return std::string(model::EngineName(j.engine)) + " " + j.variant; };
+  for (const Job& j : jobs) ++totals[kind(j)];
+  Progress progress(what + ": " + std::to_string(jobs.size()) + " trials on " + std::to_string(threads) + " threads", totals,
+                    threads, !quiet);
+  std::vector<int> out(jobs.size(), -1);
+  ParallelFor(jobs.size(), threads, [&](std::size_t i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    out[i] = OutcomeCode(RunJob(spec, jobs[i]));
+    progress.Done(kind(jobs[i]), std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  });
+  progress.Finish();
+  return out;
+}
+
+/// Maps per (setting, phase) from outcome codes of every cell.
+std::map<compare::MapKey, compare::OutcomeMap> MapsFromCodes(const model::ExperimentSpec& spec, const std::vector<int>& codes) {
+  std::vector<compare::ResultRow> rows;
+  for (std::size_t c = 0; c < codes.size(); ++c) {
+    const model::TrialPoint p = model::CellPoint(spec.grid, c);
+    compare::ResultRow r;
+    r.cell = c;
+    r.engine = "anchor";
+    r.attempt = "whole";
+    r.wing_deg = std::round(model::RadToDeg(p.wing_amplitude) * 1e9) / 1e9;
+    r.leg_deg = std::round(model::RadToDeg(p.leg_amplitude) * 1e9) / 1e9;
+    r.phase = p.phase;
+    r.setting = model::CellSetting(spec, c);
+    r.outcome = codes[c] == 1 ? "success" : codes[c] == 0 ? "failure" : "numerical_fault";
+    rows.push_back(r);
+  }
+  return compare::MapsOf(rows, "anchor", "whole");
+}
+
+/// The first cell of the grid at a map's setting and phase (where its cell indices start).
+std::size_t FirstCellOf(const model::ExperimentSpec& spec, const compare::MapKey& where) {
+  const std::size_t n = model::CellCount(spec.grid);
+  for (std::size_t c = 0; c < n; ++c) {
+    if (model::CellSetting(spec, c) == where.first && model::CellPoint(spec.grid, c).phase == where.second) return c;
+  }
+  return 0;
+}
+
+/// Bisection of a map's boundary along wing amplitude at each leg amplitude: from the grid's
+/// last failure and the next amplitude, halved `steps` times with fresh trials.
+std::vector<compare::BoundaryPoint> RefineBoundary(const model::ExperimentSpec& spec, const Job& like,
+                                                   const compare::OutcomeMap& m, int steps, int threads) {
+  std::vector<compare::BoundaryPoint> pts = compare::OutcomeBoundary(m);
+  const std::size_t nw = m.wing_deg.size();
+  ParallelFor(pts.size(), threads, [&](std::size_t l) {
+    if (pts[l].kind != "crossing") return;
+    const auto above = std::lower_bound(m.wing_deg.begin(), m.wing_deg.end(), pts[l].wing_deg);
+    const double half_step = above != m.wing_deg.end() ? *above - pts[l].wing_deg : 0.0;
+    double lo = pts[l].wing_deg - half_step, hi = pts[l].wing_deg + half_step;  // fails at lo, succeeds at hi
+    const std::size_t w_lo = static_cast<std::size_t>(std::lower_bound(m.wing_deg.begin(), m.wing_deg.end(), lo) - m.wing_deg.begin());
+    for (int s = 0; s < steps; ++s) {
+      const double mid = 0.5 * (lo + hi);
+      Job j = like;
+      j.cell = like.cell + l * nw + w_lo;
+      j.d_wing_deg = mid - m.wing_deg[w_lo];
+      (OutcomeCode(RunJob(spec, j)) == 1 ? hi : lo) = mid;
+    }
+    pts[l].wing_deg = 0.5 * (lo + hi);
+  });
+  return pts;
+}
+
+/// Mean |b - a| over the leg amplitudes where both rows cross (NaN when none).
+double MeanAbsShift(const std::vector<compare::BoundaryPoint>& a, const std::vector<compare::BoundaryPoint>& b) {
+  double sum = 0;
+  int n = 0;
+  for (std::size_t l = 0; l < a.size() && l < b.size(); ++l) {
+    if (a[l].kind == "crossing" && b[l].kind == "crossing") {
+      sum += std::abs(b[l].wing_deg - a[l].wing_deg);
+      ++n;
+    }
+  }
+  return n ? sum / n : compare::kNaN;
+}
+
+nlohmann::json JsonNum(double v) { return std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v); }
+
+}  // namespace
+
+int CmdConvergence(const model::ExperimentSpec& spec, const ConvergenceOptions& opt) {
+  std::vector<model::Engine> anchors;
+  for (model::Engine e : spec.engines) {
+    if (IsAnchor(e)) anchors.push_back(e);
+  }
+  if (anchors.empty()) {
+    throw model::InputError({model::InputProblem{"<config>", 0, 0, "engines.run", "", "names no anchor engine (allowed: a list with bullet and/or mujoco)"}});
+  }
+  const int threads = ResolveThreads(opt.threads);
+  const std::size_t n = model::CellCount(spec.grid);
+  const ConvergenceBars bars;
+
+  // Every (anchor, variant, attempt) over every cell, in one pool.
+  std::vector<std::string> variant_names{""};
+  for (const AnchorVariant& v : AllAnchorVariants()) variant_names.push_back(v.name);
+  std::vector<Job> jobs;
+  for (model::Engine e : anchors) {
+    for (const std::string& v : variant_names) {
+      for (const std::string& a : spec.attempts) {
+        for (std::size_t c = 0; c < n; ++c) jobs.push_back({e, v, a, c});
+      }
+    }
+  }
+  const std::vector<int> codes = RunJobs(spec, jobs, threads, opt.quiet, "convergence");
+  std::map<std::tuple<model::Engine, std::string, std::string>, std::vector<int>> by;  // (engine, variant, attempt) -> codes
+  for (std::size_t i = 0; i < jobs.size(); ++i) by[{jobs[i].engine, jobs[i].variant, jobs[i].attempt}].push_back(codes[i]);
+
+  // Cells that flip under a numerical variant: probe the default at +-0.1 deg of each amplitude.
+  std::set<std::tuple<model::Engine, std::string, std::size_t>> flipped;  // (engine, attempt, cell)
+  for (model::Engine e : anchors) {
+    for (const std::string& a : spec.attempts) {
+      const std::vector<int>& base = by.at({e, "", a});
+      for (const AnchorVariant& v : AllAnchorVariants()) {
+        if (v.kind != VariantKind::kNumerical) continue;
+        const std::vector<int>& var = by.at({e, v.name, a});
+        for (std::size_t c = 0; c < n; ++c) {
+          if (base[c] >= 0 && var[c] >= 0 && base[c] != var[c]) flipped.insert({e, a, c});
+        }
+      }
+    }
+  }
+  std::vector<Job> probes;
+  for (const auto& [e, a, c] : flipped) {
+    const model::TrialPoint p = model::CellPoint(spec.grid, c);
+    const double d = kSensitivityProbeDeg;
+    for (const auto& [dw, dl] : std::vector<std::pair<double, double>>{{d, 0}, {-d, 0}, {0, d}, {0, -d}}) {
+      if (p.leg_amplitude + model::DegToRad(dl) < 0) continue;
+      probes.push_back({e, "", a, c, dw, dl});
+    }
+  }
+  const std::vector<int> probe_codes = probes.empty() ? std::vector<int>{} : RunJobs(spec, probes, threads, opt.quiet, "sensitivity probes");
+  std::set<std::tuple<model::Engine, std::string, std::size_t>> sensitive;
+  for (std::size_t i = 0; i < probes.size(); ++i) {
+    const Job& j = probes[i];
+    if (probe_codes[i] >= 0 && probe_codes[i] != by.at({j.engine, "", j.attempt})[j.cell]) sensitive.insert({j.engine, j.attempt, j.cell});
+  }
+
+  // Per (engine, attempt, map, variant): flips, agreement, shifts, verdict.
+  int rc = 0;
+  nlohmann::json jeng = nlohmann::json::array();
+  std::printf("%-7s %-13s %-6s %-12s %-10s %-30s %9s %7s %10s %10s  %s\n", "engine", "attempt", "phase", "variant", "kind",
+              "settings", "equal", "kappa", "shift_deg", "refined", "verdict");
+  for (model::Engine e : anchors) {
+    nlohmann::json jvars = nlohmann::json::array();
+    for (const std::string& a : spec.attempts) {
+      const auto base_maps = MapsFromCodes(spec, by.at({e, "", a}));
+      std::map<compare::MapKey, std::vector<compare::BoundaryPoint>> base_refined;
+      for (const AnchorVariant& v : AllAnchorVariants()) {
+        const auto var_maps = MapsFromCodes(spec, by.at({e, v.name, a}));
+        for (const auto& [where, bm] : base_maps) {
+          const compare::OutcomeMap& vm = var_maps.at(where);
+          const compare::Agreement g = compare::Compare(bm, vm, compare::OutcomeBoundary(bm), compare::OutcomeBoundary(vm));
+          const std::size_t first = FirstCellOf(spec, where);
+          double refined_shift = compare::kNaN;
+          if (opt.refine > 0) {
+            if (!base_refined.count(where)) base_refined[where] = RefineBoundary(spec, Job{e, "", a, first}, bm, opt.refine, threads);
+            refined_shift = MeanAbsShift(base_refined[where], RefineBoundary(spec, Job{e, v.name, a, first}, vm, opt.refine, threads));
+          }
+          // Flips of this map, with the sensitive ones marked.
+          nlohmann::json jflips = nlohmann::json::array();
+          std::size_t flips = 0, flips_sensitive = 0;
+          const std::size_t per_map = bm.wing_deg.size() * bm.leg_deg.size();
+          const std::vector<int>& base = by.at({e, "", a});
+          const std::vector<int>& var = by.at({e, v.name, a});
+          for (std::size_t c = first; c < first + per_map && c < n; ++c) {
+            if (base[c] < 0 || var[c] < 0 || base[c] == var[c]) continue;
+            ++flips;
+            const bool sens = sensitive.count({e, a, c}) > 0;
+            flips_sensitive += sens;
+            const model::TrialPoint p = model::CellPoint(spec.grid, c);
+            jflips.push_back({{"cell", c},
+                              {"wing_amplitude_deg", std::round(model::RadToDeg(p.wing_amplitude) * 1e9) / 1e9},
+                              {"leg_amplitude_deg", std::round(model::RadToDeg(p.leg_amplitude) * 1e9) / 1e9},
+                              {"default", base[c] == 1 ? "success" : "failure"},
+                              {"variant", var[c] == 1 ? "success" : "failure"},
+                              {"sensitive", sens}});
+          }
+          const double allowed = (a == "single_stroke" ? bars.max_flip_fraction_single_stroke : bars.max_flip_fraction_whole) *
+                                 static_cast<double>(g.cells);
+          // The shift bar is on boundaries measured by bisection (issue 13): on grid boundaries a
+          // single flip next to the boundary moves a row by a whole grid step.
+          const bool shift_ok = opt.refine == 0 || std::isnan(refined_shift) || refined_shift <= bars.max_mean_abs_shift_deg;
+          std::string verdict;
+          if (v.kind == VariantKind::kPhysical) {
+            verdict = "physical (not judged)";
+          } else if (static_cast<double>(flips) <= allowed + 1e-9 && shift_ok) {
+            // Every flip counts against the bar; the sensitive ones are reported beside it (issue
+            // 13: the count is part of the result, not a way around it).
+            verdict = "converged";
+          } else {
+            verdict = "not converged";
+            rc = 1;
+          }
+          if (flips_sensitive > 0) verdict += " (" + std::to_string(flips_sensitive) + " of the flips sensitive)";
+          const std::string desc = DescribeAnchorVariant(spec, e, v.name);
+          std::printf("%-7s %-13s %-6g %-12s %-10s %-30s %4zu/%-4zu %7s %10s %10s  %s%s\n", model::EngineName(e), a.c_str(),
+                      where.second, v.name.c_str(), v.kind == VariantKind::kNumerical ? "numerical" : "physical",
+                      desc.c_str(), g.both_succeed + g.both_fail, g.cells, Fmt(g.kappa, 3).c_str(),
+                      Fmt(g.mean_abs_offset_deg, 2).c_str(), Fmt(refined_shift, 2).c_str(), verdict.c_str(),
+                      where.first.empty() ? "" : ("  [" + where.first + "]").c_str());
+          jvars.push_back({{"attempt", a},
+                           {"setting", where.first},
+                           {"phase", where.second},
+                           {"variant", v.name},
+                           {"kind", v.kind == VariantKind::kNumerical ? "numerical" : "physical"},
+                           {"settings", desc},
+                           {"cells", g.cells},
+                           {"equal", g.both_succeed + g.both_fail},
+                           {"kappa", JsonNum(g.kappa)},
+                           {"mean_abs_boundary_shift_deg", JsonNum(g.mean_abs_offset_deg)},
+                           {"refined_mean_abs_boundary_shift_deg", JsonNum(refined_shift)},
+                           {"flips", jflips},
+                           {"sensitive_flips", flips_sensitive},
+                           {"verdict", verdict}});
+        }
+      }
+    }
+    jeng.push_back({{"engine", model::EngineName(e)}, {"maps", jvars}});
+  }
+  std::printf("sensitive cells (outcome flips within +-%g deg of amplitude at the default settings): %zu of %zu flipped\n",
+              kSensitivityProbeDeg, sensitive.size(), flipped.size());
+  std::printf("bars: <= %g of a single-stroke map's cells and <= %g of a whole-attempt map's flip, mean |boundary shift| <= %g deg%s\n",
+              bars.max_flip_fraction_single_stroke, bars.max_flip_fraction_whole, bars.max_mean_abs_shift_deg,
+              opt.refine > 0 ? " (refined by bisection)" : " (not judged: --refine K measures it by bisection)");
+  if (!opt.out.empty()) {
+    fs::create_directories(opt.out);
+    const nlohmann::json j{{"config_hash", model::ConfigHash(spec)},
+                           {"effective_config_toml", model::FormatEffectiveConfig(spec)},
+                           {"sensitivity_probe_deg", kSensitivityProbeDeg},
+                           {"bars",
+                            {{"max_flip_fraction_single_stroke", bars.max_flip_fraction_single_stroke},
+                             {"max_flip_fraction_whole", bars.max_flip_fraction_whole},
+                             {"max_mean_abs_shift_deg", bars.max_mean_abs_shift_deg}}},
+                           {"refine_steps", opt.refine},
+                           {"engines", jeng}};
+    compare::WriteFileAtomic((fs::path(opt.out) / "convergence.json").string(), j.dump(2) + "\n");
+  }
+  return rc;
+}
+
+}  // namespace selfright::cli

@@ -1,0 +1,430 @@
+// The anchor trial protocol shared by every engine: drive, events, outcome, budget, diagnostics.
+// Decisions and measurements are in docs/anchor.md.
+#include "anchor_protocol.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "actuation.h"
+#include "frames.h"
+
+namespace selfright::model {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+/// Slack on comparisons of step times with window edges: step times are t_begin + k dt, so an
+/// edge that falls on a step must not be missed by round-off (1e-12 s is 1e-8 of the smallest step).
+constexpr double kTimeSlack = 1e-12;
+/// A part faster than this is a runaway state (the robot's fastest point moves at ~2 m/s).
+constexpr double kRunawaySpeed = 100.0;
+
+double TotalMass(const AnchorTrialSpec& s) {
+  return s.robot.body_mass + s.robot.leg_mass + 2.0 * s.anchor.wing_mass;
+}
+
+/// Joint references at t on the ramped profiles (template convention: both wings share theta_W).
+struct References {
+  std::array<double, kAnchorParts> angle{}, rate{}, accel{};
+};
+References ReferencesAt(const ActuationProfile& prof, double t, double ramp) {
+  References r;
+  const double w = prof.wing().RampedAngle(t, ramp), l = prof.leg().RampedAngle(t, ramp);
+  const double wr = prof.wing().RampedRate(t, ramp), lr = prof.leg().RampedRate(t, ramp);
+  const double wa = prof.wing().RampedAcceleration(t, ramp), la = prof.leg().RampedAcceleration(t, ramp);
+  r.angle = {0.0, w, w, l};
+  r.rate = {0.0, wr, wr, lr};
+  r.accel = {0.0, wa, wa, la};
+  return r;
+}
+
+AnchorDrive DriveFor(const ActuationProfile& prof, double t, double t1, double ramp) {
+  const References a = ReferencesAt(prof, t, ramp), b = ReferencesAt(prof, t1, ramp);
+  AnchorDrive d;
+  d.t = t;
+  d.t1 = t1;
+  d.angle = a.angle;
+  d.rate = a.rate;
+  d.accel = a.accel;
+  d.angle_end = b.angle;
+  for (int j = 0; j < kAnchorParts; ++j) {
+    const auto u = static_cast<std::size_t>(j);
+    // The mean rate over the step, exact for the ramped profile.
+    d.mean_rate[u] = (b.angle[u] - a.angle[u]) / (t1 - t);
+  }
+  return d;
+}
+
+/// A drive that holds the joints at fixed angles.
+AnchorDrive HoldDrive(double wing_angle, double leg_angle) {
+  AnchorDrive d;
+  d.angle = {0.0, wing_angle, wing_angle, leg_angle};
+  d.angle_end = d.angle;
+  return d;
+}
+
+}  // namespace
+
+const char* AnchorPartName(int part) {
+  switch (part) {
+    case kAnchorBody: return "body";
+    case kAnchorLeftWing: return "left";
+    case kAnchorRightWing: return "right";
+    case kAnchorLeg: return "leg";
+  }
+  return "?";
+}
+
+AnchorTrialSpec MakeAnchorTrialSpec(const ExperimentSpec& e, const TrialPoint& point) {
+  return AnchorTrialSpec{e.robot, e.actuation, point, e.anchor, e.control};
+}
+
+double AnchorBarrier(const AnchorTrialSpec& s, double tw, double tl) {
+  const double M = s.robot.body_mass, m = s.robot.leg_mass, mw = s.anchor.wing_mass;
+  const double R = s.robot.wing_length, r = s.robot.leg_length, mt = M + m + 2 * mw;
+  const double xc = m * r * std::sin(tl) / mt;
+  // Above the tip centres; each wing rod's mass sits at its middle, (R / 2) sin(tw) up.
+  const double zc = ((M + m + mw) * R * std::sin(tw) + m * r * std::cos(tl)) / mt;
+  const double h = R * std::cos(tw);
+  auto side = [&](double dx) { return dx <= 0 ? 0.0 : mt * s.robot.gravity * (std::hypot(dx, zc) - zc); };
+  return std::min(side(h + xc), side(h - xc));
+}
+
+TrialResult RunAnchorTrial(const AnchorTrialSpec& spec, const std::string& engine_name, const AnchorEngineFactory& make,
+                           std::vector<TrajectorySample>* trajectory, double sample_interval) {
+  TrialResult res;
+  res.engine = engine_name;
+  const AnchorSettings& as = spec.anchor;
+  const double ramp = as.motor_ramp, a = as.tip_radius, g = spec.robot.gravity;
+  // Sec. VI control: after wing stop the leg waits for the first wing-tip contact onset (the
+  // anchor's collision), then strokes. The ramp is a centred box filter, so a stroke whose ramp
+  // begins at the step that saw the contact starts nominally half a ramp later.
+  const bool controlled = spec.control.strategy == ControlStrategy::kLegAfterCollision;
+  ActuationProfile prof(spec.actuation, spec.point, spec.control.single_stroke, controlled);
+  const std::unique_ptr<AnchorEngine> engine = make(AnchorPose{}, PlanarVector{0.0, -g});
+  const double dt = engine->time_step();
+  // Potential energy is zero with every part's centre at the tip radius (lying on the ground).
+  const double pe_ref = g * a * TotalMass(spec);
+  const auto energy = [&](const AnchorObservation& o) { return o.kinetic + o.potential - pe_ref; };
+
+  AnchorDiagnostics& D = res.anchor;
+  D.present = true;
+  D.ramp = ramp;
+  res.ledger.E_initial = energy(engine->observation());
+  // The ramped reference is the profile smoothed by a centred box, so a motor that starts at
+  // t = 0 (the leg, and the wings at phase 0) begins to accelerate at -ramp / 2. The robot is at
+  // rest until then (Sec. IV: static at t = 0), so the trial starts there: at its first step
+  // reference and robot agree. Starting at 0 instead leaves the leg 0.67 deg behind its reference
+  // (A_L = 40 deg), which an exact solver closes within a step or two with a velocity spike that
+  // grows as dt shrinks.
+  const double t_begin = as.start_before_ramp ? -0.5 * ramp : 0.0;
+  const double t_end = prof.t_end() + as.success_hold;
+  const long n_steps = static_cast<long>(std::ceil((t_end - t_begin) / dt));
+  std::array<double, kAnchorParts> joint_work{};
+  double ground_work_total = 0, step_residual_max = 0;
+  std::array<bool, kAnchorParts> touching = engine->observation().touching;
+  double cross_start = -1;
+  int cross_side = 0;
+  double next_sample = t_begin;
+
+  // Budget windows (Sec. V.B) on the template's instants, widened by the ramp.
+  const auto& strokes = prof.strokes();
+  const double half = 0.5 * ramp;
+  const double t_stop_wing = prof.t_wing_stop() + half;
+  int k1 = -1;
+  double t_window_end = 0;
+  EnergyBudget& B = res.budget;
+  const auto windows = [&] {  // again after the control changes the strokes
+    k1 = prof.first_stroke();
+    t_window_end = prof.t_end();
+    if (k1 >= 0 && static_cast<std::size_t>(k1 + 1) < strokes.size()) {
+      t_window_end = strokes[static_cast<std::size_t>(k1) + 1].t_start - half;
+    }
+    B.first_stroke = k1;
+  };
+  windows();
+  bool control_seen = false;
+  double control_start = kInf;
+  double stroke_leg_work = 0;
+  bool e0_taken = false;
+
+  for (long k = 0; k < n_steps; ++k) {
+    const double t = t_begin + static_cast<double>(k) * dt, t1 = t_begin + static_cast<double>(k + 1) * dt;
+    // The controlled stroke enters the profile before any reference reads past its start (the
+    // reference at t1 averages the profile over [t1 - ramp/2, t1 + ramp/2]).
+    if (t1 + half >= control_start - kTimeSlack) {
+      if (prof.LegHolding(control_start)) prof.StartLegStrokeAt(control_start);
+      control_start = kInf;
+      windows();
+    }
+    // Drive, step, measure.
+    const AnchorDrive drive = DriveFor(prof, t, t1, ramp);
+    const double e_before = energy(engine->observation());
+    engine->Drive(drive);
+    engine->Step();
+    ++res.steps;
+    const AnchorObservation& o = engine->observation();
+    const AnchorStepWork& w = engine->last_work();
+    const double e_after = energy(o);
+    double motor_work = 0;
+    for (int j = 1; j < kAnchorParts; ++j) {
+      joint_work[static_cast<std::size_t>(j)] += w.joint[static_cast<std::size_t>(j)];
+      motor_work += w.joint[static_cast<std::size_t>(j)];
+    }
+    const double leg_w = w.joint[kAnchorLeg];
+    ground_work_total += w.ground;
+    step_residual_max = std::max(step_residual_max, std::abs((e_after - e_before) - motor_work - w.ground));
+
+    // Budget terms. The first stroke's leg work, split into start (the ramp around its start),
+    // stop (the ramp around its stop, or the one step holding the impulse when ramp = 0) and
+    // rotation between.
+    if (k1 >= 0) {
+      const auto& s = strokes[static_cast<std::size_t>(k1)];
+      const double lo = s.t_start - half, hi = s.t_stop + half;
+      if (t >= lo - kTimeSlack && t < hi + dt - kTimeSlack) {
+        stroke_leg_work += leg_w;
+        if (t < s.t_start + half + dt - kTimeSlack) B.W_start += leg_w;
+        else if (t >= s.t_stop - half - kTimeSlack) B.W_stop += leg_w;
+        else B.W_rotation += leg_w;
+      }
+    }
+    if (!e0_taken && t1 >= t_stop_wing - kTimeSlack) {
+      e0_taken = true;
+      B.E0 = e_after;
+      // A bad phase: the first stroke was already running when the wings stopped.
+      if (k1 >= 0 && strokes[static_cast<std::size_t>(k1)].t_start < prof.t_wing_stop()) B.W_leg_before = stroke_leg_work;
+    }
+    if (t1 > t_stop_wing && t < t_window_end) B.E_collision -= w.ground;
+
+    // Contact events, from the engine's contacts after the step.
+    for (int i = 0; i < kAnchorParts; ++i) {
+      const auto ui = static_cast<std::size_t>(i);
+      if (o.touching[ui] == touching[ui]) continue;
+      EventRecord e;
+      e.t = t1;
+      e.kind = o.touching[ui] ? "contact_onset" : "liftoff";
+      e.tip = AnchorPartName(i);
+      e.dE = e_after - e_before;
+      e.contact_work = w.ground;
+      e.motor_work = motor_work;
+      if (o.touching[ui]) {
+        ++D.contact_onsets;
+        D.contact_onset_loss += w.ground;
+        const bool wing_tip = i == kAnchorLeftWing || i == kAnchorRightWing;
+        if (controlled && wing_tip && !control_seen && t1 > t_stop_wing && prof.waiting_for_control()) {
+          // The first collision after wing stop: stroke now, or right after a running stroke.
+          control_seen = true;
+          control_start = t1 + half;
+          for (const auto& st : strokes) {
+            if (st.t_start - half <= t1 && t1 < st.t_stop + half) {
+              control_start = std::max(control_start, st.t_stop);
+              ++res.counts["control_deferred"];
+            }
+          }
+        }
+      } else {
+        ++D.liftoffs;
+      }
+      res.events.push_back(e);
+    }
+    touching = o.touching;
+
+    // Diagnostics and numerical faults.
+    double worst = 0;
+    bool finite = std::isfinite(e_after);
+    for (int i = 0; i < kAnchorParts; ++i) {
+      const PlanarVector& p = o.contact_centre[static_cast<std::size_t>(i)];
+      const PlanarVector& v = o.velocity[static_cast<std::size_t>(i)];
+      finite = finite && std::isfinite(p.x) && std::isfinite(p.z) && std::isfinite(v.x) && std::isfinite(v.z);
+      worst = std::max(worst, a - p.z);
+      if (std::hypot(v.x, v.z) > kRunawaySpeed) finite = false;
+    }
+    D.max_out_of_plane = std::max(D.max_out_of_plane, o.out_of_plane);
+    D.max_penetration = std::max(D.max_penetration, worst);
+    const double w_ref = drive.angle_end[kAnchorLeftWing], l_ref = drive.angle_end[kAnchorLeg];
+    D.max_tracking_error_wing_left = std::max(D.max_tracking_error_wing_left, std::abs(o.joint_angle[kAnchorLeftWing] - w_ref));
+    D.max_tracking_error_wing_right = std::max(D.max_tracking_error_wing_right, std::abs(o.joint_angle[kAnchorRightWing] - w_ref));
+    D.max_tracking_error_wing = std::max(D.max_tracking_error_wing_left, D.max_tracking_error_wing_right);
+    D.max_tracking_error_leg = std::max(D.max_tracking_error_leg, std::abs(o.joint_angle[kAnchorLeg] - l_ref));
+    if (!o.fault.empty()) {
+      res.outcome = Outcome::kNumericalFault;
+      res.reason = o.fault + " at t = " + std::to_string(t1) + " s";
+      break;
+    }
+    if (!finite) {
+      res.outcome = Outcome::kNumericalFault;
+      res.reason = "non-finite or runaway state at t = " + std::to_string(t1) + " s";
+      break;
+    }
+    if (worst > as.max_penetration) {
+      res.outcome = Outcome::kNumericalFault;
+      res.reason = "penetration " + std::to_string(worst) + " m beyond the bound at t = " + std::to_string(t1) + " s";
+      break;
+    }
+
+    // Outcome: the CoM beyond the outer tip, staying there for success_hold.
+    const double xl = o.contact_centre[kAnchorLeftWing].x, xr = o.contact_centre[kAnchorRightWing].x;
+    const int side = o.com.x > xr && o.com.x > xl ? 1 : (o.com.x < xl && o.com.x < xr ? -1 : 0);
+    if (side != 0 && side == cross_side) {
+      if (t1 - cross_start >= as.success_hold - kTimeSlack) {
+        res.t_success = cross_start;
+        res.side = side > 0 ? "right" : "left";
+        res.outcome = cross_start < prof.t_close_start() ? Outcome::kSuccess : Outcome::kSuccessWhileClosing;
+        res.reason = "CoM passed over the " + res.side + " wing tip and stayed beyond it " + std::to_string(as.success_hold) + " s";
+        res.t_end = t1;
+        break;
+      }
+    } else {
+      cross_side = side;
+      cross_start = side != 0 ? t1 : -1;
+    }
+    if (trajectory && t1 >= next_sample - kTimeSlack) {
+      next_sample += sample_interval * std::max(1.0, std::floor((t1 - next_sample) / sample_interval) + 1.0);
+      const std::string mode = std::string(o.touching[kAnchorLeftWing] ? "contact" : "off") + "/" +
+                               (o.touching[kAnchorRightWing] ? "contact" : "off");
+      trajectory->push_back(TrajectorySample{t1, o.body.x, o.body.z - a, o.body_roll, o.joint_angle[kAnchorRightWing],
+                                             o.joint_angle[kAnchorLeg], o.kinetic, o.potential - pe_ref, mode});
+    }
+    res.t_end = t1;
+  }
+  if (res.outcome == Outcome::kFailure && res.reason.empty()) res.reason = "wings closed without rolling over";
+
+  // Ledger: E(end) - E(0) = joint work + ground work, each measured by the engine from its own
+  // forces or impulses at mean step velocities.
+  Ledger& L = res.ledger;
+  L.E_final = energy(engine->observation());
+  L.wing_motor_work = joint_work[kAnchorLeftWing] + joint_work[kAnchorRightWing];
+  L.leg_motor_work = joint_work[kAnchorLeg];
+  L.impact_work = ground_work_total;
+  L.residual = L.E_final - L.E_initial - (L.wing_motor_work + L.leg_motor_work + L.impact_work);
+  D.wing_motor_work = L.wing_motor_work;
+  D.leg_motor_work = L.leg_motor_work;
+  D.max_step_residual = step_residual_max;
+  engine->AddDiagnostics(D);
+
+  // Budget in the template's terms (Sec. V.B), on the anchor's own mass distribution.
+  if (k1 >= 0) {
+    const auto& s = strokes[static_cast<std::size_t>(k1)];
+    B.theta_L_end = prof.leg().Angle(s.t_stop);
+    B.complete = res.t_end >= s.t_stop + half;
+  }
+  const double tw = spec.point.wing_amplitude;
+  const double M = spec.robot.body_mass, m = spec.robot.leg_mass, R = spec.robot.wing_length, r = spec.robot.leg_length;
+  // The potential minimum at rest on both tips, of the anchor's own masses: the wing rods' centres
+  // sit (R / 2) sin A_W above the tip centres (the template's wings are massless).
+  const double mw = spec.anchor.wing_mass;
+  B.E_min = g * (M * R * std::sin(tw) + m * (R * std::sin(tw) + r * std::cos(B.theta_L_end)) + 2.0 * mw * 0.5 * R * std::sin(tw));
+  B.E_barrier = AnchorBarrier(spec, tw, B.theta_L_end);
+  B.W_leg = B.W_start + B.W_rotation + B.W_stop;
+  B.W_wing = B.E0 - B.E_min - B.W_leg_before;
+  B.E_cum = B.W_wing + B.W_leg - B.E_collision;
+  B.margin = B.E_cum - B.E_barrier;
+  res.predicted_success = B.margin > 0;
+  if (res.t_success >= 0 && k1 >= 0) {
+    int n = 0;
+    for (std::size_t i = static_cast<std::size_t>(k1); i < strokes.size(); ++i) n += strokes[i].t_start <= res.t_success;
+    res.success_stroke = n;
+  }
+  return res;
+}
+
+double BareStepLoop(const AnchorTrialSpec& spec, const AnchorEngineFactory& make, long steps) {
+  // The same scene driven by the same references (the scene's input), and nothing else: no
+  // energies, work, contact events, diagnostics or outcome checks.
+  const std::unique_ptr<AnchorEngine> engine = make(AnchorPose{}, PlanarVector{0.0, -spec.robot.gravity});
+  const ActuationProfile prof(spec.actuation, spec.point, spec.control.single_stroke, false);
+  const double dt = engine->time_step(), ramp = spec.anchor.motor_ramp;
+  const double t_begin = spec.anchor.start_before_ramp ? -0.5 * ramp : 0.0;
+  for (long k = 0; k < steps; ++k) {
+    const double t = t_begin + static_cast<double>(k) * dt, t1 = t_begin + static_cast<double>(k + 1) * dt;
+    engine->Drive(DriveFor(prof, t, t1, ramp));
+    engine->Step();
+  }
+  return engine->observation().body.z;
+}
+
+SceneProbe ProbeRest(const AnchorTrialSpec& spec, const AnchorEngineFactory& make, double wing_angle, double duration) {
+  const std::unique_ptr<AnchorEngine> engine = make(AnchorPose{wing_angle, 0.0, 0.0}, PlanarVector{0.0, -spec.robot.gravity});
+  const PlanarVector p0 = engine->observation().body;
+  SceneProbe out;
+  const AnchorDrive hold = HoldDrive(wing_angle, 0.0);
+  const long n = std::lround(duration / engine->time_step());
+  for (long k = 0; k < n; ++k) {
+    engine->Drive(hold);
+    engine->Step();
+    const AnchorObservation& o = engine->observation();
+    out.max_drift = std::max(out.max_drift, std::hypot(o.body.x - p0.x, o.body.z - p0.z));
+    for (int i : {kAnchorLeftWing, kAnchorRightWing}) {
+      out.max_penetration = std::max(out.max_penetration, spec.anchor.tip_radius - o.contact_centre[static_cast<std::size_t>(i)].z);
+    }
+  }
+  return out;
+}
+
+SceneProbe ProbeDrop(const AnchorTrialSpec& spec, const AnchorEngineFactory& make, double wing_angle, double height,
+                     double duration) {
+  const std::unique_ptr<AnchorEngine> engine = make(AnchorPose{wing_angle, 0.0, height}, PlanarVector{0.0, -spec.robot.gravity});
+  SceneProbe out;
+  const AnchorDrive hold = HoldDrive(wing_angle, 0.0);
+  bool landed = false;
+  double v_impact = 0, v_up = 0, z_low = kInf;
+  const long n = std::lround(duration / engine->time_step());
+  for (long k = 0; k < n; ++k) {
+    engine->Drive(hold);
+    const double vz_before = engine->observation().com_velocity.z;
+    engine->Step();
+    const AnchorObservation& o = engine->observation();
+    if (!landed && (o.touching[kAnchorLeftWing] || o.touching[kAnchorRightWing])) {
+      landed = true;
+      v_impact = -vz_before;
+    }
+    if (landed) {
+      // Rebound: the CoM's largest upward speed after touch-down (as a fraction of the impact
+      // speed, an effective restitution) and its rise above its lowest point.
+      v_up = std::max(v_up, o.com_velocity.z);
+      z_low = std::min(z_low, o.com.z);
+      out.max_rebound = std::max(out.max_rebound, o.com.z - z_low);
+    }
+    for (int i : {kAnchorLeftWing, kAnchorRightWing}) {
+      out.max_penetration = std::max(out.max_penetration, spec.anchor.tip_radius - o.contact_centre[static_cast<std::size_t>(i)].z);
+    }
+  }
+  out.restitution = v_impact > 0 ? v_up / v_impact : 0.0;
+  return out;
+}
+
+SlopeProbe ProbeIncline(const AnchorTrialSpec& spec, const AnchorEngineFactory& make, double wing_angle, double incline,
+                        double duration) {
+  // Tilting gravity by `incline` about y is the same as tilting the ground the other way.
+  const double g = spec.robot.gravity;
+  const std::unique_ptr<AnchorEngine> engine =
+      make(AnchorPose{wing_angle, 0.0, 0.0}, PlanarVector{g * std::sin(incline), -g * std::cos(incline)});
+  const AnchorDrive hold = HoldDrive(wing_angle, 0.0);
+  const double x0 = engine->observation().com.x;
+  const long n = std::lround(duration / engine->time_step());
+  // Acceleration: the least-squares slope of the CoM velocity against time over the last 80 % of
+  // the run (after the contact has settled), so that a soft contact's small oscillations average
+  // out instead of deciding the result through two end points; displacement over the whole run.
+  const long k_from = n / 5;
+  double st = 0, sv = 0, stt = 0, stv = 0, count = 0;
+  for (long k = 0; k < n; ++k) {
+    engine->Drive(hold);
+    engine->Step();
+    if (k + 1 >= k_from) {
+      const double t = static_cast<double>(k + 1) * engine->time_step(), v = engine->observation().com_velocity.x;
+      st += t;
+      sv += v;
+      stt += t * t;
+      stv += t * v;
+      count += 1;
+    }
+  }
+  SlopeProbe out;
+  const AnchorObservation& o = engine->observation();
+  out.displacement = o.com.x - x0;
+  out.acceleration = (count * stv - st * sv) / (count * stt - st * st);
+  return out;
+}
+
+}  // namespace selfright::model

@@ -1,0 +1,133 @@
+// What every anchor engine measures the same way (issues 4, 13, 14): the "2-D" robot's trial
+// protocol. An engine supplies its scene and its step behind AnchorEngine; this unit drives the
+// joints on the ramped profiles, logs contact events, judges the outcome, splits the energy
+// budget into the template's terms (Sec. V.B) and fills the diagnostics and trajectory samples.
+// It depends on no engine, so the anchors cannot drift apart in what they report.
+#pragma once
+
+#include <array>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "experiment.h"
+#include "trial_result.h"
+
+namespace selfright::model {
+
+/// The parts of the "2-D" robot, in the order every anchor uses (docs/anchor.md).
+enum AnchorPart : int { kAnchorBody = 0, kAnchorLeftWing = 1, kAnchorRightWing = 2, kAnchorLeg = 3 };
+inline constexpr int kAnchorParts = 4;
+/// "body", "left", "right", "leg" (the event log's tip names).
+const char* AnchorPartName(int part);
+
+/// A vector in the x-z plane (frames.h), SI units.
+struct PlanarVector {
+  double x = 0, z = 0;
+};
+
+/// The robot's pose when a scene is built: joints at these angles (template convention), the
+/// wing tips on the ground unless lifted by `lift` (m).
+struct AnchorPose {
+  double wing_angle = 0, leg_angle = 0, lift = 0;
+};
+
+/// What an engine reports of its robot after each step (and after it is built).
+struct AnchorObservation {
+  std::array<PlanarVector, kAnchorParts> contact_centre{};  ///< m, centre of each part's contact sphere
+  std::array<PlanarVector, kAnchorParts> velocity{};        ///< m/s, of each part's centre of mass
+  std::array<bool, kAnchorParts> touching{};                ///< in contact with the ground
+  std::array<double, kAnchorParts> joint_angle{};  ///< rad, template convention; [kAnchorBody] unused
+  PlanarVector body;           ///< m, the body's centre (B)
+  PlanarVector com;            ///< m, centre of mass of the whole robot
+  PlanarVector com_velocity;   ///< m/s
+  double body_roll = 0;        ///< rad, unwrapped, positive clockwise (frames.h)
+  double kinetic = 0;          ///< J
+  double potential = 0;        ///< J, sum of m g . p over the parts (zero at the origin)
+  double out_of_plane = 0;     ///< m, worst |y| of any part (0 for planar coordinates)
+  std::string fault;           ///< non-empty when the engine itself reports numerical trouble
+};
+
+/// Work done on the robot over the last step, J.
+struct AnchorStepWork {
+  std::array<double, kAnchorParts> joint{};  ///< each joint drive ([kAnchorBody] unused)
+  double ground = 0;                         ///< the ground's contact forces or impulses
+};
+
+/// The joint references of one step from t to t1 (template convention), on the ramped profiles.
+/// Each engine takes what its drive needs.
+struct AnchorDrive {
+  double t = 0, t1 = 0;
+  std::array<double, kAnchorParts> angle{};      ///< rad, at t
+  std::array<double, kAnchorParts> rate{};       ///< rad/s, at t
+  std::array<double, kAnchorParts> accel{};      ///< rad/s^2, at t
+  std::array<double, kAnchorParts> angle_end{};  ///< rad, at t1
+  std::array<double, kAnchorParts> mean_rate{};  ///< rad/s, (angle_end - angle) / (t1 - t)
+};
+
+/// One engine's scene and step.
+class AnchorEngine {
+ public:
+  virtual ~AnchorEngine() = default;
+  /// The fixed step, s.
+  virtual double time_step() const = 0;
+  /// Sets the joint drives for the next step.
+  virtual void Drive(const AnchorDrive& drive) = 0;
+  /// Advances one step; observation() and last_work() then describe its end.
+  virtual void Step() = 0;
+  virtual const AnchorObservation& observation() const = 0;
+  virtual const AnchorStepWork& last_work() const = 0;
+  /// Engine-specific diagnostics after a trial (e.g. solver fallbacks).
+  virtual void AddDiagnostics(AnchorDiagnostics& d) const { (void)d; }
+};
+
+/// Builds a fresh engine (a new world) with the robot in `pose` under `gravity` (m/s^2).
+using AnchorEngineFactory = std::function<std::unique_ptr<AnchorEngine>(const AnchorPose& pose, PlanarVector gravity)>;
+
+/// Everything a trial needs beyond the engine.
+struct AnchorTrialSpec {
+  RobotParams robot;
+  ActuationParams actuation;
+  TrialPoint point;
+  AnchorSettings anchor;
+  ControlSettings control;
+};
+AnchorTrialSpec MakeAnchorTrialSpec(const ExperimentSpec& e, const TrialPoint& point);
+
+/// Runs one trial on a fresh engine from `make`. Numerical trouble is an outcome, not a crash.
+/// `trajectory` receives a sample every `sample_interval` s (at the first step at or after each
+/// multiple of it).
+TrialResult RunAnchorTrial(const AnchorTrialSpec& spec, const std::string& engine_name, const AnchorEngineFactory& make,
+                           std::vector<TrajectorySample>* trajectory = nullptr, double sample_interval = 1e-3);
+
+/// The same scene driven by the same joint references for `steps` steps, with nothing else per
+/// step: the baseline of the harness-overhead benchmark. Returns the body's final height.
+double BareStepLoop(const AnchorTrialSpec& spec, const AnchorEngineFactory& make, long steps);
+
+/// The barrier of the anchor's own mass distribution (wing rods included): the CoM rising from
+/// rest on both tips to straight above the lower-barrier tip (Fig. 4A), tip-sphere centres as pivots.
+double AnchorBarrier(const AnchorTrialSpec& s, double theta_w, double theta_l);
+
+/// Scene-level checks (each builds a fresh engine).
+struct SceneProbe {
+  double max_drift = 0;       ///< m, largest displacement of the body from its start
+  double max_rebound = 0;     ///< m, largest rise of the CoM above its lowest point after touch-down
+  double restitution = 0;     ///< largest upward CoM speed after touch-down / impact speed
+  double max_penetration = 0; ///< m
+};
+/// Robot resting on both tips, wings held at `wing_angle`, leg at 0, for `duration` s.
+SceneProbe ProbeRest(const AnchorTrialSpec& spec, const AnchorEngineFactory& make, double wing_angle, double duration);
+/// Robot with wings held at `wing_angle` dropped from `height` (m) above the ground.
+SceneProbe ProbeDrop(const AnchorTrialSpec& spec, const AnchorEngineFactory& make, double wing_angle, double height,
+                     double duration);
+/// Robot resting on both tips on a slope of `incline` rad (gravity tilted, joints held): mean
+/// acceleration of the CoM along the slope over the last 80 % of `duration` (m/s^2, down-slope
+/// positive) and its displacement.
+struct SlopeProbe {
+  double acceleration = 0, displacement = 0;
+};
+SlopeProbe ProbeIncline(const AnchorTrialSpec& spec, const AnchorEngineFactory& make, double wing_angle, double incline,
+                        double duration);
+
+}  // namespace selfright::model

@@ -1,0 +1,107 @@
+// What only the Bullet anchor shows: its solvers (the legacy iterative one's rebound, the MLCP's
+// planarity and fallbacks, the Coulomb solve against the converged iterative one). What every
+// anchor shows is in tests/model/anchor_protocol_test.cpp.
+#include "bullet_anchor/bullet_engine.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <thread>
+
+#include "model/actuation.h"
+#include "model/anchor_protocol.h"
+#include "model/config.h"
+#include "model/frames.h"
+
+namespace selfright::bullet_anchor {
+namespace {
+
+using model::DegToRad;
+
+model::TrialPoint Point(double wing_deg, double leg_deg, double phase) {
+  return model::TrialPoint{DegToRad(wing_deg), DegToRad(leg_deg), phase};
+}
+
+struct Scene {
+  model::ExperimentSpec e = model::LoadPaperConfig();
+  model::AnchorTrialSpec spec = model::MakeAnchorTrialSpec(e, Point(70, 0, 0));
+  model::AnchorEngineFactory make() const { return BulletFactory(spec, e.bullet); }
+};
+
+
+
+TEST(BulletScene, TodaysSequentialImpulseSolverReboundsFromTheDrop) {
+  // The solver before issue 13 (sequential impulse cut off at 100 iterations): it does not
+  // converge the momentum transfer and the stretched hinges push the body back up. Kept
+  // selectable so its numbers reproduce; measured effective restitution 0.20.
+  Scene s;
+  s.e.bullet.solver = model::BulletSolver::kSequentialImpulse;
+  s.e.bullet.solver_iterations = 100;
+  s.e.bullet.solver_residual_threshold = 0;
+  s.e.bullet.split_impulse = true;
+  s.e.bullet.cfm = 0;
+  const model::SceneProbe p = model::ProbeDrop(s.spec, s.make(), DegToRad(70), 0.02, 0.5);
+  std::printf("drop, sequential impulse: restitution %.3g\n", p.restitution);
+  EXPECT_GT(p.restitution, 0.1);
+}
+
+
+
+
+TEST(BulletTrial, MotionStaysInThePlaneUnderTheMlcpSolvers) {
+  // btMLCPSolver builds its matrix without the bodies' linear and angular factors, so the
+  // planarity comes only from the isotropic inertias and in-plane forces: measured drift 0.
+  model::ExperimentSpec e = model::LoadPaperConfig();
+  for (const auto solver : {model::BulletSolver::kMlcpCoulomb, model::BulletSolver::kMlcpDantzig}) {
+    e.bullet.solver = solver;
+    const model::TrialResult r = RunBulletTrial(e, Point(76, 60, 0.25));
+    EXPECT_LT(r.anchor.max_out_of_plane, 1e-12) << model::BulletSolverName(solver);
+  }
+}
+
+TEST(BulletTrial, CoulombSolverMatchesTheConvergedIterativeSolver) {
+  // The Coulomb-consistent MLCP (friction bounds at mu |lambda_n| of its own solution) and the
+  // sequential-impulse solver iterated to a residual of 1e-9 solve the same discrete problem:
+  // the same energy at wing stop, margin and success time. Bullet's own Dantzig bounds (mu times
+  // the frictionless normals) dissipate less while the tips slide: 9 mJ more at wing stop.
+  // A short attempt (phase 0, 0.1 s hold) at dt 4e-4 keeps the iterative solver to seconds (at
+  // the default dt it takes 40 s for this cell; the same agreement: docs/anchor.md).
+  model::ExperimentSpec e = model::LoadPaperConfig();
+  e.actuation.wing_hold = 0.1;
+  e.bullet.time_step = 4e-4;
+  e.bullet.solver_residual_threshold = 1e-9;
+  const model::TrialResult coulomb = RunBulletTrial(e, Point(76, 40, 0.0));
+  e.bullet.solver = model::BulletSolver::kSequentialImpulse;
+  const model::TrialResult si = RunBulletTrial(e, Point(76, 40, 0.0));
+  e.bullet.solver = model::BulletSolver::kMlcpDantzig;
+  const model::TrialResult dantzig = RunBulletTrial(e, Point(76, 40, 0.0));
+  std::printf("E0: coulomb %.5f J, sequential impulse %.5f J, dantzig %.5f J; unsettled steps %ld\n", coulomb.budget.E0, si.budget.E0,
+              dantzig.budget.E0, coulomb.anchor.solver_unsettled);
+  EXPECT_NEAR(coulomb.budget.E0, si.budget.E0, 1e-5);
+  EXPECT_NEAR(coulomb.budget.margin, si.budget.margin, 1e-5);
+  EXPECT_NEAR(coulomb.t_success, si.t_success, 1e-9);
+  EXPECT_GT(dantzig.budget.E0 - si.budget.E0, 5e-3);
+  EXPECT_EQ(coulomb.anchor.solver_unsettled, 0);
+}
+
+TEST(BulletTrial, SolverFallbacksAreCounted) {
+  // At cfm 0 the LCP is singular on some steps and Bullet silently falls back to the iterative
+  // solver; the count is reported. At the default cfm (1e-10) there is none on this cell.
+  model::ExperimentSpec e = model::LoadPaperConfig();
+  const model::TrialResult ok = RunBulletTrial(e, Point(76, 40, 0.5));
+  EXPECT_EQ(ok.anchor.solver_fallbacks, 0);
+  e.bullet.cfm = 0;
+  const model::TrialResult singular = RunBulletTrial(e, Point(76, 40, 0.5));
+  std::printf("fallbacks at cfm 0: %ld of %ld steps\n", singular.anchor.solver_fallbacks, singular.steps);
+  EXPECT_GT(singular.anchor.solver_fallbacks, 0);
+}
+
+
+
+
+
+
+
+}  // namespace
+}  // namespace selfright::bullet_anchor
