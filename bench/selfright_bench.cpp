@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "bullet_anchor/bullet_engine.h"
+#include "mujoco_anchor/mujoco_engine.h"
 #include "dynamics/simulator.h"
 #include "model/config.h"
 #include "model/grid.h"
@@ -259,14 +260,31 @@ int Table(const char* self) {
                 t_new <= t_old ? "yes" : "no");
   }
 
+  // MuJoCo against Bullet at their defaults (issue 14: at most 1.5x), interleaved, fastest of 3,
+  // on the same two cells.
+  for (const model::TrialPoint& p : {cell, Point(76, 40, 0.5)}) {
+    double t_mj = 1e30, t_bt = 1e30;
+    model::TrialResult rm, rb;
+    for (int r = 0; r < 3; ++r) {
+      t_bt = std::min(t_bt, TimeBullet(pe, p, &rb));
+      const double t0 = Now();
+      rm = mujoco_anchor::RunMujocoTrial(pe, p);
+      t_mj = std::min(t_mj, Now() - t0);
+    }
+    std::printf("| MuJoCo default (dt %g s) / Bullet default (dt %g s), one trial at (%g, %g, %g) | %.3f (%.0f ms for %.2f s vs %.0f ms "
+                "for %.2f s) | <= 1.5 | %s |\n",
+                pe.mujoco.time_step, pe.bullet.time_step, model::RadToDeg(p.wing_amplitude), model::RadToDeg(p.leg_amplitude), p.phase,
+                t_mj / t_bt, t_mj * 1e3, rm.t_end, t_bt * 1e3, rb.t_end, t_mj <= 1.5 * t_bt ? "yes" : "no");
+  }
+
   // Sweeps: cells per second at 1 and 2 threads.
   model::ExperimentSpec e = Paper();
-  double tpl[2], anc[2];
+  double tpl[2], anc[2], mjc[2];
   model::ExperimentSpec ea = e;
   ea.grid.wing_amplitude = {model::DegToRad(70), model::DegToRad(74), model::DegToRad(78), model::DegToRad(80)};
   ea.grid.leg_amplitude = {model::DegToRad(30), model::DegToRad(50)};
   // Fastest of 3 interleaved rounds per thread count (a busy second core shows as a slow round).
-  tpl[0] = tpl[1] = anc[0] = anc[1] = 0;
+  tpl[0] = tpl[1] = anc[0] = anc[1] = mjc[0] = mjc[1] = 0;
   for (int round = 0; round < 3; ++round) {
     for (int th = 1; th <= 2; ++th) {
       double t0 = Now();
@@ -275,12 +293,17 @@ int Table(const char* self) {
       t0 = Now();
       cli::RunSweep(ea, model::Engine::kBullet, {th, false});
       anc[th - 1] = std::max(anc[th - 1], static_cast<double>(model::CellCount(ea.grid)) / (Now() - t0));
+      t0 = Now();
+      cli::RunSweep(ea, model::Engine::kMujoco, {th, false});
+      mjc[th - 1] = std::max(mjc[th - 1], static_cast<double>(model::CellCount(ea.grid)) / (Now() - t0));
     }
   }
   std::printf("| template sweep: cells/s at 1 and 2 threads | %.0f, %.0f (x%.2f) | >= x1.8 | %s |\n", tpl[0], tpl[1],
               tpl[1] / tpl[0], tpl[1] / tpl[0] >= 1.8 ? "yes" : "no");
-  std::printf("| anchor sweep: cells/s at 1 and 2 threads | %.2f, %.2f (x%.2f) | >= x1.8 | %s |\n", anc[0], anc[1],
+  std::printf("| Bullet sweep: cells/s at 1 and 2 threads | %.2f, %.2f (x%.2f) | >= x1.8 | %s |\n", anc[0], anc[1],
               anc[1] / anc[0], anc[1] / anc[0] >= 1.8 ? "yes" : "no");
+  std::printf("| MuJoCo sweep: cells/s at 1 and 2 threads | %.2f, %.2f (x%.2f) | >= x1.8 | %s |\n", mjc[0], mjc[1],
+              mjc[1] / mjc[0], mjc[1] / mjc[0] >= 1.8 ? "yes" : "no");
 
   // Cost growth: time per trial as the simulated time grows (longer wing hold).
   for (double hold : {0.5, 1.0, 2.0, 4.0}) {

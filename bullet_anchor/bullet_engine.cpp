@@ -72,6 +72,7 @@ class CoulombMlcpSolver : public btMLCPSolver {
  public:
   using btMLCPSolver::btMLCPSolver;
   long unsettled() const { return unsettled_; }
+  long jams() const { return jams_; }
 
  protected:
   bool solveMLCP(const btContactSolverInfo& info) override {
@@ -97,6 +98,27 @@ class CoulombMlcpSolver : public btMLCPSolver {
       }
       return g;
     };
+    // No sliding solution: raising a friction bound raises the normal impulse faster than the
+    // bound (mu = 1 under a hinge-driven tip: Painleve's inconsistent case), so the fixed point
+    // would need a negative bound. A velocity-level step then has the jammed solution: the tips
+    // stuck with impulses inside the cone (the template's Painleve jam, docs/template.md).
+    const auto jammed = [&] {
+      btVectorXu jlo = lo, jhi = hi;
+      for (std::size_t r = 0; r < k; ++r) {
+        jlo[rows[r]] = -kUnbounded;
+        jhi[rows[r]] = kUnbounded;
+      }
+      btVectorXu x = m_x;
+      if (!m_solver->solveMLCP(m_A, m_b, x, jlo, jhi, none, info.m_numIterations)) return false;
+      for (std::size_t r = 0; r < k; ++r) {
+        const int i = rows[r];
+        const double bound = std::abs(static_cast<double>(m_hi[i])) * std::max(0.0, static_cast<double>(x[m_limitDependencies[i]]));
+        if (std::abs(static_cast<double>(x[i])) > bound * (1.0 + kSettled)) return false;
+      }
+      m_x = x;
+      ++jams_;
+      return true;
+    };
     std::vector<double> b = target();  // Bullet's own bounds' consequence as the first guess
     std::vector<std::vector<double>> hist_b, hist_f;  // Anderson history: iterates and residuals
     for (int pass = 0; pass < kMaxPasses; ++pass) {
@@ -107,13 +129,20 @@ class CoulombMlcpSolver : public btMLCPSolver {
       if (!m_solver->solveMLCP(m_A, m_b, m_x, lo, hi, none, info.m_numIterations)) return false;
       const std::vector<double> g = target();
       std::vector<double> f(k);
-      double change = 0, scale = 0;
+      // Consistent with Coulomb's law when every friction impulse is within mu |lambda_n| and
+      // every one at its bound (sliding) has the bound mu |lambda_n|; a sticking row's bound
+      // does not matter as long as it admits the row's impulse.
+      double violation = 0, scale = 0;
       for (std::size_t r = 0; r < k; ++r) {
         f[r] = g[r] - b[r];
-        change = std::max(change, std::abs(f[r]));
+        const double xf = std::abs(static_cast<double>(m_x[rows[r]]));
+        const bool at_bound = xf >= b[r] * (1.0 - 1e-12) - 1e-300;
+        violation = std::max(violation, std::max(0.0, xf - g[r]));
+        if (at_bound) violation = std::max(violation, std::abs(f[r]));
         scale = std::max(scale, g[r]);
       }
-      if (change <= kSettled * std::max(scale, 1e-300)) return true;
+      if (violation <= kSettled * std::max(scale, 1e-300)) return true;
+      if (pass == kJamPass && jammed()) return true;
       hist_b.push_back(b);
       hist_f.push_back(f);
       if (hist_b.size() > kDepth + 1) {
@@ -175,11 +204,15 @@ class CoulombMlcpSolver : public btMLCPSolver {
   /// Relative change of the friction bounds below which they are consistent with the normals
   /// (the LCP solves to ~1e-14 relative; 1e-9 leaves room for its round-off).
   static constexpr double kSettled = 1e-9;
-  /// Passes per step before the step goes to the iterative solver.
+  /// Passes per step before the step goes to the iterative solver; the jammed solution is tried
+  /// after kJamPass of them (a settling step takes 2-4, measured on the paper grid).
   static constexpr int kMaxPasses = 30;
+  static constexpr int kJamPass = 6;
   /// Anderson history depth (a step has at most a few sliding contacts).
   static constexpr std::size_t kDepth = 4;
-  long unsettled_ = 0;
+  /// A friction bound that never binds (N s): far above any impulse of this robot in a step.
+  static constexpr double kUnbounded = 1e6;
+  long unsettled_ = 0, jams_ = 0;
 };
 
 /// The step's constraint solver: the iterative sequential-impulse solver or the direct MLCP
@@ -320,6 +353,8 @@ class Scene {
   long SolverFallbacks() const { return solver_.mlcp ? solver_.mlcp->getNumFallbacks() : 0; }
   /// Steps whose friction bounds did not settle (Coulomb MLCP only).
   long SolverUnsettled() const { return solver_.coulomb ? solver_.coulomb->unsettled() : 0; }
+  /// Steps solved as Painleve jams (Coulomb MLCP only).
+  long SolverJams() const { return solver_.coulomb ? solver_.coulomb->jams() : 0; }
   double mass(int i) const { return masses_[static_cast<std::size_t>(i)]; }
   double BodyRoll() const { return unwrapped_[kBody]; }
   /// Centre of the contact sphere of part i (wing tips at the rod's far end).
@@ -504,6 +539,7 @@ class BulletEngine final : public model::AnchorEngine {
   void AddDiagnostics(model::AnchorDiagnostics& d) const override {
     d.solver_fallbacks = scene_.SolverFallbacks();
     d.solver_unsettled = scene_.SolverUnsettled();
+    d.solver_jams = scene_.SolverJams();
   }
 
  private:

@@ -160,6 +160,7 @@ nlohmann::json TrialJson(const model::TrialPoint& p, const model::TrialResult& r
                    {"max_step_energy_residual_J", d.max_step_residual},
                    {"solver_fallbacks", d.solver_fallbacks},
                    {"solver_unsettled", d.solver_unsettled},
+                   {"solver_jams", d.solver_jams},
                    {"motor_ramp_s", d.ramp}};
   }
   j["t_end_s"] = r.t_end;

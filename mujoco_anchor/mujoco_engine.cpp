@@ -23,9 +23,9 @@ namespace {
 
 constexpr int kBody = model::kAnchorBody, kLeftWing = model::kAnchorLeftWing, kRightWing = model::kAnchorRightWing,
               kLeg = model::kAnchorLeg, kParts = model::kAnchorParts;
-/// A contact deeper than this touches (MuJoCo lists a sphere-plane contact only once it
-/// penetrates; a hundredth of the 3 mm tip radius above the surface, as for Bullet, is the same
-/// rule for a soft contact that never separates by more than its own compression).
+/// A part closer to the ground than this touches it: a hundredth of the 3 mm tip radius, the rule
+/// Bullet's anchor uses for its manifold points. Contacts are listed from 1 mm away (the geoms'
+/// margin, with an equal gap so they act only on contact), so a gap this small is seen.
 constexpr double kTouchDistance = 1e-5;
 const char* kPartName[kParts] = {"body", "wing_left", "wing_right", "leg"};
 

@@ -135,11 +135,16 @@ TrialResult RunAnchorTrial(const AnchorTrialSpec& spec, const std::string& engin
   int k1 = -1;
   double t_window_end = 0;
   EnergyBudget& B = res.budget;
+  // E_collision's window (docs/compare.md, the same for every engine): from the end of the wing
+  // stop's ramp until the stroke after the first starts, or would start: the first stroke's stop
+  // plus one leg hold, so a single-stroke attempt and a whole attempt share one budget.
   const auto windows = [&] {  // again after the control changes the strokes
     k1 = prof.first_stroke();
     t_window_end = prof.t_end();
-    if (k1 >= 0 && static_cast<std::size_t>(k1 + 1) < strokes.size()) {
-      t_window_end = strokes[static_cast<std::size_t>(k1) + 1].t_start - half;
+    if (k1 >= 0) {
+      const auto u = static_cast<std::size_t>(k1);
+      t_window_end = std::min(t_window_end, strokes[u].t_stop + spec.actuation.leg_hold - half);
+      if (u + 1 < strokes.size()) t_window_end = std::min(t_window_end, strokes[u + 1].t_start - half);
     }
     B.first_stroke = k1;
   };

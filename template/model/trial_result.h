@@ -73,6 +73,7 @@ struct AnchorDiagnostics {
   double max_step_residual = 0;        ///< J, worst one-step energy balance error
   long solver_fallbacks = 0;           ///< steps whose direct solve failed (Bullet fell back to iterating)
   long solver_unsettled = 0;           ///< steps whose friction bounds did not settle (Bullet's Coulomb MLCP)
+  long solver_jams = 0;                ///< steps with no sliding solution, solved jammed (Painleve; Bullet's Coulomb MLCP)
   bool present = false;
 };
 
