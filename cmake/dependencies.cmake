@@ -42,3 +42,8 @@ find_library(SELFRIGHT_MUJOCO_LIBRARY NAMES mujoco REQUIRED)
 add_library(selfright_mujoco INTERFACE)
 target_include_directories(selfright_mujoco SYSTEM INTERFACE "${SELFRIGHT_MUJOCO_INCLUDE}")
 target_link_libraries(selfright_mujoco INTERFACE "${SELFRIGHT_MUJOCO_LIBRARY}")
+
+# librsvg + cairo (librsvg2-dev, libcairo2-dev): PNG and PDF copies of every SVG figure, rendered
+# in-process by the same library rsvg-convert uses (issue 16), through pkg-config.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SELFRIGHT_RSVG REQUIRED IMPORTED_TARGET librsvg-2.0 cairo cairo-pdf cairo-png)

@@ -570,6 +570,37 @@ ReportFiles MakeReport(const std::vector<ResultRow>& all_rows, const ReportConte
     out.figures.push_back({fig, OverlaySvg(spec, ctx.style)});
   }
 
+  // With several settings: each one's agreement with each anchor, summed over its maps, on the
+  // certain cells (which setting of the template the anchors support, issue 15).
+  if (settings.size() > 1 && has_template && !anchors.empty()) {
+    struct Sum {
+      std::size_t cells = 0, agree = 0, all_cells = 0, all_agree = 0;
+    };
+    std::map<std::tuple<std::string, std::string, std::string>, Sum> sums;  // setting, pairing, anchor
+    for (const auto& m : jmaps) {
+      if (m["a"]["engine"] != "template") continue;
+      Sum& x = sums[{m["setting"].get<std::string>(), m["pairing"].get<std::string>(), m["b"]["engine"].get<std::string>()}];
+      x.cells += m["certain"]["cells"].get<std::size_t>();
+      x.agree += m["certain"]["agree"].get<std::size_t>();
+      x.all_cells += m["cells"].get<std::size_t>();
+      x.all_agree += m["agree"].get<std::size_t>();
+    }
+    md << "## Settings against the anchors\n\nThe template under each setting against each anchor, every map of the run summed: "
+          "agreeing cells among the certain ones (and among all).\n\n| setting | pairing | anchor | agree on certain cells | "
+          "agreement on certain | agree on all cells |\n| --- | --- | --- | --- | --- | --- |\n";
+    nlohmann::json js = nlohmann::json::array();
+    for (const auto& [k, x] : sums) {
+      const auto& [setting, pairing, anchor] = k;
+      md << "| " << (setting.empty() ? "-" : setting) << " | " << pairing << " | " << anchor << " | " << x.agree << " of " << x.cells
+         << " | " << Fmt(x.cells ? static_cast<double>(x.agree) / static_cast<double>(x.cells) : kNaN) << " | " << x.all_agree << " of "
+         << x.all_cells << " |\n";
+      js.push_back({{"setting", setting}, {"pairing", pairing}, {"anchor", anchor}, {"certain_cells", x.cells}, {"certain_agree", x.agree},
+                    {"cells", x.all_cells}, {"agree", x.all_agree}});
+    }
+    md << "\n";
+    out.agreement["settings_against_anchors"] = js;
+  }
+
   // Settings against the first setting ([grid.sweep]), per engine, attempt and phase: the signed
   // boundary shift per leg amplitude, cells gained and lost, against the anchors' numerical
   // uncertainty (the largest shift any variant of that anchor shows at that leg amplitude).
@@ -709,7 +740,10 @@ ReportFiles MakeReport(const std::vector<ResultRow>& all_rows, const ReportConte
   md << pa.markdown;
   for (auto& f : pa.figures) out.figures.push_back(f);
   md << ctx.provenance_md;
-  out.agreement = {{"maps", jmaps}, {"certainty", jcert}, {"settings", jset}, {"analyses", pa.json}};
+  out.agreement["maps"] = jmaps;
+  out.agreement["certainty"] = jcert;
+  out.agreement["settings"] = jset;
+  out.agreement["analyses"] = pa.json;
   out.markdown = md.str();
   out.summary = sum.str();
   return out;

@@ -73,8 +73,25 @@ std::size_t MaxChars(const std::vector<std::string>& labels) {
   return n;
 }
 
-/// Where everything goes, from the style, the tick labels and the legend labels.
+/// Words of `text` in lines of at most `max_chars` characters (a longer word stays whole).
+std::vector<std::string> Wrap(const std::string& text, std::size_t max_chars) {
+  std::vector<std::string> lines;
+  std::string line, word;
+  std::istringstream in(text);
+  while (in >> word) {
+    if (!line.empty() && line.size() + 1 + word.size() > max_chars) {
+      lines.push_back(line);
+      line.clear();
+    }
+    line += (line.empty() ? "" : " ") + word;
+  }
+  if (!line.empty() || lines.empty()) lines.push_back(line);
+  return lines;
+}
+
+/// Where everything goes, from the style, the title, the tick labels and the legend labels.
 struct Layout {
+  std::vector<std::string> title;   ///< the title's lines, wrapped to the width
   double W = 0, H = 0, fs = 0;      ///< px; fs the font size
   double left = 0, right = 0, top = 0, bottom = 0;  ///< plot area edges
   double legend_x = 0, legend_y = 0;  ///< legend's top-left
@@ -86,12 +103,14 @@ struct Layout {
   double EntryY(std::size_t i, double first_y) const {
     return first_y + static_cast<double>(i / static_cast<std::size_t>(legend_columns)) * 1.5 * fs;
   }
-  Layout(const FigureStyle& st, std::size_t y_tick_chars, std::size_t legend_chars, std::size_t legend_rows, bool colour_bar) {
+  Layout(const FigureStyle& st, const std::string& title_text, std::size_t y_tick_chars, std::size_t legend_chars,
+         std::size_t legend_rows, bool colour_bar) {
     W = std::clamp(st.width_in, 1.0, 20.0) * kPxPerIn;
     fs = std::clamp(st.font_pt, 4.0, 24.0) * kPxPerPt;
+    title = Wrap(title_text, static_cast<std::size_t>(std::max(10.0, (W - 2.0 * fs) / (kCharWidth * 1.1 * fs))));
     const double legend_w = static_cast<double>(legend_chars) * kCharWidth * fs + 3.0 * fs;
     left = fs * (2.2 + kCharWidth * static_cast<double>(std::max<std::size_t>(y_tick_chars, 2)));
-    top = 2.4 * fs;
+    top = (1.1 + 1.35 * static_cast<double>(title.size())) * fs;
     legend_below = legend_w > 0.4 * W;
     const double plot_h = 0.55 * W;  // aspect of the plot area (cells near square on the paper grid)
     if (!legend_below) {
@@ -168,14 +187,16 @@ void Axes(std::ostringstream& os, const Layout& L, const Axis& x, const Axis& y,
      << Num(xlab) << " " << Num(yc) << ")'>" << Escape(yl) << "</text>\n";
 }
 
-std::string Header(const Layout& L, const std::string& title) {
+std::string Header(const Layout& L) {
   std::ostringstream os;
   const double w_in = L.W / kPxPerIn, h_in = L.H / kPxPerIn;
   os << "<?xml version='1.0' encoding='UTF-8'?>\n<svg xmlns='http://www.w3.org/2000/svg' width='" << Num(w_in) << "in' height='"
      << Num(h_in) << "in' viewBox='0 0 " << Num(L.W) << " " << Num(L.H) << "' font-family='DejaVu Sans, sans-serif'>\n";
   os << "<rect width='100%' height='100%' fill='white'/>\n";
-  os << "<text class='title' x='" << Num(0.5 * L.W) << "' y='" << Num(1.4 * L.fs) << "' font-size='" << Num(1.1 * L.fs)
-     << "' text-anchor='middle'>" << Escape(title) << "</text>\n";
+  for (std::size_t i = 0; i < L.title.size(); ++i) {
+    os << "<text class='title' x='" << Num(0.5 * L.W) << "' y='" << Num((1.4 + 1.35 * static_cast<double>(i)) * L.fs) << "' font-size='"
+       << Num(1.1 * L.fs) << "' text-anchor='middle'>" << Escape(L.title[i]) << "</text>\n";
+  }
   return os.str();
 }
 
@@ -272,9 +293,9 @@ std::string OverlaySvg(const OverlaySpec& sp, const FigureStyle& style) {
   if (any_uncertain) legend.push_back(sp.uncertain_label);
   std::size_t legend_chars = MaxChars(legend);
   if (sp.has_heat) legend_chars = std::max(legend_chars, sp.heat_label.size());
-  const Layout L(style, MaxChars(Labels(sp.leg_deg)), legend_chars, legend.size(), sp.has_heat);
+  const Layout L(style, sp.title, MaxChars(Labels(sp.leg_deg)), legend_chars, legend.size(), sp.has_heat);
   std::ostringstream os;
-  os << Header(L, sp.title);
+  os << Header(L);
   os << "<defs><pattern id='hatch' width='6' height='6' patternUnits='userSpaceOnUse' patternTransform='rotate(45)'>"
         "<line x1='0' y1='0' x2='0' y2='6' stroke='#555555' stroke-width='1.2'/></pattern></defs>\n";
   const Axis x(sp.wing_deg, L.left, L.right), y(sp.leg_deg, L.bottom, L.top);
@@ -306,7 +327,8 @@ std::string OverlaySvg(const OverlaySpec& sp, const FigureStyle& style) {
     }
   }
   // Markers side by side in each cell.
-  const double r = std::min({0.22 * cell_w / std::max<std::size_t>(1, sp.markers.size()) * 1.6, 0.28 * cell_h, 0.55 * L.fs});
+  const double n_sets = static_cast<double>(std::max<std::size_t>(1, sp.markers.size()));
+  const double r = std::min({0.35 * cell_w / n_sets, 0.28 * cell_h, 0.55 * L.fs});
   for (std::size_t s = 0; s < sp.markers.size(); ++s) {
     const MarkerSet& m = sp.markers[s];
     const double dx = (static_cast<double>(s) - 0.5 * static_cast<double>(sp.markers.size() - 1)) * 2.6 * r;
@@ -384,9 +406,9 @@ std::string OverlaySvg(const OverlaySpec& sp, const FigureStyle& style) {
 std::string OutcomeGridSvg(const std::string& title, const std::string& x_label, const std::vector<double>& xv,
                            const std::string& y_label, const std::vector<double>& yv,
                            const std::vector<std::vector<int>>& outcome, const FigureStyle& style) {
-  const Layout L(style, MaxChars(Labels(yv)), 8, 2, false);
+  const Layout L(style, title, MaxChars(Labels(yv)), 8, 2, false);
   std::ostringstream os;
-  os << Header(L, title);
+  os << Header(L);
   const Axis x(xv, L.left, L.right), y(yv, L.bottom, L.top);
   for (std::size_t l = 0; l < yv.size(); ++l) {
     for (std::size_t i = 0; i < xv.size(); ++i) {
@@ -413,9 +435,9 @@ std::string HeatmapSvg(const std::string& title, const std::string& x_label, con
                        const std::string& y_label, const std::vector<double>& yv,
                        const std::vector<std::vector<double>>& values, const std::string& unit, double scale,
                        bool signed_scale, const FigureStyle& style) {
-  const Layout L(style, MaxChars(Labels(yv)), std::max<std::size_t>(unit.size(), 8), 0, true);
+  const Layout L(style, title, MaxChars(Labels(yv)), std::max<std::size_t>(unit.size(), 8), 0, true);
   std::ostringstream os;
-  os << Header(L, title);
+  os << Header(L);
   const Axis x(xv, L.left, L.right), y(yv, L.bottom, L.top);
   double lo = std::numeric_limits<double>::infinity(), hi = -lo, amax = 0;
   for (const auto& row : values) {
@@ -473,9 +495,9 @@ std::string CurvesSvg(const std::string& title, const std::string& x_label, cons
   if (!std::isnan(y_min)) y_lo = y_min;
   if (!std::isnan(y_max)) y_hi = y_max;
   const std::vector<double> yt = NiceTicks(y_lo, y_hi, 6), xt = NiceTicks(x_lo, x_hi, 8);
-  const Layout L(style, MaxChars(Labels(yt)), MaxChars(legend), legend.size(), false);
+  const Layout L(style, title, MaxChars(Labels(yt)), MaxChars(legend), legend.size(), false);
   std::ostringstream os;
-  os << Header(L, title);
+  os << Header(L);
   const double X0 = L.left, X1 = L.right, Y0 = L.bottom, Y1 = L.top;
   const auto PX = [&](double v) { return X0 + (v - x_lo) / (x_hi - x_lo) * (X1 - X0); };
   const auto PY = [&](double v) { return Y0 + (std::clamp(v, y_lo, y_hi) - y_lo) / (y_hi - y_lo) * (Y1 - Y0); };

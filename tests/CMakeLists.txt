@@ -100,3 +100,7 @@ add_test(NAME convergence.bullet_legacy_moves COMMAND sh -c
   sh ${SR} "${CMAKE_CURRENT_SOURCE_DIR}/cli/convergence.toml")
 set_tests_properties(convergence.bullet_default convergence.bullet_legacy_moves PROPERTIES LABELS convergence TIMEOUT 180)
 selfright_test(anchor_protocol_test model/anchor_protocol_test.cpp)
+# Issue 16: figures and tables labelled from what ran, settings against settings, logs.
+add_test(NAME cli.reports_say_what_ran COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/cli/reports_test.sh" ${SR}
+  "${CMAKE_CURRENT_SOURCE_DIR}/cli/tiny.toml" "${CMAKE_CURRENT_BINARY_DIR}/reports_work")
+set_tests_properties(cli.reports_say_what_ran PROPERTIES TIMEOUT 300)

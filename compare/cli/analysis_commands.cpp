@@ -1,6 +1,7 @@
 // Folder-to-folder agreement.
 #include "analysis_commands.h"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -76,12 +77,28 @@ int CmdCompare(const CompareOptions& opt) {
       throw model::InputError({model::InputProblem{"<command line>", 0, 0, "DIR_B", opt.dir_b,
                                                    "its grid differs from DIR_A's at phase " + model::FormatDouble(phase)}});
     }
-    const auto ab = opt.attempt == "prediction" ? compare::MarginBoundary(a) : compare::OutcomeBoundary(a);
+    const bool a_margin = opt.attempt == "prediction";
+    const auto ab = a_margin ? compare::MarginBoundary(a) : compare::OutcomeBoundary(a);
     const compare::Agreement g = compare::Compare(a, it->second, ab, compare::OutcomeBoundary(it->second));
     std::printf("%-8g %6zu %10s %7s %6zu %6zu %12s %s\n", phase, g.cells, Fmt(g.agreement, 3).c_str(), Fmt(g.kappa, 3).c_str(),
                 g.a_only, g.b_only, Fmt(g.mean_abs_offset_deg, 2).c_str(), where.first.c_str());
+    // The signed boundary shift per leg amplitude (issue 16), B against A.
+    const auto shifts = compare::BoundaryShifts(a, it->second, a_margin, false);
+    std::printf("%s", compare::BoundaryShiftTable(shifts, opt.dir_a, opt.dir_b).c_str());
     nlohmann::json j = AgreementJson(phase, g);
     j["setting"] = where.first;
+    nlohmann::json rows = nlohmann::json::array();
+    for (const auto& r : shifts) {
+      rows.push_back({{"leg_amplitude_deg", r.leg_deg},
+                      {"a_boundary_deg", std::isnan(r.a.wing_deg) ? nlohmann::json(nullptr) : nlohmann::json(r.a.wing_deg)},
+                      {"a_boundary", r.a.kind},
+                      {"b_boundary_deg", std::isnan(r.b.wing_deg) ? nlohmann::json(nullptr) : nlohmann::json(r.b.wing_deg)},
+                      {"b_boundary", r.b.kind},
+                      {"shift_deg", std::isnan(r.shift_deg) ? nlohmann::json(nullptr) : nlohmann::json(r.shift_deg)},
+                      {"gained", r.gained},
+                      {"lost", r.lost}});
+    }
+    j["rows"] = rows;
     maps.push_back(j);
   }
   if (!opt.out.empty()) {

@@ -45,7 +45,12 @@ class Folder {
     RequireNewFolder(dir_.string());
     fs::create_directories(dir_ / "figures");
   }
+  /// Writes a file; a figure (.svg) also as PNG and PDF when [output] figure_formats asks.
   void Write(const std::string& rel, const std::string& text) {
+    if (fs::path(rel).extension() == ".svg") {
+      WriteFigures(dir_, {{rel, text}}, spec_.output);
+      return;
+    }
     fs::create_directories((dir_ / rel).parent_path());
     compare::WriteFileAtomic((dir_ / rel).string(), text);
   }

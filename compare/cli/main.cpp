@@ -98,7 +98,12 @@ int CmdTrial(const TrialArgs& a) {
                           : a.engine == "mujoco" ? model::Engine::kMujoco
                                                  : model::Engine::kTemplate,
                           spec, spec.point, tp);
-  if (!a.trajectory.empty()) compare::WriteFileAtomic(a.trajectory, compare::TrajectoryCsv(traj));
+  if (a.trajectory == "-") {
+    std::cout << compare::TrajectoryCsv(traj);
+    if (!a.json) return kExitOk;  // the CSV alone on stdout
+  } else if (!a.trajectory.empty()) {
+    compare::WriteFileAtomic(a.trajectory, compare::TrajectoryCsv(traj));
+  }
   if (a.json) {
     std::cout << compare::TrialJson(spec.point, r).dump(2) << "\n";
   } else {
@@ -215,7 +220,7 @@ int Main(int argc, char** argv) {
   TrialArgs ta;
   auto* trial = app.add_subcommand("trial", "Run one trial and print its outcome and energy budget");
   trial->add_option("--config", ta.config, "experiment TOML file (default: the embedded paper.toml)");
-  trial->add_option("--engine", ta.engine, "engine: template | bullet")->capture_default_str();
+  trial->add_option("--engine", ta.engine, "engine: template | bullet | mujoco (default: template)");
   trial->add_option("--wing-amplitude-deg", ta.wing_deg, "wing opening amplitude A_W, deg, in (0, 90)");
   trial->add_option("--leg-amplitude-deg", ta.leg_deg, "leg oscillation amplitude A_L, deg, in [0, 180)");
   trial->add_option("--phase", ta.phase, "wing-leg phase, fraction of the leg period, in [0, 1)");
@@ -224,7 +229,7 @@ int Main(int argc, char** argv) {
   trial->add_option("--airborne-leg-rule", ta.airborne, "paper | angular_momentum (leg start/stop in the air)");
   trial->add_flag("--single-stroke", ta.single_stroke, "leg holds after the first stroke after wing stop (Eq. 22)");
   trial->add_flag("--json", ta.json, "print one JSON object instead of the table");
-  trial->add_option("--trajectory", ta.trajectory, "write the trajectory CSV to this file");
+  trial->add_option("--trajectory", ta.trajectory, "write the trajectory CSV to this file (- for stdout)");
   trial->add_option("--set", ta.sets, "TABLE.KEY=VALUE: override a config key with a TOML value; repeatable");
 
   std::string run_config, run_out;
@@ -233,13 +238,13 @@ int Main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "Sweep every engine and attempt over a config's grid, compare them, write a results folder (default: the embedded paper.toml)");
   run->add_option("CONFIG", run_config, "experiment TOML file");
   run->add_option("--out", run_out, "results folder (default: results/NAME-UTCSTAMP)");
-  run->add_option("--threads", run_threads, "worker threads, 0 = all cores, in [0, 1024]")->check(CLI::Range(0, 1024));
+  run->add_option("--threads", run_threads, "worker threads, 0 = all cores, in [0, 1024]")->check(CLI::Range(0, 1024).description(""));
   run->add_flag("--quiet", run_quiet, "no progress on stderr");
   bool run_resume = false;
   run->add_flag("--resume", run_resume, "finish an interrupted run in --out (same config only), skipping its finished cells");
   int run_refine = 0;
   run->add_option("--refine", run_refine, "bisection steps refining the anchor boundary per leg amplitude, in [0, 20] (0 = off)")
-      ->check(CLI::Range(0, 20));
+      ->check(CLI::Range(0, 20).description(""));
   std::vector<std::string> run_set;
   run->add_option("--set", run_set, "TABLE.KEY=VALUE: override a config key with a TOML value, e.g. --set grid.phase=[0.5]; repeatable");
   std::string run_shard;
@@ -249,16 +254,16 @@ int Main(int argc, char** argv) {
   auto* merge = app.add_subcommand("merge", "Join the shard folders of run --shard K/N into one results folder and report");
   merge->add_option("SHARD_DIR", merge_opt.shards, "finished shard folders (all N of them)")->required();
   merge->add_option("--out", merge_opt.out, "the merged results folder (a new folder)")->required();
-  merge->add_option("--threads", merge_opt.threads, "worker threads for --refine, 0 = all cores, in [0, 1024]")->check(CLI::Range(0, 1024));
+  merge->add_option("--threads", merge_opt.threads, "worker threads for --refine, 0 = all cores, in [0, 1024]")->check(CLI::Range(0, 1024).description(""));
   merge->add_option("--refine", merge_opt.refine, "bisection steps refining the anchor boundary, in [0, 20] (0 = off)")
-      ->check(CLI::Range(0, 20));
+      ->check(CLI::Range(0, 20).description(""));
 
   cli::CompareOptions cmp;
-  auto* compare_cmd = app.add_subcommand("compare", "Agreement between two results folders on the same grid");
+  auto* compare_cmd = app.add_subcommand("compare", "Agreement between two results folders on the same grid, and B's signed boundary shift against A per leg amplitude");
   compare_cmd->add_option("DIR_A", cmp.dir_a, "results folder A")->required();
   compare_cmd->add_option("DIR_B", cmp.dir_b, "results folder B")->required();
-  compare_cmd->add_option("--engine-a", cmp.engine_a, "engine of A's rows: template | bullet")->capture_default_str();
-  compare_cmd->add_option("--engine-b", cmp.engine_b, "engine of B's rows: template | bullet")->capture_default_str();
+  compare_cmd->add_option("--engine-a", cmp.engine_a, "engine of A's rows: template | bullet | mujoco")->capture_default_str();
+  compare_cmd->add_option("--engine-b", cmp.engine_b, "engine of B's rows: template | bullet | mujoco")->capture_default_str();
   compare_cmd->add_option("--attempt", cmp.attempt, "A's rows: whole | single_stroke | prediction")->capture_default_str();
   compare_cmd->add_option("--attempt-b", cmp.attempt_b, "B's rows: whole | single_stroke (default: as A; single_stroke for prediction)");
   compare_cmd->add_option("--out", cmp.out, "also write agreement.json into this folder");
@@ -268,10 +273,10 @@ int Main(int argc, char** argv) {
   auto* convergence = app.add_subcommand("convergence", "Each anchor's maps under numerical variants of its settings (time step /2, /4, tighter solve) and ramp variants, with a verdict per map; exit 1 when a numerical variant misses the bars");
   convergence->add_option("CONFIG", conv_config, "experiment TOML file (default: the embedded paper.toml)");
   convergence->add_option("--out", conv.out, "also write convergence.json into this folder");
-  convergence->add_option("--threads", conv.threads, "worker threads, 0 = all cores, in [0, 1024]")->check(CLI::Range(0, 1024));
+  convergence->add_option("--threads", conv.threads, "worker threads, 0 = all cores, in [0, 1024]")->check(CLI::Range(0, 1024).description(""));
   convergence->add_flag("--quiet", conv.quiet, "no progress on stderr");
   convergence->add_option("--refine", conv.refine, "bisection steps measuring each map's boundary shift, in [0, 20] (0 = grid boundaries)")
-      ->check(CLI::Range(0, 20));
+      ->check(CLI::Range(0, 20).description(""));
   std::vector<std::string> conv_set;
   convergence->add_option("--set", conv_set, "TABLE.KEY=VALUE: override a config key with a TOML value; repeatable");
 
@@ -293,11 +298,11 @@ int Main(int argc, char** argv) {
   double des_leg_max = 90, des_lo = 0.25, des_hi = 4.0;
   auto* design = app.add_subcommand("design", "Sec. VII: sign of each partial derivative of E_barrier over random designs");
   design->add_option("--config", des_config, "robot parameters (default: paper.toml)");
-  design->add_option("--samples", des_samples, "feasible samples, in [1, 1e7]")->check(CLI::Range(1L, 10000000L))->capture_default_str();
+  design->add_option("--samples", des_samples, "feasible samples, in [1, 1e7]")->check(CLI::Range(1L, 10000000L).description(""))->capture_default_str();
   design->add_option("--seed", des_seed, "random seed")->capture_default_str();
-  design->add_option("--leg-angle-max-deg", des_leg_max, "bound on |theta_L|, deg, in (0, 180]")->check(CLI::Range(1e-9, 180.0))->capture_default_str();
-  design->add_option("--scale-min", des_lo, "lower bound on M, m, R, r as a multiple of the paper's, in (0, 1]")->check(CLI::Range(1e-6, 1.0))->capture_default_str();
-  design->add_option("--scale-max", des_hi, "upper bound on M, m, R, r as a multiple of the paper's, in [1, 1e3]")->check(CLI::Range(1.0, 1e3))->capture_default_str();
+  design->add_option("--leg-angle-max-deg", des_leg_max, "bound on |theta_L|, deg, in (0, 180]")->check(CLI::Range(1e-9, 180.0).description(""))->capture_default_str();
+  design->add_option("--scale-min", des_lo, "lower bound on M, m, R, r as a multiple of the paper's, in (0, 1]")->check(CLI::Range(1e-6, 1.0).description(""))->capture_default_str();
+  design->add_option("--scale-max", des_hi, "upper bound on M, m, R, r as a multiple of the paper's, in [1, 1e3]")->check(CLI::Range(1.0, 1e3).description(""))->capture_default_str();
 
   try {
     app.parse(argc, argv);
@@ -329,8 +334,8 @@ int Main(int argc, char** argv) {
     if (*merge) return cli::MergeJob(merge_opt);
     if (*compare_cmd) {
       for (const auto& [flag, v] : {std::pair<const char*, std::string>{"--engine-a", cmp.engine_a}, {"--engine-b", cmp.engine_b}}) {
-        if (v != "template" && v != "bullet") {
-          throw model::InputError({model::InputProblem{"<command line>", 0, 0, flag, v, "unknown engine (allowed: template, bullet)"}});
+        if (v != "template" && v != "bullet" && v != "mujoco") {
+          throw model::InputError({model::InputProblem{"<command line>", 0, 0, flag, v, "unknown engine (allowed: template, bullet, mujoco)"}});
         }
       }
       if (cmp.attempt != "whole" && cmp.attempt != "single_stroke" && cmp.attempt != "prediction") {

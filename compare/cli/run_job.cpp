@@ -15,6 +15,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "compare/render.h"
 #include "compare/report.h"
 #include "compare/results.h"
 #include "model/config.h"
@@ -87,21 +88,70 @@ std::vector<std::string> SweptKeys(const model::ExperimentSpec& spec) {
   return keys;
 }
 
-/// The results.csv row of one cell of one sweep.
-std::string CellRow(const model::ExperimentSpec& spec, const Sweep& s, std::size_t cell) {
-  const model::TrialResult r = RunCell(spec, s, cell);
-  compare::RowContext at;
-  at.cell = cell;
-  at.attempt = s.attempt;
-  at.variant = s.variant;
-  at.setting = model::CellSetting(spec, cell);
-  at.point = model::CellPoint(spec.grid, cell);
-  const std::vector<double> v = model::CellSweepValues(spec.grid, cell);
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    const auto& sw = spec.grid.sweep[i];
-    at.swept_values.push_back(sw.choices.empty() ? model::FormatDouble(v[i]) : sw.choices.at(static_cast<std::size_t>(v[i])));
+/// Whether a [grid.sweep] key changes what an engine computes: a key of another engine's own
+/// table ([template], [bullet], [mujoco]; [anchor] for the template) does not.
+bool SweptKeyAffects(const std::string& key, model::Engine e) {
+  const std::string table = key.substr(0, key.find('.'));
+  if (table == "template") return e == model::Engine::kTemplate;
+  if (table == "bullet") return e == model::Engine::kBullet;
+  if (table == "mujoco") return e == model::Engine::kMujoco;
+  if (table == "anchor") return IsAnchor(e);
+  return true;
+}
+
+/// The cells whose trials of `engine` are the same trial as cell `c0`'s: those that differ from
+/// it only in swept keys the engine does not read (issue 15: a template rule swept beside the
+/// anchors runs each anchor once). `c0` is the representative: those digits at 0.
+std::vector<std::size_t> SameTrialCells(const model::ExperimentSpec& spec, model::Engine engine, std::size_t c0) {
+  std::vector<std::size_t> cells{c0};
+  std::size_t stride = model::BaseCellCount(spec.grid);
+  // Strides of the sweep digits: the last listed varies fastest (grid.h).
+  for (std::size_t i = spec.grid.sweep.size(); i-- > 0;) {
+    const std::size_t size = spec.grid.sweep[i].values.size();
+    if (!SweptKeyAffects(spec.grid.sweep[i].key, engine)) {
+      const std::vector<std::size_t> base = cells;
+      for (std::size_t d = 1; d < size; ++d) {
+        for (std::size_t c : base) cells.push_back(c + d * stride);
+      }
+    }
+    stride *= size;
   }
-  return compare::ResultsCsvRow(at, r);
+  return cells;
+}
+
+/// The representative of a cell's group (its digits of keys the engine does not read at 0).
+std::size_t RepresentativeCell(const model::ExperimentSpec& spec, model::Engine engine, std::size_t cell) {
+  std::size_t stride = model::BaseCellCount(spec.grid), out = cell % stride, rest = cell / stride;
+  for (std::size_t i = spec.grid.sweep.size(); i-- > 0;) {
+    const std::size_t size = spec.grid.sweep[i].values.size();
+    const std::size_t digit = rest % size;
+    rest /= size;
+    if (SweptKeyAffects(spec.grid.sweep[i].key, engine)) out += digit * stride;
+    stride *= size;
+  }
+  return out;
+}
+
+/// The results.csv rows of one trial of one sweep: the representative cell's trial, one row for
+/// every cell that shares it (each with its own cell index and setting).
+std::string CellRows(const model::ExperimentSpec& spec, const Sweep& s, std::size_t c0) {
+  const model::TrialResult r = RunCell(spec, s, c0);
+  std::string rows;
+  for (std::size_t cell : SameTrialCells(spec, s.engine, c0)) {
+    compare::RowContext at;
+    at.cell = cell;
+    at.attempt = s.attempt;
+    at.variant = s.variant;
+    at.setting = model::CellSetting(spec, cell);
+    at.point = model::CellPoint(spec.grid, cell);
+    const std::vector<double> v = model::CellSweepValues(spec.grid, cell);
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const auto& sw = spec.grid.sweep[i];
+      at.swept_values.push_back(sw.choices.empty() ? model::FormatDouble(v[i]) : sw.choices.at(static_cast<std::size_t>(v[i])));
+    }
+    rows += compare::ResultsCsvRow(at, r);
+  }
+  return rows;
 }
 
 using RowKey = std::tuple<std::size_t, std::string, std::string, std::string>;  // cell, engine, attempt, variant
@@ -206,6 +256,20 @@ void RequireNewFolder(const std::string& dir, bool resumable) {
   }
 }
 
+void WriteFigures(const fs::path& dir, const std::vector<std::pair<std::string, std::string>>& figures,
+                  const model::OutputSettings& output) {
+  const auto wants = [&](const char* f) {
+    return std::find(output.figure_formats.begin(), output.figure_formats.end(), f) != output.figure_formats.end();
+  };
+  for (const auto& [path, svg] : figures) {
+    const fs::path p = dir / path;
+    fs::create_directories(p.parent_path());
+    compare::WriteFileAtomic(p.string(), svg);
+    if (wants("png")) compare::RenderPng(svg, fs::path(p).replace_extension(".png").string());
+    if (wants("pdf")) compare::RenderPdf(svg, fs::path(p).replace_extension(".pdf").string());
+  }
+}
+
 std::vector<std::string> ReportHeader(const model::ExperimentSpec& spec, const std::string& config_label,
                                       const std::vector<std::string>& overrides) {
   std::vector<std::string> h;
@@ -272,11 +336,7 @@ int FinishRun(const model::ExperimentSpec& spec, const fs::path& dir, const std:
   ctx.energy_figures = spec.analysis.energy_figures;
   ctx.style = compare::FigureStyle{spec.output.figure_width_in, spec.output.figure_font_pt};
   const compare::ReportFiles rep = compare::MakeReport(rows, ctx);
-  fs::create_directories(dir / "figures");
-  for (const auto& [path, svg] : rep.figures) {
-    fs::create_directories((dir / path).parent_path());
-    compare::WriteFileAtomic((dir / path).string(), svg);
-  }
+  WriteFigures(dir, rep.figures, spec.output);
   compare::WriteFileAtomic((dir / "agreement.json").string(), rep.agreement.dump(2) + "\n");
   compare::WriteFileAtomic((dir / "energy_comparison.csv").string(), rep.energy_csv);
   compare::WriteFileAtomic((dir / "report.md").string(), rep.markdown);
@@ -371,12 +431,16 @@ int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
   }
   std::vector<cluster::Job> jobs;
   std::vector<std::size_t> mine;  // this shard's cells
+  std::set<std::pair<std::size_t, std::size_t>> queued;  // (representative, sweep)
   for (std::size_t c = shard.index; c < n; c += shard.count) {
     mine.push_back(c);
     for (std::size_t s = 0; s < sweeps.size(); ++s) {
-      if (!done.count(KeyOf(c, sweeps[s]))) jobs.push_back({c, s});
+      if (done.count(KeyOf(c, sweeps[s]))) continue;
+      const std::size_t c0 = RepresentativeCell(spec, sweeps[s].engine, c);
+      if (queued.insert({c0, s}).second) jobs.push_back({c0, s});
     }
   }
+  const std::set<std::size_t> mine_set(mine.begin(), mine.end());
   const int threads = ResolveThreads(opt.threads);
   std::mutex mu;
   std::ofstream append(partial, std::ios::binary | std::ios::app);
@@ -391,15 +455,20 @@ int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
                         engines_text + "; " + std::to_string(spec.anchor_variants.size()) + " anchor variants) = " +
                         std::to_string(jobs.size()) + " trials to run, " + std::to_string(threads) + " threads, into " + out,
                     totals, threads, !opt.quiet);
-  const auto record = [&](std::size_t j, const std::string& row, double seconds) {
+  const auto record = [&](std::size_t j, const std::string& rows, double seconds) {
     const cluster::Job job = jobs[j];
     const Sweep& s = sweeps[job.second];
     {
       std::lock_guard<std::mutex> lock(mu);
-      // One write and a flush per finished cell: an interruption loses at most the cells running.
-      append << row;
+      // One write and a flush per finished trial: an interruption loses at most the trials
+      // running. Only this shard's cells of the trial's group, and only those not yet done.
+      for (const std::string& line : CompleteLines(rows)) {
+        const auto key = KeyOfRow(line);
+        if (!key || !mine_set.count(std::get<0>(*key)) || done.count(*key)) continue;
+        append << line;
+        done[*key] = line;
+      }
       append.flush();
-      done[KeyOf(job.first, s)] = row;
     }
     progress.Done(kind_of(s), seconds);
   };
@@ -410,8 +479,8 @@ int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
   } else {
     ParallelFor(jobs.size(), threads, [&](std::size_t j) {
       const auto t0 = std::chrono::steady_clock::now();
-      const std::string row = CellRow(spec, sweeps[jobs[j].second], jobs[j].first);
-      record(j, row, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      const std::string rows = CellRows(spec, sweeps[jobs[j].second], jobs[j].first);
+      record(j, rows, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     });
   }
   append.close();
@@ -452,7 +521,7 @@ int RunJobWorker() {
   if (text.empty()) return 0;  // rank 0 stopped before handing anything out
   const model::ExperimentSpec spec = model::LoadConfigText(text, "<effective config from rank 0>");
   const std::vector<Sweep> sweeps = SweepsOf(spec);
-  cluster::Serve([&](const cluster::Job& job) { return CellRow(spec, sweeps.at(job.second), job.first); });
+  cluster::Serve([&](const cluster::Job& job) { return CellRows(spec, sweeps.at(job.second), job.first); });
   return 0;
 }
 

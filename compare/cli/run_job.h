@@ -4,7 +4,9 @@
 #pragma once
 
 #include <cstddef>
+#include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "model/experiment.h"
@@ -47,6 +49,9 @@ std::string OutFolder(const std::string& out, const model::ExperimentSpec& spec,
 void RequireNewFolder(const std::string& dir, bool resumable = false);
 /// The report's provenance section: config hash, version, commit.
 std::string ProvenanceMarkdown(const model::ExperimentSpec& spec);
+/// Writes each figure's SVG under `dir`, and its PNG and PDF when [output] figure_formats asks.
+void WriteFigures(const std::filesystem::path& dir, const std::vector<std::pair<std::string, std::string>>& figures,
+                  const model::OutputSettings& output);
 /// The report's header lines: the experiment and its config, every --set override and every
 /// swept setting (issue 16).
 std::vector<std::string> ReportHeader(const model::ExperimentSpec& spec, const std::string& config_label,

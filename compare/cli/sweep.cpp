@@ -3,7 +3,12 @@
 
 #include <unistd.h>
 
+#include <sys/utsname.h>
+
+#include <CLI/Version.hpp>
 #include <Eigen/Core>
+#include <boost/version.hpp>
+#include <fstream>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -11,6 +16,8 @@
 #include <thread>
 
 #include "bullet_anchor/precision.h"
+#include "compare/render.h"
+#include "mujoco_anchor/mujoco_engine.h"
 #include "model/config.h"
 #include "model/grid.h"
 #include "selfright/version.h"
@@ -121,17 +128,52 @@ std::vector<model::TrialResult> RunSweep(const model::ExperimentSpec& spec, mode
   return results;
 }
 
+namespace {
+
+/// The first "model name" of /proc/cpuinfo ("unknown" where there is none).
+std::string CpuModel() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("model name", 0) == 0) {
+      const auto colon = line.find(':');
+      if (colon != std::string::npos) return line.substr(line.find_first_not_of(' ', colon + 1));
+    }
+  }
+  return "unknown";
+}
+
+nlohmann::json HostInfo() {
+  utsname u{};
+  const bool ok = ::uname(&u) == 0;
+  return {{"host", ok ? u.nodename : "unknown"},
+          {"os", ok ? std::string(u.sysname) + " " + u.release + " " + u.machine : "unknown"},
+          {"cpu", CpuModel()},
+          {"hardware_threads", std::thread::hardware_concurrency()}};
+}
+
+}  // namespace
+
 nlohmann::json BuildInfo() {
+  const std::string commit = kGitCommit;
+  const std::string dirty = "-dirty";
   return {{"version", kVersion},
           {"git_commit", kGitCommit},
+          {"tree_modified", commit.size() > dirty.size() && commit.compare(commit.size() - dirty.size(), dirty.size(), dirty) == 0},
           {"compiler", kCompiler},
           {"build_type", kBuildType},
+          {"machine", HostInfo()},
           {"libraries",
            {{"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) + "." +
                           std::to_string(EIGEN_MINOR_VERSION)},
             {"bullet", std::to_string(bullet_anchor::BulletVersion() / 100) + "." +
                            std::to_string(bullet_anchor::BulletVersion() % 100) + " (double precision)"},
             {"tomlplusplus", model::TomlppVersion()},
+            {"mujoco", mujoco_anchor::MujocoVersion()},
+            {"boost", std::to_string(BOOST_VERSION / 100000) + "." + std::to_string(BOOST_VERSION / 100 % 1000) + "." +
+                          std::to_string(BOOST_VERSION % 100)},
+            {"cli11", CLI11_VERSION},
+            {"librsvg_cairo", compare::RenderLibraryVersions()},
             {"nlohmann_json", std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." +
                                   std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." +
                                   std::to_string(NLOHMANN_JSON_VERSION_PATCH)}}}};

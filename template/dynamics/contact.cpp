@@ -377,8 +377,11 @@ ModeChoice ChooseContactModes(const model::RobotParams& robot, const ContactTole
 
 ImpulseResult SolveImpulse(const model::RobotParams& robot, const ContactTolerances& tol,
                            const Kinematics& k, const Drive& before, const Drive& after,
-                           ImpulseKind kind, int collider, model::AirborneLegRule airborne_rule) {
+                           ImpulseKind kind, int collider, model::AirborneLegRule airborne_rule,
+                           model::PivotImpulseRule pivot_rule) {
   const double mu = robot.friction;
+  // Eq. 21 at a motor event: a fixed tip takes whatever tangential impulse it needs.
+  const bool unbounded_stick = kind == ImpulseKind::kActuation && pivot_rule == model::PivotImpulseRule::kPaper;
   const double M = robot.body_mass, m = robot.leg_mass;
   // Generalized momentum before, with the leg's pre-event rate: p- = mass qd- + m J_L^T b_L-.
   const Vec3 p_minus = CalcGeneralizedMomentum(robot, k);
@@ -470,7 +473,7 @@ ImpulseResult SolveImpulse(const model::RobotParams& robot, const ContactToleran
             if (L.y() < -tol.impulse) ok = cone_only = false;
             const double t = BothStick(modes) ? std::abs(r.impulse[0].x() + r.impulse[1].x()) : std::abs(L.x());
             const double nn = BothStick(modes) ? r.impulse[0].y() + r.impulse[1].y() : L.y();
-            if (t > mu * nn + tol.impulse) ok = false;
+            if (!unbounded_stick && t > mu * nn + tol.impulse) ok = false;
             break;
           }
           case TipMode::kSlideNeg:

@@ -92,8 +92,12 @@ struct ImpulseResult {
 /// Solves an impulsive event at configuration k (pre-event velocities, pre-event rates in
 /// `before`) with post-event rates `after`: p+ = p- + sum J^T Lambda, tip conditions per mode.
 /// `collider` is the tip that strikes (collision) or -1.
+/// `pivot_rule` decides a motor start or stop (kActuation) with tips on the ground: kPaper fixes
+/// them whatever friction that takes (Eq. 21; a tip that would pull still lifts off), kCoulomb
+/// keeps them fixed only inside the cone.
 ImpulseResult SolveImpulse(const model::RobotParams& robot, const ContactTolerances& tol,
                            const Kinematics& k, const Drive& before, const Drive& after,
-                           ImpulseKind kind, int collider, model::AirborneLegRule airborne_rule);
+                           ImpulseKind kind, int collider, model::AirborneLegRule airborne_rule,
+                           model::PivotImpulseRule pivot_rule = model::PivotImpulseRule::kCoulomb);
 
 }  // namespace selfright::tmpl

@@ -639,7 +639,8 @@ void Simulator::ApplyImpulse(const Drive& before, const Drive& after, ImpulseKin
     r.motor_work_leg = r.dE;
     r.consistent_count = 1;
   } else {
-    r = SolveImpulse(robot_, tol_, k, before, after, kind, collider, spec_.settings.airborne_leg_rule);
+    r = SolveImpulse(robot_, tol_, k, before, after, kind, collider, spec_.settings.airborne_leg_rule,
+                     spec_.settings.pivot_impulse_rule);
     const bool airborne = k.tip[0].p.y() > tol_.height && k.tip[1].p.y() > tol_.height;
     if (airborne && before.omega_l != after.omega_l) Count("airborne_leg_events");
     if (r.consistent_count > 1) Count("ambiguous_impulse");
@@ -699,37 +700,10 @@ void Simulator::ActuationEvents(double t_bp) {
   const auto& wing = profile_.wing();
   const auto& leg = profile_.leg();
   Drive before{wing.Angle(t_), wing.RateBefore(t_bp), leg.Angle(t_), leg.RateBefore(t_bp)};
-  // Simultaneous motor events, in a fixed order: wing first, then leg stop, then leg start.
-  const double w0 = before.omega_w, w1 = wing.Rate(t_bp);
-  if (w0 != w1) {
-    Drive after = before;
-    after.omega_w = w1;
-    const char* name = w0 == 0 && w1 > 0   ? "wing_start"
-                       : w0 > 0 && w1 == 0 ? "wing_stop"
-                       : w0 == 0 && w1 < 0 ? "wing_close_start"
-                                           : "wing_close_stop";
-    if (w0 == 0 && w1 > 0 && !wing_started_) {
-      wing_started_ = true;  // the wings lift the body off the ground (impulse at theta_W = 0)
-      modes_ = {TipMode::kStick, TipMode::kStick};
-    }
-    ApplyImpulse(before, after, ImpulseKind::kActuation, -1, name, "both");
-    before = after;
-    if (w0 > 0 && w1 == 0) {
-      // Wing opening stops (Sec. IV.B.i): start of the energy budget (Sec. V.B).
-      after_wing_stop_ = true;
-      window_open_ = true;
-      res_.budget.E0 = EnergyOf(CalcKinematics(robot_, q(), qd(), before));
-      const auto& strokes = profile_.strokes();
-      for (std::size_t i = 0; i < strokes.size(); ++i) {
-        if (strokes[i].t_start < t_ && t_ < strokes[i].t_stop) budget_stroke_ = static_cast<int>(i);
-      }
-      if (budget_stroke_ >= 0) {
-        res_.budget.W_leg_before = stroke_W_start_ + (y_(kLegWork) - stroke_start_leg_work_);
-      } else {
-        budget_pending_ = true;
-      }
-    }
-  }
+  // Simultaneous motor events are applied as the limit of the wing event coming just after the
+  // leg's (docs/template.md): leg stop, then leg start, then the wing event. So at phase 0 the leg
+  // starts on the ground (body held still) and the wings then open with the leg moving, the same
+  // as at phase 1e-9, and phase 0 mirrors phase 0.5 (test PhaseZeroIsTheLimitFromAbove).
   const double l0 = before.omega_l, l1 = leg.Rate(t_bp);
   double stop_work = 0, start_work = 0;
   if (l0 != 0 && l0 != l1) {
@@ -745,8 +719,40 @@ void Simulator::ActuationEvents(double t_bp) {
     after.omega_l = l1;
     ApplyImpulse(before, after, ImpulseKind::kActuation, -1, "leg_start", "");
     start_work = last_impulse_.motor_work_leg;
+    before = after;
   }
   StrokeBoundaries(t_bp, false, start_work);
+  const double w0 = before.omega_w, w1 = wing.Rate(t_bp);
+  if (w0 != w1) {
+    Drive after = before;
+    after.omega_w = w1;
+    const char* name = w0 == 0 && w1 > 0   ? "wing_start"
+                       : w0 > 0 && w1 == 0 ? "wing_stop"
+                       : w0 == 0 && w1 < 0 ? "wing_close_start"
+                                           : "wing_close_stop";
+    if (w0 == 0 && w1 > 0 && !wing_started_) {
+      wing_started_ = true;  // the wings lift the body off the ground (impulse at theta_W = 0)
+      modes_ = {TipMode::kStick, TipMode::kStick};
+    }
+    ApplyImpulse(before, after, ImpulseKind::kActuation, -1, name, "both");
+    before = after;
+    if (w0 > 0 && w1 == 0) {
+      // Wing opening stops (Sec. IV.B.i): start of the energy budget (Sec. V.B). A stroke that
+      // started at this same instant is already running (the leg events came first).
+      after_wing_stop_ = true;
+      window_open_ = true;
+      res_.budget.E0 = EnergyOf(CalcKinematics(robot_, q(), qd(), before));
+      const auto& strokes = profile_.strokes();
+      for (std::size_t i = 0; i < strokes.size(); ++i) {
+        if (strokes[i].t_start <= t_ && t_ < strokes[i].t_stop) budget_stroke_ = static_cast<int>(i);
+      }
+      if (budget_stroke_ >= 0) {
+        res_.budget.W_leg_before = stroke_W_start_ + (y_(kLegWork) - stroke_start_leg_work_);
+      } else {
+        budget_pending_ = true;
+      }
+    }
+  }
   if (t_bp == pending_control_start_) {
     pending_control_start_ = kInf;
     profile_.StartLegStrokeAt(t_);

@@ -25,7 +25,7 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-enum class Kind { kDouble, kInt, kBool, kString, kAxis, kEngines, kAttempts, kVariants };
+enum class Kind { kDouble, kInt, kBool, kString, kAxis, kEngines, kAttempts, kVariants, kFormats };
 
 /// A numeric range with open or closed ends, printed in messages as e.g. "(0, 90)".
 struct Range {
@@ -164,6 +164,8 @@ const std::vector<KeySpec>& Schema() {
     dbl("template", "absolute_tolerance", Closed(1e-16, 1e-3), 1, [](ExperimentSpec& e) -> double& { return e.template_settings.absolute_tolerance; });
     dbl("template", "event_time_tolerance_s", Closed(1e-15, 1e-6), 1, [](ExperimentSpec& e) -> double& { return e.template_settings.event_time_tolerance; });
     dbl("template", "euler_time_step_s", OpenClosed(0, 1e-2), 1, [](ExperimentSpec& e) -> double& { return e.template_settings.euler_time_step; });
+    choice("template", "pivot_impulse_rule", {"paper", "coulomb"}, std::vector{PivotImpulseRule::kPaper, PivotImpulseRule::kCoulomb},
+           [](auto& e) -> auto& { return e.template_settings.pivot_impulse_rule; });
     choice("template", "airborne_leg_rule", {"paper", "angular_momentum"},
            std::vector{AirborneLegRule::kPaper, AirborneLegRule::kAngularMomentum},
            [](auto& e) -> auto& { return e.template_settings.airborne_leg_rule; });
@@ -238,6 +240,10 @@ const std::vector<KeySpec>& Schema() {
     flag("output", "trajectories", [](ExperimentSpec& e) -> bool& { return e.output.trajectories; });
     dbl("output", "figure_width_in", Closed(1, 20), 1, [](ExperimentSpec& e) -> double& { return e.output.figure_width_in; });
     dbl("output", "figure_font_pt", Closed(4, 24), 1, [](ExperimentSpec& e) -> double& { return e.output.figure_font_pt; });
+    {
+      KeySpec k{"output", "figure_formats", Kind::kFormats, {}, 1, {"svg", "png", "pdf"}, {}, {}, {}, {}, {}, {}, {}};
+      s.push_back(std::move(k));
+    }
     // What `selfright run` does with the config (issue 6).
     choice("analysis", "kind", {"sweep", "barrier_map", "energy_landscape", "design"},
            std::vector{AnalysisKind::kSweep, AnalysisKind::kBarrierMap, AnalysisKind::kEnergyLandscape,
@@ -301,6 +307,9 @@ std::string NodeText(const toml::node& n) {
   return s;
 }
 
+/// The source name of nodes parsed from --set overrides.
+constexpr const char* kCommandLineSource = "<command line>";
+
 /// Collects problems against one source; nodes inserted from the command line have no source.
 class Problems {
  public:
@@ -309,7 +318,7 @@ class Problems {
   }
   void Add(const toml::source_region& where, std::string key, std::string value, std::string msg) {
     InputProblem p;
-    if (where.begin.line == 0) {
+    if (where.begin.line == 0 || (where.path && *where.path == kCommandLineSource)) {
       p.file = "<command line>";
       if (auto it = flags_.find(key); it != flags_.end() && !it->second.empty()) key = it->second + " (" + key + ")";
     } else {
@@ -324,6 +333,13 @@ class Problems {
   }
   void AddNoPlace(std::string key, std::string value, std::string msg) {
     InputProblem p{file_, 0, 0, std::move(key), std::move(value), std::move(msg)};
+    list_.push_back(std::move(p));
+  }
+  /// A problem with a --set override itself (before it reaches the config's keys).
+  void AddOverride(const std::string& key, std::string value, std::string msg) {
+    auto it = flags_.find(key);
+    const std::string flag = it != flags_.end() && !it->second.empty() ? it->second : "--set";
+    InputProblem p{"<command line>", 0, 0, flag + " (" + key + ")", std::move(value), std::move(msg)};
     list_.push_back(std::move(p));
   }
   bool empty() const { return list_.empty(); }
@@ -531,6 +547,17 @@ void ReadKey(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Proble
     case Kind::kAxis:
       ReadAxis(k, n, spec, probs);
       return;
+    case Kind::kFormats: {
+      const std::vector<std::string> names = ReadNameList(k, n, probs);
+      if (!names.empty()) {
+        if (std::find(names.begin(), names.end(), "svg") == names.end()) {
+          probs.Add(n.source(), path, NodeText(n), "must include \"svg\" (the PNG and PDF are made from it)");
+          return;
+        }
+        spec.output.figure_formats = names;
+      }
+      return;
+    }
     case Kind::kVariants: {
       // An empty list is allowed here: no variants, certainty from the anchors' agreement only.
       if (const toml::array* arr = n.as_array(); arr && arr->empty()) {
@@ -725,25 +752,67 @@ ExperimentSpec Load(const toml::table& root, Problems& probs) {
   return spec;
 }
 
+/// The name overrides' nodes carry as their source, so problems name the command line.
+constexpr const char* kCommandLine = kCommandLineSource;
+
+/// Copies `from` into `into`, tables merged key by key, values replaced.
+void MergeInto(toml::table& into, const toml::table& from) {
+  for (auto&& [k, v] : from) {
+    if (const toml::table* sub = v.as_table()) {
+      toml::table* have = into.get_as<toml::table>(k.str());
+      if (have) {
+        MergeInto(*have, *sub);
+        continue;
+      }
+    }
+    into.insert_or_assign(k, v);
+  }
+}
+
+/// Applies `--set KEY=VALUE` overrides: KEY is a TOML key path (a quoted part may hold dots, as
+/// in grid.sweep."robot.friction_coefficient"), VALUE a TOML value, else taken as a string.
 void ApplyOverrides(toml::table& root, const ConfigOverrides& overrides, Problems& probs) {
   for (const auto& [path, text, flag] : overrides) {
     (void)flag;
-    const auto dot = path.find('.');
-    SELFRIGHT_DEMAND(dot != std::string::npos);
-    const std::string table = path.substr(0, dot), key = path.substr(dot + 1);
-    if (!root.contains(table)) root.insert(table, toml::table{});
-    toml::table* t = root.get_as<toml::table>(table);
-    if (!t) {
-      probs.AddNoPlace(path, text, "cannot override: [" + table + "] is not a table");
+    // One line each: a newline would let the text carry further keys or tables.
+    if (path.find_first_of("\r\n") != std::string::npos || text.find_first_of("\r\n") != std::string::npos) {
+      probs.AddOverride(path, "", "an override is one line (allowed: TABLE.KEY=VALUE without line breaks)");
       continue;
     }
-    // Parse the text as a TOML value so "76" is a number and "\"accurate\"" or accurate a string.
+    toml::table parsed;
+    bool ok = false;
     try {
-      toml::table parsed = toml::parse("v = " + text);
-      t->insert_or_assign(key, *parsed.get("v"));
+      parsed = toml::parse(path + " = " + text, std::string_view(kCommandLine));
+      ok = true;
     } catch (const toml::parse_error&) {
-      t->insert_or_assign(key, text);
     }
+    if (!ok) {
+      // Not a TOML value: the text as a string (so --set template.integrator=paper_euler works).
+      std::string quoted = "'";
+      if (text.find('\'') == std::string::npos) {
+        quoted += text + "'";
+        try {
+          parsed = toml::parse(path + " = " + quoted, std::string_view(kCommandLine));
+          ok = true;
+        } catch (const toml::parse_error&) {
+        }
+      }
+    }
+    if (!ok) {
+      probs.AddOverride(path, text, "not a TOML key path = value (e.g. grid.phase=[0.5] or 'grid.sweep.\"robot.friction_coefficient\"=[0.6, 1.0]')");
+      continue;
+    }
+    const auto head = parsed.begin();
+    if (parsed.size() != 1 || !head->second.is_table()) {
+      probs.AddOverride(path, text, "an override names a key inside a table (allowed: TABLE.KEY=VALUE)");
+      continue;
+    }
+    const std::string table(head->first.str());
+    if (root.contains(table) && !root.get_as<toml::table>(table)) {
+      probs.AddOverride(path, text, "cannot override: [" + table + "] is not a table");
+      continue;
+    }
+    MergeInto(root, parsed);
   }
 }
 
@@ -881,6 +950,12 @@ std::string FormatEffectiveConfig(const ExperimentSpec& spec_in) {
       case Kind::kAttempts: {
         os << "[";
         for (std::size_t i = 0; i < spec.attempts.size(); ++i) os << (i ? ", " : "") << "\"" << spec.attempts[i] << "\"";
+        os << "]";
+        break;
+      }
+      case Kind::kFormats: {
+        os << "[";
+        for (std::size_t i = 0; i < spec.output.figure_formats.size(); ++i) os << (i ? ", " : "") << "\"" << spec.output.figure_formats[i] << "\"";
         os << "]";
         break;
       }

@@ -66,6 +66,11 @@ enum class AirborneLegRule {
   kPaper,            ///< body frame keeps its rotation rate, CoM velocity unchanged (Eq. 17)
   kAngularMomentum,  ///< angular momentum about the CoM conserved (no external impulse)
 };
+/// What a motor start or stop does to a tip touching the ground (Eq. 21 vs Coulomb; issue 15).
+enum class PivotImpulseRule {
+  kCoulomb,  ///< the touching tips stay fixed only within the friction cone (mu); else they slide or lift off
+  kPaper,    ///< Eq. 21: the touching tips stay fixed whatever friction that takes; a tip that would pull lifts off
+};
 enum class ControlStrategy { kNone, kLegAfterCollision };
 enum class Engine { kTemplate, kBullet, kMujoco };
 /// How the Bullet anchor solves its joints and contacts each step (issue 13).
@@ -83,6 +88,7 @@ struct TemplateSettings {
   double event_time_tolerance = 1e-12;  ///< s, width of the bracket each guard root is refined to
   double euler_time_step = 1e-4;      ///< s, paper_euler step, Sec. IV (as the paper did)
   AirborneLegRule airborne_leg_rule = AirborneLegRule::kPaper;
+  PivotImpulseRule pivot_impulse_rule = PivotImpulseRule::kPaper;
   long max_events = 20000;            ///< cap on hybrid events per trial (ends with kEventCap)
   double rest_speed = 1e-4;           ///< rest threshold on impact speed, in units of sqrt(g R)
 };
@@ -143,6 +149,7 @@ struct OutputSettings {
   bool trajectories = false;  ///< write a trajectory CSV per cell (large)
   double figure_width_in = 7.0;  ///< in: 3.5 a single column, 7 a double (issue 16)
   double figure_font_pt = 9.0;   ///< pt, the figures' text at that width
+  std::vector<std::string> figure_formats{"svg", "png", "pdf"};  ///< svg always; png and pdf rendered by librsvg + cairo
 };
 
 /// Pass/fail thresholds `selfright run` checks after the comparison (CI agreement tests); the

@@ -53,6 +53,49 @@ TEST(TemplateTrial, FreeFlightIsAParabolaAndTheLegDoesNoWork) {
   EXPECT_GT(checked, 10);
 }
 
+TEST(TemplateTrial, PhaseZeroIsTheLimitFromAbove) {
+  // Issue 15: at phase 0 the wing start and the leg start fall on one instant. They are applied
+  // as the limit of the wing coming just after the leg, so phase 0 gives what phase 1e-9 gives
+  // (outcome, margin within 1e-9 J) and mirrors phase 0.5 (the leg at 0 moving toward +A_L as
+  // the wings start, against toward -A_L): the other side, the same margin. On the Fig. 7 grid,
+  // whole attempt and single stroke.
+  const model::ExperimentSpec e = model::LoadPaperConfig();
+  int cells = 0;
+  for (const bool single : {false, true}) {
+    for (double w : e.grid.wing_amplitude) {
+      for (double l : e.grid.leg_amplitude) {
+        model::ExperimentSpec x = e;
+        x.control.single_stroke = single;
+        const auto run = [&](double phase) { return RunTemplateTrial(MakeTrialSpec(x, model::TrialPoint{w, l, phase})); };
+        const model::TrialResult r0 = run(0.0), r1 = run(1e-9), rh = run(0.5);
+        const std::string at = std::to_string(model::RadToDeg(w)) + ", " + std::to_string(model::RadToDeg(l)) + (single ? ", single" : "");
+        EXPECT_EQ(r0.outcome, r1.outcome) << at;
+        EXPECT_EQ(r0.side, r1.side) << at;
+        EXPECT_NEAR(r0.budget.margin, r1.budget.margin, 1e-9) << at;
+        EXPECT_EQ(r0.outcome, rh.outcome) << at;
+        EXPECT_EQ(r0.side.empty(), rh.side.empty()) << at;
+        if (!r0.side.empty()) {
+          EXPECT_NE(r0.side, rh.side) << at;
+        }
+        EXPECT_NEAR(r0.budget.margin, rh.budget.margin, 1e-9) << at;
+        ++cells;
+      }
+    }
+  }
+  EXPECT_EQ(cells, 80);
+}
+
+TEST(TemplateTrial, TheCoincidentCellOfTheIssueGivesTheLimit) {
+  // `trial --phase 0 --wing-amplitude-deg 74 --leg-amplitude-deg 40 --single-stroke` failed with
+  // -5.36 mJ while phase 1e-9 and 0.5 succeeded with +20.14 mJ (issue 15): the same now.
+  model::ExperimentSpec e = model::LoadPaperConfig();
+  e.control.single_stroke = true;
+  const auto run = [&](double phase) { return RunTemplateTrial(MakeTrialSpec(e, model::TrialPoint{DegToRad(74), DegToRad(40), phase})); };
+  const model::TrialResult r0 = run(0.0), r1 = run(1e-9);
+  EXPECT_EQ(r0.outcome, r1.outcome);
+  EXPECT_NEAR(r0.budget.margin, r1.budget.margin, 1e-9);
+}
+
 TEST(TemplateTrial, SymmetricOpeningHasNoLateralMotion) {
   // Leg amplitude 0: the leg never moves; during opening z_B = R sin theta_W and x_B = 0.
   const TrialSpec spec = Spec(70, 0, 0.3);

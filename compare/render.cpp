@@ -1,0 +1,113 @@
+// SVG to PNG and PDF with librsvg's cairo renderer; files are written under a temporary name and
+// renamed, like every other file of a results folder.
+#include "render.h"
+
+#include <cairo-pdf.h>
+#include <cairo.h>
+#include <librsvg/rsvg.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+
+namespace selfright::compare {
+
+namespace {
+
+/// A parsed SVG and its size in points (1/72 in), from the document's width and height.
+struct Svg {
+  RsvgHandle* handle = nullptr;
+  double width_pt = 0, height_pt = 0;
+  Svg(const std::string& text, const std::string& path) {
+    GError* err = nullptr;
+    handle = rsvg_handle_new_from_data(reinterpret_cast<const guint8*>(text.data()), text.size(), &err);
+    if (!handle) {
+      const std::string why = err ? err->message : "unknown error";
+      if (err) g_error_free(err);
+      throw std::runtime_error("cannot parse the SVG of " + path + ": " + why);
+    }
+    rsvg_handle_set_dpi(handle, 72.0);  // so the intrinsic size in pixels is in points
+    gdouble w = 0, h = 0;
+    if (!rsvg_handle_get_intrinsic_size_in_pixels(handle, &w, &h)) {
+      g_object_unref(handle);
+      throw std::runtime_error("the SVG of " + path + " has no absolute size");
+    }
+    width_pt = w;
+    height_pt = h;
+  }
+  ~Svg() {
+    if (handle) g_object_unref(handle);
+  }
+  Svg(const Svg&) = delete;
+  Svg& operator=(const Svg&) = delete;
+  void Draw(cairo_t* cr, double w, double h, const std::string& path) const {
+    const RsvgRectangle viewport{0, 0, w, h};
+    GError* err = nullptr;
+    if (!rsvg_handle_render_document(handle, cr, &viewport, &err)) {
+      const std::string why = err ? err->message : "unknown error";
+      if (err) g_error_free(err);
+      throw std::runtime_error("cannot render " + path + ": " + why);
+    }
+  }
+};
+
+std::string TempName(const std::string& path) { return path + ".tmp-" + std::to_string(::getpid()); }
+
+void Commit(const std::string& tmp, const std::string& path) {
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("cannot rename " + tmp + " to " + path);
+  }
+}
+
+}  // namespace
+
+void RenderPng(const std::string& svg, const std::string& path, double dpi) {
+  const Svg s(svg, path);
+  const int w = static_cast<int>(std::lround(s.width_pt / 72.0 * dpi)), h = static_cast<int>(std::lround(s.height_pt / 72.0 * dpi));
+  cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, w, h);
+  cairo_t* cr = cairo_create(surface);
+  std::string error;
+  try {
+    s.Draw(cr, w, h, path);
+  } catch (const std::runtime_error& e) {
+    error = e.what();
+  }
+  cairo_destroy(cr);
+  const std::string tmp = TempName(path);
+  if (error.empty() && cairo_surface_write_to_png(surface, tmp.c_str()) != CAIRO_STATUS_SUCCESS) error = "cannot write " + tmp;
+  cairo_surface_destroy(surface);
+  if (!error.empty()) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error(error);
+  }
+  Commit(tmp, path);
+}
+
+void RenderPdf(const std::string& svg, const std::string& path) {
+  const Svg s(svg, path);
+  const std::string tmp = TempName(path);
+  cairo_surface_t* surface = cairo_pdf_surface_create(tmp.c_str(), s.width_pt, s.height_pt);
+  cairo_t* cr = cairo_create(surface);
+  std::string error;
+  try {
+    s.Draw(cr, s.width_pt, s.height_pt, path);
+  } catch (const std::runtime_error& e) {
+    error = e.what();
+  }
+  cairo_destroy(cr);
+  cairo_surface_finish(surface);
+  if (error.empty() && cairo_surface_status(surface) != CAIRO_STATUS_SUCCESS) error = "cannot write " + tmp;
+  cairo_surface_destroy(surface);
+  if (!error.empty()) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error(error);
+  }
+  Commit(tmp, path);
+}
+
+std::string RenderLibraryVersions() { return std::string("librsvg ") + LIBRSVG_VERSION + ", cairo " + CAIRO_VERSION_STRING; }
+
+}  // namespace selfright::compare
