@@ -90,6 +90,11 @@ void RenderPdf(const std::string& svg, const std::string& path) {
   const Svg s(svg, path);
   const std::string tmp = TempName(path);
   cairo_surface_t* surface = cairo_pdf_surface_create(tmp.c_str(), s.width_pt, s.height_pt);
+  // Same figure, same bytes: cairo stamps the current time as the creation date unless told
+  // otherwise, so a rerun (or a shard merge) would differ from the first run in that field alone.
+  // The date is fixed to the Unix epoch; the run's own time is in manifest.json.
+  cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_CREATE_DATE, "1970-01-01T00:00:00Z");
+  cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_CREATOR, "selfright");
   cairo_t* cr = cairo_create(surface);
   std::string error;
   try {
