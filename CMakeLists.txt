@@ -14,6 +14,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(SELFRIGHT_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(SELFRIGHT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SELFRIGHT_MPI "Build selfright run with MPI (mpirun -np P selfright run CONFIG)" OFF)
+option(SELFRIGHT_FUZZ "Build the libFuzzer targets under tests/fuzz (clang; preset fuzz)" OFF)
 
 include(cmake/warnings.cmake)
 include(cmake/sanitizers.cmake)

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstring>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -21,16 +22,28 @@ using model::FormatDouble;
 
 void WriteFileAtomic(const std::string& path, const std::string& content) {
   const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
+  const auto fail = [&](const std::string& what, int err) {
+    std::remove(tmp.c_str());  // nothing left behind (issue 17)
+    return std::runtime_error(what + " " + path + ": " + std::strerror(err ? err : EIO));
+  };
   {
+    errno = 0;
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + tmp + ": " + std::strerror(errno));
+    if (!out) throw fail("cannot write", errno);
     out << content;
     out.flush();
-    if (!out) throw std::runtime_error("write failed for " + tmp);
+    if (!out) throw fail("cannot write", errno);
+    out.close();
+    if (!out) throw fail("cannot write", errno);
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    throw std::runtime_error("cannot rename " + tmp + " to " + path + ": " + std::strerror(errno));
-  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw fail("cannot replace", errno);
+}
+
+void CreateFolder(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("cannot create the folder " + dir + ": " + ec.message());
+  if (!std::filesystem::is_directory(dir, ec)) throw std::runtime_error("cannot use " + dir + " as a folder: it is a file");
 }
 
 std::string UtcNow() {

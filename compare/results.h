@@ -14,6 +14,8 @@ namespace selfright::compare {
 /// Writes `content` to `path` via a temporary name in the same folder and a rename, so an
 /// interrupted run never leaves a file that looks whole. Throws std::runtime_error on I/O errors.
 void WriteFileAtomic(const std::string& path, const std::string& content);
+/// Creates a folder (and its parents) or throws std::runtime_error naming it and the reason.
+void CreateFolder(const std::string& dir);
 
 /// Current UTC time as ISO 8601 (seconds).
 std::string UtcNow();

@@ -9,6 +9,10 @@ function(selfright_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+if(SELFRIGHT_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+
 selfright_test(config_test template/config_test.cpp)
 selfright_test(actuation_test template/actuation_test.cpp)
 selfright_test(contact_test template/contact_test.cpp)
@@ -70,6 +74,11 @@ add_test(NAME cli.phase_leg_figure COMMAND sh -c
 add_test(NAME cli.refine COMMAND sh -c
   "rm -rf \"$2\" && \"$1\" run \"$3\" --out \"$2\" --quiet --refine 2 >/dev/null && grep -q '\"refined_mean_abs_boundary_offset_deg\": [0-9]' \"$2/agreement.json\""
   sh ${SR} "${CMAKE_CURRENT_BINARY_DIR}/refine_work" "${CMAKE_CURRENT_SOURCE_DIR}/cli/resume.toml")
+# Issue 17: every bad-input and environment case exits 2 or 1 with one line naming the file or
+# key, without a hang and without leaving anything behind.
+add_test(NAME cli.hardening COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/cli/hardening_test.sh" ${SR}
+  "${CMAKE_CURRENT_SOURCE_DIR}/cli/resume.toml" "${CMAKE_CURRENT_SOURCE_DIR}/cli/tiny.toml" "${CMAKE_CURRENT_BINARY_DIR}/hardening_work")
+set_tests_properties(cli.hardening PROPERTIES TIMEOUT 300)
 # Scale-out: shards merged equal a single run; merge refuses gaps, duplicates, other configs.
 add_test(NAME scaleout.shards_merge COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/cli/shard_merge_test.sh" ${SR}
   "${CMAKE_CURRENT_SOURCE_DIR}/cli/resume.toml" "${CMAKE_CURRENT_BINARY_DIR}/shards_work")

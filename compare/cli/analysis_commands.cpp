@@ -102,7 +102,7 @@ int CmdCompare(const CompareOptions& opt) {
     maps.push_back(j);
   }
   if (!opt.out.empty()) {
-    fs::create_directories(opt.out);
+    compare::CreateFolder(opt.out);
     const nlohmann::json j{{"a", {{"dir", opt.dir_a}, {"engine", opt.engine_a}, {"attempt", opt.attempt}}},
                            {"b", {{"dir", opt.dir_b}, {"engine", opt.engine_b}, {"attempt", att_b}}},
                            {"maps", maps}};

@@ -144,6 +144,7 @@ nlohmann::json JsonNum(double v) { return std::isnan(v) ? nlohmann::json(nullptr
 }  // namespace
 
 int CmdConvergence(const model::ExperimentSpec& spec, const ConvergenceOptions& opt) {
+  if (!opt.out.empty()) compare::CreateFolder(opt.out);  // before the sweeps, not after them
   std::vector<model::Engine> anchors;
   for (model::Engine e : spec.engines) {
     if (IsAnchor(e)) anchors.push_back(e);
@@ -288,7 +289,7 @@ int CmdConvergence(const model::ExperimentSpec& spec, const ConvergenceOptions& 
               bars.max_flip_fraction_single_stroke, bars.max_flip_fraction_whole, bars.max_mean_abs_shift_deg,
               opt.refine > 0 ? " (refined by bisection)" : " (not judged: --refine K measures it by bisection)");
   if (!opt.out.empty()) {
-    fs::create_directories(opt.out);
+    compare::CreateFolder(opt.out);
     const nlohmann::json j{{"config_hash", model::ConfigHash(spec)},
                            {"effective_config_toml", model::FormatEffectiveConfig(spec)},
                            {"sensitivity_probe_deg", kSensitivityProbeDeg},

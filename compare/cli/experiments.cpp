@@ -41,8 +41,10 @@ model::InputError CommandLineError(const std::string& key, const std::string& va
 class Folder {
  public:
   Folder(const model::ExperimentSpec& spec, const RunOptions& opt)
-      : spec_(spec), started_(compare::UtcNow()), dir_(OutFolder(opt.out, spec, started_)) {
-    RequireNewFolder(dir_.string());
+      : spec_(spec),
+        started_(compare::UtcNow()),
+        folder_(OutFolder(opt.out, spec, started_), OutputFolder::Use::kNew),
+        dir_(folder_.path()) {
     fs::create_directories(dir_ / "figures");
   }
   /// Writes a file; a figure (.svg) also as PNG and PDF when [output] figure_formats asks.
@@ -66,6 +68,7 @@ class Folder {
  private:
   const model::ExperimentSpec& spec_;
   std::string started_;
+  OutputFolder folder_;  ///< created, checked and locked before anything is written
   fs::path dir_;
 };
 

@@ -91,6 +91,16 @@ int CmdTrial(const TrialArgs& a) {
     throw model::InputError({model::InputProblem{"<command line>", 0, 0, "--engine", a.engine,
                                                  "unknown engine (allowed: template, bullet, mujoco)"}});
   }
+  if (!a.trajectory.empty() && a.trajectory != "-") {
+    // Checked before the trial runs, so a typo costs nothing.
+    const std::filesystem::path tp(a.trajectory);
+    std::error_code ec;
+    const std::filesystem::path parent = tp.has_parent_path() ? tp.parent_path() : std::filesystem::path(".");
+    std::string why;
+    if (std::filesystem::is_directory(tp, ec)) why = "is a folder (allowed: a file path, or - for stdout)";
+    else if (!std::filesystem::is_directory(parent, ec)) why = "is in a folder that does not exist (" + parent.string() + ")";
+    if (!why.empty()) throw model::InputError({model::InputProblem{"<command line>", 0, 0, "--trajectory", a.trajectory, why}});
+  }
   std::vector<model::TrajectorySample> traj;
   auto* tp = a.trajectory.empty() ? nullptr : &traj;
   const model::TrialResult r =
@@ -144,15 +154,7 @@ int CmdTrial(const TrialArgs& a) {
 /// --set KEY=VALUE overrides: KEY a dotted config key, VALUE a TOML value.
 model::ConfigOverrides ParseSets(const std::vector<std::string>& sets) {
   model::ConfigOverrides ov;
-  for (const std::string& s : sets) {
-    const std::size_t eq = s.find('=');
-    const std::string key = s.substr(0, eq);
-    if (eq == std::string::npos || key.find('.') == std::string::npos || key.front() == '.' || key.back() == '.') {
-      throw model::InputError({model::InputProblem{"<command line>", 0, 0, "--set", s,
-                                                   "not TABLE.KEY=VALUE (e.g. --set grid.phase=[0.5] or --set trial.phase=0.25)"}});
-    }
-    ov.push_back({key, s.substr(eq + 1), "--set"});
-  }
+  for (const std::string& s : sets) ov.push_back(model::ParseSetOverride(s));
   return ov;
 }
 
@@ -304,6 +306,25 @@ int Main(int argc, char** argv) {
   design->add_option("--scale-min", des_lo, "lower bound on M, m, R, r as a multiple of the paper's, in (0, 1]")->check(CLI::Range(1e-6, 1.0).description(""))->capture_default_str();
   design->add_option("--scale-max", des_hi, "upper bound on M, m, R, r as a multiple of the paper's, in [1, 1e3]")->check(CLI::Range(1.0, 1e3).description(""))->capture_default_str();
 
+  // A first word that is no subcommand: name it and the subcommands (CLI11 would only say
+  // that one is required).
+  if (argc > 1 && argv[1][0] != '-') {
+    std::string names;
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+      known = known || sub->get_name() == argv[1];
+    }
+    if (!known) {
+      if (world.rank == 0) {
+        std::cerr << model::InputProblem{"<command line>", 0, 0, "subcommand", argv[1],
+                                         "unknown (allowed: " + names + "; see selfright --help)"}
+                         .Format()
+                  << "\n";
+      }
+      return kExitBadInput;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -322,6 +343,14 @@ int Main(int argc, char** argv) {
     if (world.size > 1 && !*run) {
       throw model::InputError({model::InputProblem{"<command line>", 0, 0, "mpirun", std::to_string(world.size) + " ranks",
                                                    "only `selfright run` uses MPI (allowed: run)"}});
+    }
+    // An --out given as '' is a mistake, not a request for the default folder.
+    for (CLI::App* sub : {run, merge, convergence, compare_cmd}) {
+      const CLI::Option* o = sub->get_option_no_throw("--out");
+      if (*sub && o && o->count() > 0 && o->as<std::string>().empty()) {
+        throw model::InputError({model::InputProblem{"<command line>", 0, 0, "--out", "''",
+                                                     "empty (allowed: a folder path; leave --out out for the default)"}});
+      }
     }
     if (*check) return CmdCheck(check_config, ParseSets(check_set));
     if (*trial) return CmdTrial(ta);

@@ -1,11 +1,17 @@
 // The main job: sweeps, per-cell append, resume, results table, comparison report, manifest.
 #include "run_job.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
+#include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -181,6 +187,51 @@ std::vector<std::string> CompleteLines(const std::string& text) {
   return out;
 }
 
+/// Why a line of cells.partial.csv is not a row this run writes ("" when it is): resume copies
+/// these rows into results.csv, so each must be of this grid, its sweeps and its cell (issue 17).
+std::string PartialRowProblem(const model::ExperimentSpec& spec, const std::vector<Sweep>& sweeps,
+                              const std::string& header, const std::string& line) {
+  const auto key = KeyOfRow(line);
+  if (!key) return "not a results row (it does not begin with cell index, engine, attempt, variant)";
+  std::vector<compare::ResultRow> parsed;
+  try {
+    parsed = compare::ParseResultsCsv(header + line);
+  } catch (const std::runtime_error& e) {
+    std::string why = e.what();
+    const std::string lead = "results table line 2 ";
+    if (why.rfind(lead, 0) == 0) why = why.substr(lead.size());
+    return "not a results row: " + why;
+  }
+  if (parsed.size() != 1) return "not one results row";
+  const compare::ResultRow& r = parsed[0];
+  const std::size_t n = model::CellCount(spec.grid);
+  if (r.cell >= n) {
+    return "cell " + std::to_string(r.cell) + " is outside this config's grid (cells 0 to " + std::to_string(n - 1) + ")";
+  }
+  if (std::none_of(sweeps.begin(), sweeps.end(), [&](const Sweep& sw) { return KeyOf(r.cell, sw) == *key; })) {
+    return "engine " + r.engine + ", attempt " + r.attempt + ", variant '" + r.variant + "' is not a sweep of this config";
+  }
+  const model::TrialPoint p = model::CellPoint(spec.grid, r.cell);
+  constexpr double kPointTolerance = 1e-6;  // the row keeps 9 decimals of each degree value
+  if (std::abs(r.wing_deg - model::RadToDeg(p.wing_amplitude)) > kPointTolerance ||
+      std::abs(r.leg_deg - model::RadToDeg(p.leg_amplitude)) > kPointTolerance || std::abs(r.phase - p.phase) > kPointTolerance) {
+    return "(wing, leg, phase) = (" + model::FormatDouble(r.wing_deg) + ", " + model::FormatDouble(r.leg_deg) + ", " +
+           model::FormatDouble(r.phase) + ") is not cell " + std::to_string(r.cell) + "'s grid point (" +
+           model::FormatDouble(model::RadToDeg(p.wing_amplitude)) + ", " + model::FormatDouble(model::RadToDeg(p.leg_amplitude)) +
+           ", " + model::FormatDouble(p.phase) + ")";
+  }
+  if (r.setting != model::CellSetting(spec, r.cell)) {
+    return "setting '" + r.setting + "' is not cell " + std::to_string(r.cell) + "'s ('" + model::CellSetting(spec, r.cell) + "')";
+  }
+  bool known = false;
+  for (model::Outcome o : {model::Outcome::kSuccess, model::Outcome::kSuccessWhileClosing, model::Outcome::kFailure,
+                           model::Outcome::kEventCap, model::Outcome::kNumericalFault}) {
+    known = known || r.outcome == model::OutcomeName(o);
+  }
+  if (!known) return "outcome '" + r.outcome + "' is not one selfright writes";
+  return "";
+}
+
 /// "3, 7-9, 12" for sorted cell indices; the first `limit` runs, then "and N more".
 std::string CellList(const std::vector<std::size_t>& cells, std::size_t limit = 12) {
   std::string out;
@@ -249,11 +300,80 @@ std::string OutFolder(const std::string& out, const model::ExperimentSpec& spec,
   return "results/" + spec.name + "-" + stamp + suffix;
 }
 
-void RequireNewFolder(const std::string& dir, bool resumable) {
-  if (fs::exists(fs::path(dir) / "manifest.json")) throw FolderError(dir, "already holds a finished run (allowed: a new folder)");
-  if (!resumable && fs::exists(fs::path(dir) / "run.json")) {
-    throw FolderError(dir, "holds an interrupted run (allowed: a new folder)");
+namespace {
+
+/// A name this process or an earlier one wrote while making a file (WriteFileAtomic's
+/// NAME.tmp-PID), or the folder lock: neither is a user's file.
+bool IsOurScratch(const fs::path& p) {
+  const std::string name = p.filename().string();
+  if (name == OutputFolder::kLockName) return true;
+  const std::size_t at = name.rfind(".tmp-");
+  return at != std::string::npos && at + 5 < name.size() &&
+         name.find_first_not_of("0123456789", at + 5) == std::string::npos;
+}
+
+std::runtime_error FolderEnvironmentError(const fs::path& p, const std::string& what, int err) {
+  return std::runtime_error(what + " " + p.string() + ": " + std::strerror(err));
+}
+
+}  // namespace
+
+OutputFolder::OutputFolder(const std::string& dir, Use use) : dir_(dir) {
+  if (dir.empty()) {
+    throw FolderError(dir, "is empty (allowed: a folder path; leave --out out for results/NAME-UTCSTAMP)");
   }
+  std::error_code ec;
+  const fs::file_status st = fs::status(dir_, ec);
+  if (fs::exists(st) && !fs::is_directory(st)) throw FolderError(dir, "is a file, not a folder (allowed: a new folder)");
+  if (fs::is_directory(st)) {
+    const bool finished = fs::exists(dir_ / "manifest.json"), interrupted = fs::exists(dir_ / "run.json");
+    if (finished) throw FolderError(dir, "already holds a finished run (allowed: a new folder)");
+    if (use == Use::kResume && !interrupted) {
+      throw FolderError(dir, "holds no interrupted run to resume (no run.json)");
+    }
+    if (use != Use::kResume && interrupted) {
+      throw FolderError(dir, use == Use::kRun ? "holds an interrupted run (allowed: --resume with the same config, or a new folder)"
+                                              : "holds an interrupted run (allowed: a new folder)");
+    }
+    if (use != Use::kResume) {
+      // A user's own files are never overwritten: only an empty folder (or our scratch) is new.
+      for (const auto& entry : fs::directory_iterator(dir_, ec)) {
+        if (IsOurScratch(entry.path())) continue;
+        throw FolderError(dir, "holds files that are not a selfright run (" + entry.path().filename().string() +
+                                   "; allowed: a new or empty folder)");
+      }
+    }
+  }
+  fs::create_directories(dir_, ec);
+  if (ec) throw FolderEnvironmentError(dir_, "cannot create the results folder", ec.value());
+  // One writer per folder: an advisory lock held until this object goes (the process's exit
+  // releases it too, so a killed run never leaves the folder locked).
+  const fs::path lock = dir_ / kLockName;
+  fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw FolderEnvironmentError(lock, "cannot create the folder lock", errno);
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int err = errno;
+    ::close(fd_);
+    fd_ = -1;
+    if (err == EWOULDBLOCK) {
+      throw std::runtime_error(dir_.string() + " is being written by another selfright process (it holds " + lock.string() +
+                               "); wait for it to finish or choose another --out");
+    }
+    throw FolderEnvironmentError(lock, "cannot lock", err);
+  }
+  // Scratch files of an earlier, interrupted process: the lock says no one else writes here.
+  for (const fs::path& sub : {dir_, dir_ / "figures"}) {
+    for (const auto& entry : fs::directory_iterator(sub, ec)) {
+      if (entry.path().filename() != kLockName && IsOurScratch(entry.path())) fs::remove(entry.path(), ec);
+    }
+  }
+}
+
+OutputFolder::~OutputFolder() {
+  if (fd_ < 0) return;
+  std::error_code ec;
+  fs::remove(dir_ / kLockName, ec);
+  ::close(fd_);
 }
 
 void WriteFigures(const fs::path& dir, const std::vector<std::pair<std::string, std::string>>& figures,
@@ -392,25 +512,25 @@ int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
   const std::string started = compare::UtcNow();
   const std::string out = OutFolder(opt.out, spec, started, sharded ? "-shard" + std::to_string(shard.index) : "");
   const fs::path dir(out), partial = dir / "cells.partial.csv", marker = dir / "run.json";
-  RequireNewFolder(out, /*resumable=*/true);
+  const OutputFolder folder(out, opt.resume ? OutputFolder::Use::kResume : OutputFolder::Use::kRun);
   const std::string shard_text = std::to_string(shard.index) + "/" + std::to_string(shard.count);
   if (opt.resume) {
-    if (!fs::exists(marker)) throw FolderError(out, "holds no interrupted run to resume (no run.json)");
     const auto m = nlohmann::json::parse(Slurp(marker), nullptr, false);
-    const std::string was = m.is_discarded() ? std::string("unreadable") : JsonString(m, "config_hash");
+    if (m.is_discarded() || !m.is_object() || JsonString(m, "config_hash").empty()) {
+      throw model::InputError({model::InputProblem{marker.string(), 0, 0, "", "",
+                                                   "is damaged (not the JSON object with config_hash that run writes); "
+                                                   "the folder cannot be resumed, start a new one"}});
+    }
+    const std::string was = JsonString(m, "config_hash");
     if (was != hash) {
       throw FolderError(out, "was started with another config (config_hash " + was + ", this config " + hash +
                                  "); resume it with the same config");
     }
-    const std::string was_shard = m.is_discarded() ? std::string() : JsonString(m, "shard");
+    const std::string was_shard = JsonString(m, "shard");
     if (was_shard != shard_text) {
       throw FolderError(out, "was started as shard " + was_shard + ", not " + shard_text + "; resume it with --shard " + was_shard);
     }
-  } else if (fs::exists(marker)) {
-    throw FolderError(out, "holds an interrupted run (allowed: --resume with the same config, or a new folder)");
-  }
-  fs::create_directories(dir);
-  if (!opt.resume) {
+  } else {
     const nlohmann::json m{{"config_hash", hash}, {"shard", shard_text}, {"started_utc", started},
                            {"effective_config_toml", model::FormatEffectiveConfig(spec)}};
     compare::WriteFileAtomic(marker.string(), m.dump(2) + "\n");
@@ -421,8 +541,19 @@ int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
   // Rows already finished (complete lines only: a line cut by an interruption is dropped).
   std::map<RowKey, std::string> done;
   if (opt.resume && fs::exists(partial)) {
+    // Every complete line must be a row this run would write at that cell; a last line cut by
+    // the interruption (no newline) is dropped and its trial run again.
+    const std::string header = compare::ResultsCsvHeader(SweptKeys(spec));
+    std::size_t number = 0;
     for (const std::string& line : CompleteLines(Slurp(partial))) {
-      if (const auto key = KeyOfRow(line)) done[*key] = line;  // a damaged line is simply run again
+      ++number;
+      const std::string why = PartialRowProblem(spec, sweeps, header, line);
+      if (!why.empty()) {
+        throw model::InputError({model::InputProblem{partial.string(), static_cast<long>(number), 0, "", "",
+                                                     why + " (the file holds only rows run writes; "
+                                                     "delete the line to run that trial again)"}});
+      }
+      done[*KeyOfRow(line)] = line;
     }
     // Rewrite the partial file with complete lines only, so appends start on a fresh line.
     std::string clean;
@@ -444,7 +575,11 @@ int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
   const int threads = ResolveThreads(opt.threads);
   std::mutex mu;
   std::ofstream append(partial, std::ios::binary | std::ios::app);
-  if (!append) throw std::runtime_error("cannot append to " + partial.string());
+  if (!append) throw FolderEnvironmentError(partial, "cannot append to", errno);
+  // A failed write (a full disk) stops the run at once: the rows on disk are then all a resume
+  // can trust, and it reruns the rest (issue 17).
+  std::string write_error;
+  std::atomic<bool> stop{false};
   // Progress: a start line, then lines a log can keep (issue 16); ETA per engine and variant.
   const auto kind_of = [&](const Sweep& s) { return std::string(model::EngineName(s.engine)) + (s.variant.empty() ? "" : " " + s.variant); };
   std::map<std::string, std::size_t> totals;
@@ -460,15 +595,27 @@ int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
     const Sweep& s = sweeps[job.second];
     {
       std::lock_guard<std::mutex> lock(mu);
+      if (stop) return;
       // One write and a flush per finished trial: an interruption loses at most the trials
       // running. Only this shard's cells of the trial's group, and only those not yet done.
+      std::string text;
+      std::vector<std::pair<RowKey, std::string>> fresh;
       for (const std::string& line : CompleteLines(rows)) {
         const auto key = KeyOfRow(line);
         if (!key || !mine_set.count(std::get<0>(*key)) || done.count(*key)) continue;
-        append << line;
-        done[*key] = line;
+        text += line;
+        fresh.emplace_back(*key, line);
       }
+      errno = 0;
+      append << text;
       append.flush();
+      if (!append) {
+        write_error = "cannot write " + partial.string() + ": " + std::strerror(errno ? errno : EIO) +
+                      " (the rows written so far are kept; free space, then run again with --resume)";
+        stop = true;
+        return;
+      }
+      for (auto& [key, line] : fresh) done[key] = std::move(line);
     }
     progress.Done(kind_of(s), seconds);
   };
@@ -478,12 +625,14 @@ int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
     cluster::HandOut(jobs, [&](std::size_t j, const std::string& row) { record(j, row, 0.0); });
   } else {
     ParallelFor(jobs.size(), threads, [&](std::size_t j) {
+      if (stop) return;
       const auto t0 = std::chrono::steady_clock::now();
       const std::string rows = CellRows(spec, sweeps[jobs[j].second], jobs[j].first);
       record(j, rows, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     });
   }
   append.close();
+  if (!write_error.empty()) throw std::runtime_error(write_error);
   progress.Finish();
 
   // results.csv in a fixed order: cell, then sweep (engine, attempt) as configured.
@@ -615,8 +764,7 @@ int MergeJob(const MergeOptions& opt) {
   if (!problems.empty()) throw model::InputError(problems);
 
   const fs::path dir(opt.out);
-  RequireNewFolder(opt.out);
-  fs::create_directories(dir);
+  const OutputFolder folder(opt.out, OutputFolder::Use::kNew);
   std::string csv = compare::ResultsCsvHeader(SweptKeys(spec));
   for (std::size_t c = 0; c < n; ++c) {
     for (const Sweep& s : sweeps) csv += rows.at(KeyOf(c, s)).first;

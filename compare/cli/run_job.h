@@ -44,9 +44,30 @@ int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt);
 /// `out`, or results/NAME-UTCSTAMP[suffix] when empty (`started_utc` as compare::UtcNow()).
 std::string OutFolder(const std::string& out, const model::ExperimentSpec& spec, const std::string& started_utc,
                       const std::string& suffix = "");
-/// Throws InputError naming --out when `dir` holds a finished run (manifest.json) or, unless
-/// `resumable`, an interrupted one (run.json).
-void RequireNewFolder(const std::string& dir, bool resumable = false);
+/// A results folder this process writes (issue 17). Refuses, with InputError naming --out: an
+/// empty path, a file, a folder holding a finished run, and one holding files that are not a
+/// selfright run (unless resuming; resuming needs run.json). Creates the folder, takes an
+/// exclusive advisory lock (DIR/.selfright.lock, flock) held for the object's life, and removes
+/// scratch files (NAME.tmp-PID) an interrupted process left. Environment failures (cannot
+/// create, locked by another process) throw std::runtime_error naming the path (exit 1).
+class OutputFolder {
+ public:
+  enum class Use {
+    kNew,     ///< merge and analyses: a new or empty folder
+    kRun,     ///< run: a new or empty folder; an interrupted run there asks for --resume
+    kResume,  ///< run --resume: a folder with run.json
+  };
+  static constexpr const char* kLockName = ".selfright.lock";
+  OutputFolder(const std::string& dir, Use use);
+  ~OutputFolder();
+  OutputFolder(const OutputFolder&) = delete;
+  OutputFolder& operator=(const OutputFolder&) = delete;
+  const std::filesystem::path& path() const { return dir_; }
+
+ private:
+  std::filesystem::path dir_;
+  int fd_ = -1;
+};
 /// The report's provenance section: config hash, version, commit.
 std::string ProvenanceMarkdown(const model::ExperimentSpec& spec);
 /// Writes each figure's SVG under `dir`, and its PNG and PDF when [output] figure_formats asks.

@@ -3,6 +3,7 @@
 #include "simulator.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -13,6 +14,7 @@
 #include "kinematics.h"
 #include "rkf78.h"
 #include "model/actuation.h"
+#include "model/config.h"
 #include "model/errors.h"
 
 namespace selfright::tmpl {
@@ -133,6 +135,27 @@ class Simulator {
     res_.outcome = Outcome::kNumericalFault;
     res_.reason = why;
   }
+  /// Counts one integrator step (accepted or rejected) against the trial's caps; true, with the
+  /// trial ended as a numerical fault, once a cap is passed (issue 17: no accepted input may
+  /// hang a sweep). The wall clock is read every 256 steps.
+  bool OverBudget() {
+    ++attempted_steps_;
+    const auto& st = spec_.settings;
+    if (attempted_steps_ > st.max_steps) {
+      Fault("step cap: more than " + std::to_string(st.max_steps) + " integrator steps (template.max_steps) at t = " +
+            std::to_string(t_) + " s");
+      return true;
+    }
+    if ((attempted_steps_ & 255) == 0) {
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+      if (wall > st.max_trial_wall_s) {
+        Fault("wall-clock cap: the trial ran past " + model::FormatDouble(st.max_trial_wall_s) +
+              " s (template.max_trial_wall_s) at t = " + std::to_string(t_) + " s");
+        return true;
+      }
+    }
+    return false;
+  }
   bool Finite() const { return y_.allFinite(); }
   void Count(const char* name, long n = 1) { res_.counts[name] += n; }
   void Finalize();
@@ -159,6 +182,8 @@ class Simulator {
   bool wing_started_ = false;
   double h_ = 1e-4;  ///< last accepted step size (s), a starting guess for the next phase
   long events_ = 0;
+  long attempted_steps_ = 0;  ///< accepted and rejected integrator steps, against max_steps
+  std::chrono::steady_clock::time_point wall_start_ = std::chrono::steady_clock::now();
   bool done_ = false;
   model::TrialResult res_;
 
@@ -340,6 +365,7 @@ std::optional<GuardValue> Simulator::AdvanceAccurate(double t_stop) {
     double h = std::min(h_, t_stop - t_);
     const bool to_stop = t_stop - (t_ + h) < 1e-13;  // no sliver step before a breakpoint
     if (to_stop) h = t_stop - t_;
+    if (OverBudget()) return std::nullopt;
     StateVec y1, err;
     stepper_.Step(rhs, t_, y_, f0, h, &y1, &err);
     const double en = ErrorNorm(err, y_, y1);
@@ -524,6 +550,7 @@ std::optional<GuardValue> Simulator::AdvanceFlight(double t_stop) {
     const double tb = std::min(ta + kSample, t_stop);
     const std::array<double, 2> gb{G(tb, 0), G(tb, 1)};
     ++res_.steps;
+    if (OverBudget()) return std::nullopt;
     double t_hit = kInf;
     int tip_hit = -1;
     for (int i = 0; i < 2; ++i) {
@@ -572,6 +599,7 @@ std::optional<GuardValue> Simulator::AdvanceEuler(double t_stop) {
   Guards(t_, y_, &g0);
   const std::vector<double> base = Baselines(g0);
   while (k < k_stop) {
+    if (OverBudget()) return std::nullopt;
     const StateVec f = Rhs(t_, y_);
     const StateVec y1 = y_ + dt * f;
     ++k;

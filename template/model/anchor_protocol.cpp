@@ -3,10 +3,12 @@
 #include "anchor_protocol.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 
 #include "actuation.h"
+#include "config.h"
 #include "frames.h"
 
 namespace selfright::model {
@@ -154,7 +156,16 @@ TrialResult RunAnchorTrial(const AnchorTrialSpec& spec, const std::string& engin
   double stroke_leg_work = 0;
   bool e0_taken = false;
 
+  const auto wall_start = std::chrono::steady_clock::now();
   for (long k = 0; k < n_steps; ++k) {
+    // A safety valve, read every 256 steps: the one rule that depends on the machine (issue 17).
+    if ((k & 255) == 255 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count() > as.max_trial_wall_s) {
+      res.outcome = Outcome::kNumericalFault;
+      res.reason = "wall-clock cap: the trial ran past " + FormatDouble(as.max_trial_wall_s) +
+                   " s (anchor.max_trial_wall_s) at t = " + std::to_string(t_begin + static_cast<double>(k) * dt) + " s";
+      break;
+    }
     const double t = t_begin + static_cast<double>(k) * dt, t1 = t_begin + static_cast<double>(k + 1) * dt;
     // The controlled stroke enters the profile before any reference reads past its start (the
     // reference at t1 averages the profile over [t1 - ramp/2, t1 + ramp/2]).

@@ -18,6 +18,10 @@ struct ConfigOverride {
 };
 using ConfigOverrides = std::vector<ConfigOverride>;
 
+/// One `--set TABLE.KEY=VALUE` as typed: split at the first '='; throws InputError naming --set
+/// when there is no '=' or the key is not dotted. The value is checked when the config loads.
+ConfigOverride ParseSetOverride(const std::string& text);
+
 /// Parses and validates a config file. Throws InputError listing every problem (unknown keys with
 /// a hint, wrong types, ranges, cross-field rules), each as FILE:LINE:COL: key = value: message.
 ExperimentSpec LoadConfigFile(const std::string& path, const ConfigOverrides& overrides = {});

@@ -1,6 +1,7 @@
 // TOML experiment configs: parsing, validation against the schema, cross-field rules, --set
 // overrides, with every problem reported as FILE:LINE:COL: key = value: message.
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <optional>
@@ -35,6 +36,10 @@ std::size_t EditDistance(const std::string& a, const std::string& b) {
   return prev[b.size()];
 }
 
+/// No key is longer than this; a longer typed one is no misspelling worth an edit distance (a
+/// 20 MB key took 74 s, issue 17).
+constexpr std::size_t kLongestHintedKey = 128;
+
 std::string Nearest(const std::string& key, const std::vector<std::string>& known) {
   // A known key that the typed one begins (a truncated name) is the best hint.
   for (const auto& k : known) {
@@ -47,6 +52,14 @@ std::string Nearest(const std::string& key, const std::vector<std::string>& know
     if (d < best_d) { best_d = d; best = k; }
   }
   return best;
+}
+
+/// " (did you mean OPEN+key+CLOSE?)" with the nearest known key, or a plain note for a key too
+/// long to be a misspelling.
+std::string DidYouMean(const std::string& key, const std::vector<std::string>& known, const char* open = "",
+                       const char* close = "") {
+  if (key.size() > kLongestHintedKey) return " (no key is longer than " + std::to_string(kLongestHintedKey) + " characters)";
+  return std::string(" (did you mean ") + open + Nearest(key, known) + close + "?)";
 }
 
 std::string NodeText(const toml::node& n) {
@@ -299,7 +312,7 @@ void ReadKey(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Proble
       if (!k.set_text(spec, v)) {
         std::string allowed;
         for (const auto& c : k.choices) allowed += (allowed.empty() ? "" : ", ") + ("\"" + c + "\"");
-        if (allowed.empty()) allowed = "a non-empty name without '/', '\\' or newlines";
+        if (allowed.empty()) allowed = "1 to 64 of the characters A-Z a-z 0-9 . _ -, not first '.' or '-'";
         probs.Add(n.source(), path, NodeText(n), "not an allowed value (allowed: " + allowed + ")");
       }
       return;
@@ -367,8 +380,8 @@ void ReadSweep(const toml::node& n, ExperimentSpec& spec, Problems& probs) {
     }
     if (!ks || !IsSweepable(*ks)) {
       probs.Add(key.source(), path, NodeText(val),
-                "not a sweepable key: a numeric key, or a key with named choices, outside [trial] and [grid] (did you mean " +
-                    Nearest(name, sweepable) + "?)");
+                "not a sweepable key: a numeric key, or a key with named choices, outside [trial] and [grid]" +
+                    DidYouMean(name, sweepable));
       continue;
     }
     const toml::array* arr = val.as_array();
@@ -431,6 +444,17 @@ void CrossFieldChecks(const toml::table& root, const ExperimentSpec& spec, Probl
     return toml::source_region{};
   };
   if (probs.HasProblemIn("actuation") || probs.HasProblemIn("grid")) return;
+  {
+    // The cell count in floating point: a product of axis sizes can pass 2^64.
+    double cells = static_cast<double>(BaseCellCount(spec.grid));
+    for (const auto& s : spec.grid.sweep) cells *= static_cast<double>(s.values.size());
+    if (cells > static_cast<double>(spec.grid.max_cells)) {
+      probs.Add(where("grid", "max_cells"), "grid.max_cells", std::to_string(spec.grid.max_cells),
+                "the grid has " + FormatDouble(cells) + " cells, more than the cap (allowed: at most grid.max_cells; "
+                "raise it to run a larger grid)");
+      return;
+    }
+  }
   // Cross-field rules must hold for every swept setting: check each combination.
   std::size_t combos = 1;
   for (const auto& s : spec.grid.sweep) combos *= s.values.size();
@@ -451,6 +475,22 @@ void CrossFieldChecks(const toml::table& root, const ExperimentSpec& spec, Probl
     probs.Add(where("actuation", "leg_period_s"), "actuation.leg_period_s", FormatDouble(a.leg_period),
               "must equal 2 * (leg_stroke_duration_s + leg_hold_s) = " + FormatDouble(leg_cycle) +
                   " (a half period is one stroke then one hold)");
+  }
+  // An anchor trial is one wing period (plus a ramp) of fixed steps: refuse a step that would
+  // take more than anchor.max_steps, before anything runs.
+  const double anchor_duration = a.wing_period + spec.anchor.motor_ramp;
+  for (const Engine eng : spec.engines) {
+    if (eng == Engine::kTemplate) continue;
+    const bool bullet = eng == Engine::kBullet;
+    const double dt = bullet ? spec.bullet.time_step : spec.mujoco.time_step;
+    const double steps = std::ceil(anchor_duration / dt);
+    if (steps > static_cast<double>(spec.anchor.max_steps)) {
+      const char* table = bullet ? "bullet" : "mujoco";
+      probs.Add(where(table, "time_step_s"), std::string(table) + ".time_step_s", FormatDouble(dt),
+                "a trial of " + FormatDouble(anchor_duration) + " s would take " + FormatDouble(steps) +
+                    " steps, more than anchor.max_steps = " + std::to_string(spec.anchor.max_steps) +
+                    " (allowed: >= " + FormatDouble(anchor_duration / static_cast<double>(spec.anchor.max_steps)) + " s)");
+    }
   }
   if (probs.HasProblemIn("trial") || probs.HasProblemIn("grid")) return;
   // Wing: opening + hold + closing at the largest amplitude used must fit in one wing period.
@@ -480,7 +520,7 @@ ExperimentSpec Load(const toml::table& root, Problems& probs) {
     if (!tables.count(tname) || !t) {
       std::vector<std::string> tl(tables.begin(), tables.end());
       probs.Add(tkey.source(), tname, t ? "" : NodeText(tnode),
-                std::string(t ? "unknown table" : "unknown top-level key") + " (did you mean [" + Nearest(tname, tl) + "]?)");
+                std::string(t ? "unknown table" : "unknown top-level key") + DidYouMean(tname, tl, "[", "]"));
       continue;
     }
     for (auto&& [key, val] : *t) {
@@ -488,7 +528,7 @@ ExperimentSpec Load(const toml::table& root, Problems& probs) {
       if (path == "grid.sweep") continue;  // read above
       auto it = std::find_if(schema.begin(), schema.end(), [&](const KeySpec& k) { return k.Path() == path; });
       if (it == schema.end()) {
-        probs.Add(key.source(), path, NodeText(val), "unknown key (did you mean " + Nearest(path, known) + "?)");
+        probs.Add(key.source(), path, NodeText(val), "unknown key" + DidYouMean(path, known));
         continue;
       }
       ReadKey(*it, val, spec, probs);
@@ -589,7 +629,21 @@ ExperimentSpec LoadConfigText(const std::string& text, const std::string& source
   return LoadTable(std::move(root), source_name, overrides);
 }
 
+ConfigOverride ParseSetOverride(const std::string& s) {
+  const std::size_t eq = s.find('=');
+  const std::string key = s.substr(0, eq);
+  if (eq == std::string::npos || key.find('.') == std::string::npos || key.front() == '.' || key.back() == '.') {
+    throw InputError({InputProblem{"<command line>", 0, 0, "--set", s,
+                                   "not TABLE.KEY=VALUE (e.g. --set grid.phase=[0.5] or --set trial.phase=0.25)"}});
+  }
+  return {key, s.substr(eq + 1), "--set"};
+}
+
 ExperimentSpec LoadConfigFile(const std::string& path, const ConfigOverrides& overrides) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw InputError({InputProblem{path, 0, 0, "", "", "is a directory, not a config file (give one .toml file)"}});
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw InputError({InputProblem{path, 0, 0, "", "", "cannot open the config file"}});

@@ -9,6 +9,19 @@
 
 namespace selfright::model::config_detail {
 
+bool IsExperimentName(const std::string& v) {
+  // The name becomes part of a folder name (results/NAME-TIME): portable file-name characters
+  // only, and short enough that the folder and its files stay under common path limits.
+  if (v.empty() || v.size() > kMaxExperimentNameLength || v.front() == '.' || v.front() == '-') return false;
+  for (const char c : v) {
+    const bool ok = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '.' ||
+                    c == '_' || c == '-';
+    if (!ok) return false;
+  }
+  return true;
+}
+
+
 const std::vector<KeySpec>& Schema() {
   static const std::vector<KeySpec> schema = [] {
     std::vector<KeySpec> s;
@@ -67,7 +80,7 @@ const std::vector<KeySpec>& Schema() {
     text("experiment", "name", {}, [](const ExperimentSpec& e) { return e.name; },
          [](ExperimentSpec& e, const std::string& v) {
            e.name = v;
-           return !v.empty() && v.find_first_of("/\\\n") == std::string::npos;
+           return IsExperimentName(v);
          });
     // Robot (Fig. 2A).
     dbl("robot", "body_mass_kg", Closed(1e-4, 1e3), 1, [](ExperimentSpec& e) -> double& { return e.robot.body_mass; });
@@ -94,6 +107,7 @@ const std::vector<KeySpec>& Schema() {
     axis("wing_amplitude_deg", Open(0, 90), deg, [](ExperimentSpec& e) -> std::vector<double>& { return e.grid.wing_amplitude; });
     axis("leg_amplitude_deg", ClosedOpen(0, 180), deg, [](ExperimentSpec& e) -> std::vector<double>& { return e.grid.leg_amplitude; });
     axis("phase", ClosedOpen(0, 1), 1, [](ExperimentSpec& e) -> std::vector<double>& { return e.grid.phase; });
+    integer("grid", "max_cells", Closed(1, 1e9), [](auto& e) -> auto& { return e.grid.max_cells; });
     // Template runner.
     choice("template", "integrator", {"accurate", "paper_euler"},
            std::vector{Integrator::kAccurate, Integrator::kPaperEuler},
@@ -108,6 +122,8 @@ const std::vector<KeySpec>& Schema() {
            std::vector{AirborneLegRule::kPaper, AirborneLegRule::kAngularMomentum},
            [](auto& e) -> auto& { return e.template_settings.airborne_leg_rule; });
     integer("template", "max_events", Closed(10, 1e7), [](auto& e) -> auto& { return e.template_settings.max_events; });
+    integer("template", "max_steps", Closed(1000, 1e10), [](auto& e) -> auto& { return e.template_settings.max_steps; });
+    dbl("template", "max_trial_wall_s", Closed(1, 86400), 1, [](ExperimentSpec& e) -> double& { return e.template_settings.max_trial_wall_s; });
     dbl("template", "rest_speed_threshold", Closed(0, 1e-2), 1, [](ExperimentSpec& e) -> double& { return e.template_settings.rest_speed; });
     // The "2-D" robot of every anchor and the rules both anchors measure it by (docs/anchor.md).
     dbl("anchor", "wing_mass_kg", Closed(1e-5, 1), 1, [](ExperimentSpec& e) -> double& { return e.anchor.wing_mass; });
@@ -116,6 +132,8 @@ const std::vector<KeySpec>& Schema() {
     dbl("anchor", "success_hold_s", Closed(0, 1), 1, [](ExperimentSpec& e) -> double& { return e.anchor.success_hold; });
     dbl("anchor", "max_penetration_m", Open(0, 0.1), 1, [](ExperimentSpec& e) -> double& { return e.anchor.max_penetration; });
     flag("anchor", "start_before_ramp", [](ExperimentSpec& e) -> bool& { return e.anchor.start_before_ramp; });
+    integer("anchor", "max_steps", Closed(1000, 1e9), [](auto& e) -> auto& { return e.anchor.max_steps; });
+    dbl("anchor", "max_trial_wall_s", Closed(1, 86400), 1, [](ExperimentSpec& e) -> double& { return e.anchor.max_trial_wall_s; });
     // Bullet anchor (issues 4, 13).
     dbl("bullet", "time_step_s", Closed(1e-6, 1e-2), 1, [](ExperimentSpec& e) -> double& { return e.bullet.time_step; });
     choice("bullet", "solver", {"mlcp_dantzig", "mlcp_coulomb", "sequential_impulse"},
@@ -237,6 +255,7 @@ const std::vector<KeySpec>& Schema() {
         {"anchor.max_penetration_m", "deeper is a numerical fault"},
         {"anchor.start_before_ramp", "the trial starts where the first ramp begins (false: at t = 0, before issue 13)"},
         {"anchor.max_steps", "time steps per anchor trial (duration / dt); above it the config is refused"},
+        {"anchor.max_trial_wall_s", "wall-clock seconds per anchor trial: the same safety valve as the template's"},
         {"bullet.time_step_s", "fixed step; docs/anchor.md"},
         {"bullet.solver", "mlcp_coulomb (default), mlcp_dantzig or sequential_impulse (before issue 13)"},
         {"bullet.solver_iterations", "sequential impulse cap, and the MLCPs' fallback"},

@@ -63,6 +63,11 @@ struct KeySpec {
   std::string Path() const { return table + "." + name; }
 };
 
+/// Longest experiment.name: it is part of the output folder's name.
+constexpr std::size_t kMaxExperimentNameLength = 64;
+/// experiment.name: 1-64 of [A-Za-z0-9._-], not starting with '.' or '-'.
+bool IsExperimentName(const std::string& v);
+
 /// Every key, in the order the effective config lists them.
 const std::vector<KeySpec>& Schema();
 /// The key of a dotted path, or nullptr.

@@ -58,6 +58,8 @@ struct GridSpec {
     std::vector<std::string> choices;  ///< a choice key's values as written; empty for numbers
   };
   std::vector<Swept> sweep;
+  /// Cap on the number of cells (axes x sweep values), checked before anything runs (issue 17).
+  long max_cells = 1000000;
 };
 
 enum class Integrator { kAccurate, kPaperEuler };
@@ -90,6 +92,8 @@ struct TemplateSettings {
   AirborneLegRule airborne_leg_rule = AirborneLegRule::kPaper;
   PivotImpulseRule pivot_impulse_rule = PivotImpulseRule::kPaper;
   long max_events = 20000;            ///< cap on hybrid events per trial (ends with kEventCap)
+  long max_steps = 10000000;          ///< cap on integrator steps per trial (ends as a numerical fault)
+  double max_trial_wall_s = 300;      ///< s, wall-clock cap per trial: a safety valve, the one machine-dependent rule
   double rest_speed = 1e-4;           ///< rest threshold on impact speed, in units of sqrt(g R)
 };
 
@@ -102,6 +106,8 @@ struct AnchorSettings {
   double success_hold = 0.03;        ///< s, CoM beyond the outer tip this long = success
   double max_penetration = 0.005;    ///< m, deeper is a numerical fault
   bool start_before_ramp = true;     ///< the trial starts at -motor_ramp / 2, where the first ramp begins (false: at t = 0)
+  long max_steps = 2000000;          ///< cap on time steps per anchor trial (duration / dt); a config past it is refused
+  double max_trial_wall_s = 300;     ///< s, wall-clock cap per anchor trial (ends as a numerical fault)
 };
 
 /// The Bullet anchor's numerical settings (issues 4, 13). Every value is recorded in the manifest.

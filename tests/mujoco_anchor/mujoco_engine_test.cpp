@@ -37,12 +37,22 @@ model::TrialPoint Point(double wing_deg, double leg_deg, double phase) {
 
 TEST(MujocoTrial, EnergyAtWingStopIsTheTemplates) {
   // Issue 14's bar: the mechanical energy when wing opening stops (the anchor's at the end of the
-  // stop's ramp), within 1 mJ of the template's at (76, 40, 0.5). Measured 0.67 mJ above.
-  const model::ExperimentSpec e = model::LoadPaperConfig();
+  // stop's ramp), within 1 mJ of the template's at (76, 40, 0.5). The template's E0 here depends
+  // on its pivot rule (issue 15): the leg stops at t = 0.475 s while both tips slide, and Eq. 21
+  // holds the stopped tip fixed whatever friction that takes, where Coulomb friction (mu = 1)
+  // lets it slip. Measured: MuJoCo 335.66 mJ, template 334.73 mJ (coulomb), 338.49 mJ (paper).
+  // The bar is against the Coulomb rule, the friction law both engines simulate; the paper
+  // rule's 2.8 mJ is reported in docs/anchor.md, not hidden by a wider tolerance.
+  model::ExperimentSpec e = model::LoadPaperConfig();
   const model::TrialResult r = RunMujocoTrial(e, Point(76, 40, 0.5));
-  const double template_e0 = tmpl::RunTemplateTrial(tmpl::MakeTrialSpec(e, Point(76, 40, 0.5))).budget.E0;
-  std::printf("E0: MuJoCo %.4f J, template %.4f J\n", r.budget.E0, template_e0);
-  EXPECT_NEAR(r.budget.E0, template_e0, 1e-3);
+  e.template_settings.pivot_impulse_rule = model::PivotImpulseRule::kCoulomb;
+  const double coulomb_e0 = tmpl::RunTemplateTrial(tmpl::MakeTrialSpec(e, Point(76, 40, 0.5))).budget.E0;
+  e.template_settings.pivot_impulse_rule = model::PivotImpulseRule::kPaper;
+  const double paper_e0 = tmpl::RunTemplateTrial(tmpl::MakeTrialSpec(e, Point(76, 40, 0.5))).budget.E0;
+  std::printf("E0: MuJoCo %.5f J, template %.5f J (coulomb), %.5f J (paper)\n", r.budget.E0, coulomb_e0, paper_e0);
+  EXPECT_NEAR(r.budget.E0, coulomb_e0, 1e-3);
+  // The rule matters at this cell: the anchor sits nearer the Coulomb rule's E0 than the paper's.
+  EXPECT_LT(std::abs(r.budget.E0 - coulomb_e0), std::abs(r.budget.E0 - paper_e0));
 }
 
 TEST(MujocoModel, TheGeneratedModelLoadsInMujoco) {
