@@ -74,6 +74,8 @@ add_test(NAME cli.phase_leg_figure COMMAND sh -c
 add_test(NAME cli.refine COMMAND sh -c
   "rm -rf \"$2\" && \"$1\" run \"$3\" --out \"$2\" --quiet --refine 2 >/dev/null && grep -q '\"refined_mean_abs_boundary_offset_deg\": [0-9]' \"$2/agreement.json\""
   sh ${SR} "${CMAKE_CURRENT_BINARY_DIR}/refine_work" "${CMAKE_CURRENT_SOURCE_DIR}/cli/resume.toml")
+add_test(NAME cli.check_ranges COMMAND ${SR} check --ranges)
+set_tests_properties(cli.check_ranges PROPERTIES PASS_REGULAR_EXPRESSION "body_mass_kg: \\[1e-04, 1000\\]  # M, Fig. 2A.*max_cells: \\[1, 1e\\+09\\], an integer")
 # Issue 17: every bad-input and environment case exits 2 or 1 with one line naming the file or
 # key, without a hang and without leaving anything behind.
 add_test(NAME cli.hardening COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/cli/hardening_test.sh" ${SR}

@@ -56,7 +56,14 @@ model::ExperimentSpec LoadSpec(const std::string& path, const model::ConfigOverr
 }
 
 // ---------------------------------------------------------------- check
-int CmdCheck(const std::string& path, const model::ConfigOverrides& sets) {
+int CmdCheck(const std::string& path, const model::ConfigOverrides& sets, bool ranges) {
+  if (ranges) {
+    std::cout << model::FormatKeyRanges();
+    if (path.empty()) return kExitOk;
+    std::cout << "\n";
+  } else if (path.empty()) {
+    throw model::InputError({model::InputProblem{"<command line>", 0, 0, "CONFIG", "", "missing (allowed: a TOML file; or --ranges)"}});
+  }
   const model::ExperimentSpec spec = LoadSpec(path, sets);
   std::cout << model::FormatEffectiveConfig(spec);
   std::cout << "# config_hash = " << model::ConfigHash(spec) << ", cells = " << model::CellCount(spec.grid) << "\n";
@@ -215,7 +222,9 @@ int Main(int argc, char** argv) {
 
   std::string check_config;
   auto* check = app.add_subcommand("check", "Validate a config; print the effective config (every default filled in)");
-  check->add_option("CONFIG", check_config, "experiment TOML file")->required();
+  check->add_option("CONFIG", check_config, "experiment TOML file (optional with --ranges)");
+  bool check_ranges = false;
+  check->add_flag("--ranges", check_ranges, "list every key's allowed values and the reason for them");
   std::vector<std::string> check_set;
   check->add_option("--set", check_set, "TABLE.KEY=VALUE: override a config key with a TOML value; repeatable");
 
@@ -352,7 +361,7 @@ int Main(int argc, char** argv) {
                                                      "empty (allowed: a folder path; leave --out out for the default)"}});
       }
     }
-    if (*check) return CmdCheck(check_config, ParseSets(check_set));
+    if (*check) return CmdCheck(check_config, ParseSets(check_set), check_ranges);
     if (*trial) return CmdTrial(ta);
     if (*run) {
       cli::RunOptions ro{run_out, run_threads, run_quiet, run_resume, run_refine,

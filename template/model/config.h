@@ -38,6 +38,8 @@ const char* PaperConfigText();
 /// The effective config as TOML with every key present (units in the key names, degrees at
 /// this boundary only). Loading this text gives back the same spec.
 std::string FormatEffectiveConfig(const ExperimentSpec& spec);
+/// Every key with what it accepts (range, choices) and why (`selfright check --ranges`).
+std::string FormatKeyRanges();
 
 /// The experiment as it applies to one cell: [grid.sweep] values set on their keys.
 ExperimentSpec SpecForCell(const ExperimentSpec& spec, std::size_t cell);

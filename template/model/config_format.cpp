@@ -23,6 +23,43 @@ std::string FormatDouble(double v) {
   return s;
 }
 
+std::string FormatKeyRanges() {
+  std::ostringstream os;
+  os << "# Every config key: what it accepts (file units: SI, degrees in _deg keys) and why.\n";
+  std::string table;
+  for (const KeySpec& k : Schema()) {
+    if (k.table != table) {
+      table = k.table;
+      os << "\n[" << table << "]\n";
+    }
+    std::string allowed;
+    switch (k.kind) {
+      case Kind::kDouble:
+      case Kind::kInt:
+        allowed = k.range.Text() + (k.kind == Kind::kInt ? ", an integer" : "");
+        break;
+      case Kind::kAxis:
+        allowed = "values in " + k.range.Text() + ": a list, or {start, stop, step}";
+        break;
+      case Kind::kBool:
+        allowed = "true or false";
+        break;
+      case Kind::kString:
+        if (k.choices.empty()) allowed = "text";
+        for (const auto& c : k.choices) allowed += (allowed.empty() ? "\"" : ", \"") + c + "\"";
+        break;
+      default:
+        for (const auto& c : k.choices) allowed += (allowed.empty() ? "list of \"" : ", \"") + c + "\"";
+        if (allowed.empty()) allowed = "a list";
+        break;
+    }
+    os << k.name << ": " << allowed;
+    if (!k.reason.empty()) os << "  # " << k.reason;
+    os << "\n";
+  }
+  return os.str();
+}
+
 std::string FormatEffectiveConfig(const ExperimentSpec& spec_in) {
   ExperimentSpec spec = spec_in;
   std::ostringstream os;
