@@ -31,4 +31,19 @@ inline std::string G(double v, int digits = 6) {
   return b;
 }
 
+/// Text made safe inside HTML elements and attribute values.
+inline std::string HtmlEscape(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
 }  // namespace selfright::compare

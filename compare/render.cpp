@@ -113,6 +113,12 @@ void RenderPdf(const std::string& svg, const std::string& path) {
   Commit(tmp, path);
 }
 
+// LeakSanitizer (the sanitizer presets only): fontconfig, which librsvg and pango load for the
+// figures' text, keeps its font cache for the life of the process and never frees it. Those
+// allocations are not selfright's; LSan reads this hook when it is linked in, and every other
+// leak is still reported.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libfontconfig.so\n"; }
+
 std::string RenderLibraryVersions() { return std::string("librsvg ") + LIBRSVG_VERSION + ", cairo " + CAIRO_VERSION_STRING; }
 
 }  // namespace selfright::compare

@@ -2,6 +2,7 @@
 #include "results.h"
 
 #include <cerrno>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -183,14 +184,58 @@ nlohmann::json TrialJson(const model::TrialPoint& p, const model::TrialResult& r
 
 std::string TrajectoryCsv(const std::vector<model::TrajectorySample>& samples) {
   std::ostringstream os;
-  os << "t_s,mode,x_B_m,z_B_m,roll_deg,theta_W_deg,theta_L_deg,kinetic_J,potential_J,total_J\n";
+  os << "t_s,mode,x_B_m,z_B_m,roll_deg,theta_W_deg,theta_L_deg,kinetic_J,potential_J,total_J,vx_B_m_per_s,vz_B_m_per_s,"
+        "roll_rate_deg_per_s\n";
   for (const auto& s : samples) {
     os << FormatDouble(s.t) << "," << s.mode << "," << FormatDouble(s.x_B) << "," << FormatDouble(s.z_B) << ","
        << FormatDouble(model::RadToDeg(s.roll)) << "," << FormatDouble(model::RadToDeg(s.theta_W)) << ","
        << FormatDouble(model::RadToDeg(s.theta_L)) << "," << FormatDouble(s.kinetic) << ","
-       << FormatDouble(s.potential) << "," << FormatDouble(s.kinetic + s.potential) << "\n";
+       << FormatDouble(s.potential) << "," << FormatDouble(s.kinetic + s.potential) << "," << FormatDouble(s.vx_B) << ","
+       << FormatDouble(s.vz_B) << "," << FormatDouble(model::RadToDeg(s.roll_rate)) << "\n";
   }
   return os.str();
+}
+
+std::vector<model::TrajectorySample> ResampleUniform(const std::vector<model::TrajectorySample>& in, double hz) {
+  std::vector<model::TrajectorySample> out;
+  if (in.empty() || !(hz > 0)) return out;
+  const double t0 = in.front().t, t1 = in.back().t;
+  const auto n = static_cast<long>(std::floor((t1 - t0) * hz + 1e-9));
+  std::size_t j = 0;  // the segment [in[j], in[j + 1]] holding t
+  for (long k = 0; k <= n; ++k) {
+    const double t = t0 + static_cast<double>(k) / hz;
+    // The last record at or before t, then the next one strictly after it (an impulse records
+    // the same instant twice: before and after; the later record is the state from then on).
+    while (j + 1 < in.size() && in[j + 1].t <= t) ++j;
+    const model::TrajectorySample& a = in[j];
+    if (j + 1 >= in.size() || t <= a.t) {
+      model::TrajectorySample s = a;
+      s.t = t;
+      out.push_back(s);
+      continue;
+    }
+    const model::TrajectorySample& b = in[j + 1];
+    const double h = b.t - a.t, u = (t - a.t) / h;
+    // Cubic Hermite for the positions (their velocities are the derivatives), linear for the rest.
+    const double h00 = (1 + 2 * u) * (1 - u) * (1 - u), h10 = u * (1 - u) * (1 - u), h01 = u * u * (3 - 2 * u),
+                 h11 = u * u * (u - 1);
+    const auto hermite = [&](double pa, double va, double pb, double vb) { return h00 * pa + h10 * h * va + h01 * pb + h11 * h * vb; };
+    const auto lerp = [&](double x, double y) { return x + u * (y - x); };
+    model::TrajectorySample s = a;
+    s.t = t;
+    s.x_B = hermite(a.x_B, a.vx_B, b.x_B, b.vx_B);
+    s.z_B = hermite(a.z_B, a.vz_B, b.z_B, b.vz_B);
+    s.roll = hermite(a.roll, a.roll_rate, b.roll, b.roll_rate);
+    s.theta_W = lerp(a.theta_W, b.theta_W);
+    s.theta_L = lerp(a.theta_L, b.theta_L);
+    s.kinetic = lerp(a.kinetic, b.kinetic);
+    s.potential = lerp(a.potential, b.potential);
+    s.vx_B = lerp(a.vx_B, b.vx_B);
+    s.vz_B = lerp(a.vz_B, b.vz_B);
+    s.roll_rate = lerp(a.roll_rate, b.roll_rate);
+    out.push_back(s);
+  }
+  return out;
 }
 
 }  // namespace selfright::compare

@@ -315,7 +315,8 @@ std::string OverlaySvg(const OverlaySpec& sp, const FigureStyle& style) {
       const double x0 = x.Px(x.Edge(w, false)), x1 = x.Px(x.Edge(w, true));
       const double y0 = y.Px(y.Edge(l, true)), y1 = y.Px(y.Edge(l, false));
       const double v = sp.has_heat ? sp.heat[l][w] : kNaN;
-      os << "<rect class='cell' x='" << Num(x0) << "' y='" << Num(y0) << "' width='" << Num(x1 - x0) << "' height='" << Num(y1 - y0)
+      os << "<rect class='cell' data-wing='" << Tick(sp.wing_deg[w]) << "' data-leg='" << Tick(sp.leg_deg[l]) << "' x='" << Num(x0)
+         << "' y='" << Num(y0) << "' width='" << Num(x1 - x0) << "' height='" << Num(y1 - y0)
          << "' fill='" << (sp.has_heat ? Diverging(v, vmax) : std::string("white")) << "' stroke='#dddddd' stroke-width='0.4'><title>"
          << Tick(sp.wing_deg[w]) << " deg, " << Tick(sp.leg_deg[l]) << " deg"
          << (sp.has_heat ? (std::isnan(v) ? std::string(": no margin") : ": margin " + Num(v * 1e3) + " mJ") : std::string())

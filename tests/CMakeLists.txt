@@ -21,6 +21,7 @@ selfright_test(barrier_test template/barrier_test.cpp)
 selfright_test(precision_test bullet_anchor/precision_test.cpp)
 selfright_test(results_test compare/results_test.cpp)
 selfright_test(agreement_test compare/agreement_test.cpp)
+selfright_test(view_test compare/view_test.cpp)
 
 # CLI smoke tests (plain add_test): help, version, a bad config, a tiny run end to end.
 set(SR $<TARGET_FILE:selfright>)
@@ -59,6 +60,8 @@ add_test(NAME cli.run_deterministic_across_threads COMMAND sh -c
 add_test(NAME cli.figures_render COMMAND sh -c
   "rm -rf \"$2\" && \"$1\" run \"$3\" --out \"$2\" --quiet >/dev/null && for f in \"$2\"/figures/*.svg; do grep -q '<svg' \"$f\" && test $(grep -c \"class='cell'\" \"$f\") -eq 6 && grep -q \"class='marker'\" \"$f\" && rsvg-convert \"$f\" -o \"$f.png\" && test -s \"$f.png\" || exit 1; done && grep -q '\"boundary_offset_deg\"' \"$2/agreement.json\" && grep -q '\"kappa\"' \"$2/agreement.json\""
   sh ${SR} "${CMAKE_CURRENT_BINARY_DIR}/figures_work" "${CMAKE_CURRENT_SOURCE_DIR}/cli/resume.toml")
+add_test(NAME cli.report_html_renders COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/cli/report_html_test.sh" "${CMAKE_CURRENT_BINARY_DIR}/figures_work")
+set_tests_properties(cli.report_html_renders PROPERTIES DEPENDS cli.figures_render)
 add_test(NAME cli.compare_folders COMMAND sh -c
   "\"$1\" compare \"$2\" \"$2\" --engine-a bullet --engine-b bullet" sh ${SR} "${CMAKE_CURRENT_BINARY_DIR}/figures_work")
 set_tests_properties(cli.compare_folders PROPERTIES DEPENDS cli.figures_render PASS_REGULAR_EXPRESSION "0.5 +6 +1.000 +")
@@ -74,6 +77,10 @@ add_test(NAME cli.phase_leg_figure COMMAND sh -c
 add_test(NAME cli.refine COMMAND sh -c
   "rm -rf \"$2\" && \"$1\" run \"$3\" --out \"$2\" --quiet --refine 2 >/dev/null && grep -q '\"refined_mean_abs_boundary_offset_deg\": [0-9]' \"$2/agreement.json\""
   sh ${SR} "${CMAKE_CURRENT_BINARY_DIR}/refine_work" "${CMAKE_CURRENT_SOURCE_DIR}/cli/resume.toml")
+# Issue 18's bar: one page, every engine, no external URL.
+add_test(NAME cli.trial_view_all_engines COMMAND sh -c
+  "rm -f \"$2\" && \"$1\" trial --engine all --wing-amplitude-deg 76 --leg-amplitude-deg 40 --phase 0.5 --view \"$2\" >/dev/null && grep -q '<!DOCTYPE html>' \"$2\" && grep -q '\"name\":\"mujoco\"' \"$2\" && ! grep -qE 'src=\"http|href=\"http|<link|@import' \"$2\""
+  sh ${SR} "${CMAKE_CURRENT_BINARY_DIR}/view_all.html")
 add_test(NAME cli.check_ranges COMMAND ${SR} check --ranges)
 set_tests_properties(cli.check_ranges PROPERTIES PASS_REGULAR_EXPRESSION "body_mass_kg: \\[1e-04, 1000\\]  # M, Fig. 2A.*max_cells: \\[1, 1e\\+09\\], an integer")
 # Issue 17: every bad-input and environment case exits 2 or 1 with one line naming the file or

@@ -1,5 +1,5 @@
 # selfright CLI: sweep orchestration (a library, so tests can drive it) and the executable.
-add_library(selfright_cli STATIC engines.cpp variants.cpp convergence.cpp sweep.cpp run_job.cpp analysis_commands.cpp experiments.cpp)
+add_library(selfright_cli STATIC engines.cpp variants.cpp convergence.cpp sweep.cpp run_job.cpp analysis_commands.cpp experiments.cpp trial_view.cpp)
 target_include_directories(selfright_cli PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(selfright_cli PUBLIC selfright_template selfright_bullet_anchor selfright_mujoco_anchor selfright_compare selfright_render selfright_model
   nlohmann_json::nlohmann_json PRIVATE CLI11::CLI11 Boost::headers selfright_generated selfright_warnings selfright_options)

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "compare/results.h"
+#include "compare/view.h"
 #include "dynamics/barrier.h"
 #include "dynamics/simulator.h"
 #include "model/config.h"
@@ -23,6 +24,7 @@
 #include "experiments.h"
 #include "run_job.h"
 #include "sweep.h"
+#include "trial_view.h"
 
 namespace fs = std::filesystem;
 using namespace selfright;
@@ -72,14 +74,51 @@ int CmdCheck(const std::string& path, const model::ConfigOverrides& sets, bool r
 
 // ---------------------------------------------------------------- trial
 struct TrialArgs {
-  std::string config, engine = "template", trajectory;
+  std::string config, engine = "template", trajectory, view;
+  std::optional<double> sample_hz;
   std::optional<double> wing_deg, leg_deg, phase;
   std::string control, integrator, airborne;
   bool single_stroke = false, json = false;
   std::vector<std::string> sets;  ///< --set TABLE.KEY=VALUE, applied before the flags above
+  std::string command_line;       ///< as typed (the view shows it)
 };
 
 model::ConfigOverrides ParseSets(const std::vector<std::string>& sets);
+
+/// The trial's text summary (one engine).
+void PrintTrial(const model::ExperimentSpec& spec, const model::TrialResult& r) {
+  const model::EnergyBudget& b = r.budget;
+  const std::string how = r.engine == "bullet"   ? "dt " + model::FormatDouble(spec.bullet.time_step) + " s"
+                          : r.engine == "mujoco" ? "dt " + model::FormatDouble(spec.mujoco.time_step) + " s"
+                                                 : std::string(model::IntegratorName(spec.template_settings.integrator));
+  std::printf("%s trial: wing amplitude %g deg, leg amplitude %g deg, phase %g (%s%s%s)\n", r.engine.c_str(),
+              model::RadToDeg(spec.point.wing_amplitude), model::RadToDeg(spec.point.leg_amplitude), spec.point.phase, how.c_str(),
+              spec.control.single_stroke ? ", single stroke" : "",
+              spec.control.strategy == model::ControlStrategy::kLegAfterCollision ? ", leg after collision" : "");
+  std::printf("outcome:   %s", model::OutcomeName(r.outcome));
+  if (r.t_success >= 0) std::printf(" (%s, t = %.6f s, leg stroke %d)", r.side.c_str(), r.t_success, r.success_stroke);
+  std::printf("\n           %s\n", r.reason.c_str());
+  std::printf("predicted: %s (Eq. 22: E_cum - E_barrier = %s mJ%s)\n", r.predicted_success ? "success" : "failure",
+              Mj(b.margin).c_str(), b.complete ? "" : ", budget window not complete");
+  std::printf("energy budget (mJ)\n");
+  std::printf("  W_wing      %s\n  W_leg       %s  (start %s, rotation %s, stop %s)\n", Mj(b.W_wing).c_str(),
+              Mj(b.W_leg).c_str(), Mj(b.W_start).c_str(), Mj(b.W_rotation).c_str(), Mj(b.W_stop).c_str());
+  std::printf("  W_leg_before%s\n  E_collision %s\n  E_cum       %s\n  E_barrier   %s\n", Mj(b.W_leg_before).c_str(),
+              Mj(b.E_collision).c_str(), Mj(b.E_cum).c_str(), Mj(b.E_barrier).c_str());
+  std::printf("ledger residual: %.3e J over %zu events, %ld steps\n", r.ledger.residual, r.events.size(), r.steps);
+  std::string special;
+  for (const auto& [k, v] : r.counts) {
+    if (v) special += " " + k + "=" + std::to_string(v);
+  }
+  std::printf("special cases:%s\n", special.empty() ? " none" : special.c_str());
+  if (r.anchor.present) {
+    const auto& d = r.anchor;
+    std::printf("anchor: max tracking error wing %.4f deg, leg %.4f deg; max penetration %.3f mm; out of plane %.2e m\n",
+                model::RadToDeg(d.max_tracking_error_wing), model::RadToDeg(d.max_tracking_error_leg), d.max_penetration * 1e3,
+                d.max_out_of_plane);
+    std::printf("        contact onsets %ld, lift-offs %ld, motor ramp %g s\n", d.contact_onsets, d.liftoffs, d.ramp);
+  }
+}
 
 int CmdTrial(const TrialArgs& a) {
   model::ConfigOverrides ov = ParseSets(a.sets);
@@ -94,65 +133,75 @@ int CmdTrial(const TrialArgs& a) {
   if (!a.airborne.empty()) ov.push_back({"template.airborne_leg_rule", "\"" + a.airborne + "\"", "--airborne-leg-rule"});
   if (a.single_stroke) ov.push_back({"control.single_stroke", "true", "--single-stroke"});
   const model::ExperimentSpec spec = LoadSpec(a.config, ov);
-  if (a.engine != "template" && a.engine != "bullet" && a.engine != "mujoco") {
-    throw model::InputError({model::InputProblem{"<command line>", 0, 0, "--engine", a.engine,
-                                                 "unknown engine (allowed: template, bullet, mujoco)"}});
+  const auto bad = [](const char* flag, const std::string& value, const std::string& why) {
+    return model::InputError({model::InputProblem{"<command line>", 0, 0, flag, value, why}});
+  };
+  std::vector<model::Engine> engines;
+  if (a.engine == "all") engines = {model::Engine::kTemplate, model::Engine::kBullet, model::Engine::kMujoco};
+  else if (a.engine == "template") engines = {model::Engine::kTemplate};
+  else if (a.engine == "bullet") engines = {model::Engine::kBullet};
+  else if (a.engine == "mujoco") engines = {model::Engine::kMujoco};
+  else throw bad("--engine", a.engine, "unknown engine (allowed: template, bullet, mujoco, all)");
+  if (a.sample_hz && !(*a.sample_hz >= 1 && *a.sample_hz <= 100000)) {
+    throw bad("--sample-hz", model::FormatDouble(*a.sample_hz), "outside the allowed range (allowed: [1, 100000])");
   }
-  if (!a.trajectory.empty() && a.trajectory != "-") {
-    // Checked before the trial runs, so a typo costs nothing.
-    const std::filesystem::path tp(a.trajectory);
+  if (engines.size() > 1 && a.trajectory == "-") throw bad("--trajectory", "-", "one engine only on stdout (allowed with --engine all: a file path)");
+  // Output paths are checked before the trials run, so a typo costs nothing.
+  for (const auto& [flag, path] : {std::pair<const char*, std::string>{"--trajectory", a.trajectory}, {"--view", a.view}}) {
+    if (path.empty() || path == "-") continue;
+    const std::filesystem::path tp(path);
     std::error_code ec;
     const std::filesystem::path parent = tp.has_parent_path() ? tp.parent_path() : std::filesystem::path(".");
     std::string why;
     if (std::filesystem::is_directory(tp, ec)) why = "is a folder (allowed: a file path, or - for stdout)";
     else if (!std::filesystem::is_directory(parent, ec)) why = "is in a folder that does not exist (" + parent.string() + ")";
-    if (!why.empty()) throw model::InputError({model::InputProblem{"<command line>", 0, 0, "--trajectory", a.trajectory, why}});
+    if (!why.empty()) throw bad(flag, path, why);
   }
-  std::vector<model::TrajectorySample> traj;
-  auto* tp = a.trajectory.empty() ? nullptr : &traj;
-  const model::TrialResult r =
-      cli::RunEngineTrial(a.engine == "bullet"   ? model::Engine::kBullet
-                          : a.engine == "mujoco" ? model::Engine::kMujoco
-                                                 : model::Engine::kTemplate,
-                          spec, spec.point, tp);
-  if (a.trajectory == "-") {
-    std::cout << compare::TrajectoryCsv(traj);
-    if (!a.json) return kExitOk;  // the CSV alone on stdout
-  } else if (!a.trajectory.empty()) {
-    compare::WriteFileAtomic(a.trajectory, compare::TrajectoryCsv(traj));
+  if (a.view == "-") throw bad("--view", "-", "a file path (allowed: FILE.html)");
+  // Uniform samples (with velocities) when asked, and always for a view: 1 kHz unless told.
+  const double hz = a.sample_hz ? *a.sample_hz : 1000.0;
+  const bool uniform = a.sample_hz.has_value() || !a.view.empty();
+  compare::ViewInput view;
+  view.sample_hz = hz;
+  char title[160];
+  std::snprintf(title, sizeof title, "wing %g deg, leg %g deg, phase %g%s", model::RadToDeg(spec.point.wing_amplitude),
+                model::RadToDeg(spec.point.leg_amplitude), spec.point.phase, spec.control.single_stroke ? ", single stroke" : "");
+  view.title = title;
+  view.command = a.command_line;
+  nlohmann::json all = nlohmann::json::array();
+  for (const model::Engine engine : engines) {
+    std::vector<model::TrajectorySample> traj;
+    const bool want_traj = !a.trajectory.empty();
+    model::TrialResult r;
+    if (uniform) {
+      compare::ViewEngine v = cli::ViewOfTrial(engine, spec, hz, &traj);
+      r = v.result;
+      view.engines.push_back(std::move(v));
+    } else {
+      r = cli::RunEngineTrial(engine, spec, spec.point, want_traj ? &traj : nullptr);
+    }
+    if (a.trajectory == "-") {
+      std::cout << compare::TrajectoryCsv(traj);
+      if (!a.json) return kExitOk;  // the CSV alone on stdout
+    } else if (want_traj) {
+      std::string path = a.trajectory;
+      if (engines.size() > 1) {
+        // t.csv -> t_template.csv, t_bullet.csv, ...
+        const std::filesystem::path tp(path);
+        path = (tp.parent_path() / (tp.stem().string() + "_" + model::EngineName(engine) + tp.extension().string())).string();
+      }
+      compare::WriteFileAtomic(path, compare::TrajectoryCsv(traj));
+    }
+    if (a.json) {
+      all.push_back(compare::TrialJson(spec.point, r));
+    } else {
+      PrintTrial(spec, r);
+    }
   }
-  if (a.json) {
-    std::cout << compare::TrialJson(spec.point, r).dump(2) << "\n";
-  } else {
-    const model::EnergyBudget& b = r.budget;
-    std::printf("%s trial: wing amplitude %g deg, leg amplitude %g deg, phase %g (%s%s%s)\n", r.engine.c_str(),
-                model::RadToDeg(spec.point.wing_amplitude), model::RadToDeg(spec.point.leg_amplitude),
-                spec.point.phase, r.engine == "bullet" ? "dt 1e-4 s" : model::IntegratorName(spec.template_settings.integrator),
-                spec.control.single_stroke ? ", single stroke" : "",
-                spec.control.strategy == model::ControlStrategy::kLegAfterCollision ? ", leg after collision" : "");
-    std::printf("outcome:   %s", model::OutcomeName(r.outcome));
-    if (r.t_success >= 0) std::printf(" (%s, t = %.6f s, leg stroke %d)", r.side.c_str(), r.t_success, r.success_stroke);
-    std::printf("\n           %s\n", r.reason.c_str());
-    std::printf("predicted: %s (Eq. 22: E_cum - E_barrier = %s mJ%s)\n", r.predicted_success ? "success" : "failure",
-                Mj(b.margin).c_str(), b.complete ? "" : ", budget window not complete");
-    std::printf("energy budget (mJ)\n");
-    std::printf("  W_wing      %s\n  W_leg       %s  (start %s, rotation %s, stop %s)\n", Mj(b.W_wing).c_str(),
-                Mj(b.W_leg).c_str(), Mj(b.W_start).c_str(), Mj(b.W_rotation).c_str(), Mj(b.W_stop).c_str());
-    std::printf("  W_leg_before%s\n  E_collision %s\n  E_cum       %s\n  E_barrier   %s\n", Mj(b.W_leg_before).c_str(),
-                Mj(b.E_collision).c_str(), Mj(b.E_cum).c_str(), Mj(b.E_barrier).c_str());
-    std::printf("ledger residual: %.3e J over %zu events, %ld steps\n", r.ledger.residual, r.events.size(), r.steps);
-    std::string special;
-    for (const auto& [k, v] : r.counts) {
-      if (v) special += " " + k + "=" + std::to_string(v);
-    }
-    std::printf("special cases:%s\n", special.empty() ? " none" : special.c_str());
-    if (r.anchor.present) {
-      const auto& d = r.anchor;
-      std::printf("anchor: max tracking error wing %.4f deg, leg %.4f deg; max penetration %.3f mm; out of plane %.2e m\n",
-                  model::RadToDeg(d.max_tracking_error_wing), model::RadToDeg(d.max_tracking_error_leg),
-                  d.max_penetration * 1e3, d.max_out_of_plane);
-      std::printf("        contact onsets %ld, lift-offs %ld, motor ramp %g s\n", d.contact_onsets, d.liftoffs, d.ramp);
-    }
+  if (a.json) std::cout << (engines.size() == 1 ? all[0] : all).dump(2) << "\n";
+  if (!a.view.empty()) {
+    compare::WriteFileAtomic(a.view, compare::TrialViewHtml(view));
+    if (!a.json) std::printf("view: %s\n", a.view.c_str());
   }
   return kExitOk;
 }
@@ -231,7 +280,7 @@ int Main(int argc, char** argv) {
   TrialArgs ta;
   auto* trial = app.add_subcommand("trial", "Run one trial and print its outcome and energy budget");
   trial->add_option("--config", ta.config, "experiment TOML file (default: the embedded paper.toml)");
-  trial->add_option("--engine", ta.engine, "engine: template | bullet | mujoco (default: template)");
+  trial->add_option("--engine", ta.engine, "engine: template | bullet | mujoco | all (default: template)");
   trial->add_option("--wing-amplitude-deg", ta.wing_deg, "wing opening amplitude A_W, deg, in (0, 90)");
   trial->add_option("--leg-amplitude-deg", ta.leg_deg, "leg oscillation amplitude A_L, deg, in [0, 180)");
   trial->add_option("--phase", ta.phase, "wing-leg phase, fraction of the leg period, in [0, 1)");
@@ -240,7 +289,9 @@ int Main(int argc, char** argv) {
   trial->add_option("--airborne-leg-rule", ta.airborne, "paper | angular_momentum (leg start/stop in the air)");
   trial->add_flag("--single-stroke", ta.single_stroke, "leg holds after the first stroke after wing stop (Eq. 22)");
   trial->add_flag("--json", ta.json, "print one JSON object instead of the table");
-  trial->add_option("--trajectory", ta.trajectory, "write the trajectory CSV to this file (- for stdout)");
+  trial->add_option("--trajectory", ta.trajectory, "write the trajectory CSV to this file (- for stdout; with --engine all, FILE_ENGINE.csv each)");
+  trial->add_option("--sample-hz", ta.sample_hz, "sample the trajectory uniformly at this rate, with velocities, in [1, 100000] (default with --view: 1000)");
+  trial->add_option("--view", ta.view, "write a self-contained HTML page: the robot animated, time plots, the landscape");
   trial->add_option("--set", ta.sets, "TABLE.KEY=VALUE: override a config key with a TOML value; repeatable");
 
   std::string run_config, run_out;
@@ -362,7 +413,10 @@ int Main(int argc, char** argv) {
       }
     }
     if (*check) return CmdCheck(check_config, ParseSets(check_set), check_ranges);
-    if (*trial) return CmdTrial(ta);
+    if (*trial) {
+      ta.command_line = CommandLine(argc, argv);
+      return CmdTrial(ta);
+    }
     if (*run) {
       cli::RunOptions ro{run_out, run_threads, run_quiet, run_resume, run_refine,
                          run_config.empty() ? std::string("<embedded paper.toml>") : run_config, {}, run_set, CommandLine(argc, argv)};

@@ -23,6 +23,7 @@
 
 #include "compare/render.h"
 #include "compare/report.h"
+#include "compare/report_html.h"
 #include "compare/results.h"
 #include "model/config.h"
 #include "model/errors.h"
@@ -460,6 +461,12 @@ int FinishRun(const model::ExperimentSpec& spec, const fs::path& dir, const std:
   compare::WriteFileAtomic((dir / "agreement.json").string(), rep.agreement.dump(2) + "\n");
   compare::WriteFileAtomic((dir / "energy_comparison.csv").string(), rep.energy_csv);
   compare::WriteFileAtomic((dir / "report.md").string(), rep.markdown);
+  {
+    // report.html: the same, figures inline, map cells clickable (issue 18).
+    std::string config = JsonString(extra_manifest, "config");
+    if (!config.empty() && config.front() == '<') config.clear();  // the embedded default
+    compare::WriteFileAtomic((dir / "report.html").string(), compare::ReportHtml(rep.markdown, rep.figures, rows, config));
+  }
   // The MuJoCo model as MuJoCo loads it, so MuJoCo's own tools can open what ran (issue 14).
   if (std::find(spec.engines.begin(), spec.engines.end(), model::Engine::kMujoco) != spec.engines.end()) {
     compare::WriteFileAtomic((dir / "mujoco_model.xml").string(),

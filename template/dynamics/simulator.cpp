@@ -624,7 +624,7 @@ void Simulator::Record() {
   const Kinematics k = CalcKinematics(robot_, q(), qd(), Drive{d.theta_w, phase_omega_w_, d.theta_l, phase_omega_l_});
   trajectory_->push_back(model::TrajectorySample{t_, y_(0), y_(1), y_(2), d.theta_w, d.theta_l,
                                                  CalcKineticEnergy(robot_, k), CalcPotentialEnergy(robot_, k),
-                                                 grounded() ? "grounded" : ModesName(modes_)});
+                                                 grounded() ? "grounded" : ModesName(modes_), y_(3), y_(4), y_(5)});
 }
 
 void Simulator::SelectModes(const std::array<int, 2>& exclude) {

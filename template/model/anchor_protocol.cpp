@@ -177,6 +177,7 @@ TrialResult RunAnchorTrial(const AnchorTrialSpec& spec, const std::string& engin
     // Drive, step, measure.
     const AnchorDrive drive = DriveFor(prof, t, t1, ramp);
     const double e_before = energy(engine->observation());
+    const double roll_before = engine->observation().body_roll;
     engine->Drive(drive);
     engine->Step();
     ++res.steps;
@@ -300,7 +301,9 @@ TrialResult RunAnchorTrial(const AnchorTrialSpec& spec, const std::string& engin
       const std::string mode = std::string(o.touching[kAnchorLeftWing] ? "contact" : "off") + "/" +
                                (o.touching[kAnchorRightWing] ? "contact" : "off");
       trajectory->push_back(TrajectorySample{t1, o.body.x, o.body.z - a, o.body_roll, o.joint_angle[kAnchorRightWing],
-                                             o.joint_angle[kAnchorLeg], o.kinetic, o.potential - pe_ref, mode});
+                                             o.joint_angle[kAnchorLeg], o.kinetic, o.potential - pe_ref, mode,
+                                             o.velocity[kAnchorBody].x, o.velocity[kAnchorBody].z,
+                                             (o.body_roll - roll_before) / dt});
     }
     res.t_end = t1;
   }

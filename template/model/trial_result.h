@@ -98,6 +98,7 @@ struct TrialResult {
 struct TrajectorySample {
   double t, x_B, z_B, roll, theta_W, theta_L, kinetic, potential;
   std::string mode;
+  double vx_B = 0, vz_B = 0, roll_rate = 0;  ///< m/s, m/s, rad/s (the body's velocity and roll rate)
 };
 
 }  // namespace selfright::model

@@ -1,0 +1,47 @@
+// A trial as one self-contained HTML page (issue 18): the robot of each engine drawn to scale and
+// animated, time plots with every event and the budget window, and the energy path on the
+// potential energy landscape. Pure: the caller runs the trials and computes the positions.
+#pragma once
+
+#include <array>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "model/trial_result.h"
+
+namespace selfright::compare {
+
+/// One uniform sample of one engine's trial, in SI units and radians, positions in the world
+/// frame (x right, z up; frames.h).
+struct ViewSample {
+  double t = 0;
+  std::array<double, 2> body{}, left_tip{}, right_tip{}, leg_tip{}, com{};  ///< (x, z), m
+  double roll = 0, theta_W = 0, theta_L = 0;        ///< rad, as simulated
+  double wing_reference = 0, leg_reference = 0;     ///< rad, the profiles the motors follow
+  double kinetic = 0, potential = 0;                ///< J
+  std::string left_mode, right_mode;                ///< "stick", "slide", "off"
+};
+
+struct ViewEngine {
+  std::string name;                 ///< "template", "bullet", "mujoco"
+  model::TrialResult result;        ///< outcome, budget, events
+  std::vector<ViewSample> samples;  ///< uniform in time
+  double window_start = 0, window_end = 0;  ///< s, the energy budget's window (E_collision's)
+  std::vector<std::pair<double, double>> landscape;  ///< (roll rad, potential J) at theta_W = A_W, theta_L = theta_L_end
+  double barrier_top = 0;           ///< J, E_min + E_barrier: the landscape's crest on the easier side
+};
+
+struct ViewInput {
+  std::string title;    ///< e.g. "wing 76 deg, leg 40 deg, phase 0.5"
+  std::string command;  ///< the command that made the page
+  double sample_hz = 0;
+  std::vector<ViewEngine> engines;
+};
+
+/// The page: HTML with inline styles, script and data; no external URL. Opening it with
+/// "#t=SECONDS" shows that instant and writes, into the element #probe, the drawn positions
+/// read back from the drawing (for tests); script errors are listed in #errors.
+std::string TrialViewHtml(const ViewInput& in);
+
+}  // namespace selfright::compare
