@@ -3,7 +3,6 @@
 #include "report_html.h"
 
 #include <map>
-#include <regex>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -144,8 +143,23 @@ std::string ReportHtml(const std::string& markdown, const std::vector<std::pair<
       in_list = false;
     }
   };
-  const std::regex image(R"(^!\[([^\]]*)\]\(([^)]*)\)\s*$)");
-  const std::regex phase_of(R"(phase_([0-9.]+)\.svg$)");
+  // "![alt](src)" alone on a line: the src, else "" (no std::regex: GCC 12 warns inside it
+  // under the sanitizers, and -Werror makes that an error).
+  const auto image_src = [](const std::string& l) -> std::string {
+    if (l.rfind("![", 0) != 0) return "";
+    const std::size_t mid = l.find("](");
+    const std::size_t end = l.find_last_of(')');
+    if (mid == std::string::npos || end == std::string::npos || end < mid) return "";
+    if (l.find_first_not_of(" \t", end + 1) != std::string::npos) return "";
+    return l.substr(mid + 2, end - mid - 2);
+  };
+  // The phase of a map figure ".../phase_P.svg" or ".../sN_phase_P.svg", else "".
+  const auto phase_of = [](const std::string& src) -> std::string {
+    const std::size_t at = src.rfind("phase_");
+    if (at == std::string::npos || src.size() < 4 || src.compare(src.size() - 4, 4, ".svg") != 0) return "";
+    const std::string p = src.substr(at + 6, src.size() - 4 - at - 6);
+    return !p.empty() && p.find_first_not_of("0123456789.") == std::string::npos ? p : "";
+  };
   while (std::getline(in, line)) {
     if (line.rfind("```", 0) == 0) {
       flush();
@@ -157,7 +171,7 @@ std::string ReportHtml(const std::string& markdown, const std::vector<std::pair<
       body << Escape(line) << "\n";
       continue;
     }
-    std::smatch m;
+    const std::string src = image_src(line);
     if (line.empty()) {
       flush();
     } else if (line[0] == '#') {
@@ -169,12 +183,10 @@ std::string ReportHtml(const std::string& markdown, const std::vector<std::pair<
     } else if (line[0] == '|') {
       if (!para.empty() || in_list) flush();  // a table starting: only text or a list is open
       table.push_back(line);
-    } else if (std::regex_match(line, m, image)) {
+    } else if (!src.empty()) {
       flush();
-      const std::string src = m[2];
       const auto it = svg_of.find(src);
-      std::smatch pm;
-      const std::string phase = std::regex_search(src, pm, phase_of) ? std::string(pm[1]) : std::string();
+      const std::string phase = phase_of(src);
       body << "<div class=\"figure\"" << (phase.empty() ? "" : " data-phase=\"" + phase + "\"") << " data-src=\"" << Escape(src) << "\">"
            << (it != svg_of.end() ? InlineSvg(it->second) : "<p>(figure " + Escape(src) + " not found)</p>") << "</div>\n";
     } else if (line.rfind("- ", 0) == 0 || line.rfind("* ", 0) == 0) {
