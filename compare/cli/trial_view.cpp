@@ -39,7 +39,7 @@ compare::ViewEngine ViewOfTrial(model::Engine engine, const model::ExperimentSpe
   if (uniform) *uniform = samples;
 
   const model::ActuationProfile prof(spec.actuation, spec.point, spec.control.single_stroke, false);
-  const double ramp = anchor ? spec.anchor.motor_ramp : 0.0, half = 0.5 * ramp;
+  const double ramp = anchor ? spec.anchor.motor_ramp : 0.0;
   const double wing_mass = anchor ? spec.anchor.wing_mass : 0.0;
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const model::TrajectorySample& s = samples[i];
@@ -82,16 +82,9 @@ compare::ViewEngine ViewOfTrial(model::Engine engine, const model::ExperimentSpe
     }
   }
 
-  // The budget's window, as the engine's budget takes it (template: the instants; anchors: the
-  // instants widened by half a ramp, template/model/anchor_protocol.cpp).
-  v.window_start = prof.t_wing_stop() + half;
-  v.window_end = v.result.t_end;
-  const int k1 = prof.first_stroke();
-  if (k1 >= 0) {
-    const auto u = static_cast<std::size_t>(k1);
-    v.window_end = std::min(v.window_end, prof.strokes()[u].t_stop + spec.actuation.leg_hold - half);
-    if (u + 1 < prof.strokes().size()) v.window_end = std::min(v.window_end, prof.strokes()[u + 1].t_start - half);
-  }
+  // The budget's window, as the engine's budget took it.
+  v.window_start = v.result.budget.window_start;
+  v.window_end = v.result.budget.window_end;
   // The landscape the barrier is measured on: wings at A_W, the leg where the first stroke ends.
   for (int d = -45; d <= 45; ++d) {
     const double roll = model::DegToRad(d);

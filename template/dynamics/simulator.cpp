@@ -719,6 +719,7 @@ void Simulator::StrokeBoundaries(double t, bool stop_side, double impulsive_leg_
         budget_pending_ = false;
       } else if (budget_stroke_done_ && window_open_) {
         window_open_ = false;  // the next stroke starts: E_collision's window closes (Sec. V.B)
+        res_.budget.window_end = std::min(t_, WindowEnd());
       }
     }
   }
@@ -769,6 +770,7 @@ void Simulator::ActuationEvents(double t_bp) {
       // started at this same instant is already running (the leg events came first).
       after_wing_stop_ = true;
       window_open_ = true;
+      res_.budget.window_start = t_;
       res_.budget.E0 = EnergyOf(CalcKinematics(robot_, q(), qd(), before));
       const auto& strokes = profile_.strokes();
       for (std::size_t i = 0; i < strokes.size(); ++i) {
@@ -949,6 +951,7 @@ void Simulator::Finalize() {
 
   // Energy budget (Sec. V.B, Eq. 22).
   model::EnergyBudget& B = res_.budget;
+  if (B.window_start >= 0 && B.window_end < 0) B.window_end = std::min(t_, WindowEnd());
   const auto& strokes = profile_.strokes();
   int k = budget_stroke_;
   if (k < 0) k = profile_.first_stroke();

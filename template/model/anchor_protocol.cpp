@@ -336,6 +336,10 @@ TrialResult RunAnchorTrial(const AnchorTrialSpec& spec, const std::string& engin
   B.E_min = g * (M * R * std::sin(tw) + m * (R * std::sin(tw) + r * std::cos(B.theta_L_end)) + 2.0 * mw * 0.5 * R * std::sin(tw));
   B.E_barrier = AnchorBarrier(spec, tw, B.theta_L_end);
   B.W_leg = B.W_start + B.W_rotation + B.W_stop;
+  if (e0_taken) {
+    B.window_start = t_stop_wing;
+    B.window_end = std::min(t_window_end, res.t_end);
+  }
   B.W_wing = B.E0 - B.E_min - B.W_leg_before;
   B.E_cum = B.W_wing + B.W_leg - B.E_collision;
   B.margin = B.E_cum - B.E_barrier;

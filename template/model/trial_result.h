@@ -35,6 +35,8 @@ struct EnergyBudget {
   double E_min = 0;         ///< potential energy at rest on both tips (Fig. 5 minimum)
   double theta_L_end = 0;   ///< rad, leg angle at the end of the first stroke
   int first_stroke = -1;    ///< index of the first leg stroke in the profile
+  double window_start = -1; ///< s, when E_collision's window opened (wing stop; -1: never)
+  double window_end = -1;   ///< s, when it closed (or the trial ended; -1: never opened)
   bool complete = false;    ///< false when the trial ended before the budget window closed
 };
 

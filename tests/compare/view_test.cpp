@@ -20,6 +20,7 @@
 
 #include "compare/results.h"
 #include "dynamics/kinematics.h"
+#include "model/actuation.h"
 #include "model/config.h"
 #include "model/frames.h"
 #include "trial_view.h"
@@ -78,6 +79,12 @@ TEST(TrialView, DrawnPositionsMatchTheTrajectoryInARealBrowser) {
   for (const model::Engine e : {model::Engine::kTemplate, model::Engine::kBullet, model::Engine::kMujoco}) {
     samples.emplace_back();
     in.engines.push_back(cli::ViewOfTrial(e, spec, in.sample_hz, &samples.back()));
+    // The budget window the page shades is the engine's own: it opens at wing stop (an anchor's
+    // half a ramp later) and closes after it.
+    const model::ActuationProfile prof(spec.actuation, spec.point, false, false);
+    const double half = e == model::Engine::kTemplate ? 0.0 : 0.5 * spec.anchor.motor_ramp;
+    EXPECT_NEAR(in.engines.back().window_start, prof.t_wing_stop() + half, 1e-3) << in.engines.back().name;
+    EXPECT_GT(in.engines.back().window_end, in.engines.back().window_start) << in.engines.back().name;
   }
   const std::string html = compare::TrialViewHtml(in);
   // Self-contained: nothing fetched from anywhere.
