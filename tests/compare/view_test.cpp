@@ -93,9 +93,12 @@ TEST(TrialView, DrawnPositionsMatchTheTrajectoryInARealBrowser) {
   }
   const std::filesystem::path file = std::filesystem::temp_directory_path() / ("selfright_view_test_" + std::to_string(::getpid()) + ".html");
   std::ofstream(file) << html;
+  // A profile folder of its own: a second chromium on the default profile (another test running
+  // at the same time) hands its URL to the first one and dumps nothing.
+  const std::filesystem::path profile = std::filesystem::temp_directory_path() / ("selfright_view_profile_" + std::to_string(::getpid()));
   for (const double t : {0.2, 0.45, 0.7}) {  // before the first roll-over (0.767 s) ends a trial
     const std::string dom = Capture(browser + " --headless --no-sandbox --disable-gpu --disable-dev-shm-usage --virtual-time-budget=5000 "
-                                "--dump-dom 'file://" + file.string() + "#t=" + std::to_string(t) + "' 2>/dev/null");
+                                "--user-data-dir='" + profile.string() + "' --dump-dom 'file://" + file.string() + "#t=" + std::to_string(t) + "' 2>/dev/null");
     const std::size_t a = dom.find("<pre id=\"probe\">"), b = dom.find("</pre>", a);
     ASSERT_NE(a, std::string::npos) << "no probe in the page the browser rendered";
     const std::string text = dom.substr(a + 16, b - a - 16);
@@ -122,6 +125,7 @@ TEST(TrialView, DrawnPositionsMatchTheTrajectoryInARealBrowser) {
     }
   }
   std::filesystem::remove(file);
+  std::filesystem::remove_all(profile);
 }
 
 }  // namespace
