@@ -16,7 +16,7 @@ png() { rsvg-convert "$out/$1" -o "docs/results/$2.png"; }
 png phase_sweep/figures/phase_leg_template.svg phase_sweep_template
 png phase_sweep_anchor/figures/phase_leg_bullet.svg phase_sweep_anchor
 png barrier_map/figures/barrier_map.svg barrier_map
-for p in 0.53 0.73; do
+for p in 0.52 0.7; do
   png "energy_landscape/figures/landscape_template_phase_$p.svg" "landscape_template_$p"
   png "energy_landscape/figures/landscape_bullet_phase_$p.svg" "landscape_bullet_$p"
   for t in W_wing W_leg E_collision W_start W_rotation W_stop; do
@@ -24,7 +24,7 @@ for p in 0.53 0.73; do
   done
   png "energy_budget/figures/phase_$p.svg" "budget_$p"
 done
-png control/figures/s0_phase_0.53.svg control_none_0.53
-png control/figures/s1_phase_0.53.svg control_on_0.53
-png design/figures/dEcum_dln_leg_length_m_phase_0.53.svg design_leg_length_0.53
+png control/figures/s0_phase_0.52.svg control_none_0.52
+png control/figures/s1_phase_0.52.svg control_on_0.52
+png design/figures/dEcum_dln_leg_length_m_phase_0.52.svg design_leg_length_0.52
 echo "figures in docs/results/; numbers in $out/*/report.md"
