@@ -70,13 +70,14 @@ class SerializedDantzigSolver : public btDantzigSolver {
 /// is handed to Bullet's iterative solver (counted as unsettled and as a fallback).
 class CoulombMlcpSolver : public btMLCPSolver {
  public:
-  using btMLCPSolver::btMLCPSolver;
+  CoulombMlcpSolver(btMLCPSolverInterface* lcp, bool warm_bounds) : btMLCPSolver(lcp), warm_bounds_(warm_bounds) {}
   long unsettled() const { return unsettled_; }
   long jams() const { return jams_; }
 
  protected:
   bool solveMLCP(const btContactSolverInfo& info) override {
     if (m_A.rows() == 0) return true;
+    const btVectorXu warm = m_x;  // the previous step's impulses (Bullet's warm start)
     if (!btMLCPSolver::solveMLCP(info)) return false;
     const int n = m_A.rows();
     std::vector<int> rows;  // friction rows
@@ -120,6 +121,18 @@ class CoulombMlcpSolver : public btMLCPSolver {
       return true;
     };
     std::vector<double> b = target();  // Bullet's own bounds' consequence as the first guess
+    // Which solution: the MLCP with friction can have several (a pivot held by friction, or the
+    // same pivot lifting off with no friction at all, b = 0, a fixed point too). Starting from the
+    // previous step's normal impulses follows the branch the motion is on; starting from Bullet's
+    // frictionless normals found the lift-off where the converged sequential-impulse solver and
+    // MuJoCo hold the pivot (docs/anchor.md, "Which Coulomb solution").
+    if (warm_bounds_) {
+      for (std::size_t r = 0; r < k; ++r) {
+        const int i = rows[r];
+        const double wn = static_cast<double>(warm[m_limitDependencies[i]]);
+        if (wn > 0) b[r] = std::abs(static_cast<double>(m_hi[i])) * wn;
+      }
+    }
     std::vector<std::vector<double>> hist_b, hist_f;  // Anderson history: iterates and residuals
     for (int pass = 0; pass < kMaxPasses; ++pass) {
       for (std::size_t r = 0; r < k; ++r) {
@@ -212,14 +225,15 @@ class CoulombMlcpSolver : public btMLCPSolver {
   static constexpr std::size_t kDepth = 4;
   /// A friction bound that never binds (N s): far above any impulse of this robot in a step.
   static constexpr double kUnbounded = 1e6;
+  bool warm_bounds_ = true;
   long unsettled_ = 0, jams_ = 0;
 };
 
 /// The step's constraint solver: the iterative sequential-impulse solver or the direct MLCP
 /// (btMLCPSolver, which falls back to sequential impulse on a step whose LCP fails; counted).
 struct SolverBox {
-  explicit SolverBox(model::BulletSolver kind) {
-    switch (kind) {
+  explicit SolverBox(const model::BulletSettings& bullet) {
+    switch (bullet.solver) {
       case model::BulletSolver::kSequentialImpulse:
         solver = std::make_unique<btSequentialImpulseConstraintSolver>();
         return;
@@ -232,7 +246,7 @@ struct SolverBox {
       }
       case model::BulletSolver::kMlcpCoulomb: {
         mlcp_interface = std::make_unique<SerializedDantzigSolver>();
-        auto m = std::make_unique<CoulombMlcpSolver>(mlcp_interface.get());
+        auto m = std::make_unique<CoulombMlcpSolver>(mlcp_interface.get(), bullet.coulomb_warm_bounds);
         mlcp = m.get();
         coulomb = m.get();
         solver = std::move(m);
@@ -254,7 +268,7 @@ class Scene {
       : spec_(spec),
         bullet_(bullet),
         dispatcher_(&config_),
-        solver_(bullet.solver),
+        solver_(bullet),
         world_(&dispatcher_, &broadphase_, solver_.solver.get(), &config_) {
     const auto& bs = bullet;
     world_.setGravity(gravity);

@@ -142,6 +142,7 @@ const std::vector<KeySpec>& Schema() {
     integer("bullet", "solver_iterations", Closed(1, 100000), [](auto& e) -> auto& { return e.bullet.solver_iterations; });
     dbl("bullet", "solver_residual_threshold", Closed(0, 1), 1, [](ExperimentSpec& e) -> double& { return e.bullet.solver_residual_threshold; });
     flag("bullet", "split_impulse", [](ExperimentSpec& e) -> bool& { return e.bullet.split_impulse; });
+    flag("bullet", "coulomb_warm_bounds", [](ExperimentSpec& e) -> bool& { return e.bullet.coulomb_warm_bounds; });
     dbl("bullet", "erp", Closed(0, 1), 1, [](ExperimentSpec& e) -> double& { return e.bullet.erp; });
     dbl("bullet", "cfm", Closed(0, 1), 1, [](ExperimentSpec& e) -> double& { return e.bullet.cfm; });
     dbl("bullet", "split_impulse_penetration_threshold_m", Closed(-0.1, 0), 1, [](ExperimentSpec& e) -> double& { return e.bullet.split_penetration_threshold; });
@@ -261,6 +262,7 @@ const std::vector<KeySpec>& Schema() {
         {"bullet.solver_iterations", "sequential impulse cap, and the MLCPs' fallback"},
         {"bullet.solver_residual_threshold", "sequential impulse stops below this"},
         {"bullet.split_impulse", "a separate penetration solve (off with the MLCP)"},
+        {"bullet.coulomb_warm_bounds", "mlcp_coulomb starts from the previous step's normal impulses (false: from Bullet's frictionless ones)"},
         {"bullet.erp", "error reduction of joints and contacts"},
         {"bullet.cfm", "regularizes the MLCP (0: singular on some steps)"},
         {"bullet.split_impulse_penetration_threshold_m", "Bullet's default -0.04 m injects energy"},

@@ -117,6 +117,10 @@ struct BulletSettings {
   int solver_iterations = 10000;     ///< sequential impulse iteration cap (also the MLCPs' fallback), [1, 100000]
   double solver_residual_threshold = 1e-12;  ///< sequential impulse: stop below this least-squares residual (0 = run every iteration)
   bool split_impulse = false;        ///< penetration recovery by a separate position solve
+  /// mlcp_coulomb: start the friction-bound fixed point from the previous step's normal impulses
+  /// (the solution branch the motion is on) rather than from Bullet's frictionless-normal bounds,
+  /// which can land on a lift-off solution at a pivot (docs/anchor.md, "Which Coulomb solution").
+  bool coulomb_warm_bounds = true;
   double erp = 0.2;                  ///< error reduction parameter (joints and contacts)
   double cfm = 1e-10;                ///< constraint force mixing (regularizes the MLCP)
   double split_penetration_threshold = 0.0;  ///< m; Bullet's default -0.04 adds energy

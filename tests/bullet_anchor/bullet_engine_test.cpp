@@ -85,6 +85,37 @@ TEST(BulletTrial, CoulombSolverMatchesTheConvergedIterativeSolver) {
   EXPECT_EQ(coulomb.anchor.solver_unsettled, 0);
 }
 
+TEST(BulletTrial, CoulombSolverHoldsThePivotWhereTheConvergedIterativeSolverDoes) {
+  // At (70, 40, 0.5) the leg stops (t = 0.875 s) while the robot pivots on one tip. The MLCP
+  // with friction has two solutions there: the pivot held by friction (its normal force rising),
+  // and the pivot lifting off with no friction at all, which is also a fixed point of the
+  // Coulomb bounds (b = 0). Started from Bullet's frictionless normals the Coulomb MLCP found the
+  // lift-off and the stroke failed (margin -11 mJ); started from the previous step's normals it
+  // follows the held pivot, as the sequential-impulse solver iterated to convergence does.
+  // dt 2e-4 and residual 1e-9 keep the iterative solver to ~35 s (at the default dt: 71 s, the
+  // same agreement, docs/anchor.md). Bounds from measurement: success times 0.4 ms apart (two
+  // steps; 1 ms allowed), E_cum 0.05 mJ apart (0.2 allowed).
+  model::ExperimentSpec e = model::LoadPaperConfig();
+  e.bullet.time_step = 2e-4;
+  e.bullet.solver_residual_threshold = 1e-9;
+  e.control.single_stroke = true;
+  const model::TrialPoint p = Point(70, 40, 0.5);
+  ASSERT_TRUE(e.bullet.coulomb_warm_bounds);  // the default
+  const model::TrialResult warm = RunBulletTrial(e, p);
+  e.bullet.coulomb_warm_bounds = false;
+  const model::TrialResult cold = RunBulletTrial(e, p);
+  e.bullet.solver = model::BulletSolver::kSequentialImpulse;
+  const model::TrialResult si = RunBulletTrial(e, p);
+  std::printf("(70, 40, 0.5) single stroke: warm %s t %.4f E_cum %.3f mJ; cold %s E_cum %.3f mJ; sequential impulse %s t %.4f E_cum %.3f mJ\n",
+              model::OutcomeName(warm.outcome), warm.t_success, warm.budget.E_cum * 1e3, model::OutcomeName(cold.outcome),
+              cold.budget.E_cum * 1e3, model::OutcomeName(si.outcome), si.t_success, si.budget.E_cum * 1e3);
+  ASSERT_EQ(si.outcome, model::Outcome::kSuccess);
+  EXPECT_EQ(warm.outcome, model::Outcome::kSuccess);
+  EXPECT_NEAR(warm.t_success, si.t_success, 1e-3);
+  EXPECT_NEAR(warm.budget.E_cum, si.budget.E_cum, 2e-4);
+  EXPECT_EQ(cold.outcome, model::Outcome::kFailure);  // the other solution, kept reproducible
+}
+
 TEST(BulletTrial, SolverFallbacksAreCounted) {
   // At cfm 0 the LCP is singular on some steps and Bullet silently falls back to the iterative
   // solver; the count is reported. At the default cfm (1e-10) there is none on this cell.
