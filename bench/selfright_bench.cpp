@@ -253,11 +253,19 @@ int Table(const char* self) {
       t_new = std::min(t_new, TimeBullet(pe, p, &rn));
       t_old = std::min(t_old, TimeBullet(LegacyBullet(pe), p, &ro));
     }
-    std::printf("| Bullet default (%s, dt %g s) / legacy sequential impulse (100 iterations, dt 1e-4 s), one trial at (%g, %g, %g) "
-                "| %.3f (%.0f ms for %.2f s vs %.0f ms for %.2f s) | <= 1 | %s |\n",
+    // A trial's length is its outcome's (a success ends it early), and the two solvers may end
+    // the same cell at different times; the goal is judged per simulated second, which is what
+    // a sweep of many cells pays. Both ratios are printed.
+    const auto simulated = [](const model::ExperimentSpec& x, const model::TrialResult& r) {
+      return r.t_end + (x.anchor.start_before_ramp ? 0.5 * x.anchor.motor_ramp : 0.0);
+    };
+    const double sim_new = simulated(pe, rn), sim_old = simulated(LegacyBullet(pe), ro);
+    const double per_s = (t_new / sim_new) / (t_old / sim_old);
+    std::printf("| Bullet default (%s, dt %g s) / legacy sequential impulse (100 iterations, dt 1e-4 s), one trial at (%g, %g, %g): "
+                "per trial; per simulated second | %.3f (%.0f ms for %.2f s vs %.0f ms for %.2f s); %.3f (%.0f vs %.0f ms/s) | <= 1 per simulated second | %s |\n",
                 model::BulletSolverName(pe.bullet.solver), pe.bullet.time_step, model::RadToDeg(p.wing_amplitude),
-                model::RadToDeg(p.leg_amplitude), p.phase, t_new / t_old, t_new * 1e3, rn.t_end, t_old * 1e3, ro.t_end,
-                t_new <= t_old ? "yes" : "no");
+                model::RadToDeg(p.leg_amplitude), p.phase, t_new / t_old, t_new * 1e3, sim_new, t_old * 1e3, sim_old, per_s,
+                t_new / sim_new * 1e3, t_old / sim_old * 1e3, per_s <= 1 ? "yes" : "no");
   }
 
   // MuJoCo against Bullet at their defaults (issue 14: at most 1.5x), interleaved, fastest of 3,
@@ -271,10 +279,12 @@ int Table(const char* self) {
       rm = mujoco_anchor::RunMujocoTrial(pe, p);
       t_mj = std::min(t_mj, Now() - t0);
     }
-    std::printf("| MuJoCo default (dt %g s) / Bullet default (dt %g s), one trial at (%g, %g, %g) | %.3f (%.0f ms for %.2f s vs %.0f ms "
-                "for %.2f s) | <= 1.5 | %s |\n",
+    // Both start at the same instant; per simulated second as above (the outcome sets the length).
+    const double per_s = (t_mj / rm.t_end) / (t_bt / rb.t_end);
+    std::printf("| MuJoCo default (dt %g s) / Bullet default (dt %g s), one trial at (%g, %g, %g): per trial; per simulated second "
+                "| %.3f (%.0f ms for %.2f s vs %.0f ms for %.2f s); %.3f | <= 1.5 per simulated second | %s |\n",
                 pe.mujoco.time_step, pe.bullet.time_step, model::RadToDeg(p.wing_amplitude), model::RadToDeg(p.leg_amplitude), p.phase,
-                t_mj / t_bt, t_mj * 1e3, rm.t_end, t_bt * 1e3, rb.t_end, t_mj <= 1.5 * t_bt ? "yes" : "no");
+                t_mj / t_bt, t_mj * 1e3, rm.t_end, t_bt * 1e3, rb.t_end, per_s, per_s <= 1.5 ? "yes" : "no");
   }
 
   // Sweeps: cells per second at 1 and 2 threads.
