@@ -1,12 +1,16 @@
 #!/bin/sh
-# Reruns every issue-6 experiment into results/paper_analyses/NAME (about 10 min on 2 cores) and
+# Reruns every issue-6 experiment into results/paper_analyses/NAME (37 min on 2 cores) and
 # renders the figures docs/results.md shows into docs/results/*.png. Usage, from the repository
-# root after the quick start's build:  sh docs/results/regenerate.sh [path/to/selfright]
+# root after the quick start's build:  sh docs/results/regenerate.sh [path/to/selfright [NAME ...]]
+# (NAMEs: rerun only those experiments, e.g. the ones that run an anchor; the others' folders
+# must exist from an earlier run for the figures.)
 set -eu
 sr="${1:-build/release/selfright}"
+[ $# -gt 0 ] && shift
+names="${*:-phase_sweep phase_sweep_anchor barrier_map energy_landscape energy_contributions energy_budget control design}"
 out=results/paper_analyses
 mkdir -p "$out"
-for name in phase_sweep phase_sweep_anchor barrier_map energy_landscape energy_contributions energy_budget control design; do
+for name in $names; do
   rm -rf "$out/$name"
   echo "== $name"
   "$sr" run "configs/$name.toml" --out "$out/$name" --quiet | tail -n 3
