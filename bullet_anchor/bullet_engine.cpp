@@ -77,7 +77,10 @@ class CoulombMlcpSolver : public btMLCPSolver {
  protected:
   bool solveMLCP(const btContactSolverInfo& info) override {
     if (m_A.rows() == 0) return true;
-    const btVectorXu warm = m_x;  // the previous step's impulses (Bullet's warm start)
+    // The previous step's impulses (Bullet's warm start, scaled by its warmstarting factor 0.85;
+    // only a first guess, the fixed point below settles the bounds), kept only when used.
+    btVectorXu warm;
+    if (warm_bounds_) warm = m_x;
     if (!btMLCPSolver::solveMLCP(info)) return false;
     const int n = m_A.rows();
     std::vector<int> rows;  // friction rows
