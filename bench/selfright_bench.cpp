@@ -178,6 +178,9 @@ std::pair<double, double> TimeInterleaved(const std::vector<tmpl::TrialSpec>& a,
 }
 
 int Table(const char* self) {
+  // Line-buffered: the table takes many minutes, and each row should show as soon as it is measured
+  // (a pipe or file would otherwise hold every row until exit).
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
   std::printf("# selfright benchmark table\n\n");
   char host[256] = "?";
   gethostname(host, sizeof host);
