@@ -13,6 +13,7 @@
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -66,13 +67,16 @@ class SerializedDantzigSolver : public btDantzigSolver {
 /// hinge): measured 1-5 % off on sliding tips, 10 mJ of less dissipation by wing stop. This
 /// solver finds the fixed point b = mu |lambda_n(b)| of the friction bounds b, re-solving the
 /// same MLCP with the bounds fixed, with Anderson acceleration (the map is affine while the
-/// active set holds, so a few passes settle it). A step that does not settle within kMaxPasses
-/// is handed to Bullet's iterative solver (counted as unsettled and as a fallback).
+/// active set holds, so a few passes settle it). A step whose passes stall is solved jammed or,
+/// failing that, by bracketing the stalled bound (counted `solver_jams`, `solver_bracketed`); one
+/// that still does not settle within kMaxPasses is handed to Bullet's iterative solver (counted
+/// as unsettled and as a fallback).
 class CoulombMlcpSolver : public btMLCPSolver {
  public:
   CoulombMlcpSolver(btMLCPSolverInterface* lcp, bool warm_bounds) : btMLCPSolver(lcp), warm_bounds_(warm_bounds) {}
   long unsettled() const { return unsettled_; }
   long jams() const { return jams_; }
+  long bracketed() const { return bracketed_; }
 
  protected:
   bool solveMLCP(const btContactSolverInfo& info) override {
@@ -123,6 +127,91 @@ class CoulombMlcpSolver : public btMLCPSolver {
       ++jams_;
       return true;
     };
+    // Consistent with Coulomb's law when every friction impulse is within mu |lambda_n| and
+    // every one at its bound (sliding) has the bound mu |lambda_n|; a sticking row's bound
+    // does not matter as long as it admits the row's impulse. Returns the worst violation
+    // relative to the largest bound asked for.
+    const auto inconsistency = [&](const std::vector<double>& bb, const std::vector<double>& g) {
+      double violation = 0, scale = 0;
+      for (std::size_t r = 0; r < k; ++r) {
+        const double xf = std::abs(static_cast<double>(m_x[rows[r]]));
+        const bool at_bound = xf >= bb[r] * (1.0 - 1e-12) - 1e-300;
+        violation = std::max(violation, std::max(0.0, xf - g[r]));
+        if (at_bound) violation = std::max(violation, std::abs(g[r] - bb[r]));
+        scale = std::max(scale, g[r]);
+      }
+      return violation / std::max(scale, 1e-300);
+    };
+    const auto solve_with = [&](const std::vector<double>& bb) {
+      for (std::size_t r = 0; r < k; ++r) {
+        lo[rows[r]] = -bb[r];
+        hi[rows[r]] = bb[r];
+      }
+      return m_solver->solveMLCP(m_A, m_b, m_x, lo, hi, none, info.m_numIterations);
+    };
+    // Where the fixed-point passes stall at a zero bound (the bound's consequence grows faster
+    // than the bound on the sliding branch, g(b) = c + s b with s > 1) and the stuck solution is
+    // outside the cone, a consistent bound still lies between: h(b) = g(b) - b is continuous
+    // (the box LCP's solution is unique for a positive definite A), positive at 0 and negative
+    // once the bound admits the stuck impulse. Measured on the resting paper-grid cell
+    // (66, 20, 0.5): 299 steps stalled so and went to the iterative solver (1.6x the cost of
+    // the whole trial under the legacy solver). This brackets the row that is off the most (the
+    // others take the bounds their last solve asked for) and closes the bracket by the Illinois
+    // false-position method; the result is accepted only when every row is consistent, and a
+    // bracket that does not close leaves the step to the passes below.
+    const auto bracketed = [&](std::vector<double> bb) {
+      if (!solve_with(bb)) return false;
+      std::vector<double> g = target();
+      std::size_t off = 0;
+      for (std::size_t r = 1; r < k; ++r) {
+        if (std::abs(g[r] - bb[r]) > std::abs(g[off] - bb[off])) off = r;
+      }
+      const auto h_at = [&](double v) -> std::optional<double> {
+        for (std::size_t r = 0; r < k; ++r) bb[r] = r == off ? v : g[r];
+        if (!solve_with(bb)) return std::nullopt;
+        g = target();
+        return g[off] - v;
+      };
+      double a = 0, c = 0, hc = 0;
+      std::optional<double> h = h_at(0.0);
+      if (!h) return false;
+      double ha = *h;
+      if (inconsistency(bb, g) <= kSettled) return true;
+      if (ha <= 0) return false;  // not the stall this is for
+      c = g[off];
+      for (int grow = 0;; ++grow) {  // an upper end: double the bound until h < 0
+        h = h_at(c);
+        if (!h) return false;
+        if (inconsistency(bb, g) <= kSettled) return true;
+        if (*h < 0) {
+          hc = *h;
+          break;
+        }
+        a = c;
+        ha = *h;
+        c *= 2;
+        if (grow == kBracketSteps || c > kUnbounded) return false;
+      }
+      int side = 0;
+      for (int it = 0; it < kBracketSteps; ++it) {
+        const double v = (a * hc - c * ha) / (hc - ha);
+        h = h_at(v);
+        if (!h) return false;
+        if (inconsistency(bb, g) <= kSettled) return true;
+        if (*h > 0) {
+          a = v;
+          ha = *h;
+          if (side == 1) hc *= 0.5;
+          side = 1;
+        } else {
+          c = v;
+          hc = *h;
+          if (side == -1) ha *= 0.5;
+          side = -1;
+        }
+      }
+      return false;
+    };
     std::vector<double> b = target();  // Bullet's own bounds' consequence as the first guess
     // Which solution: the MLCP with friction can have several (a pivot held by friction, or the
     // same pivot lifting off with no friction at all, b = 0, a fixed point too). Starting from the
@@ -138,27 +227,16 @@ class CoulombMlcpSolver : public btMLCPSolver {
     }
     std::vector<std::vector<double>> hist_b, hist_f;  // Anderson history: iterates and residuals
     for (int pass = 0; pass < kMaxPasses; ++pass) {
-      for (std::size_t r = 0; r < k; ++r) {
-        lo[rows[r]] = -b[r];
-        hi[rows[r]] = b[r];
-      }
-      if (!m_solver->solveMLCP(m_A, m_b, m_x, lo, hi, none, info.m_numIterations)) return false;
+      if (!solve_with(b)) return false;
       const std::vector<double> g = target();
+      if (inconsistency(b, g) <= kSettled) return true;
       std::vector<double> f(k);
-      // Consistent with Coulomb's law when every friction impulse is within mu |lambda_n| and
-      // every one at its bound (sliding) has the bound mu |lambda_n|; a sticking row's bound
-      // does not matter as long as it admits the row's impulse.
-      double violation = 0, scale = 0;
-      for (std::size_t r = 0; r < k; ++r) {
-        f[r] = g[r] - b[r];
-        const double xf = std::abs(static_cast<double>(m_x[rows[r]]));
-        const bool at_bound = xf >= b[r] * (1.0 - 1e-12) - 1e-300;
-        violation = std::max(violation, std::max(0.0, xf - g[r]));
-        if (at_bound) violation = std::max(violation, std::abs(f[r]));
-        scale = std::max(scale, g[r]);
-      }
-      if (violation <= kSettled * std::max(scale, 1e-300)) return true;
+      for (std::size_t r = 0; r < k; ++r) f[r] = g[r] - b[r];
       if (pass == kJamPass && jammed()) return true;
+      if (pass == kJamPass && bracketed(b)) {
+        ++bracketed_;
+        return true;
+      }
       hist_b.push_back(b);
       hist_f.push_back(f);
       if (hist_b.size() > kDepth + 1) {
@@ -224,12 +302,15 @@ class CoulombMlcpSolver : public btMLCPSolver {
   /// after kJamPass of them (a settling step takes 2-4, measured on the paper grid).
   static constexpr int kMaxPasses = 30;
   static constexpr int kJamPass = 6;
+  /// Solves allowed for each half of the bracketing (doubling to an upper end, then false
+  /// position); a piecewise-affine h closes in a few.
+  static constexpr int kBracketSteps = 60;
   /// Anderson history depth (a step has at most a few sliding contacts).
   static constexpr std::size_t kDepth = 4;
   /// A friction bound that never binds (N s): far above any impulse of this robot in a step.
   static constexpr double kUnbounded = 1e6;
   bool warm_bounds_ = true;
-  long unsettled_ = 0, jams_ = 0;
+  long unsettled_ = 0, jams_ = 0, bracketed_ = 0;
 };
 
 /// The step's constraint solver: the iterative sequential-impulse solver or the direct MLCP
@@ -372,6 +453,7 @@ class Scene {
   long SolverUnsettled() const { return solver_.coulomb ? solver_.coulomb->unsettled() : 0; }
   /// Steps solved as Painleve jams (Coulomb MLCP only).
   long SolverJams() const { return solver_.coulomb ? solver_.coulomb->jams() : 0; }
+  long SolverBracketed() const { return solver_.coulomb ? solver_.coulomb->bracketed() : 0; }
   double mass(int i) const { return masses_[static_cast<std::size_t>(i)]; }
   double BodyRoll() const { return unwrapped_[kBody]; }
   /// Centre of the contact sphere of part i (wing tips at the rod's far end).
@@ -557,6 +639,7 @@ class BulletEngine final : public model::AnchorEngine {
     d.solver_fallbacks = scene_.SolverFallbacks();
     d.solver_unsettled = scene_.SolverUnsettled();
     d.solver_jams = scene_.SolverJams();
+    d.solver_bracketed = scene_.SolverBracketed();
   }
 
  private:

@@ -175,6 +175,7 @@ nlohmann::json TrialJson(const model::TrialPoint& p, const model::TrialResult& r
                    {"solver_fallbacks", d.solver_fallbacks},
                    {"solver_unsettled", d.solver_unsettled},
                    {"solver_jams", d.solver_jams},
+                   {"solver_bracketed", d.solver_bracketed},
                    {"motor_ramp_s", d.ramp}};
   }
   j["t_end_s"] = r.t_end;

@@ -76,6 +76,7 @@ struct AnchorDiagnostics {
   long solver_fallbacks = 0;           ///< steps whose direct solve failed (Bullet fell back to iterating)
   long solver_unsettled = 0;           ///< steps whose friction bounds did not settle (Bullet's Coulomb MLCP)
   long solver_jams = 0;                ///< steps with no sliding solution, solved jammed (Painleve; Bullet's Coulomb MLCP)
+  long solver_bracketed = 0;           ///< steps whose stalled friction bound was bracketed to consistency (Bullet's Coulomb MLCP)
   bool present = false;
 };
 

@@ -116,6 +116,25 @@ TEST(BulletTrial, CoulombSolverHoldsThePivotWhereTheConvergedIterativeSolverDoes
   EXPECT_EQ(cold.outcome, model::Outcome::kFailure);  // the other solution, kept reproducible
 }
 
+TEST(BulletTrial, CoulombSolverSettlesStepsWhoseFrictionBoundStalls) {
+  // (66, 20, 0.5) fails and runs the whole attempt; while a tip is loaded by its hinge the
+  // fixed-point passes stall at a zero friction bound (the bound's consequence grows faster than
+  // the bound, g(b) = c + 1.8 b measured) and the stuck solution is outside the cone. The
+  // consistent bound between is bracketed (`solver_bracketed`); before, these 299 steps went
+  // to the iterative solver at 10000 iterations (`solver_unsettled`, `solver_fallbacks`) and
+  // cost 1.6x a legacy trial. The bracketed solution is the one the iterative solver reached:
+  // on the default job's 320 Bullet trials no outcome changed and no energy moved by more than
+  // 6e-8 J (docs/anchor.md).
+  const model::ExperimentSpec e = model::LoadPaperConfig();
+  const model::TrialResult r = RunBulletTrial(e, Point(66, 20, 0.5));
+  std::printf("(66, 20, 0.5): bracketed %ld, jammed %ld, unsettled %ld, fallbacks %ld steps\n", r.anchor.solver_bracketed,
+              r.anchor.solver_jams, r.anchor.solver_unsettled, r.anchor.solver_fallbacks);
+  EXPECT_GT(r.anchor.solver_bracketed, 0);  // the stall happens here, so the test tests it
+  EXPECT_EQ(r.anchor.solver_unsettled, 0);
+  EXPECT_EQ(r.anchor.solver_fallbacks, 0);
+  EXPECT_EQ(r.outcome, model::Outcome::kFailure);
+}
+
 TEST(BulletTrial, SolverFallbacksAreCounted) {
   // At cfm 0 the LCP is singular on some steps and Bullet silently falls back to the iterative
   // solver; the count is reported. At the default cfm (1e-10) there is none on this cell.
