@@ -281,7 +281,34 @@ int CmdConvergence(const model::ExperimentSpec& spec, const ConvergenceOptions& 
         }
       }
     }
-    jeng.push_back({{"engine", model::EngineName(e)}, {"maps", jvars}});
+    // Refinement: the halved against the quartered time step, each map. Whether refining the
+    // step settles a map is not the same as whether the default is converged: an anchor whose
+    // dt / 2 and dt / 4 maps differ from each other as much as from the default is not
+    // approaching a limit (MuJoCo's whole attempts, docs/anchor.md). Reported, not judged.
+    nlohmann::json jref = nlohmann::json::array();
+    for (const std::string& a : spec.attempts) {
+      if (!by.count({e, "time_step/2", a}) || !by.count({e, "time_step/4", a})) continue;
+      const auto half = MapsFromCodes(spec, by.at({e, "time_step/2", a}));
+      const auto quarter = MapsFromCodes(spec, by.at({e, "time_step/4", a}));
+      for (const auto& [where, hm] : half) {
+        const compare::OutcomeMap& qm = quarter.at(where);
+        const compare::Agreement g = compare::Compare(hm, qm, compare::OutcomeBoundary(hm), compare::OutcomeBoundary(qm));
+        std::printf("%-7s %-13s %-6g %-12s %-10s %-30s %4zu/%-4zu %7s %10s %10s  %s%s\n", model::EngineName(e), a.c_str(), where.second,
+                    "dt/4~dt/2", "refinement", "time step / 4 against / 2", g.both_succeed + g.both_fail, g.cells,
+                    Fmt(g.kappa, 3).c_str(), Fmt(g.mean_abs_offset_deg, 2).c_str(), "n/a", "(not judged)",
+                    where.first.empty() ? "" : ("  [" + where.first + "]").c_str());
+        jref.push_back({{"attempt", a},
+                        {"setting", where.first},
+                        {"phase", where.second},
+                        {"from", "time_step/2"},
+                        {"to", "time_step/4"},
+                        {"cells", g.cells},
+                        {"equal", g.both_succeed + g.both_fail},
+                        {"kappa", JsonNum(g.kappa)},
+                        {"mean_abs_boundary_shift_deg", JsonNum(g.mean_abs_offset_deg)}});
+      }
+    }
+    jeng.push_back({{"engine", model::EngineName(e)}, {"maps", jvars}, {"refinement", jref}});
   }
   std::printf("sensitive cells (outcome flips within +-%g deg of amplitude at the default settings): %zu of %zu flipped\n",
               kSensitivityProbeDeg, sensitive.size(), flipped.size());
