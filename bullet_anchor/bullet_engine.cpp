@@ -172,13 +172,11 @@ class CoulombMlcpSolver : public btMLCPSolver {
         g = target();
         return g[off] - v;
       };
-      double a = 0, c = 0, hc = 0;
       std::optional<double> h = h_at(0.0);
       if (!h) return false;
-      double ha = *h;
       if (inconsistency(bb, g) <= kSettled) return true;
-      if (ha <= 0) return false;  // not the stall this is for
-      c = g[off];
+      if (*h <= 0) return false;  // not the stall this is for
+      double a = 0, ha = *h, c = g[off], hc = 0;
       for (int grow = 0;; ++grow) {  // an upper end: double the bound until h < 0
         h = h_at(c);
         if (!h) return false;
@@ -298,8 +296,9 @@ class CoulombMlcpSolver : public btMLCPSolver {
   /// Relative change of the friction bounds below which they are consistent with the normals
   /// (the LCP solves to ~1e-14 relative; 1e-9 leaves room for its round-off).
   static constexpr double kSettled = 1e-9;
-  /// Passes per step before the step goes to the iterative solver; the jammed solution is tried
-  /// after kJamPass of them (a settling step takes 2-4, measured on the paper grid).
+  /// Passes per step before the step goes to the iterative solver; the jammed solution, then the
+  /// bracketing, is tried after kJamPass of them (a settling step takes 2-4, measured on the
+  /// paper grid).
   static constexpr int kMaxPasses = 30;
   static constexpr int kJamPass = 6;
   /// Solves allowed for each half of the bracketing (doubling to an upper end, then false
@@ -453,6 +452,7 @@ class Scene {
   long SolverUnsettled() const { return solver_.coulomb ? solver_.coulomb->unsettled() : 0; }
   /// Steps solved as Painleve jams (Coulomb MLCP only).
   long SolverJams() const { return solver_.coulomb ? solver_.coulomb->jams() : 0; }
+  /// Steps whose stalled friction bound was bracketed to consistency (Coulomb MLCP only).
   long SolverBracketed() const { return solver_.coulomb ? solver_.coulomb->bracketed() : 0; }
   double mass(int i) const { return masses_[static_cast<std::size_t>(i)]; }
   double BodyRoll() const { return unwrapped_[kBody]; }

@@ -141,6 +141,16 @@ double MeanAbsShift(const std::vector<compare::BoundaryPoint>& a, const std::vec
 
 nlohmann::json JsonNum(double v) { return std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v); }
 
+/// One row of the convergence table: a map of `engine`'s `attempt` at `where` against another.
+void PrintRow(model::Engine engine, const std::string& attempt, const compare::MapKey& where, const std::string& variant,
+              const char* kind, const std::string& settings, const compare::Agreement& g, double refined_shift,
+              const std::string& verdict) {
+  std::printf("%-7s %-13s %-6g %-12s %-10s %-30s %4zu/%-4zu %7s %10s %10s  %s%s\n", model::EngineName(engine), attempt.c_str(),
+              where.second, variant.c_str(), kind, settings.c_str(), g.both_succeed + g.both_fail, g.cells, Fmt(g.kappa, 3).c_str(),
+              Fmt(g.mean_abs_offset_deg, 2).c_str(), Fmt(refined_shift, 2).c_str(), verdict.c_str(),
+              where.first.empty() ? "" : ("  [" + where.first + "]").c_str());
+}
+
 }  // namespace
 
 int CmdConvergence(const model::ExperimentSpec& spec, const ConvergenceOptions& opt) {
@@ -259,11 +269,7 @@ int CmdConvergence(const model::ExperimentSpec& spec, const ConvergenceOptions& 
           }
           if (flips_sensitive > 0) verdict += " (" + std::to_string(flips_sensitive) + " of the flips sensitive)";
           const std::string desc = DescribeAnchorVariant(spec, e, v.name);
-          std::printf("%-7s %-13s %-6g %-12s %-10s %-30s %4zu/%-4zu %7s %10s %10s  %s%s\n", model::EngineName(e), a.c_str(),
-                      where.second, v.name.c_str(), v.kind == VariantKind::kNumerical ? "numerical" : "physical",
-                      desc.c_str(), g.both_succeed + g.both_fail, g.cells, Fmt(g.kappa, 3).c_str(),
-                      Fmt(g.mean_abs_offset_deg, 2).c_str(), Fmt(refined_shift, 2).c_str(), verdict.c_str(),
-                      where.first.empty() ? "" : ("  [" + where.first + "]").c_str());
+          PrintRow(e, a, where, v.name, v.kind == VariantKind::kNumerical ? "numerical" : "physical", desc, g, refined_shift, verdict);
           jvars.push_back({{"attempt", a},
                            {"setting", where.first},
                            {"phase", where.second},
@@ -293,10 +299,7 @@ int CmdConvergence(const model::ExperimentSpec& spec, const ConvergenceOptions& 
       for (const auto& [where, hm] : half) {
         const compare::OutcomeMap& qm = quarter.at(where);
         const compare::Agreement g = compare::Compare(hm, qm, compare::OutcomeBoundary(hm), compare::OutcomeBoundary(qm));
-        std::printf("%-7s %-13s %-6g %-12s %-10s %-30s %4zu/%-4zu %7s %10s %10s  %s%s\n", model::EngineName(e), a.c_str(), where.second,
-                    "dt/4~dt/2", "refinement", "time step / 4 against / 2", g.both_succeed + g.both_fail, g.cells,
-                    Fmt(g.kappa, 3).c_str(), Fmt(g.mean_abs_offset_deg, 2).c_str(), "n/a", "(not judged)",
-                    where.first.empty() ? "" : ("  [" + where.first + "]").c_str());
+        PrintRow(e, a, where, "dt/4~dt/2", "refinement", "time step / 4 against / 2", g, compare::kNaN, "(not judged)");
         jref.push_back({{"attempt", a},
                         {"setting", where.first},
                         {"phase", where.second},
