@@ -9,6 +9,20 @@ function(selfright_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# Every TIMEOUT here is a hang guard sized for the release build. ASan + UBSan at -O1 runs the
+# same trials about 2.2x slower (agreement.ci_grid alone on the 2-core machine, 2026-12-16: 30.6 s
+# release, 66.5 s sanitizer), and among the parallel sanitizer suite on a CI machine that test
+# ran past 180 s, so sanitizer builds scale each guard by 3. No test asserts a time.
+if(SELFRIGHT_SANITIZE)
+  set(SELFRIGHT_TIMEOUT_SCALE 3)
+else()
+  set(SELFRIGHT_TIMEOUT_SCALE 1)
+endif()
+function(selfright_timeout seconds)
+  math(EXPR scaled "${seconds} * ${SELFRIGHT_TIMEOUT_SCALE}")
+  set_tests_properties(${ARGN} PROPERTIES TIMEOUT ${scaled})
+endfunction()
+
 if(SELFRIGHT_FUZZ)
   add_subdirectory(fuzz)
 endif()
@@ -70,7 +84,8 @@ set_tests_properties(cli.convergence_tiny PROPERTIES PASS_REGULAR_EXPRESSION "ti
 # CI boundary-agreement test: both engines on part of the Fig. 7 grid, thresholds in the config.
 add_test(NAME agreement.ci_grid COMMAND sh -c "rm -rf \"$2\" && \"$1\" run \"$3\" --out \"$2\" --quiet"
   sh ${SR} "${CMAKE_CURRENT_BINARY_DIR}/agreement_work" "${PROJECT_SOURCE_DIR}/configs/ci_agreement.toml")
-set_tests_properties(agreement.ci_grid PROPERTIES LABELS agreement TIMEOUT 180)
+set_tests_properties(agreement.ci_grid PROPERTIES LABELS agreement)
+selfright_timeout(180 agreement.ci_grid)
 add_test(NAME cli.phase_leg_figure COMMAND sh -c
   "rm -rf \"$2\" && \"$1\" run \"$3\" --out \"$2\" --quiet >/dev/null && test $(grep -c \"class='cell'\" \"$2/figures/phase_leg_template.svg\") -eq 9 && rsvg-convert \"$2/figures/phase_leg_template.svg\" -o \"$2/f.png\" && test -s \"$2/f.png\""
   sh ${SR} "${CMAKE_CURRENT_BINARY_DIR}/phases_work" "${CMAKE_CURRENT_SOURCE_DIR}/cli/phases.toml")
@@ -87,7 +102,7 @@ set_tests_properties(cli.check_ranges PROPERTIES PASS_REGULAR_EXPRESSION "body_m
 # key, without a hang and without leaving anything behind.
 add_test(NAME cli.hardening COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/cli/hardening_test.sh" ${SR}
   "${CMAKE_CURRENT_SOURCE_DIR}/cli/resume.toml" "${CMAKE_CURRENT_SOURCE_DIR}/cli/tiny.toml" "${CMAKE_CURRENT_BINARY_DIR}/hardening_work")
-set_tests_properties(cli.hardening PROPERTIES TIMEOUT 300)
+selfright_timeout(300 cli.hardening)
 # Scale-out: shards merged equal a single run; merge refuses gaps, duplicates, other configs.
 add_test(NAME scaleout.shards_merge COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/cli/shard_merge_test.sh" ${SR}
   "${CMAKE_CURRENT_SOURCE_DIR}/cli/resume.toml" "${CMAKE_CURRENT_BINARY_DIR}/shards_work")
@@ -100,12 +115,14 @@ add_test(NAME cli.bad_shard_exits_2 COMMAND sh -c "\"$1\" run --shard 3/3 --out 
 if(SELFRIGHT_MPI)
   add_test(NAME scaleout.mpirun_np3 COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi_test.sh" ${SR}
     "${CMAKE_CURRENT_SOURCE_DIR}/cli/resume.toml" "${CMAKE_CURRENT_BINARY_DIR}/mpi_work")
-  set_tests_properties(scaleout.mpirun_np3 PROPERTIES LABELS scaleout TIMEOUT 600)
+  set_tests_properties(scaleout.mpirun_np3 PROPERTIES LABELS scaleout)
+  selfright_timeout(600 scaleout.mpirun_np3)
 endif()
 # Issue 6: the paper's analyses as config files; reduced versions run and their figures render.
 add_test(NAME experiments.configs_reduced COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/cli/experiments_test.sh" ${SR}
   "${PROJECT_SOURCE_DIR}/configs" "${CMAKE_CURRENT_BINARY_DIR}/experiments_work")
-set_tests_properties(experiments.configs_reduced PROPERTIES LABELS experiments TIMEOUT 300)
+set_tests_properties(experiments.configs_reduced PROPERTIES LABELS experiments)
+selfright_timeout(300 experiments.configs_reduced)
 # Benchmark smoke test: the binary runs (timings are never asserted; see BENCHMARKS.md).
 add_test(NAME bench.smoke COMMAND selfright_bench --benchmark_filter=BM_TemplateTrial/0 --benchmark_min_time=0.01)
 set_tests_properties(bench.smoke PROPERTIES PASS_REGULAR_EXPRESSION "BM_TemplateTrial/0")
@@ -116,9 +133,10 @@ add_test(NAME convergence.bullet_default COMMAND ${SR} convergence "${CMAKE_CURR
 add_test(NAME convergence.bullet_legacy_moves COMMAND sh -c
   "\"$1\" convergence \"$2\" --quiet --set 'bullet.solver=\"sequential_impulse\"' --set bullet.solver_iterations=100 --set bullet.solver_residual_threshold=0 --set bullet.split_impulse=true --set bullet.cfm=0 --set anchor.start_before_ramp=false; test $? -eq 1"
   sh ${SR} "${CMAKE_CURRENT_SOURCE_DIR}/cli/convergence.toml")
-set_tests_properties(convergence.bullet_default convergence.bullet_legacy_moves PROPERTIES LABELS convergence TIMEOUT 180)
+set_tests_properties(convergence.bullet_default convergence.bullet_legacy_moves PROPERTIES LABELS convergence)
+selfright_timeout(180 convergence.bullet_default convergence.bullet_legacy_moves)
 selfright_test(anchor_protocol_test model/anchor_protocol_test.cpp)
 # Issue 16: figures and tables labelled from what ran, settings against settings, logs.
 add_test(NAME cli.reports_say_what_ran COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/cli/reports_test.sh" ${SR}
   "${CMAKE_CURRENT_SOURCE_DIR}/cli/tiny.toml" "${CMAKE_CURRENT_BINARY_DIR}/reports_work")
-set_tests_properties(cli.reports_say_what_ran PROPERTIES TIMEOUT 300)
+selfright_timeout(300 cli.reports_say_what_ran)
