@@ -1,5 +1,5 @@
 #!/bin/sh
-# Reruns every issue-6 experiment into results/paper_analyses/NAME (37 min on 2 cores) and
+# Reruns every issue-6 experiment into results/paper_analyses/NAME (20 to 37 min on 2 cores) and
 # renders the figures docs/results.md shows into docs/results/*.png. Usage, from the repository
 # root after the quick start's build:  sh docs/results/regenerate.sh [path/to/selfright [NAME ...]]
 # (NAMEs: rerun only those experiments, e.g. the ones that run an anchor; the others' folders
