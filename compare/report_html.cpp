@@ -113,8 +113,11 @@ document.getElementById("probe").textContent = JSON.stringify({ cells, rows: ROW
 
 std::string ReportHtml(const std::string& markdown, const std::vector<std::pair<std::string, std::string>>& figures,
                        const std::vector<ResultRow>& rows, const std::string& config_arg) {
-  std::map<std::string, std::string> svg_of(figures.begin(), figures.end());
-  std::ostringstream body;
+  // Pointers, not copies: at 100k cells the figures are tens of MiB, and the page already holds
+  // them once (BENCHMARKS.md, memory).
+  std::map<std::string, const std::string*> svg_of;
+  for (const auto& [name, svg] : figures) svg_of.emplace(name, &svg);
+  std::stringstream body;  // in | out: its buffer is read back into the page below
   std::istringstream in(markdown);
   std::string line, title = "selfright report";
   std::vector<std::string> table, para;
@@ -188,7 +191,7 @@ std::string ReportHtml(const std::string& markdown, const std::vector<std::pair<
       const auto it = svg_of.find(src);
       const std::string phase = phase_of(src);
       body << "<div class=\"figure\"" << (phase.empty() ? "" : " data-phase=\"" + phase + "\"") << " data-src=\"" << Escape(src) << "\">"
-           << (it != svg_of.end() ? InlineSvg(it->second) : "<p>(figure " + Escape(src) + " not found)</p>") << "</div>\n";
+           << (it != svg_of.end() ? InlineSvg(*it->second) : "<p>(figure " + Escape(src) + " not found)</p>") << "</div>\n";
     } else if (line.rfind("- ", 0) == 0 || line.rfind("* ", 0) == 0) {
       if (!table.empty() || !para.empty()) flush();
       if (!in_list) body << "<ul>\n";
@@ -202,13 +205,18 @@ std::string ReportHtml(const std::string& markdown, const std::vector<std::pair<
   flush();
   if (in_code) body << "</code></pre>\n";
 
-  nlohmann::json data = nlohmann::json::array();
-  for (const ResultRow& r : rows) {
-    data.push_back({{"engine", r.engine}, {"attempt", r.attempt}, {"variant", r.variant}, {"wing", r.wing_deg}, {"leg", r.leg_deg},
-                    {"phase", r.phase}, {"setting", r.setting}, {"outcome", r.outcome}, {"predicted", r.predicted},
-                    {"margin", r.margin_J}, {"collision", r.E_collision_J}});
+  // The rows as one JSON array, dumped row by row: the same text as dumping a json array of them,
+  // without holding every row as a json tree at once (~0.9 KiB a row).
+  std::string json = "[";
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const ResultRow& r = rows[i];
+    if (i > 0) json += ',';
+    json += nlohmann::json({{"engine", r.engine}, {"attempt", r.attempt}, {"variant", r.variant}, {"wing", r.wing_deg},
+                            {"leg", r.leg_deg}, {"phase", r.phase}, {"setting", r.setting}, {"outcome", r.outcome},
+                            {"predicted", r.predicted}, {"margin", r.margin_J}, {"collision", r.E_collision_J}})
+                .dump();
   }
-  std::string json = data.dump();
+  json += ']';
   for (std::size_t p = json.find("</"); p != std::string::npos; p = json.find("</", p + 3)) json.replace(p, 2, "<\\/");
   std::string cfg = nlohmann::json(config_arg).dump();
   std::ostringstream h;
@@ -219,8 +227,10 @@ std::string ReportHtml(const std::string& markdown, const std::vector<std::pair<
     << "div.figure { margin: 10px 0; } div.figure svg { max-width: 100%; height: auto; }\n"
     << "#cell { display: none; position: fixed; right: 12px; bottom: 12px; max-width: 760px; max-height: 60vh; overflow: auto; "
        "background: #fff; border: 1px solid #888; padding: 8px; box-shadow: 0 2px 8px #0004; }\n#probe { display: none; }\n"
-    << "</style>\n</head>\n<body>\n<p><em>Click a cell of a phase map for its numbers and the command that draws its trials.</em></p>\n"
-    << body.str() << "<div id=\"cell\"></div>\n<pre id=\"probe\"></pre>\n<script>\nconst ROWS = " << json << ";\nconst CONFIG = " << cfg
+    << "</style>\n</head>\n<body>\n<p><em>Click a cell of a phase map for its numbers and the command that draws its trials.</em></p>\n";
+  // The body's buffer streamed, not copied out first (an empty one would set failbit, hence the test).
+  if (body.tellp() > 0) h << body.rdbuf();
+  h << "<div id=\"cell\"></div>\n<pre id=\"probe\"></pre>\n<script>\nconst ROWS = " << json << ";\nconst CONFIG = " << cfg
     << ";\n" << kScript << "</script>\n</body>\n</html>\n";
   return h.str();
 }
