@@ -12,7 +12,9 @@ endfunction()
 # Every TIMEOUT here is a hang guard sized for the release build. ASan + UBSan at -O1 runs the
 # same trials about 2.2x slower (agreement.ci_grid alone on the 2-core machine, 2026-12-16: 30.6 s
 # release, 66.5 s sanitizer), and among the parallel sanitizer suite on a CI machine that test
-# ran past 180 s, so sanitizer builds scale each guard by 3. No test asserts a time.
+# ran past 180 s, so sanitizer builds scale each guard by 3. No test asserts a time. Tests
+# without a guard of their own get the test preset's default: 600 s, 1800 s in the sanitizer
+# presets (dev, ci; CMakePresets.json).
 if(SELFRIGHT_SANITIZE)
   set(SELFRIGHT_TIMEOUT_SCALE 3)
 else()
