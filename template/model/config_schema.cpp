@@ -147,7 +147,7 @@ const std::vector<KeySpec>& Schema() {
     dbl("bullet", "cfm", Closed(0, 1), 1, [](ExperimentSpec& e) -> double& { return e.bullet.cfm; });
     dbl("bullet", "split_impulse_penetration_threshold_m", Closed(-0.1, 0), 1, [](ExperimentSpec& e) -> double& { return e.bullet.split_penetration_threshold; });
     dbl("bullet", "ground_margin_m", Closed(0, 0.04), 1, [](ExperimentSpec& e) -> double& { return e.bullet.ground_margin; });
-    dbl("bullet", "motor_torque_cap_n_m", Open(0, 1e3), 1, [](ExperimentSpec& e) -> double& { return e.bullet.motor_torque_cap; });
+    dbl("bullet", "motor_torque_cap_n_m", OpenClosed(0, kInf), 1, [](ExperimentSpec& e) -> double& { return e.bullet.motor_torque_cap; });
     dbl("bullet", "motor_position_gain", OpenClosed(0, 1), 1, [](ExperimentSpec& e) -> double& { return e.bullet.motor_position_gain; });
     // MuJoCo anchor (issue 14).
     dbl("mujoco", "time_step_s", Closed(1e-7, 1e-2), 1, [](ExperimentSpec& e) -> double& { return e.mujoco.time_step; });
@@ -267,7 +267,7 @@ const std::vector<KeySpec>& Schema() {
         {"bullet.cfm", "regularizes the MLCP (0: singular on some steps)"},
         {"bullet.split_impulse_penetration_threshold_m", "Bullet's default -0.04 m injects energy"},
         {"bullet.ground_margin_m", "collision margin of the ground plane"},
-        {"bullet.motor_torque_cap_n_m", "each joint motor's cap"},
+        {"bullet.motor_torque_cap_n_m", "each joint motor's cap; inf: an ideal drive, as the template's prescribed profiles"},
         {"bullet.motor_position_gain", "position error corrected per step"},
         {"mujoco.time_step_s", "fixed step; docs/anchor.md"},
         {"mujoco.integrator", "implicit or Euler (the same for this model)"},

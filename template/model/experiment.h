@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -125,7 +126,11 @@ struct BulletSettings {
   double cfm = 1e-10;                ///< constraint force mixing (regularizes the MLCP)
   double split_penetration_threshold = 0.0;  ///< m; Bullet's default -0.04 adds energy
   double ground_margin = 0.0;        ///< m, collision margin of the ground plane
-  double motor_torque_cap = 50.0;    ///< N m, each joint motor (impulse cap = torque * dt)
+  /// N m, each joint motor (impulse cap = torque * dt). Unbounded by default: the template's
+  /// profiles are prescribed whatever torque they take, and a finite cap binds at impacts once
+  /// the step is small enough (50 N m yielded 0.07 deg at dt 2.5e-5), so a time-step variant
+  /// would change the robot, not only the numerics (docs/anchor.md).
+  double motor_torque_cap = std::numeric_limits<double>::infinity();
   double motor_position_gain = 1.0;  ///< fraction of a joint's position error corrected per step, (0, 1]
 };
 

@@ -135,6 +135,29 @@ TEST(BulletTrial, CoulombSolverSettlesStepsWhoseFrictionBoundStalls) {
   EXPECT_EQ(r.outcome, model::Outcome::kFailure);
 }
 
+TEST(BulletTrial, DrivesDoNotYieldAtTheFinestTimeStepVariant) {
+  // The template's profiles are prescribed whatever torque they take; so are MuJoCo's equality
+  // drives. Bullet's motors are capped per step at torque * dt, so a finite cap that holds at the
+  // default step binds at impacts once the step is small: with 50 N m (the default until
+  // 2026-12-16) this single stroke at dt 2.5e-5 (the default's dt/4 variant) let the wings yield
+  // 0.07 deg where the wing tips land, and the whole-attempt map at phase 0.25 moved by 7 of 40
+  // cells between dt 5e-5 and 1.25e-5 (docs/anchor.md). The default drive is unbounded.
+  model::ExperimentSpec e = model::LoadPaperConfig();
+  EXPECT_TRUE(std::isinf(e.bullet.motor_torque_cap));
+  e.bullet.time_step = e.bullet.time_step / 4;
+  const model::TrialPoint p = Point(80, 20, 0.25);
+  e.control.single_stroke = true;
+  const model::TrialResult ideal = RunBulletTrial(e, p);
+  e.bullet.motor_torque_cap = 50;
+  const model::TrialResult capped = RunBulletTrial(e, p);
+  std::printf("wing tracking at dt %g: unbounded drive %.3g deg, 50 N m cap %.3g deg\n", e.bullet.time_step,
+              model::RadToDeg(ideal.anchor.max_tracking_error_wing), model::RadToDeg(capped.anchor.max_tracking_error_wing));
+  // 1e-9 deg: the direct solve tracks to round-off (~1e-11 deg, AnchorConformance.JointsTrackTheProfiles).
+  EXPECT_LT(ideal.anchor.max_tracking_error_wing, DegToRad(1e-9));
+  EXPECT_LT(ideal.anchor.max_tracking_error_leg, DegToRad(1e-9));
+  EXPECT_GT(capped.anchor.max_tracking_error_wing, DegToRad(1e-3));  // the cap binds here, so the test tests it
+}
+
 TEST(BulletTrial, SolverFallbacksAreCounted) {
   // At cfm 0 the LCP is singular on some steps and Bullet silently falls back to the iterative
   // solver; the count is reported. At the default cfm (1e-10) there is none on this cell.
