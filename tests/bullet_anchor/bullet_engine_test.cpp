@@ -140,8 +140,8 @@ TEST(BulletTrial, DrivesDoNotYieldAtTheFinestTimeStepVariant) {
   // drives. Bullet's motors are capped per step at torque * dt, so a finite cap that holds at the
   // default step binds at impacts once the step is small: with 50 N m (the default until
   // 2026-12-16) this single stroke at dt 2.5e-5 (the default's dt/4 variant) let the wings yield
-  // 0.07 deg where the wing tips land, and the whole-attempt map at phase 0.25 moved by 7 of 40
-  // cells between dt 5e-5 and 1.25e-5 (docs/anchor.md). The default drive is unbounded.
+  // 0.07 deg, and the whole-attempt map at phase 0.25 moved by 7 of 40 cells between dt 5e-5 and
+  // 1.25e-5 (docs/anchor.md). The default drive is unbounded.
   model::ExperimentSpec e = model::LoadPaperConfig();
   EXPECT_TRUE(std::isinf(e.bullet.motor_torque_cap));
   e.bullet.time_step = e.bullet.time_step / 4;
