@@ -82,7 +82,7 @@ add_test(NAME cli.compare_folders COMMAND sh -c
   "\"$1\" compare \"$2\" \"$2\" --engine-a bullet --engine-b bullet" sh ${SR} "${CMAKE_CURRENT_BINARY_DIR}/figures_work")
 set_tests_properties(cli.compare_folders PROPERTIES DEPENDS cli.figures_render PASS_REGULAR_EXPRESSION "0.5 +6 +1.000 +")
 add_test(NAME cli.convergence_tiny COMMAND ${SR} convergence "${CMAKE_CURRENT_SOURCE_DIR}/cli/tiny.toml" --quiet)
-set_tests_properties(cli.convergence_tiny PROPERTIES PASS_REGULAR_EXPRESSION "time_step/2.*time_step/4.*solver.*ramp/2.*ramp\\*2.*physical.*whole +0.5 +dt/4~dt/2 +refinement.*single_stroke +0.5 +dt/4~dt/2 +refinement")
+set_tests_properties(cli.convergence_tiny PROPERTIES PASS_REGULAR_EXPRESSION "time_step/2.*time_step/4.*solver.*ramp/2.*ramp\\*2.*physical.*whole +0.5 +dt/4~dt/2 +refinement.*single_stroke +0.5 +dt/4~dt/2 +refinement.*bullet joint tracking, worst over every map \\(deg\\): default [0-9.e+-]+ time_step/2 [0-9.e+-]+ time_step/4 [0-9.e+-]+")
 # CI boundary-agreement test: both engines on part of the Fig. 7 grid, thresholds in the config.
 add_test(NAME agreement.ci_grid COMMAND sh -c "rm -rf \"$2\" && \"$1\" run \"$3\" --out \"$2\" --quiet"
   sh ${SR} "${CMAKE_CURRENT_BINARY_DIR}/agreement_work" "${PROJECT_SOURCE_DIR}/configs/ci_agreement.toml")

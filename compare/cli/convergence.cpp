@@ -56,18 +56,29 @@ model::TrialResult RunJob(const model::ExperimentSpec& spec, const Job& j) {
   return RunEngineTrial(j.engine, e, p);
 }
 
-/// Runs the jobs on the pool with progress; outcome codes in job order.
+/// Worst joint tracking error of a trial (rad): how far its drives gave way. A variant whose
+/// drives yield simulates another robot, not a finer solve of the same one (docs/anchor.md, "A
+/// drive that yields at fine steps"), so it is reported beside each variant.
+double WorstTracking(const model::TrialResult& r) {
+  return std::max(r.anchor.max_tracking_error_wing, r.anchor.max_tracking_error_leg);
+}
+
+/// Runs the jobs on the pool with progress; outcome codes in job order, and each job's worst
+/// tracking error into `tracking` when given.
 std::vector<int> RunJobs(const model::ExperimentSpec& spec, const std::vector<Job>& jobs, int threads, bool quiet,
-                         const std::string& what) {
+                         const std::string& what, std::vector<double>* tracking = nullptr) {
   std::map<std::string, std::size_t> totals;
   const auto kind = [](const Job& j) { return std::string(model::EngineName(j.engine)) + " " + j.variant; };
   for (const Job& j : jobs) ++totals[kind(j)];
   Progress progress(what + ": " + std::to_string(jobs.size()) + " trials on " + std::to_string(threads) + " threads", totals,
                     threads, !quiet);
   std::vector<int> out(jobs.size(), -1);
+  if (tracking) tracking->assign(jobs.size(), 0.0);
   ParallelFor(jobs.size(), threads, [&](std::size_t i) {
     const auto t0 = std::chrono::steady_clock::now();
-    out[i] = OutcomeCode(RunJob(spec, jobs[i]));
+    const model::TrialResult r = RunJob(spec, jobs[i]);
+    out[i] = OutcomeCode(r);
+    if (tracking) (*tracking)[i] = WorstTracking(r);
     progress.Done(kind(jobs[i]), std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   });
   progress.Finish();
@@ -177,9 +188,15 @@ int CmdConvergence(const model::ExperimentSpec& spec, const ConvergenceOptions& 
       }
     }
   }
-  const std::vector<int> codes = RunJobs(spec, jobs, threads, opt.quiet, "convergence");
+  std::vector<double> tracking;
+  const std::vector<int> codes = RunJobs(spec, jobs, threads, opt.quiet, "convergence", &tracking);
   std::map<std::tuple<model::Engine, std::string, std::string>, std::vector<int>> by;  // (engine, variant, attempt) -> codes
   for (std::size_t i = 0; i < jobs.size(); ++i) by[{jobs[i].engine, jobs[i].variant, jobs[i].attempt}].push_back(codes[i]);
+  std::map<std::pair<model::Engine, std::string>, double> worst_tracking;  // (engine, variant) -> rad, over every map
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    double& w = worst_tracking[{jobs[i].engine, jobs[i].variant}];
+    w = std::max(w, tracking[i]);
+  }
 
   // Cells that flip under a numerical variant: probe the default at +-0.1 deg of each amplitude.
   std::set<std::tuple<model::Engine, std::string, std::size_t>> flipped;  // (engine, attempt, cell)
@@ -311,7 +328,16 @@ int CmdConvergence(const model::ExperimentSpec& spec, const ConvergenceOptions& 
                         {"mean_abs_boundary_shift_deg", JsonNum(g.mean_abs_offset_deg)}});
       }
     }
-    jeng.push_back({{"engine", model::EngineName(e)}, {"maps", jvars}, {"refinement", jref}});
+    // The drives' worst tracking error per variant, over every map and cell.
+    nlohmann::json jtrack = nlohmann::json::object();
+    std::printf("%s joint tracking, worst over every map (deg):", model::EngineName(e));
+    for (const std::string& v : variant_names) {
+      const double deg = model::RadToDeg(worst_tracking.at({e, v}));
+      std::printf(" %s %s", v.empty() ? "default" : v.c_str(), Fmt(deg, 2, true).c_str());
+      jtrack[v.empty() ? "default" : v] = JsonNum(deg);
+    }
+    std::printf("\n");
+    jeng.push_back({{"engine", model::EngineName(e)}, {"maps", jvars}, {"refinement", jref}, {"max_tracking_error_deg", jtrack}});
   }
   std::printf("sensitive cells (outcome flips within +-%g deg of amplitude at the default settings): %zu of %zu flipped\n",
               kSensitivityProbeDeg, sensitive.size(), flipped.size());
