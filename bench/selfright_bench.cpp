@@ -143,7 +143,8 @@ int MemoryProbe(long cells, double wing_hold) {
   std::filesystem::remove_all(dir);
   cli::RunOptions ro;
   ro.out = dir.string();
-  ro.threads = 2;
+  // One worker: the whole run (its trials included) in this process, whose peak RSS is reported.
+  ro.threads = 1;
   ro.quiet = true;
   ro.config_label = "memory probe";
   cli::RunJob(e, ro);
@@ -290,7 +291,7 @@ int Table(const char* self) {
                 t_mj / t_bt, t_mj * 1e3, rm.t_end, t_bt * 1e3, rb.t_end, per_s, per_s <= 1.5 ? "yes" : "no");
   }
 
-  // Sweeps: cells per second at 1 and 2 threads.
+  // Sweeps: cells per second at 1 and 2 workers (RunSweep: worker processes, as `selfright run`).
   model::ExperimentSpec e = Paper();
   double tpl[2], anc[2], mjc[2];
   model::ExperimentSpec ea = e;
@@ -311,11 +312,11 @@ int Table(const char* self) {
       mjc[th - 1] = std::max(mjc[th - 1], static_cast<double>(model::CellCount(ea.grid)) / (Now() - t0));
     }
   }
-  std::printf("| template sweep: cells/s at 1 and 2 threads | %.0f, %.0f (x%.2f) | >= x1.8 | %s |\n", tpl[0], tpl[1],
+  std::printf("| template sweep: cells/s at 1 and 2 workers | %.0f, %.0f (x%.2f) | >= x1.8 | %s |\n", tpl[0], tpl[1],
               tpl[1] / tpl[0], tpl[1] / tpl[0] >= 1.8 ? "yes" : "no");
-  std::printf("| Bullet sweep: cells/s at 1 and 2 threads | %.2f, %.2f (x%.2f) | >= x1.8 | %s |\n", anc[0], anc[1],
+  std::printf("| Bullet sweep: cells/s at 1 and 2 workers | %.2f, %.2f (x%.2f) | >= x1.8 | %s |\n", anc[0], anc[1],
               anc[1] / anc[0], anc[1] / anc[0] >= 1.8 ? "yes" : "no");
-  std::printf("| MuJoCo sweep: cells/s at 1 and 2 threads | %.2f, %.2f (x%.2f) | >= x1.8 | %s |\n", mjc[0], mjc[1],
+  std::printf("| MuJoCo sweep: cells/s at 1 and 2 workers | %.2f, %.2f (x%.2f) | >= x1.8 | %s |\n", mjc[0], mjc[1],
               mjc[1] / mjc[0], mjc[1] / mjc[0] >= 1.8 ? "yes" : "no");
 
   // Cost growth: time per trial as the simulated time grows (longer wing hold).
@@ -348,7 +349,7 @@ int Table(const char* self) {
     const double t0 = Now();
     cli::RunSweep(g, model::Engine::kTemplate, {2, false});
     const double t = Now() - t0;
-    std::printf("| cost growth, template sweep of %zu cells (2 threads) | %.3f s, %.2f ms per cell | linear | - |\n",
+    std::printf("| cost growth, template sweep of %zu cells (2 workers) | %.3f s, %.2f ms per cell | linear | - |\n",
                 model::CellCount(g.grid), t, 1e3 * t / static_cast<double>(model::CellCount(g.grid)));
   }
   // Memory: peak resident memory of template `selfright run`s, in child processes.

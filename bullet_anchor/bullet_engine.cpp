@@ -44,7 +44,9 @@ double Unwrap(double wrapped, double previous) {
 /// Bullet's Dantzig LCP keeps its error flag in a global variable (`s_error` in
 /// btDantzigLCP.cpp, reset and read during every solve): two solves at once in two threads would
 /// read each other's flag, so a failure in one could be missed or invented in the other, and a
-/// sweep would no longer be bit-identical across thread counts. Each solve holds this lock.
+/// sweep would no longer be bit-identical across thread counts. Each solve holds this lock, so
+/// Bullet trials on threads of one process take turns; selfright's sweeps therefore run their
+/// trials in worker processes (cli::ParallelMap), each with its own flag and its own lock.
 std::mutex& DantzigMutex() {
   static std::mutex m;
   return m;

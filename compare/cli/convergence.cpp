@@ -74,13 +74,20 @@ std::vector<int> RunJobs(const model::ExperimentSpec& spec, const std::vector<Jo
                     threads, !quiet);
   std::vector<int> out(jobs.size(), -1);
   if (tracking) tracking->assign(jobs.size(), 0.0);
-  ParallelFor(jobs.size(), threads, [&](std::size_t i) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const model::TrialResult r = RunJob(spec, jobs[i]);
-    out[i] = OutcomeCode(r);
-    if (tracking) (*tracking)[i] = WorstTracking(r);
-    progress.Done(kind(jobs[i]), std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  });
+  // Each answer: the outcome code and the worst tracking error, exactly.
+  ParallelMap(
+      jobs.size(), threads,
+      [&](std::size_t i) {
+        const model::TrialResult r = RunJob(spec, jobs[i]);
+        return std::to_string(OutcomeCode(r)) + " " + ExactDouble(WorstTracking(r));
+      },
+      [&](std::size_t i, const std::string& answer, double seconds) {
+        const std::size_t space = answer.find(' ');
+        out[i] = std::stoi(answer.substr(0, space));
+        if (tracking) (*tracking)[i] = ReadExactDouble(answer.substr(space + 1));
+        progress.Done(kind(jobs[i]), seconds);
+        return true;
+      });
   progress.Finish();
   return out;
 }
@@ -119,21 +126,29 @@ std::vector<compare::BoundaryPoint> RefineBoundary(const model::ExperimentSpec& 
                                                    const compare::OutcomeMap& m, int steps, int threads) {
   std::vector<compare::BoundaryPoint> pts = compare::OutcomeBoundary(m);
   const std::size_t nw = m.wing_deg.size();
-  ParallelFor(pts.size(), threads, [&](std::size_t l) {
-    if (pts[l].kind != "crossing") return;
-    const auto above = std::lower_bound(m.wing_deg.begin(), m.wing_deg.end(), pts[l].wing_deg);
-    const double half_step = above != m.wing_deg.end() ? *above - pts[l].wing_deg : 0.0;
-    double lo = pts[l].wing_deg - half_step, hi = pts[l].wing_deg + half_step;  // fails at lo, succeeds at hi
-    const std::size_t w_lo = static_cast<std::size_t>(std::lower_bound(m.wing_deg.begin(), m.wing_deg.end(), lo) - m.wing_deg.begin());
-    for (int s = 0; s < steps; ++s) {
-      const double mid = 0.5 * (lo + hi);
-      Job j = like;
-      j.cell = like.cell + l * nw + w_lo;
-      j.d_wing_deg = mid - m.wing_deg[w_lo];
-      (OutcomeCode(RunJob(spec, j)) == 1 ? hi : lo) = mid;
-    }
-    pts[l].wing_deg = 0.5 * (lo + hi);
-  });
+  // Each leg amplitude's bisection in a worker process; its answer is the bisected amplitude.
+  ParallelMap(
+      pts.size(), threads,
+      [&](std::size_t l) {
+        if (pts[l].kind != "crossing") return std::string();
+        const auto above = std::lower_bound(m.wing_deg.begin(), m.wing_deg.end(), pts[l].wing_deg);
+        const double half_step = above != m.wing_deg.end() ? *above - pts[l].wing_deg : 0.0;
+        double lo = pts[l].wing_deg - half_step, hi = pts[l].wing_deg + half_step;  // fails at lo, succeeds at hi
+        const std::size_t w_lo =
+            static_cast<std::size_t>(std::lower_bound(m.wing_deg.begin(), m.wing_deg.end(), lo) - m.wing_deg.begin());
+        for (int s = 0; s < steps; ++s) {
+          const double mid = 0.5 * (lo + hi);
+          Job j = like;
+          j.cell = like.cell + l * nw + w_lo;
+          j.d_wing_deg = mid - m.wing_deg[w_lo];
+          (OutcomeCode(RunJob(spec, j)) == 1 ? hi : lo) = mid;
+        }
+        return ExactDouble(0.5 * (lo + hi));
+      },
+      [&](std::size_t l, const std::string& wing_deg, double) {
+        if (!wing_deg.empty()) pts[l].wing_deg = ReadExactDouble(wing_deg);
+        return true;
+      });
   return pts;
 }
 

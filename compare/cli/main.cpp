@@ -300,7 +300,7 @@ int Main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "Sweep every engine and attempt over a config's grid, compare them, write a results folder (default: the embedded paper.toml)");
   run->add_option("CONFIG", run_config, "experiment TOML file");
   run->add_option("--out", run_out, "results folder (default: results/NAME-UTCSTAMP)");
-  run->add_option("--threads", run_threads, "worker threads, 0 = all cores, in [0, 1024]")->check(CLI::Range(0, 1024).description(""));
+  run->add_option("--threads", run_threads, "parallel workers (forked processes for trials), 0 = all cores, in [0, 1024]")->check(CLI::Range(0, 1024).description(""));
   run->add_flag("--quiet", run_quiet, "no progress on stderr");
   bool run_resume = false;
   run->add_flag("--resume", run_resume, "finish an interrupted run in --out (same config only), skipping its finished cells");
@@ -316,7 +316,7 @@ int Main(int argc, char** argv) {
   auto* merge = app.add_subcommand("merge", "Join the shard folders of run --shard K/N into one results folder and report");
   merge->add_option("SHARD_DIR", merge_opt.shards, "finished shard folders (all N of them)")->required();
   merge->add_option("--out", merge_opt.out, "the merged results folder (a new folder)")->required();
-  merge->add_option("--threads", merge_opt.threads, "worker threads for --refine, 0 = all cores, in [0, 1024]")->check(CLI::Range(0, 1024).description(""));
+  merge->add_option("--threads", merge_opt.threads, "workers (forked processes) for --refine, 0 = all cores, in [0, 1024]")->check(CLI::Range(0, 1024).description(""));
   merge->add_option("--refine", merge_opt.refine, "bisection steps refining the anchor boundary, in [0, 20] (0 = off)")
       ->check(CLI::Range(0, 20).description(""));
 
@@ -335,7 +335,7 @@ int Main(int argc, char** argv) {
   auto* convergence = app.add_subcommand("convergence", "Each anchor's maps under numerical variants of its settings (time step /2, /4, tighter solve) and ramp variants, with a verdict per map; exit 1 when a numerical variant misses the bars");
   convergence->add_option("CONFIG", conv_config, "experiment TOML file (default: the embedded paper.toml)");
   convergence->add_option("--out", conv.out, "also write convergence.json into this folder");
-  convergence->add_option("--threads", conv.threads, "worker threads, 0 = all cores, in [0, 1024]")->check(CLI::Range(0, 1024).description(""));
+  convergence->add_option("--threads", conv.threads, "workers (forked processes), 0 = all cores, in [0, 1024]")->check(CLI::Range(0, 1024).description(""));
   convergence->add_flag("--quiet", conv.quiet, "no progress on stderr");
   convergence->add_option("--refine", conv.refine, "bisection steps measuring each map's boundary shift, in [0, 20] (0 = grid boundaries)")
       ->check(CLI::Range(0, 20).description(""));

@@ -268,21 +268,28 @@ compare::RefinedBoundaries RefineAnchorBoundaries(const model::ExperimentSpec& s
           }
         }
         std::vector<compare::BoundaryPoint> pts = compare::OutcomeBoundary(m);
-        ParallelFor(pts.size(), threads, [&](std::size_t l) {
-          if (pts[l].kind != "crossing") return;
-          const auto above = std::lower_bound(m.wing_deg.begin(), m.wing_deg.end(), pts[l].wing_deg);
-          const double half_step = above != m.wing_deg.end() ? *above - pts[l].wing_deg : 0.0;
-          double lo = pts[l].wing_deg - half_step, hi = pts[l].wing_deg + half_step;  // fails at lo, succeeds at hi
-          for (int s = 0; s < steps; ++s) {
-            const double mid = 0.5 * (lo + hi);
-            model::ExperimentSpec e = at;
-            e.control.single_stroke = attempt == "single_stroke";
-            const model::TrialPoint p{model::DegToRad(mid), model::DegToRad(m.leg_deg[l]), phase};
-            const model::TrialResult r = RunEngineTrial(engine, e, p);
-            (r.outcome == model::Outcome::kSuccess ? hi : lo) = mid;
-          }
-          pts[l].wing_deg = 0.5 * (lo + hi);
-        });
+        // Each leg amplitude's bisection in a worker process; its answer is the bisected amplitude.
+        ParallelMap(
+            pts.size(), threads,
+            [&](std::size_t l) {
+              if (pts[l].kind != "crossing") return std::string();
+              const auto above = std::lower_bound(m.wing_deg.begin(), m.wing_deg.end(), pts[l].wing_deg);
+              const double half_step = above != m.wing_deg.end() ? *above - pts[l].wing_deg : 0.0;
+              double lo = pts[l].wing_deg - half_step, hi = pts[l].wing_deg + half_step;  // fails at lo, succeeds at hi
+              for (int s = 0; s < steps; ++s) {
+                const double mid = 0.5 * (lo + hi);
+                model::ExperimentSpec e = at;
+                e.control.single_stroke = attempt == "single_stroke";
+                const model::TrialPoint p{model::DegToRad(mid), model::DegToRad(m.leg_deg[l]), phase};
+                const model::TrialResult r = RunEngineTrial(engine, e, p);
+                (r.outcome == model::Outcome::kSuccess ? hi : lo) = mid;
+              }
+              return ExactDouble(0.5 * (lo + hi));
+            },
+            [&](std::size_t l, const std::string& wing_deg, double) {
+              if (!wing_deg.empty()) pts[l].wing_deg = ReadExactDouble(wing_deg);
+              return true;
+            });
         out[{where, std::string(model::EngineName(engine)) + "/" + attempt}] = pts;
       }
     }
@@ -631,12 +638,13 @@ int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
     cluster::ShareConfig(model::FormatEffectiveConfig(spec));
     cluster::HandOut(jobs, [&](std::size_t j, const std::string& row) { record(j, row, 0.0); });
   } else {
-    ParallelFor(jobs.size(), threads, [&](std::size_t j) {
-      if (stop) return;
-      const auto t0 = std::chrono::steady_clock::now();
-      const std::string rows = CellRows(spec, sweeps[jobs[j].second], jobs[j].first);
-      record(j, rows, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    });
+    // Worker processes compute the rows; this process records them (ParallelMap).
+    ParallelMap(
+        jobs.size(), threads, [&](std::size_t j) { return CellRows(spec, sweeps[jobs[j].second], jobs[j].first); },
+        [&](std::size_t j, const std::string& rows, double seconds) {
+          record(j, rows, seconds);
+          return !stop;
+        });
   }
   append.close();
   if (!write_error.empty()) throw std::runtime_error(write_error);

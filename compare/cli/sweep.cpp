@@ -1,9 +1,12 @@
-// Sweep orchestration with a deterministic, thread-count-independent result order.
+// Sweep orchestration with a deterministic, worker-count-independent result order.
 #include "sweep.h"
 
-#include <unistd.h>
-
+#include <poll.h>
+#include <signal.h>
+#include <sys/mman.h>
 #include <sys/utsname.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <CLI/Version.hpp>
 #include <Eigen/Core>
@@ -11,8 +14,13 @@
 #include <fstream>
 #include <atomic>
 #include <chrono>
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <mutex>
+#include <new>
+#include <stdexcept>
 #include <thread>
 
 #include "bullet_anchor/precision.h"
@@ -41,6 +49,222 @@ void ParallelFor(std::size_t n, int threads, const std::function<void(std::size_
   worker();
   for (auto& t : pool) t.join();
 }
+
+namespace {
+
+/// Threads of this process now (/proc/self/status), 0 where it cannot be read.
+int ThreadsOfThisProcess() {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("Threads:", 0) == 0) return std::atoi(line.c_str() + 8);
+  }
+  return 0;
+}
+
+/// What the workers share: the next index to take and the stop flag, in a MAP_SHARED page.
+struct SharedQueue {
+  std::atomic<std::uint64_t> next{0};
+  std::atomic<bool> stop{false};
+};
+static_assert(std::atomic<std::uint64_t>::is_always_lock_free && std::atomic<bool>::is_always_lock_free,
+              "the queue is shared between processes, so its atomics must not hide a lock");
+
+/// One answer on a worker's pipe: this header, then `size` bytes (the answer, or the message of
+/// the exception body threw).
+struct AnswerHeader {
+  std::uint64_t index = 0;
+  double seconds = 0;
+  std::uint64_t size = 0;
+  std::uint32_t ok = 1;
+};
+
+bool WriteAll(int fd, const char* p, std::size_t n) {
+  while (n > 0) {
+    const ssize_t w = ::write(fd, p, n);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) return false;
+    p += w;
+    n -= static_cast<std::size_t>(w);
+  }
+  return true;
+}
+
+/// A worker's loop: take the next index, answer it, until none is left or the parent says stop.
+[[noreturn]] void WorkerLoop(SharedQueue* q, std::size_t n, int fd, const std::function<std::string(std::size_t)>& body) {
+  for (;;) {
+    if (q->stop.load()) break;
+    const std::uint64_t i = q->next.fetch_add(1);
+    if (i >= n) break;
+    const auto t0 = std::chrono::steady_clock::now();
+    AnswerHeader h;
+    h.index = i;
+    std::string answer;
+    try {
+      answer = body(static_cast<std::size_t>(i));
+    } catch (const std::exception& e) {
+      answer = e.what();
+      h.ok = 0;
+    } catch (...) {
+      answer = "an exception that is not a std::exception";
+      h.ok = 0;
+    }
+    h.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    h.size = answer.size();
+    if (!WriteAll(fd, reinterpret_cast<const char*>(&h), sizeof h) || !WriteAll(fd, answer.data(), answer.size())) ::_exit(3);
+    if (!h.ok) break;
+  }
+  // _exit: no atexit handlers, no stdio buffers flushed twice, no leak check of the parent's heap.
+  ::_exit(0);
+}
+
+/// The forked workers of one ParallelMap call; whatever happens, none outlives it.
+class WorkerProcesses {
+ public:
+  struct Worker {
+    pid_t pid = -1;
+    int fd = -1;
+    std::string buffer;
+  };
+  ~WorkerProcesses() {
+    for (Worker& w : workers_) {
+      if (w.fd >= 0) ::close(w.fd);
+      if (w.pid > 0) {
+        ::kill(w.pid, SIGKILL);
+        ::waitpid(w.pid, nullptr, 0);
+      }
+    }
+    if (queue_) ::munmap(queue_, sizeof(SharedQueue));
+  }
+  SharedQueue* queue_ = nullptr;
+  std::vector<Worker> workers_;
+};
+
+void ParallelMapOnThreads(std::size_t n, int threads, const std::function<std::string(std::size_t)>& body,
+                          const std::function<bool(std::size_t, const std::string&, double)>& done) {
+  std::mutex mu;
+  std::atomic<bool> go{true};
+  ParallelFor(n, threads, [&](std::size_t i) {
+    if (!go) return;
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::string answer = body(i);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::lock_guard<std::mutex> lock(mu);
+    if (go && !done(i, answer, seconds)) go = false;
+  });
+}
+
+}  // namespace
+
+void ParallelMap(std::size_t n, int workers, const std::function<std::string(std::size_t)>& body,
+                 const std::function<bool(std::size_t, const std::string&, double)>& done, Workers kind) {
+  if (n == 0) return;
+  const int count = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(std::max(1, workers)), n));
+  if (kind == Workers::kThreads || count <= 1 || ThreadsOfThisProcess() != 1) return ParallelMapOnThreads(n, count, body, done);
+  WorkerProcesses procs;
+  void* page = ::mmap(nullptr, sizeof(SharedQueue), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+  if (page == MAP_FAILED) return ParallelMapOnThreads(n, count, body, done);
+  procs.queue_ = new (page) SharedQueue();
+  // Nothing buffered may be written twice: a worker leaves by _exit, but flush anyway.
+  std::fflush(nullptr);
+  for (int k = 0; k < count; ++k) {
+    int fds[2];
+    if (::pipe(fds) != 0) throw std::runtime_error(std::string("cannot open a pipe to a worker process: ") + std::strerror(errno));
+    const pid_t pid = ::fork();
+    if (pid < 0) {
+      const int e = errno;
+      ::close(fds[0]);
+      ::close(fds[1]);
+      if (procs.workers_.empty()) return ParallelMapOnThreads(n, count, body, done);
+      std::fprintf(stderr, "note: %d of %d worker processes started (fork: %s)\n", k, count, std::strerror(e));
+      break;
+    }
+    if (pid == 0) {
+      ::close(fds[0]);
+      for (const auto& w : procs.workers_) ::close(w.fd);
+      WorkerLoop(procs.queue_, n, fds[1], body);
+    }
+    ::close(fds[1]);
+    procs.workers_.push_back({pid, fds[0], {}});
+  }
+  std::size_t answered = 0;
+  bool stopping = false;
+  std::string failure;
+  std::vector<pollfd> fds;
+  char chunk[1 << 16];
+  for (;;) {
+    fds.clear();
+    std::vector<std::size_t> who;
+    for (std::size_t k = 0; k < procs.workers_.size(); ++k) {
+      if (procs.workers_[k].fd >= 0) {
+        fds.push_back({procs.workers_[k].fd, POLLIN, 0});
+        who.push_back(k);
+      }
+    }
+    if (fds.empty()) break;
+    if (::poll(fds.data(), fds.size(), -1) < 0) {
+      if (errno == EINTR) continue;
+      throw std::runtime_error(std::string("cannot wait for the worker processes: ") + std::strerror(errno));
+    }
+    for (std::size_t f = 0; f < fds.size(); ++f) {
+      if (!(fds[f].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+      auto& w = procs.workers_[who[f]];
+      const ssize_t got = ::read(w.fd, chunk, sizeof chunk);
+      if (got < 0 && errno == EINTR) continue;
+      if (got <= 0) {
+        ::close(w.fd);
+        w.fd = -1;
+        continue;
+      }
+      w.buffer.append(chunk, static_cast<std::size_t>(got));
+      std::size_t at = 0;
+      AnswerHeader h;
+      while (w.buffer.size() - at >= sizeof h) {
+        std::memcpy(&h, w.buffer.data() + at, sizeof h);
+        if (w.buffer.size() - at - sizeof h < h.size) break;
+        const std::string answer = w.buffer.substr(at + sizeof h, h.size);
+        at += sizeof h + h.size;
+        if (!h.ok) {
+          if (failure.empty()) failure = "trial " + std::to_string(h.index) + " failed in a worker process: " + answer;
+          stopping = true;
+          procs.queue_->stop = true;
+        } else if (!stopping) {
+          ++answered;
+          if (!done(static_cast<std::size_t>(h.index), answer, h.seconds)) {
+            stopping = true;
+            procs.queue_->stop = true;
+          }
+        }
+      }
+      w.buffer.erase(0, at);
+    }
+  }
+  std::string died;
+  for (auto& w : procs.workers_) {
+    int status = 0;
+    if (::waitpid(w.pid, &status, 0) == w.pid) {
+      w.pid = -1;
+      if (WIFSIGNALED(status)) {
+        died = "a worker process was killed by signal " + std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) + ")";
+      } else if (WIFEXITED(status) && WEXITSTATUS(status) != 0) {
+        died = "a worker process exited with status " + std::to_string(WEXITSTATUS(status));
+      }
+    }
+  }
+  if (!failure.empty()) throw std::runtime_error(failure);
+  if (!stopping && answered != n) {
+    throw std::runtime_error((died.empty() ? std::string("the worker processes stopped") : died) + " with " +
+                             std::to_string(n - answered) + " of " + std::to_string(n) + " trials unanswered");
+  }
+}
+
+std::string ExactDouble(double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%a", x);
+  return buf;
+}
+
+double ReadExactDouble(const std::string& text) { return std::strtod(text.c_str(), nullptr); }
 
 Progress::Progress(const std::string& start_line, std::map<std::string, std::size_t> totals, int threads, bool enabled,
                    double log_interval_s)
@@ -101,30 +325,64 @@ void Progress::Print(bool last) {
   }
 }
 
+}  // namespace selfright::cli
+
+// Every field of a trial result, for the answer of a worker process (RunSweep). MessagePack keeps
+// each double's bits (NaN, infinities and -0 included), so a result read back equals the one
+// computed; a field left out here would come back at its default and break
+// Sweep.BulletResultsAreIdenticalInWorkerProcesses.
+namespace selfright::model {
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(EnergyBudget, W_wing, W_leg, W_start, W_rotation, W_stop, W_leg_before, E_collision, E_cum,
+                                   E_barrier, margin, E0, E_min, theta_L_end, first_stroke, window_start, window_end, complete)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(EventRecord, t, kind, tip, dE, contact_work, motor_work, modes_before, modes_after)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Ledger, E_initial, E_final, wing_motor_work, leg_motor_work, friction_work, impact_work, residual)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(AnchorDiagnostics, max_tracking_error_wing, max_tracking_error_wing_left,
+                                   max_tracking_error_wing_right, max_tracking_error_leg, max_penetration, max_out_of_plane,
+                                   contact_onsets, liftoffs, wing_motor_work, leg_motor_work, contact_onset_loss, ramp,
+                                   max_step_residual, solver_fallbacks, solver_unsettled, solver_jams, solver_bracketed, present)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrialResult, engine, outcome, reason, side, t_success, success_stroke, predicted_success, budget,
+                                   ledger, events, counts, anchor, t_end, steps)
+}  // namespace selfright::model
+
+namespace selfright::cli {
+
 std::vector<model::TrialResult> RunSweep(const model::ExperimentSpec& spec, model::Engine engine, const SweepOptions& opt) {
   const std::size_t n = model::CellCount(spec.grid);
   std::vector<model::TrialResult> results(n);
-  std::atomic<std::size_t> done{0};
+  std::size_t done = 0;
   const int threads = ResolveThreads(opt.threads);
   const bool show = opt.progress && ::isatty(STDERR_FILENO);
   const auto t0 = std::chrono::steady_clock::now();
-  std::mutex print_mutex;
+  const pid_t here = ::getpid();
   // Every trial is a pure function of its cell, so the order in which cells finish cannot change
-  // any result.
-  ParallelFor(n, threads, [&](std::size_t c) {
-    const model::TrialPoint p = model::CellPoint(spec.grid, c);
-    const model::ExperimentSpec e = model::SpecForCell(spec, c);
-    results[c] = RunEngineTrial(engine, e, p);
-    const std::size_t d = ++done;
-    if (show && (d % 16 == 0 || d == n)) {
-      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const double rate = static_cast<double>(d) / std::max(el, 1e-9);
-      std::lock_guard<std::mutex> lock(print_mutex);
-      std::fprintf(stderr, "\r%s: %zu/%zu cells, %.1f cells/s, %.0f s left   ", model::EngineName(engine), d, n, rate,
-                   static_cast<double>(n - d) / rate);
-      if (d == n) std::fprintf(stderr, "\n");
-    }
-  });
+  // any result. A trial run in this process is stored at once; one from a worker process comes
+  // back encoded (never empty).
+  ParallelMap(
+      n, threads,
+      [&](std::size_t c) {
+        const model::TrialPoint p = model::CellPoint(spec.grid, c);
+        const model::ExperimentSpec e = model::SpecForCell(spec, c);
+        model::TrialResult r = RunEngineTrial(engine, e, p);
+        if (::getpid() == here) {
+          results[c] = std::move(r);
+          return std::string();
+        }
+        const std::vector<std::uint8_t> bytes = nlohmann::json::to_msgpack(nlohmann::json(r));
+        return std::string(bytes.begin(), bytes.end());
+      },
+      [&](std::size_t c, const std::string& answer, double) {
+        if (!answer.empty()) results[c] = nlohmann::json::from_msgpack(answer).get<model::TrialResult>();
+        const std::size_t d = ++done;
+        if (show && (d % 16 == 0 || d == n)) {
+          const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          const double rate = static_cast<double>(d) / std::max(el, 1e-9);
+          std::fprintf(stderr, "\r%s: %zu/%zu cells, %.1f cells/s, %.0f s left   ", model::EngineName(engine), d, n, rate,
+                       static_cast<double>(n - d) / rate);
+          if (d == n) std::fprintf(stderr, "\n");
+        }
+        return true;
+      },
+      engine == model::Engine::kBullet ? Workers::kProcesses : Workers::kThreads);
   return results;
 }
 
