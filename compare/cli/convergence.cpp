@@ -124,32 +124,13 @@ std::size_t FirstCellOf(const model::ExperimentSpec& spec, const compare::MapKey
 /// last failure and the next amplitude, halved `steps` times with fresh trials.
 std::vector<compare::BoundaryPoint> RefineBoundary(const model::ExperimentSpec& spec, const Job& like,
                                                    const compare::OutcomeMap& m, int steps, int threads) {
-  std::vector<compare::BoundaryPoint> pts = compare::OutcomeBoundary(m);
   const std::size_t nw = m.wing_deg.size();
-  // Each leg amplitude's bisection in a worker process; its answer is the bisected amplitude.
-  ParallelMap(
-      pts.size(), threads,
-      [&](std::size_t l) {
-        if (pts[l].kind != "crossing") return std::string();
-        const auto above = std::lower_bound(m.wing_deg.begin(), m.wing_deg.end(), pts[l].wing_deg);
-        const double half_step = above != m.wing_deg.end() ? *above - pts[l].wing_deg : 0.0;
-        double lo = pts[l].wing_deg - half_step, hi = pts[l].wing_deg + half_step;  // fails at lo, succeeds at hi
-        const std::size_t w_lo =
-            static_cast<std::size_t>(std::lower_bound(m.wing_deg.begin(), m.wing_deg.end(), lo) - m.wing_deg.begin());
-        for (int s = 0; s < steps; ++s) {
-          const double mid = 0.5 * (lo + hi);
-          Job j = like;
-          j.cell = like.cell + l * nw + w_lo;
-          j.d_wing_deg = mid - m.wing_deg[w_lo];
-          (OutcomeCode(RunJob(spec, j)) == 1 ? hi : lo) = mid;
-        }
-        return ExactDouble(0.5 * (lo + hi));
-      },
-      [&](std::size_t l, const std::string& wing_deg, double) {
-        if (!wing_deg.empty()) pts[l].wing_deg = ReadExactDouble(wing_deg);
-        return true;
-      });
-  return pts;
+  return BisectBoundary(m, steps, threads, [&](std::size_t l, std::size_t w_lo, double wing_deg) {
+    Job j = like;
+    j.cell = like.cell + l * nw + w_lo;
+    j.d_wing_deg = wing_deg - m.wing_deg[w_lo];
+    return OutcomeCode(RunJob(spec, j)) == 1;
+  });
 }
 
 /// Mean |b - a| over the leg amplitudes where both rows cross (NaN when none).

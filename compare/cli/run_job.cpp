@@ -267,28 +267,12 @@ compare::RefinedBoundaries RefineAnchorBoundaries(const model::ExperimentSpec& s
             break;
           }
         }
-        std::vector<compare::BoundaryPoint> pts = compare::OutcomeBoundary(m);
-        // Each leg amplitude's bisection in a worker process; its answer is the bisected amplitude.
-        ParallelMap(
-            pts.size(), threads,
-            [&](std::size_t l) {
-              if (pts[l].kind != "crossing") return std::string();
-              const auto above = std::lower_bound(m.wing_deg.begin(), m.wing_deg.end(), pts[l].wing_deg);
-              const double half_step = above != m.wing_deg.end() ? *above - pts[l].wing_deg : 0.0;
-              double lo = pts[l].wing_deg - half_step, hi = pts[l].wing_deg + half_step;  // fails at lo, succeeds at hi
-              for (int s = 0; s < steps; ++s) {
-                const double mid = 0.5 * (lo + hi);
-                model::ExperimentSpec e = at;
-                e.control.single_stroke = attempt == "single_stroke";
-                const model::TrialPoint p{model::DegToRad(mid), model::DegToRad(m.leg_deg[l]), phase};
-                const model::TrialResult r = RunEngineTrial(engine, e, p);
-                (r.outcome == model::Outcome::kSuccess ? hi : lo) = mid;
-              }
-              return ExactDouble(0.5 * (lo + hi));
-            },
-            [&](std::size_t l, const std::string& wing_deg, double) {
-              if (!wing_deg.empty()) pts[l].wing_deg = ReadExactDouble(wing_deg);
-              return true;
+        const std::vector<compare::BoundaryPoint> pts =
+            BisectBoundary(m, steps, threads, [&](std::size_t l, std::size_t, double wing_deg) {
+              model::ExperimentSpec e = at;
+              e.control.single_stroke = attempt == "single_stroke";
+              const model::TrialPoint p{model::DegToRad(wing_deg), model::DegToRad(m.leg_deg[l]), phase};
+              return RunEngineTrial(engine, e, p).outcome == model::Outcome::kSuccess;
             });
         out[{where, std::string(model::EngineName(engine)) + "/" + attempt}] = pts;
       }

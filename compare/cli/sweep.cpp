@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 #include <boost/version.hpp>
 #include <fstream>
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cerrno>
@@ -256,6 +257,31 @@ void ParallelMap(std::size_t n, int workers, const std::function<std::string(std
     throw std::runtime_error((died.empty() ? std::string("the worker processes stopped") : died) + " with " +
                              std::to_string(n - answered) + " of " + std::to_string(n) + " trials unanswered");
   }
+}
+
+std::vector<compare::BoundaryPoint> BisectBoundary(const compare::OutcomeMap& m, int steps, int workers,
+                                                   const std::function<bool(std::size_t, std::size_t, double)>& succeeds) {
+  std::vector<compare::BoundaryPoint> pts = compare::OutcomeBoundary(m);
+  ParallelMap(
+      pts.size(), workers,
+      [&](std::size_t l) {
+        if (pts[l].kind != "crossing") return std::string();
+        const auto above = std::lower_bound(m.wing_deg.begin(), m.wing_deg.end(), pts[l].wing_deg);
+        const double half_step = above != m.wing_deg.end() ? *above - pts[l].wing_deg : 0.0;
+        double lo = pts[l].wing_deg - half_step, hi = pts[l].wing_deg + half_step;  // fails at lo, succeeds at hi
+        const std::size_t w_lo =
+            static_cast<std::size_t>(std::lower_bound(m.wing_deg.begin(), m.wing_deg.end(), lo) - m.wing_deg.begin());
+        for (int s = 0; s < steps; ++s) {
+          const double mid = 0.5 * (lo + hi);
+          (succeeds(l, w_lo, mid) ? hi : lo) = mid;
+        }
+        return ExactDouble(0.5 * (lo + hi));
+      },
+      [&](std::size_t l, const std::string& wing_deg, double) {
+        if (!wing_deg.empty()) pts[l].wing_deg = ReadExactDouble(wing_deg);
+        return true;
+      });
+  return pts;
 }
 
 std::string ExactDouble(double x) {

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "compare/agreement.h"
 #include "model/experiment.h"
 #include "model/trial_result.h"
 
@@ -55,6 +56,13 @@ enum class Workers { kProcesses, kThreads };
 void ParallelMap(std::size_t n, int workers, const std::function<std::string(std::size_t)>& body,
                  const std::function<bool(std::size_t, const std::string&, double)>& done,
                  Workers kind = Workers::kProcesses);
+
+/// A map's outcome boundary bisected along wing amplitude at each leg amplitude l: from the
+/// grid's last failure (grid index w_lo) and the next amplitude, which succeeds, the bracket is
+/// halved `steps` times by succeeds(l, w_lo, wing_deg), a fresh trial; each leg amplitude's
+/// bisection runs on a ParallelMap worker. Rows without a crossing stay as OutcomeBoundary has them.
+std::vector<compare::BoundaryPoint> BisectBoundary(const compare::OutcomeMap& m, int steps, int workers,
+                                                   const std::function<bool(std::size_t, std::size_t, double)>& succeeds);
 
 /// A double as text that reads back exactly (hexadecimal, "%a"), for answers of ParallelMap.
 std::string ExactDouble(double x);
