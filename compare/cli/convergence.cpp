@@ -70,7 +70,7 @@ std::vector<int> RunJobs(const model::ExperimentSpec& spec, const std::vector<Jo
   std::map<std::string, std::size_t> totals;
   const auto kind = [](const Job& j) { return std::string(model::EngineName(j.engine)) + " " + j.variant; };
   for (const Job& j : jobs) ++totals[kind(j)];
-  Progress progress(what + ": " + std::to_string(jobs.size()) + " trials on " + std::to_string(threads) + " threads", totals,
+  Progress progress(what + ": " + std::to_string(jobs.size()) + " trials on " + std::to_string(threads) + " workers", totals,
                     threads, !quiet);
   std::vector<int> out(jobs.size(), -1);
   if (tracking) tracking->assign(jobs.size(), 0.0);

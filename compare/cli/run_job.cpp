@@ -586,7 +586,7 @@ int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
   for (model::Engine e : spec.engines) engines_text += (engines_text.empty() ? "" : ", ") + std::string(model::EngineName(e));
   Progress progress("selfright run: " + std::to_string(mine.size()) + " cells x " + std::to_string(sweeps.size()) + " sweeps (" +
                         engines_text + "; " + std::to_string(spec.anchor_variants.size()) + " anchor variants) = " +
-                        std::to_string(jobs.size()) + " trials to run, " + std::to_string(threads) + " threads, into " + out,
+                        std::to_string(jobs.size()) + " trials to run, " + std::to_string(threads) + " workers, into " + out,
                     totals, threads, !opt.quiet);
   const auto record = [&](std::size_t j, const std::string& rows, double seconds) {
     const cluster::Job job = jobs[j];

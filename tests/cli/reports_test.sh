@@ -34,7 +34,7 @@ grep -q "^robot.friction_coefficient,\|,robot.friction_coefficient," "$out/resul
 grep -q "shift_deg" "$work/compare.txt" && grep -q "gained" "$work/compare.txt" || { echo "compare prints no shift table"; cat "$work/compare.txt"; exit 1; }
 # Progress in a log: a start line and a last line, stderr not a terminal.
 "$sr" run "$cfg" --out "$work/logged" --set 'engines.run=["template","bullet"]' > /dev/null 2> "$work/log"
-grep -q "^selfright run: .* trials to run, .* threads, into " "$work/log" || { echo "no start line in the log"; cat "$work/log"; exit 1; }
+grep -q "^selfright run: .* trials to run, .* workers, into " "$work/log" || { echo "no start line in the log"; cat "$work/log"; exit 1; }
 grep -q "trials in .* s$" "$work/log" || { echo "no end line in the log"; cat "$work/log"; exit 1; }
 # trial --set, and --trajectory - on stdout.
 "$sr" trial --set robot.friction_coefficient=0.6 --json | grep -q '"outcome"' || { echo "trial --set failed"; exit 1; }
