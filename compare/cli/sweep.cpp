@@ -4,6 +4,7 @@
 #include <poll.h>
 #include <signal.h>
 #include <sys/mman.h>
+#include <sys/prctl.h>
 #include <sys/utsname.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -168,6 +169,7 @@ void ParallelMap(std::size_t n, int workers, const std::function<std::string(std
   procs.queue_ = new (page) SharedQueue();
   // Nothing buffered may be written twice: a worker leaves by _exit, but flush anyway.
   std::fflush(nullptr);
+  const pid_t parent = ::getpid();
   for (int k = 0; k < count; ++k) {
     int fds[2];
     if (::pipe(fds) != 0) throw std::runtime_error(std::string("cannot open a pipe to a worker process: ") + std::strerror(errno));
@@ -181,6 +183,9 @@ void ParallelMap(std::size_t n, int workers, const std::function<std::string(std
       break;
     }
     if (pid == 0) {
+      // A worker dies with the run: killed, the run must not leave workers behind that hold its
+      // files and the results folder's lock (flock, shared with every forked copy of its fd).
+      if (::prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || ::getppid() != parent) ::_exit(4);
       ::close(fds[0]);
       for (const auto& w : procs.workers_) ::close(w.fd);
       WorkerLoop(procs.queue_, n, fds[1], body);

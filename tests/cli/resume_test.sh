@@ -5,7 +5,7 @@ set -eu
 sr="$1"; cfg="$2"; work="$3"
 rm -rf "$work"; mkdir -p "$work"
 "$sr" run "$cfg" --out "$work/full" --quiet --threads 2 > /dev/null
-"$sr" run "$cfg" --out "$work/cut" --quiet --threads 1 > /dev/null &
+"$sr" run "$cfg" --out "$work/cut" --quiet --threads 2 > /dev/null &
 pid=$!
 # Wait until a few cells are appended, then kill the run without warning.
 i=0
@@ -13,6 +13,7 @@ while [ "$(cat "$work/cut/cells.partial.csv" 2>/dev/null | wc -l)" -lt 4 ]; do
   i=$((i + 1)); [ $i -lt 600 ] || { echo "run never appended cells"; kill -9 $pid; exit 1; }
   sleep 0.05
 done
+# Its worker processes die with it (PR_SET_PDEATHSIG), so the folder lock they share is free at once.
 kill -9 $pid; wait $pid 2>/dev/null || true
 test ! -f "$work/cut/manifest.json" || { echo "killed run left a manifest"; exit 1; }
 test ! -f "$work/cut/results.csv" || { echo "killed run left a results table"; exit 1; }
