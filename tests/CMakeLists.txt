@@ -135,8 +135,13 @@ add_test(NAME convergence.bullet_default COMMAND ${SR} convergence "${CMAKE_CURR
 add_test(NAME convergence.bullet_legacy_moves COMMAND sh -c
   "\"$1\" convergence \"$2\" --quiet --set 'bullet.solver=\"sequential_impulse\"' --set bullet.solver_iterations=100 --set bullet.solver_residual_threshold=0 --set bullet.split_impulse=true --set bullet.cfm=0 --set anchor.start_before_ramp=false; test $? -eq 1"
   sh ${SR} "${CMAKE_CURRENT_SOURCE_DIR}/cli/convergence.toml")
-set_tests_properties(convergence.bullet_default convergence.bullet_legacy_moves PROPERTIES LABELS convergence)
-selfright_timeout(180 convergence.bullet_default convergence.bullet_legacy_moves)
+# A flip is sensitive when the boundary runs through the cell at the default's settings or at
+# the flipping variant's: one cell where only the variant's side changes within +-0.1 deg.
+add_test(NAME convergence.sensitive_at_variant COMMAND sh -c
+  "rm -rf \"$2\" && \"$1\" convergence \"$3\" --quiet --out \"$2\" > \"$2.txt\"; grep -q 'sensitive cells .*: 1 of 1 flipped' \"$2.txt\" && grep -A2 '\"sensitive\": true' \"$2/convergence.json\" | tr -d ' \\n' | grep -q '\"sensitive\":true,\"sensitive_at_default\":false,\"sensitive_at_variant\":true'"
+  sh ${SR} "${CMAKE_CURRENT_BINARY_DIR}/sensitive_at_variant_work" "${CMAKE_CURRENT_SOURCE_DIR}/cli/sensitive_at_variant.toml")
+set_tests_properties(convergence.bullet_default convergence.bullet_legacy_moves convergence.sensitive_at_variant PROPERTIES LABELS convergence)
+selfright_timeout(180 convergence.bullet_default convergence.bullet_legacy_moves convergence.sensitive_at_variant)
 selfright_test(anchor_protocol_test model/anchor_protocol_test.cpp)
 # Issue 16: figures and tables labelled from what ran, settings against settings, logs.
 add_test(NAME cli.reports_say_what_ran COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/cli/reports_test.sh" ${SR}

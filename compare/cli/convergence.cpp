@@ -194,8 +194,12 @@ int CmdConvergence(const model::ExperimentSpec& spec, const ConvergenceOptions& 
     w = std::max(w, tracking[i]);
   }
 
-  // Cells that flip under a numerical variant: probe the default at +-0.1 deg of each amplitude.
+  // Cells that flip under a numerical variant: probe the default, and the variant that flipped,
+  // at +-0.1 deg of each amplitude. A flip is sensitive when either side of it changes outcome
+  // under so small a change: the boundary runs through the cell at the default's settings or at
+  // the variant's (docs/compare.md).
   std::set<std::tuple<model::Engine, std::string, std::size_t>> flipped;  // (engine, attempt, cell)
+  std::set<std::tuple<model::Engine, std::string, std::size_t, std::string>> flipped_under;  // ... and variant
   for (model::Engine e : anchors) {
     for (const std::string& a : spec.attempts) {
       const std::vector<int>& base = by.at({e, "", a});
@@ -203,25 +207,39 @@ int CmdConvergence(const model::ExperimentSpec& spec, const ConvergenceOptions& 
         if (v.kind != VariantKind::kNumerical) continue;
         const std::vector<int>& var = by.at({e, v.name, a});
         for (std::size_t c = 0; c < n; ++c) {
-          if (base[c] >= 0 && var[c] >= 0 && base[c] != var[c]) flipped.insert({e, a, c});
+          if (base[c] >= 0 && var[c] >= 0 && base[c] != var[c]) {
+            flipped.insert({e, a, c});
+            flipped_under.insert({e, a, c, v.name});
+          }
         }
       }
     }
   }
   std::vector<Job> probes;
-  for (const auto& [e, a, c] : flipped) {
+  const auto probe = [&](model::Engine e, const std::string& variant, const std::string& a, std::size_t c) {
     const model::TrialPoint p = model::CellPoint(spec.grid, c);
     const double d = kSensitivityProbeDeg;
     for (const auto& [dw, dl] : std::vector<std::pair<double, double>>{{d, 0}, {-d, 0}, {0, d}, {0, -d}}) {
       if (p.leg_amplitude + model::DegToRad(dl) < 0) continue;
-      probes.push_back({e, "", a, c, dw, dl});
+      probes.push_back({e, variant, a, c, dw, dl});
     }
-  }
+  };
+  for (const auto& [e, a, c] : flipped) probe(e, "", a, c);
+  for (const auto& [e, a, c, v] : flipped_under) probe(e, v, a, c);
   const std::vector<int> probe_codes = probes.empty() ? std::vector<int>{} : RunJobs(spec, probes, threads, opt.quiet, "sensitivity probes");
-  std::set<std::tuple<model::Engine, std::string, std::size_t>> sensitive;
+  // (engine, attempt, cell, variant) whose outcome changes within the probe; variant "" is the default.
+  std::set<std::tuple<model::Engine, std::string, std::size_t, std::string>> sensitive;
   for (std::size_t i = 0; i < probes.size(); ++i) {
     const Job& j = probes[i];
-    if (probe_codes[i] >= 0 && probe_codes[i] != by.at({j.engine, "", j.attempt})[j.cell]) sensitive.insert({j.engine, j.attempt, j.cell});
+    if (probe_codes[i] >= 0 && probe_codes[i] != by.at({j.engine, j.variant, j.attempt})[j.cell]) {
+      sensitive.insert({j.engine, j.attempt, j.cell, j.variant});
+    }
+  }
+  std::size_t sensitive_flipped = 0;  // cells with a flip that is sensitive at the default or at its variant
+  for (const auto& [e, a, c] : flipped) {
+    bool any = sensitive.count({e, a, c, ""}) > 0;
+    for (const auto& [e2, a2, c2, v] : flipped_under) any = any || (e2 == e && a2 == a && c2 == c && sensitive.count({e, a, c, v}));
+    sensitive_flipped += any;
   }
 
   // Per (engine, attempt, map, variant): flips, agreement, shifts, verdict.
@@ -254,7 +272,8 @@ int CmdConvergence(const model::ExperimentSpec& spec, const ConvergenceOptions& 
           for (std::size_t c = first; c < first + per_map && c < n; ++c) {
             if (base[c] < 0 || var[c] < 0 || base[c] == var[c]) continue;
             ++flips;
-            const bool sens = sensitive.count({e, a, c}) > 0;
+            const bool at_default = sensitive.count({e, a, c, ""}) > 0, at_variant = sensitive.count({e, a, c, v.name}) > 0;
+            const bool sens = at_default || at_variant;
             flips_sensitive += sens;
             const model::TrialPoint p = model::CellPoint(spec.grid, c);
             jflips.push_back({{"cell", c},
@@ -262,7 +281,9 @@ int CmdConvergence(const model::ExperimentSpec& spec, const ConvergenceOptions& 
                               {"leg_amplitude_deg", std::round(model::RadToDeg(p.leg_amplitude) * 1e9) / 1e9},
                               {"default", base[c] == 1 ? "success" : "failure"},
                               {"variant", var[c] == 1 ? "success" : "failure"},
-                              {"sensitive", sens}});
+                              {"sensitive", sens},
+                              {"sensitive_at_default", at_default},
+                              {"sensitive_at_variant", at_variant}});
           }
           const double allowed = (a == "single_stroke" ? bars.max_flip_fraction_single_stroke : bars.max_flip_fraction_whole) *
                                  static_cast<double>(g.cells);
@@ -335,8 +356,9 @@ int CmdConvergence(const model::ExperimentSpec& spec, const ConvergenceOptions& 
     std::printf("\n");
     jeng.push_back({{"engine", model::EngineName(e)}, {"maps", jvars}, {"refinement", jref}, {"max_tracking_error_deg", jtrack}});
   }
-  std::printf("sensitive cells (outcome flips within +-%g deg of amplitude at the default settings): %zu of %zu flipped\n",
-              kSensitivityProbeDeg, sensitive.size(), flipped.size());
+  std::printf("sensitive cells (outcome flips within +-%g deg of amplitude at the default settings or at the flipping "
+              "variant's): %zu of %zu flipped\n",
+              kSensitivityProbeDeg, sensitive_flipped, flipped.size());
   std::printf("bars: <= %g of a single-stroke map's cells and <= %g of a whole-attempt map's flip, mean |boundary shift| <= %g deg%s\n",
               bars.max_flip_fraction_single_stroke, bars.max_flip_fraction_whole, bars.max_mean_abs_shift_deg,
               opt.refine > 0 ? " (refined by bisection)" : " (not judged: --refine K measures it by bisection)");
