@@ -291,7 +291,8 @@ int Table(const char* self) {
                 t_mj / t_bt, t_mj * 1e3, rm.t_end, t_bt * 1e3, rb.t_end, per_s, per_s <= 1.5 ? "yes" : "no");
   }
 
-  // Sweeps: cells per second at 1 and 2 workers (RunSweep: worker processes, as `selfright run`).
+  // Sweeps: cells per second at 1 and 2 workers (RunSweep: Bullet's trials on worker processes, as
+  // in `selfright run`; the template's and MuJoCo's on threads).
   model::ExperimentSpec e = Paper();
   double tpl[2], anc[2], mjc[2];
   model::ExperimentSpec ea = e;

@@ -235,11 +235,10 @@ int CmdConvergence(const model::ExperimentSpec& spec, const ConvergenceOptions& 
       sensitive.insert({j.engine, j.attempt, j.cell, j.variant});
     }
   }
-  std::size_t sensitive_flipped = 0;  // cells with a flip that is sensitive at the default or at its variant
-  for (const auto& [e, a, c] : flipped) {
-    bool any = sensitive.count({e, a, c, ""}) > 0;
-    for (const auto& [e2, a2, c2, v] : flipped_under) any = any || (e2 == e && a2 == a && c2 == c && sensitive.count({e, a, c, v}));
-    sensitive_flipped += any;
+  // Cells with a flip that is sensitive at the default or at the variant it flips under.
+  std::set<std::tuple<model::Engine, std::string, std::size_t>> sensitive_flipped;
+  for (const auto& [e, a, c, v] : flipped_under) {
+    if (sensitive.count({e, a, c, ""}) || sensitive.count({e, a, c, v})) sensitive_flipped.insert({e, a, c});
   }
 
   // Per (engine, attempt, map, variant): flips, agreement, shifts, verdict.
@@ -358,7 +357,7 @@ int CmdConvergence(const model::ExperimentSpec& spec, const ConvergenceOptions& 
   }
   std::printf("sensitive cells (outcome flips within +-%g deg of amplitude at the default settings or at the flipping "
               "variant's): %zu of %zu flipped\n",
-              kSensitivityProbeDeg, sensitive_flipped, flipped.size());
+              kSensitivityProbeDeg, sensitive_flipped.size(), flipped.size());
   std::printf("bars: <= %g of a single-stroke map's cells and <= %g of a whole-attempt map's flip, mean |boundary shift| <= %g deg%s\n",
               bars.max_flip_fraction_single_stroke, bars.max_flip_fraction_whole, bars.max_mean_abs_shift_deg,
               opt.refine > 0 ? " (refined by bisection)" : " (not judged: --refine K measures it by bisection)");

@@ -196,30 +196,25 @@ void ParallelMap(std::size_t n, int workers, const std::function<std::string(std
   std::size_t answered = 0;
   bool stopping = false;
   std::string failure;
+  // One pollfd per worker, in worker order; a closed pipe's entry gets fd -1, which poll skips.
   std::vector<pollfd> fds;
+  for (const auto& w : procs.workers_) fds.push_back({w.fd, POLLIN, 0});
+  std::size_t open = fds.size();
   char chunk[1 << 16];
-  for (;;) {
-    fds.clear();
-    std::vector<std::size_t> who;
-    for (std::size_t k = 0; k < procs.workers_.size(); ++k) {
-      if (procs.workers_[k].fd >= 0) {
-        fds.push_back({procs.workers_[k].fd, POLLIN, 0});
-        who.push_back(k);
-      }
-    }
-    if (fds.empty()) break;
+  while (open > 0) {
     if (::poll(fds.data(), fds.size(), -1) < 0) {
       if (errno == EINTR) continue;
       throw std::runtime_error(std::string("cannot wait for the worker processes: ") + std::strerror(errno));
     }
-    for (std::size_t f = 0; f < fds.size(); ++f) {
-      if (!(fds[f].revents & (POLLIN | POLLHUP | POLLERR))) continue;
-      auto& w = procs.workers_[who[f]];
+    for (std::size_t k = 0; k < fds.size(); ++k) {
+      if (fds[k].fd < 0 || !(fds[k].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+      auto& w = procs.workers_[k];
       const ssize_t got = ::read(w.fd, chunk, sizeof chunk);
       if (got < 0 && errno == EINTR) continue;
       if (got <= 0) {
         ::close(w.fd);
-        w.fd = -1;
+        w.fd = fds[k].fd = -1;
+        --open;
         continue;
       }
       w.buffer.append(chunk, static_cast<std::size_t>(got));

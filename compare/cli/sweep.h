@@ -37,6 +37,9 @@ int ResolveThreads(int requested);
 /// not depend on the thread count or the order indices finish in.
 void ParallelFor(std::size_t n, int threads, const std::function<void(std::size_t)>& body);
 
+/// Where ParallelMap runs its calls (see there).
+enum class Workers { kProcesses, kThreads };
+
 /// Calls body(i) for every i in [0, n) in `workers` worker processes forked from this one, each
 /// taking the next index as it becomes free, and done(i, answer, seconds) here, in this process,
 /// as each answer arrives (in the order trials finish; `seconds` is the worker's time for it).
@@ -52,7 +55,6 @@ void ParallelFor(std::size_t n, int threads, const std::function<void(std::size_
 /// An exception in body, or a worker that dies, is rethrown here as std::runtime_error naming it.
 /// `kind` kThreads asks for threads outright: for work without Bullet, whose answers would cost
 /// more to encode than to store in place (RunSweep's template and MuJoCo sweeps).
-enum class Workers { kProcesses, kThreads };
 void ParallelMap(std::size_t n, int workers, const std::function<std::string(std::size_t)>& body,
                  const std::function<bool(std::size_t, const std::string&, double)>& done,
                  Workers kind = Workers::kProcesses);
