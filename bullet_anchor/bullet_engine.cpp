@@ -27,8 +27,8 @@ namespace {
 constexpr int kGroundGroup = 1, kRobotGroup = 2;
 constexpr int kBody = model::kAnchorBody, kLeftWing = model::kAnchorLeftWing, kRightWing = model::kAnchorRightWing,
               kLeg = model::kAnchorLeg, kParts = model::kAnchorParts;
-/// A manifold point within this distance is a contact: a hundredth of the 3 mm tip radius.
-constexpr double kTouchDistance = 1e-5;
+/// A manifold point within this distance is a contact (the protocol's rule).
+constexpr double kTouchDistance = model::kAnchorTouchDistance;
 
 /// Rotation about +y of a body (clockwise as drawn, frames.h), from its basis.
 double AngleOf(const btRigidBody& b) {

@@ -23,10 +23,14 @@ namespace {
 
 constexpr int kBody = model::kAnchorBody, kLeftWing = model::kAnchorLeftWing, kRightWing = model::kAnchorRightWing,
               kLeg = model::kAnchorLeg, kParts = model::kAnchorParts;
-/// A part closer to the ground than this touches it: a hundredth of the 3 mm tip radius, the rule
-/// Bullet's anchor uses for its manifold points. Contacts are listed from 1 mm away (the geoms'
-/// margin, with an equal gap so they act only on contact), so a gap this small is seen.
-constexpr double kTouchDistance = 1e-5;
+/// A listed contact this close touches (the protocol's rule, as Bullet's manifold points).
+constexpr double kTouchDistance = model::kAnchorTouchDistance;
+/// Contacts are listed from this far (the geoms' margin) but act only once the geoms touch (an
+/// equal gap: MuJoCo leaves a contact out of the solve while dist >= margin - gap = 0), so
+/// listing them changes no force. Without it MuJoCo lists a sphere-plane contact only once it
+/// penetrates, and a tip hovering a few nanometres up read as a lift-off under the 10 um rule
+/// (at (70, 40, 0.5): 337 contact onsets, against 97 with the margin).
+constexpr double kListDistance = 1e-3;
 const char* kPartName[kParts] = {"body", "wing_left", "wing_right", "leg"};
 
 std::string F(double v) { return model::FormatDouble(v); }
@@ -280,7 +284,8 @@ std::string ModelXml(const model::AnchorTrialSpec& spec, const model::MujocoSett
     << "\" gravity=\"" << F(gravity.x) << " 0 " << F(gravity.z) << "\"/>\n";
   x << "  <size njmax=\"64\" nconmax=\"16\"/>\n";
   x << "  <default>\n";
-  x << "    <geom type=\"sphere\" size=\"" << F(tip) << "\" contype=\"0\" conaffinity=\"1\" condim=\"3\" friction=\"" << F(r.friction)
+  x << "    <geom type=\"sphere\" size=\"" << F(tip) << "\" contype=\"0\" conaffinity=\"1\" condim=\"3\" margin=\"" << F(kListDistance)
+    << "\" gap=\"" << F(kListDistance) << "\" friction=\"" << F(r.friction)
     << " 0 0\" solref=\"" << F(mj.contact_time_constant) << " " << F(mj.contact_damping_ratio) << "\" solimp=\""
     << F(mj.contact_impedance_min) << " " << F(mj.contact_impedance_max) << " " << F(mj.contact_impedance_width)
     << " 0.5 2\"/>\n";

@@ -19,6 +19,10 @@ namespace selfright::model {
 /// The parts of the "2-D" robot, in the order every anchor uses (docs/anchor.md).
 enum AnchorPart : int { kAnchorBody = 0, kAnchorLeftWing = 1, kAnchorRightWing = 2, kAnchorLeg = 3 };
 inline constexpr int kAnchorParts = 4;
+/// A part whose contact sphere is this close to the ground touches it (m): a hundredth of the 3 mm
+/// tip radius, one rule for every engine's contact events (Bullet's manifold points, MuJoCo's
+/// listed contacts) and far above either engine's resting penetration (1e-11 m, 4e-8 m).
+inline constexpr double kAnchorTouchDistance = 1e-5;
 /// "body", "left", "right", "leg" (the event log's tip names).
 const char* AnchorPartName(int part);
 

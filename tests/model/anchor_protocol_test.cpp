@@ -9,8 +9,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <thread>
+#include <utility>
 
 #include "bullet_anchor/bullet_engine.h"
 #include "model/actuation.h"
@@ -56,6 +58,26 @@ TEST_P(AnchorConformance, RestsOnBothTipsWithoutDrift) {
   std::printf("%s rest: drift %.3g m, penetration %.3g m\n", GetParam().name.c_str(), p.max_drift, p.max_penetration);
   EXPECT_LT(p.max_drift, 1e-5);  // the issues' 0.01 mm in 1 s
   EXPECT_LT(p.max_penetration, 1e-4);
+}
+
+TEST_P(AnchorConformance, ATipTouchesWithinTenMicrometresOfTheGround) {
+  // Contact events mean the same in every engine: a part touches while its contact sphere is
+  // within kAnchorTouchDistance of the ground, whether or not the engine's contact acts yet.
+  // MuJoCo lists a sphere-plane contact only once it penetrates unless the geoms have a margin;
+  // without one this test's 5 um lift reads as off the ground there.
+  for (const auto& [lift, touching] : {std::pair<double, bool>{0.0, true}, {0.5 * kAnchorTouchDistance, true},
+                                        {2 * kAnchorTouchDistance, false}}) {
+    const std::unique_ptr<AnchorEngine> engine = make()(AnchorPose{DegToRad(70), 0, lift}, PlanarVector{0, -9.81});
+    AnchorDrive hold;
+    hold.angle = {0.0, DegToRad(70), DegToRad(70), 0.0};
+    hold.angle_end = hold.angle;
+    engine->Drive(hold);
+    engine->Step();  // one step falls 5e-8 m: the lift stays what it was
+    for (int tip : {kAnchorLeftWing, kAnchorRightWing}) {
+      EXPECT_EQ(engine->observation().touching[static_cast<std::size_t>(tip)], touching)
+          << GetParam().name << ", " << AnchorPartName(tip) << " tip lifted " << lift << " m";
+    }
+  }
 }
 
 TEST_P(AnchorConformance, DropOntoTheTipsIsPlastic) {
