@@ -1,5 +1,5 @@
 // What only the MuJoCo anchor shows: the energy at wing stop against the template's (issue 14's
-// diagnostic) and the generated model. What every anchor shows is in
+// diagnostic), its sliding tips' hops, and the generated model. What every anchor shows is in
 // tests/model/anchor_protocol_test.cpp.
 #include "mujoco_anchor/mujoco_engine.h"
 
@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <thread>
 
+#include "bullet_anchor/bullet_engine.h"
 #include "model/actuation.h"
 #include "model/anchor_protocol.h"
 #include "model/config.h"
@@ -53,6 +54,39 @@ TEST(MujocoTrial, EnergyAtWingStopIsTheTemplates) {
   EXPECT_NEAR(r.budget.E0, coulomb_e0, 1e-3);
   // The rule matters at this cell: the anchor sits nearer the Coulomb rule's E0 than the paper's.
   EXPECT_LT(std::abs(r.budget.E0 - coulomb_e0), std::abs(r.budget.E0 - paper_e0));
+}
+
+/// Wing-tip lift-offs (more than the 10 um touch rule) before the wing opening stops.
+int WingTipLiftoffsWhileOpening(const model::TrialResult& r, const model::ExperimentSpec& e, const model::TrialPoint& p) {
+  const model::ActuationProfile prof(e.actuation, p, false, false);
+  int n = 0;
+  for (const auto& ev : r.events) {
+    if (ev.kind == "liftoff" && (ev.tip == "left" || ev.tip == "right") && ev.t <= prof.t_wing_stop()) ++n;
+  }
+  return n;
+}
+
+TEST(MujocoTrial, SlidingTipsHopWithFrictionAsItsConvexContactModelSays) {
+  // docs/anchor.md ("Bullet against MuJoCo"): MuJoCo's sliding tips hop during the opening, and
+  // the hops grow with friction. MuJoCo's computation chapter says why: its convex contact
+  // model lets normal force and normal velocity be positive together, and slip starts only with
+  // some normal motion. Measured at (70, 40, 0.5): frictionless, MuJoCo's tips leave the ground
+  // only where Bullet's do (2 lift-offs, both tips at 0.6295 s); at mu = 1, 97 in MuJoCo and
+  // still 2 in Bullet. If a MuJoCo setting or version removes the hops, this fails and the
+  // docs' account of the phase-0.5 landings must be redone.
+  model::ExperimentSpec e = model::LoadPaperConfig();
+  const model::TrialPoint p = Point(70, 40, 0.5);
+  e.robot.friction = 0;
+  const int frictionless = WingTipLiftoffsWhileOpening(RunMujocoTrial(e, p), e, p);
+  const int bullet_frictionless = WingTipLiftoffsWhileOpening(bullet_anchor::RunBulletTrial(e, p), e, p);
+  e.robot.friction = 1;
+  const int sliding = WingTipLiftoffsWhileOpening(RunMujocoTrial(e, p), e, p);
+  const int bullet_sliding = WingTipLiftoffsWhileOpening(bullet_anchor::RunBulletTrial(e, p), e, p);
+  std::printf("wing-tip lift-offs while opening: MuJoCo %d (mu 0), %d (mu 1); Bullet %d, %d\n", frictionless, sliding,
+              bullet_frictionless, bullet_sliding);
+  EXPECT_EQ(frictionless, bullet_frictionless);
+  EXPECT_EQ(bullet_sliding, bullet_frictionless);
+  EXPECT_GT(sliding, 10 * bullet_sliding);  // tens of hops, not a few
 }
 
 TEST(MujocoModel, TheGeneratedModelLoadsInMujoco) {
