@@ -5,14 +5,17 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <thread>
+#include <vector>
 
 #include "model/actuation.h"
 #include "model/anchor_protocol.h"
 #include "model/config.h"
 #include "model/frames.h"
+#include "dynamics/simulator.h"
 
 namespace selfright::bullet_anchor {
 namespace {
@@ -156,6 +159,44 @@ TEST(BulletTrial, DrivesDoNotYieldAtTheFinestTimeStepVariant) {
   EXPECT_LT(ideal.anchor.max_tracking_error_wing, DegToRad(1e-9));
   EXPECT_LT(ideal.anchor.max_tracking_error_leg, DegToRad(1e-9));
   EXPECT_GT(capped.anchor.max_tracking_error_wing, DegToRad(1e-3));  // the cap binds here, so the test tests it
+}
+
+TEST(BulletTrial, RocksTipToTipAfterTheLandingWhereTheTemplateLandsFlat) {
+  // Why the phase-0.25 whole attempt's flipping cells flip (docs/anchor.md, "Numerical
+  // uncertainty"): at (70, 40, 0.25) the template lands on both tips at once after the wing stop,
+  // while Bullet's robot lands on one tip, then rocks from tip to tip until the second leg stroke
+  // (0.725 s). Through that rocking the energy is converged (316.29 mJ at dt 1e-4 against 316.41
+  // at dt / 4, measured at 0.72 s) but the roll left when the stroke starts is a few hundredths of
+  // a degree either way (-0.045 and +0.090 deg), and the later strokes start from it: failure at
+  // dt 1e-4, success at dt / 4.
+  model::ExperimentSpec e = model::LoadPaperConfig();
+  const model::TrialPoint p = Point(70, 40, 0.25);
+  const model::ActuationProfile prof(e.actuation, p, false, false);
+  const double t_probe = 0.72;  // s, before the second leg stroke starts (0.725 s)
+  const model::TrialResult tmpl_result = tmpl::RunTemplateTrial(tmpl::MakeTrialSpec(e, p));
+  int flat_landings = 0;
+  for (const auto& ev : tmpl_result.events) {
+    if (ev.kind == "collision" && ev.t > prof.t_wing_stop() && ev.t < t_probe) flat_landings += ev.tip == "both";
+  }
+  EXPECT_EQ(flat_landings, 1);
+  double energy[2] = {0, 0};
+  for (int k = 0; k < 2; ++k) {
+    if (k == 1) e.bullet.time_step /= 4;
+    std::vector<model::TrajectorySample> traj;
+    const model::TrialResult r = RunBulletTrial(e, p, &traj, e.bullet.time_step);
+    int onsets = 0;
+    for (const auto& ev : r.events) {
+      if (ev.kind == "contact_onset" && (ev.tip == "left" || ev.tip == "right") && ev.t > prof.t_wing_stop() && ev.t < t_probe) ++onsets;
+    }
+    const auto at = std::min_element(traj.begin(), traj.end(),
+                                     [&](const auto& a, const auto& b) { return std::abs(a.t - t_probe) < std::abs(b.t - t_probe); });
+    energy[k] = at->kinetic + at->potential;
+    std::printf("dt %g: %d tip landings before %.2f s, E %.5f J, roll %.3f deg\n", e.bullet.time_step, onsets, t_probe, energy[k],
+                model::RadToDeg(at->roll));
+    EXPECT_GE(onsets, 3);                                 // measured 7 and 6: rocking, not one landing
+    EXPECT_LT(std::abs(at->roll), DegToRad(0.5));          // nearly flat: the rocking has died down
+  }
+  EXPECT_NEAR(energy[0], energy[1], 0.25e-3);  // measured 0.12 mJ apart: converged to first order
 }
 
 TEST(BulletTrial, SolverFallbacksAreCounted) {
