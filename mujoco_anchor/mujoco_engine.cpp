@@ -28,7 +28,7 @@ constexpr double kTouchDistance = model::kAnchorTouchDistance;
 /// Contacts are listed from this far (the geoms' margin) but act only once the geoms touch (an
 /// equal gap: MuJoCo leaves a contact out of the solve while dist >= margin - gap = 0), so
 /// listing them changes no force. Without it MuJoCo lists a sphere-plane contact only once it
-/// penetrates, and a tip hovering a few nanometres up read as a lift-off under the 10 um rule
+/// penetrates, and a tip rising a hair above the ground read as a lift-off under the 10 um rule
 /// (at (70, 40, 0.5): 337 contact onsets, against 97 with the margin).
 constexpr double kListDistance = 1e-3;
 const char* kPartName[kParts] = {"body", "wing_left", "wing_right", "leg"};

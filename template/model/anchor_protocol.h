@@ -21,7 +21,8 @@ enum AnchorPart : int { kAnchorBody = 0, kAnchorLeftWing = 1, kAnchorRightWing =
 inline constexpr int kAnchorParts = 4;
 /// A part whose contact sphere is this close to the ground touches it (m): a hundredth of the 3 mm
 /// tip radius, one rule for every engine's contact events (Bullet's manifold points, MuJoCo's
-/// listed contacts) and far above either engine's resting penetration (1e-11 m, 4e-8 m).
+/// listed contacts). A resting tip is below the ground (penetration 6e-14 m in Bullet, 6.7e-6 m in
+/// MuJoCo's soft contact, AnchorConformance.RestsOnBothTipsWithoutDrift), so it touches in both.
 inline constexpr double kAnchorTouchDistance = 1e-5;
 /// "body", "left", "right", "leg" (the event log's tip names).
 const char* AnchorPartName(int part);
