@@ -168,6 +168,7 @@ nlohmann::json TrialJson(const model::TrialPoint& p, const model::TrialResult& r
                    {"max_out_of_plane_m", d.max_out_of_plane},
                    {"contact_onsets", d.contact_onsets},
                    {"liftoffs", d.liftoffs},
+                   {"wing_tip_liftoffs_before_wing_stop", d.wing_tip_liftoffs_before_wing_stop},
                    {"wing_motor_work_J", d.wing_motor_work},
                    {"leg_motor_work_J", d.leg_motor_work},
                    {"contact_onset_loss_J", d.contact_onset_loss},

@@ -116,7 +116,8 @@ void PrintTrial(const model::ExperimentSpec& spec, const model::TrialResult& r) 
     std::printf("anchor: max tracking error wing %.4f deg, leg %.4f deg; max penetration %.3f mm; out of plane %.2e m\n",
                 model::RadToDeg(d.max_tracking_error_wing), model::RadToDeg(d.max_tracking_error_leg), d.max_penetration * 1e3,
                 d.max_out_of_plane);
-    std::printf("        contact onsets %ld, lift-offs %ld, motor ramp %g s\n", d.contact_onsets, d.liftoffs, d.ramp);
+    std::printf("        contact onsets %ld, lift-offs %ld (%ld of a wing tip before the wing stop), motor ramp %g s\n",
+                d.contact_onsets, d.liftoffs, d.wing_tip_liftoffs_before_wing_stop, d.ramp);
   }
 }
 

@@ -242,6 +242,8 @@ TrialResult RunAnchorTrial(const AnchorTrialSpec& spec, const std::string& engin
         }
       } else {
         ++D.liftoffs;
+        const bool wing_tip = i == kAnchorLeftWing || i == kAnchorRightWing;
+        if (wing_tip && t1 <= prof.t_wing_stop()) ++D.wing_tip_liftoffs_before_wing_stop;
       }
       res.events.push_back(e);
     }

@@ -56,14 +56,16 @@ TEST(MujocoTrial, EnergyAtWingStopIsTheTemplates) {
   EXPECT_LT(std::abs(r.budget.E0 - coulomb_e0), std::abs(r.budget.E0 - paper_e0));
 }
 
-/// Wing-tip lift-offs (more than the 10 um touch rule) before the wing opening stops.
-int WingTipLiftoffsWhileOpening(const model::TrialResult& r, const model::ExperimentSpec& e, const model::TrialPoint& p) {
+/// Wing-tip lift-offs (more than the 10 um touch rule) before the wing opening stops, as the
+/// trial's diagnostics count them, checked against its event log.
+long WingTipLiftoffsBeforeWingStop(const model::TrialResult& r, const model::ExperimentSpec& e, const model::TrialPoint& p) {
   const model::ActuationProfile prof(e.actuation, p, false, false);
-  int n = 0;
+  long n = 0;
   for (const auto& ev : r.events) {
     if (ev.kind == "liftoff" && (ev.tip == "left" || ev.tip == "right") && ev.t <= prof.t_wing_stop()) ++n;
   }
-  return n;
+  EXPECT_EQ(r.anchor.wing_tip_liftoffs_before_wing_stop, n) << r.engine;
+  return r.anchor.wing_tip_liftoffs_before_wing_stop;
 }
 
 TEST(MujocoTrial, SlidingTipsHopWithFrictionAsItsConvexContactModelSays) {
@@ -77,12 +79,12 @@ TEST(MujocoTrial, SlidingTipsHopWithFrictionAsItsConvexContactModelSays) {
   model::ExperimentSpec e = model::LoadPaperConfig();
   const model::TrialPoint p = Point(70, 40, 0.5);
   e.robot.friction = 0;
-  const int frictionless = WingTipLiftoffsWhileOpening(RunMujocoTrial(e, p), e, p);
-  const int bullet_frictionless = WingTipLiftoffsWhileOpening(bullet_anchor::RunBulletTrial(e, p), e, p);
+  const long frictionless = WingTipLiftoffsBeforeWingStop(RunMujocoTrial(e, p), e, p);
+  const long bullet_frictionless = WingTipLiftoffsBeforeWingStop(bullet_anchor::RunBulletTrial(e, p), e, p);
   e.robot.friction = 1;
-  const int sliding = WingTipLiftoffsWhileOpening(RunMujocoTrial(e, p), e, p);
-  const int bullet_sliding = WingTipLiftoffsWhileOpening(bullet_anchor::RunBulletTrial(e, p), e, p);
-  std::printf("wing-tip lift-offs while opening: MuJoCo %d (mu 0), %d (mu 1); Bullet %d, %d\n", frictionless, sliding,
+  const long sliding = WingTipLiftoffsBeforeWingStop(RunMujocoTrial(e, p), e, p);
+  const long bullet_sliding = WingTipLiftoffsBeforeWingStop(bullet_anchor::RunBulletTrial(e, p), e, p);
+  std::printf("wing-tip lift-offs before the wing stop: MuJoCo %ld (mu 0), %ld (mu 1); Bullet %ld, %ld\n", frictionless, sliding,
               bullet_frictionless, bullet_sliding);
   EXPECT_EQ(frictionless, bullet_frictionless);
   EXPECT_EQ(bullet_sliding, bullet_frictionless);
