@@ -284,8 +284,8 @@ std::string ModelXml(const model::AnchorTrialSpec& spec, const model::MujocoSett
     << "\" gravity=\"" << F(gravity.x) << " 0 " << F(gravity.z) << "\"/>\n";
   x << "  <size njmax=\"64\" nconmax=\"16\"/>\n";
   x << "  <default>\n";
-  x << "    <geom type=\"sphere\" size=\"" << F(tip) << "\" contype=\"0\" conaffinity=\"1\" condim=\"3\" margin=\"" << F(kListDistance)
-    << "\" gap=\"" << F(kListDistance) << "\" friction=\"" << F(r.friction)
+  x << "    <geom type=\"sphere\" size=\"" << F(tip) << "\" contype=\"0\" conaffinity=\"1\" condim=\"3\" margin=\""
+    << F(kListDistance) << "\" gap=\"" << F(kListDistance) << "\" friction=\"" << F(r.friction)
     << " 0 0\" solref=\"" << F(mj.contact_time_constant) << " " << F(mj.contact_damping_ratio) << "\" solimp=\""
     << F(mj.contact_impedance_min) << " " << F(mj.contact_impedance_max) << " " << F(mj.contact_impedance_width)
     << " 0.5 2\"/>\n";

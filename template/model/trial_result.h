@@ -69,7 +69,8 @@ struct AnchorDiagnostics {
   double max_penetration = 0;          ///< m, deepest tip sphere below the ground
   double max_out_of_plane = 0;         ///< m, worst |y| of any body
   long contact_onsets = 0, liftoffs = 0;
-  long wing_tip_liftoffs_before_wing_stop = 0;  ///< a wing tip leaving the ground before the opening stops (sliding tips hopping, docs/anchor.md)
+  /// A wing tip leaving the ground before the opening stops: sliding tips hopping (docs/anchor.md).
+  long wing_tip_liftoffs_before_wing_stop = 0;
   double wing_motor_work = 0, leg_motor_work = 0;  ///< J, sum of the joints' power
   double contact_onset_loss = 0;       ///< J, energy change over the steps with a contact onset
   double ramp = 0;                     ///< s, motor ramp used (0 = instantaneous)

@@ -186,15 +186,16 @@ TEST(BulletTrial, RocksTipToTipAfterTheLandingWhereTheTemplateLandsFlat) {
     const model::TrialResult r = RunBulletTrial(e, p, &traj, e.bullet.time_step);
     int onsets = 0;
     for (const auto& ev : r.events) {
-      if (ev.kind == "contact_onset" && (ev.tip == "left" || ev.tip == "right") && ev.t > prof.t_wing_stop() && ev.t < t_probe) ++onsets;
+      const bool wing_tip = ev.tip == "left" || ev.tip == "right";
+      if (ev.kind == "contact_onset" && wing_tip && ev.t > prof.t_wing_stop() && ev.t < t_probe) ++onsets;
     }
     const auto at = std::min_element(traj.begin(), traj.end(),
                                      [&](const auto& a, const auto& b) { return std::abs(a.t - t_probe) < std::abs(b.t - t_probe); });
     energy[k] = at->kinetic + at->potential;
-    std::printf("dt %g: %d tip landings before %.2f s, E %.5f J, roll %.3f deg\n", e.bullet.time_step, onsets, t_probe, energy[k],
-                model::RadToDeg(at->roll));
-    EXPECT_GE(onsets, 3);                                 // measured 7 and 6: rocking, not one landing
-    EXPECT_LT(std::abs(at->roll), DegToRad(0.5));          // nearly flat: the rocking has died down
+    std::printf("dt %g: %d tip landings before %.2f s, E %.5f J, roll %.3f deg\n", e.bullet.time_step, onsets,
+                t_probe, energy[k], model::RadToDeg(at->roll));
+    EXPECT_GE(onsets, 3);                          // measured 7 and 6: rocking, not one landing
+    EXPECT_LT(std::abs(at->roll), DegToRad(0.5));  // nearly flat: the rocking has died down
   }
   EXPECT_NEAR(energy[0], energy[1], 0.25e-3);  // measured 0.12 mJ apart: converged to first order
 }
