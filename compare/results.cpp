@@ -97,7 +97,7 @@ std::string ResultsCsvHeader(const std::vector<std::string>& swept_keys) {
        "success_stroke,predicted_outcome,W_wing_J,W_leg_J,W_start_J,W_rotation_J,W_stop_J,W_leg_before_J,"
        "E_collision_J,E_cum_J,E_barrier_J,margin_J,E0_J,budget_complete,ledger_residual_J,events,steps,t_end_s";
   for (const char* c : kCountColumns) h += std::string(",") + c;
-  return h + "\n";
+  return h + ",wing_tip_liftoffs_before_wing_stop\n";
 }
 
 std::string ResultsCsvRow(const RowContext& at, const model::TrialResult& r) {
@@ -119,6 +119,8 @@ std::string ResultsCsvRow(const RowContext& at, const model::TrialResult& r) {
   os << "," << (b.complete ? "true" : "false") << "," << FormatDouble(r.ledger.residual) << "," << r.events.size()
      << "," << r.steps << "," << FormatDouble(r.t_end);
   for (const char* c : kCountColumns) os << "," << CountOf(r, c);
+  os << ",";
+  if (r.anchor.present) os << r.anchor.wing_tip_liftoffs_before_wing_stop;  // an anchor's diagnostic: blank for the template
   os << "\n";
   return os.str();
 }

@@ -52,7 +52,8 @@ TEST(ResultsFolder, NumericColumnsCarryUnits) {
   std::stringstream ss(ResultsCsvHeader());
   std::string col;
   const std::set<std::string> unitless{"cell_index", "engine", "attempt", "variant", "phase", "setting", "outcome", "reason", "side", "success_stroke",
-                                       "predicted_outcome", "budget_complete", "events", "steps"};
+                                       "predicted_outcome", "budget_complete", "events", "steps",
+                                       "wing_tip_liftoffs_before_wing_stop"};  // counts carry no unit
   while (std::getline(ss, col, ',')) {
     if (!col.empty() && col.back() == '\n') col.pop_back();
     if (unitless.count(col) || col.find("ambiguous") == 0 || col.find("no_") == 0 || col.find("impulse") == 0 ||
