@@ -153,6 +153,9 @@ std::vector<ResultRow> ParseResultsCsv(const std::string& text) {
       r.W_stop_J = opt("W_stop_J");
       r.E_cum_J = opt("E_cum_J");
       r.E_barrier_J = opt("E_barrier_J");
+      r.tip_liftoffs = col.count("wing_tip_liftoffs_before_wing_stop") && !f[col["wing_tip_liftoffs_before_wing_stop"]].empty()
+                           ? std::stod(f[col["wing_tip_liftoffs_before_wing_stop"]])
+                           : kNaN;
       rows.push_back(r);
     } catch (const std::logic_error&) {
       throw std::runtime_error("results table line " + std::to_string(number) + " has a malformed number");
@@ -353,7 +356,7 @@ ReportFiles MakeReport(const std::vector<ResultRow>& all_rows, const ReportConte
     }
   }
 
-  nlohmann::json jmaps = nlohmann::json::array(), jcert = nlohmann::json::array();
+  nlohmann::json jmaps = nlohmann::json::array(), jcert = nlohmann::json::array(), jtips = nlohmann::json::array();
   std::ostringstream md, sum;
   md << "# " << ctx.title << "\n\n";
   for (const std::string& h : ctx.header) md << h << "  \n";
@@ -417,6 +420,25 @@ ReportFiles MakeReport(const std::vector<ResultRow>& all_rows, const ReportConte
                        {"uncertain", n - n_certain}, {"uncertain_cells", unc}});
       md << "Certain cells, " << (std::string(att) == "whole" ? "whole attempt" : "single stroke") << ": **" << n_certain << " of " << n
          << "**" << (listing.empty() ? "" : "; uncertain (wing, leg deg): " + listing + (unc.size() > 12 ? ", ..." : "")) << ".\n\n";
+    }
+    // How much each anchor's sliding tips hopped on this map (docs/anchor.md: MuJoCo's convex
+    // contact lifts a sliding tip; Coulomb friction does not), beside the certainty it bears on.
+    std::string hops;
+    nlohmann::json jhops = nlohmann::json::object();
+    for (const std::string& an : anchors) {
+      std::vector<double> v;
+      for (const auto& r : rows) {
+        if (r.engine == an && r.setting == setting && r.phase == phase && !std::isnan(r.tip_liftoffs)) v.push_back(r.tip_liftoffs);
+      }
+      if (v.empty()) continue;
+      std::sort(v.begin(), v.end());
+      const double median = v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+      hops += (hops.empty() ? "" : "; ") + an + " " + Sig(v.front()) + " / " + Sig(median) + " / " + Sig(v.back());
+      jhops[an] = {{"trials", v.size()}, {"min", v.front()}, {"median", median}, {"max", v.back()}};
+    }
+    if (!hops.empty()) {
+      md << "Wing-tip lift-offs while the wings open, per trial (min / median / max): " << hops << ".\n\n";
+      jtips.push_back({{"setting", setting}, {"phase", phase}, {"engines", jhops}});
     }
     md << "![" << where_text << "](" << fig << ")\n\n";
     md << "| A | B | cells | A successes | B successes | agreement | kappa | A only | B only | mean abs boundary offset (deg) | "
@@ -742,6 +764,7 @@ ReportFiles MakeReport(const std::vector<ResultRow>& all_rows, const ReportConte
   md << ctx.provenance_md;
   out.agreement["maps"] = jmaps;
   out.agreement["certainty"] = jcert;
+  out.agreement["wing_tip_liftoffs_before_wing_stop"] = jtips;
   out.agreement["settings"] = jset;
   out.agreement["analyses"] = pa.json;
   out.markdown = md.str();

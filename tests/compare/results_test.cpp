@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <map>
 #include <mutex>
@@ -20,6 +21,7 @@
 #include "model/config.h"
 #include "model/grid.h"
 #include "model/errors.h"
+#include "compare/report.h"
 #include "run_job.h"
 #include "sweep.h"
 
@@ -65,6 +67,41 @@ TEST(ResultsFolder, NumericColumnsCarryUnits) {
                                             col.rfind("_deg") == col.size() - 4);
     EXPECT_TRUE(has_unit) << col;
   }
+}
+
+TEST(ResultsFolder, TheReportSaysHowMuchEachAnchorsTipsHoppedPerMap) {
+  // The anchors' wing-tip lift-offs before the wing stop go through results.csv into report.md
+  // and agreement.json per map: min, median and max over the map's trials, each anchor apart,
+  // nothing for the template (its column is blank).
+  std::string csv = ResultsCsvHeader();
+  const std::pair<const char*, std::vector<long>> engines[] = {{"template", {}}, {"bullet", {2, 3}}, {"mujoco", {47, 169}}};
+  for (const auto& [engine, hops] : engines) {
+    for (std::size_t c = 0; c < 2; ++c) {
+      model::TrialResult r;
+      r.engine = engine;
+      r.outcome = model::Outcome::kFailure;
+      r.anchor.present = !hops.empty();
+      if (r.anchor.present) r.anchor.wing_tip_liftoffs_before_wing_stop = hops[c];
+      RowContext at;
+      at.cell = c;
+      at.attempt = "whole";
+      at.point = model::TrialPoint{model::DegToRad(70 + 2.0 * static_cast<double>(c)), model::DegToRad(30), 0.5};
+      csv += ResultsCsvRow(at, r);
+    }
+  }
+  const std::vector<ResultRow> rows = ParseResultsCsv(csv);
+  EXPECT_TRUE(std::isnan(rows[0].tip_liftoffs));
+  ReportContext ctx;
+  ctx.title = "hops";
+  const ReportFiles report = MakeReport(rows, ctx);
+  EXPECT_NE(report.markdown.find("Wing-tip lift-offs while the wings open, per trial (min / median / max): bullet 2 / 2.5 / 3; "
+                                 "mujoco 47 / 108 / 169."),
+            std::string::npos)
+      << report.markdown;
+  const auto& j = report.agreement.at("wing_tip_liftoffs_before_wing_stop");
+  ASSERT_EQ(j.size(), 1u);
+  EXPECT_EQ(j[0].at("engines").at("mujoco").at("median").get<double>(), 108);
+  EXPECT_FALSE(j[0].at("engines").contains("template"));
 }
 
 TEST(Sweep, ResultsAreIdenticalWhateverTheThreadCount) {
