@@ -2,6 +2,7 @@
 // tables out). Units: degrees of wing and leg amplitude, J for margins.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -10,6 +11,13 @@
 namespace selfright::compare {
 
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// The middle value (the mean of the two middle ones for an even count); NaN when empty.
+inline double Median(std::vector<double> x) {
+  std::sort(x.begin(), x.end());
+  if (x.empty()) return kNaN;
+  return x.size() % 2 ? x[x.size() / 2] : 0.5 * (x[x.size() / 2 - 1] + x[x.size() / 2]);
+}
 
 /// One map: outcomes (1 success, 0 failure, -1 no valid result) and optional margins on a
 /// (leg amplitude x wing amplitude) grid at one fixed setting (a phase).

@@ -153,9 +153,9 @@ std::vector<ResultRow> ParseResultsCsv(const std::string& text) {
       r.W_stop_J = opt("W_stop_J");
       r.E_cum_J = opt("E_cum_J");
       r.E_barrier_J = opt("E_barrier_J");
-      r.tip_liftoffs = col.count("wing_tip_liftoffs_before_wing_stop") && !f[col["wing_tip_liftoffs_before_wing_stop"]].empty()
-                           ? std::stod(f[col["wing_tip_liftoffs_before_wing_stop"]])
-                           : kNaN;
+      // Blank for the template's rows, absent from tables written before 2026-12-18.
+      const auto tips = col.find("wing_tip_liftoffs_before_wing_stop");
+      r.tip_liftoffs = tips != col.end() && !f[tips->second].empty() ? std::stod(f[tips->second]) : kNaN;
       rows.push_back(r);
     } catch (const std::logic_error&) {
       throw std::runtime_error("results table line " + std::to_string(number) + " has a malformed number");
@@ -431,10 +431,10 @@ ReportFiles MakeReport(const std::vector<ResultRow>& all_rows, const ReportConte
         if (r.engine == an && r.setting == setting && r.phase == phase && !std::isnan(r.tip_liftoffs)) v.push_back(r.tip_liftoffs);
       }
       if (v.empty()) continue;
-      std::sort(v.begin(), v.end());
-      const double median = v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-      hops += (hops.empty() ? "" : "; ") + an + " " + Sig(v.front()) + " / " + Sig(median) + " / " + Sig(v.back());
-      jhops[an] = {{"trials", v.size()}, {"min", v.front()}, {"median", median}, {"max", v.back()}};
+      const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+      const double median = Median(v);
+      hops += (hops.empty() ? "" : "; ") + an + " " + Sig(*lo) + " / " + Sig(median) + " / " + Sig(*hi);
+      jhops[an] = {{"trials", v.size()}, {"min", *lo}, {"median", median}, {"max", *hi}};
     }
     if (!hops.empty()) {
       md << "Wing-tip lift-offs while the wings open, per trial (min / median / max): " << hops << ".\n\n";

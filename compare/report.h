@@ -1,7 +1,6 @@
 // From result rows to maps, pairings, certainty, agreement.json, report.md and figures (pure).
 #pragma once
 
-#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -24,7 +23,7 @@ struct ResultRow {
   double margin_J = 0, W_wing_J = 0, W_leg_J = 0, E_collision_J = 0;
   double W_start_J = 0, W_rotation_J = 0, W_stop_J = 0, E_cum_J = 0, E_barrier_J = 0;
   /// An anchor's wing-tip lift-offs before the wing stop; NaN for the template or an older table.
-  double tip_liftoffs = std::numeric_limits<double>::quiet_NaN();
+  double tip_liftoffs = kNaN;
 };
 
 /// Parses results.csv text (header names the columns). Throws std::runtime_error on a malformed

@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 
+#include "compare/agreement.h"
 #include "compare/format.h"
 #include "compare/results.h"
 #include "compare/svg.h"
@@ -388,11 +389,7 @@ int Design(const model::ExperimentSpec& spec, const RunOptions& opt) {
           << model::FormatDouble(cl.base.budget.E_cum) << "," << model::FormatDouble(d_e) << "," << model::FormatDouble(d_b) << ","
           << model::FormatDouble(d_m) << "\n";
     }
-    const auto median = [](std::vector<double> x) {
-      std::sort(x.begin(), x.end());
-      return x.empty() ? compare::kNaN : x.size() % 2 ? x[x.size() / 2] : 0.5 * (x[x.size() / 2 - 1] + x[x.size() / 2]);
-    };
-    const double me = median(de), mb = median(db);
+    const double me = compare::Median(de), mb = compare::Median(db);
     md << "| " << kDesignParams[k].name << " | " << n << " | " << pos_e << " | " << Mj(me) << " | " << pos_b << " | " << Mj(mb) << " | "
        << pos_m << " | " << changes << " |\n";
     sens.push_back({{"parameter", kDesignParams[k].name}, {"cells", n}, {"dE_cum_positive", pos_e}, {"dE_cum_median_J", me},

@@ -225,10 +225,10 @@ TrialResult RunAnchorTrial(const AnchorTrialSpec& spec, const std::string& engin
       e.dE = e_after - e_before;
       e.contact_work = w.ground;
       e.motor_work = motor_work;
+      const bool wing_tip = i == kAnchorLeftWing || i == kAnchorRightWing;
       if (o.touching[ui]) {
         ++D.contact_onsets;
         D.contact_onset_loss += w.ground;
-        const bool wing_tip = i == kAnchorLeftWing || i == kAnchorRightWing;
         if (controlled && wing_tip && !control_seen && t1 > t_stop_wing && prof.waiting_for_control()) {
           // The first collision after wing stop: stroke now, or right after a running stroke.
           control_seen = true;
@@ -242,7 +242,6 @@ TrialResult RunAnchorTrial(const AnchorTrialSpec& spec, const std::string& engin
         }
       } else {
         ++D.liftoffs;
-        const bool wing_tip = i == kAnchorLeftWing || i == kAnchorRightWing;
         if (wing_tip && t1 <= prof.t_wing_stop()) ++D.wing_tip_liftoffs_before_wing_stop;
       }
       res.events.push_back(e);
