@@ -3,7 +3,6 @@
 // settings are in docs/anchor.md.
 #include "bullet_engine.h"
 
-#include <BulletDynamics/MLCPSolvers/btDantzigSolver.h>
 #include <BulletDynamics/MLCPSolvers/btMLCPSolver.h>
 #include <btBulletDynamicsCommon.h>
 
@@ -12,19 +11,19 @@
 #include <cmath>
 #include <limits>
 #include <memory>
-#include <mutex>
-#include <optional>
 #include <string>
 #include <vector>
 
 #include "model/actuation.h"
 #include "model/frames.h"
+#include "coulomb_bounds.h"
+#include "multibody_engine.h"
+#include "scene_parts.h"
 
 namespace selfright::bullet_anchor {
 
 namespace {
 
-constexpr int kGroundGroup = 1, kRobotGroup = 2;
 constexpr int kBody = model::kAnchorBody, kLeftWing = model::kAnchorLeftWing, kRightWing = model::kAnchorRightWing,
               kLeg = model::kAnchorLeg, kParts = model::kAnchorParts;
 /// A manifold point within this distance is a contact (the protocol's rule).
@@ -41,309 +40,30 @@ double Unwrap(double wrapped, double previous) {
   return previous + model::WrapToPi(wrapped - previous);
 }
 
-/// Bullet's Dantzig LCP keeps its error flag in a global variable (`s_error` in
-/// btDantzigLCP.cpp, reset and read during every solve): two solves at once in two threads would
-/// read each other's flag, so a failure in one could be missed or invented in the other, and a
-/// sweep would no longer be bit-identical across thread counts. Each solve holds this lock, so
-/// Bullet trials on threads of one process take turns; selfright's sweeps therefore run their
-/// trials in worker processes (cli::ParallelMap), each with its own flag and its own lock.
-std::mutex& DantzigMutex() {
-  static std::mutex m;
-  return m;
-}
-
-/// btDantzigSolver with its solve serialized (see DantzigMutex).
-class SerializedDantzigSolver : public btDantzigSolver {
- public:
-  bool solveMLCP(const btMatrixXu& A, const btVectorXu& b, btVectorXu& x, const btVectorXu& lo, const btVectorXu& hi,
-                 const btAlignedObjectArray<int>& limitDependency, int numIterations, bool useSparsity) override {
-    std::lock_guard<std::mutex> lock(DantzigMutex());
-    return btDantzigSolver::solveMLCP(A, b, x, lo, hi, limitDependency, numIterations, useSparsity);
-  }
-};
-
-/// btMLCPSolver whose friction bounds are made consistent with the solution's own normal
-/// impulses (issue 13). Bullet's Dantzig solve fixes each friction row's bound at mu times the
-/// normal impulse of the frictionless sub-problem (the normals are solved first), which is not
-/// Coulomb's law where friction changes the normal impulses (a sliding wing tip pushed by its
-/// hinge): measured 1-5 % off on sliding tips, 10 mJ of less dissipation by wing stop. This
-/// solver finds the fixed point b = mu |lambda_n(b)| of the friction bounds b, re-solving the
-/// same MLCP with the bounds fixed, with Anderson acceleration (the map is affine while the
-/// active set holds, so a few passes settle it). A step whose passes stall is solved jammed or,
-/// failing that, by bracketing the stalled bound (counted `solver_jams`, `solver_bracketed`); one
-/// that still does not settle within kMaxPasses is handed to Bullet's iterative solver (counted
-/// as unsettled and as a fallback).
+/// btMLCPSolver whose friction bounds are made Coulomb-consistent with the solution's own normal
+/// impulses (CoulombBounds, issue 13).
 class CoulombMlcpSolver : public btMLCPSolver {
  public:
-  CoulombMlcpSolver(btMLCPSolverInterface* lcp, bool warm_bounds) : btMLCPSolver(lcp), warm_bounds_(warm_bounds) {}
-  long unsettled() const { return unsettled_; }
-  long jams() const { return jams_; }
-  long bracketed() const { return bracketed_; }
+  CoulombMlcpSolver(btMLCPSolverInterface* lcp, bool warm_bounds) : btMLCPSolver(lcp), bounds_(warm_bounds) {}
+  const CoulombBounds& bounds() const { return bounds_; }
 
  protected:
   bool solveMLCP(const btContactSolverInfo& info) override {
     if (m_A.rows() == 0) return true;
     // The previous step's impulses (Bullet's warm start, scaled by its warmstarting factor 0.85;
-    // only a first guess, the fixed point below settles the bounds), kept only when used.
-    btVectorXu warm;
-    if (warm_bounds_) warm = m_x;
+    // only a first guess, the fixed point settles the bounds).
+    const btVectorXu warm = m_x;
     if (!btMLCPSolver::solveMLCP(info)) return false;
-    const int n = m_A.rows();
-    std::vector<int> rows;  // friction rows
-    for (int i = 0; i < n; ++i) {
-      if (m_limitDependencies[i] >= 0) rows.push_back(i);
-    }
-    if (rows.empty()) return true;
-    const std::size_t k = rows.size();
-    btVectorXu lo = m_lo, hi = m_hi;
-    btAlignedObjectArray<int> none;
-    none.resize(n, -1);
-    // g(b): the bounds that the solution under bounds b asks for, mu |lambda_n|. m_hi holds a
-    // friction row's coefficient (btSolverConstraint's upper limit).
-    const auto target = [&] {
-      std::vector<double> g(k);
-      for (std::size_t r = 0; r < k; ++r) {
-        const int i = rows[r];
-        g[r] = std::abs(static_cast<double>(m_hi[i])) * std::max(0.0, static_cast<double>(m_x[m_limitDependencies[i]]));
-      }
-      return g;
-    };
-    // No sliding solution: raising a friction bound raises the normal impulse faster than the
-    // bound (mu = 1 under a hinge-driven tip: Painleve's inconsistent case), so the fixed point
-    // would need a negative bound. A velocity-level step then has the jammed solution: the tips
-    // stuck with impulses inside the cone (the template's Painleve jam, docs/template.md).
-    const auto jammed = [&] {
-      btVectorXu jlo = lo, jhi = hi;
-      for (std::size_t r = 0; r < k; ++r) {
-        jlo[rows[r]] = -kUnbounded;
-        jhi[rows[r]] = kUnbounded;
-      }
-      btVectorXu x = m_x;
-      if (!m_solver->solveMLCP(m_A, m_b, x, jlo, jhi, none, info.m_numIterations)) return false;
-      for (std::size_t r = 0; r < k; ++r) {
-        const int i = rows[r];
-        const double bound = std::abs(static_cast<double>(m_hi[i])) * std::max(0.0, static_cast<double>(x[m_limitDependencies[i]]));
-        if (std::abs(static_cast<double>(x[i])) > bound * (1.0 + kSettled)) return false;
-      }
-      m_x = x;
-      ++jams_;
-      return true;
-    };
-    // Consistent with Coulomb's law when every friction impulse is within mu |lambda_n| and
-    // every one at its bound (sliding) has the bound mu |lambda_n|; a sticking row's bound
-    // does not matter as long as it admits the row's impulse. Returns the worst violation
-    // relative to the largest bound asked for.
-    const auto inconsistency = [&](const std::vector<double>& bb, const std::vector<double>& g) {
-      double violation = 0, scale = 0;
-      for (std::size_t r = 0; r < k; ++r) {
-        const double xf = std::abs(static_cast<double>(m_x[rows[r]]));
-        const bool at_bound = xf >= bb[r] * (1.0 - 1e-12) - 1e-300;
-        violation = std::max(violation, std::max(0.0, xf - g[r]));
-        if (at_bound) violation = std::max(violation, std::abs(g[r] - bb[r]));
-        scale = std::max(scale, g[r]);
-      }
-      return violation / std::max(scale, 1e-300);
-    };
-    const auto solve_with = [&](const std::vector<double>& bb) {
-      for (std::size_t r = 0; r < k; ++r) {
-        lo[rows[r]] = -bb[r];
-        hi[rows[r]] = bb[r];
-      }
-      return m_solver->solveMLCP(m_A, m_b, m_x, lo, hi, none, info.m_numIterations);
-    };
-    // Where the fixed-point passes stall at a zero bound (the bound's consequence grows faster
-    // than the bound on the sliding branch, g(b) = c + s b with s > 1) and the stuck solution is
-    // outside the cone, a consistent bound still lies between: h(b) = g(b) - b is continuous
-    // (the box LCP's solution is unique for a positive definite A), positive at 0 and negative
-    // once the bound admits the stuck impulse. Measured on the resting paper-grid cell
-    // (66, 20, 0.5): 299 steps stalled so and went to the iterative solver (1.6x the cost of
-    // the whole trial under the legacy solver). This brackets the row that is off the most (the
-    // others take the bounds their last solve asked for) and closes the bracket by the Illinois
-    // false-position method; the result is accepted only when every row is consistent, and a
-    // bracket that does not close leaves the step to the passes below.
-    const auto bracketed = [&](std::vector<double> bb) {
-      if (!solve_with(bb)) return false;
-      std::vector<double> g = target();
-      std::size_t off = 0;
-      for (std::size_t r = 1; r < k; ++r) {
-        if (std::abs(g[r] - bb[r]) > std::abs(g[off] - bb[off])) off = r;
-      }
-      const auto h_at = [&](double v) -> std::optional<double> {
-        for (std::size_t r = 0; r < k; ++r) bb[r] = r == off ? v : g[r];
-        if (!solve_with(bb)) return std::nullopt;
-        g = target();
-        return g[off] - v;
-      };
-      std::optional<double> h = h_at(0.0);
-      if (!h) return false;
-      if (inconsistency(bb, g) <= kSettled) return true;
-      if (*h <= 0) return false;  // not the stall this is for
-      double a = 0, ha = *h, c = g[off], hc = 0;
-      for (int grow = 0;; ++grow) {  // an upper end: double the bound until h < 0
-        h = h_at(c);
-        if (!h) return false;
-        if (inconsistency(bb, g) <= kSettled) return true;
-        if (*h < 0) {
-          hc = *h;
-          break;
-        }
-        a = c;
-        ha = *h;
-        c *= 2;
-        if (grow == kBracketSteps || c > kUnbounded) return false;
-      }
-      int side = 0;
-      for (int it = 0; it < kBracketSteps; ++it) {
-        const double v = (a * hc - c * ha) / (hc - ha);
-        h = h_at(v);
-        if (!h) return false;
-        if (inconsistency(bb, g) <= kSettled) return true;
-        if (*h > 0) {
-          a = v;
-          ha = *h;
-          if (side == 1) hc *= 0.5;
-          side = 1;
-        } else {
-          c = v;
-          hc = *h;
-          if (side == -1) ha *= 0.5;
-          side = -1;
-        }
-      }
-      return false;
-    };
-    std::vector<double> b = target();  // Bullet's own bounds' consequence as the first guess
-    // Which solution: the MLCP with friction can have several (a pivot held by friction, or the
-    // same pivot lifting off with no friction at all, b = 0, a fixed point too). Starting from the
-    // previous step's normal impulses follows the branch the motion is on; starting from Bullet's
-    // frictionless normals found the lift-off where the converged sequential-impulse solver and
-    // MuJoCo hold the pivot (docs/anchor.md, "Which Coulomb solution").
-    if (warm_bounds_) {
-      for (std::size_t r = 0; r < k; ++r) {
-        const int i = rows[r];
-        const double wn = static_cast<double>(warm[m_limitDependencies[i]]);
-        if (wn > 0) b[r] = std::abs(static_cast<double>(m_hi[i])) * wn;
-      }
-    }
-    std::vector<std::vector<double>> hist_b, hist_f;  // Anderson history: iterates and residuals
-    for (int pass = 0; pass < kMaxPasses; ++pass) {
-      if (!solve_with(b)) return false;
-      const std::vector<double> g = target();
-      if (inconsistency(b, g) <= kSettled) return true;
-      std::vector<double> f(k);
-      for (std::size_t r = 0; r < k; ++r) f[r] = g[r] - b[r];
-      if (pass == kJamPass && jammed()) return true;
-      if (pass == kJamPass && bracketed(b)) {
-        ++bracketed_;
-        return true;
-      }
-      hist_b.push_back(b);
-      hist_f.push_back(f);
-      if (hist_b.size() > kDepth + 1) {
-        hist_b.erase(hist_b.begin());
-        hist_f.erase(hist_f.begin());
-      }
-      b = AndersonStep(hist_b, hist_f);
-    }
-    ++unsettled_;
-    return false;
+    return bounds_.Settle(*m_solver, m_A, m_b, m_x, m_lo, m_hi, m_limitDependencies, info.m_numIterations, warm);
   }
 
  private:
-  /// Anderson acceleration (type II): with differences dF, dB of the last residuals and
-  /// iterates, gamma = argmin |f - dF gamma| and b+ = b + f - (dB + dF) gamma; bounds kept >= 0.
-  static std::vector<double> AndersonStep(const std::vector<std::vector<double>>& B, const std::vector<std::vector<double>>& F) {
-    const std::size_t m = B.size() - 1, k = B.back().size();
-    const std::vector<double>& b = B.back();
-    const std::vector<double>& f = F.back();
-    std::vector<double> out(k);
-    std::vector<double> gamma(m, 0.0);
-    if (m > 0) {
-      // Normal equations (dF^T dF + eps I) gamma = dF^T f, m <= kDepth, by Gaussian elimination.
-      std::vector<std::vector<double>> M(m, std::vector<double>(m + 1, 0.0));
-      double diag = 0;
-      for (std::size_t a = 0; a < m; ++a) {
-        for (std::size_t c = 0; c < m; ++c) {
-          for (std::size_t r = 0; r < k; ++r) M[a][c] += (F[a + 1][r] - F[a][r]) * (F[c + 1][r] - F[c][r]);
-        }
-        for (std::size_t r = 0; r < k; ++r) M[a][m] += (F[a + 1][r] - F[a][r]) * f[r];
-        diag = std::max(diag, M[a][a]);
-      }
-      for (std::size_t a = 0; a < m; ++a) M[a][a] += 1e-14 * diag + 1e-300;  // rank-deficient histories
-      for (std::size_t p = 0; p < m; ++p) {
-        std::size_t piv = p;
-        for (std::size_t a = p + 1; a < m; ++a) {
-          if (std::abs(M[a][p]) > std::abs(M[piv][p])) piv = a;
-        }
-        std::swap(M[p], M[piv]);
-        for (std::size_t a = p + 1; a < m; ++a) {
-          const double q = M[a][p] / M[p][p];
-          for (std::size_t c = p; c <= m; ++c) M[a][c] -= q * M[p][c];
-        }
-      }
-      for (std::size_t p = m; p-- > 0;) {
-        double v = M[p][m];
-        for (std::size_t c = p + 1; c < m; ++c) v -= M[p][c] * gamma[c];
-        gamma[p] = v / M[p][p];
-      }
-    }
-    for (std::size_t r = 0; r < k; ++r) {
-      double v = b[r] + f[r];
-      for (std::size_t a = 0; a < m; ++a) v -= ((B[a + 1][r] - B[a][r]) + (F[a + 1][r] - F[a][r])) * gamma[a];
-      out[r] = std::max(0.0, v);
-    }
-    return out;
-  }
-
-  /// Relative change of the friction bounds below which they are consistent with the normals
-  /// (the LCP solves to ~1e-14 relative; 1e-9 leaves room for its round-off).
-  static constexpr double kSettled = 1e-9;
-  /// Passes per step before the step goes to the iterative solver; the jammed solution, then the
-  /// bracketing, is tried after kJamPass of them (a settling step takes 2-4, measured on the
-  /// paper grid).
-  static constexpr int kMaxPasses = 30;
-  static constexpr int kJamPass = 6;
-  /// Solves allowed for each half of the bracketing (doubling to an upper end, then false
-  /// position); a piecewise-affine h closes in a few.
-  static constexpr int kBracketSteps = 60;
-  /// Anderson history depth (a step has at most a few sliding contacts).
-  static constexpr std::size_t kDepth = 4;
-  /// A friction bound that never binds (N s): far above any impulse of this robot in a step.
-  static constexpr double kUnbounded = 1e6;
-  bool warm_bounds_ = true;
-  long unsettled_ = 0, jams_ = 0, bracketed_ = 0;
+  CoulombBounds bounds_;
 };
 
 /// The step's constraint solver: the iterative sequential-impulse solver or the direct MLCP
 /// (btMLCPSolver, which falls back to sequential impulse on a step whose LCP fails; counted).
-struct SolverBox {
-  explicit SolverBox(const model::BulletSettings& bullet) {
-    switch (bullet.solver) {
-      case model::BulletSolver::kSequentialImpulse:
-        solver = std::make_unique<btSequentialImpulseConstraintSolver>();
-        return;
-      case model::BulletSolver::kMlcpDantzig: {
-        mlcp_interface = std::make_unique<SerializedDantzigSolver>();
-        auto m = std::make_unique<btMLCPSolver>(mlcp_interface.get());
-        mlcp = m.get();
-        solver = std::move(m);
-        return;
-      }
-      case model::BulletSolver::kMlcpCoulomb: {
-        mlcp_interface = std::make_unique<SerializedDantzigSolver>();
-        auto m = std::make_unique<CoulombMlcpSolver>(mlcp_interface.get(), bullet.coulomb_warm_bounds);
-        mlcp = m.get();
-        coulomb = m.get();
-        solver = std::move(m);
-        return;
-      }
-    }
-  }
-  std::unique_ptr<btMLCPSolverInterface> mlcp_interface;
-  std::unique_ptr<btConstraintSolver> solver;
-  btMLCPSolver* mlcp = nullptr;         ///< set for the MLCP solvers (their fallback count)
-  CoulombMlcpSolver* coulomb = nullptr; ///< set for the Coulomb-consistent MLCP
-};
+using RigidSolverBox = SolverBox<btConstraintSolver, btSequentialImpulseConstraintSolver, btMLCPSolver, CoulombMlcpSolver>;
 
 /// One robot in one world. Everything lives here so a trial owns a fresh world.
 class Scene {
@@ -354,29 +74,13 @@ class Scene {
         bullet_(bullet),
         dispatcher_(&config_),
         solver_(bullet),
-        world_(&dispatcher_, &broadphase_, solver_.solver.get(), &config_) {
+        world_(&dispatcher_, &broadphase_, solver_.solver.get(), &config_),
+        ground_(bullet.ground_margin),
+        shapes_(spec.anchor.tip_radius, spec.robot.wing_length) {
     const auto& bs = bullet;
     world_.setGravity(gravity);
-    btContactSolverInfo& info = world_.getSolverInfo();
-    info.m_numIterations = bs.solver_iterations;
-    info.m_leastSquaresResidualThreshold = bs.solver_residual_threshold;
-    info.m_erp = bs.erp;
-    info.m_erp2 = bs.erp;
-    info.m_globalCfm = bs.cfm;
-    info.m_splitImpulse = bs.split_impulse ? 1 : 0;
-    info.m_splitImpulsePenetrationThreshold = bs.split_penetration_threshold;
-    // Warm starting stays on: Bullet writes the solved contact impulses back into the manifold
-    // points (which the energy ledger reads) only when it is (off: ledger residual -0.3 to -0.6 J).
-    info.m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_SIMD;
-    info.m_restitution = 0;
-
-    // Ground: a static plane z = 0, friction 1, restitution 0 (Bullet multiplies the two values).
-    ground_shape_ = std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0);
-    ground_shape_->setMargin(bs.ground_margin);
-    ground_ = std::make_unique<btRigidBody>(btRigidBody::btRigidBodyConstructionInfo(0, nullptr, ground_shape_.get()));
-    ground_->setFriction(1.0);
-    ground_->setRestitution(0.0);
-    world_.addRigidBody(ground_.get(), kGroundGroup, kRobotGroup);
+    ConfigureSolverInfo(world_.getSolverInfo(), bs);
+    world_.addRigidBody(ground_.body.get(), kGroundGroup, kRobotGroup);
 
     // Parts. Body and leg: spheres of radius a carrying the point masses M and m. Wings: thin
     // uniform rods of mass m_w from B to a sphere of radius a at the tip, the body frame at the
@@ -385,13 +89,6 @@ class Scene {
     // mass at the hinge (I / R^2) would be 1e-7 of the body's and the solver could not lift the
     // body through it (the hinges stretch by millimetres and the ERP correction then adds energy).
     const double a = spec.anchor.tip_radius, R = spec.robot.wing_length, r = spec.robot.leg_length;
-    sphere_ = std::make_unique<btSphereShape>(a);
-    for (int w = 0; w < 2; ++w) {
-      wing_shape_[static_cast<std::size_t>(w)] = std::make_unique<btCompoundShape>();
-      btTransform child = btTransform::getIdentity();
-      child.setOrigin(btVector3(w == 0 ? -0.5 * R : 0.5 * R, 0, 0));  // left frame points tip -> B
-      wing_shape_[static_cast<std::size_t>(w)]->addChildShape(child, sphere_.get());
-    }
     const double z_B = a + R * std::sin(wing_angle) + lift;
     const btVector3 pB(0, 0, z_B);
     masses_ = {spec.robot.body_mass, spec.anchor.wing_mass, spec.anchor.wing_mass, spec.robot.leg_mass};
@@ -404,13 +101,12 @@ class Scene {
     for (int i = 0; i < kParts; ++i) {
       const auto ui = static_cast<std::size_t>(i);
       btVector3 inertia(0, 0, 0);
-      btCollisionShape* shape = sphere_.get();
+      btCollisionShape* shape = shapes_.of(i);
       if (i == kLeftWing || i == kRightWing) {
         const double I = masses_[ui] * R * R / 12.0;
         inertia = btVector3(I, I, I);
-        shape = wing_shape_[i == kLeftWing ? 0 : 1].get();
       } else {
-        sphere_->calculateLocalInertia(masses_[ui], inertia);
+        shape->calculateLocalInertia(masses_[ui], inertia);
       }
       btTransform tr(btQuaternion(btVector3(0, 1, 0), angle[ui]), pos[ui]);
       motion_[ui] = std::make_unique<btDefaultMotionState>(tr);
@@ -444,18 +140,11 @@ class Scene {
   ~Scene() {
     for (int j = 1; j < kParts; ++j) world_.removeConstraint(hinges_[static_cast<std::size_t>(j)].get());
     for (int i = 0; i < kParts; ++i) world_.removeRigidBody(parts_[static_cast<std::size_t>(i)].get());
-    world_.removeRigidBody(ground_.get());
+    world_.removeRigidBody(ground_.body.get());
   }
 
   btRigidBody& part(int i) { return *parts_[static_cast<std::size_t>(i)]; }
-  /// Steps on which the MLCP failed and Bullet fell back to sequential impulse (0 otherwise).
-  long SolverFallbacks() const { return solver_.mlcp ? solver_.mlcp->getNumFallbacks() : 0; }
-  /// Steps whose friction bounds did not settle (Coulomb MLCP only).
-  long SolverUnsettled() const { return solver_.coulomb ? solver_.coulomb->unsettled() : 0; }
-  /// Steps solved as Painleve jams (Coulomb MLCP only).
-  long SolverJams() const { return solver_.coulomb ? solver_.coulomb->jams() : 0; }
-  /// Steps whose stalled friction bound was bracketed to consistency (Coulomb MLCP only).
-  long SolverBracketed() const { return solver_.coulomb ? solver_.coulomb->bracketed() : 0; }
+  const RigidSolverBox& solver() const { return solver_; }
   double mass(int i) const { return masses_[static_cast<std::size_t>(i)]; }
   double BodyRoll() const { return unwrapped_[kBody]; }
   /// Centre of the contact sphere of part i (wing tips at the rod's far end).
@@ -591,12 +280,10 @@ class Scene {
   btDefaultCollisionConfiguration config_;
   btCollisionDispatcher dispatcher_;
   btDbvtBroadphase broadphase_;
-  SolverBox solver_;
+  RigidSolverBox solver_;
   btDiscreteDynamicsWorld world_;
-  std::unique_ptr<btStaticPlaneShape> ground_shape_;
-  std::unique_ptr<btRigidBody> ground_;
-  std::unique_ptr<btSphereShape> sphere_;
-  std::array<std::unique_ptr<btCompoundShape>, 2> wing_shape_;
+  GroundPlane ground_;
+  PartShapes shapes_;
   std::array<double, kParts> masses_{};
   std::array<std::unique_ptr<btDefaultMotionState>, kParts> motion_;
   std::array<std::unique_ptr<btRigidBody>, kParts> parts_;
@@ -638,10 +325,7 @@ class BulletEngine final : public model::AnchorEngine {
   const model::AnchorObservation& observation() const override { return obs_; }
   const model::AnchorStepWork& last_work() const override { return work_; }
   void AddDiagnostics(model::AnchorDiagnostics& d) const override {
-    d.solver_fallbacks = scene_.SolverFallbacks();
-    d.solver_unsettled = scene_.SolverUnsettled();
-    d.solver_jams = scene_.SolverJams();
-    d.solver_bracketed = scene_.SolverBracketed();
+    scene_.solver().AddDiagnostics(d);
   }
 
  private:
@@ -677,6 +361,7 @@ class BulletEngine final : public model::AnchorEngine {
 }  // namespace
 
 model::AnchorEngineFactory BulletFactory(const model::AnchorTrialSpec& spec, const model::BulletSettings& bullet) {
+  if (bullet.coordinates == model::BulletCoordinates::kReduced) return MultiBodyFactory(spec, bullet);
   return [spec, bullet](const model::AnchorPose& pose, model::PlanarVector gravity) -> std::unique_ptr<model::AnchorEngine> {
     return std::make_unique<BulletEngine>(spec, bullet, pose, gravity);
   };

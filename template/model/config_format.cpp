@@ -184,5 +184,12 @@ const char* BulletSolverName(BulletSolver s) {
   }
   return "?";
 }
+const char* BulletCoordinatesName(BulletCoordinates c) {
+  switch (c) {
+    case BulletCoordinates::kMaximal: return "maximal";
+    case BulletCoordinates::kReduced: return "reduced";
+  }
+  return "?";
+}
 
 }  // namespace selfright::model

@@ -139,6 +139,8 @@ const std::vector<KeySpec>& Schema() {
     choice("bullet", "solver", {"mlcp_dantzig", "mlcp_coulomb", "sequential_impulse"},
            std::vector{BulletSolver::kMlcpDantzig, BulletSolver::kMlcpCoulomb, BulletSolver::kSequentialImpulse},
            [](auto& e) -> auto& { return e.bullet.solver; });
+    choice("bullet", "coordinates", {"maximal", "reduced"}, std::vector{BulletCoordinates::kMaximal, BulletCoordinates::kReduced},
+           [](auto& e) -> auto& { return e.bullet.coordinates; });
     integer("bullet", "solver_iterations", Closed(1, 100000), [](auto& e) -> auto& { return e.bullet.solver_iterations; });
     dbl("bullet", "solver_residual_threshold", Closed(0, 1), 1, [](ExperimentSpec& e) -> double& { return e.bullet.solver_residual_threshold; });
     flag("bullet", "split_impulse", [](ExperimentSpec& e) -> bool& { return e.bullet.split_impulse; });
@@ -259,6 +261,7 @@ const std::vector<KeySpec>& Schema() {
         {"anchor.max_trial_wall_s", "wall-clock seconds per anchor trial: the same safety valve as the template's"},
         {"bullet.time_step_s", "fixed step; docs/anchor.md"},
         {"bullet.solver", "mlcp_coulomb (default), mlcp_dantzig or sequential_impulse (before issue 13)"},
+        {"bullet.coordinates", "maximal (default): rigid parts and hinge constraints; reduced: one btMultiBody, exact hinges (issue 13, candidate 3)"},
         {"bullet.solver_iterations", "sequential impulse cap, and the MLCPs' fallback"},
         {"bullet.solver_residual_threshold", "sequential impulse stops below this"},
         {"bullet.split_impulse", "a separate penetration solve (off with the MLCP)"},

@@ -82,6 +82,11 @@ enum class BulletSolver {
   kMlcpDantzig,        ///< btMLCPSolver + btDantzigSolver: a direct solve of the step's mixed LCP
   kMlcpCoulomb,        ///< the same, re-solved until the friction bounds match its own normal impulses
 };
+/// How the Bullet anchor represents the robot (issue 13, candidate 3).
+enum class BulletCoordinates {
+  kMaximal,  ///< btRigidBody parts joined by btHingeConstraint: the joints are constraint rows of the solve
+  kReduced,  ///< one btMultiBody (Featherstone): slide x, slide z and hinge y for the body, exact hinges; only contacts and drives are solved
+};
 
 /// Numerical settings of the template runner. Every tolerance has its reason in docs/template.md.
 struct TemplateSettings {
@@ -115,6 +120,7 @@ struct AnchorSettings {
 struct BulletSettings {
   double time_step = 1e-4;           ///< s, fixed step: stepSimulation(dt, 0, dt)
   BulletSolver solver = BulletSolver::kMlcpCoulomb;
+  BulletCoordinates coordinates = BulletCoordinates::kMaximal;
   int solver_iterations = 10000;     ///< sequential impulse iteration cap (also the MLCPs' fallback), [1, 100000]
   double solver_residual_threshold = 1e-12;  ///< sequential impulse: stop below this least-squares residual (0 = run every iteration)
   bool split_impulse = false;        ///< penetration recovery by a separate position solve
@@ -230,5 +236,6 @@ const char* IntegratorName(Integrator i);
 const char* AnalysisKindName(AnalysisKind k);
 const char* EngineName(Engine e);
 const char* BulletSolverName(BulletSolver s);
+const char* BulletCoordinatesName(BulletCoordinates c);
 
 }  // namespace selfright::model

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <thread>
@@ -198,6 +199,56 @@ TEST(BulletTrial, RocksTipToTipAfterTheLandingWhereTheTemplateLandsFlat) {
     EXPECT_LT(std::abs(at->roll), DegToRad(0.5));  // nearly flat: the rocking has died down
   }
   EXPECT_NEAR(energy[0], energy[1], 0.25e-3);  // measured 0.12 mJ apart: converged to first order
+}
+
+/// Largest slide (m) of either wing tip while the robot stands on both tips with the wings held at
+/// 70 deg and the leg swings 30 deg and back by a smooth (raised-cosine) profile over 0.6 s.
+double TipSlideUnderASwingingLeg(const model::ExperimentSpec& e, bool* stayed_on_both_tips) {
+  const model::AnchorTrialSpec spec = model::MakeAnchorTrialSpec(e, Point(70, 30, 0));
+  const auto engine = BulletFactory(spec, e.bullet)(model::AnchorPose{DegToRad(70), 0, 0}, model::PlanarVector{0, -e.robot.gravity});
+  const double dt = engine->time_step(), A = DegToRad(30), T = 0.6, kPi = std::acos(-1.0);
+  const auto leg = [&](double t) { return 0.5 * A * (1 - std::cos(2 * kPi * std::min(t, T) / T)); };
+  const auto leg_rate = [&](double t) { return t < T ? 0.5 * A * 2 * kPi / T * std::sin(2 * kPi * t / T) : 0.0; };
+  std::array<double, 2> x0{};
+  for (int k = 0; k < 2; ++k) x0[static_cast<std::size_t>(k)] = engine->observation().contact_centre[static_cast<std::size_t>(1 + k)].x;
+  double slide = 0;
+  *stayed_on_both_tips = true;
+  for (long n = 0; n * dt < T + 0.1; ++n) {
+    model::AnchorDrive d;
+    d.t = n * dt;
+    d.t1 = d.t + dt;
+    d.angle = {0.0, DegToRad(70), DegToRad(70), leg(d.t)};
+    d.rate = {0.0, 0.0, 0.0, leg_rate(d.t)};
+    d.angle_end = {0.0, DegToRad(70), DegToRad(70), leg(d.t1)};
+    for (std::size_t j = 1; j < 4; ++j) d.mean_rate[j] = (d.angle_end[j] - d.angle[j]) / dt;
+    engine->Drive(d);
+    engine->Step();
+    const model::AnchorObservation& o = engine->observation();
+    for (int k = 0; k < 2; ++k) {
+      slide = std::max(slide, std::abs(o.contact_centre[static_cast<std::size_t>(1 + k)].x - x0[static_cast<std::size_t>(k)]));
+      *stayed_on_both_tips = *stayed_on_both_tips && o.touching[static_cast<std::size_t>(1 + k)];
+    }
+  }
+  return slide;
+}
+
+TEST(BulletScene, TipsHeldByFrictionDoNotSlideUnderASwingingLeg) {
+  // The swinging leg pushes the stance sideways with at most ~0.1 N against ~2.6 N of normal
+  // force: with friction 1 both tips stick. Bullet aims a contact's one friction row along the
+  // tip's slip before the solve and, where the tip does not slip (< 1.5e-8 m/s: every stuck
+  // tip), along a fixed tangent that is y, out of the plane, on the ground: the tip then had no
+  // in-plane friction on that step and slid (measured before the fix: 9298 of 22118 contact
+  // steps of the (70, 40, 0.5) single stroke, 2116 of them sliding faster than 1 um/s). Both
+  // scenes ask for the second friction direction, so a stuck tip is held in x on every step.
+  for (const auto coordinates : {model::BulletCoordinates::kMaximal, model::BulletCoordinates::kReduced}) {
+    model::ExperimentSpec e = model::LoadPaperConfig();
+    e.bullet.coordinates = coordinates;
+    bool on_both = false;
+    const double slide = TipSlideUnderASwingingLeg(e, &on_both);
+    std::printf("%s coordinates: tips slide %.3g m under the swinging leg\n", model::BulletCoordinatesName(coordinates), slide);
+    EXPECT_TRUE(on_both);
+    EXPECT_LT(slide, 1e-9) << model::BulletCoordinatesName(coordinates);
+  }
 }
 
 TEST(BulletTrial, SolverFallbacksAreCounted) {

@@ -34,10 +34,22 @@ struct EngineCase {
 };
 
 AnchorEngineFactory BulletOf(const AnchorTrialSpec& s, const ExperimentSpec& e) { return bullet_anchor::BulletFactory(s, e.bullet); }
+/// The Bullet anchor in reduced coordinates (one btMultiBody, `bullet.coordinates = "reduced"`).
+ExperimentSpec Reduced(ExperimentSpec e) {
+  e.bullet.coordinates = BulletCoordinates::kReduced;
+  return e;
+}
+AnchorEngineFactory BulletReducedOf(const AnchorTrialSpec& s, const ExperimentSpec& e) {
+  return bullet_anchor::BulletFactory(s, Reduced(e).bullet);
+}
+TrialResult RunBulletReduced(const ExperimentSpec& e, const TrialPoint& p, std::vector<TrajectorySample>* t, double dt) {
+  return bullet_anchor::RunBulletTrial(Reduced(e), p, t, dt);
+}
 AnchorEngineFactory MujocoOf(const AnchorTrialSpec& s, const ExperimentSpec& e) { return mujoco_anchor::MujocoFactory(s, e.mujoco); }
 
 const EngineCase kEngines[] = {
     {"bullet", &BulletOf, &bullet_anchor::RunBulletTrial, 1e-5, 1e-4, 0.01},
+    {"bullet_reduced", &BulletReducedOf, &RunBulletReduced, 1e-5, 1e-4, 0.01},
     {"mujoco", &MujocoOf, &mujoco_anchor::RunMujocoTrial, 2e-4, 2e-4, 0.05},
 };
 

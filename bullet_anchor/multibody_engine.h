@@ -1,0 +1,13 @@
+// The Bullet anchor in reduced coordinates (issue 13, candidate 3, `bullet.coordinates =
+// "reduced"`): one btMultiBody with exact hinges, behind the same engine-neutral protocol.
+#pragma once
+
+#include "model/anchor_protocol.h"
+#include "model/experiment.h"
+
+namespace selfright::bullet_anchor {
+
+/// Fresh multibody scenes of the spec's robot with these numerical settings.
+model::AnchorEngineFactory MultiBodyFactory(const model::AnchorTrialSpec& spec, const model::BulletSettings& bullet);
+
+}  // namespace selfright::bullet_anchor

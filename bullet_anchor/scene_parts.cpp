@@ -1,0 +1,47 @@
+#include "scene_parts.h"
+
+namespace selfright::bullet_anchor {
+
+void ConfigureSolverInfo(btContactSolverInfo& info, const model::BulletSettings& bullet) {
+  info.m_numIterations = bullet.solver_iterations;
+  info.m_leastSquaresResidualThreshold = bullet.solver_residual_threshold;
+  info.m_erp = bullet.erp;
+  info.m_erp2 = bullet.erp;
+  info.m_globalCfm = bullet.cfm;
+  info.m_splitImpulse = bullet.split_impulse ? 1 : 0;
+  info.m_splitImpulsePenetrationThreshold = bullet.split_penetration_threshold;
+  // Warm starting stays on: Bullet writes the solved contact impulses back into the manifold
+  // points (which the energy ledger reads) only when it is (off: ledger residual -0.3 to -0.6 J).
+  // Two friction directions: Bullet aims a rigid body's first friction row along the tip's slip
+  // before the solve, but where the tip does not slip (< 1.5e-8 m/s: every stuck tip) along a
+  // fixed tangent that on the ground is y, out of the plane, and a multibody's always along that
+  // tangent; with one row such a tip had no in-plane friction on that step and slid (found
+  // 2026-12-18, BulletScene.TipsHeldByFrictionDoNotSlideUnderASwingingLeg). The second row is
+  // then x; where the first is x the second is y, which no planar part can load (impulse 0).
+  info.m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_SIMD | SOLVER_USE_2_FRICTION_DIRECTIONS;
+  info.m_restitution = 0;
+}
+
+GroundPlane::GroundPlane(double margin) : shape(std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0)) {
+  shape->setMargin(margin);
+  body = std::make_unique<btRigidBody>(btRigidBody::btRigidBodyConstructionInfo(0, nullptr, shape.get()));
+  body->setFriction(1.0);
+  body->setRestitution(0.0);
+}
+
+PartShapes::PartShapes(double tip_radius, double wing_length) : sphere_(std::make_unique<btSphereShape>(tip_radius)) {
+  for (int w = 0; w < 2; ++w) {
+    wing_[static_cast<std::size_t>(w)] = std::make_unique<btCompoundShape>();
+    btTransform child = btTransform::getIdentity();
+    child.setOrigin(btVector3(w == 0 ? -0.5 * wing_length : 0.5 * wing_length, 0, 0));  // left frame points tip -> B
+    wing_[static_cast<std::size_t>(w)]->addChildShape(child, sphere_.get());
+  }
+}
+
+btCollisionShape* PartShapes::of(int part) const {
+  if (part == model::kAnchorLeftWing) return wing_[0].get();
+  if (part == model::kAnchorRightWing) return wing_[1].get();
+  return sphere_.get();
+}
+
+}  // namespace selfright::bullet_anchor
