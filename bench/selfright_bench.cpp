@@ -272,6 +272,25 @@ int Table(const char* self) {
                 t_new / sim_new * 1e3, t_old / sim_old * 1e3, per_s <= 1 ? "yes" : "no");
   }
 
+  // Issue 13's candidate 3 against the default: the same robot as one btMultiBody (exact hinges,
+  // bullet.coordinates = "reduced"), interleaved, fastest of 3, per simulated second; no goal (the
+  // default is chosen by convergence, docs/anchor.md).
+  for (const model::TrialPoint& p : {cell, Point(76, 40, 0.5)}) {
+    model::ExperimentSpec reduced = pe;
+    reduced.bullet.coordinates = model::BulletCoordinates::kReduced;
+    double t_max = 1e30, t_red = 1e30;
+    model::TrialResult rm, rr;
+    for (int r = 0; r < 3; ++r) {
+      t_max = std::min(t_max, TimeBullet(pe, p, &rm));
+      t_red = std::min(t_red, TimeBullet(reduced, p, &rr));
+    }
+    const double per_s = (t_red / rr.t_end) / (t_max / rm.t_end);
+    std::printf("| Bullet reduced / maximal coordinates (default solver), one trial at (%g, %g, %g): per trial; per simulated second "
+                "| %.3f (%.0f ms for %.2f s vs %.0f ms for %.2f s); %.3f | - | - |\n",
+                model::RadToDeg(p.wing_amplitude), model::RadToDeg(p.leg_amplitude), p.phase, t_red / t_max, t_red * 1e3, rr.t_end,
+                t_max * 1e3, rm.t_end, per_s);
+  }
+
   // MuJoCo against Bullet at their defaults (issue 14: at most 1.5x), interleaved, fastest of 3,
   // on the same two cells.
   for (const model::TrialPoint& p : {cell, Point(76, 40, 0.5)}) {
