@@ -213,9 +213,9 @@ double TipSlideUnderASwingingLeg(const model::ExperimentSpec& e, bool* stayed_on
   for (int k = 0; k < 2; ++k) x0[static_cast<std::size_t>(k)] = engine->observation().contact_centre[static_cast<std::size_t>(1 + k)].x;
   double slide = 0;
   *stayed_on_both_tips = true;
-  for (long n = 0; n * dt < T + 0.1; ++n) {
+  for (long n = 0; static_cast<double>(n) * dt < T + 0.1; ++n) {
     model::AnchorDrive d;
-    d.t = n * dt;
+    d.t = static_cast<double>(n) * dt;
     d.t1 = d.t + dt;
     d.angle = {0.0, DegToRad(70), DegToRad(70), leg(d.t)};
     d.rate = {0.0, 0.0, 0.0, leg_rate(d.t)};
