@@ -124,8 +124,9 @@ TEST(BulletTrial, CoulombSolverSettlesStepsWhoseFrictionBoundStalls) {
   // (66, 20, 0.5) fails and runs the whole attempt; while a tip is loaded by its hinge the
   // fixed-point passes stall at a zero friction bound (the bound's consequence grows faster than
   // the bound, g(b) = c + 1.8 b measured) and the stuck solution is outside the cone. The
-  // consistent bound between is bracketed (`solver_bracketed`); before, these 299 steps went
-  // to the iterative solver at 10000 iterations (`solver_unsettled`, `solver_fallbacks`) and
+  // consistent bound between is bracketed (`solver_bracketed`: 309 steps until 2026-12-18, 3 since
+  // stuck tips keep their in-plane friction row, docs/anchor.md); before the bracketing, 299
+  // stalled steps went to the iterative solver at 10000 iterations (`solver_unsettled`, `solver_fallbacks`) and
   // cost 1.6x a legacy trial. The bracketed solution is the one the iterative solver reached:
   // on the default job's 320 Bullet trials no outcome changed and no energy moved by more than
   // 6e-8 J (docs/anchor.md).
