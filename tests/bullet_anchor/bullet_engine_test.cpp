@@ -252,6 +252,28 @@ TEST(BulletScene, TipsHeldByFrictionDoNotSlideUnderASwingingLeg) {
   }
 }
 
+TEST(BulletTrial, ReducedCoordinatesHoldThePivotAsTheMaximalSceneDoes) {
+  // Issue 13's third candidate: the robot as one btMultiBody. Bullet does not warm-start
+  // multibody contacts, so the Coulomb bounds' previous-step normals are read from the contact
+  // points; started cold instead, this scene took the lift-off solution at the leg stop of
+  // (70, 40, 0.5) and the stroke failed (margin -11.0 mJ). Measured with the warm normals: success
+  // at 1.1811 s in both scenes, E_cum 0.013 mJ apart (bounds: 1 ms, 0.2 mJ).
+  model::ExperimentSpec e = model::LoadPaperConfig();
+  e.control.single_stroke = true;
+  const model::TrialPoint p = Point(70, 40, 0.5);
+  const model::TrialResult maximal = RunBulletTrial(e, p);
+  e.bullet.coordinates = model::BulletCoordinates::kReduced;
+  const model::TrialResult reduced = RunBulletTrial(e, p);
+  std::printf("(70, 40, 0.5) single stroke: maximal %s t %.4f E_cum %.3f mJ; reduced %s t %.4f E_cum %.3f mJ\n",
+              model::OutcomeName(maximal.outcome), maximal.t_success, maximal.budget.E_cum * 1e3,
+              model::OutcomeName(reduced.outcome), reduced.t_success, reduced.budget.E_cum * 1e3);
+  ASSERT_EQ(maximal.outcome, model::Outcome::kSuccess);
+  EXPECT_EQ(reduced.outcome, model::Outcome::kSuccess);
+  EXPECT_NEAR(reduced.t_success, maximal.t_success, 1e-3);
+  EXPECT_NEAR(reduced.budget.E_cum, maximal.budget.E_cum, 2e-4);
+  EXPECT_EQ(reduced.anchor.solver_unsettled, 0);
+}
+
 TEST(BulletTrial, SolverFallbacksAreCounted) {
   // At cfm 0 the LCP is singular on some steps and Bullet silently falls back to the iterative
   // solver; the count is reported. At the default cfm (1e-10) there is none on this cell.
