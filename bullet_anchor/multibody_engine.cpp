@@ -16,7 +16,6 @@
 #include <array>
 #include <cmath>
 #include <memory>
-#include <string>
 
 #include "coulomb_bounds.h"
 #include "scene_parts.h"
@@ -55,7 +54,7 @@ class CoulombMultiBodyMlcpSolver : public btMultiBodyMLCPConstraintSolver {
 
  protected:
   bool solveMLCP(const btContactSolverInfo& info) override {
-    if (m_multiBodyA.rows() == 0) return true;
+    if (m_multiBodyA.rows() == 0) return btMultiBodyMLCPConstraintSolver::solveMLCP(info);
     // The previous step's normal impulses, as the maximal scene's fixed point starts from. Bullet
     // does not warm-start multibody contacts (btMultiBodyConstraintSolver leaves them at 0, "it
     // has issues gaining energy"), so they are read from the contact points, where it writes each
@@ -183,9 +182,12 @@ class MultiBodyEngine final : public model::AnchorEngine {
   void Step() override {
     std::array<double, kLinks> qd0{};
     for (int l = 0; l < kLinks; ++l) qd0[static_cast<std::size_t>(l)] = mb_->getJointVel(l);
-    LinkVelocities(v0_, w0_);
+    v0_ = v1_;  // the last observation's velocities: the state has not moved since
+    w0_ = w1_;
     world_.stepSimulation(bullet_.time_step, 0, bullet_.time_step);
-    LinkVelocities(v1_, w1_);
+    const double wrapped = AngleOf(*mb_, kBodyLink);
+    roll_ += model::WrapToPi(wrapped - roll_);
+    Observe();  // also the parts' velocities at the step's end (v1_, w1_), which the work needs
     for (int j = 1; j < kParts; ++j) {
       const int l = kLinkOf[static_cast<std::size_t>(j)];
       // A generalized impulse on the joint times its mean rate over the step.
@@ -193,9 +195,6 @@ class MultiBodyEngine final : public model::AnchorEngine {
           motors_[static_cast<std::size_t>(j)]->getAppliedImpulse(0) * 0.5 * (qd0[static_cast<std::size_t>(l)] + mb_->getJointVel(l));
     }
     work_.ground = GroundWork();
-    const double wrapped = AngleOf(*mb_, kBodyLink);
-    roll_ += model::WrapToPi(wrapped - roll_);
-    Observe();
   }
 
   const model::AnchorObservation& observation() const override { return obs_; }
