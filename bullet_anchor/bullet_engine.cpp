@@ -155,6 +155,12 @@ class Scene {
     return b.getWorldTransform() * btVector3(half, 0, 0);
   }
 
+  /// Velocity of the centre of part i's contact sphere.
+  btVector3 ContactVelocity(int i) const {
+    const btRigidBody& b = *parts_[static_cast<std::size_t>(i)];
+    return b.getVelocityInLocalPoint(ContactCentre(i) - b.getCenterOfMassPosition());
+  }
+
   /// Joint angles in the template's convention: wing angle of each wing and leg angle.
   double JointAngle(int j) const {
     const double b = unwrapped_[kBody], p = unwrapped_[static_cast<std::size_t>(j)];
@@ -178,7 +184,10 @@ class Scene {
     }
   }
 
+  /// One Bullet step of length dt (the step, or a substep of it).
   void Step(double dt) {
+    if (last_dt_ > 0 && dt != last_dt_) RescaleWarmImpulses(dispatcher_, dt / last_dt_);
+    last_dt_ = dt;
     world_.stepSimulation(dt, 0, dt);
     for (int i = 0; i < kParts; ++i) {
       unwrapped_[static_cast<std::size_t>(i)] = Unwrap(AngleOf(*parts_[static_cast<std::size_t>(i)]), unwrapped_[static_cast<std::size_t>(i)]);
@@ -290,6 +299,7 @@ class Scene {
   std::array<std::unique_ptr<btHingeConstraint>, kParts> hinges_;
   std::array<btJointFeedback, kParts> feedback_{};
   std::array<double, kParts> unwrapped_{};
+  double last_dt_ = 0;  ///< s, the length of the last Bullet step (0 before the first)
 };
 
 /// The protocol's view of a Scene: drive, step, and what it measures after each step.
@@ -305,20 +315,38 @@ class BulletEngine final : public model::AnchorEngine {
 
   double time_step() const override { return bullet_.time_step; }
 
-  void Drive(const model::AnchorDrive& d) override {
-    // The motor rate over the step is the reference's mean rate; its target the reference at t1.
-    scene_.DriveMotors(d.angle_end, d.mean_rate, bullet_.time_step);
-  }
+  void Drive(const model::AnchorDrive& d) override { drive_ = d; }
 
+  /// One protocol step: whole, or in `impact_substeps` equal substeps where a part lands in it
+  /// (ImpactSubsteps). The motor rate over each substep is the reference's mean rate, its target
+  /// the reference interpolated linearly to the substep's end (the reference at t1 at the last).
   void Step() override {
-    std::array<btVector3, kParts> v0, w0;
+    const double dt = bullet_.time_step;
+    std::array<ContactApproach, kParts> approach;
     for (int i = 0; i < kParts; ++i) {
-      v0[static_cast<std::size_t>(i)] = scene_.part(i).getLinearVelocity();
-      w0[static_cast<std::size_t>(i)] = scene_.part(i).getAngularVelocity();
+      const auto u = static_cast<std::size_t>(i);
+      approach[u] = {obs_.contact_centre[u].z - spec_.anchor.tip_radius, scene_.ContactVelocity(i).z(), obs_.touching[u]};
     }
-    scene_.Step(bullet_.time_step);
-    for (int j = 1; j < kParts; ++j) work_.joint[static_cast<std::size_t>(j)] = scene_.JointPower(j, v0, w0) * bullet_.time_step;
-    work_.ground = scene_.GroundWork(v0, w0);  // from the contact impulses themselves
+    const int n = ImpactSubsteps(approach, dt, spec_.robot.gravity, bullet_.impact_substeps);
+    if (n > 1) ++impact_steps_;
+    const double h = dt / n;
+    work_ = {};
+    for (int s = 1; s <= n; ++s) {
+      std::array<double, kParts> target = drive_.angle_end;
+      if (s < n) {
+        const double f = static_cast<double>(s) / n;
+        for (std::size_t j = 0; j < target.size(); ++j) target[j] = drive_.angle[j] + f * (drive_.angle_end[j] - drive_.angle[j]);
+      }
+      scene_.DriveMotors(target, drive_.mean_rate, h);
+      std::array<btVector3, kParts> v0, w0;
+      for (int i = 0; i < kParts; ++i) {
+        v0[static_cast<std::size_t>(i)] = scene_.part(i).getLinearVelocity();
+        w0[static_cast<std::size_t>(i)] = scene_.part(i).getAngularVelocity();
+      }
+      scene_.Step(h);
+      for (int j = 1; j < kParts; ++j) work_.joint[static_cast<std::size_t>(j)] += scene_.JointPower(j, v0, w0) * h;
+      work_.ground += scene_.GroundWork(v0, w0);  // from the contact impulses themselves
+    }
     Observe();
   }
 
@@ -326,6 +354,7 @@ class BulletEngine final : public model::AnchorEngine {
   const model::AnchorStepWork& last_work() const override { return work_; }
   void AddDiagnostics(model::AnchorDiagnostics& d) const override {
     scene_.solver().AddDiagnostics(d);
+    d.impact_steps = impact_steps_;
   }
 
  private:
@@ -356,6 +385,8 @@ class BulletEngine final : public model::AnchorEngine {
   Scene scene_;
   model::AnchorObservation obs_;
   model::AnchorStepWork work_;
+  model::AnchorDrive drive_;
+  long impact_steps_ = 0;
 };
 
 }  // namespace

@@ -168,39 +168,60 @@ class MultiBodyEngine final : public model::AnchorEngine {
 
   double time_step() const override { return bullet_.time_step; }
 
-  /// Each motor's rate is the reference's mean rate plus `motor_position_gain` of the position
-  /// error per step, as in the maximal scene.
-  void Drive(const model::AnchorDrive& d) override {
-    const double dt = bullet_.time_step, gain = bullet_.motor_position_gain;
-    for (int j = 1; j < kParts; ++j) {
-      const auto uj = static_cast<std::size_t>(j);
-      const double err = d.angle_end[uj] - (JointAngle(j) + d.mean_rate[uj] * dt);
-      motors_[uj]->setVelocityTarget(Sign(j) * (d.mean_rate[uj] + gain * err / dt), 1.0);
-    }
-  }
+  void Drive(const model::AnchorDrive& d) override { drive_ = d; }
 
+  /// One protocol step, whole or in `impact_substeps` substeps where a part lands in it, as in the
+  /// maximal scene (ImpactSubsteps): each substep's motor rate is the reference's mean rate plus
+  /// `motor_position_gain` of the position error against the reference interpolated linearly to
+  /// the substep's end.
   void Step() override {
-    std::array<double, kLinks> qd0{};
-    for (int l = 0; l < kLinks; ++l) qd0[static_cast<std::size_t>(l)] = mb_->getJointVel(l);
-    v0_ = v1_;  // the last observation's velocities: the state has not moved since
-    w0_ = w1_;
-    world_.stepSimulation(bullet_.time_step, 0, bullet_.time_step);
+    const double dt = bullet_.time_step, gain = bullet_.motor_position_gain;
+    std::array<ContactApproach, kParts> approach;
+    for (int i = 0; i < kParts; ++i) {
+      const auto u = static_cast<std::size_t>(i);
+      const btVector3 arm = ContactCentre(i) - CentreOfMass(i);
+      const double vz = v1_[u].z() + btVector3(0, w1_[u], 0).cross(arm).z();
+      approach[u] = {obs_.contact_centre[u].z - spec_.anchor.tip_radius, vz, obs_.touching[u]};
+    }
+    const int n = ImpactSubsteps(approach, dt, spec_.robot.gravity, bullet_.impact_substeps);
+    if (n > 1) ++impact_steps_;
+    const double h = dt / n;
+    work_ = {};
+    for (int s = 1; s <= n; ++s) {
+      const double f = static_cast<double>(s) / n;
+      for (int j = 1; j < kParts; ++j) {
+        const auto uj = static_cast<std::size_t>(j);
+        const double target = s < n ? drive_.angle[uj] + f * (drive_.angle_end[uj] - drive_.angle[uj]) : drive_.angle_end[uj];
+        const double err = target - (JointAngle(j) + drive_.mean_rate[uj] * h);
+        motors_[uj]->setVelocityTarget(Sign(j) * (drive_.mean_rate[uj] + gain * err / h), 1.0);
+        motors_[uj]->setMaxAppliedImpulse(bullet_.motor_torque_cap * h);
+      }
+      std::array<double, kLinks> qd0{};
+      for (int l = 0; l < kLinks; ++l) qd0[static_cast<std::size_t>(l)] = mb_->getJointVel(l);
+      v0_ = v1_;  // the velocities at the substep's start: the state has not moved since
+      w0_ = w1_;
+      if (last_dt_ > 0 && h != last_dt_) RescaleWarmImpulses(dispatcher_, h / last_dt_);
+      last_dt_ = h;
+      world_.stepSimulation(h, 0, h);
+      LinkVelocities(v1_, w1_);  // the substep's end, which the work needs
+      for (int j = 1; j < kParts; ++j) {
+        const int l = kLinkOf[static_cast<std::size_t>(j)];
+        // A generalized impulse on the joint times its mean rate over the substep.
+        work_.joint[static_cast<std::size_t>(j)] +=
+            motors_[static_cast<std::size_t>(j)]->getAppliedImpulse(0) * 0.5 * (qd0[static_cast<std::size_t>(l)] + mb_->getJointVel(l));
+      }
+      work_.ground += GroundWork();
+    }
     const double wrapped = AngleOf(*mb_, kBodyLink);
     roll_ += model::WrapToPi(wrapped - roll_);
-    Observe();  // also the parts' velocities at the step's end (v1_, w1_), which the work needs
-    for (int j = 1; j < kParts; ++j) {
-      const int l = kLinkOf[static_cast<std::size_t>(j)];
-      // A generalized impulse on the joint times its mean rate over the step.
-      work_.joint[static_cast<std::size_t>(j)] =
-          motors_[static_cast<std::size_t>(j)]->getAppliedImpulse(0) * 0.5 * (qd0[static_cast<std::size_t>(l)] + mb_->getJointVel(l));
-    }
-    work_.ground = GroundWork();
+    Observe();
   }
 
   const model::AnchorObservation& observation() const override { return obs_; }
   const model::AnchorStepWork& last_work() const override { return work_; }
   void AddDiagnostics(model::AnchorDiagnostics& d) const override {
     solver_.AddDiagnostics(d);
+    d.impact_steps = impact_steps_;
   }
 
  private:
@@ -319,8 +340,11 @@ class MultiBodyEngine final : public model::AnchorEngine {
   std::array<btVector3, kParts> v0_{}, v1_{};
   std::array<double, kParts> w0_{}, w1_{};
   double roll_ = 0;
+  double last_dt_ = 0;  ///< s, the length of the last Bullet step (0 before the first)
   model::AnchorObservation obs_;
   model::AnchorStepWork work_;
+  model::AnchorDrive drive_;
+  long impact_steps_ = 0;
 };
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "scene_parts.h"
 
+#include <algorithm>
+
 namespace selfright::bullet_anchor {
 
 void ConfigureSolverInfo(btContactSolverInfo& info, const model::BulletSettings& bullet) {
@@ -20,6 +22,29 @@ void ConfigureSolverInfo(btContactSolverInfo& info, const model::BulletSettings&
   // then x; where the first is x the second is y, which no planar part can load (impulse 0).
   info.m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_SIMD | SOLVER_USE_2_FRICTION_DIRECTIONS;
   info.m_restitution = 0;
+}
+
+int ImpactSubsteps(const std::array<ContactApproach, model::kAnchorParts>& parts, double dt, double gravity, int substeps) {
+  if (substeps <= 1) return 1;
+  for (const ContactApproach& p : parts) {
+    const bool lands_in_air = !p.touching && p.gap + 2.0 * dt * std::min(p.normal_speed, 0.0) < model::kAnchorTouchDistance;
+    const bool lands_on_ground = p.touching && p.normal_speed < -gravity * dt;
+    if (lands_in_air || lands_on_ground) return substeps;
+  }
+  return 1;
+}
+
+void RescaleWarmImpulses(btDispatcher& dispatcher, double ratio) {
+  const int n = dispatcher.getNumManifolds();
+  for (int k = 0; k < n; ++k) {
+    btPersistentManifold* m = dispatcher.getManifoldByIndexInternal(k);
+    for (int c = 0; c < m->getNumContacts(); ++c) {
+      btManifoldPoint& cp = m->getContactPoint(c);
+      cp.m_appliedImpulse *= ratio;
+      cp.m_appliedImpulseLateral1 *= ratio;
+      cp.m_appliedImpulseLateral2 *= ratio;
+    }
+  }
 }
 
 GroundPlane::GroundPlane(double margin) : shape(std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0)) {

@@ -40,6 +40,29 @@ class PartShapes {
   std::array<std::unique_ptr<btCompoundShape>, 2> wing_;
 };
 
+/// Where a part's contact sphere is against the ground at the start of a step.
+struct ContactApproach {
+  double gap = 0;           ///< m, lowest point of the sphere above the ground
+  double normal_speed = 0;  ///< m/s, vertical velocity of the sphere's centre (negative: approaching)
+  bool touching = false;    ///< a contact by the protocol's rule (kAnchorTouchDistance)
+};
+
+/// Substeps for the next step of length dt (`bullet.impact_substeps` where a part lands in it,
+/// 1 otherwise). A part lands when it is off the ground and, at its current speed, within the
+/// touch distance by the end of the step after next (Bullet's contact points stop a sphere
+/// exactly at the ground in the step in which its gap closes; two steps cover the step before it,
+/// as gravity moves a sphere by g dt^2 ~ 1e-7 m per step beyond that), or when it touches and
+/// still approaches faster than one step of gravity, g dt: a resting or sliding contact leaves
+/// every solve with a normal speed of ~1e-13 m/s, so a faster approach is an impact in progress.
+int ImpactSubsteps(const std::array<ContactApproach, model::kAnchorParts>& parts, double dt, double gravity, int substeps);
+
+/// Rescales the warm-start impulses Bullet keeps in the contact points by `ratio` (the new step
+/// over the last): an impulse scales with its step, and the Coulomb bounds start from the last
+/// step's normal impulses, which a step of another length would read as 1/ratio times too strong
+/// or weak (a substepped landing without this took another solution branch; measured on the
+/// (72, 30, 0.25) rocking cell, docs/anchor.md).
+void RescaleWarmImpulses(btDispatcher& dispatcher, double ratio);
+
 /// The constraint solver `bullet.solver` names, for a scene whose iterative, MLCP and
 /// Coulomb-consistent MLCP solvers are these types (rigid bodies or a multibody).
 template <class Solver, class Iterative, class Mlcp, class Coulomb>

@@ -179,6 +179,7 @@ nlohmann::json TrialJson(const model::TrialPoint& p, const model::TrialResult& r
                    {"solver_unsettled", d.solver_unsettled},
                    {"solver_jams", d.solver_jams},
                    {"solver_bracketed", d.solver_bracketed},
+                   {"impact_steps", d.impact_steps},
                    {"motor_ramp_s", d.ramp}};
   }
   j["t_end_s"] = r.t_end;

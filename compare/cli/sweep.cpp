@@ -366,7 +366,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(AnchorDiagnostics, max_tracking_error_wing, m
                                    max_tracking_error_wing_right, max_tracking_error_leg, max_penetration, max_out_of_plane,
                                    contact_onsets, liftoffs, wing_tip_liftoffs_before_wing_stop, wing_motor_work, leg_motor_work,
                                    contact_onset_loss, ramp, max_step_residual, solver_fallbacks, solver_unsettled, solver_jams,
-                                   solver_bracketed, present)
+                                   solver_bracketed, impact_steps, present)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrialResult, engine, outcome, reason, side, t_success, success_stroke, predicted_success, budget,
                                    ledger, events, counts, anchor, t_end, steps)
 }  // namespace selfright::model

@@ -1,6 +1,8 @@
 // Anchor variants: one place that knows how each engine's solve is refined.
 #include "variants.h"
 
+#include <algorithm>
+
 #include "model/config.h"
 #include "model/errors.h"
 
@@ -38,6 +40,8 @@ model::ExperimentSpec ApplyAnchorVariant(const model::ExperimentSpec& e_in, mode
     if (engine == model::Engine::kBullet) {
       if (e.bullet.solver != model::BulletSolver::kSequentialImpulse) e.bullet.cfm *= 0.01;
       else e.bullet.solver_iterations *= 10;
+      // Impacts resolved four times finer (bounded by the key's range).
+      e.bullet.impact_substeps = std::min(4 * e.bullet.impact_substeps, 1024);
     }
     if (engine == model::Engine::kMujoco) {
       e.mujoco.tolerance *= 0.01;
@@ -61,8 +65,9 @@ std::string DescribeAnchorVariant(const model::ExperimentSpec& e_in, model::Engi
     if (engine == model::Engine::kMujoco) {
       return "tolerance " + FormatDouble(e.mujoco.tolerance) + ", " + std::to_string(e.mujoco.iterations) + " iterations";
     }
-    if (e.bullet.solver != model::BulletSolver::kSequentialImpulse) return "cfm " + FormatDouble(e.bullet.cfm);
-    return std::to_string(e.bullet.solver_iterations) + " iterations";
+    const std::string impacts = ", impact substeps " + std::to_string(e.bullet.impact_substeps);
+    if (e.bullet.solver != model::BulletSolver::kSequentialImpulse) return "cfm " + FormatDouble(e.bullet.cfm) + impacts;
+    return std::to_string(e.bullet.solver_iterations) + " iterations" + impacts;
   }
   if (variant == "ramp/2" || variant == "ramp*2") return "motor ramp " + FormatDouble(e.anchor.motor_ramp) + " s";
   return "baseline";

@@ -151,6 +151,7 @@ const std::vector<KeySpec>& Schema() {
     dbl("bullet", "ground_margin_m", Closed(0, 0.04), 1, [](ExperimentSpec& e) -> double& { return e.bullet.ground_margin; });
     dbl("bullet", "motor_torque_cap_n_m", OpenClosed(0, kInf), 1, [](ExperimentSpec& e) -> double& { return e.bullet.motor_torque_cap; });
     dbl("bullet", "motor_position_gain", OpenClosed(0, 1), 1, [](ExperimentSpec& e) -> double& { return e.bullet.motor_position_gain; });
+    integer("bullet", "impact_substeps", Closed(1, 1024), [](auto& e) -> auto& { return e.bullet.impact_substeps; });
     // MuJoCo anchor (issue 14).
     dbl("mujoco", "time_step_s", Closed(1e-7, 1e-2), 1, [](ExperimentSpec& e) -> double& { return e.mujoco.time_step; });
     choice("mujoco", "integrator", {"implicit", "euler"}, std::vector{MujocoIntegrator::kImplicit, MujocoIntegrator::kEuler},
@@ -272,6 +273,7 @@ const std::vector<KeySpec>& Schema() {
         {"bullet.ground_margin_m", "collision margin of the ground plane"},
         {"bullet.motor_torque_cap_n_m", "each joint motor's cap; inf: an ideal drive, as the template's prescribed profiles"},
         {"bullet.motor_position_gain", "position error corrected per step"},
+        {"bullet.impact_substeps", "substeps of a step in which a contact lands (1: none); docs/anchor.md"},
         {"mujoco.time_step_s", "fixed step; docs/anchor.md"},
         {"mujoco.integrator", "implicit or Euler (the same for this model)"},
         {"mujoco.cone", "friction cone"},

@@ -138,6 +138,11 @@ struct BulletSettings {
   /// would change the robot, not only the numerics (docs/anchor.md).
   double motor_torque_cap = std::numeric_limits<double>::infinity();
   double motor_position_gain = 1.0;  ///< fraction of a joint's position error corrected per step, (0, 1]
+  /// Substeps of a step in which a contact sphere lands (reaches the ground, or is still
+  /// approaching it): Bullet resolves an impact within the step it happens in, with that whole
+  /// step's gravity and drive impulses mixed in, so a landing's outcome carried an error of the
+  /// order of the step (docs/anchor.md, "Impacts in substeps"). 1: every step whole (before 2026-12-19).
+  int impact_substeps = 8;
 };
 
 /// The MuJoCo anchor's numerical settings (issue 14). Every value is recorded in the manifest.

@@ -79,6 +79,7 @@ struct AnchorDiagnostics {
   long solver_unsettled = 0;           ///< steps whose friction bounds did not settle (Bullet's Coulomb MLCP)
   long solver_jams = 0;                ///< steps with no sliding solution, solved jammed (Painleve; Bullet's Coulomb MLCP)
   long solver_bracketed = 0;           ///< steps whose stalled friction bound was bracketed to consistency (Bullet's Coulomb MLCP)
+  long impact_steps = 0;               ///< steps taken in substeps because a contact landed in them (Bullet's impact_substeps)
   bool present = false;
 };
 

@@ -167,10 +167,10 @@ TEST(BulletTrial, RocksTipToTipAfterTheLandingWhereTheTemplateLandsFlat) {
   // Why the phase-0.25 whole attempt's flipping cells flip (docs/anchor.md, "Numerical
   // uncertainty"): at (70, 40, 0.25) the template lands on both tips at once after the wing stop,
   // while Bullet's robot lands on one tip, then rocks from tip to tip until the second leg stroke
-  // (0.725 s). Through that rocking the energy is converged (316.29 mJ at dt 1e-4 against 316.41
-  // at dt / 4, measured at 0.72 s) but the roll left when the stroke starts is a few hundredths of
-  // a degree either way (-0.045 and +0.090 deg), and the later strokes start from it: failure at
-  // dt 1e-4, success at dt / 4.
+  // (0.725 s). Through that rocking the energy is converged (316.39 mJ at dt 1e-4 against 316.41
+  // at dt / 4, measured at 0.72 s, with the landings in substeps; 316.29 in whole steps) but the
+  // roll left when the stroke starts is a few hundredths of a degree (+0.021 and +0.091 deg), and
+  // the later strokes start from it.
   model::ExperimentSpec e = model::LoadPaperConfig();
   const model::TrialPoint p = Point(70, 40, 0.25);
   const model::ActuationProfile prof(e.actuation, p, false, false);
@@ -199,7 +199,7 @@ TEST(BulletTrial, RocksTipToTipAfterTheLandingWhereTheTemplateLandsFlat) {
     EXPECT_GE(onsets, 3);                          // measured 7 and 6: rocking, not one landing
     EXPECT_LT(std::abs(at->roll), DegToRad(0.5));  // nearly flat: the rocking has died down
   }
-  EXPECT_NEAR(energy[0], energy[1], 0.25e-3);  // measured 0.12 mJ apart: converged to first order
+  EXPECT_NEAR(energy[0], energy[1], 0.06e-3);  // measured 0.02 mJ apart (0.12 in whole steps)
 }
 
 /// Largest slide (m) of either wing tip while the robot stands on both tips with the wings held at
@@ -272,6 +272,38 @@ TEST(BulletTrial, ReducedCoordinatesHoldThePivotAsTheMaximalSceneDoes) {
   EXPECT_NEAR(reduced.t_success, maximal.t_success, 1e-3);
   EXPECT_NEAR(reduced.budget.E_cum, maximal.budget.E_cum, 2e-4);
   EXPECT_EQ(reduced.anchor.solver_unsettled, 0);
+}
+
+TEST(BulletTrial, LandingsInSubstepsLoseWhatAFineStepLoses) {
+  // Bullet resolves an impact inside the step it happens in, with that whole step's gravity and
+  // drive impulses mixed into it, so a landing's outcome is off by the order of the step. At
+  // (80, 20, 0.5), single stroke, the collision loss at dt 1e-4 in whole steps was 1.442 mJ
+  // against 0.517-0.518 mJ at dt 1.25e-5 and 3.125e-6 (converged); with the landing steps taken
+  // in 8 substeps (the default) 0.507 mJ, in both scenes (measured 2026-12-19; docs/anchor.md,
+  // "Impacts in substeps"). Bounds: 0.05 mJ, five times the substepped error; 0.5 mJ, half the
+  // whole steps' error.
+  for (const auto coordinates : {model::BulletCoordinates::kMaximal, model::BulletCoordinates::kReduced}) {
+    model::ExperimentSpec e = model::LoadPaperConfig();
+    e.bullet.coordinates = coordinates;
+    e.control.single_stroke = true;
+    const model::TrialPoint p = Point(80, 20, 0.5);
+    ASSERT_GT(e.bullet.impact_substeps, 1);
+    const model::TrialResult substepped = RunBulletTrial(e, p);
+    model::ExperimentSpec whole = e;
+    whole.bullet.impact_substeps = 1;
+    const model::TrialResult whole_steps = RunBulletTrial(whole, p);
+    model::ExperimentSpec fine = whole;
+    fine.bullet.time_step = e.bullet.time_step / 8;
+    const model::TrialResult reference = RunBulletTrial(fine, p);
+    std::printf("%s: E_collision %.4f mJ in %d substeps (%ld steps substepped), %.4f in whole steps, %.4f at dt %g\n",
+                model::BulletCoordinatesName(coordinates), substepped.budget.E_collision * 1e3, e.bullet.impact_substeps,
+                substepped.anchor.impact_steps, whole_steps.budget.E_collision * 1e3, reference.budget.E_collision * 1e3,
+                fine.bullet.time_step);
+    EXPECT_GT(substepped.anchor.impact_steps, 0);
+    EXPECT_EQ(whole_steps.anchor.impact_steps, 0);
+    EXPECT_NEAR(substepped.budget.E_collision, reference.budget.E_collision, 0.05e-3);
+    EXPECT_GT(std::abs(whole_steps.budget.E_collision - reference.budget.E_collision), 0.5e-3);  // the test tests it
+  }
 }
 
 TEST(BulletTrial, SolverFallbacksAreCounted) {
