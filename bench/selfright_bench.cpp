@@ -52,8 +52,9 @@ model::TrialPoint Point(double wing, double leg, double phase) {
 }
 
 /// Today's (before issue 13) Bullet solver: sequential impulse cut off at 100 iterations, split
-/// impulse on, cfm 0, and the trial starting at t = 0.
+/// impulse on, cfm 0, every step whole, and the trial starting at t = 0.
 model::ExperimentSpec LegacyBullet(model::ExperimentSpec e) {
+  e.bullet.impact_substeps = 1;
   e.bullet.solver = model::BulletSolver::kSequentialImpulse;
   e.bullet.solver_iterations = 100;
   e.bullet.split_impulse = true;

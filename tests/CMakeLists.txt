@@ -133,7 +133,7 @@ selfright_test(mujoco_engine_test mujoco_anchor/mujoco_engine_test.cpp)
 # tighter solve), on cells next to the good-phase boundary; the solver before issue 13 does not.
 add_test(NAME convergence.bullet_default COMMAND ${SR} convergence "${CMAKE_CURRENT_SOURCE_DIR}/cli/convergence.toml" --quiet)
 add_test(NAME convergence.bullet_legacy_moves COMMAND sh -c
-  "\"$1\" convergence \"$2\" --quiet --set 'bullet.solver=\"sequential_impulse\"' --set bullet.solver_iterations=100 --set bullet.solver_residual_threshold=0 --set bullet.split_impulse=true --set bullet.cfm=0 --set anchor.start_before_ramp=false; test $? -eq 1"
+  "\"$1\" convergence \"$2\" --quiet --set 'bullet.solver=\"sequential_impulse\"' --set bullet.solver_iterations=100 --set bullet.solver_residual_threshold=0 --set bullet.split_impulse=true --set bullet.cfm=0 --set bullet.impact_substeps=1 --set anchor.start_before_ramp=false; test $? -eq 1"
   sh ${SR} "${CMAKE_CURRENT_SOURCE_DIR}/cli/convergence.toml")
 # A flip is sensitive when the boundary runs through the cell at the default's settings or at
 # the flipping variant's: one cell where only the variant's side changes within +-0.1 deg.

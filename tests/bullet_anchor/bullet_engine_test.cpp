@@ -38,13 +38,15 @@ struct Scene {
 TEST(BulletScene, TodaysSequentialImpulseSolverReboundsFromTheDrop) {
   // The solver before issue 13 (sequential impulse cut off at 100 iterations): it does not
   // converge the momentum transfer and the stretched hinges push the body back up. Kept
-  // selectable so its numbers reproduce; measured effective restitution 0.20.
+  // selectable so its numbers reproduce; measured effective restitution 0.20 when issue 13 was
+  // filed, 0.13 on 2026-12-19 (every step whole, as then).
   Scene s;
   s.e.bullet.solver = model::BulletSolver::kSequentialImpulse;
   s.e.bullet.solver_iterations = 100;
   s.e.bullet.solver_residual_threshold = 0;
   s.e.bullet.split_impulse = true;
   s.e.bullet.cfm = 0;
+  s.e.bullet.impact_substeps = 1;  // and every step whole, as then
   const model::SceneProbe p = model::ProbeDrop(s.spec, s.make(), DegToRad(70), 0.02, 0.5);
   std::printf("drop, sequential impulse: restitution %.3g\n", p.restitution);
   EXPECT_GT(p.restitution, 0.1);
@@ -125,7 +127,7 @@ TEST(BulletTrial, CoulombSolverSettlesStepsWhoseFrictionBoundStalls) {
   // fixed-point passes stall at a zero friction bound (the bound's consequence grows faster than
   // the bound, g(b) = c + 1.8 b measured) and the stuck solution is outside the cone. The
   // consistent bound between is bracketed (`solver_bracketed`: 309 steps until 2026-12-18, 3 since
-  // stuck tips keep their in-plane friction row, docs/anchor.md); before the bracketing, 299
+  // stuck tips keep their in-plane friction row, 12 with the landings in substeps, docs/anchor.md); before the bracketing, 299
   // stalled steps went to the iterative solver at 10000 iterations (`solver_unsettled`, `solver_fallbacks`) and
   // cost 1.6x a legacy trial. The bracketed solution is the one the iterative solver reached:
   // on the default job's 320 Bullet trials no outcome changed and no energy moved by more than
