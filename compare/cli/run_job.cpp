@@ -439,8 +439,8 @@ int FinishRun(const model::ExperimentSpec& spec, const fs::path& dir, const std:
   }
   prov << "\nSettings: template integrator " << model::IntegratorName(spec.template_settings.integrator) << "; Bullet "
        << model::BulletSolverName(spec.bullet.solver) << " in " << model::BulletCoordinatesName(spec.bullet.coordinates)
-       << " coordinates, time step " << model::FormatDouble(spec.bullet.time_step)
-       << " s; MuJoCo time step " << model::FormatDouble(spec.mujoco.time_step) << " s; anchor motor ramp "
+       << " coordinates, time step " << model::FormatDouble(spec.bullet.time_step) << " s, landing steps in "
+       << spec.bullet.impact_substeps << " substeps; MuJoCo time step " << model::FormatDouble(spec.mujoco.time_step) << " s; anchor motor ramp "
        << model::FormatDouble(spec.anchor.motor_ramp) << " s, wing mass " << model::FormatDouble(spec.anchor.wing_mass)
        << " kg (every setting: manifest.json).\n";
   ctx.title = "selfright: " + spec.name;
