@@ -332,12 +332,7 @@ class BulletEngine final : public model::AnchorEngine {
     const double h = dt / n;
     work_ = {};
     for (int s = 1; s <= n; ++s) {
-      std::array<double, kParts> target = drive_.angle_end;
-      if (s < n) {
-        const double f = static_cast<double>(s) / n;
-        for (std::size_t j = 0; j < target.size(); ++j) target[j] = drive_.angle[j] + f * (drive_.angle_end[j] - drive_.angle[j]);
-      }
-      scene_.DriveMotors(target, drive_.mean_rate, h);
+      scene_.DriveMotors(SubstepTarget(drive_, s, n), drive_.mean_rate, h);
       std::array<btVector3, kParts> v0, w0;
       for (int i = 0; i < kParts; ++i) {
         v0[static_cast<std::size_t>(i)] = scene_.part(i).getLinearVelocity();

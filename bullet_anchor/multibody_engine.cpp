@@ -188,11 +188,10 @@ class MultiBodyEngine final : public model::AnchorEngine {
     const double h = dt / n;
     work_ = {};
     for (int s = 1; s <= n; ++s) {
-      const double f = static_cast<double>(s) / n;
+      const std::array<double, kParts> target = SubstepTarget(drive_, s, n);
       for (int j = 1; j < kParts; ++j) {
         const auto uj = static_cast<std::size_t>(j);
-        const double target = s < n ? drive_.angle[uj] + f * (drive_.angle_end[uj] - drive_.angle[uj]) : drive_.angle_end[uj];
-        const double err = target - (JointAngle(j) + drive_.mean_rate[uj] * h);
+        const double err = target[uj] - (JointAngle(j) + drive_.mean_rate[uj] * h);
         motors_[uj]->setVelocityTarget(Sign(j) * (drive_.mean_rate[uj] + gain * err / h), 1.0);
         motors_[uj]->setMaxAppliedImpulse(bullet_.motor_torque_cap * h);
       }

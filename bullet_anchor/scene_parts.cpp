@@ -34,6 +34,14 @@ int ImpactSubsteps(const std::array<ContactApproach, model::kAnchorParts>& parts
   return 1;
 }
 
+std::array<double, model::kAnchorParts> SubstepTarget(const model::AnchorDrive& drive, int s, int n) {
+  if (s >= n) return drive.angle_end;
+  const double f = static_cast<double>(s) / n;
+  std::array<double, model::kAnchorParts> target{};
+  for (std::size_t j = 0; j < target.size(); ++j) target[j] = drive.angle[j] + f * (drive.angle_end[j] - drive.angle[j]);
+  return target;
+}
+
 void RescaleWarmImpulses(btDispatcher& dispatcher, double ratio) {
   const int n = dispatcher.getNumManifolds();
   for (int k = 0; k < n; ++k) {

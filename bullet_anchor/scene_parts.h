@@ -56,6 +56,10 @@ struct ContactApproach {
 /// every solve with a normal speed of ~1e-13 m/s, so a faster approach is an impact in progress.
 int ImpactSubsteps(const std::array<ContactApproach, model::kAnchorParts>& parts, double dt, double gravity, int substeps);
 
+/// The joint references at the end of substep s of n (1-based) of the step `drive` describes:
+/// interpolated linearly between its references at t and t1, the one at t1 at the last substep.
+std::array<double, model::kAnchorParts> SubstepTarget(const model::AnchorDrive& drive, int s, int n);
+
 /// Rescales the warm-start impulses Bullet keeps in the contact points by `ratio` (the new step
 /// over the last): an impulse scales with its step, and the Coulomb bounds start from the last
 /// step's normal impulses, which a step of another length would read as 1/ratio times too strong

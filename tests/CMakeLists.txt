@@ -61,6 +61,8 @@ add_test(NAME cli.run_tiny COMMAND sh -c
   "rm -rf \"$2\" && \"$1\" run \"$3\" --out \"$2\" --quiet && test -f \"$2/manifest.json\" && test $(wc -l < \"$2/results.csv\") -eq 9"
   sh ${SR} "${CMAKE_CURRENT_BINARY_DIR}/tiny_run" "${CMAKE_CURRENT_SOURCE_DIR}/cli/tiny.toml")
 selfright_test(bullet_engine_test bullet_anchor/bullet_engine_test.cpp)
+# It also tests the scenes' shared rules (bullet_anchor/scene_parts.h), which name Bullet's types.
+target_link_libraries(bullet_engine_test PRIVATE selfright_bullet)
 add_test(NAME cli.trial_bullet_json COMMAND ${SR} trial --engine bullet --json --wing-amplitude-deg 76 --leg-amplitude-deg 40 --phase 0.5)
 set_tests_properties(cli.trial_bullet_json PROPERTIES PASS_REGULAR_EXPRESSION "\"anchor\": \\{.*\"max_tracking_error_leg_deg\"")
 add_test(NAME cli.barrier_flags COMMAND ${SR} barrier --wing-angle-deg 76 --leg-angle-deg 40 --body-mass-kg 0.21)

@@ -2,6 +2,7 @@
 // planarity and fallbacks, the Coulomb solve against the converged iterative one). What every
 // anchor shows is in tests/model/anchor_protocol_test.cpp.
 #include "bullet_anchor/bullet_engine.h"
+#include "bullet_anchor/scene_parts.h"
 
 #include <gtest/gtest.h>
 
@@ -274,6 +275,33 @@ TEST(BulletTrial, ReducedCoordinatesHoldThePivotAsTheMaximalSceneDoes) {
   EXPECT_NEAR(reduced.t_success, maximal.t_success, 1e-3);
   EXPECT_NEAR(reduced.budget.E_cum, maximal.budget.E_cum, 2e-4);
   EXPECT_EQ(reduced.anchor.solver_unsettled, 0);
+}
+
+TEST(BulletScene, StepsAreSubsteppedWhereAContactLandsAndNowhereElse) {
+  // The rule of ImpactSubsteps (scene_parts.h), part by part, at dt 1e-4 and g 9.81 (g dt ~ 1e-3 m/s).
+  const double dt = 1e-4, g = 9.81;
+  const auto substeps = [&](ContactApproach p) {
+    std::array<ContactApproach, model::kAnchorParts> parts{};
+    for (auto& q : parts) q = {1.0, 0.0, false};  // every other part a metre up and still
+    parts[model::kAnchorLeftWing] = p;
+    return ImpactSubsteps(parts, dt, g, 8);
+  };
+  EXPECT_EQ(substeps({0.0, 0.0, true}), 1);          // resting or sliding on the ground
+  EXPECT_EQ(substeps({0.0, -0.5e-3, true}), 1);      // touching, approaching slower than g dt
+  EXPECT_EQ(substeps({5e-6, -2e-3, true}), 8);       // touching, still approaching: an impact in progress
+  EXPECT_EQ(substeps({25e-6, -0.1, false}), 8);      // 10 um within two steps at 0.1 m/s
+  EXPECT_EQ(substeps({35e-6, -0.1, false}), 1);      // 15 um short of the touch distance after two steps
+  EXPECT_EQ(substeps({1e-3, -1.0, false}), 1);       // far up: lands in 10 steps, not in this one
+  std::array<ContactApproach, model::kAnchorParts> landing{};
+  for (auto& q : landing) q = {0.0, -1.0, true};
+  EXPECT_EQ(ImpactSubsteps(landing, dt, g, 1), 1);   // impact_substeps = 1: every step whole
+  // Substep targets: linear between the step's ends, exactly the end at the last substep.
+  model::AnchorDrive d;
+  d.angle = {0.0, 0.1, 0.2, 0.3};
+  d.angle_end = {0.0, 0.5, 0.6, 0.7};
+  EXPECT_DOUBLE_EQ(SubstepTarget(d, 2, 8)[model::kAnchorLeg], 0.3 + 0.25 * 0.4);
+  EXPECT_EQ(SubstepTarget(d, 8, 8), d.angle_end);
+  EXPECT_EQ(SubstepTarget(d, 1, 1), d.angle_end);
 }
 
 TEST(BulletTrial, LandingsInSubstepsLoseWhatAFineStepLoses) {
