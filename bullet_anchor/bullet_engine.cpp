@@ -145,6 +145,8 @@ class Scene {
 
   btRigidBody& part(int i) { return *parts_[static_cast<std::size_t>(i)]; }
   const RigidSolverBox& solver() const { return solver_; }
+  LandingSteps& landings() { return landings_; }
+  const LandingSteps& landings() const { return landings_; }
   double mass(int i) const { return masses_[static_cast<std::size_t>(i)]; }
   double BodyRoll() const { return unwrapped_[kBody]; }
   /// Centre of the contact sphere of part i (wing tips at the rod's far end).
@@ -186,8 +188,7 @@ class Scene {
 
   /// One Bullet step of length dt (the step, or a substep of it).
   void Step(double dt) {
-    if (last_dt_ > 0 && dt != last_dt_) RescaleWarmImpulses(dispatcher_, dt / last_dt_);
-    last_dt_ = dt;
+    landings_.BeforeBulletStep(dispatcher_, dt);
     world_.stepSimulation(dt, 0, dt);
     for (int i = 0; i < kParts; ++i) {
       unwrapped_[static_cast<std::size_t>(i)] = Unwrap(AngleOf(*parts_[static_cast<std::size_t>(i)]), unwrapped_[static_cast<std::size_t>(i)]);
@@ -299,7 +300,7 @@ class Scene {
   std::array<std::unique_ptr<btHingeConstraint>, kParts> hinges_;
   std::array<btJointFeedback, kParts> feedback_{};
   std::array<double, kParts> unwrapped_{};
-  double last_dt_ = 0;  ///< s, the length of the last Bullet step (0 before the first)
+  LandingSteps landings_;
 };
 
 /// The protocol's view of a Scene: drive, step, and what it measures after each step.
@@ -327,8 +328,7 @@ class BulletEngine final : public model::AnchorEngine {
       const auto u = static_cast<std::size_t>(i);
       approach[u] = {obs_.contact_centre[u].z - spec_.anchor.tip_radius, scene_.ContactVelocity(i).z(), obs_.touching[u]};
     }
-    const int n = ImpactSubsteps(approach, dt, spec_.robot.gravity, bullet_.impact_substeps);
-    if (n > 1) ++impact_steps_;
+    const int n = scene_.landings().Split(approach, dt, spec_.robot.gravity, bullet_.impact_substeps);
     const double h = dt / n;
     work_ = {};
     for (int s = 1; s <= n; ++s) {
@@ -349,7 +349,7 @@ class BulletEngine final : public model::AnchorEngine {
   const model::AnchorStepWork& last_work() const override { return work_; }
   void AddDiagnostics(model::AnchorDiagnostics& d) const override {
     scene_.solver().AddDiagnostics(d);
-    d.impact_steps = impact_steps_;
+    d.impact_steps = scene_.landings().split();
   }
 
  private:
@@ -381,7 +381,6 @@ class BulletEngine final : public model::AnchorEngine {
   model::AnchorObservation obs_;
   model::AnchorStepWork work_;
   model::AnchorDrive drive_;
-  long impact_steps_ = 0;
 };
 
 }  // namespace

@@ -183,8 +183,7 @@ class MultiBodyEngine final : public model::AnchorEngine {
       const double vz = v1_[u].z() + btVector3(0, w1_[u], 0).cross(arm).z();
       approach[u] = {obs_.contact_centre[u].z - spec_.anchor.tip_radius, vz, obs_.touching[u]};
     }
-    const int n = ImpactSubsteps(approach, dt, spec_.robot.gravity, bullet_.impact_substeps);
-    if (n > 1) ++impact_steps_;
+    const int n = landings_.Split(approach, dt, spec_.robot.gravity, bullet_.impact_substeps);
     const double h = dt / n;
     work_ = {};
     for (int s = 1; s <= n; ++s) {
@@ -199,8 +198,7 @@ class MultiBodyEngine final : public model::AnchorEngine {
       for (int l = 0; l < kLinks; ++l) qd0[static_cast<std::size_t>(l)] = mb_->getJointVel(l);
       v0_ = v1_;  // the velocities at the substep's start: the state has not moved since
       w0_ = w1_;
-      if (last_dt_ > 0 && h != last_dt_) RescaleWarmImpulses(dispatcher_, h / last_dt_);
-      last_dt_ = h;
+      landings_.BeforeBulletStep(dispatcher_, h);
       world_.stepSimulation(h, 0, h);
       LinkVelocities(v1_, w1_);  // the substep's end, which the work needs
       for (int j = 1; j < kParts; ++j) {
@@ -220,7 +218,7 @@ class MultiBodyEngine final : public model::AnchorEngine {
   const model::AnchorStepWork& last_work() const override { return work_; }
   void AddDiagnostics(model::AnchorDiagnostics& d) const override {
     solver_.AddDiagnostics(d);
-    d.impact_steps = impact_steps_;
+    d.impact_steps = landings_.split();
   }
 
  private:
@@ -339,11 +337,10 @@ class MultiBodyEngine final : public model::AnchorEngine {
   std::array<btVector3, kParts> v0_{}, v1_{};
   std::array<double, kParts> w0_{}, w1_{};
   double roll_ = 0;
-  double last_dt_ = 0;  ///< s, the length of the last Bullet step (0 before the first)
+  LandingSteps landings_;
   model::AnchorObservation obs_;
   model::AnchorStepWork work_;
   model::AnchorDrive drive_;
-  long impact_steps_ = 0;
 };
 
 }  // namespace

@@ -67,6 +67,28 @@ std::array<double, model::kAnchorParts> SubstepTarget(const model::AnchorDrive& 
 /// (72, 30, 0.25) rocking cell, docs/anchor.md).
 void RescaleWarmImpulses(btDispatcher& dispatcher, double ratio);
 
+/// A scene's landing steps: how each protocol step is split (ImpactSubsteps, the split ones
+/// counted for `impact_steps`) and Bullet's warm-start impulses kept consistent with the length
+/// of every Bullet step (RescaleWarmImpulses).
+class LandingSteps {
+ public:
+  int Split(const std::array<ContactApproach, model::kAnchorParts>& parts, double dt, double gravity, int substeps) {
+    const int n = ImpactSubsteps(parts, dt, gravity, substeps);
+    if (n > 1) ++split_;
+    return n;
+  }
+  /// Before each Bullet step of length h (s).
+  void BeforeBulletStep(btDispatcher& dispatcher, double h) {
+    if (last_h_ > 0 && h != last_h_) RescaleWarmImpulses(dispatcher, h / last_h_);
+    last_h_ = h;
+  }
+  long split() const { return split_; }
+
+ private:
+  double last_h_ = 0;  ///< s, the length of the last Bullet step (0 before the first)
+  long split_ = 0;
+};
+
 /// The constraint solver `bullet.solver` names, for a scene whose iterative, MLCP and
 /// Coulomb-consistent MLCP solvers are these types (rigid bodies or a multibody).
 template <class Solver, class Iterative, class Mlcp, class Coulomb>

@@ -289,8 +289,8 @@ TEST(BulletScene, StepsAreSubsteppedWhereAContactLandsAndNowhereElse) {
   EXPECT_EQ(substeps({0.0, 0.0, true}), 1);          // resting or sliding on the ground
   EXPECT_EQ(substeps({0.0, -0.5e-3, true}), 1);      // touching, approaching slower than g dt
   EXPECT_EQ(substeps({5e-6, -2e-3, true}), 8);       // touching, still approaching: an impact in progress
-  EXPECT_EQ(substeps({25e-6, -0.1, false}), 8);      // 10 um within two steps at 0.1 m/s
-  EXPECT_EQ(substeps({35e-6, -0.1, false}), 1);      // 15 um short of the touch distance after two steps
+  EXPECT_EQ(substeps({25e-6, -0.1, false}), 8);      // 5 um up after two steps at 0.1 m/s: within the 10 um touch distance
+  EXPECT_EQ(substeps({35e-6, -0.1, false}), 1);      // 15 um up after two steps: still outside it
   EXPECT_EQ(substeps({1e-3, -1.0, false}), 1);       // far up: lands in 10 steps, not in this one
   std::array<ContactApproach, model::kAnchorParts> landing{};
   for (auto& q : landing) q = {0.0, -1.0, true};
