@@ -142,8 +142,13 @@ add_test(NAME convergence.bullet_legacy_moves COMMAND sh -c
 add_test(NAME convergence.sensitive_at_variant COMMAND sh -c
   "rm -rf \"$2\" && \"$1\" convergence \"$3\" --quiet --out \"$2\" > \"$2.txt\"; grep -q 'sensitive cells .*: 1 of 1 flipped' \"$2.txt\" && grep -A2 '\"sensitive\": true' \"$2/convergence.json\" | tr -d ' \\n' | grep -q '\"sensitive\":true,\"sensitive_at_default\":false,\"sensitive_at_variant\":true'"
   sh ${SR} "${CMAKE_CURRENT_BINARY_DIR}/sensitive_at_variant_work" "${CMAKE_CURRENT_SOURCE_DIR}/cli/sensitive_at_variant.toml")
-set_tests_properties(convergence.bullet_default convergence.bullet_legacy_moves convergence.sensitive_at_variant PROPERTIES LABELS convergence)
-selfright_timeout(180 convergence.bullet_default convergence.bullet_legacy_moves convergence.sensitive_at_variant)
+# A coin-flip cell's share of a bisected boundary shift is reported beside the shift.
+add_test(NAME convergence.shift_without_sensitive COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/cli/sensitive_shift_test.sh" ${SR}
+  "${CMAKE_CURRENT_BINARY_DIR}/sensitive_shift_work" "${CMAKE_CURRENT_SOURCE_DIR}/cli/sensitive_shift.toml")
+set_tests_properties(convergence.bullet_default convergence.bullet_legacy_moves convergence.sensitive_at_variant
+  convergence.shift_without_sensitive PROPERTIES LABELS convergence)
+selfright_timeout(180 convergence.bullet_default convergence.bullet_legacy_moves convergence.sensitive_at_variant
+  convergence.shift_without_sensitive)
 selfright_test(anchor_protocol_test model/anchor_protocol_test.cpp)
 # Issue 16: figures and tables labelled from what ran, settings against settings, logs.
 add_test(NAME cli.reports_say_what_ran COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/cli/reports_test.sh" ${SR}

@@ -146,15 +146,24 @@ double MeanAbsShift(const std::vector<compare::BoundaryPoint>& a, const std::vec
   return n ? sum / n : compare::kNaN;
 }
 
+/// A copy of `m` with the given cells (offsets from the map's first cell: leg * wings + wing) left
+/// out, as an invalid trial is: boundaries are then taken from the other cells.
+compare::OutcomeMap WithoutCells(compare::OutcomeMap m, const std::vector<std::size_t>& offsets) {
+  const std::size_t nw = m.wing_deg.size();
+  for (std::size_t o : offsets) m.outcome[o / nw][o % nw] = -1;
+  return m;
+}
+
 nlohmann::json JsonNum(double v) { return std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v); }
 
 /// One row of the convergence table: a map of `engine`'s `attempt` at `where` against another.
 void PrintRow(model::Engine engine, const std::string& attempt, const compare::MapKey& where, const std::string& variant,
               const char* kind, const std::string& settings, const compare::Agreement& g, double refined_shift,
-              const std::string& verdict) {
-  std::printf("%-7s %-13s %-6g %-12s %-10s %-30s %4zu/%-4zu %7s %10s %10s  %s%s\n", model::EngineName(engine), attempt.c_str(),
+              double refined_without_sensitive, const std::string& verdict) {
+  std::printf("%-7s %-13s %-6g %-12s %-10s %-30s %4zu/%-4zu %7s %10s %10s %10s  %s%s\n", model::EngineName(engine), attempt.c_str(),
               where.second, variant.c_str(), kind, settings.c_str(), g.both_succeed + g.both_fail, g.cells, Fmt(g.kappa, 3).c_str(),
-              Fmt(g.mean_abs_offset_deg, 2).c_str(), Fmt(refined_shift, 2).c_str(), verdict.c_str(),
+              Fmt(g.mean_abs_offset_deg, 2).c_str(), Fmt(refined_shift, 2).c_str(), Fmt(refined_without_sensitive, 2).c_str(),
+              verdict.c_str(),
               where.first.empty() ? "" : ("  [" + where.first + "]").c_str());
 }
 
@@ -244,8 +253,8 @@ int CmdConvergence(const model::ExperimentSpec& spec, const ConvergenceOptions& 
   // Per (engine, attempt, map, variant): flips, agreement, shifts, verdict.
   int rc = 0;
   nlohmann::json jeng = nlohmann::json::array();
-  std::printf("%-7s %-13s %-6s %-12s %-10s %-30s %9s %7s %10s %10s  %s\n", "engine", "attempt", "phase", "variant", "kind",
-              "settings", "equal", "kappa", "shift_deg", "refined", "verdict");
+  std::printf("%-7s %-13s %-6s %-12s %-10s %-30s %9s %7s %10s %10s %10s  %s\n", "engine", "attempt", "phase", "variant", "kind",
+              "settings", "equal", "kappa", "shift_deg", "refined", "w/o_sens", "verdict");
   for (model::Engine e : anchors) {
     nlohmann::json jvars = nlohmann::json::array();
     for (const std::string& a : spec.attempts) {
@@ -265,6 +274,7 @@ int CmdConvergence(const model::ExperimentSpec& spec, const ConvergenceOptions& 
           // Flips of this map, with the sensitive ones marked.
           nlohmann::json jflips = nlohmann::json::array();
           std::size_t flips = 0, flips_sensitive = 0;
+          std::vector<std::size_t> sensitive_offsets;  // this map's sensitive flips, from its first cell
           const std::size_t per_map = bm.wing_deg.size() * bm.leg_deg.size();
           const std::vector<int>& base = by.at({e, "", a});
           const std::vector<int>& var = by.at({e, v.name, a});
@@ -274,6 +284,7 @@ int CmdConvergence(const model::ExperimentSpec& spec, const ConvergenceOptions& 
             const bool at_default = sensitive.count({e, a, c, ""}) > 0, at_variant = sensitive.count({e, a, c, v.name}) > 0;
             const bool sens = at_default || at_variant;
             flips_sensitive += sens;
+            if (sens) sensitive_offsets.push_back(c - first);
             const model::TrialPoint p = model::CellPoint(spec.grid, c);
             jflips.push_back({{"cell", c},
                               {"wing_amplitude_deg", std::round(model::RadToDeg(p.wing_amplitude) * 1e9) / 1e9},
@@ -301,8 +312,17 @@ int CmdConvergence(const model::ExperimentSpec& spec, const ConvergenceOptions& 
             rc = 1;
           }
           if (flips_sensitive > 0) verdict += " (" + std::to_string(flips_sensitive) + " of the flips sensitive)";
+          // The same bisection with this variant's sensitive flips left out of both maps: how far
+          // the boundary moves on the cells that are not a coin flip by nature. Reported beside the
+          // shift, not instead of it: the verdict above is on every cell.
+          double shift_without_sensitive = refined_shift;
+          if (opt.refine > 0 && !sensitive_offsets.empty()) {
+            shift_without_sensitive = MeanAbsShift(RefineBoundary(spec, Job{e, "", a, first}, WithoutCells(bm, sensitive_offsets), opt.refine, threads),
+                                         RefineBoundary(spec, Job{e, v.name, a, first}, WithoutCells(vm, sensitive_offsets), opt.refine, threads));
+          }
           const std::string desc = DescribeAnchorVariant(spec, e, v.name);
-          PrintRow(e, a, where, v.name, v.kind == VariantKind::kNumerical ? "numerical" : "physical", desc, g, refined_shift, verdict);
+          PrintRow(e, a, where, v.name, v.kind == VariantKind::kNumerical ? "numerical" : "physical", desc, g, refined_shift,
+                   shift_without_sensitive, verdict);
           jvars.push_back({{"attempt", a},
                            {"setting", where.first},
                            {"phase", where.second},
@@ -314,6 +334,7 @@ int CmdConvergence(const model::ExperimentSpec& spec, const ConvergenceOptions& 
                            {"kappa", JsonNum(g.kappa)},
                            {"mean_abs_boundary_shift_deg", JsonNum(g.mean_abs_offset_deg)},
                            {"refined_mean_abs_boundary_shift_deg", JsonNum(refined_shift)},
+                           {"refined_mean_abs_boundary_shift_deg_without_sensitive_flips", JsonNum(shift_without_sensitive)},
                            {"flips", jflips},
                            {"sensitive_flips", flips_sensitive},
                            {"verdict", verdict}});
@@ -332,7 +353,8 @@ int CmdConvergence(const model::ExperimentSpec& spec, const ConvergenceOptions& 
       for (const auto& [where, hm] : half) {
         const compare::OutcomeMap& qm = quarter.at(where);
         const compare::Agreement g = compare::Compare(hm, qm, compare::OutcomeBoundary(hm), compare::OutcomeBoundary(qm));
-        PrintRow(e, a, where, "dt/4~dt/2", "refinement", "time step / 4 against / 2", g, compare::kNaN, "(not judged)");
+        PrintRow(e, a, where, "dt/4~dt/2", "refinement", "time step / 4 against / 2", g, compare::kNaN, compare::kNaN,
+                 "(not judged)");
         jref.push_back({{"attempt", a},
                         {"setting", where.first},
                         {"phase", where.second},

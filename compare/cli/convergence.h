@@ -33,7 +33,10 @@ inline constexpr double kSensitivityProbeDeg = 0.1;
 /// attempt, and prints one line per (engine, attempt, map, variant). Exit code 0 when every
 /// numerical variant meets the bars, 1 otherwise. Flipped cells are probed at +-0.1 deg of each
 /// amplitude with the default settings; those that flip there too are counted as sensitive and
-/// reported beside the verdict (they still count against the bars).
+/// reported beside the verdict (they still count against the bars). With --refine, each map's
+/// shift is also bisected with its sensitive flips left out of both maps and printed beside the
+/// shift on every cell (`w/o_sens`), so that a coin-flip cell's share of a shift shows; the
+/// verdict stays on every cell.
 int CmdConvergence(const model::ExperimentSpec& spec, const ConvergenceOptions& opt);
 
 }  // namespace selfright::cli
