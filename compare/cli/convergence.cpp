@@ -380,6 +380,14 @@ int CmdConvergence(const model::ExperimentSpec& spec, const ConvergenceOptions& 
   std::printf("sensitive cells (outcome flips within +-%g deg of amplitude at the default settings or at the flipping "
               "variant's): %zu of %zu flipped\n",
               kSensitivityProbeDeg, sensitive_flipped.size(), flipped.size());
+  // Each of them by name: a coin flip by nature, uncertain whatever the solver.
+  for (const auto& [e, a, c] : sensitive_flipped) {
+    const model::TrialPoint p = model::CellPoint(spec.grid, c);
+    const std::string setting = model::CellSetting(spec, c);
+    std::printf("  uncertain (sensitive): %s %s (wing %s, leg %s deg, phase %g)%s\n", model::EngineName(e), a.c_str(),
+                compare::G(model::RadToDeg(p.wing_amplitude)).c_str(), compare::G(model::RadToDeg(p.leg_amplitude)).c_str(), p.phase,
+                setting.empty() ? "" : ("  [" + setting + "]").c_str());
+  }
   std::printf("bars: <= %g of a single-stroke map's cells and <= %g of a whole-attempt map's flip, mean |boundary shift| <= %g deg%s\n",
               bars.max_flip_fraction_single_stroke, bars.max_flip_fraction_whole, bars.max_mean_abs_shift_deg,
               opt.refine > 0 ? " (refined by bisection)" : " (not judged: --refine K measures it by bisection)");

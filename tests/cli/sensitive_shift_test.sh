@@ -10,6 +10,8 @@ rm -rf "$work"
 "$sr" convergence "$config" --quiet --refine 3 --out "$work" > "$work.txt"
 rc=$?
 [ "$rc" -eq 1 ] || { echo "expected exit 1 (dt / 4 not converged on every cell), got $rc"; cat "$work.txt"; exit 1; }
+grep -q '^  uncertain (sensitive): bullet whole (wing 78, leg 30 deg, phase 0.25)$' "$work.txt" ||
+  { echo "expected (78, 30, 0.25) listed as uncertain"; cat "$work.txt"; exit 1; }
 # convergence.json's objects list their keys in order: both shifts come before "variant".
 awk '
   /"refined_mean_abs_boundary_shift_deg":/ { gsub(/[ ,]/, "", $2); all = $2 }
