@@ -317,8 +317,10 @@ int CmdConvergence(const model::ExperimentSpec& spec, const ConvergenceOptions& 
           // shift, not instead of it: the verdict above is on every cell.
           double shift_without_sensitive = refined_shift;
           if (opt.refine > 0 && !sensitive_offsets.empty()) {
-            shift_without_sensitive = MeanAbsShift(RefineBoundary(spec, Job{e, "", a, first}, WithoutCells(bm, sensitive_offsets), opt.refine, threads),
-                                         RefineBoundary(spec, Job{e, v.name, a, first}, WithoutCells(vm, sensitive_offsets), opt.refine, threads));
+            const compare::OutcomeMap bm_certain = WithoutCells(bm, sensitive_offsets);
+            const compare::OutcomeMap vm_certain = WithoutCells(vm, sensitive_offsets);
+            shift_without_sensitive = MeanAbsShift(RefineBoundary(spec, Job{e, "", a, first}, bm_certain, opt.refine, threads),
+                                                   RefineBoundary(spec, Job{e, v.name, a, first}, vm_certain, opt.refine, threads));
           }
           const std::string desc = DescribeAnchorVariant(spec, e, v.name);
           PrintRow(e, a, where, v.name, v.kind == VariantKind::kNumerical ? "numerical" : "physical", desc, g, refined_shift,
