@@ -16,23 +16,26 @@
 #include <vector>
 
 #include "bullet_anchor/bullet_engine.h"
-#include "mujoco_anchor/mujoco_engine.h"
+#include "cli/engines.h"
+#include "cli/run_job.h"
+#include "cli/sweep.h"
 #include "dynamics/simulator.h"
-#include "model/config.h"
+#include "experiment/config.h"
 #include "model/grid.h"
-#include "engines.h"
-#include "run_job.h"
-#include "sweep.h"
+#include "mujoco_anchor/mujoco_engine.h"
 
 using namespace selfright;
 
 namespace {
 
-double Now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+double Now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 
 model::ExperimentSpec Paper() { return model::LoadPaperConfig(); }
 
-std::vector<tmpl::TrialSpec> TemplateCells(model::Integrator integrator, double rtol = 0, double atol = 0) {
+std::vector<tmpl::TrialSpec> TemplateCells(model::Integrator integrator, double rtol = 0,
+                                           double atol = 0) {
   const model::ExperimentSpec e = Paper();
   std::vector<tmpl::TrialSpec> cells;
   for (std::size_t c = 0; c < model::CellCount(e.grid); ++c) {
@@ -65,7 +68,8 @@ model::ExperimentSpec LegacyBullet(model::ExperimentSpec e) {
 }
 
 /// One Bullet trial of the experiment, timed (s).
-double TimeBullet(const model::ExperimentSpec& e, const model::TrialPoint& p, model::TrialResult* out = nullptr) {
+double TimeBullet(const model::ExperimentSpec& e, const model::TrialPoint& p,
+                  model::TrialResult* out = nullptr) {
   const double t0 = Now();
   model::TrialResult r = bullet_anchor::RunBulletTrial(e, p);
   const double t = Now() - t0;
@@ -76,19 +80,23 @@ double TimeBullet(const model::ExperimentSpec& e, const model::TrialPoint& p, mo
 // ------------------------------------------------------------------ Google Benchmark cases
 
 void BM_TemplateTrial(benchmark::State& state) {
-  const auto cells = TemplateCells(state.range(0) == 0 ? model::Integrator::kAccurate : model::Integrator::kPaperEuler);
+  const auto cells = TemplateCells(state.range(0) == 0 ? model::Integrator::kAccurate
+                                                       : model::Integrator::kPaperEuler);
   for (auto _ : state) {
     for (const auto& c : cells) benchmark::DoNotOptimize(tmpl::RunTemplateTrial(c).budget.E_cum);
   }
-  state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * static_cast<int64_t>(cells.size())));
+  state.SetItemsProcessed(
+      static_cast<int64_t>(state.iterations() * static_cast<int64_t>(cells.size())));
   state.SetLabel(state.range(0) == 0 ? "accurate, 80 paper cells" : "paper_euler, 80 paper cells");
 }
 BENCHMARK(BM_TemplateTrial)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_BulletTrial(benchmark::State& state) {
   const model::ExperimentSpec e = state.range(0) == 0 ? Paper() : LegacyBullet(Paper());
-  for (auto _ : state) benchmark::DoNotOptimize(bullet_anchor::RunBulletTrial(e, Point(66, 20, 0.5)).steps);
-  state.SetLabel(state.range(0) == 0 ? "Bullet default, full trial (66, 20, 0.5)" : "Bullet legacy sequential impulse, (66, 20, 0.5)");
+  for (auto _ : state)
+    benchmark::DoNotOptimize(bullet_anchor::RunBulletTrial(e, Point(66, 20, 0.5)).steps);
+  state.SetLabel(state.range(0) == 0 ? "Bullet default, full trial (66, 20, 0.5)"
+                                     : "Bullet legacy sequential impulse, (66, 20, 0.5)");
 }
 BENCHMARK(BM_BulletTrial)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
@@ -96,7 +104,9 @@ void BM_BulletBareLoop(benchmark::State& state) {
   const model::ExperimentSpec e = Paper();
   const model::AnchorTrialSpec s = model::MakeAnchorTrialSpec(e, Point(66, 20, 0.5));
   const long steps = bullet_anchor::RunBulletTrial(e, s.point).steps;
-  for (auto _ : state) benchmark::DoNotOptimize(model::BareStepLoop(s, bullet_anchor::BulletFactory(s, e.bullet), steps));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        model::BareStepLoop(s, bullet_anchor::BulletFactory(s, e.bullet), steps));
   state.SetLabel("bare Bullet step loop, same scene and steps");
 }
 BENCHMARK(BM_BulletBareLoop)->Unit(benchmark::kMillisecond);
@@ -111,7 +121,8 @@ long PeakRssKiB() {
 
 /// Runs `selfright_bench --memory-probe N H` in a child and returns its peak RSS (KiB).
 long ProbeMemory(const char* self, long cells, double wing_hold) {
-  const std::string cmd = std::string(self) + " --memory-probe " + std::to_string(cells) + " " + std::to_string(wing_hold);
+  const std::string cmd = std::string(self) + " --memory-probe " + std::to_string(cells) + " " +
+                          std::to_string(wing_hold);
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return -1;
   long kib = -1;
@@ -136,11 +147,14 @@ int MemoryProbe(long cells, double wing_hold) {
   e.grid.leg_amplitude.clear();
   e.grid.phase.clear();
   for (long i = 0; i < side; ++i) {
-    e.grid.wing_amplitude.push_back(model::DegToRad(60.0 + 25.0 * static_cast<double>(i) / static_cast<double>(side)));
-    e.grid.leg_amplitude.push_back(model::DegToRad(10.0 + 50.0 * static_cast<double>(i) / static_cast<double>(side)));
+    e.grid.wing_amplitude.push_back(
+        model::DegToRad(60.0 + 25.0 * static_cast<double>(i) / static_cast<double>(side)));
+    e.grid.leg_amplitude.push_back(
+        model::DegToRad(10.0 + 50.0 * static_cast<double>(i) / static_cast<double>(side)));
   }
   for (int i = 0; i < 10; ++i) e.grid.phase.push_back(0.1 * i);
-  const auto dir = std::filesystem::temp_directory_path() / ("selfright_mem_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("selfright_mem_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   cli::RunOptions ro;
   ro.out = dir.string();
@@ -154,7 +168,8 @@ int MemoryProbe(long cells, double wing_hold) {
   return 0;
 }
 
-double TimeTemplate(const std::vector<tmpl::TrialSpec>& cells, int repeat, std::vector<model::TrialResult>* out) {
+double TimeTemplate(const std::vector<tmpl::TrialSpec>& cells, int repeat,
+                    std::vector<model::TrialResult>* out) {
   const double t0 = Now();
   for (int r = 0; r < repeat; ++r) {
     for (std::size_t i = 0; i < cells.size(); ++i) {
@@ -168,8 +183,9 @@ double TimeTemplate(const std::vector<tmpl::TrialSpec>& cells, int repeat, std::
 /// Times two cell sets in interleaved rounds and keeps the fastest round of each: a busy machine
 /// can slow a round down but never speed one up, and interleaving exposes both sets to the same
 /// conditions. Results of the first round go to *out_a and *out_b.
-std::pair<double, double> TimeInterleaved(const std::vector<tmpl::TrialSpec>& a, const std::vector<tmpl::TrialSpec>& b,
-                                          int rounds, std::vector<model::TrialResult>* out_a,
+std::pair<double, double> TimeInterleaved(const std::vector<tmpl::TrialSpec>& a,
+                                          const std::vector<tmpl::TrialSpec>& b, int rounds,
+                                          std::vector<model::TrialResult>* out_a,
                                           std::vector<model::TrialResult>* out_b) {
   double ta = 1e30, tb = 1e30;
   for (int r = 0; r < rounds; ++r) {
@@ -179,22 +195,18 @@ std::pair<double, double> TimeInterleaved(const std::vector<tmpl::TrialSpec>& a,
   return {ta, tb};
 }
 
-int Table(const char* self) {
-  // Line-buffered: the table takes many minutes, and each row should show as soon as it is measured
-  // (a pipe or file would otherwise hold every row until exit).
-  std::setvbuf(stdout, nullptr, _IOLBF, 0);
-  std::printf("# selfright benchmark table\n\n");
-  char host[256] = "?";
-  gethostname(host, sizeof host);
-  std::printf("Machine: %u hardware threads (`nproc`), host %s. Command: `build/release/bench/selfright_bench --table`.\n\n",
-              std::thread::hardware_concurrency(), host);
-  std::printf("| measure | value | goal | met |\n| --- | --- | --- | --- |\n");
+/// The cell every anchor row times, failing, so its trial runs to the end.
+model::TrialPoint FailingCell() { return Point(66, 20, 0.5); }
 
+/// The template rows: accurate against paper_euler and a converged reference (accurate, rtol
+/// 1e-13); returns paper_euler's time and mean error for the tolerance rows.
+std::pair<double, double> TemplateRows(std::vector<model::TrialResult>& ref) {
   // Template: accurate vs paper_euler against a converged reference (accurate, rtol 1e-13).
-  std::vector<model::TrialResult> ref, acc, eul;
+  std::vector<model::TrialResult> acc, eul;
   TimeTemplate(TemplateCells(model::Integrator::kAccurate, 1e-13, 1e-15), 1, &ref);
-  const auto [t_acc, t_eul] = TimeInterleaved(TemplateCells(model::Integrator::kAccurate),
-                                              TemplateCells(model::Integrator::kPaperEuler), 5, &acc, &eul);
+  const auto [t_acc, t_eul] =
+      TimeInterleaved(TemplateCells(model::Integrator::kAccurate),
+                      TemplateCells(model::Integrator::kPaperEuler), 5, &acc, &eul);
   double e_acc = 0, e_eul = 0;
   int same_acc = 0, same_eul = 0;
   for (std::size_t i = 0; i < ref.size(); ++i) {
@@ -204,37 +216,55 @@ int Table(const char* self) {
     same_eul += eul[i].outcome == ref[i].outcome;
   }
   const double time_ratio = t_acc / t_eul, err_ratio = e_eul / std::max(e_acc, 1e-300);
-  std::printf("| template: accurate / paper_euler time, 80 paper cells | %.3f (%.1f ms vs %.1f ms per sweep) | <= 0.1 | %s |\n",
-              time_ratio, t_acc * 1e3, t_eul * 1e3, time_ratio <= 0.1 ? "yes" : "no");
-  std::printf("| template: mean abs(E_cum - reference), paper_euler / accurate | %.3g (%.3g J vs %.3g J) | >= 1000 | %s |\n",
-              err_ratio, e_eul, e_acc, err_ratio >= 1000 ? "yes" : "no");
-  std::printf("| template: outcome equal to the reference's (accurate; paper_euler) | %d / %zu; %d / %zu | - | - |\n", same_acc,
-              ref.size(), same_eul, ref.size());
+  std::printf(
+      "| template: accurate / paper_euler time, 80 paper cells | %.3f (%.1f ms vs %.1f ms per "
+      "sweep) | <= 0.1 | %s |\n",
+      time_ratio, t_acc * 1e3, t_eul * 1e3, time_ratio <= 0.1 ? "yes" : "no");
+  std::printf(
+      "| template: mean abs(E_cum - reference), paper_euler / accurate | %.3g (%.3g J vs %.3g J) | "
+      ">= 1000 | %s |\n",
+      err_ratio, e_eul, e_acc, err_ratio >= 1000 ? "yes" : "no");
+  std::printf(
+      "| template: outcome equal to the reference's (accurate; paper_euler) | %d / %zu; %d / %zu | "
+      "- | - |\n",
+      same_acc, ref.size(), same_eul, ref.size());
+  return {t_eul, e_eul};
+}
+
+/// The accurate mode's speed-accuracy trade at tolerances looser than its default.
+void ToleranceRows(const std::vector<model::TrialResult>& ref, double t_eul, double e_eul) {
   // The accurate mode's speed-accuracy trade: looser tolerances than the default (rtol 1e-11,
   // atol 1e-13, chosen for a ledger closing to ~1e-13 J), against the same Euler run.
   for (const double rtol : {1e-10, 1e-9, 1e-8, 1e-7}) {
     std::vector<model::TrialResult> loose;
     double t_loose = 1e30;
     for (int r = 0; r < 5; ++r) {
-      t_loose = std::min(t_loose, TimeTemplate(TemplateCells(model::Integrator::kAccurate, rtol, rtol * 1e-2), 1,
-                                               r == 0 ? &loose : nullptr));
+      t_loose = std::min(
+          t_loose, TimeTemplate(TemplateCells(model::Integrator::kAccurate, rtol, rtol * 1e-2), 1,
+                                r == 0 ? &loose : nullptr));
     }
     double e_loose = 0, ledger = 0;
     int same = 0;
     for (std::size_t i = 0; i < ref.size(); ++i) {
-      e_loose += std::abs(loose[i].budget.E_cum - ref[i].budget.E_cum) / static_cast<double>(ref.size());
+      e_loose +=
+          std::abs(loose[i].budget.E_cum - ref[i].budget.E_cum) / static_cast<double>(ref.size());
       ledger = std::max(ledger, std::abs(loose[i].ledger.residual));
       same += loose[i].outcome == ref[i].outcome;
     }
     const double tr = t_loose / t_eul, er = e_eul / std::max(e_loose, 1e-300);
-    std::printf("| template at rtol %.0e, atol %.0e: time / paper_euler; paper_euler error / its error; worst ledger; outcomes as reference "
-                "| %.3f; %.3g; %.2g J; %d / %zu | <= 0.1; >= 1000 | %s |\n",
-                rtol, rtol * 1e-2, tr, er, ledger, same, ref.size(), tr <= 0.1 && er >= 1000 ? "yes" : "no");
+    std::printf(
+        "| template at rtol %.0e, atol %.0e: time / paper_euler; paper_euler error / its error; "
+        "worst ledger; outcomes as reference "
+        "| %.3f; %.3g; %.2g J; %d / %zu | <= 0.1; >= 1000 | %s |\n",
+        rtol, rtol * 1e-2, tr, er, ledger, same, ref.size(),
+        tr <= 0.1 && er >= 1000 ? "yes" : "no");
   }
+}
 
-  // Anchor: harness overhead per step against a bare step loop on the same scene.
+void AnchorOverheadRow() {
   const model::ExperimentSpec pe = Paper();
-  const model::TrialPoint cell = Point(66, 20, 0.5);  // a failing cell: the trial runs to the end
+  const model::TrialPoint cell = FailingCell();
+  // Anchor: harness overhead per step against a bare step loop on the same scene.
   const model::AnchorTrialSpec as = model::MakeAnchorTrialSpec(pe, cell);
   double t_trial = 1e30, t_bare = 1e30;
   long steps = 0;
@@ -243,12 +273,20 @@ int Table(const char* self) {
     t_trial = std::min(t_trial, TimeBullet(pe, cell, &tr));
     steps = tr.steps;
     const double t0 = Now();
-    benchmark::DoNotOptimize(model::BareStepLoop(as, bullet_anchor::BulletFactory(as, pe.bullet), steps));
+    benchmark::DoNotOptimize(
+        model::BareStepLoop(as, bullet_anchor::BulletFactory(as, pe.bullet), steps));
     t_bare = std::min(t_bare, Now() - t0);
   }
   const double overhead = 100.0 * (t_trial / t_bare - 1.0);
-  std::printf("| Bullet anchor: harness overhead over a bare step loop (%ld steps) | %.1f%% (%.0f ms vs %.0f ms) | <= 5%% | %s |\n",
-              steps, overhead, t_trial * 1e3, t_bare * 1e3, overhead <= 5 ? "yes" : "no");
+  std::printf(
+      "| Bullet anchor: harness overhead over a bare step loop (%ld steps) | %.1f%% (%.0f ms vs "
+      "%.0f ms) | <= 5%% | %s |\n",
+      steps, overhead, t_trial * 1e3, t_bare * 1e3, overhead <= 5 ? "yes" : "no");
+}
+
+void BulletAgainstLegacyRows() {
+  const model::ExperimentSpec pe = Paper();
+  const model::TrialPoint cell = FailingCell();
   // Bullet default against today's solver (issue 13), interleaved, fastest of 3, on a failing
   // cell (the whole 2.3 s attempt) and on the good-phase cell of the paper.
   for (const model::TrialPoint& p : {cell, Point(76, 40, 0.5)}) {
@@ -266,13 +304,21 @@ int Table(const char* self) {
     };
     const double sim_new = simulated(pe, rn), sim_old = simulated(LegacyBullet(pe), ro);
     const double per_s = (t_new / sim_new) / (t_old / sim_old);
-    std::printf("| Bullet default (%s, dt %g s) / legacy sequential impulse (100 iterations, dt 1e-4 s), one trial at (%g, %g, %g): "
-                "per trial; per simulated second | %.3f (%.0f ms for %.2f s vs %.0f ms for %.2f s); %.3f (%.0f vs %.0f ms/s) | <= 1 per simulated second | %s |\n",
-                model::BulletSolverName(pe.bullet.solver), pe.bullet.time_step, model::RadToDeg(p.wing_amplitude),
-                model::RadToDeg(p.leg_amplitude), p.phase, t_new / t_old, t_new * 1e3, sim_new, t_old * 1e3, sim_old, per_s,
-                t_new / sim_new * 1e3, t_old / sim_old * 1e3, per_s <= 1 ? "yes" : "no");
+    std::printf(
+        "| Bullet default (%s, dt %g s) / legacy sequential impulse (100 iterations, dt 1e-4 s), "
+        "one trial at (%g, %g, %g): "
+        "per trial; per simulated second | %.3f (%.0f ms for %.2f s vs %.0f ms for %.2f s); %.3f "
+        "(%.0f vs %.0f ms/s) | <= 1 per simulated second | %s |\n",
+        model::BulletSolverName(pe.bullet.solver), pe.bullet.time_step,
+        model::RadToDeg(p.wing_amplitude), model::RadToDeg(p.leg_amplitude), p.phase, t_new / t_old,
+        t_new * 1e3, sim_new, t_old * 1e3, sim_old, per_s, t_new / sim_new * 1e3,
+        t_old / sim_old * 1e3, per_s <= 1 ? "yes" : "no");
   }
+}
 
+void ReducedCoordinateRows() {
+  const model::ExperimentSpec pe = Paper();
+  const model::TrialPoint cell = FailingCell();
   // Issue 13's candidate 3 against the default: the same robot as one btMultiBody (exact hinges,
   // bullet.coordinates = "reduced"), interleaved, fastest of 3, per simulated second; no goal (the
   // default is chosen by convergence, docs/anchor.md).
@@ -286,12 +332,18 @@ int Table(const char* self) {
       t_red = std::min(t_red, TimeBullet(reduced, p, &rr));
     }
     const double per_s = (t_red / rr.t_end) / (t_max / rm.t_end);
-    std::printf("| Bullet reduced / maximal coordinates (default solver), one trial at (%g, %g, %g): per trial; per simulated second "
-                "| %.3f (%.0f ms for %.2f s vs %.0f ms for %.2f s); %.3f | - | - |\n",
-                model::RadToDeg(p.wing_amplitude), model::RadToDeg(p.leg_amplitude), p.phase, t_red / t_max, t_red * 1e3, rr.t_end,
-                t_max * 1e3, rm.t_end, per_s);
+    std::printf(
+        "| Bullet reduced / maximal coordinates (default solver), one trial at (%g, %g, %g): per "
+        "trial; per simulated second "
+        "| %.3f (%.0f ms for %.2f s vs %.0f ms for %.2f s); %.3f | - | - |\n",
+        model::RadToDeg(p.wing_amplitude), model::RadToDeg(p.leg_amplitude), p.phase, t_red / t_max,
+        t_red * 1e3, rr.t_end, t_max * 1e3, rm.t_end, per_s);
   }
+}
 
+void MujocoRows() {
+  const model::ExperimentSpec pe = Paper();
+  const model::TrialPoint cell = FailingCell();
   // MuJoCo against Bullet at their defaults (issue 14: at most 1.5x), interleaved, fastest of 3,
   // on the same two cells.
   for (const model::TrialPoint& p : {cell, Point(76, 40, 0.5)}) {
@@ -305,18 +357,25 @@ int Table(const char* self) {
     }
     // Both start at the same instant; per simulated second as above (the outcome sets the length).
     const double per_s = (t_mj / rm.t_end) / (t_bt / rb.t_end);
-    std::printf("| MuJoCo default (dt %g s) / Bullet default (dt %g s), one trial at (%g, %g, %g): per trial; per simulated second "
-                "| %.3f (%.0f ms for %.2f s vs %.0f ms for %.2f s); %.3f | <= 1.5 per simulated second | %s |\n",
-                pe.mujoco.time_step, pe.bullet.time_step, model::RadToDeg(p.wing_amplitude), model::RadToDeg(p.leg_amplitude), p.phase,
-                t_mj / t_bt, t_mj * 1e3, rm.t_end, t_bt * 1e3, rb.t_end, per_s, per_s <= 1.5 ? "yes" : "no");
+    std::printf(
+        "| MuJoCo default (dt %g s) / Bullet default (dt %g s), one trial at (%g, %g, %g): per "
+        "trial; per simulated second "
+        "| %.3f (%.0f ms for %.2f s vs %.0f ms for %.2f s); %.3f | <= 1.5 per simulated second | "
+        "%s |\n",
+        pe.mujoco.time_step, pe.bullet.time_step, model::RadToDeg(p.wing_amplitude),
+        model::RadToDeg(p.leg_amplitude), p.phase, t_mj / t_bt, t_mj * 1e3, rm.t_end, t_bt * 1e3,
+        rb.t_end, per_s, per_s <= 1.5 ? "yes" : "no");
   }
+}
 
+void SweepRows() {
   // Sweeps: cells per second at 1 and 2 workers (RunSweep: Bullet's trials on worker processes, as
   // in `selfright run`; the template's and MuJoCo's on threads).
-  model::ExperimentSpec e = Paper();
+  const model::ExperimentSpec e = Paper();
   double tpl[2], anc[2], mjc[2];
   model::ExperimentSpec ea = e;
-  ea.grid.wing_amplitude = {model::DegToRad(70), model::DegToRad(74), model::DegToRad(78), model::DegToRad(80)};
+  ea.grid.wing_amplitude = {model::DegToRad(70), model::DegToRad(74), model::DegToRad(78),
+                            model::DegToRad(80)};
   ea.grid.leg_amplitude = {model::DegToRad(30), model::DegToRad(50)};
   // Fastest of 3 interleaved rounds per thread count (a busy second core shows as a slow round).
   tpl[0] = tpl[1] = anc[0] = anc[1] = mjc[0] = mjc[1] = 0;
@@ -324,22 +383,30 @@ int Table(const char* self) {
     for (int th = 1; th <= 2; ++th) {
       double t0 = Now();
       for (int r = 0; r < 5; ++r) cli::RunSweep(e, model::Engine::kTemplate, {th, false});
-      tpl[th - 1] = std::max(tpl[th - 1], 5.0 * static_cast<double>(model::CellCount(e.grid)) / (Now() - t0));
+      tpl[th - 1] =
+          std::max(tpl[th - 1], 5.0 * static_cast<double>(model::CellCount(e.grid)) / (Now() - t0));
       t0 = Now();
       cli::RunSweep(ea, model::Engine::kBullet, {th, false});
-      anc[th - 1] = std::max(anc[th - 1], static_cast<double>(model::CellCount(ea.grid)) / (Now() - t0));
+      anc[th - 1] =
+          std::max(anc[th - 1], static_cast<double>(model::CellCount(ea.grid)) / (Now() - t0));
       t0 = Now();
       cli::RunSweep(ea, model::Engine::kMujoco, {th, false});
-      mjc[th - 1] = std::max(mjc[th - 1], static_cast<double>(model::CellCount(ea.grid)) / (Now() - t0));
+      mjc[th - 1] =
+          std::max(mjc[th - 1], static_cast<double>(model::CellCount(ea.grid)) / (Now() - t0));
     }
   }
-  std::printf("| template sweep: cells/s at 1 and 2 workers | %.0f, %.0f (x%.2f) | >= x1.8 | %s |\n", tpl[0], tpl[1],
-              tpl[1] / tpl[0], tpl[1] / tpl[0] >= 1.8 ? "yes" : "no");
-  std::printf("| Bullet sweep: cells/s at 1 and 2 workers | %.2f, %.2f (x%.2f) | >= x1.8 | %s |\n", anc[0], anc[1],
-              anc[1] / anc[0], anc[1] / anc[0] >= 1.8 ? "yes" : "no");
-  std::printf("| MuJoCo sweep: cells/s at 1 and 2 workers | %.2f, %.2f (x%.2f) | >= x1.8 | %s |\n", mjc[0], mjc[1],
-              mjc[1] / mjc[0], mjc[1] / mjc[0] >= 1.8 ? "yes" : "no");
+  std::printf(
+      "| template sweep: cells/s at 1 and 2 workers | %.0f, %.0f (x%.2f) | >= x1.8 | %s |\n",
+      tpl[0], tpl[1], tpl[1] / tpl[0], tpl[1] / tpl[0] >= 1.8 ? "yes" : "no");
+  std::printf("| Bullet sweep: cells/s at 1 and 2 workers | %.2f, %.2f (x%.2f) | >= x1.8 | %s |\n",
+              anc[0], anc[1], anc[1] / anc[0], anc[1] / anc[0] >= 1.8 ? "yes" : "no");
+  std::printf("| MuJoCo sweep: cells/s at 1 and 2 workers | %.2f, %.2f (x%.2f) | >= x1.8 | %s |\n",
+              mjc[0], mjc[1], mjc[1] / mjc[0], mjc[1] / mjc[0] >= 1.8 ? "yes" : "no");
+}
 
+void CostGrowthRows() {
+  const model::ExperimentSpec pe = Paper(), e = Paper();
+  const model::TrialPoint cell = FailingCell();
   // Cost growth: time per trial as the simulated time grows (longer wing hold).
   for (double hold : {0.5, 1.0, 2.0, 4.0}) {
     std::vector<tmpl::TrialSpec> cells = TemplateCells(model::Integrator::kAccurate);
@@ -356,8 +423,10 @@ int Table(const char* self) {
     a.actuation.wing_period = 2.0 + hold;
     model::TrialResult ar;
     const double ta = TimeBullet(a, cell, &ar);
-    std::printf("| cost growth, wing hold %.1f s: template %.2f ms per trial (mean simulated %.2f s); anchor %.0f ms for %.2f s | - | - | - |\n",
-                hold, 1e3 * t / static_cast<double>(cells.size()), sim, 1e3 * ta, ar.t_end);
+    std::printf(
+        "| cost growth, wing hold %.1f s: template %.2f ms per trial (mean simulated %.2f s); "
+        "anchor %.0f ms for %.2f s | - | - | - |\n",
+        hold, 1e3 * t / static_cast<double>(cells.size()), sim, 1e3 * ta, ar.t_end);
   }
   // Cost growth with the grid: a template sweep of 80, 320 and 1280 cells.
   for (int k : {1, 2, 4}) {
@@ -370,16 +439,52 @@ int Table(const char* self) {
     const double t0 = Now();
     cli::RunSweep(g, model::Engine::kTemplate, {2, false});
     const double t = Now() - t0;
-    std::printf("| cost growth, template sweep of %zu cells (2 workers) | %.3f s, %.2f ms per cell | linear | - |\n",
-                model::CellCount(g.grid), t, 1e3 * t / static_cast<double>(model::CellCount(g.grid)));
+    std::printf(
+        "| cost growth, template sweep of %zu cells (2 workers) | %.3f s, %.2f ms per cell | "
+        "linear | - |\n",
+        model::CellCount(g.grid), t, 1e3 * t / static_cast<double>(model::CellCount(g.grid)));
   }
+}
+
+void MemoryRows(const char* self) {
   // Memory: peak resident memory of template `selfright run`s, in child processes.
-  const long m10 = ProbeMemory(self, 10000, 1.0), m100 = ProbeMemory(self, 100000, 1.0), m10long = ProbeMemory(self, 10000, 4.0);
-  std::printf("| memory: peak RSS of a template run, 10k / 100k cells | %.1f MiB / %.1f MiB | grows with cells | - |\n",
-              static_cast<double>(m10) / 1024.0, static_cast<double>(m100) / 1024.0);
-  std::printf("| memory: 10k cells with 4x longer holds (more time steps) | %.1f MiB | same as 10k | %s |\n",
-              static_cast<double>(m10long) / 1024.0,
-              std::abs(static_cast<double>(m10long - m10)) <= 0.1 * static_cast<double>(m10) ? "yes" : "no");
+  const long m10 = ProbeMemory(self, 10000, 1.0), m100 = ProbeMemory(self, 100000, 1.0),
+             m10long = ProbeMemory(self, 10000, 4.0);
+  std::printf(
+      "| memory: peak RSS of a template run, 10k / 100k cells | %.1f MiB / %.1f MiB | grows with "
+      "cells | - |\n",
+      static_cast<double>(m10) / 1024.0, static_cast<double>(m100) / 1024.0);
+  std::printf(
+      "| memory: 10k cells with 4x longer holds (more time steps) | %.1f MiB | same as 10k | %s "
+      "|\n",
+      static_cast<double>(m10long) / 1024.0,
+      std::abs(static_cast<double>(m10long - m10)) <= 0.1 * static_cast<double>(m10) ? "yes"
+                                                                                     : "no");
+}
+
+int Table(const char* self) {
+  // Line-buffered: the table takes many minutes, and each row should show as soon as it is measured
+  // (a pipe or file would otherwise hold every row until exit).
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
+  std::printf("# selfright benchmark table\n\n");
+  char host[256] = "?";
+  gethostname(host, sizeof host);
+  std::printf(
+      "Machine: %u hardware threads (`nproc`), host %s. Command: "
+      "`build/release/bench/selfright_bench --table`.\n\n",
+      std::thread::hardware_concurrency(), host);
+  std::printf("| measure | value | goal | met |\n| --- | --- | --- | --- |\n");
+
+  std::vector<model::TrialResult> ref;
+  const auto [t_eul, e_eul] = TemplateRows(ref);
+  ToleranceRows(ref, t_eul, e_eul);
+  AnchorOverheadRow();
+  BulletAgainstLegacyRows();
+  ReducedCoordinateRows();
+  MujocoRows();
+  SweepRows();
+  CostGrowthRows();
+  MemoryRows(self);
   return 0;
 }
 
@@ -387,7 +492,8 @@ int Table(const char* self) {
 
 int main(int argc, char** argv) {
   if (argc >= 2 && std::string(argv[1]) == "--table") return Table(argv[0]);
-  if (argc >= 4 && std::string(argv[1]) == "--memory-probe") return MemoryProbe(std::atol(argv[2]), std::atof(argv[3]));
+  if (argc >= 4 && std::string(argv[1]) == "--memory-probe")
+    return MemoryProbe(std::atol(argv[2]), std::atof(argv[3]));
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

@@ -14,9 +14,9 @@
 #include <string>
 #include <vector>
 
+#include "coulomb_bounds.h"
 #include "model/actuation.h"
 #include "model/frames.h"
-#include "coulomb_bounds.h"
 #include "multibody_engine.h"
 #include "scene_parts.h"
 
@@ -24,8 +24,9 @@ namespace selfright::bullet_anchor {
 
 namespace {
 
-constexpr int kBody = model::kAnchorBody, kLeftWing = model::kAnchorLeftWing, kRightWing = model::kAnchorRightWing,
-              kLeg = model::kAnchorLeg, kParts = model::kAnchorParts;
+constexpr int kBody = model::kAnchorBody, kLeftWing = model::kAnchorLeftWing,
+              kRightWing = model::kAnchorRightWing, kLeg = model::kAnchorLeg,
+              kParts = model::kAnchorParts;
 /// A manifold point within this distance is a contact (the protocol's rule).
 constexpr double kTouchDistance = model::kAnchorTouchDistance;
 
@@ -44,7 +45,8 @@ double Unwrap(double wrapped, double previous) {
 /// impulses (CoulombBounds, issue 13).
 class CoulombMlcpSolver : public btMLCPSolver {
  public:
-  CoulombMlcpSolver(btMLCPSolverInterface* lcp, bool warm_bounds) : btMLCPSolver(lcp), bounds_(warm_bounds) {}
+  CoulombMlcpSolver(btMLCPSolverInterface* lcp, bool warm_bounds)
+      : btMLCPSolver(lcp), bounds_(warm_bounds) {}
   const CoulombBounds& bounds() const { return bounds_; }
 
  protected:
@@ -54,7 +56,8 @@ class CoulombMlcpSolver : public btMLCPSolver {
     // only a first guess, the fixed point settles the bounds).
     const btVectorXu warm = m_x;
     if (!btMLCPSolver::solveMLCP(info)) return false;
-    return bounds_.Settle(*m_solver, m_A, m_b, m_x, m_lo, m_hi, m_limitDependencies, info.m_numIterations, warm);
+    return bounds_.Settle(*m_solver, m_A, m_b, m_x, m_lo, m_hi, m_limitDependencies,
+                          info.m_numIterations, warm);
   }
 
  private:
@@ -63,13 +66,14 @@ class CoulombMlcpSolver : public btMLCPSolver {
 
 /// The step's constraint solver: the iterative sequential-impulse solver or the direct MLCP
 /// (btMLCPSolver, which falls back to sequential impulse on a step whose LCP fails; counted).
-using RigidSolverBox = SolverBox<btConstraintSolver, btSequentialImpulseConstraintSolver, btMLCPSolver, CoulombMlcpSolver>;
+using RigidSolverBox = SolverBox<btConstraintSolver, btSequentialImpulseConstraintSolver,
+                                 btMLCPSolver, CoulombMlcpSolver>;
 
 /// One robot in one world. Everything lives here so a trial owns a fresh world.
 class Scene {
  public:
-  Scene(const model::AnchorTrialSpec& spec, const model::BulletSettings& bullet, double wing_angle, double leg_angle,
-        double lift, const btVector3& gravity)
+  Scene(const model::AnchorTrialSpec& spec, const model::BulletSettings& bullet, double wing_angle,
+        double leg_angle, double lift, const btVector3& gravity)
       : spec_(spec),
         bullet_(bullet),
         dispatcher_(&config_),
@@ -91,7 +95,8 @@ class Scene {
     const double a = spec.anchor.tip_radius, R = spec.robot.wing_length, r = spec.robot.leg_length;
     const double z_B = a + R * std::sin(wing_angle) + lift;
     const btVector3 pB(0, 0, z_B);
-    masses_ = {spec.robot.body_mass, spec.anchor.wing_mass, spec.anchor.wing_mass, spec.robot.leg_mass};
+    masses_ = {spec.robot.body_mass, spec.anchor.wing_mass, spec.anchor.wing_mass,
+               spec.robot.leg_mass};
     // Frames (frames.h): right wing rotated by +theta_W, left by -theta_W, leg by theta_L.
     const std::array<double, kParts> angle{0.0, -wing_angle, wing_angle, leg_angle};
     const std::array<btVector3, kParts> pos{
@@ -124,22 +129,26 @@ class Scene {
       parts_[static_cast<std::size_t>(i)] = std::move(body);
     }
     // Hinges at B, axis y; pivots in each part's frame.
-    const std::array<btVector3, kParts> pivot{btVector3(0, 0, 0), btVector3(0.5 * R, 0, 0), btVector3(-0.5 * R, 0, 0),
-                                              btVector3(0, 0, -r)};
+    const std::array<btVector3, kParts> pivot{btVector3(0, 0, 0), btVector3(0.5 * R, 0, 0),
+                                              btVector3(-0.5 * R, 0, 0), btVector3(0, 0, -r)};
     btVector3 axis(0, 1, 0);
     for (int j = 1; j < kParts; ++j) {
-      auto h = std::make_unique<btHingeConstraint>(*parts_[kBody], *parts_[static_cast<std::size_t>(j)], btVector3(0, 0, 0),
-                                                   pivot[static_cast<std::size_t>(j)], axis, axis);
+      auto h = std::make_unique<btHingeConstraint>(
+          *parts_[kBody], *parts_[static_cast<std::size_t>(j)], btVector3(0, 0, 0),
+          pivot[static_cast<std::size_t>(j)], axis, axis);
       h->setJointFeedback(&feedback_[static_cast<std::size_t>(j)]);
       world_.addConstraint(h.get(), true);
       hinges_[static_cast<std::size_t>(j)] = std::move(h);
     }
-    for (int i = 0; i < kParts; ++i) unwrapped_[static_cast<std::size_t>(i)] = angle[static_cast<std::size_t>(i)];
+    for (int i = 0; i < kParts; ++i)
+      unwrapped_[static_cast<std::size_t>(i)] = angle[static_cast<std::size_t>(i)];
   }
 
   ~Scene() {
-    for (int j = 1; j < kParts; ++j) world_.removeConstraint(hinges_[static_cast<std::size_t>(j)].get());
-    for (int i = 0; i < kParts; ++i) world_.removeRigidBody(parts_[static_cast<std::size_t>(i)].get());
+    for (int j = 1; j < kParts; ++j)
+      world_.removeConstraint(hinges_[static_cast<std::size_t>(j)].get());
+    for (int i = 0; i < kParts; ++i)
+      world_.removeRigidBody(parts_[static_cast<std::size_t>(i)].get());
     world_.removeRigidBody(ground_.body.get());
   }
 
@@ -173,7 +182,8 @@ class Scene {
 
   /// Sets each motor to the reference rate plus a correction of `motor_position_gain` of the
   /// position error per step (gain 1: the joint reaches its reference at the end of the step).
-  void DriveMotors(const std::array<double, kParts>& q_next, const std::array<double, kParts>& rate, double dt) {
+  void DriveMotors(const std::array<double, kParts>& q_next, const std::array<double, kParts>& rate,
+                   double dt) {
     const double cap = bullet_.motor_torque_cap * dt, gain = bullet_.motor_position_gain;
     for (int j = 1; j < kParts; ++j) {
       const auto uj = static_cast<std::size_t>(j);
@@ -191,7 +201,8 @@ class Scene {
     landings_.BeforeBulletStep(dispatcher_, dt);
     world_.stepSimulation(dt, 0, dt);
     for (int i = 0; i < kParts; ++i) {
-      unwrapped_[static_cast<std::size_t>(i)] = Unwrap(AngleOf(*parts_[static_cast<std::size_t>(i)]), unwrapped_[static_cast<std::size_t>(i)]);
+      unwrapped_[static_cast<std::size_t>(i)] = Unwrap(
+          AngleOf(*parts_[static_cast<std::size_t>(i)]), unwrapped_[static_cast<std::size_t>(i)]);
     }
   }
 
@@ -201,7 +212,8 @@ class Scene {
       const btRigidBody& b = *parts_[static_cast<std::size_t>(i)];
       const double w = b.getAngularVelocity().y();
       const double I = 1.0 / std::max(b.getInvInertiaDiagLocal().y(), 1e-300);
-      k += 0.5 * masses_[static_cast<std::size_t>(i)] * b.getLinearVelocity().length2() + 0.5 * I * w * w;
+      k += 0.5 * masses_[static_cast<std::size_t>(i)] * b.getLinearVelocity().length2() +
+           0.5 * I * w * w;
     }
     return k;
   }
@@ -215,8 +227,12 @@ class Scene {
     }
     return v;
   }
-  btVector3 CoM() const { return MassWeighted([](const btRigidBody& b) { return b.getCenterOfMassPosition(); }); }
-  btVector3 CoMVelocity() const { return MassWeighted([](const btRigidBody& b) { return b.getLinearVelocity(); }); }
+  btVector3 CoM() const {
+    return MassWeighted([](const btRigidBody& b) { return b.getCenterOfMassPosition(); });
+  }
+  btVector3 CoMVelocity() const {
+    return MassWeighted([](const btRigidBody& b) { return b.getLinearVelocity(); });
+  }
   template <typename Fn>
   btVector3 MassWeighted(const Fn& f) const {
     btVector3 c(0, 0, 0);
@@ -228,19 +244,22 @@ class Scene {
     return c / mt;
   }
   /// Power of joint j over the last step: sum of F.v + T.w on both bodies (mean velocities).
-  double JointPower(int j, const std::array<btVector3, kParts>& v0, const std::array<btVector3, kParts>& w0) const {
+  double JointPower(int j, const std::array<btVector3, kParts>& v0,
+                    const std::array<btVector3, kParts>& w0) const {
     const btJointFeedback& f = feedback_[static_cast<std::size_t>(j)];
     const btRigidBody& A = *parts_[kBody];
     const btRigidBody& B = *parts_[static_cast<std::size_t>(j)];
-    const btVector3 vA = 0.5 * (v0[kBody] + A.getLinearVelocity()), wA = 0.5 * (w0[kBody] + A.getAngularVelocity());
+    const btVector3 vA = 0.5 * (v0[kBody] + A.getLinearVelocity()),
+                    wA = 0.5 * (w0[kBody] + A.getAngularVelocity());
     const btVector3 vB = 0.5 * (v0[static_cast<std::size_t>(j)] + B.getLinearVelocity());
     const btVector3 wB = 0.5 * (w0[static_cast<std::size_t>(j)] + B.getAngularVelocity());
-    return f.m_appliedForceBodyA.dot(vA) + f.m_appliedTorqueBodyA.dot(wA) + f.m_appliedForceBodyB.dot(vB) +
-           f.m_appliedTorqueBodyB.dot(wB);
+    return f.m_appliedForceBodyA.dot(vA) + f.m_appliedTorqueBodyA.dot(wA) +
+           f.m_appliedForceBodyB.dot(vB) + f.m_appliedTorqueBodyB.dot(wB);
   }
   /// Work of the ground's impulses on the robot over the last step: each manifold point's normal
   /// and friction impulses times the mean (pre/post) velocity of the robot point it acts on.
-  double GroundWork(const std::array<btVector3, kParts>& v0, const std::array<btVector3, kParts>& w0) {
+  double GroundWork(const std::array<btVector3, kParts>& v0,
+                    const std::array<btVector3, kParts>& w0) {
     double work = 0;
     const int n = dispatcher_.getNumManifolds();
     for (int k = 0; k < n; ++k) {
@@ -254,12 +273,14 @@ class Scene {
         for (int c = 0; c < m->getNumContacts(); ++c) {
           const btManifoldPoint& cp = m->getContactPoint(c);
           // Impulse on body A is along the normal on B (pointing to A) and the friction directions.
-          btVector3 J = cp.m_normalWorldOnB * cp.getAppliedImpulse() + cp.m_lateralFrictionDir1 * cp.m_appliedImpulseLateral1 +
+          btVector3 J = cp.m_normalWorldOnB * cp.getAppliedImpulse() +
+                        cp.m_lateralFrictionDir1 * cp.m_appliedImpulseLateral1 +
                         cp.m_lateralFrictionDir2 * cp.m_appliedImpulseLateral2;
           if (!is_a) J = -J;
           const btVector3 p = is_a ? cp.getPositionWorldOnA() : cp.getPositionWorldOnB();
           const btVector3 arm = p - b.getCenterOfMassPosition();
-          const btVector3 v_pre = v0[ui] + w0[ui].cross(arm), v_post = b.getLinearVelocity() + b.getAngularVelocity().cross(arm);
+          const btVector3 v_pre = v0[ui] + w0[ui].cross(arm),
+                          v_post = b.getLinearVelocity() + b.getAngularVelocity().cross(arm);
           work += J.dot(0.5 * (v_pre + v_post));
         }
       }
@@ -306,11 +327,12 @@ class Scene {
 /// The protocol's view of a Scene: drive, step, and what it measures after each step.
 class BulletEngine final : public model::AnchorEngine {
  public:
-  BulletEngine(const model::AnchorTrialSpec& spec, const model::BulletSettings& bullet, const model::AnchorPose& pose,
-               model::PlanarVector gravity)
+  BulletEngine(const model::AnchorTrialSpec& spec, const model::BulletSettings& bullet,
+               const model::AnchorPose& pose, model::PlanarVector gravity)
       : spec_(spec),
         bullet_(bullet),
-        scene_(spec_, bullet_, pose.wing_angle, pose.leg_angle, pose.lift, btVector3(gravity.x, 0, gravity.z)) {
+        scene_(spec_, bullet_, pose.wing_angle, pose.leg_angle, pose.lift,
+               btVector3(gravity.x, 0, gravity.z)) {
     Observe();
   }
 
@@ -326,9 +348,11 @@ class BulletEngine final : public model::AnchorEngine {
     std::array<ContactApproach, kParts> approach;
     for (int i = 0; i < kParts; ++i) {
       const auto u = static_cast<std::size_t>(i);
-      approach[u] = {obs_.contact_centre[u].z - spec_.anchor.tip_radius, scene_.ContactVelocity(i).z(), obs_.touching[u]};
+      approach[u] = {obs_.contact_centre[u].z - spec_.anchor.tip_radius,
+                     scene_.ContactVelocity(i).z(), obs_.touching[u]};
     }
-    const int n = scene_.landings().Split(approach, dt, spec_.robot.gravity, bullet_.impact_substeps);
+    const int n =
+        scene_.landings().Split(approach, dt, spec_.robot.gravity, bullet_.impact_substeps);
     const double h = dt / n;
     work_ = {};
     for (int s = 1; s <= n; ++s) {
@@ -339,7 +363,8 @@ class BulletEngine final : public model::AnchorEngine {
         w0[static_cast<std::size_t>(i)] = scene_.part(i).getAngularVelocity();
       }
       scene_.Step(h);
-      for (int j = 1; j < kParts; ++j) work_.joint[static_cast<std::size_t>(j)] += scene_.JointPower(j, v0, w0) * h;
+      for (int j = 1; j < kParts; ++j)
+        work_.joint[static_cast<std::size_t>(j)] += scene_.JointPower(j, v0, w0) * h;
       work_.ground += scene_.GroundWork(v0, w0);  // from the contact impulses themselves
     }
     Observe();
@@ -365,7 +390,8 @@ class BulletEngine final : public model::AnchorEngine {
       out_of_plane = std::max(out_of_plane, std::abs(scene_.part(i).getCenterOfMassPosition().y()));
       if (i != kBody) obs_.joint_angle[u] = scene_.JointAngle(i);
     }
-    const btVector3 b = scene_.part(kBody).getCenterOfMassPosition(), c = scene_.CoM(), cv = scene_.CoMVelocity();
+    const btVector3 b = scene_.part(kBody).getCenterOfMassPosition(), c = scene_.CoM(),
+                    cv = scene_.CoMVelocity();
     obs_.body = {b.x(), b.z()};
     obs_.com = {c.x(), c.z()};
     obs_.com_velocity = {cv.x(), cv.z()};
@@ -385,17 +411,22 @@ class BulletEngine final : public model::AnchorEngine {
 
 }  // namespace
 
-model::AnchorEngineFactory BulletFactory(const model::AnchorTrialSpec& spec, const model::BulletSettings& bullet) {
-  if (bullet.coordinates == model::BulletCoordinates::kReduced) return MultiBodyFactory(spec, bullet);
-  return [spec, bullet](const model::AnchorPose& pose, model::PlanarVector gravity) -> std::unique_ptr<model::AnchorEngine> {
+model::AnchorEngineFactory BulletFactory(const model::AnchorTrialSpec& spec,
+                                         const model::BulletSettings& bullet) {
+  if (bullet.coordinates == model::BulletCoordinates::kReduced)
+    return MultiBodyFactory(spec, bullet);
+  return [spec, bullet](const model::AnchorPose& pose,
+                        model::PlanarVector gravity) -> std::unique_ptr<model::AnchorEngine> {
     return std::make_unique<BulletEngine>(spec, bullet, pose, gravity);
   };
 }
 
 model::TrialResult RunBulletTrial(const model::ExperimentSpec& e, const model::TrialPoint& point,
-                                  std::vector<model::TrajectorySample>* trajectory, double sample_interval) {
+                                  std::vector<model::TrajectorySample>* trajectory,
+                                  double sample_interval) {
   const model::AnchorTrialSpec spec = model::MakeAnchorTrialSpec(e, point);
-  return model::RunAnchorTrial(spec, "bullet", BulletFactory(spec, e.bullet), trajectory, sample_interval);
+  return model::RunAnchorTrial(spec, "bullet", BulletFactory(spec, e.bullet), trajectory,
+                               sample_interval);
 }
 
 }  // namespace selfright::bullet_anchor

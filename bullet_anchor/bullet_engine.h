@@ -5,14 +5,15 @@
 
 #include <vector>
 
-#include "model/anchor_protocol.h"
+#include "anchor/anchor_protocol.h"
 #include "model/experiment.h"
 #include "model/trial_result.h"
 
 namespace selfright::bullet_anchor {
 
 /// Fresh Bullet scenes of the spec's robot with these numerical settings.
-model::AnchorEngineFactory BulletFactory(const model::AnchorTrialSpec& spec, const model::BulletSettings& bullet);
+model::AnchorEngineFactory BulletFactory(const model::AnchorTrialSpec& spec,
+                                         const model::BulletSettings& bullet);
 
 /// One trial of the experiment's Bullet anchor at `point` (engine name "bullet").
 model::TrialResult RunBulletTrial(const model::ExperimentSpec& e, const model::TrialPoint& point,

@@ -24,13 +24,15 @@ class CoulombBounds {
   /// Called after Bullet's own solve left `x` (rows `deps[i] >= 0` are friction rows bounded by
   /// `hi0[i]` times the normal impulse of row deps[i]); `warm` holds the previous step's impulses.
   /// Rewrites `x` with a Coulomb-consistent solution; false when the step did not settle.
-  bool Settle(btMLCPSolverInterface& lcp, const btMatrixXu& A, const btVectorXu& rhs, btVectorXu& x, const btVectorXu& lo0,
-              const btVectorXu& hi0, const btAlignedObjectArray<int>& deps, int iterations, const btVectorXu& warm);
+  bool Settle(btMLCPSolverInterface& lcp, const btMatrixXu& A, const btVectorXu& rhs, btVectorXu& x,
+              const btVectorXu& lo0, const btVectorXu& hi0, const btAlignedObjectArray<int>& deps,
+              int iterations, const btVectorXu& warm);
   long unsettled() const { return unsettled_; }
   long jams() const { return jams_; }
   long bracketed() const { return bracketed_; }
 
  private:
+  struct Step;  ///< one step's friction rows and their solves (coulomb_bounds.cpp)
   /// Relative change of the friction bounds below which they are consistent with the normals
   /// (the LCP solves to ~1e-14 relative; 1e-9 leaves room for its round-off).
   static constexpr double kSettled = 1e-9;

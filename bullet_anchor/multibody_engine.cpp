@@ -24,17 +24,27 @@ namespace selfright::bullet_anchor {
 
 namespace {
 
-constexpr int kBody = model::kAnchorBody, kLeftWing = model::kAnchorLeftWing, kRightWing = model::kAnchorRightWing,
-              kLeg = model::kAnchorLeg, kParts = model::kAnchorParts;
+constexpr int kBody = model::kAnchorBody, kLeftWing = model::kAnchorLeftWing,
+              kRightWing = model::kAnchorRightWing, kLeg = model::kAnchorLeg,
+              kParts = model::kAnchorParts;
 constexpr double kTouchDistance = model::kAnchorTouchDistance;
 
 /// The multibody's links: two massless slides carry the body hinge (the planar base), then the
 /// three driven hinges. Part i of the protocol is link kLinkOf[i].
-enum Link : int { kSlideX = 0, kSlideZ = 1, kBodyLink = 2, kLeftLink = 3, kRightLink = 4, kLegLink = 5, kLinks = 6 };
+enum Link : int {
+  kSlideX = 0,
+  kSlideZ = 1,
+  kBodyLink = 2,
+  kLeftLink = 3,
+  kRightLink = 4,
+  kLegLink = 5,
+  kLinks = 6
+};
 constexpr std::array<int, kParts> kLinkOf{kBodyLink, kLeftLink, kRightLink, kLegLink};
 
 /// A joint speed or a contact impulse no trial of this robot comes near: Bullet's own caps on
-/// multibody coordinates (100 rad/s) and impulses (1000 N s) are lifted to these, so they never bind.
+/// multibody coordinates (100 rad/s) and impulses (1000 N s) are lifted to these, so they never
+/// bind.
 constexpr double kNoSpeedCap = 1e6, kNoImpulseCap = 1e6;
 
 /// Rotation about +y of a link (clockwise as drawn, frames.h), from its x axis in the world.
@@ -45,7 +55,8 @@ double AngleOf(const btMultiBody& mb, int link) {
 
 /// btMultiBodyMLCPConstraintSolver whose friction bounds are made Coulomb-consistent with its own
 /// normal impulses (CoulombBounds), as mlcp_coulomb does for the maximal-coordinate scene. Every
-/// row of this scene is a multibody row (the ground is static), so only the multibody MLCP is settled.
+/// row of this scene is a multibody row (the ground is static), so only the multibody MLCP is
+/// settled.
 class CoulombMultiBodyMlcpSolver : public btMultiBodyMLCPConstraintSolver {
  public:
   CoulombMultiBodyMlcpSolver(btMLCPSolverInterface* lcp, bool warm_bounds)
@@ -66,12 +77,13 @@ class CoulombMultiBodyMlcpSolver : public btMultiBodyMLCPConstraintSolver {
     for (int i = 0; i < n; ++i) {
       const int normal = m_multiBodyLimitDependencies[i];
       if (normal < 0) continue;  // only a friction row's normal is read
-      const auto* point = static_cast<const btManifoldPoint*>(m_multiBodyAllConstraintPtrArray[normal]->m_originalContactPoint);
+      const auto* point = static_cast<const btManifoldPoint*>(
+          m_multiBodyAllConstraintPtrArray[normal]->m_originalContactPoint);
       if (point != nullptr) warm[normal] = point->m_appliedImpulse * info.m_warmstartingFactor;
     }
     if (!btMultiBodyMLCPConstraintSolver::solveMLCP(info)) return false;
-    return bounds_.Settle(*m_solver, m_multiBodyA, m_multiBodyB, m_multiBodyX, m_multiBodyLo, m_multiBodyHi,
-                          m_multiBodyLimitDependencies, info.m_numIterations, warm);
+    return bounds_.Settle(*m_solver, m_multiBodyA, m_multiBodyB, m_multiBodyX, m_multiBodyLo,
+                          m_multiBodyHi, m_multiBodyLimitDependencies, info.m_numIterations, warm);
   }
 
  private:
@@ -80,13 +92,13 @@ class CoulombMultiBodyMlcpSolver : public btMultiBodyMLCPConstraintSolver {
 
 /// The step's solver for the multibody: Bullet's iterative multibody solver, its MLCP, or the
 /// Coulomb-consistent MLCP.
-using MultiBodySolverBox = SolverBox<btMultiBodyConstraintSolver, btMultiBodyConstraintSolver, btMultiBodyMLCPConstraintSolver,
-                                     CoulombMultiBodyMlcpSolver>;
+using MultiBodySolverBox = SolverBox<btMultiBodyConstraintSolver, btMultiBodyConstraintSolver,
+                                     btMultiBodyMLCPConstraintSolver, CoulombMultiBodyMlcpSolver>;
 
 class MultiBodyEngine final : public model::AnchorEngine {
  public:
-  MultiBodyEngine(const model::AnchorTrialSpec& spec, const model::BulletSettings& bullet, const model::AnchorPose& pose,
-                  model::PlanarVector gravity)
+  MultiBodyEngine(const model::AnchorTrialSpec& spec, const model::BulletSettings& bullet,
+                  const model::AnchorPose& pose, model::PlanarVector gravity)
       : spec_(spec),
         bullet_(bullet),
         dispatcher_(&config_),
@@ -98,70 +110,18 @@ class MultiBodyEngine final : public model::AnchorEngine {
     ConfigureSolverInfo(world_.getSolverInfo(), bullet_);
     world_.addRigidBody(ground_.body.get(), kGroundGroup, kRobotGroup);
 
-    const double a = spec_.anchor.tip_radius, R = spec_.robot.wing_length, r = spec_.robot.leg_length;
-    masses_ = {spec_.robot.body_mass, spec_.anchor.wing_mass, spec_.anchor.wing_mass, spec_.robot.leg_mass};
-    const double I_wing = spec_.anchor.wing_mass * R * R / 12.0;
-    const auto sphere_inertia = [a](double m) { const double I = 0.4 * m * a * a; return btVector3(I, I, I); };
-    inertia_ = {sphere_inertia(masses_[kBody]).y(), I_wing, I_wing, sphere_inertia(masses_[kLeg]).y()};
-    const btVector3 zero(0, 0, 0), y(0, 1, 0);
-    const btQuaternion id = btQuaternion::getIdentity();
-    mb_ = std::make_unique<btMultiBody>(kLinks, 0.0, zero, /*fixedBase=*/true, /*canSleep=*/false);
-    mb_->setupPrismatic(kSlideX, 0.0, zero, -1, id, btVector3(1, 0, 0), zero, zero, true);
-    mb_->setupPrismatic(kSlideZ, 0.0, zero, kSlideX, id, btVector3(0, 0, 1), zero, zero, true);
-    mb_->setupRevolute(kBodyLink, masses_[kBody], sphere_inertia(masses_[kBody]), kSlideZ, id, y, zero, zero, true);
-    // Wing frames at the rod's middle (x along B -> tip for the right wing, tip -> B for the left).
-    mb_->setupRevolute(kLeftLink, masses_[kLeftWing], btVector3(I_wing, I_wing, I_wing), kBodyLink, id, y, zero,
-                       btVector3(-0.5 * R, 0, 0), true);
-    mb_->setupRevolute(kRightLink, masses_[kRightWing], btVector3(I_wing, I_wing, I_wing), kBodyLink, id, y, zero,
-                       btVector3(0.5 * R, 0, 0), true);
-    mb_->setupRevolute(kLegLink, masses_[kLeg], sphere_inertia(masses_[kLeg]), kBodyLink, id, y, zero, btVector3(0, 0, r), true);
-    mb_->finalizeMultiDof();
-    mb_->setBaseWorldTransform(btTransform::getIdentity());
-    mb_->setLinearDamping(0);
-    mb_->setAngularDamping(0);
-    mb_->setUseGyroTerm(true);
-    mb_->setCanSleep(false);
-    mb_->setHasSelfCollision(false);
-    mb_->setMaxCoordinateVelocity(kNoSpeedCap);
-    mb_->setMaxAppliedImpulse(kNoImpulseCap);
-    mb_->setJointPos(kSlideZ, a + R * std::sin(pose.wing_angle) + pose.lift);
-    for (int j = 1; j < kParts; ++j) {
-      const double angle = j == kLeg ? pose.leg_angle : pose.wing_angle;
-      mb_->setJointPos(kLinkOf[static_cast<std::size_t>(j)], Sign(j) * angle);
-    }
+    BuildMultiBody(pose);
     world_.addMultiBody(mb_.get(), kRobotGroup, kGroundGroup);
-
-    for (int i = 0; i < kParts; ++i) {
-      const int link = kLinkOf[static_cast<std::size_t>(i)];
-      auto col = std::make_unique<btMultiBodyLinkCollider>(mb_.get(), link);
-      col->setCollisionShape(shapes_.of(i));
-      col->setFriction(spec_.robot.friction);
-      col->setRestitution(0.0);
-      col->setRollingFriction(0.0);
-      col->setActivationState(DISABLE_DEACTIVATION);
-      world_.addCollisionObject(col.get(), kRobotGroup, kGroundGroup);
-      mb_->getLink(link).m_collider = col.get();
-      colliders_[static_cast<std::size_t>(i)] = std::move(col);
-    }
-    btAlignedObjectArray<btQuaternion> w2l;
-    btAlignedObjectArray<btVector3> origin;
-    mb_->forwardKinematics(w2l, origin);
-    mb_->updateCollisionObjectWorldTransforms(w2l, origin);
-
-    for (int j = 1; j < kParts; ++j) {
-      auto m = std::make_unique<btMultiBodyJointMotor>(mb_.get(), kLinkOf[static_cast<std::size_t>(j)], 0, 0.0,
-                                                      bullet_.motor_torque_cap * bullet_.time_step);
-      m->setPositionTarget(0, 0);  // a pure rate drive: the position correction is in the rate (Drive)
-      world_.addMultiBodyConstraint(m.get());
-      motors_[static_cast<std::size_t>(j)] = std::move(m);
-    }
+    AddCollidersAndMotors();
     roll_ = AngleOf(*mb_, kBodyLink);
     Observe();
   }
 
   ~MultiBodyEngine() override {
-    for (int j = 1; j < kParts; ++j) world_.removeMultiBodyConstraint(motors_[static_cast<std::size_t>(j)].get());
-    for (int i = 0; i < kParts; ++i) world_.removeCollisionObject(colliders_[static_cast<std::size_t>(i)].get());
+    for (int j = 1; j < kParts; ++j)
+      world_.removeMultiBodyConstraint(motors_[static_cast<std::size_t>(j)].get());
+    for (int i = 0; i < kParts; ++i)
+      world_.removeCollisionObject(colliders_[static_cast<std::size_t>(i)].get());
     world_.removeMultiBody(mb_.get());
     world_.removeRigidBody(ground_.body.get());
   }
@@ -205,7 +165,8 @@ class MultiBodyEngine final : public model::AnchorEngine {
         const int l = kLinkOf[static_cast<std::size_t>(j)];
         // A generalized impulse on the joint times its mean rate over the substep.
         work_.joint[static_cast<std::size_t>(j)] +=
-            motors_[static_cast<std::size_t>(j)]->getAppliedImpulse(0) * 0.5 * (qd0[static_cast<std::size_t>(l)] + mb_->getJointVel(l));
+            motors_[static_cast<std::size_t>(j)]->getAppliedImpulse(0) * 0.5 *
+            (qd0[static_cast<std::size_t>(l)] + mb_->getJointVel(l));
       }
       work_.ground += GroundWork();
     }
@@ -222,6 +183,80 @@ class MultiBodyEngine final : public model::AnchorEngine {
   }
 
  private:
+  /// The robot as one btMultiBody: a fixed base, x and z slides, the body's roll, and the wings
+  /// and the leg as revolute links, set to the pose.
+  void BuildMultiBody(const model::AnchorPose& pose) {
+    const double a = spec_.anchor.tip_radius, R = spec_.robot.wing_length,
+                 r = spec_.robot.leg_length;
+    masses_ = {spec_.robot.body_mass, spec_.anchor.wing_mass, spec_.anchor.wing_mass,
+               spec_.robot.leg_mass};
+    const double I_wing = spec_.anchor.wing_mass * R * R / 12.0;
+    const auto sphere_inertia = [a](double m) {
+      const double I = 0.4 * m * a * a;
+      return btVector3(I, I, I);
+    };
+    inertia_ = {sphere_inertia(masses_[kBody]).y(), I_wing, I_wing,
+                sphere_inertia(masses_[kLeg]).y()};
+    const btVector3 zero(0, 0, 0), y(0, 1, 0);
+    const btQuaternion id = btQuaternion::getIdentity();
+    mb_ = std::make_unique<btMultiBody>(kLinks, 0.0, zero, /*fixedBase=*/true, /*canSleep=*/false);
+    mb_->setupPrismatic(kSlideX, 0.0, zero, -1, id, btVector3(1, 0, 0), zero, zero, true);
+    mb_->setupPrismatic(kSlideZ, 0.0, zero, kSlideX, id, btVector3(0, 0, 1), zero, zero, true);
+    mb_->setupRevolute(kBodyLink, masses_[kBody], sphere_inertia(masses_[kBody]), kSlideZ, id, y,
+                       zero, zero, true);
+    // Wing frames at the rod's middle (x along B -> tip for the right wing, tip -> B for the left).
+    mb_->setupRevolute(kLeftLink, masses_[kLeftWing], btVector3(I_wing, I_wing, I_wing), kBodyLink,
+                       id, y, zero, btVector3(-0.5 * R, 0, 0), true);
+    mb_->setupRevolute(kRightLink, masses_[kRightWing], btVector3(I_wing, I_wing, I_wing),
+                       kBodyLink, id, y, zero, btVector3(0.5 * R, 0, 0), true);
+    mb_->setupRevolute(kLegLink, masses_[kLeg], sphere_inertia(masses_[kLeg]), kBodyLink, id, y,
+                       zero, btVector3(0, 0, r), true);
+    mb_->finalizeMultiDof();
+    mb_->setBaseWorldTransform(btTransform::getIdentity());
+    mb_->setLinearDamping(0);
+    mb_->setAngularDamping(0);
+    mb_->setUseGyroTerm(true);
+    mb_->setCanSleep(false);
+    mb_->setHasSelfCollision(false);
+    mb_->setMaxCoordinateVelocity(kNoSpeedCap);
+    mb_->setMaxAppliedImpulse(kNoImpulseCap);
+    mb_->setJointPos(kSlideZ, a + R * std::sin(pose.wing_angle) + pose.lift);
+    for (int j = 1; j < kParts; ++j) {
+      const double angle = j == kLeg ? pose.leg_angle : pose.wing_angle;
+      mb_->setJointPos(kLinkOf[static_cast<std::size_t>(j)], Sign(j) * angle);
+    }
+  }
+
+  /// Each part's contact sphere (or rod) as a link collider, and a rate motor on each joint.
+  void AddCollidersAndMotors() {
+    for (int i = 0; i < kParts; ++i) {
+      const int link = kLinkOf[static_cast<std::size_t>(i)];
+      auto col = std::make_unique<btMultiBodyLinkCollider>(mb_.get(), link);
+      col->setCollisionShape(shapes_.of(i));
+      col->setFriction(spec_.robot.friction);
+      col->setRestitution(0.0);
+      col->setRollingFriction(0.0);
+      col->setActivationState(DISABLE_DEACTIVATION);
+      world_.addCollisionObject(col.get(), kRobotGroup, kGroundGroup);
+      mb_->getLink(link).m_collider = col.get();
+      colliders_[static_cast<std::size_t>(i)] = std::move(col);
+    }
+    btAlignedObjectArray<btQuaternion> w2l;
+    btAlignedObjectArray<btVector3> origin;
+    mb_->forwardKinematics(w2l, origin);
+    mb_->updateCollisionObjectWorldTransforms(w2l, origin);
+
+    for (int j = 1; j < kParts; ++j) {
+      auto m = std::make_unique<btMultiBodyJointMotor>(
+          mb_.get(), kLinkOf[static_cast<std::size_t>(j)], 0, 0.0,
+          bullet_.motor_torque_cap * bullet_.time_step);
+      m->setPositionTarget(0,
+                           0);  // a pure rate drive: the position correction is in the rate (Drive)
+      world_.addMultiBodyConstraint(m.get());
+      motors_[static_cast<std::size_t>(j)] = std::move(m);
+    }
+  }
+
   /// Sign turning a template joint angle (or the body roll, clockwise positive) into the link's
   /// joint coordinate: a revolute link turns by +q about its +y axis, clockwise as drawn, and the
   /// left wing's template angle opens the other way (frames.h).
@@ -242,7 +277,9 @@ class MultiBodyEngine final : public model::AnchorEngine {
       w[static_cast<std::size_t>(i)] = mb_->localDirToWorld(l, omega[l + 1]).y();
     }
   }
-  btVector3 CentreOfMass(int part) const { return mb_->localPosToWorld(kLinkOf[static_cast<std::size_t>(part)], btVector3(0, 0, 0)); }
+  btVector3 CentreOfMass(int part) const {
+    return mb_->localPosToWorld(kLinkOf[static_cast<std::size_t>(part)], btVector3(0, 0, 0));
+  }
   btVector3 ContactCentre(int part) const {
     const int l = kLinkOf[static_cast<std::size_t>(part)];
     if (part != kLeftWing && part != kRightWing) return CentreOfMass(part);
@@ -271,7 +308,8 @@ class MultiBodyEngine final : public model::AnchorEngine {
       const btVector3 com = CentreOfMass(part);
       for (int c = 0; c < m->getNumContacts(); ++c) {
         const btManifoldPoint& cp = m->getContactPoint(c);
-        btVector3 J = cp.m_normalWorldOnB * cp.getAppliedImpulse() + cp.m_lateralFrictionDir1 * cp.m_appliedImpulseLateral1 +
+        btVector3 J = cp.m_normalWorldOnB * cp.getAppliedImpulse() +
+                      cp.m_lateralFrictionDir1 * cp.m_appliedImpulseLateral1 +
                       cp.m_lateralFrictionDir2 * cp.m_appliedImpulseLateral2;
         if (!is_a) J = -J;
         const btVector3 arm = (is_a ? cp.getPositionWorldOnA() : cp.getPositionWorldOnB()) - com;
@@ -290,7 +328,8 @@ class MultiBodyEngine final : public model::AnchorEngine {
       const int part = std::max(PartOf(m->getBody0()), PartOf(m->getBody1()));
       if (part < 0) continue;
       for (int c = 0; c < m->getNumContacts(); ++c) {
-        if (m->getContactPoint(c).getDistance() <= kTouchDistance) touching[static_cast<std::size_t>(part)] = true;
+        if (m->getContactPoint(c).getDistance() <= kTouchDistance)
+          touching[static_cast<std::size_t>(part)] = true;
       }
     }
     LinkVelocities(v1_, w1_);
@@ -345,8 +384,10 @@ class MultiBodyEngine final : public model::AnchorEngine {
 
 }  // namespace
 
-model::AnchorEngineFactory MultiBodyFactory(const model::AnchorTrialSpec& spec, const model::BulletSettings& bullet) {
-  return [spec, bullet](const model::AnchorPose& pose, model::PlanarVector gravity) -> std::unique_ptr<model::AnchorEngine> {
+model::AnchorEngineFactory MultiBodyFactory(const model::AnchorTrialSpec& spec,
+                                            const model::BulletSettings& bullet) {
+  return [spec, bullet](const model::AnchorPose& pose,
+                        model::PlanarVector gravity) -> std::unique_ptr<model::AnchorEngine> {
     return std::make_unique<MultiBodyEngine>(spec, bullet, pose, gravity);
   };
 }

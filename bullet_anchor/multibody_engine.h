@@ -2,12 +2,13 @@
 // "reduced"`): one btMultiBody with exact hinges, behind the same engine-neutral protocol.
 #pragma once
 
-#include "model/anchor_protocol.h"
+#include "anchor/anchor_protocol.h"
 #include "model/experiment.h"
 
 namespace selfright::bullet_anchor {
 
 /// Fresh multibody scenes of the spec's robot with these numerical settings.
-model::AnchorEngineFactory MultiBodyFactory(const model::AnchorTrialSpec& spec, const model::BulletSettings& bullet);
+model::AnchorEngineFactory MultiBodyFactory(const model::AnchorTrialSpec& spec,
+                                            const model::BulletSettings& bullet);
 
 }  // namespace selfright::bullet_anchor

@@ -7,7 +7,8 @@
 
 namespace selfright::bullet_anchor {
 
-static_assert(sizeof(btScalar) == 8, "Bullet must be used in double precision (BT_USE_DOUBLE_PRECISION)");
+static_assert(sizeof(btScalar) == 8,
+              "Bullet must be used in double precision (BT_USE_DOUBLE_PRECISION)");
 
 std::size_t BulletScalarBytes() { return sizeof(btScalar); }
 

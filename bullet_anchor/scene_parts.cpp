@@ -24,21 +24,25 @@ void ConfigureSolverInfo(btContactSolverInfo& info, const model::BulletSettings&
   info.m_restitution = 0;
 }
 
-int ImpactSubsteps(const std::array<ContactApproach, model::kAnchorParts>& parts, double dt, double gravity, int substeps) {
+int ImpactSubsteps(const std::array<ContactApproach, model::kAnchorParts>& parts, double dt,
+                   double gravity, int substeps) {
   if (substeps <= 1) return 1;
   for (const ContactApproach& p : parts) {
-    const bool lands_in_air = !p.touching && p.gap + 2.0 * dt * std::min(p.normal_speed, 0.0) < model::kAnchorTouchDistance;
+    const bool lands_in_air = !p.touching && p.gap + 2.0 * dt * std::min(p.normal_speed, 0.0) <
+                                                 model::kAnchorTouchDistance;
     const bool lands_on_ground = p.touching && p.normal_speed < -gravity * dt;
     if (lands_in_air || lands_on_ground) return substeps;
   }
   return 1;
 }
 
-std::array<double, model::kAnchorParts> SubstepTarget(const model::AnchorDrive& drive, int s, int n) {
+std::array<double, model::kAnchorParts> SubstepTarget(const model::AnchorDrive& drive, int s,
+                                                      int n) {
   if (s >= n) return drive.angle_end;
   const double f = static_cast<double>(s) / n;
   std::array<double, model::kAnchorParts> target{};
-  for (std::size_t j = 0; j < target.size(); ++j) target[j] = drive.angle[j] + f * (drive.angle_end[j] - drive.angle[j]);
+  for (std::size_t j = 0; j < target.size(); ++j)
+    target[j] = drive.angle[j] + f * (drive.angle_end[j] - drive.angle[j]);
   return target;
 }
 
@@ -55,18 +59,22 @@ void RescaleWarmImpulses(btDispatcher& dispatcher, double ratio) {
   }
 }
 
-GroundPlane::GroundPlane(double margin) : shape(std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0)) {
+GroundPlane::GroundPlane(double margin)
+    : shape(std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0)) {
   shape->setMargin(margin);
-  body = std::make_unique<btRigidBody>(btRigidBody::btRigidBodyConstructionInfo(0, nullptr, shape.get()));
+  body = std::make_unique<btRigidBody>(
+      btRigidBody::btRigidBodyConstructionInfo(0, nullptr, shape.get()));
   body->setFriction(1.0);
   body->setRestitution(0.0);
 }
 
-PartShapes::PartShapes(double tip_radius, double wing_length) : sphere_(std::make_unique<btSphereShape>(tip_radius)) {
+PartShapes::PartShapes(double tip_radius, double wing_length)
+    : sphere_(std::make_unique<btSphereShape>(tip_radius)) {
   for (int w = 0; w < 2; ++w) {
     wing_[static_cast<std::size_t>(w)] = std::make_unique<btCompoundShape>();
     btTransform child = btTransform::getIdentity();
-    child.setOrigin(btVector3(w == 0 ? -0.5 * wing_length : 0.5 * wing_length, 0, 0));  // left frame points tip -> B
+    child.setOrigin(btVector3(w == 0 ? -0.5 * wing_length : 0.5 * wing_length, 0,
+                              0));  // left frame points tip -> B
     wing_[static_cast<std::size_t>(w)]->addChildShape(child, sphere_.get());
   }
 }

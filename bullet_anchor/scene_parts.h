@@ -8,7 +8,7 @@
 #include <array>
 #include <memory>
 
-#include "model/anchor_protocol.h"
+#include "anchor/anchor_protocol.h"
 #include "model/experiment.h"
 #include "serialized_dantzig.h"
 
@@ -20,7 +20,8 @@ inline constexpr int kGroundGroup = 1, kRobotGroup = 2;
 /// The step's solver settings from `[bullet]`, the same for both scenes.
 void ConfigureSolverInfo(btContactSolverInfo& info, const model::BulletSettings& bullet);
 
-/// The ground: a static plane z = 0, friction 1, restitution 0 (Bullet multiplies each pair's values).
+/// The ground: a static plane z = 0, friction 1, restitution 0 (Bullet multiplies each pair's
+/// values).
 struct GroundPlane {
   explicit GroundPlane(double margin);
   std::unique_ptr<btStaticPlaneShape> shape;
@@ -42,9 +43,10 @@ class PartShapes {
 
 /// Where a part's contact sphere is against the ground at the start of a step.
 struct ContactApproach {
-  double gap = 0;           ///< m, lowest point of the sphere above the ground
-  double normal_speed = 0;  ///< m/s, vertical velocity of the sphere's centre (negative: approaching)
-  bool touching = false;    ///< a contact by the protocol's rule (kAnchorTouchDistance)
+  double gap = 0;  ///< m, lowest point of the sphere above the ground
+  double normal_speed =
+      0;                  ///< m/s, vertical velocity of the sphere's centre (negative: approaching)
+  bool touching = false;  ///< a contact by the protocol's rule (kAnchorTouchDistance)
 };
 
 /// Substeps for the next step of length dt (`bullet.impact_substeps` where a part lands in it,
@@ -54,11 +56,13 @@ struct ContactApproach {
 /// as gravity moves a sphere by g dt^2 ~ 1e-7 m per step beyond that), or when it touches and
 /// still approaches faster than one step of gravity, g dt: a resting or sliding contact leaves
 /// every solve with a normal speed of ~1e-13 m/s, so a faster approach is an impact in progress.
-int ImpactSubsteps(const std::array<ContactApproach, model::kAnchorParts>& parts, double dt, double gravity, int substeps);
+int ImpactSubsteps(const std::array<ContactApproach, model::kAnchorParts>& parts, double dt,
+                   double gravity, int substeps);
 
 /// The joint references at the end of substep s of n (1-based) of the step `drive` describes:
 /// interpolated linearly between its references at t and t1, the one at t1 at the last substep.
-std::array<double, model::kAnchorParts> SubstepTarget(const model::AnchorDrive& drive, int s, int n);
+std::array<double, model::kAnchorParts> SubstepTarget(const model::AnchorDrive& drive, int s,
+                                                      int n);
 
 /// Rescales the warm-start impulses Bullet keeps in the contact points by `ratio` (the new step
 /// over the last): an impulse scales with its step, and the Coulomb bounds start from the last
@@ -72,7 +76,8 @@ void RescaleWarmImpulses(btDispatcher& dispatcher, double ratio);
 /// of every Bullet step (RescaleWarmImpulses).
 class LandingSteps {
  public:
-  int Split(const std::array<ContactApproach, model::kAnchorParts>& parts, double dt, double gravity, int substeps) {
+  int Split(const std::array<ContactApproach, model::kAnchorParts>& parts, double dt,
+            double gravity, int substeps) {
     const int n = ImpactSubsteps(parts, dt, gravity, substeps);
     if (n > 1) ++split_;
     return n;

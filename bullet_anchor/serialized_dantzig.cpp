@@ -11,8 +11,9 @@ std::mutex& DantzigMutex() {
 }
 }  // namespace
 
-bool SerializedDantzigSolver::solveMLCP(const btMatrixXu& A, const btVectorXu& b, btVectorXu& x, const btVectorXu& lo,
-                                        const btVectorXu& hi, const btAlignedObjectArray<int>& limitDependency,
+bool SerializedDantzigSolver::solveMLCP(const btMatrixXu& A, const btVectorXu& b, btVectorXu& x,
+                                        const btVectorXu& lo, const btVectorXu& hi,
+                                        const btAlignedObjectArray<int>& limitDependency,
                                         int numIterations, bool useSparsity) {
   std::lock_guard<std::mutex> lock(DantzigMutex());
   return btDantzigSolver::solveMLCP(A, b, x, lo, hi, limitDependency, numIterations, useSparsity);

@@ -13,8 +13,9 @@ namespace selfright::bullet_anchor {
 /// sweeps run their trials in worker processes (cli::ParallelMap), each with its own flag and lock.
 class SerializedDantzigSolver : public btDantzigSolver {
  public:
-  bool solveMLCP(const btMatrixXu& A, const btVectorXu& b, btVectorXu& x, const btVectorXu& lo, const btVectorXu& hi,
-                 const btAlignedObjectArray<int>& limitDependency, int numIterations, bool useSparsity) override;
+  bool solveMLCP(const btMatrixXu& A, const btVectorXu& b, btVectorXu& x, const btVectorXu& lo,
+                 const btVectorXu& hi, const btAlignedObjectArray<int>& limitDependency,
+                 int numIterations, bool useSparsity) override;
 };
 
 }  // namespace selfright::bullet_anchor

@@ -12,8 +12,10 @@ std::vector<BoundaryPoint> OutcomeBoundary(const OutcomeMap& m) {
     for (std::size_t w = 0; w < nw; ++w) {
       if (m.at(l, w) < 0) continue;
       ++valid;
-      if (m.at(l, w) == 0) last_fail = static_cast<long>(w);
-      else ++succ;
+      if (m.at(l, w) == 0)
+        last_fail = static_cast<long>(w);
+      else
+        ++succ;
     }
     BoundaryPoint& b = out[l];
     if (valid == 0) {
@@ -43,8 +45,10 @@ std::vector<BoundaryPoint> MarginBoundary(const OutcomeMap& m) {
     for (std::size_t w = 0; w < row.size(); ++w) {
       if (std::isnan(row[w])) continue;
       any = true;
-      if (row[w] <= 0) last_neg = static_cast<long>(w);
-      else any_pos = true;
+      if (row[w] <= 0)
+        last_neg = static_cast<long>(w);
+      else
+        any_pos = true;
     }
     if (!any) {
       b.kind = "no_data";
@@ -87,17 +91,22 @@ Agreement Compare(const OutcomeMap& a, const OutcomeMap& b, const std::vector<Bo
       const int x = a.at(l, w), y = b.at(l, w);
       if (x < 0 || y < 0) continue;
       ++g.cells;
-      if (x == 1 && y == 1) ++g.both_succeed;
-      else if (x == 0 && y == 0) ++g.both_fail;
-      else if (x == 1) ++g.a_only;
-      else ++g.b_only;
+      if (x == 1 && y == 1)
+        ++g.both_succeed;
+      else if (x == 0 && y == 0)
+        ++g.both_fail;
+      else if (x == 1)
+        ++g.a_only;
+      else
+        ++g.b_only;
       if (x != y) {
         const double dist = ab[l].kind == "crossing" ? a.wing_deg[w] - ab[l].wing_deg : kNaN;
         g.disagreements.push_back({a.wing_deg[w], a.leg_deg[l], x == 1, dist});
       }
     }
   }
-  if (g.cells > 0) g.agreement = static_cast<double>(g.both_succeed + g.both_fail) / static_cast<double>(g.cells);
+  if (g.cells > 0)
+    g.agreement = static_cast<double>(g.both_succeed + g.both_fail) / static_cast<double>(g.cells);
   g.kappa = CohensKappa(g.both_succeed, g.both_fail, g.a_only, g.b_only);
   double sum = 0;
   int n = 0;

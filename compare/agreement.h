@@ -23,10 +23,10 @@ inline double Median(std::vector<double> x) {
 /// (leg amplitude x wing amplitude) grid at one fixed setting (a phase).
 struct OutcomeMap {
   double phase = 0;
-  std::vector<double> wing_deg;  ///< strictly increasing
-  std::vector<double> leg_deg;   ///< strictly increasing
-  std::vector<std::vector<int>> outcome;     ///< [leg][wing]
-  std::vector<std::vector<double>> margin;   ///< [leg][wing], J, NaN when absent
+  std::vector<double> wing_deg;             ///< strictly increasing
+  std::vector<double> leg_deg;              ///< strictly increasing
+  std::vector<std::vector<int>> outcome;    ///< [leg][wing]
+  std::vector<std::vector<double>> margin;  ///< [leg][wing], J, NaN when absent
   int at(std::size_t leg, std::size_t wing) const { return outcome[leg][wing]; }
 };
 
@@ -59,10 +59,12 @@ struct Agreement {
   std::vector<Disagreement> disagreements;
 };
 
-Agreement Compare(const OutcomeMap& a, const OutcomeMap& b, const std::vector<BoundaryPoint>& a_boundary,
+Agreement Compare(const OutcomeMap& a, const OutcomeMap& b,
+                  const std::vector<BoundaryPoint>& a_boundary,
                   const std::vector<BoundaryPoint>& b_boundary);
 
 /// Cohen's kappa from the four counts; NaN when undefined.
-double CohensKappa(std::size_t both_succeed, std::size_t both_fail, std::size_t a_only, std::size_t b_only);
+double CohensKappa(std::size_t both_succeed, std::size_t both_fail, std::size_t a_only,
+                   std::size_t b_only);
 
 }  // namespace selfright::compare

@@ -28,7 +28,8 @@ bool Valid(const ResultRow& r) {
 /// any physical difference (the budget terms are mJ).
 constexpr double kEnergyTie = 1e-9;  // J
 
-const char* const kTerms[] = {"E_cum", "W_wing", "W_leg", "E_collision", "W_start", "W_rotation", "W_stop", "margin"};
+const char* const kTerms[] = {"E_cum",   "W_wing",     "W_leg",  "E_collision",
+                              "W_start", "W_rotation", "W_stop", "margin"};
 
 double TermOf(const ResultRow& r, const std::string& t) {
   if (t == "E_cum") return r.E_cum_J;
@@ -64,14 +65,23 @@ std::vector<PhaseRanking> RankPhases(const std::vector<ResultRow>& rows) {
     }
     // Fractions, not counts, so a phase with a failed cell is not penalised twice. Mirror-image
     // phases tie to round-off: a tie within kEnergyTie goes to the later phase (phases ascend).
-    const auto frac = [](const PhaseScore& s) { return static_cast<double>(s.successes) / static_cast<double>(s.cells); };
+    const auto frac = [](const PhaseScore& s) {
+      return static_cast<double>(s.successes) / static_cast<double>(s.cells);
+    };
     const PhaseScore* good = &pr.phases.front();
     const PhaseScore* bad = &pr.phases.front();
     for (const PhaseScore& s : pr.phases) {
-      const bool good_tie = frac(s) == frac(*good) && std::abs(s.mean_margin_J - good->mean_margin_J) <= kEnergyTie;
-      if (frac(s) > frac(*good) || (frac(s) == frac(*good) && s.mean_margin_J > good->mean_margin_J + kEnergyTie) || good_tie) good = &s;
-      const bool bad_tie = frac(s) == frac(*bad) && std::abs(s.mean_margin_J - bad->mean_margin_J) <= kEnergyTie;
-      if (frac(s) < frac(*bad) || (frac(s) == frac(*bad) && s.mean_margin_J < bad->mean_margin_J - kEnergyTie) || bad_tie) bad = &s;
+      const bool good_tie =
+          frac(s) == frac(*good) && std::abs(s.mean_margin_J - good->mean_margin_J) <= kEnergyTie;
+      if (frac(s) > frac(*good) ||
+          (frac(s) == frac(*good) && s.mean_margin_J > good->mean_margin_J + kEnergyTie) ||
+          good_tie)
+        good = &s;
+      const bool bad_tie =
+          frac(s) == frac(*bad) && std::abs(s.mean_margin_J - bad->mean_margin_J) <= kEnergyTie;
+      if (frac(s) < frac(*bad) ||
+          (frac(s) == frac(*bad) && s.mean_margin_J < bad->mean_margin_J - kEnergyTie) || bad_tie)
+        bad = &s;
     }
     pr.good = good->phase;
     pr.bad = bad->phase;
@@ -80,7 +90,8 @@ std::vector<PhaseRanking> RankPhases(const std::vector<ResultRow>& rows) {
   return out;
 }
 
-std::vector<TermContrast> ContrastPhases(const std::vector<ResultRow>& rows, const PhaseRanking& pr) {
+std::vector<TermContrast> ContrastPhases(const std::vector<ResultRow>& rows,
+                                         const PhaseRanking& pr) {
   std::map<std::pair<double, double>, const ResultRow*> good, bad;
   for (const auto& r : rows) {
     if (r.setting != pr.setting || r.engine != pr.engine || r.attempt != pr.attempt) continue;
@@ -138,119 +149,196 @@ std::vector<Monotonicity> CheckMonotonicity(const std::vector<ResultRow>& rows) 
   return out;
 }
 
-PaperAnalyses AnalyseRows(const std::vector<ResultRow>& rows, bool energy_figures) {
-  PaperAnalyses out;
-  std::ostringstream md;
-  md << "## Paper analyses\n\n";
-  // Good and bad phases, found from the rows (never assumed).
-  const std::vector<PhaseRanking> rankings = RankPhases(rows);
-  nlohmann::json jr = nlohmann::json::array(), jc = nlohmann::json::array();
+namespace {
+
+/// Good and bad phases, found from the rows (never assumed): the report's table and the JSON.
+nlohmann::json PhaseRankingSection(const std::vector<PhaseRanking>& rankings,
+                                   std::ostringstream& md) {
+  nlohmann::json jr = nlohmann::json::array();
   bool any_ranking = false;
   for (const PhaseRanking& pr : rankings) {
     if (pr.phases.size() < 2) continue;
     if (!any_ranking) {
-      md << "### Good and bad phases\n\nGood: the phase with the largest success fraction (ties: larger mean E_cum - "
-            "E_barrier); bad: the smallest; mean margins within 1e-9 J tie, and a tie goes to the later phase "
-            "(mirror-image phases, p and p + 0.5, tie).\n\n| setting | engine | attempt | phases | good phase | successes | bad phase | "
+      md << "### Good and bad phases\n\nGood: the phase with the largest success fraction (ties: "
+            "larger mean E_cum - "
+            "E_barrier); bad: the smallest; mean margins within 1e-9 J tie, and a tie goes to the "
+            "later phase "
+            "(mirror-image phases, p and p + 0.5, tie).\n\n| setting | engine | attempt | phases | "
+            "good phase | successes | bad phase | "
             "successes |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n";
       any_ranking = true;
     }
     nlohmann::json ph = nlohmann::json::array();
     const PhaseScore *g = nullptr, *b = nullptr;
     for (const PhaseScore& s : pr.phases) {
-      ph.push_back({{"phase", s.phase}, {"successes", s.successes}, {"cells", s.cells}, {"mean_margin_J", s.mean_margin_J}});
+      ph.push_back({{"phase", s.phase},
+                    {"successes", s.successes},
+                    {"cells", s.cells},
+                    {"mean_margin_J", s.mean_margin_J}});
       if (s.phase == pr.good) g = &s;
       if (s.phase == pr.bad) b = &s;
     }
-    jr.push_back({{"setting", pr.setting}, {"engine", pr.engine}, {"attempt", pr.attempt}, {"good_phase", pr.good},
-                  {"bad_phase", pr.bad}, {"phases", ph}});
-    md << "| " << Where(pr.setting) << " | " << pr.engine << " | " << pr.attempt << " | " << pr.phases.size() << " | " << G(pr.good)
-       << " | " << g->successes << "/" << g->cells << " | " << G(pr.bad) << " | " << b->successes << "/" << b->cells << " |\n";
+    jr.push_back({{"setting", pr.setting},
+                  {"engine", pr.engine},
+                  {"attempt", pr.attempt},
+                  {"good_phase", pr.good},
+                  {"bad_phase", pr.bad},
+                  {"phases", ph}});
+    md << "| " << Where(pr.setting) << " | " << pr.engine << " | " << pr.attempt << " | "
+       << pr.phases.size() << " | " << G(pr.good) << " | " << g->successes << "/" << g->cells
+       << " | " << G(pr.bad) << " | " << b->successes << "/" << b->cells << " |\n";
   }
   if (any_ranking) md << "\n";
-  // Each budget term at the good phase against the bad phase, cell by cell.
+  return jr;
+}
+
+/// How nearly W_start and W_stop cancel, at each of the two phases.
+nlohmann::json StartStopCancellation(const std::vector<ResultRow>& rows, const PhaseRanking& pr,
+                                     std::ostringstream& md) {
+  nlohmann::json cancel = nlohmann::json::object();
+  for (const double phase : {pr.good, pr.bad}) {
+    double net = 0, gross = 0;
+    for (const auto& r : rows) {
+      if (r.setting != pr.setting || r.engine != pr.engine || r.attempt != pr.attempt ||
+          r.phase != phase)
+        continue;
+      if (std::isnan(r.W_start_J) || std::isnan(r.W_stop_J)) continue;
+      net += std::abs(r.W_start_J + r.W_stop_J);
+      gross += std::abs(r.W_start_J) + std::abs(r.W_stop_J);
+    }
+    const double ratio = gross > 0 ? net / gross : kNaN;
+    cancel[phase == pr.good ? "good" : "bad"] =
+        std::isnan(ratio) ? nlohmann::json(nullptr) : nlohmann::json(ratio);
+    md << (phase == pr.good ? "\nsum |W_start + W_stop| / sum (|W_start| + |W_stop|): good phase "
+                            : ", bad phase ")
+       << (std::isnan(ratio) ? std::string("n/a") : G(std::round(ratio * 1000) / 1000));
+  }
+  md << " (0: they cancel exactly).\n\n";
+  return cancel;
+}
+
+/// Each budget term at the good phase against the bad phase, cell by cell.
+nlohmann::json PhaseContrastSection(const std::vector<ResultRow>& rows,
+                                    const std::vector<PhaseRanking>& rankings,
+                                    std::ostringstream& md) {
+  nlohmann::json jc = nlohmann::json::array();
   for (const PhaseRanking& pr : rankings) {
     if (pr.phases.size() < 2 || pr.good == pr.bad) continue;
     const std::vector<TermContrast> cs = ContrastPhases(rows, pr);
     nlohmann::json terms = nlohmann::json::array();
-    md << "### Good phase " << G(pr.good) << " vs bad phase " << G(pr.bad) << " (" << pr.engine << ", " << pr.attempt
-       << (pr.setting.empty() ? "" : ", " + pr.setting) << ")\n\n| term | cells | good > bad (by > 1e-9 J) | mean at good (mJ) | mean at bad "
+    md << "### Good phase " << G(pr.good) << " vs bad phase " << G(pr.bad) << " (" << pr.engine
+       << ", " << pr.attempt << (pr.setting.empty() ? "" : ", " + pr.setting)
+       << ")\n\n| term | cells | good > bad (by > 1e-9 J) | mean at good (mJ) | mean at bad "
        << "(mJ) | mean abs difference (mJ) |\n| --- | --- | --- | --- | --- | --- |\n";
     for (const TermContrast& c : cs) {
-      terms.push_back({{"term", c.term}, {"cells", c.cells}, {"good_greater", c.good_greater}, {"mean_good_J", c.mean_good_J},
-                       {"mean_bad_J", c.mean_bad_J}, {"mean_abs_difference_J", c.mean_abs_difference_J}});
-      md << "| " << c.term << " | " << c.cells << " | " << c.good_greater << " | " << Mj(c.mean_good_J) << " | " << Mj(c.mean_bad_J)
-         << " | " << Mj(c.mean_abs_difference_J) << " |\n";
+      terms.push_back({{"term", c.term},
+                       {"cells", c.cells},
+                       {"good_greater", c.good_greater},
+                       {"mean_good_J", c.mean_good_J},
+                       {"mean_bad_J", c.mean_bad_J},
+                       {"mean_abs_difference_J", c.mean_abs_difference_J}});
+      md << "| " << c.term << " | " << c.cells << " | " << c.good_greater << " | "
+         << Mj(c.mean_good_J) << " | " << Mj(c.mean_bad_J) << " | " << Mj(c.mean_abs_difference_J)
+         << " |\n";
     }
     // W_start and W_stop: how nearly they cancel, at each of the two phases.
-    nlohmann::json cancel = nlohmann::json::object();
-    for (const double phase : {pr.good, pr.bad}) {
-      double net = 0, gross = 0;
-      for (const auto& r : rows) {
-        if (r.setting != pr.setting || r.engine != pr.engine || r.attempt != pr.attempt || r.phase != phase) continue;
-        if (std::isnan(r.W_start_J) || std::isnan(r.W_stop_J)) continue;
-        net += std::abs(r.W_start_J + r.W_stop_J);
-        gross += std::abs(r.W_start_J) + std::abs(r.W_stop_J);
-      }
-      const double ratio = gross > 0 ? net / gross : kNaN;
-      cancel[phase == pr.good ? "good" : "bad"] = std::isnan(ratio) ? nlohmann::json(nullptr) : nlohmann::json(ratio);
-      md << (phase == pr.good ? "\nsum |W_start + W_stop| / sum (|W_start| + |W_stop|): good phase " : ", bad phase ")
-         << (std::isnan(ratio) ? std::string("n/a") : G(std::round(ratio * 1000) / 1000));
-    }
-    md << " (0: they cancel exactly).\n\n";
-    jc.push_back({{"setting", pr.setting}, {"engine", pr.engine}, {"attempt", pr.attempt}, {"good_phase", pr.good},
-                  {"bad_phase", pr.bad}, {"terms", terms}, {"start_stop_cancellation", cancel}});
+    const nlohmann::json cancel = StartStopCancellation(rows, pr, md);
+    jc.push_back({{"setting", pr.setting},
+                  {"engine", pr.engine},
+                  {"attempt", pr.attempt},
+                  {"good_phase", pr.good},
+                  {"bad_phase", pr.bad},
+                  {"terms", terms},
+                  {"start_stop_cancellation", cancel}});
   }
-  // Success against amplitude, per map.
+  return jc;
+}
+
+/// Success against both amplitudes, per map.
+nlohmann::json MonotonicitySection(const std::vector<ResultRow>& rows, std::ostringstream& md) {
   const std::vector<Monotonicity> mono = CheckMonotonicity(rows);
   nlohmann::json jm = nlohmann::json::array();
-  md << "### Success against both amplitudes\n\nSuccesses per map (attempt `prediction`: the Eq. 22 budget's verdict, "
+  md << "### Success against both amplitudes\n\nSuccesses per map (attempt `prediction`: the Eq. "
+        "22 budget's verdict, "
         "E_cum > E_barrier). A violation: a success with a failure one grid step further along the "
-        "axis (more wing amplitude, or more leg amplitude).\n\n| setting | engine | attempt | phase | successes | wing violations "
+        "axis (more wing amplitude, or more leg amplitude).\n\n| setting | engine | attempt | "
+        "phase | successes | wing violations "
         "| leg violations |\n| --- | --- | --- | --- | --- | --- | --- |\n";
   for (const Monotonicity& m : mono) {
-    jm.push_back({{"setting", m.setting}, {"engine", m.engine}, {"attempt", m.attempt}, {"phase", m.phase},
-                  {"successes", m.successes}, {"cells", m.cells}, {"wing_violations", m.wing_violations},
+    jm.push_back({{"setting", m.setting},
+                  {"engine", m.engine},
+                  {"attempt", m.attempt},
+                  {"phase", m.phase},
+                  {"successes", m.successes},
+                  {"cells", m.cells},
+                  {"wing_violations", m.wing_violations},
                   {"leg_violations", m.leg_violations}});
     if (mono.size() <= 64) {
-      md << "| " << Where(m.setting) << " | " << m.engine << " | " << m.attempt << " | " << G(m.phase) << " | " << m.successes << "/"
-         << m.cells << " | " << m.wing_violations << " | " << m.leg_violations << " |\n";
+      md << "| " << Where(m.setting) << " | " << m.engine << " | " << m.attempt << " | "
+         << G(m.phase) << " | " << m.successes << "/" << m.cells << " | " << m.wing_violations
+         << " | " << m.leg_violations << " |\n";
     }
   }
-  if (mono.size() > 64) md << "| (" << mono.size() << " maps: see agreement.json, analyses.monotonicity) | | | | | | |\n";
+  if (mono.size() > 64)
+    md << "| (" << mono.size()
+       << " maps: see agreement.json, analyses.monotonicity) | | | | | | |\n";
   md << "\n";
-  out.json = {{"phase_rankings", jr}, {"phase_contrasts", jc}, {"monotonicity", jm}};
+  return jm;
+}
 
-  if (energy_figures) {
-    std::set<double> wings, legs;
-    std::set<std::string> settings;
-    for (const auto& r : rows) wings.insert(r.wing_deg), legs.insert(r.leg_deg), settings.insert(r.setting);
-    const std::vector<double> wv(wings.begin(), wings.end()), lv(legs.begin(), legs.end());
-    std::map<std::string, std::size_t> sidx;
-    for (const auto& s : settings) sidx.emplace(s, sidx.size());
-    std::map<std::tuple<std::string, std::string, double, std::string>, std::vector<std::vector<double>>> fields;
-    for (const auto& r : rows) {
-      if (r.attempt != "whole") continue;
-      for (const char* t : kTerms) {
-        auto& f = fields[{r.engine, r.setting, r.phase, t}];
-        if (f.empty()) f.assign(lv.size(), std::vector<double>(wv.size(), kNaN));
-        const auto l = static_cast<std::size_t>(std::lower_bound(lv.begin(), lv.end(), r.leg_deg) - lv.begin());
-        const auto w = static_cast<std::size_t>(std::lower_bound(wv.begin(), wv.end(), r.wing_deg) - wv.begin());
-        f[l][w] = TermOf(r, t);
-      }
+/// A heatmap of each budget term of the whole attempt per engine, setting and phase.
+void EnergyFigures(const std::vector<ResultRow>& rows, std::ostringstream& md, PaperAnalyses& out) {
+  std::set<double> wings, legs;
+  std::set<std::string> settings;
+  for (const auto& r : rows)
+    wings.insert(r.wing_deg), legs.insert(r.leg_deg), settings.insert(r.setting);
+  const std::vector<double> wv(wings.begin(), wings.end()), lv(legs.begin(), legs.end());
+  std::map<std::string, std::size_t> sidx;
+  for (const auto& s : settings) sidx.emplace(s, sidx.size());
+  std::map<std::tuple<std::string, std::string, double, std::string>,
+           std::vector<std::vector<double>>>
+      fields;
+  for (const auto& r : rows) {
+    if (r.attempt != "whole") continue;
+    for (const char* t : kTerms) {
+      auto& f = fields[{r.engine, r.setting, r.phase, t}];
+      if (f.empty()) f.assign(lv.size(), std::vector<double>(wv.size(), kNaN));
+      const auto l =
+          static_cast<std::size_t>(std::lower_bound(lv.begin(), lv.end(), r.leg_deg) - lv.begin());
+      const auto w =
+          static_cast<std::size_t>(std::lower_bound(wv.begin(), wv.end(), r.wing_deg) - wv.begin());
+      f[l][w] = TermOf(r, t);
     }
-    md << "### Budget terms (whole attempt)\n\n";
-    for (const auto& [k, f] : fields) {
-      const auto& [engine, setting, phase, term] = k;
-      const std::string tag = (settings.size() > 1 ? "s" + std::to_string(sidx[setting]) + "_" : std::string()) + "phase_" + G(phase);
-      const std::string path = "figures/energy/" + engine + "_" + tag + "_" + term + ".svg";
-      const std::string title = engine + " " + term + ", phase " + G(phase) + (setting.empty() ? "" : ", " + setting);
-      out.figures.push_back({path, HeatmapSvg(title, "wing opening amplitude (deg)", wv, "leg oscillation amplitude (deg)", lv, f,
-                                              "mJ", 1e3, true)});
-      md << "- [" << title << "](" << path << ")\n";
-    }
-    md << "\n";
   }
+  md << "### Budget terms (whole attempt)\n\n";
+  for (const auto& [k, f] : fields) {
+    const auto& [engine, setting, phase, term] = k;
+    const std::string tag =
+        (settings.size() > 1 ? "s" + std::to_string(sidx[setting]) + "_" : std::string()) +
+        "phase_" + G(phase);
+    const std::string path = "figures/energy/" + engine + "_" + tag + "_" + term + ".svg";
+    const std::string title =
+        engine + " " + term + ", phase " + G(phase) + (setting.empty() ? "" : ", " + setting);
+    out.figures.push_back(
+        {path, HeatmapSvg(title, "wing opening amplitude (deg)", wv,
+                          "leg oscillation amplitude (deg)", lv, f, "mJ", 1e3, true)});
+    md << "- [" << title << "](" << path << ")\n";
+  }
+  md << "\n";
+}
+
+}  // namespace
+
+PaperAnalyses AnalyseRows(const std::vector<ResultRow>& rows, bool energy_figures) {
+  PaperAnalyses out;
+  std::ostringstream md;
+  md << "## Paper analyses\n\n";
+  const std::vector<PhaseRanking> rankings = RankPhases(rows);
+  const nlohmann::json jr = PhaseRankingSection(rankings, md);
+  const nlohmann::json jc = PhaseContrastSection(rows, rankings, md);
+  const nlohmann::json jm = MonotonicitySection(rows, md);
+  out.json = {{"phase_rankings", jr}, {"phase_contrasts", jc}, {"monotonicity", jm}};
+  if (energy_figures) EnergyFigures(rows, md, out);
   out.markdown = md.str();
   return out;
 }

@@ -37,7 +37,8 @@ struct TermContrast {
   std::size_t cells = 0, good_greater = 0;
   double mean_good_J = 0, mean_bad_J = 0, mean_abs_difference_J = 0;
 };
-std::vector<TermContrast> ContrastPhases(const std::vector<ResultRow>& rows, const PhaseRanking& ranking);
+std::vector<TermContrast> ContrastPhases(const std::vector<ResultRow>& rows,
+                                         const PhaseRanking& ranking);
 
 /// Success against each amplitude in one map: a violation is a success followed by a failure
 /// one grid step further along the axis. Every (engine, attempt) present, plus (engine,

@@ -12,8 +12,10 @@ namespace selfright::compare {
 inline std::string Fmt(double v, int prec = 3, bool general = false) {
   if (std::isnan(v)) return "n/a";
   char b[48];
-  if (general) std::snprintf(b, sizeof b, "%.*g", prec, v);
-  else std::snprintf(b, sizeof b, "%.*f", prec, v);
+  if (general)
+    std::snprintf(b, sizeof b, "%.*g", prec, v);
+  else
+    std::snprintf(b, sizeof b, "%.*f", prec, v);
   return b;
 }
 
@@ -36,11 +38,20 @@ inline std::string HtmlEscape(const std::string& s) {
   std::string out;
   for (const char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;

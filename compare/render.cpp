@@ -22,7 +22,8 @@ struct Svg {
   double width_pt = 0, height_pt = 0;
   Svg(const std::string& text, const std::string& path) {
     GError* err = nullptr;
-    handle = rsvg_handle_new_from_data(reinterpret_cast<const guint8*>(text.data()), text.size(), &err);
+    handle =
+        rsvg_handle_new_from_data(reinterpret_cast<const guint8*>(text.data()), text.size(), &err);
     if (!handle) {
       const std::string why = err ? err->message : "unknown error";
       if (err) g_error_free(err);
@@ -53,7 +54,9 @@ struct Svg {
   }
 };
 
-std::string TempName(const std::string& path) { return path + ".tmp-" + std::to_string(::getpid()); }
+std::string TempName(const std::string& path) {
+  return path + ".tmp-" + std::to_string(::getpid());
+}
 
 void Commit(const std::string& tmp, const std::string& path) {
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
@@ -66,7 +69,8 @@ void Commit(const std::string& tmp, const std::string& path) {
 
 void RenderPng(const std::string& svg, const std::string& path, double dpi) {
   const Svg s(svg, path);
-  const int w = static_cast<int>(std::lround(s.width_pt / 72.0 * dpi)), h = static_cast<int>(std::lround(s.height_pt / 72.0 * dpi));
+  const int w = static_cast<int>(std::lround(s.width_pt / 72.0 * dpi)),
+            h = static_cast<int>(std::lround(s.height_pt / 72.0 * dpi));
   cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, w, h);
   cairo_t* cr = cairo_create(surface);
   std::string error;
@@ -77,7 +81,8 @@ void RenderPng(const std::string& svg, const std::string& path, double dpi) {
   }
   cairo_destroy(cr);
   const std::string tmp = TempName(path);
-  if (error.empty() && cairo_surface_write_to_png(surface, tmp.c_str()) != CAIRO_STATUS_SUCCESS) error = "cannot write " + tmp;
+  if (error.empty() && cairo_surface_write_to_png(surface, tmp.c_str()) != CAIRO_STATUS_SUCCESS)
+    error = "cannot write " + tmp;
   cairo_surface_destroy(surface);
   if (!error.empty()) {
     std::remove(tmp.c_str());
@@ -104,7 +109,8 @@ void RenderPdf(const std::string& svg, const std::string& path) {
   }
   cairo_destroy(cr);
   cairo_surface_finish(surface);
-  if (error.empty() && cairo_surface_status(surface) != CAIRO_STATUS_SUCCESS) error = "cannot write " + tmp;
+  if (error.empty() && cairo_surface_status(surface) != CAIRO_STATUS_SUCCESS)
+    error = "cannot write " + tmp;
   cairo_surface_destroy(surface);
   if (!error.empty()) {
     std::remove(tmp.c_str());
@@ -119,6 +125,8 @@ void RenderPdf(const std::string& svg, const std::string& path) {
 // leak is still reported.
 extern "C" const char* __lsan_default_suppressions() { return "leak:libfontconfig.so\n"; }
 
-std::string RenderLibraryVersions() { return std::string("librsvg ") + LIBRSVG_VERSION + ", cairo " + CAIRO_VERSION_STRING; }
+std::string RenderLibraryVersions() {
+  return std::string("librsvg ") + LIBRSVG_VERSION + ", cairo " + CAIRO_VERSION_STRING;
+}
 
 }  // namespace selfright::compare

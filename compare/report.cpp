@@ -13,6 +13,7 @@
 #include "agreement.h"
 #include "analysis.h"
 #include "format.h"
+#include "model/engines.h"
 #include "svg.h"
 
 namespace selfright::compare {
@@ -47,42 +48,50 @@ std::vector<std::string> SplitCsvLine(const std::string& line) {
   return out;
 }
 
-nlohmann::json JsonNum(double v) { return std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v); }
+nlohmann::json JsonNum(double v) {
+  return std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v);
+}
 
 /// An engine's attempt (and which rows): "whole", "single_stroke" or "prediction".
 struct Side {
   std::string engine, attempt;
-  bool operator<(const Side& o) const { return std::tie(engine, attempt) < std::tie(o.engine, o.attempt); }
+  bool operator<(const Side& o) const {
+    return std::tie(engine, attempt) < std::tie(o.engine, o.attempt);
+  }
   std::string Name() const {
     if (attempt == "prediction") return engine + " Eq. 22 prediction";
     return engine + (attempt == "whole" ? " whole attempt" : " single stroke");
   }
 };
 
-/// The colour and marker of each engine in every figure.
+/// The colour and marker of each engine in every figure (model/engines.h; a name no engine has
+/// gets a colour of its own and the diamond).
 std::string EngineColour(const std::string& e) {
-  if (e == "template") return "black";
-  if (e == "bullet") return "#e08000";
-  if (e == "mujoco") return "#2a7f3f";
-  return "#7a3fb0";
+  const model::EngineInfo* i = model::FindEngine(e);
+  return i ? i->colour : "#7a3fb0";
 }
 std::string EngineShape(const std::string& e) {
-  if (e == "bullet") return "circle";
-  if (e == "mujoco") return "square";
-  return "diamond";
+  const model::EngineInfo* i = model::FindEngine(e);
+  return i ? i->marker : "diamond";
 }
 
 /// Whether a cell's outcome counts: success or failure (a roll-over while closing counts as a
 /// failure here); a numerical fault or event cap has none.
-bool ValidOutcome(const std::string& o) { return o == "success" || o == "failure" || o == "success_while_closing"; }
+bool ValidOutcome(const std::string& o) {
+  return o == "success" || o == "failure" || o == "success_while_closing";
+}
 
 /// Cohen's kappa of an agreement restricted to a mask of cells.
 struct Counts {
   std::size_t cells = 0, both_succeed = 0, both_fail = 0, a_only = 0, b_only = 0;
-  double agreement() const { return cells ? static_cast<double>(both_succeed + both_fail) / static_cast<double>(cells) : kNaN; }
+  double agreement() const {
+    return cells ? static_cast<double>(both_succeed + both_fail) / static_cast<double>(cells)
+                 : kNaN;
+  }
   double kappa() const { return CohensKappa(both_succeed, both_fail, a_only, b_only); }
 };
-Counts CountOn(const OutcomeMap& a, const OutcomeMap& b, const std::vector<std::vector<CellCertainty>>* mask) {
+Counts CountOn(const OutcomeMap& a, const OutcomeMap& b,
+               const std::vector<std::vector<CellCertainty>>* mask) {
   Counts c;
   for (std::size_t l = 0; l < a.leg_deg.size(); ++l) {
     for (std::size_t w = 0; w < a.wing_deg.size(); ++w) {
@@ -90,19 +99,28 @@ Counts CountOn(const OutcomeMap& a, const OutcomeMap& b, const std::vector<std::
       const int x = a.at(l, w), y = b.at(l, w);
       if (x < 0 || y < 0) continue;
       ++c.cells;
-      if (x && y) ++c.both_succeed;
-      else if (!x && !y) ++c.both_fail;
-      else if (x) ++c.a_only;
-      else ++c.b_only;
+      if (x && y)
+        ++c.both_succeed;
+      else if (!x && !y)
+        ++c.both_fail;
+      else if (x)
+        ++c.a_only;
+      else
+        ++c.b_only;
     }
   }
   return c;
 }
 
 nlohmann::json CountsJson(const Counts& c) {
-  return {{"cells", c.cells},         {"agree", c.both_succeed + c.both_fail}, {"agreement", JsonNum(c.agreement())},
-          {"kappa", JsonNum(c.kappa())}, {"both_succeed", c.both_succeed},     {"both_fail", c.both_fail},
-          {"a_only", c.a_only},       {"b_only", c.b_only}};
+  return {{"cells", c.cells},
+          {"agree", c.both_succeed + c.both_fail},
+          {"agreement", JsonNum(c.agreement())},
+          {"kappa", JsonNum(c.kappa())},
+          {"both_succeed", c.both_succeed},
+          {"both_fail", c.both_fail},
+          {"a_only", c.a_only},
+          {"b_only", c.b_only}};
 }
 
 std::string Sig(double v) { return Fmt(v, 4, true); }
@@ -116,8 +134,10 @@ std::vector<ResultRow> ParseResultsCsv(const std::string& text) {
   const auto head = SplitCsvLine(line);
   std::map<std::string, std::size_t> col;
   for (std::size_t i = 0; i < head.size(); ++i) col[head[i]] = i;
-  const char* need[] = {"cell_index", "engine", "attempt", "wing_amplitude_deg", "leg_amplitude_deg", "phase", "setting", "outcome",
-                        "predicted_outcome", "margin_J", "W_wing_J", "W_leg_J", "E_collision_J"};
+  const char* need[] = {"cell_index",        "engine",   "attempt",  "wing_amplitude_deg",
+                        "leg_amplitude_deg", "phase",    "setting",  "outcome",
+                        "predicted_outcome", "margin_J", "W_wing_J", "W_leg_J",
+                        "E_collision_J"};
   for (const char* n : need) {
     if (!col.count(n)) throw std::runtime_error(std::string("results table has no column ") + n);
   }
@@ -128,7 +148,8 @@ std::vector<ResultRow> ParseResultsCsv(const std::string& text) {
     if (line.empty()) continue;
     const auto f = SplitCsvLine(line);
     if (f.size() != head.size()) {
-      throw std::runtime_error("results table line " + std::to_string(number) + " has " + std::to_string(f.size()) + " fields, not " +
+      throw std::runtime_error("results table line " + std::to_string(number) + " has " +
+                               std::to_string(f.size()) + " fields, not " +
                                std::to_string(head.size()));
     }
     try {
@@ -147,7 +168,9 @@ std::vector<ResultRow> ParseResultsCsv(const std::string& text) {
       r.W_wing_J = std::stod(f[col["W_wing_J"]]);
       r.W_leg_J = std::stod(f[col["W_leg_J"]]);
       r.E_collision_J = std::stod(f[col["E_collision_J"]]);
-      const auto opt = [&](const char* name) { return col.count(name) ? std::stod(f[col[name]]) : kNaN; };
+      const auto opt = [&](const char* name) {
+        return col.count(name) ? std::stod(f[col[name]]) : kNaN;
+      };
       r.W_start_J = opt("W_start_J");
       r.W_rotation_J = opt("W_rotation_J");
       r.W_stop_J = opt("W_stop_J");
@@ -155,17 +178,19 @@ std::vector<ResultRow> ParseResultsCsv(const std::string& text) {
       r.E_barrier_J = opt("E_barrier_J");
       // Blank for the template's rows, absent from tables written before 2026-12-18.
       const auto tips = col.find("wing_tip_liftoffs_before_wing_stop");
-      r.tip_liftoffs = tips != col.end() && !f[tips->second].empty() ? std::stod(f[tips->second]) : kNaN;
+      r.tip_liftoffs =
+          tips != col.end() && !f[tips->second].empty() ? std::stod(f[tips->second]) : kNaN;
       rows.push_back(r);
     } catch (const std::logic_error&) {
-      throw std::runtime_error("results table line " + std::to_string(number) + " has a malformed number");
+      throw std::runtime_error("results table line " + std::to_string(number) +
+                               " has a malformed number");
     }
   }
   return rows;
 }
 
-std::map<MapKey, OutcomeMap> MapsOf(const std::vector<ResultRow>& rows, const std::string& engine, const std::string& attempt,
-                                    const std::string& variant) {
+std::map<MapKey, OutcomeMap> MapsOf(const std::vector<ResultRow>& rows, const std::string& engine,
+                                    const std::string& attempt, const std::string& variant) {
   std::set<double> wings, legs;
   for (const auto& r : rows) {
     wings.insert(r.wing_deg);
@@ -175,7 +200,8 @@ std::map<MapKey, OutcomeMap> MapsOf(const std::vector<ResultRow>& rows, const st
   std::map<MapKey, OutcomeMap> out;
   const bool prediction = attempt == "prediction";
   for (const auto& r : rows) {
-    if (r.engine != engine || r.variant != variant || r.attempt != (prediction ? "whole" : attempt)) continue;
+    if (r.engine != engine || r.variant != variant || r.attempt != (prediction ? "whole" : attempt))
+      continue;
     const MapKey key{r.setting, r.phase};
     if (!out.count(key)) {
       OutcomeMap m;
@@ -187,22 +213,26 @@ std::map<MapKey, OutcomeMap> MapsOf(const std::vector<ResultRow>& rows, const st
       out[key] = m;
     }
     OutcomeMap& m = out[key];
-    const auto l = static_cast<std::size_t>(std::lower_bound(lv.begin(), lv.end(), r.leg_deg) - lv.begin());
-    const auto w = static_cast<std::size_t>(std::lower_bound(wv.begin(), wv.end(), r.wing_deg) - wv.begin());
-    m.outcome[l][w] = prediction ? (r.predicted == "success" ? 1 : 0) : ValidOutcome(r.outcome) ? (r.outcome == "success" ? 1 : 0) : -1;
+    const auto l =
+        static_cast<std::size_t>(std::lower_bound(lv.begin(), lv.end(), r.leg_deg) - lv.begin());
+    const auto w =
+        static_cast<std::size_t>(std::lower_bound(wv.begin(), wv.end(), r.wing_deg) - wv.begin());
+    m.outcome[l][w] = prediction                ? (r.predicted == "success" ? 1 : 0)
+                      : ValidOutcome(r.outcome) ? (r.outcome == "success" ? 1 : 0)
+                                                : -1;
     m.margin[l][w] = r.margin_J;
   }
   return out;
 }
 
-bool IsAnchorName(const std::string& engine) { return engine != "template"; }
+bool IsAnchorName(const std::string& engine) { return engine != model::kTemplateName; }
 
 std::vector<std::string> EnginesOf(const std::vector<ResultRow>& rows) {
   std::set<std::string> seen;
   for (const auto& r : rows) seen.insert(r.engine);
   std::vector<std::string> out;
-  for (const char* e : {"template", "bullet", "mujoco"}) {
-    if (seen.erase(e)) out.push_back(e);
+  for (const model::EngineInfo& e : model::kEngines) {
+    if (seen.erase(e.name)) out.push_back(e.name);
   }
   out.insert(out.end(), seen.begin(), seen.end());
   return out;
@@ -216,7 +246,8 @@ CertaintyMaps Certainty(const std::vector<ResultRow>& rows, const std::string& a
   }
   std::map<std::string, std::set<std::string>> variants;  // anchor -> variants in the rows
   for (const auto& r : rows) {
-    if (IsAnchorName(r.engine) && !r.variant.empty() && r.attempt == attempt) variants[r.engine].insert(r.variant);
+    if (IsAnchorName(r.engine) && !r.variant.empty() && r.attempt == attempt)
+      variants[r.engine].insert(r.variant);
   }
   std::map<std::string, std::map<MapKey, OutcomeMap>> base;
   std::map<std::pair<std::string, std::string>, std::map<MapKey, OutcomeMap>> var;
@@ -234,7 +265,8 @@ CertaintyMaps Certainty(const std::vector<ResultRow>& rows, const std::string& a
     for (const std::string& a : anchors) {
       if (base[a].count(k)) any = &base[a].at(k);
     }
-    std::vector<std::vector<CellCertainty>> c(any->leg_deg.size(), std::vector<CellCertainty>(any->wing_deg.size()));
+    std::vector<std::vector<CellCertainty>> c(any->leg_deg.size(),
+                                              std::vector<CellCertainty>(any->wing_deg.size()));
     for (std::size_t l = 0; l < any->leg_deg.size(); ++l) {
       for (std::size_t w = 0; w < any->wing_deg.size(); ++w) {
         std::string why;
@@ -245,15 +277,18 @@ CertaintyMaps Certainty(const std::vector<ResultRow>& rows, const std::string& a
             why += (why.empty() ? "" : "; ") + a + " has no valid outcome";
             continue;
           }
-          if (first == -2) first = o;
-          else if (o != first && why.find("anchors disagree") == std::string::npos) why += (why.empty() ? "" : "; ") + std::string("anchors disagree");
+          if (first == -2)
+            first = o;
+          else if (o != first && why.find("anchors disagree") == std::string::npos)
+            why += (why.empty() ? "" : "; ") + std::string("anchors disagree");
           for (const std::string& v : variants[a]) {
             const auto& vm = var[{a, v}];
             const int ov = vm.count(k) ? vm.at(k).at(l, w) : -1;
             if (ov >= 0 && ov != o) why += (why.empty() ? "" : "; ") + a + " " + v + " differs";
           }
         }
-        c[l][w] = CellCertainty{why.empty() && first != -2, why.empty() && first == -2 ? "no anchor" : why};
+        c[l][w] = CellCertainty{why.empty() && first != -2,
+                                why.empty() && first == -2 ? "no anchor" : why};
       }
     }
     out[k] = c;
@@ -261,7 +296,8 @@ CertaintyMaps Certainty(const std::vector<ResultRow>& rows, const std::string& a
   return out;
 }
 
-std::vector<BoundaryShiftRow> BoundaryShifts(const OutcomeMap& a, const OutcomeMap& b, bool a_margin, bool b_margin) {
+std::vector<BoundaryShiftRow> BoundaryShifts(const OutcomeMap& a, const OutcomeMap& b,
+                                             bool a_margin, bool b_margin) {
   const auto ba = a_margin ? MarginBoundary(a) : OutcomeBoundary(a);
   const auto bb = b_margin ? MarginBoundary(b) : OutcomeBoundary(b);
   std::vector<BoundaryShiftRow> out;
@@ -282,33 +318,104 @@ std::vector<BoundaryShiftRow> BoundaryShifts(const OutcomeMap& a, const OutcomeM
   return out;
 }
 
-std::string BoundaryShiftTable(const std::vector<BoundaryShiftRow>& rows, const std::string& a_name, const std::string& b_name) {
+std::string BoundaryShiftTable(const std::vector<BoundaryShiftRow>& rows, const std::string& a_name,
+                               const std::string& b_name) {
   std::ostringstream os;
   char line[256];
-  const auto where = [](const BoundaryPoint& p) { return p.kind == "crossing" ? Fmt(p.wing_deg, 2) : p.kind; };
-  std::snprintf(line, sizeof line, "  %8s %16s %16s %10s %7s %5s   (A = %s, B = %s)\n", "leg_deg", "A_boundary_deg", "B_boundary_deg",
-                "shift_deg", "gained", "lost", a_name.c_str(), b_name.c_str());
+  const auto where = [](const BoundaryPoint& p) {
+    return p.kind == "crossing" ? Fmt(p.wing_deg, 2) : p.kind;
+  };
+  std::snprintf(line, sizeof line, "  %8s %16s %16s %10s %7s %5s   (A = %s, B = %s)\n", "leg_deg",
+                "A_boundary_deg", "B_boundary_deg", "shift_deg", "gained", "lost", a_name.c_str(),
+                b_name.c_str());
   os << line;
   for (const auto& r : rows) {
-    std::snprintf(line, sizeof line, "  %8s %16s %16s %10s %7zu %5zu\n", Sig(r.leg_deg).c_str(), where(r.a).c_str(), where(r.b).c_str(),
-                  std::isnan(r.shift_deg) ? "n/a" : (r.shift_deg >= 0 ? "+" + Fmt(r.shift_deg, 2) : Fmt(r.shift_deg, 2)).c_str(),
-                  r.gained, r.lost);
+    std::snprintf(
+        line, sizeof line, "  %8s %16s %16s %10s %7zu %5zu\n", Sig(r.leg_deg).c_str(),
+        where(r.a).c_str(), where(r.b).c_str(),
+        std::isnan(r.shift_deg)
+            ? "n/a"
+            : (r.shift_deg >= 0 ? "+" + Fmt(r.shift_deg, 2) : Fmt(r.shift_deg, 2)).c_str(),
+        r.gained, r.lost);
     os << line;
   }
   return os.str();
 }
 
-ReportFiles MakeReport(const std::vector<ResultRow>& all_rows, const ReportContext& ctx) {
+namespace {
+
+/// Two sides compared on every map: the template against each anchor, each anchor against each
+/// other.
+struct Pairing {
+  std::string name;
+  Side a, b;
+};
+using CertaintyGrid = std::vector<std::vector<CellCertainty>>;
+using SideMaps = std::map<Side, OutcomeMap>;
+
+/// What every section of a report reads (rows, maps, certainty, pairings) and what they write
+/// (markdown, the terminal table, agreement.json, figures): one method per section, called in the
+/// report's order by MakeReport.
+struct ReportBuilder {
+  ReportBuilder(const std::vector<ResultRow>& all_rows_in, const ReportContext& ctx_in);
+  const CertaintyGrid* CertaintyOf(const std::string& attempt, const MapKey& k) const;
+  void Header();
+  void MapSection(const MapKey& where, const SideMaps& bys);
+  void MapCertainty(const MapKey& where);
+  void MapHops(const MapKey& where);
+  void PairingRow(const MapKey& where, const SideMaps& bys, const Pairing& p,
+                  const std::string& fig);
+  nlohmann::json OffsetsJson(const Agreement& g, const std::vector<BoundaryPoint>& ab,
+                             const std::vector<BoundaryPoint>& bb) const;
+  nlohmann::json DisagreementsJson(const Agreement& g, const Pairing& p,
+                                   const CertaintyGrid* cm) const;
+  nlohmann::json RefinedJson(const MapKey& where, const Pairing& p,
+                             const std::vector<BoundaryPoint>& ab, double* refined_mean) const;
+  void OneEngineRows(const MapKey& where, const SideMaps& bys);
+  void MapFigure(const MapKey& where, const SideMaps& bys, const std::string& fig,
+                 const std::string& where_text);
+  void SettingsAgainstAnchors();
+  void SettingsAgainstFirst();
+  void SettingCurves(const std::string& e, const char* att, double phase, const std::string& s0,
+                     const std::map<MapKey, OutcomeMap>& em);
+  std::vector<double> AnchorUncertainty(const std::string& e, const char* att, const std::string& s,
+                                        double phase, const OutcomeMap& m);
+  Curve SettingShift(const std::string& e, const char* att, double phase, const std::string& s0,
+                     const OutcomeMap& base, const std::string& s, const OutcomeMap& m);
+  void PhaseLegFigures();
+  void EnergyCsv();
+  ReportFiles Finish();
+
+  const std::vector<ResultRow>& all_rows;
+  const ReportContext& ctx;
   ReportFiles out;
-  // The engines' own settings; variant rows only decide certainty.
-  std::vector<ResultRow> rows;
+  std::vector<ResultRow> rows;  ///< the engines' own settings; variant rows only decide certainty
   std::set<std::string> variant_names;
-  for (const auto& r : all_rows) {
-    if (r.variant.empty()) rows.push_back(r);
-    else variant_names.insert(r.engine + " " + r.variant);
-  }
-  std::set<double> phases, wings, legs;
+  std::set<double> phases;
   std::set<std::string> settings, attempts;
+  std::vector<double> wv, lv;
+  std::vector<std::string> engines, anchors;
+  bool has_template = false;
+  std::map<MapKey, SideMaps> maps;  ///< per (setting, phase) and side
+  std::map<std::string, CertaintyMaps> certainty;
+  std::map<std::string, std::size_t> setting_index;
+  std::vector<Pairing> pairings;
+  nlohmann::json jmaps = nlohmann::json::array(), jcert = nlohmann::json::array(),
+                 jtips = nlohmann::json::array(), jset = nlohmann::json::array();
+  std::ostringstream md, sum;
+  char line[512];
+};
+
+ReportBuilder::ReportBuilder(const std::vector<ResultRow>& all_rows_in, const ReportContext& ctx_in)
+    : all_rows(all_rows_in), ctx(ctx_in) {
+  std::set<double> wings, legs;
+  // The engines' own settings; variant rows only decide certainty.
+  for (const auto& r : all_rows) {
+    if (r.variant.empty())
+      rows.push_back(r);
+    else
+      variant_names.insert(r.engine + " " + r.variant);
+  }
   for (const auto& r : rows) {
     settings.insert(r.setting);
     phases.insert(r.phase);
@@ -316,60 +423,65 @@ ReportFiles MakeReport(const std::vector<ResultRow>& all_rows, const ReportConte
     legs.insert(r.leg_deg);
     attempts.insert(r.attempt);
   }
-  const std::vector<double> wv(wings.begin(), wings.end()), lv(legs.begin(), legs.end());
-  const std::vector<std::string> engines = EnginesOf(rows);
-  std::vector<std::string> anchors;
+  wv.assign(wings.begin(), wings.end());
+  lv.assign(legs.begin(), legs.end());
+  engines = EnginesOf(rows);
   for (const std::string& e : engines) {
     if (IsAnchorName(e)) anchors.push_back(e);
   }
-  const bool has_template = std::find(engines.begin(), engines.end(), "template") != engines.end();
+  has_template = std::find(engines.begin(), engines.end(), model::kTemplateName) != engines.end();
   // Maps per (setting, phase) and side.
-  std::map<MapKey, std::map<Side, OutcomeMap>> maps;
   for (const std::string& e : engines) {
     for (const char* att : {"whole", "single_stroke", "prediction"}) {
       for (auto& [where, m] : MapsOf(rows, e, att)) maps[where][Side{e, att}] = m;
     }
   }
-  std::map<std::string, CertaintyMaps> certainty;
   for (const char* att : {"whole", "single_stroke"}) certainty[att] = Certainty(all_rows, att);
-  const auto certainty_of = [&](const std::string& attempt, const MapKey& k) -> const std::vector<std::vector<CellCertainty>>* {
-    const std::string a = attempt == "prediction" ? "single_stroke" : attempt;
-    auto it = certainty[a].find(k);
-    return it == certainty[a].end() ? nullptr : &it->second;
-  };
-
-  // Pairings: the template against each anchor, each anchor against each other.
-  struct Pairing {
-    std::string name;
-    Side a, b;
-  };
-  std::vector<Pairing> pairings;
+  for (const auto& s : settings) setting_index.emplace(s, setting_index.size());
   for (const std::string& an : anchors) {
-    pairings.push_back({"whole_attempt", {"template", "whole"}, {an, "whole"}});
-    pairings.push_back({"single_stroke", {"template", "single_stroke"}, {an, "single_stroke"}});
-    pairings.push_back({"prediction", {"template", "prediction"}, {an, "single_stroke"}});
+    pairings.push_back({"whole_attempt", {model::kTemplateName, "whole"}, {an, "whole"}});
+    pairings.push_back(
+        {"single_stroke", {model::kTemplateName, "single_stroke"}, {an, "single_stroke"}});
+    pairings.push_back({"prediction", {model::kTemplateName, "prediction"}, {an, "single_stroke"}});
   }
   for (std::size_t i = 0; i < anchors.size(); ++i) {
     for (std::size_t j = i + 1; j < anchors.size(); ++j) {
       pairings.push_back({"whole_attempt", {anchors[i], "whole"}, {anchors[j], "whole"}});
-      pairings.push_back({"single_stroke", {anchors[i], "single_stroke"}, {anchors[j], "single_stroke"}});
+      pairings.push_back(
+          {"single_stroke", {anchors[i], "single_stroke"}, {anchors[j], "single_stroke"}});
     }
   }
+}
 
-  nlohmann::json jmaps = nlohmann::json::array(), jcert = nlohmann::json::array(), jtips = nlohmann::json::array();
-  std::ostringstream md, sum;
+const CertaintyGrid* ReportBuilder::CertaintyOf(const std::string& attempt, const MapKey& k) const {
+  const std::string a = attempt == "prediction" ? "single_stroke" : attempt;
+  auto it = certainty.at(a).find(k);
+  return it == certainty.at(a).end() ? nullptr : &it->second;
+}
+
+/// The title, what ran, what certain means, and the terminal table's header.
+void ReportBuilder::Header() {
   md << "# " << ctx.title << "\n\n";
   for (const std::string& h : ctx.header) md << h << "  \n";
-  md << "\nEngines: " << [&] {
-    std::string s;
-    for (const auto& e : engines) s += (s.empty() ? "" : ", ") + e;
-    return s;
-  }() << "; attempts: " << [&] {
-    std::string s;
-    for (const auto& a : attempts) s += (s.empty() ? "" : ", ") + (a == "whole" ? std::string("whole attempt") : std::string("single stroke"));
-    return s;
-  }() << "; grid " << wv.size() << " wing x " << lv.size() << " leg amplitudes x " << phases.size() << " phases"
-     << (settings.size() > 1 ? " x " + std::to_string(settings.size()) + " settings" : std::string()) << ".\n\n";
+  md << "\nEngines: " <<
+      [&] {
+        std::string s;
+        for (const auto& e : engines) s += (s.empty() ? "" : ", ") + e;
+        return s;
+      }()
+     << "; attempts: " <<
+      [&] {
+        std::string s;
+        for (const auto& a : attempts)
+          s += (s.empty() ? "" : ", ") +
+               (a == "whole" ? std::string("whole attempt") : std::string("single stroke"));
+        return s;
+      }()
+     << "; grid " << wv.size() << " wing x " << lv.size() << " leg amplitudes x " << phases.size()
+     << " phases"
+     << (settings.size() > 1 ? " x " + std::to_string(settings.size()) + " settings"
+                             : std::string())
+     << ".\n\n";
   md << "Success means the CoM passed over a wing tip before the wings started to close. A cell is *certain* where every "
         "anchor has a valid outcome, the anchors agree with each other, and each keeps its outcome under its numerical "
         "variants in this run ("
@@ -381,340 +493,497 @@ ReportFiles MakeReport(const std::vector<ResultRow>& all_rows, const ReportConte
      << "); elsewhere *uncertain*: no template-anchor difference there can be blamed on either. Boundary offset: B's boundary "
         "minus A's, in degrees of wing amplitude (positive: B needs more).\n\n";
   if (anchors.size() < 2 && variant_names.empty() && !anchors.empty()) {
-    md << "With one anchor and no numerical variants, certainty is not established: every valid cell counts as certain.\n\n";
+    md << "With one anchor and no numerical variants, certainty is not established: every valid "
+          "cell counts as certain.\n\n";
   }
 
-  char line[512];
-  std::snprintf(line, sizeof line, "%-14s %-9s %-9s %-6s %6s %6s %6s %9s %7s %10s %8s %10s%s\n", "pairing", "A", "B", "phase", "cells",
-                "A_succ", "B_succ", "agreement", "kappa", "offset_deg", "certain", "agr_certn", settings.size() > 1 ? "  setting" : "");
+  std::snprintf(line, sizeof line, "%-14s %-9s %-9s %-6s %6s %6s %6s %9s %7s %10s %8s %10s%s\n",
+                "pairing", "A", "B", "phase", "cells", "A_succ", "B_succ", "agreement", "kappa",
+                "offset_deg", "certain", "agr_certn", settings.size() > 1 ? "  setting" : "");
   sum << line;
-  std::map<std::string, std::size_t> setting_index;
-  for (const auto& s : settings) setting_index.emplace(s, setting_index.size());
-  for (const auto& [where, bys] : maps) {
-    const double phase = where.second;
-    const std::string& setting = where.first;
-    const std::string tag = (settings.size() > 1 ? "s" + std::to_string(setting_index[setting]) + "_" : std::string()) + "phase_" +
-                            Sig(phase);
-    const std::string fig = "figures/" + tag + ".svg";
-    const std::string where_text = "phase " + Sig(phase) + (setting.empty() ? "" : ", " + setting);
-    md << "## " << where_text << "\n\n";
-    // Certainty of this map, per attempt.
-    for (const char* att : {"whole", "single_stroke"}) {
-      const auto* cm = certainty_of(att, where);
-      if (!cm || anchors.empty()) continue;
-      std::size_t n_certain = 0, n = 0;
-      nlohmann::json unc = nlohmann::json::array();
-      std::string listing;
-      for (std::size_t l = 0; l < lv.size(); ++l) {
-        for (std::size_t w = 0; w < wv.size(); ++w) {
-          ++n;
-          if ((*cm)[l][w].certain) {
-            ++n_certain;
-            continue;
-          }
-          unc.push_back({{"wing_amplitude_deg", wv[w]}, {"leg_amplitude_deg", lv[l]}, {"why", (*cm)[l][w].why}});
-          if (unc.size() <= 12) listing += (listing.empty() ? "" : ", ") + std::string("(") + Sig(wv[w]) + ", " + Sig(lv[l]) + ": " + (*cm)[l][w].why + ")";
-        }
-      }
-      jcert.push_back({{"setting", setting}, {"phase", phase}, {"attempt", att}, {"cells", n}, {"certain", n_certain},
-                       {"uncertain", n - n_certain}, {"uncertain_cells", unc}});
-      md << "Certain cells, " << (std::string(att) == "whole" ? "whole attempt" : "single stroke") << ": **" << n_certain << " of " << n
-         << "**" << (listing.empty() ? "" : "; uncertain (wing, leg deg): " + listing + (unc.size() > 12 ? ", ..." : "")) << ".\n\n";
-    }
-    // How much each anchor's sliding tips hopped on this map (docs/anchor.md: MuJoCo's convex
-    // contact lifts a sliding tip; Coulomb friction does not), beside the certainty it bears on.
-    std::string hops;
-    nlohmann::json jhops = nlohmann::json::object();
-    for (const std::string& an : anchors) {
-      std::vector<double> v;
-      for (const auto& r : rows) {
-        if (r.engine == an && r.setting == setting && r.phase == phase && !std::isnan(r.tip_liftoffs)) v.push_back(r.tip_liftoffs);
-      }
-      if (v.empty()) continue;
-      const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
-      const double median = Median(v);
-      hops += (hops.empty() ? "" : "; ") + an + " " + Sig(*lo) + " / " + Sig(median) + " / " + Sig(*hi);
-      jhops[an] = {{"trials", v.size()}, {"min", *lo}, {"median", median}, {"max", *hi}};
-    }
-    if (!hops.empty()) {
-      md << "Wing-tip lift-offs while the wings open, per trial (min / median / max): " << hops << ".\n\n";
-      jtips.push_back({{"setting", setting}, {"phase", phase}, {"engines", jhops}});
-    }
-    md << "![" << where_text << "](" << fig << ")\n\n";
-    md << "| A | B | cells | A successes | B successes | agreement | kappa | A only | B only | mean abs boundary offset (deg) | "
-          "certain cells | agreement on certain | kappa on certain |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
-    bool any_pairing = false;
-    for (const Pairing& p : pairings) {
-      if (!bys.count(p.a) || !bys.count(p.b)) continue;
-      any_pairing = true;
-      const OutcomeMap& a = bys.at(p.a);
-      const OutcomeMap& b = bys.at(p.b);
-      const auto ab = p.a.attempt == "prediction" ? MarginBoundary(a) : OutcomeBoundary(a);
-      const auto bb = OutcomeBoundary(b);
-      const Agreement g = Compare(a, b, ab, bb);
-      const auto* cm = certainty_of(p.b.attempt, where);
-      const Counts all = CountOn(a, b, nullptr), cert = CountOn(a, b, cm);
-      nlohmann::json offs = nlohmann::json::array();
-      for (std::size_t l = 0; l < lv.size(); ++l) {
-        offs.push_back({{"leg_amplitude_deg", lv[l]}, {"offset_deg", JsonNum(g.boundary_offset_deg[l])},
-                        {"a_boundary_deg", JsonNum(ab[l].wing_deg)}, {"a_boundary", ab[l].kind},
-                        {"b_boundary_deg", JsonNum(bb[l].wing_deg)}, {"b_boundary", bb[l].kind}});
-      }
-      nlohmann::json dis = nlohmann::json::array();
-      for (const auto& d : g.disagreements) {
-        const auto li = static_cast<std::size_t>(std::lower_bound(lv.begin(), lv.end(), d.leg_deg) - lv.begin());
-        const auto wi = static_cast<std::size_t>(std::lower_bound(wv.begin(), wv.end(), d.wing_deg) - wv.begin());
-        const bool certain = cm && (*cm)[li][wi].certain;
-        dis.push_back({{"wing_amplitude_deg", d.wing_deg}, {"leg_amplitude_deg", d.leg_deg},
-                       {"succeeds_in", d.a_success ? p.a.engine : p.b.engine}, {"certain", certain},
-                       {"distance_from_a_boundary_deg", JsonNum(d.distance_deg)}});
-      }
-      // Refined boundary of B (bisection along wing amplitude), when the run asked for it.
-      nlohmann::json refined_json = nullptr;
-      double refined_mean = kNaN;
-      if (auto it = ctx.refined.find({where, p.b.engine + "/" + p.b.attempt}); it != ctx.refined.end()) {
-        refined_json = nlohmann::json::array();
-        double rsum = 0;
-        int cnt = 0;
-        for (std::size_t l = 0; l < lv.size() && l < it->second.size(); ++l) {
-          const BoundaryPoint& rb = it->second[l];
-          const bool both = rb.kind == "crossing" && ab[l].kind == "crossing";
-          const double off = both ? rb.wing_deg - ab[l].wing_deg : kNaN;
-          if (both) {
-            rsum += std::abs(off);
-            ++cnt;
-          }
-          refined_json.push_back({{"leg_amplitude_deg", lv[l]}, {"b_boundary_deg", JsonNum(rb.wing_deg)}, {"b_boundary", rb.kind},
-                                  {"offset_deg", JsonNum(off)}});
-        }
-        if (cnt > 0) refined_mean = rsum / cnt;
-      }
-      const std::size_t as = all.both_succeed + all.a_only, bs = all.both_succeed + all.b_only;
-      jmaps.push_back({{"phase", phase},
-                       {"setting", setting},
-                       {"pairing", p.name},
-                       {"a", {{"engine", p.a.engine}, {"attempt", p.a.attempt}}},
-                       {"b", {{"engine", p.b.engine}, {"attempt", p.b.attempt}}},
-                       {"description", p.a.Name() + " vs " + p.b.Name()},
-                       {"cells", all.cells},
-                       {"agree", all.both_succeed + all.both_fail},
-                       {"agreement", JsonNum(all.agreement())},
-                       {"kappa", JsonNum(all.kappa())},
-                       {"both_succeed", all.both_succeed},
-                       {"both_fail", all.both_fail},
-                       {"a_only", all.a_only},
-                       {"b_only", all.b_only},
-                       {"a_successes", as},
-                       {"b_successes", bs},
-                       {"certain", CountsJson(cert)},
-                       {"uncertain_cells", all.cells - cert.cells},
-                       {"boundary_offset_deg", offs},
-                       {"mean_abs_boundary_offset_deg", JsonNum(g.mean_abs_offset_deg)},
-                       {"disagreements", dis},
-                       {"refined_boundary_offset_deg", refined_json},
-                       {"refined_mean_abs_boundary_offset_deg", JsonNum(refined_mean)},
-                       {"figure", fig}});
-      md << "| " << p.a.Name() << " | " << p.b.Name() << " | " << all.cells << " | " << as << " | " << bs << " | " << Fmt(all.agreement())
-         << " | " << Fmt(all.kappa()) << " | " << all.a_only << " | " << all.b_only << " | " << Fmt(g.mean_abs_offset_deg, 2) << " | "
-         << cert.cells << " | " << Fmt(cert.agreement()) << " | " << Fmt(cert.kappa()) << " |\n";
-      std::snprintf(line, sizeof line, "%-14s %-9s %-9s %-6s %6zu %6zu %6zu %9s %7s %10s %8zu %10s%s\n", p.name.c_str(),
-                    (p.a.engine + (p.a.attempt == "prediction" ? "*" : "")).c_str(), p.b.engine.c_str(), Sig(phase).c_str(),
-                    all.cells, as, bs, Fmt(all.agreement()).c_str(), Fmt(all.kappa()).c_str(), Fmt(g.mean_abs_offset_deg, 2).c_str(),
-                    cert.cells, Fmt(cert.agreement()).c_str(), settings.size() > 1 ? ("  " + setting).c_str() : "");
-      sum << line;
-    }
-    if (!any_pairing) {
-      // One engine only: its own maps, so the table is never empty.
-      for (const auto& [side, m] : bys) {
-        std::size_t s = 0, n = 0;
-        for (const auto& row : m.outcome) {
-          for (int o : row) {
-            n += o >= 0;
-            s += o == 1;
-          }
-        }
-        md << "| " << side.Name() << " | - | " << n << " | " << s << " | - | - | - | - | - | - | - | - | - |\n";
-        std::snprintf(line, sizeof line, "%-14s %-9s %-9s %-6s %6zu %6zu %6s %9s %7s %10s %8s %10s%s\n",
-                      side.attempt == "whole" ? "whole_attempt" : side.attempt.c_str(), side.engine.c_str(), "-", Sig(phase).c_str(), n,
-                      s, "-", "-", "-", "-", "-", "-", settings.size() > 1 ? ("  " + setting).c_str() : "");
-        sum << line;
-      }
-    }
-    md << "\n";
+}
 
-    // Figure: a margin heatmap (the template's Eq. 22 when it ran), each anchor's outcomes as
-    // markers, boundary lines of what ran, uncertain cells hatched.
-    const std::string marker_attempt = attempts.count("whole") ? "whole" : "single_stroke";
-    OverlaySpec spec;
-    spec.wing_deg = wv;
-    spec.leg_deg = lv;
-    const Side heat_side = has_template ? Side{"template", attempts.count("whole") ? "whole" : "single_stroke"}
-                                        : Side{anchors.empty() ? engines.front() : anchors.front(), marker_attempt};
-    if (bys.count(heat_side)) {
-      spec.has_heat = true;
-      spec.heat = bys.at(heat_side).margin;
-      spec.heat_label = heat_side.engine + " E_cum - E_barrier (mJ)";
-    }
-    std::string title = where_text + ": ";
-    if (spec.has_heat) title += heat_side.engine + " margin";
-    for (const std::string& e : anchors) {
-      const Side s{e, marker_attempt};
-      if (!bys.count(s)) continue;
-      spec.markers.push_back({s.Name(), EngineShape(e), bys.at(s)});
-    }
-    if (anchors.empty() && bys.count(Side{"template", marker_attempt})) {
-      spec.markers.push_back({Side{"template", marker_attempt}.Name(), EngineShape("template"), bys.at(Side{"template", marker_attempt})});
-    }
-    if (!spec.markers.empty()) {
-      title += spec.has_heat ? ", " : "";
-      std::string who;
-      for (const auto& m : spec.markers) who += (who.empty() ? "" : ", ") + m.label;
-      title += who + " outcomes";
-    }
-    if (has_template && bys.count(Side{"template", "prediction"}) && attempts.count("whole")) {
-      spec.lines.push_back({"template Eq. 22 boundary (margin = 0)", "#7a7a7a", false, MarginBoundary(bys.at(Side{"template", "prediction"}))});
-    }
-    for (const std::string& e : engines) {
-      for (const char* att : {"whole", "single_stroke"}) {
-        const Side s{e, att};
-        if (!bys.count(s)) continue;
-        spec.lines.push_back({s.Name() + " boundary", EngineColour(e), std::string(att) == "single_stroke", OutcomeBoundary(bys.at(s))});
-      }
-    }
-    if (const auto* cm = certainty_of(marker_attempt, where); cm && (anchors.size() > 1 || !variant_names.empty())) {
-      spec.uncertain.assign(lv.size(), std::vector<bool>(wv.size(), false));
-      for (std::size_t l = 0; l < lv.size(); ++l) {
-        for (std::size_t w = 0; w < wv.size(); ++w) spec.uncertain[l][w] = !(*cm)[l][w].certain;
-      }
-      spec.uncertain_label = "uncertain (" + std::string(marker_attempt == "whole" ? "whole attempt" : "single stroke") + ")";
-    }
-    spec.title = title;
-    out.figures.push_back({fig, OverlaySvg(spec, ctx.style)});
+/// One (setting, phase): its certainty, tip hops, pairing table and overlay figure.
+void ReportBuilder::MapSection(const MapKey& where, const SideMaps& bys) {
+  const double phase = where.second;
+  const std::string& setting = where.first;
+  const std::string tag =
+      (settings.size() > 1 ? "s" + std::to_string(setting_index.at(setting)) + "_"
+                           : std::string()) +
+      "phase_" + Sig(phase);
+  const std::string fig = "figures/" + tag + ".svg";
+  const std::string where_text = "phase " + Sig(phase) + (setting.empty() ? "" : ", " + setting);
+  md << "## " << where_text << "\n\n";
+  MapCertainty(where);
+  MapHops(where);
+  md << "![" << where_text << "](" << fig << ")\n\n";
+  md << "| A | B | cells | A successes | B successes | agreement | kappa | A only | B only | "
+        "mean abs boundary offset (deg) | "
+        "certain cells | agreement on certain | kappa on certain |\n| --- | --- | --- | --- | "
+        "--- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  bool any_pairing = false;
+  for (const Pairing& p : pairings) {
+    if (!bys.count(p.a) || !bys.count(p.b)) continue;
+    any_pairing = true;
+    PairingRow(where, bys, p, fig);
   }
+  if (!any_pairing) OneEngineRows(where, bys);
+  md << "\n";
+  MapFigure(where, bys, fig, where_text);
+}
 
-  // With several settings: each one's agreement with each anchor, summed over its maps, on the
-  // certain cells (which setting of the template the anchors support, issue 15).
-  if (settings.size() > 1 && has_template && !anchors.empty()) {
+/// Certainty of one map, per attempt.
+void ReportBuilder::MapCertainty(const MapKey& where) {
+  const double phase = where.second;
+  const std::string& setting = where.first;
+  // Certainty of this map, per attempt.
+  for (const char* att : {"whole", "single_stroke"}) {
+    const auto* cm = CertaintyOf(att, where);
+    if (!cm || anchors.empty()) continue;
+    std::size_t n_certain = 0, n = 0;
+    nlohmann::json unc = nlohmann::json::array();
+    std::string listing;
+    for (std::size_t l = 0; l < lv.size(); ++l) {
+      for (std::size_t w = 0; w < wv.size(); ++w) {
+        ++n;
+        if ((*cm)[l][w].certain) {
+          ++n_certain;
+          continue;
+        }
+        unc.push_back({{"wing_amplitude_deg", wv[w]},
+                       {"leg_amplitude_deg", lv[l]},
+                       {"why", (*cm)[l][w].why}});
+        if (unc.size() <= 12)
+          listing += (listing.empty() ? "" : ", ") + std::string("(") + Sig(wv[w]) + ", " +
+                     Sig(lv[l]) + ": " + (*cm)[l][w].why + ")";
+      }
+    }
+    jcert.push_back({{"setting", setting},
+                     {"phase", phase},
+                     {"attempt", att},
+                     {"cells", n},
+                     {"certain", n_certain},
+                     {"uncertain", n - n_certain},
+                     {"uncertain_cells", unc}});
+    md << "Certain cells, " << (std::string(att) == "whole" ? "whole attempt" : "single stroke")
+       << ": **" << n_certain << " of " << n << "**"
+       << (listing.empty()
+               ? ""
+               : "; uncertain (wing, leg deg): " + listing + (unc.size() > 12 ? ", ..." : ""))
+       << ".\n\n";
+  }
+}
+
+void ReportBuilder::MapHops(const MapKey& where) {
+  const double phase = where.second;
+  const std::string& setting = where.first;
+  // How much each anchor's sliding tips hopped on this map (docs/anchor.md: MuJoCo's convex
+  // contact lifts a sliding tip; Coulomb friction does not), beside the certainty it bears on.
+  std::string hops;
+  nlohmann::json jhops = nlohmann::json::object();
+  for (const std::string& an : anchors) {
+    std::vector<double> v;
+    for (const auto& r : rows) {
+      if (r.engine == an && r.setting == setting && r.phase == phase && !std::isnan(r.tip_liftoffs))
+        v.push_back(r.tip_liftoffs);
+    }
+    if (v.empty()) continue;
+    const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+    const double median = Median(v);
+    hops +=
+        (hops.empty() ? "" : "; ") + an + " " + Sig(*lo) + " / " + Sig(median) + " / " + Sig(*hi);
+    jhops[an] = {{"trials", v.size()}, {"min", *lo}, {"median", median}, {"max", *hi}};
+  }
+  if (!hops.empty()) {
+    md << "Wing-tip lift-offs while the wings open, per trial (min / median / max): " << hops
+       << ".\n\n";
+    jtips.push_back({{"setting", setting}, {"phase", phase}, {"engines", jhops}});
+  }
+}
+
+/// The boundary offset of each leg amplitude, with both boundaries.
+nlohmann::json ReportBuilder::OffsetsJson(const Agreement& g, const std::vector<BoundaryPoint>& ab,
+                                          const std::vector<BoundaryPoint>& bb) const {
+  nlohmann::json offs = nlohmann::json::array();
+  for (std::size_t l = 0; l < lv.size(); ++l) {
+    offs.push_back({{"leg_amplitude_deg", lv[l]},
+                    {"offset_deg", JsonNum(g.boundary_offset_deg[l])},
+                    {"a_boundary_deg", JsonNum(ab[l].wing_deg)},
+                    {"a_boundary", ab[l].kind},
+                    {"b_boundary_deg", JsonNum(bb[l].wing_deg)},
+                    {"b_boundary", bb[l].kind}});
+  }
+  return offs;
+}
+
+/// The cells where A and B differ, each marked certain or not.
+nlohmann::json ReportBuilder::DisagreementsJson(const Agreement& g, const Pairing& p,
+                                                const CertaintyGrid* cm) const {
+  nlohmann::json dis = nlohmann::json::array();
+  for (const auto& d : g.disagreements) {
+    const auto li =
+        static_cast<std::size_t>(std::lower_bound(lv.begin(), lv.end(), d.leg_deg) - lv.begin());
+    const auto wi =
+        static_cast<std::size_t>(std::lower_bound(wv.begin(), wv.end(), d.wing_deg) - wv.begin());
+    const bool certain = cm && (*cm)[li][wi].certain;
+    dis.push_back({{"wing_amplitude_deg", d.wing_deg},
+                   {"leg_amplitude_deg", d.leg_deg},
+                   {"succeeds_in", d.a_success ? p.a.engine : p.b.engine},
+                   {"certain", certain},
+                   {"distance_from_a_boundary_deg", JsonNum(d.distance_deg)}});
+  }
+  return dis;
+}
+
+/// B's boundary refined by bisection along wing amplitude, when the run asked for it (null when
+/// not), and its mean |offset| from A's grid boundary in `mean` (NaN when no row has both).
+nlohmann::json ReportBuilder::RefinedJson(const MapKey& where, const Pairing& p,
+                                          const std::vector<BoundaryPoint>& ab,
+                                          double* refined_mean) const {
+  nlohmann::json refined_json = nullptr;
+  if (auto it = ctx.refined.find({where, p.b.engine + "/" + p.b.attempt});
+      it != ctx.refined.end()) {
+    refined_json = nlohmann::json::array();
+    double rsum = 0;
+    int cnt = 0;
+    for (std::size_t l = 0; l < lv.size() && l < it->second.size(); ++l) {
+      const BoundaryPoint& rb = it->second[l];
+      const bool both = rb.kind == "crossing" && ab[l].kind == "crossing";
+      const double off = both ? rb.wing_deg - ab[l].wing_deg : kNaN;
+      if (both) {
+        rsum += std::abs(off);
+        ++cnt;
+      }
+      refined_json.push_back({{"leg_amplitude_deg", lv[l]},
+                              {"b_boundary_deg", JsonNum(rb.wing_deg)},
+                              {"b_boundary", rb.kind},
+                              {"offset_deg", JsonNum(off)}});
+    }
+    if (cnt > 0) *refined_mean = rsum / cnt;
+  }
+  return refined_json;
+}
+
+/// One pairing on one map: the report's row, the terminal's row and agreement.json's entry.
+void ReportBuilder::PairingRow(const MapKey& where, const SideMaps& bys, const Pairing& p,
+                               const std::string& fig) {
+  const double phase = where.second;
+  const std::string& setting = where.first;
+  const OutcomeMap& a = bys.at(p.a);
+  const OutcomeMap& b = bys.at(p.b);
+  const auto ab = p.a.attempt == "prediction" ? MarginBoundary(a) : OutcomeBoundary(a);
+  const auto bb = OutcomeBoundary(b);
+  const Agreement g = Compare(a, b, ab, bb);
+  const auto* cm = CertaintyOf(p.b.attempt, where);
+  const Counts all = CountOn(a, b, nullptr), cert = CountOn(a, b, cm);
+  const nlohmann::json offs = OffsetsJson(g, ab, bb);
+  const nlohmann::json dis = DisagreementsJson(g, p, cm);
+  // Refined boundary of B (bisection along wing amplitude), when the run asked for it.
+  double refined_mean = kNaN;
+  const nlohmann::json refined_json = RefinedJson(where, p, ab, &refined_mean);
+  const std::size_t as = all.both_succeed + all.a_only, bs = all.both_succeed + all.b_only;
+  jmaps.push_back({{"phase", phase},
+                   {"setting", setting},
+                   {"pairing", p.name},
+                   {"a", {{"engine", p.a.engine}, {"attempt", p.a.attempt}}},
+                   {"b", {{"engine", p.b.engine}, {"attempt", p.b.attempt}}},
+                   {"description", p.a.Name() + " vs " + p.b.Name()},
+                   {"cells", all.cells},
+                   {"agree", all.both_succeed + all.both_fail},
+                   {"agreement", JsonNum(all.agreement())},
+                   {"kappa", JsonNum(all.kappa())},
+                   {"both_succeed", all.both_succeed},
+                   {"both_fail", all.both_fail},
+                   {"a_only", all.a_only},
+                   {"b_only", all.b_only},
+                   {"a_successes", as},
+                   {"b_successes", bs},
+                   {"certain", CountsJson(cert)},
+                   {"uncertain_cells", all.cells - cert.cells},
+                   {"boundary_offset_deg", offs},
+                   {"mean_abs_boundary_offset_deg", JsonNum(g.mean_abs_offset_deg)},
+                   {"disagreements", dis},
+                   {"refined_boundary_offset_deg", refined_json},
+                   {"refined_mean_abs_boundary_offset_deg", JsonNum(refined_mean)},
+                   {"figure", fig}});
+  md << "| " << p.a.Name() << " | " << p.b.Name() << " | " << all.cells << " | " << as << " | "
+     << bs << " | " << Fmt(all.agreement()) << " | " << Fmt(all.kappa()) << " | " << all.a_only
+     << " | " << all.b_only << " | " << Fmt(g.mean_abs_offset_deg, 2) << " | " << cert.cells
+     << " | " << Fmt(cert.agreement()) << " | " << Fmt(cert.kappa()) << " |\n";
+  std::snprintf(line, sizeof line, "%-14s %-9s %-9s %-6s %6zu %6zu %6zu %9s %7s %10s %8zu %10s%s\n",
+                p.name.c_str(), (p.a.engine + (p.a.attempt == "prediction" ? "*" : "")).c_str(),
+                p.b.engine.c_str(), Sig(phase).c_str(), all.cells, as, bs,
+                Fmt(all.agreement()).c_str(), Fmt(all.kappa()).c_str(),
+                Fmt(g.mean_abs_offset_deg, 2).c_str(), cert.cells, Fmt(cert.agreement()).c_str(),
+                settings.size() > 1 ? ("  " + setting).c_str() : "");
+  sum << line;
+}
+
+/// One engine only: its own maps, so the table is never empty.
+void ReportBuilder::OneEngineRows(const MapKey& where, const SideMaps& bys) {
+  const double phase = where.second;
+  const std::string& setting = where.first;
+  for (const auto& [side, m] : bys) {
+    std::size_t s = 0, n = 0;
+    for (const auto& row : m.outcome) {
+      for (int o : row) {
+        n += o >= 0;
+        s += o == 1;
+      }
+    }
+    md << "| " << side.Name() << " | - | " << n << " | " << s
+       << " | - | - | - | - | - | - | - | - | - |\n";
+    std::snprintf(line, sizeof line, "%-14s %-9s %-9s %-6s %6zu %6zu %6s %9s %7s %10s %8s %10s%s\n",
+                  side.attempt == "whole" ? "whole_attempt" : side.attempt.c_str(),
+                  side.engine.c_str(), "-", Sig(phase).c_str(), n, s, "-", "-", "-", "-", "-", "-",
+                  settings.size() > 1 ? ("  " + setting).c_str() : "");
+    sum << line;
+  }
+}
+
+void ReportBuilder::MapFigure(const MapKey& where, const SideMaps& bys, const std::string& fig,
+                              const std::string& where_text) {
+  // Figure: a margin heatmap (the template's Eq. 22 when it ran), each anchor's outcomes as
+  // markers, boundary lines of what ran, uncertain cells hatched.
+  const std::string marker_attempt = attempts.count("whole") ? "whole" : "single_stroke";
+  OverlaySpec spec;
+  spec.wing_deg = wv;
+  spec.leg_deg = lv;
+  const Side heat_side =
+      has_template ? Side{model::kTemplateName, attempts.count("whole") ? "whole" : "single_stroke"}
+                   : Side{anchors.empty() ? engines.front() : anchors.front(), marker_attempt};
+  if (bys.count(heat_side)) {
+    spec.has_heat = true;
+    spec.heat = bys.at(heat_side).margin;
+    spec.heat_label = heat_side.engine + " E_cum - E_barrier (mJ)";
+  }
+  std::string title = where_text + ": ";
+  if (spec.has_heat) title += heat_side.engine + " margin";
+  for (const std::string& e : anchors) {
+    const Side s{e, marker_attempt};
+    if (!bys.count(s)) continue;
+    spec.markers.push_back({s.Name(), EngineShape(e), bys.at(s)});
+  }
+  if (anchors.empty() && bys.count(Side{model::kTemplateName, marker_attempt})) {
+    spec.markers.push_back({Side{model::kTemplateName, marker_attempt}.Name(),
+                            EngineShape(model::kTemplateName),
+                            bys.at(Side{model::kTemplateName, marker_attempt})});
+  }
+  if (!spec.markers.empty()) {
+    title += spec.has_heat ? ", " : "";
+    std::string who;
+    for (const auto& m : spec.markers) who += (who.empty() ? "" : ", ") + m.label;
+    title += who + " outcomes";
+  }
+  if (has_template && bys.count(Side{model::kTemplateName, "prediction"}) &&
+      attempts.count("whole")) {
+    spec.lines.push_back({"template Eq. 22 boundary (margin = 0)", "#7a7a7a", false,
+                          MarginBoundary(bys.at(Side{model::kTemplateName, "prediction"}))});
+  }
+  for (const std::string& e : engines) {
+    for (const char* att : {"whole", "single_stroke"}) {
+      const Side s{e, att};
+      if (!bys.count(s)) continue;
+      spec.lines.push_back({s.Name() + " boundary", EngineColour(e),
+                            std::string(att) == "single_stroke", OutcomeBoundary(bys.at(s))});
+    }
+  }
+  if (const auto* cm = CertaintyOf(marker_attempt, where);
+      cm && (anchors.size() > 1 || !variant_names.empty())) {
+    spec.uncertain.assign(lv.size(), std::vector<bool>(wv.size(), false));
+    for (std::size_t l = 0; l < lv.size(); ++l) {
+      for (std::size_t w = 0; w < wv.size(); ++w) spec.uncertain[l][w] = !(*cm)[l][w].certain;
+    }
+    spec.uncertain_label =
+        "uncertain (" + std::string(marker_attempt == "whole" ? "whole attempt" : "single stroke") +
+        ")";
+  }
+  spec.title = title;
+  out.figures.push_back({fig, OverlaySvg(spec, ctx.style)});
+}
+
+/// With several settings: each one's agreement with each anchor, summed over its maps, on the
+/// certain cells (which setting of the template the anchors support).
+void ReportBuilder::SettingsAgainstAnchors() {
+  if (settings.size() <= 1 || !has_template || anchors.empty()) return;
+  {
     struct Sum {
       std::size_t cells = 0, agree = 0, all_cells = 0, all_agree = 0;
     };
-    std::map<std::tuple<std::string, std::string, std::string>, Sum> sums;  // setting, pairing, anchor
+    std::map<std::tuple<std::string, std::string, std::string>, Sum>
+        sums;  // setting, pairing, anchor
     for (const auto& m : jmaps) {
-      if (m["a"]["engine"] != "template") continue;
-      Sum& x = sums[{m["setting"].get<std::string>(), m["pairing"].get<std::string>(), m["b"]["engine"].get<std::string>()}];
+      if (m["a"]["engine"] != model::kTemplateName) continue;
+      Sum& x = sums[{m["setting"].get<std::string>(), m["pairing"].get<std::string>(),
+                     m["b"]["engine"].get<std::string>()}];
       x.cells += m["certain"]["cells"].get<std::size_t>();
       x.agree += m["certain"]["agree"].get<std::size_t>();
       x.all_cells += m["cells"].get<std::size_t>();
       x.all_agree += m["agree"].get<std::size_t>();
     }
-    md << "## Settings against the anchors\n\nThe template under each setting against each anchor, every map of the run summed: "
-          "agreeing cells among the certain ones (and among all).\n\n| setting | pairing | anchor | agree on certain cells | "
+    md << "## Settings against the anchors\n\nThe template under each setting against each anchor, "
+          "every map of the run summed: "
+          "agreeing cells among the certain ones (and among all).\n\n| setting | pairing | anchor "
+          "| agree on certain cells | "
           "agreement on certain | agree on all cells |\n| --- | --- | --- | --- | --- | --- |\n";
     nlohmann::json js = nlohmann::json::array();
     for (const auto& [k, x] : sums) {
       const auto& [setting, pairing, anchor] = k;
-      md << "| " << (setting.empty() ? "-" : setting) << " | " << pairing << " | " << anchor << " | " << x.agree << " of " << x.cells
-         << " | " << Fmt(x.cells ? static_cast<double>(x.agree) / static_cast<double>(x.cells) : kNaN) << " | " << x.all_agree << " of "
-         << x.all_cells << " |\n";
-      js.push_back({{"setting", setting}, {"pairing", pairing}, {"anchor", anchor}, {"certain_cells", x.cells}, {"certain_agree", x.agree},
-                    {"cells", x.all_cells}, {"agree", x.all_agree}});
+      md << "| " << (setting.empty() ? "-" : setting) << " | " << pairing << " | " << anchor
+         << " | " << x.agree << " of " << x.cells << " | "
+         << Fmt(x.cells ? static_cast<double>(x.agree) / static_cast<double>(x.cells) : kNaN)
+         << " | " << x.all_agree << " of " << x.all_cells << " |\n";
+      js.push_back({{"setting", setting},
+                    {"pairing", pairing},
+                    {"anchor", anchor},
+                    {"certain_cells", x.cells},
+                    {"certain_agree", x.agree},
+                    {"cells", x.all_cells},
+                    {"agree", x.all_agree}});
     }
     md << "\n";
     out.agreement["settings_against_anchors"] = js;
   }
+}
 
-  // Settings against the first setting ([grid.sweep]), per engine, attempt and phase: the signed
-  // boundary shift per leg amplitude, cells gained and lost, against the anchors' numerical
-  // uncertainty (the largest shift any variant of that anchor shows at that leg amplitude).
-  nlohmann::json jset = nlohmann::json::array();
-  if (settings.size() > 1) {
-    const std::string s0 = *settings.begin();
-    md << "## Settings against " << (s0.empty() ? "-" : s0) << "\n\nSigned boundary shift of each setting against the first, in "
-          "degrees of wing amplitude (positive: the setting needs more), with the cells it gains and loses. For an anchor, a "
-          "shift is *beyond its numerical uncertainty* when it exceeds the largest shift of that anchor's own numerical variants "
-          "at the same leg amplitude and setting (none run: not judged).\n\n";
-    for (const std::string& e : engines) {
-      for (const char* att : {"whole", "single_stroke", "prediction"}) {
-        if (std::string(att) == "prediction" && e != "template") continue;
-        const auto em = MapsOf(rows, e, att);
-        std::set<double> ph;
-        for (const auto& [k, m] : em) ph.insert(k.second);
-        for (double phase : ph) {
-          if (!em.count({s0, phase})) continue;
-          const OutcomeMap& base = em.at({s0, phase});
-          std::vector<Curve> curves;
-          for (const std::string& s : settings) {
-            if (!em.count({s, phase})) continue;
-            const OutcomeMap& m = em.at({s, phase});
-            const bool from_margin = std::string(att) == "prediction";
-            const auto shifts = BoundaryShifts(base, m, from_margin, from_margin);
-            // The anchor's own numerical uncertainty at this setting and phase, per leg.
-            std::vector<double> unc(lv.size(), kNaN);
-            if (IsAnchorName(e)) {
-              std::set<std::string> vs;
-              for (const auto& r : all_rows) {
-                if (r.engine == e && !r.variant.empty()) vs.insert(r.variant);
-              }
-              for (const std::string& v : vs) {
-                const auto vm = MapsOf(all_rows, e, att, v);
-                if (!vm.count({s, phase})) continue;
-                const auto vb = OutcomeBoundary(vm.at({s, phase})), mb = OutcomeBoundary(m);
-                for (std::size_t l = 0; l < lv.size(); ++l) {
-                  const double d = vb[l].kind == "crossing" && mb[l].kind == "crossing" ? std::abs(vb[l].wing_deg - mb[l].wing_deg)
-                                   : vb[l].kind == mb[l].kind                           ? 0.0
-                                                                                       : kNaN;
-                  unc[l] = std::isnan(unc[l]) ? d : std::max(unc[l], d);
-                }
-              }
-            }
-            nlohmann::json jrows = nlohmann::json::array();
-            if (s != s0) {
-              md << "### " << Side{e, att}.Name() << ", phase " << Sig(phase) << ": " << s << " against " << (s0.empty() ? "-" : s0)
-                 << "\n\n| leg amplitude (deg) | boundary " << s0 << " (deg) | boundary " << s << " (deg) | shift (deg) | gained | lost | "
-                    "anchor's numerical uncertainty (deg) | beyond it |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n";
-            }
-            for (std::size_t l = 0; l < shifts.size(); ++l) {
-              const auto& r = shifts[l];
-              const bool judged = IsAnchorName(e) && !std::isnan(unc[l]) && !std::isnan(r.shift_deg);
-              const bool beyond = judged && std::abs(r.shift_deg) > unc[l];
-              jrows.push_back({{"leg_amplitude_deg", r.leg_deg}, {"base_boundary_deg", JsonNum(r.a.wing_deg)}, {"base_boundary", r.a.kind},
-                               {"boundary_deg", JsonNum(r.b.wing_deg)}, {"boundary", r.b.kind}, {"shift_deg", JsonNum(r.shift_deg)},
-                               {"gained", r.gained}, {"lost", r.lost}, {"numerical_uncertainty_deg", JsonNum(unc[l])},
-                               {"beyond_uncertainty", judged ? nlohmann::json(beyond) : nlohmann::json(nullptr)}});
-              if (s != s0) {
-                const auto bnd = [](const BoundaryPoint& p) { return p.kind == "crossing" ? Fmt(p.wing_deg, 2) : p.kind; };
-                md << "| " << Sig(r.leg_deg) << " | " << bnd(r.a) << " | " << bnd(r.b) << " | "
-                   << (std::isnan(r.shift_deg) ? std::string("n/a") : (r.shift_deg >= 0 ? "+" : "") + Fmt(r.shift_deg, 2)) << " | "
-                   << r.gained << " | " << r.lost << " | " << (IsAnchorName(e) ? Fmt(unc[l], 2) : std::string("-")) << " | "
-                   << (judged ? (beyond ? "yes" : "no") : "-") << " |\n";
-              }
-            }
-            if (s != s0) md << "\n";
-            jset.push_back({{"engine", e}, {"attempt", att}, {"phase", phase}, {"base_setting", s0}, {"setting", s}, {"rows", jrows}});
-            Curve c{s.empty() ? "-" : s, "", false, {}};
-            const auto mb = from_margin ? MarginBoundary(m) : OutcomeBoundary(m);
-            for (std::size_t l = 0; l < lv.size(); ++l) {
-              if (mb[l].kind == "crossing") c.points.push_back({lv[l], mb[l].wing_deg});
-            }
-            curves.push_back(c);
-          }
-          static const char* kPalette[] = {"black", "#e08000", "#2a7f3f", "#1f4e9e", "#b0263a", "#7a3fb0"};
-          for (std::size_t i = 0; i < curves.size(); ++i) {
-            curves[i].colour = kPalette[i % 6];
-            curves[i].dashed = i >= 6;
-          }
-          const std::string f = "figures/settings_" + e + "_" + att + "_phase_" + Sig(phase) + ".svg";
-          out.figures.push_back({f, CurvesSvg(Side{e, att}.Name() + " boundary per setting, phase " + Sig(phase),
-                                              "leg oscillation amplitude (deg)", "boundary wing amplitude (deg)", curves, {}, kNaN, kNaN,
-                                              ctx.style)});
-          md << "![" << Side{e, att}.Name() << " boundary per setting, phase " << Sig(phase) << "](" << f << ")\n\n";
-        }
+/// Settings against the first setting ([grid.sweep]), per engine, attempt and phase: the signed
+/// boundary shift per leg amplitude, cells gained and lost, against the anchors' numerical
+/// uncertainty (the largest shift any variant of that anchor shows at that leg amplitude).
+void ReportBuilder::SettingsAgainstFirst() {
+  if (settings.size() <= 1) return;
+  const std::string s0 = *settings.begin();
+  md << "## Settings against " << (s0.empty() ? "-" : s0)
+     << "\n\nSigned boundary shift of each setting against the first, in "
+        "degrees of wing amplitude (positive: the setting needs more), with the cells it gains "
+        "and loses. For an anchor, a "
+        "shift is *beyond its numerical uncertainty* when it exceeds the largest shift of that "
+        "anchor's own numerical variants "
+        "at the same leg amplitude and setting (none run: not judged).\n\n";
+  for (const std::string& e : engines) {
+    for (const char* att : {"whole", "single_stroke", "prediction"}) {
+      if (std::string(att) == "prediction" && e != model::kTemplateName) continue;
+      const auto em = MapsOf(rows, e, att);
+      std::set<double> ph;
+      for (const auto& [k, m] : em) ph.insert(k.second);
+      for (double phase : ph) {
+        if (em.count({s0, phase})) SettingCurves(e, att, phase, s0, em);
       }
     }
   }
+}
 
-  // Phase x leg amplitude maps (Fig. 1F layout) when the grid has several phases.
-  if (phases.size() >= 3 && settings.size() == 1) {
+/// One engine, attempt and phase: each setting's shift against the first, and their figure.
+void ReportBuilder::SettingCurves(const std::string& e, const char* att, double phase,
+                                  const std::string& s0, const std::map<MapKey, OutcomeMap>& em) {
+  const OutcomeMap& base = em.at({s0, phase});
+  std::vector<Curve> curves;
+  for (const std::string& s : settings) {
+    if (!em.count({s, phase})) continue;
+    curves.push_back(SettingShift(e, att, phase, s0, base, s, em.at({s, phase})));
+  }
+  static const char* kPalette[] = {"black", "#e08000", "#2a7f3f", "#1f4e9e", "#b0263a", "#7a3fb0"};
+  for (std::size_t i = 0; i < curves.size(); ++i) {
+    curves[i].colour = kPalette[i % 6];
+    curves[i].dashed = i >= 6;
+  }
+  const std::string f = "figures/settings_" + e + "_" + att + "_phase_" + Sig(phase) + ".svg";
+  out.figures.push_back(
+      {f, CurvesSvg(Side{e, att}.Name() + " boundary per setting, phase " + Sig(phase),
+                    "leg oscillation amplitude (deg)", "boundary wing amplitude (deg)", curves, {},
+                    kNaN, kNaN, ctx.style)});
+  md << "![" << Side{e, att}.Name() << " boundary per setting, phase " << Sig(phase) << "](" << f
+     << ")\n\n";
+}
+
+/// The anchor's own numerical uncertainty at this setting and phase, per leg: the largest shift
+/// any of its variants shows (NaN where none ran).
+std::vector<double> ReportBuilder::AnchorUncertainty(const std::string& e, const char* att,
+                                                     const std::string& s, double phase,
+                                                     const OutcomeMap& m) {
+  std::vector<double> unc(lv.size(), kNaN);
+  if (IsAnchorName(e)) {
+    std::set<std::string> vs;
+    for (const auto& r : all_rows) {
+      if (r.engine == e && !r.variant.empty()) vs.insert(r.variant);
+    }
+    for (const std::string& v : vs) {
+      const auto vm = MapsOf(all_rows, e, att, v);
+      if (!vm.count({s, phase})) continue;
+      const auto vb = OutcomeBoundary(vm.at({s, phase})), mb = OutcomeBoundary(m);
+      for (std::size_t l = 0; l < lv.size(); ++l) {
+        const double d = vb[l].kind == "crossing" && mb[l].kind == "crossing"
+                             ? std::abs(vb[l].wing_deg - mb[l].wing_deg)
+                         : vb[l].kind == mb[l].kind ? 0.0
+                                                    : kNaN;
+        unc[l] = std::isnan(unc[l]) ? d : std::max(unc[l], d);
+      }
+    }
+  }
+  return unc;
+}
+
+/// One setting against the first: its rows of the report and of agreement.json, and its curve.
+Curve ReportBuilder::SettingShift(const std::string& e, const char* att, double phase,
+                                  const std::string& s0, const OutcomeMap& base,
+                                  const std::string& s, const OutcomeMap& m) {
+  const bool from_margin = std::string(att) == "prediction";
+  const auto shifts = BoundaryShifts(base, m, from_margin, from_margin);
+  const std::vector<double> unc = AnchorUncertainty(e, att, s, phase, m);
+  nlohmann::json jrows = nlohmann::json::array();
+  if (s != s0) {
+    md << "### " << Side{e, att}.Name() << ", phase " << Sig(phase) << ": " << s << " against "
+       << (s0.empty() ? "-" : s0) << "\n\n| leg amplitude (deg) | boundary " << s0
+       << " (deg) | boundary " << s
+       << " (deg) | shift (deg) | gained | lost | "
+          "anchor's numerical uncertainty (deg) | beyond it |\n| --- | --- | --- | --- | "
+          "--- | --- | --- | --- |\n";
+  }
+  for (std::size_t l = 0; l < shifts.size(); ++l) {
+    const auto& r = shifts[l];
+    const bool judged = IsAnchorName(e) && !std::isnan(unc[l]) && !std::isnan(r.shift_deg);
+    const bool beyond = judged && std::abs(r.shift_deg) > unc[l];
+    jrows.push_back(
+        {{"leg_amplitude_deg", r.leg_deg},
+         {"base_boundary_deg", JsonNum(r.a.wing_deg)},
+         {"base_boundary", r.a.kind},
+         {"boundary_deg", JsonNum(r.b.wing_deg)},
+         {"boundary", r.b.kind},
+         {"shift_deg", JsonNum(r.shift_deg)},
+         {"gained", r.gained},
+         {"lost", r.lost},
+         {"numerical_uncertainty_deg", JsonNum(unc[l])},
+         {"beyond_uncertainty", judged ? nlohmann::json(beyond) : nlohmann::json(nullptr)}});
+    if (s != s0) {
+      const auto bnd = [](const BoundaryPoint& p) {
+        return p.kind == "crossing" ? Fmt(p.wing_deg, 2) : p.kind;
+      };
+      md << "| " << Sig(r.leg_deg) << " | " << bnd(r.a) << " | " << bnd(r.b) << " | "
+         << (std::isnan(r.shift_deg) ? std::string("n/a")
+                                     : (r.shift_deg >= 0 ? "+" : "") + Fmt(r.shift_deg, 2))
+         << " | " << r.gained << " | " << r.lost << " | "
+         << (IsAnchorName(e) ? Fmt(unc[l], 2) : std::string("-")) << " | "
+         << (judged ? (beyond ? "yes" : "no") : "-") << " |\n";
+    }
+  }
+  if (s != s0) md << "\n";
+  jset.push_back({{"engine", e},
+                  {"attempt", att},
+                  {"phase", phase},
+                  {"base_setting", s0},
+                  {"setting", s},
+                  {"rows", jrows}});
+  Curve c{s.empty() ? "-" : s, "", false, {}};
+  const auto mb = from_margin ? MarginBoundary(m) : OutcomeBoundary(m);
+  for (std::size_t l = 0; l < lv.size(); ++l) {
+    if (mb[l].kind == "crossing") c.points.push_back({lv[l], mb[l].wing_deg});
+  }
+  return c;
+}
+
+/// Phase x leg amplitude maps (Fig. 1F layout) when the grid has several phases.
+void ReportBuilder::PhaseLegFigures() {
+  if (phases.size() < 3 || settings.size() != 1) return;
+  {
     const std::string only = *settings.begin();
     const std::vector<double> pv(phases.begin(), phases.end());
     const std::size_t w_mid = wv.size() / 2;
@@ -730,15 +999,21 @@ ReportFiles MakeReport(const std::vector<ResultRow>& all_rows, const ReportConte
       }
       if (!any) continue;
       const std::string fig = "figures/phase_leg_" + eng + ".svg";
-      out.figures.push_back({fig, OutcomeGridSvg(eng + " whole-attempt outcomes at wing amplitude " + Sig(wv[w_mid]) + " deg", "phase",
-                                                 pv, "leg oscillation amplitude (deg)", lv, o, ctx.style)});
+      out.figures.push_back(
+          {fig, OutcomeGridSvg(
+                    eng + " whole-attempt outcomes at wing amplitude " + Sig(wv[w_mid]) + " deg",
+                    "phase", pv, "leg oscillation amplitude (deg)", lv, o, ctx.style)});
       md << "## Phase x leg amplitude (" << eng << ")\n\n![" << eng << "](" << fig << ")\n\n";
     }
   }
-  // Energy terms of the whole attempt per cell, one column per engine (its own settings).
+}
+
+/// Energy terms of the whole attempt per cell, one column per engine (its own settings).
+void ReportBuilder::EnergyCsv() {
   std::ostringstream ecsv;
   ecsv << "cell_index,setting,phase,wing_amplitude_deg,leg_amplitude_deg";
-  for (const std::string& e : engines) ecsv << "," << e << "_W_wing_J," << e << "_W_leg_J," << e << "_E_collision_J";
+  for (const std::string& e : engines)
+    ecsv << "," << e << "_W_wing_J," << e << "_W_leg_J," << e << "_E_collision_J";
   ecsv << "\n";
   std::map<std::size_t, std::map<std::string, const ResultRow*>> per_cell;
   for (const auto& r : rows) {
@@ -746,18 +1021,28 @@ ReportFiles MakeReport(const std::vector<ResultRow>& all_rows, const ReportConte
   }
   for (const auto& [cell, byeng] : per_cell) {
     const ResultRow& any = *byeng.begin()->second;
-    ecsv << cell << "," << (any.setting.find_first_of(",\"") == std::string::npos ? any.setting : "\"" + any.setting + "\"") << ","
-         << any.phase << "," << any.wing_deg << "," << any.leg_deg;
+    ecsv << cell << ","
+         << (any.setting.find_first_of(",\"") == std::string::npos ? any.setting
+                                                                   : "\"" + any.setting + "\"")
+         << "," << any.phase << "," << any.wing_deg << "," << any.leg_deg;
     for (const std::string& e : engines) {
       auto it = byeng.find(e);
-      if (it == byeng.end()) ecsv << ",,,";
-      else ecsv << "," << it->second->W_wing_J << "," << it->second->W_leg_J << "," << it->second->E_collision_J;
+      if (it == byeng.end())
+        ecsv << ",,,";
+      else
+        ecsv << "," << it->second->W_wing_J << "," << it->second->W_leg_J << ","
+             << it->second->E_collision_J;
     }
     ecsv << "\n";
   }
   out.energy_csv = ecsv.str();
-  if (!per_cell.empty()) md << "Per-cell energy terms of every engine's whole attempt (W_wing, W_leg, E_collision): `energy_comparison.csv`.\n\n";
-  // The paper's claims, measured on these rows (compare/analysis.h).
+  if (!per_cell.empty())
+    md << "Per-cell energy terms of every engine's whole attempt (W_wing, W_leg, E_collision): "
+          "`energy_comparison.csv`.\n\n";
+}
+
+/// The paper's claims measured on these rows (compare/analysis.h), provenance, and the files.
+ReportFiles ReportBuilder::Finish() {
   const PaperAnalyses pa = AnalyseRows(rows, ctx.energy_figures);
   md << pa.markdown;
   for (auto& f : pa.figures) out.figures.push_back(f);
@@ -770,6 +1055,19 @@ ReportFiles MakeReport(const std::vector<ResultRow>& all_rows, const ReportConte
   out.markdown = md.str();
   out.summary = sum.str();
   return out;
+}
+
+}  // namespace
+
+ReportFiles MakeReport(const std::vector<ResultRow>& all_rows, const ReportContext& ctx) {
+  ReportBuilder b(all_rows, ctx);
+  b.Header();
+  for (const auto& [where, bys] : b.maps) b.MapSection(where, bys);
+  b.SettingsAgainstAnchors();
+  b.SettingsAgainstFirst();
+  b.PhaseLegFigures();
+  b.EnergyCsv();
+  return b.Finish();
 }
 
 }  // namespace selfright::compare

@@ -16,7 +16,8 @@ namespace selfright::compare {
 struct ResultRow {
   std::size_t cell = 0;
   std::string engine, attempt;  ///< "template"/"bullet"/"mujoco", "whole"/"single_stroke"
-  std::string variant;          ///< "" for the engine's own settings, else an anchor variant ("time_step/2")
+  std::string
+      variant;  ///< "" for the engine's own settings, else an anchor variant ("time_step/2")
   double wing_deg = 0, leg_deg = 0, phase = 0;
   std::string setting;  ///< the cell's [grid.sweep] values, "" when none
   std::string outcome, predicted;
@@ -35,8 +36,8 @@ using MapKey = std::pair<std::string, double>;
 
 /// Outcome maps per (setting, phase) of the rows of one engine, attempt and variant
 /// ("prediction" gives the Eq. 22 prediction from the whole-attempt rows).
-std::map<MapKey, OutcomeMap> MapsOf(const std::vector<ResultRow>& rows, const std::string& engine, const std::string& attempt,
-                                    const std::string& variant = "");
+std::map<MapKey, OutcomeMap> MapsOf(const std::vector<ResultRow>& rows, const std::string& engine,
+                                    const std::string& attempt, const std::string& variant = "");
 
 /// Engines in the rows, in the order template, bullet, mujoco (then any other, sorted).
 std::vector<std::string> EnginesOf(const std::vector<ResultRow>& rows);
@@ -59,11 +60,12 @@ using RefinedBoundaries = std::map<std::pair<MapKey, std::string>, std::vector<B
 
 /// What the report says about how it was made, beside the rows (issue 16).
 struct ReportContext {
-  std::string title;                   ///< e.g. "selfright: paper"
-  std::vector<std::string> header;     ///< lines under the title: what ran, every override and swept setting
-  std::string provenance_md;           ///< appended at the end
+  std::string title;  ///< e.g. "selfright: paper"
+  std::vector<std::string>
+      header;                 ///< lines under the title: what ran, every override and swept setting
+  std::string provenance_md;  ///< appended at the end
   RefinedBoundaries refined;
-  bool energy_figures = false;         ///< a heatmap of each budget term per engine, setting and phase
+  bool energy_figures = false;  ///< a heatmap of each budget term per engine, setting and phase
   FigureStyle style;
 };
 
@@ -86,13 +88,15 @@ ReportFiles MakeReport(const std::vector<ResultRow>& rows, const ReportContext& 
 struct BoundaryShiftRow {
   double leg_deg = 0;
   BoundaryPoint a, b;
-  double shift_deg = kNaN;  ///< b - a (NaN unless both cross)
+  double shift_deg = kNaN;           ///< b - a (NaN unless both cross)
   std::size_t gained = 0, lost = 0;  ///< cells that succeed in b but not a, and the other way
 };
 /// Per leg amplitude of two maps on the same grid (a margin map for "prediction" boundaries).
-std::vector<BoundaryShiftRow> BoundaryShifts(const OutcomeMap& a, const OutcomeMap& b, bool a_from_margin = false,
+std::vector<BoundaryShiftRow> BoundaryShifts(const OutcomeMap& a, const OutcomeMap& b,
+                                             bool a_from_margin = false,
                                              bool b_from_margin = false);
 /// The rows as a fixed-width table (leg, boundary a, boundary b, signed shift, gained, lost).
-std::string BoundaryShiftTable(const std::vector<BoundaryShiftRow>& rows, const std::string& a_name, const std::string& b_name);
+std::string BoundaryShiftTable(const std::vector<BoundaryShiftRow>& rows, const std::string& a_name,
+                               const std::string& b_name);
 
 }  // namespace selfright::compare

@@ -14,7 +14,8 @@ namespace selfright::compare {
 /// results; `config_arg` what `selfright trial --config` needs to rebuild a cell ("" for the
 /// embedded default). Markdown subset: headings, tables, lists, code blocks, paragraphs,
 /// inline code, bold, links and images (an SVG image is inlined).
-std::string ReportHtml(const std::string& markdown, const std::vector<std::pair<std::string, std::string>>& figures,
+std::string ReportHtml(const std::string& markdown,
+                       const std::vector<std::pair<std::string, std::string>>& figures,
                        const std::vector<ResultRow>& rows, const std::string& config_arg);
 
 }  // namespace selfright::compare

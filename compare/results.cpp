@@ -1,9 +1,11 @@
 // Results folders: atomic files, manifest, CSV and JSON records of trials.
 #include "results.h"
 
+#include <unistd.h>
+
 #include <cerrno>
-#include <cmath>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
@@ -11,9 +13,8 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
-#include <unistd.h>
 
-#include "model/config.h"
+#include "experiment/config.h"
 #include "model/frames.h"
 #include "model/grid.h"
 
@@ -44,7 +45,8 @@ void CreateFolder(const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw std::runtime_error("cannot create the folder " + dir + ": " + ec.message());
-  if (!std::filesystem::is_directory(dir, ec)) throw std::runtime_error("cannot use " + dir + " as a folder: it is a file");
+  if (!std::filesystem::is_directory(dir, ec))
+    throw std::runtime_error("cannot use " + dir + " as a folder: it is a file");
 }
 
 std::string UtcNow() {
@@ -56,8 +58,9 @@ std::string UtcNow() {
   return buf;
 }
 
-nlohmann::json MakeManifest(const nlohmann::json& build_info, const model::ExperimentSpec& spec, int threads,
-                            const std::string& started, const std::string& finished, std::size_t cells) {
+nlohmann::json MakeManifest(const nlohmann::json& build_info, const model::ExperimentSpec& spec,
+                            int threads, const std::string& started, const std::string& finished,
+                            std::size_t cells) {
   nlohmann::json m = build_info;
   m["experiment"] = spec.name;
   m["config_hash"] = model::ConfigHash(spec);
@@ -66,18 +69,21 @@ nlohmann::json MakeManifest(const nlohmann::json& build_info, const model::Exper
   m["cells"] = cells;
   m["started_utc"] = started;
   m["finished_utc"] = finished;
-  m["files"] = {{"results.csv", "one row per cell, engine and attempt, keyed by cell_index"},
-                {"agreement.json", "per map (phase) and pairing: counts, agreement, kappa, boundary offsets"},
-                {"report.md", "the same in words, with the figures"},
-                {"energy_comparison.csv", "W_wing, W_leg, E_collision of both engines per cell"},
-                {"figures/", "SVG overlays per phase"}};
+  m["files"] = {
+      {"results.csv", "one row per cell, engine and attempt, keyed by cell_index"},
+      {"agreement.json", "per map (phase) and pairing: counts, agreement, kappa, boundary offsets"},
+      {"report.md", "the same in words, with the figures"},
+      {"energy_comparison.csv", "W_wing, W_leg, E_collision of both engines per cell"},
+      {"figures/", "SVG overlays per phase"}};
   return m;
 }
 
 namespace {
-const char* kCountColumns[] = {"ambiguous_contact_mode", "no_consistent_contact_mode", "ambiguous_impulse",
-                               "no_consistent_impulse",  "impulse_cone_exit",          "pivot_slip",
-                               "airborne_leg_events",    "rest_snaps",                 "painleve_jam", "control_deferred"};
+const char* kCountColumns[] = {"ambiguous_contact_mode", "no_consistent_contact_mode",
+                               "ambiguous_impulse",      "no_consistent_impulse",
+                               "impulse_cone_exit",      "pivot_slip",
+                               "airborne_leg_events",    "rest_snaps",
+                               "painleve_jam",           "control_deferred"};
 long CountOf(const model::TrialResult& r, const char* k) {
   auto it = r.counts.find(k);
   return it == r.counts.end() ? 0 : it->second;
@@ -91,11 +97,14 @@ std::string Quote(const std::string& s) {
 }  // namespace
 
 std::string ResultsCsvHeader(const std::vector<std::string>& swept_keys) {
-  std::string h = "cell_index,engine,attempt,variant,wing_amplitude_deg,leg_amplitude_deg,phase,setting";
+  std::string h =
+      "cell_index,engine,attempt,variant,wing_amplitude_deg,leg_amplitude_deg,phase,setting";
   for (const std::string& k : swept_keys) h += "," + Quote(k);
   h += ",outcome,reason,side,t_success_s,"
-       "success_stroke,predicted_outcome,W_wing_J,W_leg_J,W_start_J,W_rotation_J,W_stop_J,W_leg_before_J,"
-       "E_collision_J,E_cum_J,E_barrier_J,margin_J,E0_J,budget_complete,ledger_residual_J,events,steps,t_end_s";
+       "success_stroke,predicted_outcome,W_wing_J,W_leg_J,W_start_J,W_rotation_J,W_stop_J,W_leg_"
+       "before_J,"
+       "E_collision_J,E_cum_J,E_barrier_J,margin_J,E0_J,budget_complete,ledger_residual_J,events,"
+       "steps,t_end_s";
   for (const char* c : kCountColumns) h += std::string(",") + c;
   return h + ",wing_tip_liftoffs_before_wing_stop\n";
 }
@@ -106,21 +115,23 @@ std::string ResultsCsvRow(const RowContext& at, const model::TrialResult& r) {
   std::ostringstream os;
   os << at.cell << "," << r.engine << "," << at.attempt << "," << Quote(at.variant) << ","
      << FormatDouble(std::round(model::RadToDeg(p.wing_amplitude) * 1e9) / 1e9) << ","
-     << FormatDouble(std::round(model::RadToDeg(p.leg_amplitude) * 1e9) / 1e9) << "," << FormatDouble(p.phase) << ","
-     << Quote(at.setting);
+     << FormatDouble(std::round(model::RadToDeg(p.leg_amplitude) * 1e9) / 1e9) << ","
+     << FormatDouble(p.phase) << "," << Quote(at.setting);
   for (const std::string& v : at.swept_values) os << "," << Quote(v);
   os << "," << model::OutcomeName(r.outcome) << "," << Quote(r.reason) << "," << r.side << ","
-     << (r.t_success >= 0 ? FormatDouble(r.t_success) : std::string()) << "," << r.success_stroke << ","
-     << (r.predicted_success ? "success" : "failure");
-  for (double v : {b.W_wing, b.W_leg, b.W_start, b.W_rotation, b.W_stop, b.W_leg_before, b.E_collision, b.E_cum,
-                   b.E_barrier, b.margin, b.E0}) {
+     << (r.t_success >= 0 ? FormatDouble(r.t_success) : std::string()) << "," << r.success_stroke
+     << "," << (r.predicted_success ? "success" : "failure");
+  for (double v : {b.W_wing, b.W_leg, b.W_start, b.W_rotation, b.W_stop, b.W_leg_before,
+                   b.E_collision, b.E_cum, b.E_barrier, b.margin, b.E0}) {
     os << "," << FormatDouble(v);
   }
-  os << "," << (b.complete ? "true" : "false") << "," << FormatDouble(r.ledger.residual) << "," << r.events.size()
-     << "," << r.steps << "," << FormatDouble(r.t_end);
+  os << "," << (b.complete ? "true" : "false") << "," << FormatDouble(r.ledger.residual) << ","
+     << r.events.size() << "," << r.steps << "," << FormatDouble(r.t_end);
   for (const char* c : kCountColumns) os << "," << CountOf(r, c);
   os << ",";
-  if (r.anchor.present) os << r.anchor.wing_tip_liftoffs_before_wing_stop;  // an anchor's diagnostic: blank for the template
+  if (r.anchor.present)
+    os << r.anchor.wing_tip_liftoffs_before_wing_stop;  // an anchor's diagnostic: blank for the
+                                                        // template
   os << "\n";
   return os.str();
 }
@@ -138,14 +149,21 @@ nlohmann::json TrialJson(const model::TrialPoint& p, const model::TrialResult& r
   j["t_success_s"] = r.t_success >= 0 ? nlohmann::json(r.t_success) : nlohmann::json(nullptr);
   j["success_stroke"] = r.success_stroke;
   j["predicted_outcome"] = r.predicted_success ? "success" : "failure";
-  j["energy"] = {{"W_wing_J", b.W_wing},         {"W_leg_J", b.W_leg},
-                 {"W_start_J", b.W_start},       {"W_rotation_J", b.W_rotation},
-                 {"W_stop_J", b.W_stop},         {"W_leg_before_J", b.W_leg_before},
-                 {"E_collision_J", b.E_collision}, {"E_cum_J", b.E_cum},
-                 {"E_barrier_J", b.E_barrier},   {"margin_J", b.margin},
-                 {"E0_J", b.E0},                 {"E_min_J", b.E_min},
+  j["energy"] = {{"W_wing_J", b.W_wing},
+                 {"W_leg_J", b.W_leg},
+                 {"W_start_J", b.W_start},
+                 {"W_rotation_J", b.W_rotation},
+                 {"W_stop_J", b.W_stop},
+                 {"W_leg_before_J", b.W_leg_before},
+                 {"E_collision_J", b.E_collision},
+                 {"E_cum_J", b.E_cum},
+                 {"E_barrier_J", b.E_barrier},
+                 {"margin_J", b.margin},
+                 {"E0_J", b.E0},
+                 {"E_min_J", b.E_min},
                  {"theta_L_end_deg", model::RadToDeg(b.theta_L_end)},
-                 {"budget_complete", b.complete}, {"ledger_residual_J", r.ledger.residual}};
+                 {"budget_complete", b.complete},
+                 {"ledger_residual_J", r.ledger.residual}};
   j["ledger"] = {{"E_initial_J", r.ledger.E_initial},
                  {"E_final_J", r.ledger.E_final},
                  {"wing_motor_work_J", r.ledger.wing_motor_work},
@@ -155,32 +173,40 @@ nlohmann::json TrialJson(const model::TrialPoint& p, const model::TrialResult& r
                  {"residual_J", r.ledger.residual}};
   nlohmann::json ev = nlohmann::json::array();
   for (const auto& e : r.events) {
-    ev.push_back({{"t_s", e.t}, {"kind", e.kind}, {"tip", e.tip}, {"dE_J", e.dE}, {"contact_work_J", e.contact_work},
-                  {"motor_work_J", e.motor_work}, {"modes_before", e.modes_before}, {"modes_after", e.modes_after}});
+    ev.push_back({{"t_s", e.t},
+                  {"step", e.step},
+                  {"kind", model::EventKindName(e.kind)},
+                  {"tip", e.tip},
+                  {"dE_J", e.dE},
+                  {"contact_work_J", e.contact_work},
+                  {"motor_work_J", e.motor_work},
+                  {"modes_before", e.modes_before},
+                  {"modes_after", e.modes_after}});
   }
   j["events"] = ev;
   j["counts"] = r.counts;
   if (r.anchor.present) {
     const auto& d = r.anchor;
-    j["anchor"] = {{"max_tracking_error_wing_deg", model::RadToDeg(d.max_tracking_error_wing)},
-                   {"max_tracking_error_wing_left_deg", model::RadToDeg(d.max_tracking_error_wing_left)},
-                   {"max_tracking_error_wing_right_deg", model::RadToDeg(d.max_tracking_error_wing_right)},
-                   {"max_tracking_error_leg_deg", model::RadToDeg(d.max_tracking_error_leg)},
-                   {"max_penetration_m", d.max_penetration},
-                   {"max_out_of_plane_m", d.max_out_of_plane},
-                   {"contact_onsets", d.contact_onsets},
-                   {"liftoffs", d.liftoffs},
-                   {"wing_tip_liftoffs_before_wing_stop", d.wing_tip_liftoffs_before_wing_stop},
-                   {"wing_motor_work_J", d.wing_motor_work},
-                   {"leg_motor_work_J", d.leg_motor_work},
-                   {"contact_onset_loss_J", d.contact_onset_loss},
-                   {"max_step_energy_residual_J", d.max_step_residual},
-                   {"solver_fallbacks", d.solver_fallbacks},
-                   {"solver_unsettled", d.solver_unsettled},
-                   {"solver_jams", d.solver_jams},
-                   {"solver_bracketed", d.solver_bracketed},
-                   {"impact_steps", d.impact_steps},
-                   {"motor_ramp_s", d.ramp}};
+    j["anchor"] = {
+        {"max_tracking_error_wing_deg", model::RadToDeg(d.max_tracking_error_wing)},
+        {"max_tracking_error_wing_left_deg", model::RadToDeg(d.max_tracking_error_wing_left)},
+        {"max_tracking_error_wing_right_deg", model::RadToDeg(d.max_tracking_error_wing_right)},
+        {"max_tracking_error_leg_deg", model::RadToDeg(d.max_tracking_error_leg)},
+        {"max_penetration_m", d.max_penetration},
+        {"max_out_of_plane_m", d.max_out_of_plane},
+        {"contact_onsets", d.contact_onsets},
+        {"liftoffs", d.liftoffs},
+        {"wing_tip_liftoffs_before_wing_stop", d.wing_tip_liftoffs_before_wing_stop},
+        {"wing_motor_work_J", d.wing_motor_work},
+        {"leg_motor_work_J", d.leg_motor_work},
+        {"contact_onset_loss_J", d.contact_onset_loss},
+        {"max_step_energy_residual_J", d.max_step_residual},
+        {"solver_fallbacks", d.solver_fallbacks},
+        {"solver_unsettled", d.solver_unsettled},
+        {"solver_jams", d.solver_jams},
+        {"solver_bracketed", d.solver_bracketed},
+        {"impact_steps", d.impact_steps},
+        {"motor_ramp_s", d.ramp}};
   }
   j["t_end_s"] = r.t_end;
   j["steps"] = r.steps;
@@ -189,19 +215,23 @@ nlohmann::json TrialJson(const model::TrialPoint& p, const model::TrialResult& r
 
 std::string TrajectoryCsv(const std::vector<model::TrajectorySample>& samples) {
   std::ostringstream os;
-  os << "t_s,mode,x_B_m,z_B_m,roll_deg,theta_W_deg,theta_L_deg,kinetic_J,potential_J,total_J,vx_B_m_per_s,vz_B_m_per_s,"
+  os << "t_s,mode,x_B_m,z_B_m,roll_deg,theta_W_deg,theta_L_deg,kinetic_J,potential_J,total_J,vx_B_"
+        "m_per_s,vz_B_m_per_s,"
         "roll_rate_deg_per_s\n";
   for (const auto& s : samples) {
-    os << FormatDouble(s.t) << "," << s.mode << "," << FormatDouble(s.x_B) << "," << FormatDouble(s.z_B) << ","
-       << FormatDouble(model::RadToDeg(s.roll)) << "," << FormatDouble(model::RadToDeg(s.theta_W)) << ","
+    os << FormatDouble(s.t) << "," << s.mode << "," << FormatDouble(s.x_B) << ","
+       << FormatDouble(s.z_B) << "," << FormatDouble(model::RadToDeg(s.roll)) << ","
+       << FormatDouble(model::RadToDeg(s.theta_W)) << ","
        << FormatDouble(model::RadToDeg(s.theta_L)) << "," << FormatDouble(s.kinetic) << ","
-       << FormatDouble(s.potential) << "," << FormatDouble(s.kinetic + s.potential) << "," << FormatDouble(s.vx_B) << ","
-       << FormatDouble(s.vz_B) << "," << FormatDouble(model::RadToDeg(s.roll_rate)) << "\n";
+       << FormatDouble(s.potential) << "," << FormatDouble(s.kinetic + s.potential) << ","
+       << FormatDouble(s.vx_B) << "," << FormatDouble(s.vz_B) << ","
+       << FormatDouble(model::RadToDeg(s.roll_rate)) << "\n";
   }
   return os.str();
 }
 
-std::vector<model::TrajectorySample> ResampleUniform(const std::vector<model::TrajectorySample>& in, double hz) {
+std::vector<model::TrajectorySample> ResampleUniform(const std::vector<model::TrajectorySample>& in,
+                                                     double hz) {
   std::vector<model::TrajectorySample> out;
   if (in.empty() || !(hz > 0)) return out;
   const double t0 = in.front().t, t1 = in.back().t;
@@ -222,9 +252,11 @@ std::vector<model::TrajectorySample> ResampleUniform(const std::vector<model::Tr
     const model::TrajectorySample& b = in[j + 1];
     const double h = b.t - a.t, u = (t - a.t) / h;
     // Cubic Hermite for the positions (their velocities are the derivatives), linear for the rest.
-    const double h00 = (1 + 2 * u) * (1 - u) * (1 - u), h10 = u * (1 - u) * (1 - u), h01 = u * u * (3 - 2 * u),
-                 h11 = u * u * (u - 1);
-    const auto hermite = [&](double pa, double va, double pb, double vb) { return h00 * pa + h10 * h * va + h01 * pb + h11 * h * vb; };
+    const double h00 = (1 + 2 * u) * (1 - u) * (1 - u), h10 = u * (1 - u) * (1 - u),
+                 h01 = u * u * (3 - 2 * u), h11 = u * u * (u - 1);
+    const auto hermite = [&](double pa, double va, double pb, double vb) {
+      return h00 * pa + h10 * h * va + h01 * pb + h11 * h * vb;
+    };
     const auto lerp = [&](double x, double y) { return x + u * (y - x); };
     model::TrajectorySample s = a;
     s.t = t;

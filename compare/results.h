@@ -21,8 +21,9 @@ void CreateFolder(const std::string& dir);
 std::string UtcNow();
 
 /// manifest.json for a results folder; `build_info` is the provenance of the build (CLI side).
-nlohmann::json MakeManifest(const nlohmann::json& build_info, const model::ExperimentSpec& spec, int threads,
-                            const std::string& started, const std::string& finished, std::size_t cells);
+nlohmann::json MakeManifest(const nlohmann::json& build_info, const model::ExperimentSpec& spec,
+                            int threads, const std::string& started, const std::string& finished,
+                            std::size_t cells);
 
 /// The results.csv header (units in every numeric column name); `swept_keys` are the
 /// [grid.sweep] keys, each its own column after `setting`.
@@ -49,6 +50,7 @@ std::string TrajectoryCsv(const std::vector<model::TrajectorySample>& samples);
 /// them), wing and leg angles, energies and velocities linearly (the angles are piecewise linear
 /// in time and the template's steps end at every motor breakpoint). Modes are the record's at or
 /// before t.
-std::vector<model::TrajectorySample> ResampleUniform(const std::vector<model::TrajectorySample>& samples, double hz);
+std::vector<model::TrajectorySample> ResampleUniform(
+    const std::vector<model::TrajectorySample>& samples, double hz);
 
 }  // namespace selfright::compare

@@ -32,11 +32,16 @@ std::string Tick(double v) {
 std::string Escape(const std::string& s) {
   std::string o;
   for (char c : s) {
-    if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '&') o += "&amp;";
-    else if (c == '\'') o += "&apos;";
-    else o += c;
+    if (c == '<')
+      o += "&lt;";
+    else if (c == '>')
+      o += "&gt;";
+    else if (c == '&')
+      o += "&amp;";
+    else if (c == '\'')
+      o += "&apos;";
+    else
+      o += c;
   }
   return o;
 }
@@ -45,7 +50,9 @@ std::string Escape(const std::string& s) {
 std::string Diverging(double v, double vmax) {
   if (std::isnan(v)) return "#bbbbbb";
   const double t = std::clamp(v / vmax, -1.0, 1.0);
-  const auto mix = [](double a, double b, double u) { return static_cast<int>(std::lround(a + (b - a) * u)); };
+  const auto mix = [](double a, double b, double u) {
+    return static_cast<int>(std::lround(a + (b - a) * u));
+  };
   int r, g, bl;
   if (t >= 0) {
     r = mix(255, 178, t), g = mix(255, 24, t), bl = mix(255, 43, t);
@@ -61,9 +68,12 @@ std::string Diverging(double v, double vmax) {
 std::string Sequential(double t) {
   if (std::isnan(t)) return "#bbbbbb";
   t = std::clamp(t, 0.0, 1.0);
-  const auto mix = [](double a, double b, double u) { return static_cast<int>(std::lround(a + (b - a) * u)); };
+  const auto mix = [](double a, double b, double u) {
+    return static_cast<int>(std::lround(a + (b - a) * u));
+  };
   char buf[8];
-  std::snprintf(buf, sizeof buf, "#%02x%02x%02x", mix(255, 140, t), mix(255, 20, t), mix(255, 30, t));
+  std::snprintf(buf, sizeof buf, "#%02x%02x%02x", mix(255, 140, t), mix(255, 20, t),
+                mix(255, 30, t));
   return buf;
 }
 
@@ -91,28 +101,34 @@ std::vector<std::string> Wrap(const std::string& text, std::size_t max_chars) {
 
 /// Where everything goes, from the style, the title, the tick labels and the legend labels.
 struct Layout {
-  std::vector<std::string> title;   ///< the title's lines, wrapped to the width
-  double W = 0, H = 0, fs = 0;      ///< px; fs the font size
+  std::vector<std::string> title;                   ///< the title's lines, wrapped to the width
+  double W = 0, H = 0, fs = 0;                      ///< px; fs the font size
   double left = 0, right = 0, top = 0, bottom = 0;  ///< plot area edges
-  double legend_x = 0, legend_y = 0;  ///< legend's top-left
+  double legend_x = 0, legend_y = 0;                ///< legend's top-left
   bool legend_below = false;
   int legend_columns = 1;
   double legend_column_w = 0;
   /// Where legend entry i goes (its row's vertical centre), below the colour bar if any.
-  double EntryX(std::size_t i) const { return legend_x + static_cast<double>(i % static_cast<std::size_t>(legend_columns)) * legend_column_w; }
+  double EntryX(std::size_t i) const {
+    return legend_x +
+           static_cast<double>(i % static_cast<std::size_t>(legend_columns)) * legend_column_w;
+  }
   double EntryY(std::size_t i, double first_y) const {
     return first_y + static_cast<double>(i / static_cast<std::size_t>(legend_columns)) * 1.5 * fs;
   }
-  Layout(const FigureStyle& st, const std::string& title_text, std::size_t y_tick_chars, std::size_t legend_chars,
-         std::size_t legend_rows, bool colour_bar) {
+  Layout(const FigureStyle& st, const std::string& title_text, std::size_t y_tick_chars,
+         std::size_t legend_chars, std::size_t legend_rows, bool colour_bar) {
     W = std::clamp(st.width_in, 1.0, 20.0) * kPxPerIn;
     fs = std::clamp(st.font_pt, 4.0, 24.0) * kPxPerPt;
-    title = Wrap(title_text, static_cast<std::size_t>(std::max(10.0, (W - 2.0 * fs) / (kCharWidth * 1.1 * fs))));
+    title =
+        Wrap(title_text,
+             static_cast<std::size_t>(std::max(10.0, (W - 2.0 * fs) / (kCharWidth * 1.1 * fs))));
     const double legend_w = static_cast<double>(legend_chars) * kCharWidth * fs + 3.0 * fs;
     left = fs * (2.2 + kCharWidth * static_cast<double>(std::max<std::size_t>(y_tick_chars, 2)));
     top = (1.1 + 1.35 * static_cast<double>(title.size())) * fs;
     legend_below = legend_w > 0.4 * W;
-    const double plot_h = 0.55 * W;  // aspect of the plot area (cells near square on the paper grid)
+    const double plot_h =
+        0.55 * W;  // aspect of the plot area (cells near square on the paper grid)
     if (!legend_below) {
       right = W - legend_w - fs;
       legend_x = right + 1.5 * fs;
@@ -120,7 +136,8 @@ struct Layout {
       H = top + std::min(plot_h, W * 0.62) + 3.2 * fs;
       bottom = H - 3.2 * fs;
       // The legend must fit beside the plot: grow the figure if it does not.
-      const double need = legend_y + static_cast<double>(legend_rows) * 1.5 * fs + (colour_bar ? 9.0 * fs : 0.0) + fs;
+      const double need = legend_y + static_cast<double>(legend_rows) * 1.5 * fs +
+                          (colour_bar ? 9.0 * fs : 0.0) + fs;
       if (need > H) {
         H = need;
         bottom = H - 3.2 * fs;
@@ -163,79 +180,92 @@ std::vector<std::string> Labels(const std::vector<double>& v) {
   return out;
 }
 
-void Axes(std::ostringstream& os, const Layout& L, const Axis& x, const Axis& y, const std::string& xl, const std::string& yl) {
-  os << "<rect x='" << Num(L.left) << "' y='" << Num(L.top) << "' width='" << Num(L.right - L.left) << "' height='"
-     << Num(L.bottom - L.top) << "' fill='none' stroke='black'/>\n";
+void Axes(std::ostringstream& os, const Layout& L, const Axis& x, const Axis& y,
+          const std::string& xl, const std::string& yl) {
+  os << "<rect x='" << Num(L.left) << "' y='" << Num(L.top) << "' width='" << Num(L.right - L.left)
+     << "' height='" << Num(L.bottom - L.top) << "' fill='none' stroke='black'/>\n";
   const auto xs = Labels(x.v), ys = Labels(y.v);
-  for (std::size_t i : ThinTicks(x.v.size(), std::abs(x.Px(x.v.back()) - x.Px(x.v.front())), MaxChars(xs), L.fs)) {
+  for (std::size_t i :
+       ThinTicks(x.v.size(), std::abs(x.Px(x.v.back()) - x.Px(x.v.front())), MaxChars(xs), L.fs)) {
     const double px = x.Px(x.v[i]);
-    os << "<line class='tick' x1='" << Num(px) << "' y1='" << Num(L.bottom) << "' x2='" << Num(px) << "' y2='"
-       << Num(L.bottom + 0.4 * L.fs) << "' stroke='black'/><text class='xtick' x='" << Num(px) << "' y='" << Num(L.bottom + 1.4 * L.fs)
-       << "' font-size='" << Num(L.fs) << "' text-anchor='middle'>" << xs[i] << "</text>\n";
+    os << "<line class='tick' x1='" << Num(px) << "' y1='" << Num(L.bottom) << "' x2='" << Num(px)
+       << "' y2='" << Num(L.bottom + 0.4 * L.fs) << "' stroke='black'/><text class='xtick' x='"
+       << Num(px) << "' y='" << Num(L.bottom + 1.4 * L.fs) << "' font-size='" << Num(L.fs)
+       << "' text-anchor='middle'>" << xs[i] << "</text>\n";
   }
   // Vertical labels need only their height apart: one line of text.
-  for (std::size_t i : ThinTicks(y.v.size(), std::abs(y.Px(y.v.back()) - y.Px(y.v.front())), 1, L.fs / kCharWidth)) {
+  for (std::size_t i : ThinTicks(y.v.size(), std::abs(y.Px(y.v.back()) - y.Px(y.v.front())), 1,
+                                 L.fs / kCharWidth)) {
     const double py = y.Px(y.v[i]);
-    os << "<line class='tick' x1='" << Num(L.left - 0.4 * L.fs) << "' y1='" << Num(py) << "' x2='" << Num(L.left) << "' y2='"
-       << Num(py) << "' stroke='black'/><text class='ytick' x='" << Num(L.left - 0.6 * L.fs) << "' y='" << Num(py + 0.35 * L.fs)
-       << "' font-size='" << Num(L.fs) << "' text-anchor='end'>" << ys[i] << "</text>\n";
+    os << "<line class='tick' x1='" << Num(L.left - 0.4 * L.fs) << "' y1='" << Num(py) << "' x2='"
+       << Num(L.left) << "' y2='" << Num(py) << "' stroke='black'/><text class='ytick' x='"
+       << Num(L.left - 0.6 * L.fs) << "' y='" << Num(py + 0.35 * L.fs) << "' font-size='"
+       << Num(L.fs) << "' text-anchor='end'>" << ys[i] << "</text>\n";
   }
-  os << "<text x='" << Num(0.5 * (L.left + L.right)) << "' y='" << Num(L.bottom + 2.7 * L.fs) << "' font-size='" << Num(L.fs)
-     << "' text-anchor='middle'>" << Escape(xl) << "</text>\n";
+  os << "<text x='" << Num(0.5 * (L.left + L.right)) << "' y='" << Num(L.bottom + 2.7 * L.fs)
+     << "' font-size='" << Num(L.fs) << "' text-anchor='middle'>" << Escape(xl) << "</text>\n";
   const double yc = 0.5 * (L.top + L.bottom), xlab = 0.9 * L.fs;
-  os << "<text x='" << Num(xlab) << "' y='" << Num(yc) << "' font-size='" << Num(L.fs) << "' text-anchor='middle' transform='rotate(-90 "
-     << Num(xlab) << " " << Num(yc) << ")'>" << Escape(yl) << "</text>\n";
+  os << "<text x='" << Num(xlab) << "' y='" << Num(yc) << "' font-size='" << Num(L.fs)
+     << "' text-anchor='middle' transform='rotate(-90 " << Num(xlab) << " " << Num(yc) << ")'>"
+     << Escape(yl) << "</text>\n";
 }
 
 std::string Header(const Layout& L) {
   std::ostringstream os;
   const double w_in = L.W / kPxPerIn, h_in = L.H / kPxPerIn;
-  os << "<?xml version='1.0' encoding='UTF-8'?>\n<svg xmlns='http://www.w3.org/2000/svg' width='" << Num(w_in) << "in' height='"
-     << Num(h_in) << "in' viewBox='0 0 " << Num(L.W) << " " << Num(L.H) << "' font-family='DejaVu Sans, sans-serif'>\n";
+  os << "<?xml version='1.0' encoding='UTF-8'?>\n<svg xmlns='http://www.w3.org/2000/svg' width='"
+     << Num(w_in) << "in' height='" << Num(h_in) << "in' viewBox='0 0 " << Num(L.W) << " "
+     << Num(L.H) << "' font-family='DejaVu Sans, sans-serif'>\n";
   os << "<rect width='100%' height='100%' fill='white'/>\n";
   for (std::size_t i = 0; i < L.title.size(); ++i) {
-    os << "<text class='title' x='" << Num(0.5 * L.W) << "' y='" << Num((1.4 + 1.35 * static_cast<double>(i)) * L.fs) << "' font-size='"
-       << Num(1.1 * L.fs) << "' text-anchor='middle'>" << Escape(L.title[i]) << "</text>\n";
+    os << "<text class='title' x='" << Num(0.5 * L.W) << "' y='"
+       << Num((1.4 + 1.35 * static_cast<double>(i)) * L.fs) << "' font-size='" << Num(1.1 * L.fs)
+       << "' text-anchor='middle'>" << Escape(L.title[i]) << "</text>\n";
   }
   return os.str();
 }
 
 /// A vertical colour bar at (x, y) with round ticks; `colour(v)` paints value v (display units).
 template <typename ColourFn>
-void ColourBar(std::ostringstream& os, const Layout& L, double x, double y, double lo, double hi, const std::string& label,
-               const ColourFn& colour) {
-  os << "<text class='colourbar-label' x='" << Num(x) << "' y='" << Num(y + 0.8 * L.fs) << "' font-size='" << Num(L.fs) << "'>"
-     << Escape(label) << "</text>\n";
+void ColourBar(std::ostringstream& os, const Layout& L, double x, double y, double lo, double hi,
+               const std::string& label, const ColourFn& colour) {
+  os << "<text class='colourbar-label' x='" << Num(x) << "' y='" << Num(y + 0.8 * L.fs)
+     << "' font-size='" << Num(L.fs) << "'>" << Escape(label) << "</text>\n";
   const double y0 = y + 1.4 * L.fs, h = 6.5 * L.fs, bw = 1.2 * L.fs;
   const int steps = 40;
   for (int i = 0; i < steps; ++i) {
     const double v = hi - (hi - lo) * (i + 0.5) / steps;
-    os << "<rect x='" << Num(x) << "' y='" << Num(y0 + h * i / steps) << "' width='" << Num(bw) << "' height='" << Num(h / steps + 0.3)
-       << "' fill='" << colour(v) << "'/>";
+    os << "<rect x='" << Num(x) << "' y='" << Num(y0 + h * i / steps) << "' width='" << Num(bw)
+       << "' height='" << Num(h / steps + 0.3) << "' fill='" << colour(v) << "'/>";
   }
-  os << "\n<rect x='" << Num(x) << "' y='" << Num(y0) << "' width='" << Num(bw) << "' height='" << Num(h)
-     << "' fill='none' stroke='black' stroke-width='0.5'/>\n";
+  os << "\n<rect x='" << Num(x) << "' y='" << Num(y0) << "' width='" << Num(bw) << "' height='"
+     << Num(h) << "' fill='none' stroke='black' stroke-width='0.5'/>\n";
   for (double t : NiceTicks(lo, hi, std::max(2, static_cast<int>(h / (1.3 * L.fs))))) {
     const double py = y0 + (hi - t) / (hi - lo) * h;
-    os << "<line x1='" << Num(x + bw) << "' y1='" << Num(py) << "' x2='" << Num(x + bw + 0.3 * L.fs) << "' y2='" << Num(py)
-       << "' stroke='black' stroke-width='0.5'/><text class='colourbar-tick' x='" << Num(x + bw + 0.5 * L.fs) << "' y='"
-       << Num(py + 0.35 * L.fs) << "' font-size='" << Num(0.9 * L.fs) << "'>" << Tick(t) << "</text>";
+    os << "<line x1='" << Num(x + bw) << "' y1='" << Num(py) << "' x2='" << Num(x + bw + 0.3 * L.fs)
+       << "' y2='" << Num(py)
+       << "' stroke='black' stroke-width='0.5'/><text class='colourbar-tick' x='"
+       << Num(x + bw + 0.5 * L.fs) << "' y='" << Num(py + 0.35 * L.fs) << "' font-size='"
+       << Num(0.9 * L.fs) << "'>" << Tick(t) << "</text>";
   }
   os << "\n";
 }
 
-void MarkerShape(std::ostringstream& os, const std::string& shape, double cx, double cy, double r, bool filled, const char* cls) {
+void MarkerShape(std::ostringstream& os, const std::string& shape, double cx, double cy, double r,
+                 bool filled, const char* cls) {
   const std::string fill = filled ? "black" : "white";
   if (shape == "square") {
-    os << "<rect class='" << cls << "' x='" << Num(cx - 0.85 * r) << "' y='" << Num(cy - 0.85 * r) << "' width='" << Num(1.7 * r)
-       << "' height='" << Num(1.7 * r) << "' stroke='black' stroke-width='1.2' fill='" << fill << "'/>";
+    os << "<rect class='" << cls << "' x='" << Num(cx - 0.85 * r) << "' y='" << Num(cy - 0.85 * r)
+       << "' width='" << Num(1.7 * r) << "' height='" << Num(1.7 * r)
+       << "' stroke='black' stroke-width='1.2' fill='" << fill << "'/>";
   } else if (shape == "diamond") {
-    os << "<polygon class='" << cls << "' points='" << Num(cx) << "," << Num(cy - r) << " " << Num(cx + r) << "," << Num(cy) << " "
-       << Num(cx) << "," << Num(cy + r) << " " << Num(cx - r) << "," << Num(cy) << "' stroke='black' stroke-width='1.2' fill='" << fill
+    os << "<polygon class='" << cls << "' points='" << Num(cx) << "," << Num(cy - r) << " "
+       << Num(cx + r) << "," << Num(cy) << " " << Num(cx) << "," << Num(cy + r) << " "
+       << Num(cx - r) << "," << Num(cy) << "' stroke='black' stroke-width='1.2' fill='" << fill
        << "'/>";
   } else {
-    os << "<circle class='" << cls << "' cx='" << Num(cx) << "' cy='" << Num(cy) << "' r='" << Num(r)
-       << "' stroke='black' stroke-width='1.2' fill='" << fill << "'/>";
+    os << "<circle class='" << cls << "' cx='" << Num(cx) << "' cy='" << Num(cy) << "' r='"
+       << Num(r) << "' stroke='black' stroke-width='1.2' fill='" << fill << "'/>";
   }
 }
 
@@ -258,19 +288,150 @@ std::vector<double> NiceTicks(double lo, double hi, int max_ticks) {
     step = m * mag;
     if ((hi - lo) / step <= max_ticks - 1) break;
   }
-  for (double t = std::ceil(lo / step - 1e-9) * step; t <= hi + 1e-9 * step; t += step) out.push_back(std::abs(t) < 1e-12 * step ? 0.0 : t);
+  for (double t = std::ceil(lo / step - 1e-9) * step; t <= hi + 1e-9 * step; t += step)
+    out.push_back(std::abs(t) < 1e-12 * step ? 0.0 : t);
   return out;
 }
 
-std::vector<std::size_t> ThinTicks(std::size_t count, double span_px, std::size_t max_chars, double font_px) {
+std::vector<std::size_t> ThinTicks(std::size_t count, double span_px, std::size_t max_chars,
+                                   double font_px) {
   std::vector<std::size_t> out;
   if (count == 0) return out;
   const double spacing = count > 1 ? span_px / static_cast<double>(count - 1) : span_px;
   const double need = (static_cast<double>(max_chars) * kCharWidth + 1.0) * font_px;
-  const std::size_t stride = spacing >= need || count == 1 ? 1 : static_cast<std::size_t>(std::ceil(need / std::max(spacing, 1e-9)));
+  const std::size_t stride =
+      spacing >= need || count == 1
+          ? 1
+          : static_cast<std::size_t>(std::ceil(need / std::max(spacing, 1e-9)));
   for (std::size_t i = 0; i < count; i += stride) out.push_back(i);
   return out;
 }
+
+namespace {
+
+/// The map's cells: white, or the margin's diverging colour, with uncertain cells hatched.
+void OverlayCells(std::ostringstream& os, const OverlaySpec& sp, const Axis& x, const Axis& y,
+                  double vmax) {
+  for (std::size_t l = 0; l < sp.leg_deg.size(); ++l) {
+    for (std::size_t w = 0; w < sp.wing_deg.size(); ++w) {
+      const double x0 = x.Px(x.Edge(w, false)), x1 = x.Px(x.Edge(w, true));
+      const double y0 = y.Px(y.Edge(l, true)), y1 = y.Px(y.Edge(l, false));
+      const double v = sp.has_heat ? sp.heat[l][w] : kNaN;
+      os << "<rect class='cell' data-wing='" << Tick(sp.wing_deg[w]) << "' data-leg='"
+         << Tick(sp.leg_deg[l]) << "' x='" << Num(x0) << "' y='" << Num(y0) << "' width='"
+         << Num(x1 - x0) << "' height='" << Num(y1 - y0) << "' fill='"
+         << (sp.has_heat ? Diverging(v, vmax) : std::string("white"))
+         << "' stroke='#dddddd' stroke-width='0.4'><title>" << Tick(sp.wing_deg[w]) << " deg, "
+         << Tick(sp.leg_deg[l]) << " deg"
+         << (sp.has_heat
+                 ? (std::isnan(v) ? std::string(": no margin") : ": margin " + Num(v * 1e3) + " mJ")
+                 : std::string())
+         << "</title></rect>\n";
+      if (!sp.uncertain.empty() && sp.uncertain[l][w]) {
+        os << "<rect class='uncertain' x='" << Num(x0) << "' y='" << Num(y0) << "' width='"
+           << Num(x1 - x0) << "' height='" << Num(y1 - y0)
+           << "' fill='url(#hatch)' fill-opacity='0.55'/>\n";
+      }
+    }
+  }
+}
+
+/// Each marker set's outcomes, the sets side by side in each cell.
+void OverlayMarkers(std::ostringstream& os, const OverlaySpec& sp, const Axis& x, const Axis& y,
+                    const Layout& L) {
+  const double cell_w = std::abs(x.Px(x.Edge(0, true)) - x.Px(x.Edge(0, false)));
+  const double cell_h = std::abs(y.Px(y.Edge(0, true)) - y.Px(y.Edge(0, false)));
+  const double n_sets = static_cast<double>(std::max<std::size_t>(1, sp.markers.size()));
+  const double r = std::min({0.35 * cell_w / n_sets, 0.28 * cell_h, 0.55 * L.fs});
+  for (std::size_t s = 0; s < sp.markers.size(); ++s) {
+    const MarkerSet& m = sp.markers[s];
+    const double dx =
+        (static_cast<double>(s) - 0.5 * static_cast<double>(sp.markers.size() - 1)) * 2.6 * r;
+    for (std::size_t l = 0; l < m.map.leg_deg.size() && l < sp.leg_deg.size(); ++l) {
+      for (std::size_t w = 0; w < m.map.wing_deg.size() && w < sp.wing_deg.size(); ++w) {
+        const int o = m.map.at(l, w);
+        const double cx = x.Px(sp.wing_deg[w]) + dx, cy = y.Px(sp.leg_deg[l]);
+        if (o < 0) {
+          os << "<text class='marker' x='" << Num(cx) << "' y='" << Num(cy + 0.35 * L.fs)
+             << "' font-size='" << Num(L.fs) << "' text-anchor='middle'>?</text>\n";
+        } else {
+          MarkerShape(os, m.shape, cx, cy, r, o == 1, "marker");
+          os << "\n";
+        }
+      }
+    }
+  }
+}
+
+/// The boundary lines through the crossings of each row.
+void OverlayLines(std::ostringstream& os, const std::vector<const BoundaryLine*>& lines,
+                  const OverlaySpec& sp, const Axis& x, const Axis& y, const Layout& L) {
+  for (const BoundaryLine* b : lines) {
+    std::ostringstream pts;
+    int n = 0;
+    for (std::size_t l = 0; l < b->points.size() && l < sp.leg_deg.size(); ++l) {
+      if (b->points[l].kind != "crossing") continue;
+      pts << Num(x.Px(b->points[l].wing_deg)) << "," << Num(y.Px(sp.leg_deg[l])) << " ";
+      ++n;
+    }
+    if (n == 1) {
+      // A boundary on one row only: a vertical mark across that row, so that it shows.
+      for (std::size_t l = 0; l < b->points.size() && l < sp.leg_deg.size(); ++l) {
+        if (b->points[l].kind != "crossing") continue;
+        const double px = x.Px(b->points[l].wing_deg);
+        pts.str("");
+        pts << Num(px) << "," << Num(y.Px(y.Edge(l, false))) << " " << Num(px) << ","
+            << Num(y.Px(y.Edge(l, true)));
+      }
+    }
+    os << "<polyline class='boundary' points='" << pts.str() << "' fill='none' stroke='"
+       << b->colour << "' stroke-width='" << Num(0.22 * L.fs) << "'"
+       << (b->dashed ? " stroke-dasharray='6,4'" : "") << "><title>" << Escape(b->label)
+       << "</title></polyline>\n";
+  }
+}
+
+/// The legend: colour bar, then one entry per drawn thing.
+void OverlayLegend(std::ostringstream& os, const OverlaySpec& sp,
+                   const std::vector<const BoundaryLine*>& lines, const Layout& L, double vmax,
+                   bool any_uncertain) {
+  double first_y = L.legend_y;
+  if (sp.has_heat) {
+    ColourBar(os, L, L.legend_x, L.legend_y, -vmax * 1e3, vmax * 1e3, sp.heat_label,
+              [&](double v) { return Diverging(v, vmax * 1e3); });
+    first_y += 9.0 * L.fs;
+  }
+  std::size_t item = 0;
+  const auto entry = [&](const std::string& text) {
+    const double ex = L.EntryX(item), ey = L.EntryY(item, first_y);
+    os << "<text class='legend' x='" << Num(ex + 2.0 * L.fs) << "' y='" << Num(ey + 0.35 * L.fs)
+       << "' font-size='" << Num(L.fs) << "'>" << Escape(text) << "</text>\n";
+    ++item;
+  };
+  for (const MarkerSet& m : sp.markers) {
+    for (const bool success : {true, false}) {
+      MarkerShape(os, m.shape, L.EntryX(item) + 0.7 * L.fs, L.EntryY(item, first_y), 0.45 * L.fs,
+                  success, "legend-marker");
+      entry(m.label + (success ? ": success" : ": failure"));
+    }
+  }
+  for (const BoundaryLine* b : lines) {
+    const double ex = L.EntryX(item), ey = L.EntryY(item, first_y);
+    os << "<line x1='" << Num(ex) << "' y1='" << Num(ey) << "' x2='" << Num(ex + 1.5 * L.fs)
+       << "' y2='" << Num(ey) << "' stroke='" << b->colour << "' stroke-width='" << Num(0.22 * L.fs)
+       << "'" << (b->dashed ? " stroke-dasharray='6,4'" : "") << "/>";
+    entry(b->label);
+  }
+  if (any_uncertain) {
+    const double ex = L.EntryX(item), ey = L.EntryY(item, first_y);
+    os << "<rect x='" << Num(ex) << "' y='" << Num(ey - 0.5 * L.fs) << "' width='"
+       << Num(1.4 * L.fs) << "' height='" << Num(L.fs)
+       << "' fill='url(#hatch)' stroke='#555555' stroke-width='0.5'/>";
+    entry(sp.uncertain_label);
+  }
+}
+
+}  // namespace
 
 std::string OverlaySvg(const OverlaySpec& sp, const FigureStyle& style) {
   // Legend entries (what is drawn, and nothing else).
@@ -293,11 +454,14 @@ std::string OverlaySvg(const OverlaySpec& sp, const FigureStyle& style) {
   if (any_uncertain) legend.push_back(sp.uncertain_label);
   std::size_t legend_chars = MaxChars(legend);
   if (sp.has_heat) legend_chars = std::max(legend_chars, sp.heat_label.size());
-  const Layout L(style, sp.title, MaxChars(Labels(sp.leg_deg)), legend_chars, legend.size(), sp.has_heat);
+  const Layout L(style, sp.title, MaxChars(Labels(sp.leg_deg)), legend_chars, legend.size(),
+                 sp.has_heat);
   std::ostringstream os;
   os << Header(L);
-  os << "<defs><pattern id='hatch' width='6' height='6' patternUnits='userSpaceOnUse' patternTransform='rotate(45)'>"
-        "<line x1='0' y1='0' x2='0' y2='6' stroke='#555555' stroke-width='1.2'/></pattern></defs>\n";
+  os << "<defs><pattern id='hatch' width='6' height='6' patternUnits='userSpaceOnUse' "
+        "patternTransform='rotate(45)'>"
+        "<line x1='0' y1='0' x2='0' y2='6' stroke='#555555' "
+        "stroke-width='1.2'/></pattern></defs>\n";
   const Axis x(sp.wing_deg, L.left, L.right), y(sp.leg_deg, L.bottom, L.top);
   double vmax = 0;
   if (sp.has_heat) {
@@ -308,104 +472,18 @@ std::string OverlaySvg(const OverlaySpec& sp, const FigureStyle& style) {
     }
   }
   if (vmax <= 0) vmax = 1e-3;
-  const double cell_w = std::abs(x.Px(x.Edge(0, true)) - x.Px(x.Edge(0, false)));
-  const double cell_h = std::abs(y.Px(y.Edge(0, true)) - y.Px(y.Edge(0, false)));
-  for (std::size_t l = 0; l < sp.leg_deg.size(); ++l) {
-    for (std::size_t w = 0; w < sp.wing_deg.size(); ++w) {
-      const double x0 = x.Px(x.Edge(w, false)), x1 = x.Px(x.Edge(w, true));
-      const double y0 = y.Px(y.Edge(l, true)), y1 = y.Px(y.Edge(l, false));
-      const double v = sp.has_heat ? sp.heat[l][w] : kNaN;
-      os << "<rect class='cell' data-wing='" << Tick(sp.wing_deg[w]) << "' data-leg='" << Tick(sp.leg_deg[l]) << "' x='" << Num(x0)
-         << "' y='" << Num(y0) << "' width='" << Num(x1 - x0) << "' height='" << Num(y1 - y0)
-         << "' fill='" << (sp.has_heat ? Diverging(v, vmax) : std::string("white")) << "' stroke='#dddddd' stroke-width='0.4'><title>"
-         << Tick(sp.wing_deg[w]) << " deg, " << Tick(sp.leg_deg[l]) << " deg"
-         << (sp.has_heat ? (std::isnan(v) ? std::string(": no margin") : ": margin " + Num(v * 1e3) + " mJ") : std::string())
-         << "</title></rect>\n";
-      if (!sp.uncertain.empty() && sp.uncertain[l][w]) {
-        os << "<rect class='uncertain' x='" << Num(x0) << "' y='" << Num(y0) << "' width='" << Num(x1 - x0) << "' height='"
-           << Num(y1 - y0) << "' fill='url(#hatch)' fill-opacity='0.55'/>\n";
-      }
-    }
-  }
-  // Markers side by side in each cell.
-  const double n_sets = static_cast<double>(std::max<std::size_t>(1, sp.markers.size()));
-  const double r = std::min({0.35 * cell_w / n_sets, 0.28 * cell_h, 0.55 * L.fs});
-  for (std::size_t s = 0; s < sp.markers.size(); ++s) {
-    const MarkerSet& m = sp.markers[s];
-    const double dx = (static_cast<double>(s) - 0.5 * static_cast<double>(sp.markers.size() - 1)) * 2.6 * r;
-    for (std::size_t l = 0; l < m.map.leg_deg.size() && l < sp.leg_deg.size(); ++l) {
-      for (std::size_t w = 0; w < m.map.wing_deg.size() && w < sp.wing_deg.size(); ++w) {
-        const int o = m.map.at(l, w);
-        const double cx = x.Px(sp.wing_deg[w]) + dx, cy = y.Px(sp.leg_deg[l]);
-        if (o < 0) {
-          os << "<text class='marker' x='" << Num(cx) << "' y='" << Num(cy + 0.35 * L.fs) << "' font-size='" << Num(L.fs)
-             << "' text-anchor='middle'>?</text>\n";
-        } else {
-          MarkerShape(os, m.shape, cx, cy, r, o == 1, "marker");
-          os << "\n";
-        }
-      }
-    }
-  }
-  for (const BoundaryLine* b : lines) {
-    std::ostringstream pts;
-    int n = 0;
-    for (std::size_t l = 0; l < b->points.size() && l < sp.leg_deg.size(); ++l) {
-      if (b->points[l].kind != "crossing") continue;
-      pts << Num(x.Px(b->points[l].wing_deg)) << "," << Num(y.Px(sp.leg_deg[l])) << " ";
-      ++n;
-    }
-    if (n == 1) {
-      // A boundary on one row only: a vertical mark across that row, so that it shows.
-      for (std::size_t l = 0; l < b->points.size() && l < sp.leg_deg.size(); ++l) {
-        if (b->points[l].kind != "crossing") continue;
-        const double px = x.Px(b->points[l].wing_deg);
-        pts.str("");
-        pts << Num(px) << "," << Num(y.Px(y.Edge(l, false))) << " " << Num(px) << "," << Num(y.Px(y.Edge(l, true)));
-      }
-    }
-    os << "<polyline class='boundary' points='" << pts.str() << "' fill='none' stroke='" << b->colour << "' stroke-width='"
-       << Num(0.22 * L.fs) << "'" << (b->dashed ? " stroke-dasharray='6,4'" : "") << "><title>" << Escape(b->label)
-       << "</title></polyline>\n";
-  }
+  OverlayCells(os, sp, x, y, vmax);
+  OverlayMarkers(os, sp, x, y, L);
+  OverlayLines(os, lines, sp, x, y, L);
   Axes(os, L, x, y, "wing opening amplitude (deg)", "leg oscillation amplitude (deg)");
-  // Legend: colour bar, then one entry per drawn thing.
-  double first_y = L.legend_y;
-  if (sp.has_heat) {
-    ColourBar(os, L, L.legend_x, L.legend_y, -vmax * 1e3, vmax * 1e3, sp.heat_label, [&](double v) { return Diverging(v, vmax * 1e3); });
-    first_y += 9.0 * L.fs;
-  }
-  std::size_t item = 0;
-  const auto entry = [&](const std::string& text) {
-    const double ex = L.EntryX(item), ey = L.EntryY(item, first_y);
-    os << "<text class='legend' x='" << Num(ex + 2.0 * L.fs) << "' y='" << Num(ey + 0.35 * L.fs) << "' font-size='" << Num(L.fs)
-       << "'>" << Escape(text) << "</text>\n";
-    ++item;
-  };
-  for (const MarkerSet& m : sp.markers) {
-    for (const bool success : {true, false}) {
-      MarkerShape(os, m.shape, L.EntryX(item) + 0.7 * L.fs, L.EntryY(item, first_y), 0.45 * L.fs, success, "legend-marker");
-      entry(m.label + (success ? ": success" : ": failure"));
-    }
-  }
-  for (const BoundaryLine* b : lines) {
-    const double ex = L.EntryX(item), ey = L.EntryY(item, first_y);
-    os << "<line x1='" << Num(ex) << "' y1='" << Num(ey) << "' x2='" << Num(ex + 1.5 * L.fs) << "' y2='" << Num(ey) << "' stroke='"
-       << b->colour << "' stroke-width='" << Num(0.22 * L.fs) << "'" << (b->dashed ? " stroke-dasharray='6,4'" : "") << "/>";
-    entry(b->label);
-  }
-  if (any_uncertain) {
-    const double ex = L.EntryX(item), ey = L.EntryY(item, first_y);
-    os << "<rect x='" << Num(ex) << "' y='" << Num(ey - 0.5 * L.fs) << "' width='" << Num(1.4 * L.fs) << "' height='" << Num(L.fs)
-       << "' fill='url(#hatch)' stroke='#555555' stroke-width='0.5'/>";
-    entry(sp.uncertain_label);
-  }
+  OverlayLegend(os, sp, lines, L, vmax, any_uncertain);
   os << "</svg>\n";
   return os.str();
 }
 
-std::string OutcomeGridSvg(const std::string& title, const std::string& x_label, const std::vector<double>& xv,
-                           const std::string& y_label, const std::vector<double>& yv,
+std::string OutcomeGridSvg(const std::string& title, const std::string& x_label,
+                           const std::vector<double>& xv, const std::string& y_label,
+                           const std::vector<double>& yv,
                            const std::vector<std::vector<int>>& outcome, const FigureStyle& style) {
   const Layout L(style, title, MaxChars(Labels(yv)), 8, 2, false);
   std::ostringstream os;
@@ -416,27 +494,35 @@ std::string OutcomeGridSvg(const std::string& title, const std::string& x_label,
       const double x0 = x.Px(x.Edge(i, false)), x1 = x.Px(x.Edge(i, true));
       const double y0 = y.Px(y.Edge(l, true)), y1 = y.Px(y.Edge(l, false));
       const int o = outcome[l][i];
-      os << "<rect class='cell' x='" << Num(x0) << "' y='" << Num(y0) << "' width='" << Num(x1 - x0) << "' height='" << Num(y1 - y0)
-         << "' fill='" << (o == 1 ? "white" : o == 0 ? "black" : "#bbbbbb") << "' stroke='#888888' stroke-width='0.3'/>\n";
+      os << "<rect class='cell' x='" << Num(x0) << "' y='" << Num(y0) << "' width='" << Num(x1 - x0)
+         << "' height='" << Num(y1 - y0) << "' fill='"
+         << (o == 1   ? "white"
+             : o == 0 ? "black"
+                      : "#bbbbbb")
+         << "' stroke='#888888' stroke-width='0.3'/>\n";
     }
   }
   Axes(os, L, x, y, x_label, y_label);
   const double lx = L.legend_x, ly = L.legend_y;
-  os << "<rect x='" << Num(lx) << "' y='" << Num(ly) << "' width='" << Num(L.fs) << "' height='" << Num(L.fs)
-     << "' fill='white' stroke='black'/><text class='legend' x='" << Num(lx + 1.5 * L.fs) << "' y='" << Num(ly + 0.85 * L.fs)
-     << "' font-size='" << Num(L.fs) << "'>success</text>\n";
-  os << "<rect x='" << Num(lx) << "' y='" << Num(ly + 1.5 * L.fs) << "' width='" << Num(L.fs) << "' height='" << Num(L.fs)
-     << "' fill='black'/><text class='legend' x='" << Num(lx + 1.5 * L.fs) << "' y='" << Num(ly + 2.35 * L.fs) << "' font-size='"
-     << Num(L.fs) << "'>failure</text>\n";
+  os << "<rect x='" << Num(lx) << "' y='" << Num(ly) << "' width='" << Num(L.fs) << "' height='"
+     << Num(L.fs) << "' fill='white' stroke='black'/><text class='legend' x='"
+     << Num(lx + 1.5 * L.fs) << "' y='" << Num(ly + 0.85 * L.fs) << "' font-size='" << Num(L.fs)
+     << "'>success</text>\n";
+  os << "<rect x='" << Num(lx) << "' y='" << Num(ly + 1.5 * L.fs) << "' width='" << Num(L.fs)
+     << "' height='" << Num(L.fs) << "' fill='black'/><text class='legend' x='"
+     << Num(lx + 1.5 * L.fs) << "' y='" << Num(ly + 2.35 * L.fs) << "' font-size='" << Num(L.fs)
+     << "'>failure</text>\n";
   os << "</svg>\n";
   return os.str();
 }
 
-std::string HeatmapSvg(const std::string& title, const std::string& x_label, const std::vector<double>& xv,
-                       const std::string& y_label, const std::vector<double>& yv,
-                       const std::vector<std::vector<double>>& values, const std::string& unit, double scale,
-                       bool signed_scale, const FigureStyle& style) {
-  const Layout L(style, title, MaxChars(Labels(yv)), std::max<std::size_t>(unit.size(), 8), 0, true);
+std::string HeatmapSvg(const std::string& title, const std::string& x_label,
+                       const std::vector<double>& xv, const std::string& y_label,
+                       const std::vector<double>& yv,
+                       const std::vector<std::vector<double>>& values, const std::string& unit,
+                       double scale, bool signed_scale, const FigureStyle& style) {
+  const Layout L(style, title, MaxChars(Labels(yv)), std::max<std::size_t>(unit.size(), 8), 0,
+                 true);
   std::ostringstream os;
   os << Header(L);
   const Axis x(xv, L.left, L.right), y(yv, L.bottom, L.top);
@@ -462,20 +548,24 @@ std::string HeatmapSvg(const std::string& title, const std::string& x_label, con
       const double x0 = x.Px(x.Edge(i, false)), x1 = x.Px(x.Edge(i, true));
       const double y0 = y.Px(y.Edge(l, true)), y1 = y.Px(y.Edge(l, false));
       const double v = values[l][i] * scale;
-      os << "<rect class='cell' x='" << Num(x0) << "' y='" << Num(y0) << "' width='" << Num(x1 - x0) << "' height='" << Num(y1 - y0)
-         << "' fill='" << colour(v) << "'><title>" << Escape(std::isnan(v) ? std::string("no data") : Num(v) + " " + unit)
+      os << "<rect class='cell' x='" << Num(x0) << "' y='" << Num(y0) << "' width='" << Num(x1 - x0)
+         << "' height='" << Num(y1 - y0) << "' fill='" << colour(v) << "'><title>"
+         << Escape(std::isnan(v) ? std::string("no data") : Num(v) + " " + unit)
          << "</title></rect>\n";
     }
   }
   Axes(os, L, x, y, x_label, y_label);
-  if (signed_scale) ColourBar(os, L, L.legend_x, L.legend_y, -amax, amax, unit, colour);
-  else ColourBar(os, L, L.legend_x, L.legend_y, lo, hi, unit, colour);
+  if (signed_scale)
+    ColourBar(os, L, L.legend_x, L.legend_y, -amax, amax, unit, colour);
+  else
+    ColourBar(os, L, L.legend_x, L.legend_y, lo, hi, unit, colour);
   os << "</svg>\n";
   return os.str();
 }
 
-std::string CurvesSvg(const std::string& title, const std::string& x_label, const std::string& y_label,
-                      const std::vector<Curve>& curves, const std::vector<Dot>& dots, double y_min, double y_max,
+std::string CurvesSvg(const std::string& title, const std::string& x_label,
+                      const std::string& y_label, const std::vector<Curve>& curves,
+                      const std::vector<Dot>& dots, double y_min, double y_max,
                       const FigureStyle& style) {
   std::vector<std::string> legend;
   for (const Curve& c : curves) legend.push_back(c.label);
@@ -483,7 +573,8 @@ std::string CurvesSvg(const std::string& title, const std::string& x_label, cons
   double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo, y_lo = x_lo, y_hi = -x_lo;
   const auto take = [&](double px, double py) {
     if (!std::isfinite(px) || !std::isfinite(py)) return;
-    x_lo = std::min(x_lo, px), x_hi = std::max(x_hi, px), y_lo = std::min(y_lo, py), y_hi = std::max(y_hi, py);
+    x_lo = std::min(x_lo, px), x_hi = std::max(x_hi, px), y_lo = std::min(y_lo, py),
+    y_hi = std::max(y_hi, py);
   };
   for (const Curve& c : curves) {
     for (const auto& [px, py] : c.points) take(px, py);
@@ -501,21 +592,24 @@ std::string CurvesSvg(const std::string& title, const std::string& x_label, cons
   os << Header(L);
   const double X0 = L.left, X1 = L.right, Y0 = L.bottom, Y1 = L.top;
   const auto PX = [&](double v) { return X0 + (v - x_lo) / (x_hi - x_lo) * (X1 - X0); };
-  const auto PY = [&](double v) { return Y0 + (std::clamp(v, y_lo, y_hi) - y_lo) / (y_hi - y_lo) * (Y1 - Y0); };
-  os << "<rect x='" << Num(X0) << "' y='" << Num(Y1) << "' width='" << Num(X1 - X0) << "' height='" << Num(Y0 - Y1)
-     << "' fill='none' stroke='black'/>\n";
+  const auto PY = [&](double v) {
+    return Y0 + (std::clamp(v, y_lo, y_hi) - y_lo) / (y_hi - y_lo) * (Y1 - Y0);
+  };
+  os << "<rect x='" << Num(X0) << "' y='" << Num(Y1) << "' width='" << Num(X1 - X0) << "' height='"
+     << Num(Y0 - Y1) << "' fill='none' stroke='black'/>\n";
   const auto xl = Labels(xt);
   for (std::size_t i : ThinTicks(xt.size(), X1 - X0, MaxChars(xl), L.fs)) {
-    os << "<text class='xtick' x='" << Num(PX(xt[i])) << "' y='" << Num(Y0 + 1.4 * L.fs) << "' font-size='" << Num(L.fs)
-       << "' text-anchor='middle'>" << xl[i] << "</text>";
+    os << "<text class='xtick' x='" << Num(PX(xt[i])) << "' y='" << Num(Y0 + 1.4 * L.fs)
+       << "' font-size='" << Num(L.fs) << "' text-anchor='middle'>" << xl[i] << "</text>";
   }
   for (double t : yt) {
-    os << "<text class='ytick' x='" << Num(X0 - 0.6 * L.fs) << "' y='" << Num(PY(t) + 0.35 * L.fs) << "' font-size='" << Num(L.fs)
-       << "' text-anchor='end'>" << Tick(t) << "</text>";
+    os << "<text class='ytick' x='" << Num(X0 - 0.6 * L.fs) << "' y='" << Num(PY(t) + 0.35 * L.fs)
+       << "' font-size='" << Num(L.fs) << "' text-anchor='end'>" << Tick(t) << "</text>";
   }
-  os << "\n<text x='" << Num(0.5 * (X0 + X1)) << "' y='" << Num(Y0 + 2.7 * L.fs) << "' font-size='" << Num(L.fs)
-     << "' text-anchor='middle'>" << Escape(x_label) << "</text>\n<text x='" << Num(0.9 * L.fs) << "' y='" << Num(0.5 * (Y0 + Y1))
-     << "' font-size='" << Num(L.fs) << "' text-anchor='middle' transform='rotate(-90 " << Num(0.9 * L.fs) << " "
+  os << "\n<text x='" << Num(0.5 * (X0 + X1)) << "' y='" << Num(Y0 + 2.7 * L.fs) << "' font-size='"
+     << Num(L.fs) << "' text-anchor='middle'>" << Escape(x_label) << "</text>\n<text x='"
+     << Num(0.9 * L.fs) << "' y='" << Num(0.5 * (Y0 + Y1)) << "' font-size='" << Num(L.fs)
+     << "' text-anchor='middle' transform='rotate(-90 " << Num(0.9 * L.fs) << " "
      << Num(0.5 * (Y0 + Y1)) << ")'>" << Escape(y_label) << "</text>\n";
   double ly = L.legend_y;
   const double lx = L.legend_x;
@@ -524,20 +618,23 @@ std::string CurvesSvg(const std::string& title, const std::string& x_label, cons
     for (const auto& [px, py] : c.points) {
       if (std::isfinite(px) && std::isfinite(py)) pts << Num(PX(px)) << "," << Num(PY(py)) << " ";
     }
-    os << "<polyline class='curve' points='" << pts.str() << "' fill='none' stroke='" << c.colour << "' stroke-width='"
-       << Num(0.18 * L.fs) << "'" << (c.dashed ? " stroke-dasharray='6,4'" : "") << "/>\n";
-    os << "<line x1='" << Num(lx) << "' y1='" << Num(ly) << "' x2='" << Num(lx + 1.5 * L.fs) << "' y2='" << Num(ly) << "' stroke='"
-       << c.colour << "' stroke-width='" << Num(0.2 * L.fs) << "'" << (c.dashed ? " stroke-dasharray='6,4'" : "")
-       << "/><text class='legend' x='" << Num(lx + 2.0 * L.fs) << "' y='" << Num(ly + 0.35 * L.fs) << "' font-size='" << Num(L.fs)
+    os << "<polyline class='curve' points='" << pts.str() << "' fill='none' stroke='" << c.colour
+       << "' stroke-width='" << Num(0.18 * L.fs) << "'"
+       << (c.dashed ? " stroke-dasharray='6,4'" : "") << "/>\n";
+    os << "<line x1='" << Num(lx) << "' y1='" << Num(ly) << "' x2='" << Num(lx + 1.5 * L.fs)
+       << "' y2='" << Num(ly) << "' stroke='" << c.colour << "' stroke-width='" << Num(0.2 * L.fs)
+       << "'" << (c.dashed ? " stroke-dasharray='6,4'" : "") << "/><text class='legend' x='"
+       << Num(lx + 2.0 * L.fs) << "' y='" << Num(ly + 0.35 * L.fs) << "' font-size='" << Num(L.fs)
        << "'>" << Escape(c.label) << "</text>\n";
     ly += 1.5 * L.fs;
   }
   for (const Dot& d : dots) {
-    os << "<circle class='dot' cx='" << Num(PX(d.x)) << "' cy='" << Num(PY(d.y)) << "' r='" << Num(0.4 * L.fs) << "' fill='" << d.colour
-       << "' stroke='black'/>\n";
-    os << "<circle cx='" << Num(lx + 0.7 * L.fs) << "' cy='" << Num(ly) << "' r='" << Num(0.4 * L.fs) << "' fill='" << d.colour
-       << "' stroke='black'/><text class='legend' x='" << Num(lx + 2.0 * L.fs) << "' y='" << Num(ly + 0.35 * L.fs) << "' font-size='"
-       << Num(L.fs) << "'>" << Escape(d.label) << "</text>\n";
+    os << "<circle class='dot' cx='" << Num(PX(d.x)) << "' cy='" << Num(PY(d.y)) << "' r='"
+       << Num(0.4 * L.fs) << "' fill='" << d.colour << "' stroke='black'/>\n";
+    os << "<circle cx='" << Num(lx + 0.7 * L.fs) << "' cy='" << Num(ly) << "' r='"
+       << Num(0.4 * L.fs) << "' fill='" << d.colour << "' stroke='black'/><text class='legend' x='"
+       << Num(lx + 2.0 * L.fs) << "' y='" << Num(ly + 0.35 * L.fs) << "' font-size='" << Num(L.fs)
+       << "'>" << Escape(d.label) << "</text>\n";
     ly += 1.5 * L.fs;
   }
   os << "</svg>\n";

@@ -28,8 +28,8 @@ struct BoundaryLine {
 /// Outcomes of one engine and attempt drawn as markers (filled: success, open: failure, "?": no
 /// valid outcome).
 struct MarkerSet {
-  std::string label;   ///< e.g. "bullet whole attempt"
-  std::string shape;   ///< "circle", "square" or "diamond"
+  std::string label;  ///< e.g. "bullet whole attempt"
+  std::string shape;  ///< "circle", "square" or "diamond"
   OutcomeMap map;
 };
 
@@ -39,10 +39,10 @@ struct OverlaySpec {
   std::string title;
   std::vector<double> wing_deg, leg_deg;  ///< the grid (x and y)
   bool has_heat = false;
-  std::string heat_label;                 ///< colour bar title, e.g. "template E_cum - E_barrier (mJ)"
+  std::string heat_label;  ///< colour bar title, e.g. "template E_cum - E_barrier (mJ)"
   std::vector<std::vector<double>> heat;  ///< [leg][wing], J
   std::vector<MarkerSet> markers;
-  std::vector<BoundaryLine> lines;        ///< a line with no crossing on the grid is left out, legend too
+  std::vector<BoundaryLine> lines;  ///< a line with no crossing on the grid is left out, legend too
   std::vector<std::vector<bool>> uncertain;  ///< [leg][wing]; empty: none marked
   std::string uncertain_label = "uncertain cell";
 };
@@ -50,17 +50,20 @@ std::string OverlaySvg(const OverlaySpec& spec, const FigureStyle& style = {});
 
 /// Outcome map with arbitrary axes (e.g. phase x leg amplitude, Fig. 1F): white success, black
 /// failure, grey no data.
-std::string OutcomeGridSvg(const std::string& title, const std::string& x_label, const std::vector<double>& x,
-                           const std::string& y_label, const std::vector<double>& y,
-                           const std::vector<std::vector<int>>& outcome, const FigureStyle& style = {});
+std::string OutcomeGridSvg(const std::string& title, const std::string& x_label,
+                           const std::vector<double>& x, const std::string& y_label,
+                           const std::vector<double>& y,
+                           const std::vector<std::vector<int>>& outcome,
+                           const FigureStyle& style = {});
 
 /// A scalar field on a grid (values[y][x], NaN = no data): a diverging scale centred on zero
 /// when `signed_scale`, else white to dark red from the minimum to the maximum. `scale`
 /// multiplies the values for display (1e3: J shown in mJ), `unit` names the displayed unit.
-std::string HeatmapSvg(const std::string& title, const std::string& x_label, const std::vector<double>& x,
-                       const std::string& y_label, const std::vector<double>& y,
-                       const std::vector<std::vector<double>>& values, const std::string& unit, double scale,
-                       bool signed_scale, const FigureStyle& style = {});
+std::string HeatmapSvg(const std::string& title, const std::string& x_label,
+                       const std::vector<double>& x, const std::string& y_label,
+                       const std::vector<double>& y, const std::vector<std::vector<double>>& values,
+                       const std::string& unit, double scale, bool signed_scale,
+                       const FigureStyle& style = {});
 
 /// A line plot: curves (x, y) and labelled dots.
 struct Curve {
@@ -73,8 +76,9 @@ struct Dot {
   double x = 0, y = 0;
 };
 /// Axis limits: NaN = from the data; points outside [y_lo, y_hi] are drawn on the edge.
-std::string CurvesSvg(const std::string& title, const std::string& x_label, const std::string& y_label,
-                      const std::vector<Curve>& curves, const std::vector<Dot>& dots, double y_lo = kNaN, double y_hi = kNaN,
+std::string CurvesSvg(const std::string& title, const std::string& x_label,
+                      const std::string& y_label, const std::vector<Curve>& curves,
+                      const std::vector<Dot>& dots, double y_lo = kNaN, double y_hi = kNaN,
                       const FigureStyle& style = {});
 
 /// Round tick values covering [lo, hi] (steps of 1, 2 or 5 times a power of ten), at most
@@ -82,6 +86,7 @@ std::string CurvesSvg(const std::string& title, const std::string& x_label, cons
 std::vector<double> NiceTicks(double lo, double hi, int max_ticks);
 /// Every `stride`-th value of `values` starting with the first, so that labels of `max_chars`
 /// characters at `font_px` fit in `span_px` without overlapping.
-std::vector<std::size_t> ThinTicks(std::size_t count, double span_px, std::size_t max_chars, double font_px);
+std::vector<std::size_t> ThinTicks(std::size_t count, double span_px, std::size_t max_chars,
+                                   double font_px);
 
 }  // namespace selfright::compare

@@ -4,14 +4,12 @@
 
 #include <cmath>
 #include <cstdio>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
-
 #include "format.h"
-
-#include "model/config.h"
 #include "model/frames.h"
+#include "model/number_format.h"
 
 namespace selfright::compare {
 
@@ -36,20 +34,25 @@ std::string Escape(const std::string& s) { return HtmlEscape(s); }
 
 nlohmann::json EngineJson(const ViewEngine& e) {
   nlohmann::json s;
-  const char* keys[] = {"t", "bx", "bz", "lx", "lz", "rx", "rz", "gx", "gz", "cz", "roll", "tw", "tl", "twr", "tlr", "ke", "pe"};
+  const char* keys[] = {"t",  "bx",   "bz", "lx", "lz",  "rx",  "rz", "gx", "gz",
+                        "cz", "roll", "tw", "tl", "twr", "tlr", "ke", "pe"};
   for (const char* k : keys) s[k] = nlohmann::json::array();
   s["ml"] = nlohmann::json::array();
   s["mr"] = nlohmann::json::array();
   for (const ViewSample& v : e.samples) {
-    const double vals[] = {v.t, v.body[0], v.body[1], v.left_tip[0], v.left_tip[1], v.right_tip[0], v.right_tip[1],
-                           v.leg_tip[0], v.leg_tip[1], v.com[1], v.roll, v.theta_W, v.theta_L, v.wing_reference,
-                           v.leg_reference, v.kinetic, v.potential};
+    const double vals[] = {v.t,           v.body[0],        v.body[1],       v.left_tip[0],
+                           v.left_tip[1], v.right_tip[0],   v.right_tip[1],  v.leg_tip[0],
+                           v.leg_tip[1],  v.com[1],         v.roll,          v.theta_W,
+                           v.theta_L,     v.wing_reference, v.leg_reference, v.kinetic,
+                           v.potential};
     for (std::size_t i = 0; i < std::size(keys); ++i) s[keys[i]].push_back(Round9(vals[i]));
     s["ml"].push_back(v.left_mode);
     s["mr"].push_back(v.right_mode);
   }
   nlohmann::json events = nlohmann::json::array();
-  for (const auto& ev : e.result.events) events.push_back({{"t", Round9(ev.t)}, {"kind", ev.kind}, {"tip", ev.tip}});
+  for (const auto& ev : e.result.events)
+    events.push_back(
+        {{"t", Round9(ev.t)}, {"kind", model::EventKindName(ev.kind)}, {"tip", ev.tip}});
   nlohmann::json land = nlohmann::json::array();
   for (const auto& [roll, pe] : e.landscape) land.push_back({Round9(roll), Round9(pe)});
   const model::EnergyBudget& b = e.result.budget;
@@ -314,34 +317,49 @@ std::string TrialViewHtml(const ViewInput& in) {
   for (const ViewEngine& e : in.engines) data["engines"].push_back(EngineJson(e));
   std::string json = data.dump();
   // "</" inside the script would end it: write it as "<\/", which JSON reads back as "</".
-  for (std::size_t p = json.find("</"); p != std::string::npos; p = json.find("</", p + 3)) json.replace(p, 2, "<\\/");
+  for (std::size_t p = json.find("</"); p != std::string::npos; p = json.find("</", p + 3))
+    json.replace(p, 2, "<\\/");
 
   std::ostringstream h;
-  h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>selfright trial: " << Escape(in.title)
-    << "</title>\n<style>" << kStyle << "</style>\n</head>\n<body>\n";
-  h << "<h1>selfright trial: " << Escape(in.title) << "</h1>\n<p><code>" << Escape(in.command) << "</code></p>\n";
-  h << "<table>\n<tr><th>engine</th><th>outcome</th><th>side</th><th>t (s)</th><th>E_cum (mJ)</th><th>E_barrier (mJ)</th>"
+  h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>selfright "
+       "trial: "
+    << Escape(in.title) << "</title>\n<style>" << kStyle << "</style>\n</head>\n<body>\n";
+  h << "<h1>selfright trial: " << Escape(in.title) << "</h1>\n<p><code>" << Escape(in.command)
+    << "</code></p>\n";
+  h << "<table>\n<tr><th>engine</th><th>outcome</th><th>side</th><th>t (s)</th><th>E_cum "
+       "(mJ)</th><th>E_barrier (mJ)</th>"
        "<th>E_cum - E_barrier (mJ)</th><th>reason</th></tr>\n";
   for (const ViewEngine& e : in.engines) {
     const model::EnergyBudget& b = e.result.budget;
     char row[256];
-    std::snprintf(row, sizeof row, "<td>%+.3f</td><td>%.3f</td><td>%+.3f</td>", 1e3 * b.E_cum, 1e3 * b.E_barrier, 1e3 * b.margin);
-    h << "<tr><td style=\"text-align:left\">" << Escape(e.name) << "</td><td>" << model::OutcomeName(e.result.outcome) << "</td><td>"
-      << Escape(e.result.side) << "</td><td>" << (e.result.t_success >= 0 ? Fixed4(e.result.t_success) : std::string())
-      << "</td>" << row << "<td style=\"text-align:left\">" << Escape(e.result.reason) << "</td></tr>\n";
+    std::snprintf(row, sizeof row, "<td>%+.3f</td><td>%.3f</td><td>%+.3f</td>", 1e3 * b.E_cum,
+                  1e3 * b.E_barrier, 1e3 * b.margin);
+    h << "<tr><td style=\"text-align:left\">" << Escape(e.name) << "</td><td>"
+      << model::OutcomeName(e.result.outcome) << "</td><td>" << Escape(e.result.side) << "</td><td>"
+      << (e.result.t_success >= 0 ? Fixed4(e.result.t_success) : std::string()) << "</td>" << row
+      << "<td style=\"text-align:left\">" << Escape(e.result.reason) << "</td></tr>\n";
   }
   h << "</table>\n";
-  h << "<div id=\"controls\"><button id=\"play\">play</button><button id=\"prev\">&#9664; event</button>"
-       "<button id=\"next\">event &#9654;</button> speed <select id=\"speed\"><option>0.1</option><option>0.25</option>"
-       "<option selected>0.5</option><option>1</option><option>2</option></select> <input id=\"time\" type=\"range\"> "
-       "<span id=\"clock\"></span> <label><input id=\"overlay\" type=\"checkbox\" checked> overlay</label></div>\n";
-  h << "<p class=\"legend\">Wing tips: <span style=\"color:#1f4e9e\">&#9679; stuck</span><span style=\"color:#ff8c00\">&#9679; "
-       "sliding</span><span style=\"color:#b0b0b0\">&#9679; off the ground</span>. Ticks at the top of each plot: events "
-       "(hover for kind and time); shaded: each engine's energy-budget window. Landscapes: the potential energy over body "
-       "roll at wing angle A_W and the leg angle where the first stroke ends (the one E_barrier is measured on), its crest "
+  h << "<div id=\"controls\"><button id=\"play\">play</button><button id=\"prev\">&#9664; "
+       "event</button>"
+       "<button id=\"next\">event &#9654;</button> speed <select "
+       "id=\"speed\"><option>0.1</option><option>0.25</option>"
+       "<option selected>0.5</option><option>1</option><option>2</option></select> <input "
+       "id=\"time\" type=\"range\"> "
+       "<span id=\"clock\"></span> <label><input id=\"overlay\" type=\"checkbox\" checked> "
+       "overlay</label></div>\n";
+  h << "<p class=\"legend\">Wing tips: <span style=\"color:#1f4e9e\">&#9679; stuck</span><span "
+       "style=\"color:#ff8c00\">&#9679; "
+       "sliding</span><span style=\"color:#b0b0b0\">&#9679; off the ground</span>. Ticks at the "
+       "top of each plot: events "
+       "(hover for kind and time); shaded: each engine's energy-budget window. Landscapes: the "
+       "potential energy over body "
+       "roll at wing angle A_W and the leg angle where the first stroke ends (the one E_barrier is "
+       "measured on), its crest "
        "dashed, and the mechanical energy from wing stop on. Samples at "
     << model::FormatDouble(in.sample_hz) << " Hz.</p>\n";
-  h << "<svg id=\"robot\" width=\"900\" height=\"300\" viewBox=\"0 0 900 300\"></svg>\n<div id=\"plots\"></div>\n"
+  h << "<svg id=\"robot\" width=\"900\" height=\"300\" viewBox=\"0 0 900 300\"></svg>\n<div "
+       "id=\"plots\"></div>\n"
        "<div id=\"landscapes\"></div>\n<pre id=\"errors\"></pre>\n<pre id=\"probe\"></pre>\n";
   h << "<script>\nconst DATA = " << json << ";\n" << kScript << "</script>\n</body>\n</html>\n";
   return h.str();

@@ -17,19 +17,20 @@ namespace selfright::compare {
 struct ViewSample {
   double t = 0;
   std::array<double, 2> body{}, left_tip{}, right_tip{}, leg_tip{}, com{};  ///< (x, z), m
-  double roll = 0, theta_W = 0, theta_L = 0;        ///< rad, as simulated
-  double wing_reference = 0, leg_reference = 0;     ///< rad, the profiles the motors follow
-  double kinetic = 0, potential = 0;                ///< J
-  std::string left_mode, right_mode;                ///< "stick", "slide", "off"
+  double roll = 0, theta_W = 0, theta_L = 0;                                ///< rad, as simulated
+  double wing_reference = 0, leg_reference = 0;  ///< rad, the profiles the motors follow
+  double kinetic = 0, potential = 0;             ///< J
+  std::string left_mode, right_mode;             ///< "stick", "slide", "off"
 };
 
 struct ViewEngine {
-  std::string name;                 ///< "template", "bullet", "mujoco"
-  model::TrialResult result;        ///< outcome, budget, events
-  std::vector<ViewSample> samples;  ///< uniform in time
+  std::string name;                         ///< "template", "bullet", "mujoco"
+  model::TrialResult result;                ///< outcome, budget, events
+  std::vector<ViewSample> samples;          ///< uniform in time
   double window_start = 0, window_end = 0;  ///< s, the energy budget's window (E_collision's)
-  std::vector<std::pair<double, double>> landscape;  ///< (roll rad, potential J) at theta_W = A_W, theta_L = theta_L_end
-  double barrier_top = 0;           ///< J, E_min + E_barrier: the landscape's crest on the easier side
+  std::vector<std::pair<double, double>>
+      landscape;           ///< (roll rad, potential J) at theta_W = A_W, theta_L = theta_L_end
+  double barrier_top = 0;  ///< J, E_min + E_barrier: the landscape's crest on the easier side
 };
 
 struct ViewInput {

@@ -15,14 +15,15 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "model/config.h"
+#include "model/number_format.h"
 
 namespace selfright::mujoco_anchor {
 
 namespace {
 
-constexpr int kBody = model::kAnchorBody, kLeftWing = model::kAnchorLeftWing, kRightWing = model::kAnchorRightWing,
-              kLeg = model::kAnchorLeg, kParts = model::kAnchorParts;
+constexpr int kBody = model::kAnchorBody, kLeftWing = model::kAnchorLeftWing,
+              kRightWing = model::kAnchorRightWing, kLeg = model::kAnchorLeg,
+              kParts = model::kAnchorParts;
 /// A listed contact this close touches (the protocol's rule, as Bullet's manifold points).
 constexpr double kTouchDistance = model::kAnchorTouchDistance;
 /// Contacts are listed from this far (the geoms' margin) but act only once the geoms touch (an
@@ -42,7 +43,9 @@ std::string F(double v) { return model::FormatDouble(v); }
 void InstallHandlers() {
   static std::once_flag once;
   std::call_once(once, [] {
-    mju_user_error = [](const char* msg) { throw std::runtime_error(std::string("MuJoCo error: ") + msg); };
+    mju_user_error = [](const char* msg) {
+      throw std::runtime_error(std::string("MuJoCo error: ") + msg);
+    };
     mju_user_warning = [](const char*) {};
   });
 }
@@ -62,23 +65,30 @@ struct DataDeleter {
 
 const char* IntegratorXml(model::MujocoIntegrator i) {
   switch (i) {
-    case model::MujocoIntegrator::kEuler: return "Euler";
-    case model::MujocoIntegrator::kImplicit: return "implicit";
+    case model::MujocoIntegrator::kEuler:
+      return "Euler";
+    case model::MujocoIntegrator::kImplicit:
+      return "implicit";
   }
   return "Euler";
 }
 const char* ConeXml(model::MujocoCone c) {
   switch (c) {
-    case model::MujocoCone::kPyramidal: return "pyramidal";
-    case model::MujocoCone::kElliptic: return "elliptic";
+    case model::MujocoCone::kPyramidal:
+      return "pyramidal";
+    case model::MujocoCone::kElliptic:
+      return "elliptic";
   }
   return "elliptic";
 }
 const char* SolverXml(model::MujocoSolver s) {
   switch (s) {
-    case model::MujocoSolver::kNewton: return "Newton";
-    case model::MujocoSolver::kCG: return "CG";
-    case model::MujocoSolver::kPGS: return "PGS";
+    case model::MujocoSolver::kNewton:
+      return "Newton";
+    case model::MujocoSolver::kCG:
+      return "CG";
+    case model::MujocoSolver::kPGS:
+      return "PGS";
   }
   return "Newton";
 }
@@ -86,8 +96,8 @@ const char* SolverXml(model::MujocoSolver s) {
 /// The protocol's view of one MuJoCo model and data.
 class MujocoEngine final : public model::AnchorEngine {
  public:
-  MujocoEngine(const model::AnchorTrialSpec& spec, const model::MujocoSettings& mujoco, const model::AnchorPose& pose,
-               model::PlanarVector gravity)
+  MujocoEngine(const model::AnchorTrialSpec& spec, const model::MujocoSettings& mujoco,
+               const model::AnchorPose& pose, model::PlanarVector gravity)
       : spec_(spec), mujoco_(mujoco) {
     InstallHandlers();
     const std::string xml = ModelXml(spec, mujoco, pose, gravity);
@@ -96,13 +106,16 @@ class MujocoEngine final : public model::AnchorEngine {
       auto vfs = std::make_unique<mjVFS>();
       mj_defaultVFS(vfs.get());
       const char* name = "selfright_robot.xml";
-      if (mj_makeEmptyFileVFS(vfs.get(), name, static_cast<int>(xml.size())) != 0) throw std::runtime_error("MuJoCo VFS full");
+      if (mj_makeEmptyFileVFS(vfs.get(), name, static_cast<int>(xml.size())) != 0)
+        throw std::runtime_error("MuJoCo VFS full");
       const int i = mj_findFileVFS(vfs.get(), name);
       std::memcpy(vfs->filedata[i], xml.data(), xml.size());
       char error[1024] = "";
       model_.reset(mj_loadXML(name, vfs.get(), error, sizeof error));
       mj_deleteVFS(vfs.get());
-      if (!model_) throw std::runtime_error(std::string("MuJoCo could not load the generated model: ") + error);
+      if (!model_)
+        throw std::runtime_error(std::string("MuJoCo could not load the generated model: ") +
+                                 error);
     }
     data_.reset(mj_makeData(model_.get()));
     mj_resetDataKeyframe(model_.get(), data_.get(), 0);
@@ -114,12 +127,14 @@ class MujocoEngine final : public model::AnchorEngine {
         const int j = mj_name2id(m, mjOBJ_JOINT, kPartName[i]);
         qadr_[static_cast<std::size_t>(i)] = m->jnt_qposadr[j];
         dadr_[static_cast<std::size_t>(i)] = m->jnt_dofadr[j];
-        eq_[static_cast<std::size_t>(i)] = mj_name2id(m, mjOBJ_EQUALITY, (std::string("drive_") + kPartName[i]).c_str());
+        eq_[static_cast<std::size_t>(i)] =
+            mj_name2id(m, mjOBJ_EQUALITY, (std::string("drive_") + kPartName[i]).c_str());
       }
     }
     roll_adr_ = m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, "body_roll")];
     for (int i = 1; i < kParts; ++i) {
-      m->eq_data[mjNEQDATA * eq_[static_cast<std::size_t>(i)]] = data_->qpos[qadr_[static_cast<std::size_t>(i)]];
+      m->eq_data[mjNEQDATA * eq_[static_cast<std::size_t>(i)]] =
+          data_->qpos[qadr_[static_cast<std::size_t>(i)]];
     }
     // One forward pass: observations of the start, and the drives' stiffness, damping and
     // impedance (constant: their solimp has dmin = dmax) for the feed-forward in Drive.
@@ -147,7 +162,8 @@ class MujocoEngine final : public model::AnchorEngine {
     // instead of lagging it by b v_ref / (k imp) (2 drive time constants of rate).
     for (int i = 1; i < kParts; ++i) {
       const auto u = static_cast<std::size_t>(i);
-      model_->eq_data[mjNEQDATA * eq_[u]] = d.angle[u] + (drive_b_[u] * d.rate[u] + d.accel[u]) / drive_k_imp_[u];
+      model_->eq_data[mjNEQDATA * eq_[u]] =
+          d.angle[u] + (drive_b_[u] * d.rate[u] + d.accel[u]) / drive_k_imp_[u];
     }
   }
 
@@ -164,15 +180,18 @@ class MujocoEngine final : public model::AnchorEngine {
     }
     // Work of the step's constraint forces at the mean of the step's velocities; the forces and
     // their Jacobian are those mj_step solved at the start of the step.
-    std::vector<mjtNum> vm(static_cast<std::size_t>(nv)), jv(static_cast<std::size_t>(std::max(d->nefc, 1)));
-    for (int k = 0; k < nv; ++k) vm[static_cast<std::size_t>(k)] = 0.5 * (v0[static_cast<std::size_t>(k)] + d->qvel[k]);
+    std::vector<mjtNum> vm(static_cast<std::size_t>(nv)),
+        jv(static_cast<std::size_t>(std::max(d->nefc, 1)));
+    for (int k = 0; k < nv; ++k)
+      vm[static_cast<std::size_t>(k)] = 0.5 * (v0[static_cast<std::size_t>(k)] + d->qvel[k]);
     mj_mulJacVec(m, d, jv.data(), vm.data());
     work_ = {};
     for (int r = 0; r < d->nefc; ++r) {
       const double w = d->efc_force[r] * jv[static_cast<std::size_t>(r)] * mujoco_.time_step;
       if (d->efc_type[r] == mjCNSTR_EQUALITY) {
         for (int i = 1; i < kParts; ++i) {
-          if (d->efc_id[r] == eq_[static_cast<std::size_t>(i)]) work_.joint[static_cast<std::size_t>(i)] += w;
+          if (d->efc_id[r] == eq_[static_cast<std::size_t>(i)])
+            work_.joint[static_cast<std::size_t>(i)] += w;
         }
       } else {
         work_.ground += w;
@@ -187,7 +206,8 @@ class MujocoEngine final : public model::AnchorEngine {
     mj_collision(m, d);
     Observe();
     const std::array<int, 5> now = CountWarnings();
-    static const char* kWarn[5] = {"bad qpos", "bad qvel", "bad qacc", "contact list full", "constraint list full"};
+    static const char* kWarn[5] = {"bad qpos", "bad qvel", "bad qacc", "contact list full",
+                                   "constraint list full"};
     for (std::size_t k = 0; k < now.size(); ++k) {
       if (now[k] != warnings_[k]) obs_.fault = std::string("MuJoCo warning: ") + kWarn[k];
     }
@@ -199,8 +219,9 @@ class MujocoEngine final : public model::AnchorEngine {
  private:
   std::array<int, 5> CountWarnings() const {
     const mjData* d = data_.get();
-    return {d->warning[mjWARN_BADQPOS].number, d->warning[mjWARN_BADQVEL].number, d->warning[mjWARN_BADQACC].number,
-            d->warning[mjWARN_CONTACTFULL].number, d->warning[mjWARN_CNSTRFULL].number};
+    return {d->warning[mjWARN_BADQPOS].number, d->warning[mjWARN_BADQVEL].number,
+            d->warning[mjWARN_BADQACC].number, d->warning[mjWARN_CONTACTFULL].number,
+            d->warning[mjWARN_CNSTRFULL].number};
   }
 
   void Observe() {
@@ -231,7 +252,8 @@ class MujocoEngine final : public model::AnchorEngine {
       const mjContact& con = d->contact[c];
       if (con.dist > kTouchDistance) continue;
       for (int i = 0; i < kParts; ++i) {
-        if (con.geom1 == geom_[static_cast<std::size_t>(i)] || con.geom2 == geom_[static_cast<std::size_t>(i)]) {
+        if (con.geom1 == geom_[static_cast<std::size_t>(i)] ||
+            con.geom2 == geom_[static_cast<std::size_t>(i)]) {
           obs_.touching[static_cast<std::size_t>(i)] = true;
         }
       }
@@ -264,56 +286,64 @@ class MujocoEngine final : public model::AnchorEngine {
 
 }  // namespace
 
-std::string ModelXml(const model::AnchorTrialSpec& spec, const model::MujocoSettings& mj, const model::AnchorPose& pose,
-                     model::PlanarVector gravity) {
+std::string ModelXml(const model::AnchorTrialSpec& spec, const model::MujocoSettings& mj,
+                     const model::AnchorPose& pose, model::PlanarVector gravity) {
   const model::RobotParams& r = spec.robot;
   const model::AnchorSettings& a = spec.anchor;
   const double R = r.wing_length, L = r.leg_length, tip = a.tip_radius, mw = a.wing_mass;
-  const double i_body = 0.4 * r.body_mass * tip * tip, i_leg = 0.4 * r.leg_mass * tip * tip, i_wing = mw * R * R / 12.0;
+  const double i_body = 0.4 * r.body_mass * tip * tip, i_leg = 0.4 * r.leg_mass * tip * tip,
+               i_wing = mw * R * R / 12.0;
   std::ostringstream x;
   x << "<!-- selfright: the \"2-D\" robot of Xuan & Li (Sec. V.C) for MuJoCo " << MujocoVersion()
     << ", made from the experiment's config (docs/anchor.md).\n"
-    << "     Units SI, angles in radians. x right, z up; every hinge turns about +y (clockwise as drawn), the\n"
-    << "     left wing's about -y so that both wing joints read the wing angle theta_W. The keyframe is the\n"
-    << "     trial's start; the equality constraints drive the joints (selfright moves their targets each step). -->\n";
+    << "     Units SI, angles in radians. x right, z up; every hinge turns about +y (clockwise as "
+       "drawn), the\n"
+    << "     left wing's about -y so that both wing joints read the wing angle theta_W. The "
+       "keyframe is the\n"
+    << "     trial's start; the equality constraints drive the joints (selfright moves their "
+       "targets each step). -->\n";
   x << "<mujoco model=\"selfright_robot\">\n";
   x << "  <compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n";
-  x << "  <option timestep=\"" << F(mj.time_step) << "\" integrator=\"" << IntegratorXml(mj.integrator) << "\" cone=\""
-    << ConeXml(mj.cone) << "\" solver=\"" << SolverXml(mj.solver) << "\" tolerance=\"" << F(mj.tolerance) << "\" iterations=\""
-    << mj.iterations << "\" impratio=\"" << F(mj.impratio) << "\" noslip_iterations=\"" << mj.noslip_iterations
-    << "\" gravity=\"" << F(gravity.x) << " 0 " << F(gravity.z) << "\"/>\n";
+  x << "  <option timestep=\"" << F(mj.time_step) << "\" integrator=\""
+    << IntegratorXml(mj.integrator) << "\" cone=\"" << ConeXml(mj.cone) << "\" solver=\""
+    << SolverXml(mj.solver) << "\" tolerance=\"" << F(mj.tolerance) << "\" iterations=\""
+    << mj.iterations << "\" impratio=\"" << F(mj.impratio) << "\" noslip_iterations=\""
+    << mj.noslip_iterations << "\" gravity=\"" << F(gravity.x) << " 0 " << F(gravity.z) << "\"/>\n";
   x << "  <size njmax=\"64\" nconmax=\"16\"/>\n";
   x << "  <default>\n";
-  x << "    <geom type=\"sphere\" size=\"" << F(tip) << "\" contype=\"0\" conaffinity=\"1\" condim=\"3\" margin=\""
-    << F(kListDistance) << "\" gap=\"" << F(kListDistance) << "\" friction=\"" << F(r.friction)
-    << " 0 0\" solref=\"" << F(mj.contact_time_constant) << " " << F(mj.contact_damping_ratio) << "\" solimp=\""
-    << F(mj.contact_impedance_min) << " " << F(mj.contact_impedance_max) << " " << F(mj.contact_impedance_width)
-    << " 0.5 2\"/>\n";
-  x << "    <equality solref=\"" << F(mj.drive_time_constant) << " 1\" solimp=\"" << F(mj.drive_impedance) << " "
-    << F(mj.drive_impedance) << " 0.001 0.5 2\"/>\n";
+  x << "    <geom type=\"sphere\" size=\"" << F(tip)
+    << "\" contype=\"0\" conaffinity=\"1\" condim=\"3\" margin=\"" << F(kListDistance)
+    << "\" gap=\"" << F(kListDistance) << "\" friction=\"" << F(r.friction) << " 0 0\" solref=\""
+    << F(mj.contact_time_constant) << " " << F(mj.contact_damping_ratio) << "\" solimp=\""
+    << F(mj.contact_impedance_min) << " " << F(mj.contact_impedance_max) << " "
+    << F(mj.contact_impedance_width) << " 0.5 2\"/>\n";
+  x << "    <equality solref=\"" << F(mj.drive_time_constant) << " 1\" solimp=\""
+    << F(mj.drive_impedance) << " " << F(mj.drive_impedance) << " 0.001 0.5 2\"/>\n";
   x << "  </default>\n";
   x << "  <worldbody>\n";
-  x << "    <geom name=\"ground\" type=\"plane\" size=\"0 0 1\" contype=\"1\" conaffinity=\"0\"/>\n";
+  x << "    <geom name=\"ground\" type=\"plane\" size=\"0 0 1\" contype=\"1\" "
+       "conaffinity=\"0\"/>\n";
   x << "    <body name=\"body\" pos=\"0 0 " << F(tip) << "\">\n";
   x << "      <joint name=\"body_x\" type=\"slide\" axis=\"1 0 0\"/>\n";
   x << "      <joint name=\"body_z\" type=\"slide\" axis=\"0 0 1\"/>\n";
   x << "      <joint name=\"body_roll\" type=\"hinge\" axis=\"0 1 0\"/>\n";
-  x << "      <inertial pos=\"0 0 0\" mass=\"" << F(r.body_mass) << "\" diaginertia=\"" << F(i_body) << " " << F(i_body) << " "
-    << F(i_body) << "\"/>\n";
+  x << "      <inertial pos=\"0 0 0\" mass=\"" << F(r.body_mass) << "\" diaginertia=\"" << F(i_body)
+    << " " << F(i_body) << " " << F(i_body) << "\"/>\n";
   x << "      <geom name=\"body\"/>\n";
-  for (const auto& [name, sign, axis] : {std::tuple<const char*, double, const char*>{"wing_left", -1.0, "0 -1 0"},
-                                         {"wing_right", 1.0, "0 1 0"}}) {
+  for (const auto& [name, sign, axis] :
+       {std::tuple<const char*, double, const char*>{"wing_left", -1.0, "0 -1 0"},
+        {"wing_right", 1.0, "0 1 0"}}) {
     x << "      <body name=\"" << name << "\">\n";
     x << "        <joint name=\"" << name << "\" type=\"hinge\" axis=\"" << axis << "\"/>\n";
-    x << "        <inertial pos=\"" << F(sign * 0.5 * R) << " 0 0\" mass=\"" << F(mw) << "\" diaginertia=\"" << F(i_wing) << " "
-      << F(i_wing) << " " << F(i_wing) << "\"/>\n";
+    x << "        <inertial pos=\"" << F(sign * 0.5 * R) << " 0 0\" mass=\"" << F(mw)
+      << "\" diaginertia=\"" << F(i_wing) << " " << F(i_wing) << " " << F(i_wing) << "\"/>\n";
     x << "        <geom name=\"" << name << "\" pos=\"" << F(sign * R) << " 0 0\"/>\n";
     x << "      </body>\n";
   }
   x << "      <body name=\"leg\">\n";
   x << "        <joint name=\"leg\" type=\"hinge\" axis=\"0 1 0\"/>\n";
-  x << "        <inertial pos=\"0 0 " << F(L) << "\" mass=\"" << F(r.leg_mass) << "\" diaginertia=\"" << F(i_leg) << " " << F(i_leg)
-    << " " << F(i_leg) << "\"/>\n";
+  x << "        <inertial pos=\"0 0 " << F(L) << "\" mass=\"" << F(r.leg_mass)
+    << "\" diaginertia=\"" << F(i_leg) << " " << F(i_leg) << " " << F(i_leg) << "\"/>\n";
   x << "        <geom name=\"leg\" pos=\"0 0 " << F(L) << "\"/>\n";
   x << "      </body>\n";
   x << "    </body>\n";
@@ -325,24 +355,28 @@ std::string ModelXml(const model::AnchorTrialSpec& spec, const model::MujocoSett
   x << "  </equality>\n";
   const double z0 = R * std::sin(pose.wing_angle) + pose.lift;
   x << "  <keyframe>\n";
-  x << "    <key name=\"start\" qpos=\"0 " << F(z0) << " 0 " << F(pose.wing_angle) << " " << F(pose.wing_angle) << " "
-    << F(pose.leg_angle) << "\"/>\n";
+  x << "    <key name=\"start\" qpos=\"0 " << F(z0) << " 0 " << F(pose.wing_angle) << " "
+    << F(pose.wing_angle) << " " << F(pose.leg_angle) << "\"/>\n";
   x << "  </keyframe>\n";
   x << "</mujoco>\n";
   return x.str();
 }
 
-model::AnchorEngineFactory MujocoFactory(const model::AnchorTrialSpec& spec, const model::MujocoSettings& mujoco) {
-  return [spec, mujoco](const model::AnchorPose& pose, model::PlanarVector gravity) -> std::unique_ptr<model::AnchorEngine> {
+model::AnchorEngineFactory MujocoFactory(const model::AnchorTrialSpec& spec,
+                                         const model::MujocoSettings& mujoco) {
+  return [spec, mujoco](const model::AnchorPose& pose,
+                        model::PlanarVector gravity) -> std::unique_ptr<model::AnchorEngine> {
     return std::make_unique<MujocoEngine>(spec, mujoco, pose, gravity);
   };
 }
 
 model::TrialResult RunMujocoTrial(const model::ExperimentSpec& e, const model::TrialPoint& point,
-                                  std::vector<model::TrajectorySample>* trajectory, double sample_interval) {
+                                  std::vector<model::TrajectorySample>* trajectory,
+                                  double sample_interval) {
   const model::AnchorTrialSpec spec = model::MakeAnchorTrialSpec(e, point);
   try {
-    return model::RunAnchorTrial(spec, "mujoco", MujocoFactory(spec, e.mujoco), trajectory, sample_interval);
+    return model::RunAnchorTrial(spec, "mujoco", MujocoFactory(spec, e.mujoco), trajectory,
+                                 sample_interval);
   } catch (const std::runtime_error& err) {
     model::TrialResult r;
     r.engine = "mujoco";

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "model/anchor_protocol.h"
+#include "anchor/anchor_protocol.h"
 #include "model/experiment.h"
 #include "model/trial_result.h"
 
@@ -17,10 +17,12 @@ namespace selfright::mujoco_anchor {
 /// The MJCF of the robot in `pose` under `gravity`, as MuJoCo loads it (written into every
 /// results folder that ran MuJoCo as mujoco_model.xml, so MuJoCo's own tools can open it).
 std::string ModelXml(const model::AnchorTrialSpec& spec, const model::MujocoSettings& mujoco,
-                     const model::AnchorPose& pose = {}, model::PlanarVector gravity = {0.0, -9.81});
+                     const model::AnchorPose& pose = {},
+                     model::PlanarVector gravity = {0.0, -9.81});
 
 /// Fresh MuJoCo scenes of the spec's robot with these numerical settings.
-model::AnchorEngineFactory MujocoFactory(const model::AnchorTrialSpec& spec, const model::MujocoSettings& mujoco);
+model::AnchorEngineFactory MujocoFactory(const model::AnchorTrialSpec& spec,
+                                         const model::MujocoSettings& mujoco);
 
 /// One trial of the experiment's MuJoCo anchor at `point` (engine name "mujoco").
 model::TrialResult RunMujocoTrial(const model::ExperimentSpec& e, const model::TrialPoint& point,

@@ -1,9 +1,12 @@
 # Tests: GoogleTest suites mirroring the module tree, and CLI smoke tests.
 include(GoogleTest)
 
+# selfright_test(NAME LIBRARY... SOURCES file...): a GoogleTest executable linking only the
+# libraries it tests (and what they bring), so a test cannot reach past its layer either.
 function(selfright_test name)
-  add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE selfright_cli GTest::gtest_main selfright_warnings selfright_options)
+  cmake_parse_arguments(PARSE_ARGV 1 T "" "" "LINK;SOURCES")
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LINK} GTest::gtest_main selfright_warnings selfright_options)
   target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
   target_compile_definitions(${name} PRIVATE SELFRIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
@@ -29,15 +32,19 @@ if(SELFRIGHT_FUZZ)
   add_subdirectory(fuzz)
 endif()
 
-selfright_test(config_test template/config_test.cpp)
-selfright_test(actuation_test template/actuation_test.cpp)
-selfright_test(contact_test template/contact_test.cpp)
-selfright_test(simulator_test template/simulator_test.cpp)
-selfright_test(barrier_test template/barrier_test.cpp)
-selfright_test(precision_test bullet_anchor/precision_test.cpp)
-selfright_test(results_test compare/results_test.cpp)
-selfright_test(agreement_test compare/agreement_test.cpp)
-selfright_test(view_test compare/view_test.cpp)
+selfright_test(config_test LINK selfright_experiment SOURCES experiment/config_test.cpp)
+selfright_test(actuation_test LINK selfright_model SOURCES template/model/actuation_test.cpp)
+selfright_test(contact_test LINK selfright_template SOURCES template/dynamics/contact_test.cpp)
+selfright_test(simulator_test LINK selfright_template selfright_experiment
+  SOURCES template/dynamics/simulator_test.cpp)
+selfright_test(barrier_test LINK selfright_template SOURCES template/dynamics/barrier_test.cpp)
+selfright_test(precision_test LINK selfright_bullet_anchor SOURCES bullet_anchor/precision_test.cpp)
+selfright_test(results_test LINK selfright_compare selfright_experiment SOURCES compare/results_test.cpp)
+selfright_test(sweep_test LINK selfright_cli SOURCES compare/cli/sweep_test.cpp)
+selfright_test(agreement_test LINK selfright_compare SOURCES compare/agreement_test.cpp)
+selfright_test(view_test LINK selfright_compare selfright_template selfright_experiment
+  SOURCES compare/view_test.cpp)
+selfright_test(trial_view_test LINK selfright_cli SOURCES compare/cli/trial_view_test.cpp)
 
 # CLI smoke tests (plain add_test): help, version, a bad config, a tiny run end to end.
 set(SR $<TARGET_FILE:selfright>)
@@ -60,7 +67,8 @@ set_tests_properties(cli.trial_json PROPERTIES PASS_REGULAR_EXPRESSION "\"E_barr
 add_test(NAME cli.run_tiny COMMAND sh -c
   "rm -rf \"$2\" && \"$1\" run \"$3\" --out \"$2\" --quiet && test -f \"$2/manifest.json\" && test $(wc -l < \"$2/results.csv\") -eq 9"
   sh ${SR} "${CMAKE_CURRENT_BINARY_DIR}/tiny_run" "${CMAKE_CURRENT_SOURCE_DIR}/cli/tiny.toml")
-selfright_test(bullet_engine_test bullet_anchor/bullet_engine_test.cpp)
+selfright_test(bullet_engine_test LINK selfright_bullet_anchor selfright_template selfright_experiment
+  SOURCES bullet_anchor/bullet_engine_test.cpp)
 # It also tests the scenes' shared rules (bullet_anchor/scene_parts.h), which name Bullet's types.
 target_link_libraries(bullet_engine_test PRIVATE selfright_bullet)
 add_test(NAME cli.trial_bullet_json COMMAND ${SR} trial --engine bullet --json --wing-amplitude-deg 76 --leg-amplitude-deg 40 --phase 0.5)
@@ -130,7 +138,8 @@ selfright_timeout(300 experiments.configs_reduced)
 # Benchmark smoke test: the binary runs (timings are never asserted; see BENCHMARKS.md).
 add_test(NAME bench.smoke COMMAND selfright_bench --benchmark_filter=BM_TemplateTrial/0 --benchmark_min_time=0.01)
 set_tests_properties(bench.smoke PROPERTIES PASS_REGULAR_EXPRESSION "BM_TemplateTrial/0")
-selfright_test(mujoco_engine_test mujoco_anchor/mujoco_engine_test.cpp)
+selfright_test(mujoco_engine_test LINK selfright_mujoco_anchor selfright_bullet_anchor selfright_template
+  selfright_experiment SOURCES mujoco_anchor/mujoco_engine_test.cpp)
 # Issue 13: the Bullet anchor's maps stay put when its solve is refined (time step /2, /4, a
 # tighter solve), on cells next to the good-phase boundary; the solver before issue 13 does not.
 add_test(NAME convergence.bullet_default COMMAND ${SR} convergence "${CMAKE_CURRENT_SOURCE_DIR}/cli/convergence.toml" --quiet)
@@ -149,8 +158,12 @@ set_tests_properties(convergence.bullet_default convergence.bullet_legacy_moves 
   convergence.shift_without_sensitive PROPERTIES LABELS convergence)
 selfright_timeout(180 convergence.bullet_default convergence.bullet_legacy_moves convergence.sensitive_at_variant
   convergence.shift_without_sensitive)
-selfright_test(anchor_protocol_test model/anchor_protocol_test.cpp)
+selfright_test(anchor_protocol_test LINK selfright_anchor selfright_bullet_anchor selfright_mujoco_anchor
+  selfright_experiment SOURCES anchor/anchor_protocol_test.cpp)
 # Issue 16: figures and tables labelled from what ran, settings against settings, logs.
 add_test(NAME cli.reports_say_what_ran COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/cli/reports_test.sh" ${SR}
   "${CMAKE_CURRENT_SOURCE_DIR}/cli/tiny.toml" "${CMAKE_CURRENT_BINARY_DIR}/reports_work")
 selfright_timeout(300 cli.reports_say_what_ran)
+# docs/reference.md is generated from the config schema: the page and the code must agree.
+add_test(NAME docs.reference_is_current COMMAND sh -c "\"$1\" check --reference | diff -u \"$2\" -"
+  sh ${SR} "${PROJECT_SOURCE_DIR}/docs/reference.md")

@@ -11,8 +11,8 @@ struct CompareOptions {
   std::string dir_a, dir_b;
   std::string engine_a = "template", engine_b = "bullet";
   std::string attempt = "whole";  ///< whole | single_stroke | prediction (for A)
-  std::string attempt_b;          ///< default: the same as A's ("single_stroke" when A is "prediction")
-  std::string out;                ///< optional: write agreement.json there
+  std::string attempt_b;  ///< default: the same as A's ("single_stroke" when A is "prediction")
+  std::string out;        ///< optional: write agreement.json there
 };
 /// Agreement between two results folders on the same grid; exit code.
 int CmdCompare(const CompareOptions& opt);

@@ -37,7 +37,8 @@ using Job = std::pair<std::size_t, std::size_t>;
 /// Rank 0: hands `jobs` out dynamically (the next job to whichever worker answers first) and
 /// calls `record(job index, row)` on rank 0 for each answer; returns when every worker is
 /// stopped. Requires ShareConfig first and a world of two or more.
-void HandOut(const std::vector<Job>& jobs, const std::function<void(std::size_t, const std::string&)>& record);
+void HandOut(const std::vector<Job>& jobs,
+             const std::function<void(std::size_t, const std::string&)>& record);
 
 /// Ranks > 0: answers each job with `run(job)` until rank 0 says stop.
 void Serve(const std::function<std::string(const Job&)>& run);

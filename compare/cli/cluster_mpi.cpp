@@ -65,7 +65,8 @@ void ReleaseWorkers() {
 bool Built() { return true; }
 
 World Start(int* argc, char*** argv) {
-  const bool launched = std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMI_SIZE") || std::getenv("PMIX_RANK");
+  const bool launched =
+      std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMI_SIZE") || std::getenv("PMIX_RANK");
   if (!launched) return g_world;
   MPI_Init(argc, argv);
   g_started = true;
@@ -100,7 +101,8 @@ std::string ShareConfig(const std::string& text) {
   return buf;
 }
 
-void HandOut(const std::vector<Job>& jobs, const std::function<void(std::size_t, const std::string&)>& record) {
+void HandOut(const std::vector<Job>& jobs,
+             const std::function<void(std::size_t, const std::string&)>& record) {
   if (!g_started || g_world.rank != 0 || g_world.size < 2 || !g_shared) {
     throw std::logic_error("cluster::HandOut: rank 0 of two or more, after ShareConfig");
   }
@@ -129,7 +131,8 @@ void Serve(const std::function<std::string(const Job&)>& run) {
     MPI_Status st{};
     MPI_Recv(job, 2, MPI_UINT64_T, 0, MPI_ANY_TAG, MPI_COMM_WORLD, &st);
     if (st.MPI_TAG == kStop) return;
-    const std::string row = run({static_cast<std::size_t>(job[0]), static_cast<std::size_t>(job[1])});
+    const std::string row =
+        run({static_cast<std::size_t>(job[0]), static_cast<std::size_t>(job[1])});
     MPI_Send(row.data(), static_cast<int>(row.size()), MPI_CHAR, 0, kRow, MPI_COMM_WORLD);
   }
 }

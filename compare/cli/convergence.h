@@ -12,7 +12,8 @@ struct ConvergenceOptions {
   std::string out;  ///< optional: write convergence.json there
   int threads = 0;
   bool quiet = false;
-  int refine = 0;   ///< bisection steps measuring each map's boundary shift (0: grid boundaries only)
+  int refine =
+      0;  ///< bisection steps measuring each map's boundary shift (0: grid boundaries only)
 };
 
 /// The bars a numerical variant's map must meet against the default's (issue 13): at most

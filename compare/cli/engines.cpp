@@ -7,8 +7,10 @@
 
 namespace selfright::cli {
 
-model::TrialResult RunEngineTrial(model::Engine engine, const model::ExperimentSpec& e, const model::TrialPoint& point,
-                                  std::vector<model::TrajectorySample>* trajectory, double sample_interval) {
+model::TrialResult RunEngineTrial(model::Engine engine, const model::ExperimentSpec& e,
+                                  const model::TrialPoint& point,
+                                  std::vector<model::TrajectorySample>* trajectory,
+                                  double sample_interval) {
   switch (engine) {
     case model::Engine::kTemplate:
       return tmpl::RunTemplateTrial(tmpl::MakeTrialSpec(e, point), trajectory);

@@ -3,18 +3,18 @@
 
 #include <vector>
 
+#include "model/engines.h"
 #include "model/experiment.h"
 #include "model/trial_result.h"
 
 namespace selfright::cli {
 
 /// Runs one trial of `engine` at `point` with the experiment's settings; `trajectory` (optional)
-/// receives samples (the template's at its steps and events, an anchor's every `sample_interval` s).
-model::TrialResult RunEngineTrial(model::Engine engine, const model::ExperimentSpec& e, const model::TrialPoint& point,
+/// receives samples (the template's at its steps and events, an anchor's every `sample_interval`
+/// s).
+model::TrialResult RunEngineTrial(model::Engine engine, const model::ExperimentSpec& e,
+                                  const model::TrialPoint& point,
                                   std::vector<model::TrajectorySample>* trajectory = nullptr,
                                   double sample_interval = 1e-3);
-
-/// Whether the engine is an anchor (a rigid-body engine with ramped motors and a time step).
-inline bool IsAnchor(model::Engine e) { return e != model::Engine::kTemplate; }
 
 }  // namespace selfright::cli

@@ -21,18 +21,18 @@
 #include <sstream>
 #include <tuple>
 
+#include "cluster.h"
 #include "compare/render.h"
 #include "compare/report.h"
 #include "compare/report_html.h"
 #include "compare/results.h"
-#include "model/config.h"
+#include "engines.h"
+#include "experiment/config.h"
 #include "model/errors.h"
 #include "model/grid.h"
-#include "cluster.h"
-#include "engines.h"
-#include "variants.h"
 #include "mujoco_anchor/mujoco_engine.h"
 #include "sweep.h"
+#include "variants.h"
 
 namespace selfright::cli {
 
@@ -99,17 +99,16 @@ std::vector<std::string> SweptKeys(const model::ExperimentSpec& spec) {
 /// table ([template], [bullet], [mujoco]; [anchor] for the template) does not.
 bool SweptKeyAffects(const std::string& key, model::Engine e) {
   const std::string table = key.substr(0, key.find('.'));
-  if (table == "template") return e == model::Engine::kTemplate;
-  if (table == "bullet") return e == model::Engine::kBullet;
-  if (table == "mujoco") return e == model::Engine::kMujoco;
-  if (table == "anchor") return IsAnchor(e);
+  if (const model::EngineInfo* owner = model::FindEngine(table)) return owner->engine == e;
+  if (table == "anchor") return model::IsAnchor(e);
   return true;
 }
 
 /// The cells whose trials of `engine` are the same trial as cell `c0`'s: those that differ from
 /// it only in swept keys the engine does not read (issue 15: a template rule swept beside the
 /// anchors runs each anchor once). `c0` is the representative: those digits at 0.
-std::vector<std::size_t> SameTrialCells(const model::ExperimentSpec& spec, model::Engine engine, std::size_t c0) {
+std::vector<std::size_t> SameTrialCells(const model::ExperimentSpec& spec, model::Engine engine,
+                                        std::size_t c0) {
   std::vector<std::size_t> cells{c0};
   std::size_t stride = model::BaseCellCount(spec.grid);
   // Strides of the sweep digits: the last listed varies fastest (grid.h).
@@ -127,7 +126,8 @@ std::vector<std::size_t> SameTrialCells(const model::ExperimentSpec& spec, model
 }
 
 /// The representative of a cell's group (its digits of keys the engine does not read at 0).
-std::size_t RepresentativeCell(const model::ExperimentSpec& spec, model::Engine engine, std::size_t cell) {
+std::size_t RepresentativeCell(const model::ExperimentSpec& spec, model::Engine engine,
+                               std::size_t cell) {
   std::size_t stride = model::BaseCellCount(spec.grid), out = cell % stride, rest = cell / stride;
   for (std::size_t i = spec.grid.sweep.size(); i-- > 0;) {
     const std::size_t size = spec.grid.sweep[i].values.size();
@@ -154,16 +154,20 @@ std::string CellRows(const model::ExperimentSpec& spec, const Sweep& s, std::siz
     const std::vector<double> v = model::CellSweepValues(spec.grid, cell);
     for (std::size_t i = 0; i < v.size(); ++i) {
       const auto& sw = spec.grid.sweep[i];
-      at.swept_values.push_back(sw.choices.empty() ? model::FormatDouble(v[i]) : sw.choices.at(static_cast<std::size_t>(v[i])));
+      at.swept_values.push_back(sw.choices.empty() ? model::FormatDouble(v[i])
+                                                   : sw.choices.at(static_cast<std::size_t>(v[i])));
     }
     rows += compare::ResultsCsvRow(at, r);
   }
   return rows;
 }
 
-using RowKey = std::tuple<std::size_t, std::string, std::string, std::string>;  // cell, engine, attempt, variant
+using RowKey = std::tuple<std::size_t, std::string, std::string,
+                          std::string>;  // cell, engine, attempt, variant
 
-RowKey KeyOf(std::size_t cell, const Sweep& s) { return {cell, model::EngineName(s.engine), s.attempt, s.variant}; }
+RowKey KeyOf(std::size_t cell, const Sweep& s) {
+  return {cell, model::EngineName(s.engine), s.attempt, s.variant};
+}
 
 /// The key of a results.csv row (its first four fields), or nullopt for a damaged line.
 std::optional<RowKey> KeyOfRow(const std::string& line) {
@@ -173,7 +177,9 @@ std::optional<RowKey> KeyOfRow(const std::string& line) {
   std::getline(ls, engine, ',');
   std::getline(ls, attempt, ',');
   std::getline(ls, variant, ',');
-  if (cell.empty() || cell.size() > 18 || cell.find_first_not_of("0123456789") != std::string::npos || !ls) return std::nullopt;
+  if (cell.empty() || cell.size() > 18 ||
+      cell.find_first_not_of("0123456789") != std::string::npos || !ls)
+    return std::nullopt;
   return RowKey{std::stoul(cell), engine, attempt, variant};
 }
 
@@ -193,7 +199,8 @@ std::vector<std::string> CompleteLines(const std::string& text) {
 std::string PartialRowProblem(const model::ExperimentSpec& spec, const std::vector<Sweep>& sweeps,
                               const std::string& header, const std::string& line) {
   const auto key = KeyOfRow(line);
-  if (!key) return "not a results row (it does not begin with cell index, engine, attempt, variant)";
+  if (!key)
+    return "not a results row (it does not begin with cell index, engine, attempt, variant)";
   std::vector<compare::ResultRow> parsed;
   try {
     parsed = compare::ParseResultsCsv(header + line);
@@ -207,26 +214,34 @@ std::string PartialRowProblem(const model::ExperimentSpec& spec, const std::vect
   const compare::ResultRow& r = parsed[0];
   const std::size_t n = model::CellCount(spec.grid);
   if (r.cell >= n) {
-    return "cell " + std::to_string(r.cell) + " is outside this config's grid (cells 0 to " + std::to_string(n - 1) + ")";
+    return "cell " + std::to_string(r.cell) + " is outside this config's grid (cells 0 to " +
+           std::to_string(n - 1) + ")";
   }
-  if (std::none_of(sweeps.begin(), sweeps.end(), [&](const Sweep& sw) { return KeyOf(r.cell, sw) == *key; })) {
-    return "engine " + r.engine + ", attempt " + r.attempt + ", variant '" + r.variant + "' is not a sweep of this config";
+  if (std::none_of(sweeps.begin(), sweeps.end(),
+                   [&](const Sweep& sw) { return KeyOf(r.cell, sw) == *key; })) {
+    return "engine " + r.engine + ", attempt " + r.attempt + ", variant '" + r.variant +
+           "' is not a sweep of this config";
   }
   const model::TrialPoint p = model::CellPoint(spec.grid, r.cell);
   constexpr double kPointTolerance = 1e-6;  // the row keeps 9 decimals of each degree value
   if (std::abs(r.wing_deg - model::RadToDeg(p.wing_amplitude)) > kPointTolerance ||
-      std::abs(r.leg_deg - model::RadToDeg(p.leg_amplitude)) > kPointTolerance || std::abs(r.phase - p.phase) > kPointTolerance) {
-    return "(wing, leg, phase) = (" + model::FormatDouble(r.wing_deg) + ", " + model::FormatDouble(r.leg_deg) + ", " +
-           model::FormatDouble(r.phase) + ") is not cell " + std::to_string(r.cell) + "'s grid point (" +
-           model::FormatDouble(model::RadToDeg(p.wing_amplitude)) + ", " + model::FormatDouble(model::RadToDeg(p.leg_amplitude)) +
-           ", " + model::FormatDouble(p.phase) + ")";
+      std::abs(r.leg_deg - model::RadToDeg(p.leg_amplitude)) > kPointTolerance ||
+      std::abs(r.phase - p.phase) > kPointTolerance) {
+    return "(wing, leg, phase) = (" + model::FormatDouble(r.wing_deg) + ", " +
+           model::FormatDouble(r.leg_deg) + ", " + model::FormatDouble(r.phase) + ") is not cell " +
+           std::to_string(r.cell) + "'s grid point (" +
+           model::FormatDouble(model::RadToDeg(p.wing_amplitude)) + ", " +
+           model::FormatDouble(model::RadToDeg(p.leg_amplitude)) + ", " +
+           model::FormatDouble(p.phase) + ")";
   }
   if (r.setting != model::CellSetting(spec, r.cell)) {
-    return "setting '" + r.setting + "' is not cell " + std::to_string(r.cell) + "'s ('" + model::CellSetting(spec, r.cell) + "')";
+    return "setting '" + r.setting + "' is not cell " + std::to_string(r.cell) + "'s ('" +
+           model::CellSetting(spec, r.cell) + "')";
   }
   bool known = false;
-  for (model::Outcome o : {model::Outcome::kSuccess, model::Outcome::kSuccessWhileClosing, model::Outcome::kFailure,
-                           model::Outcome::kEventCap, model::Outcome::kNumericalFault}) {
+  for (model::Outcome o :
+       {model::Outcome::kSuccess, model::Outcome::kSuccessWhileClosing, model::Outcome::kFailure,
+        model::Outcome::kEventCap, model::Outcome::kNumericalFault}) {
     known = known || r.outcome == model::OutcomeName(o);
   }
   if (!known) return "outcome '" + r.outcome + "' is not one selfright writes";
@@ -251,7 +266,8 @@ std::string CellList(const std::vector<std::size_t>& cells, std::size_t limit = 
 /// Bisection of each anchor's success boundary along wing amplitude at each leg amplitude and
 /// phase, for each attempt: starts from the grid's last failure and the next amplitude (which
 /// succeeds) and halves the bracket `steps` times with fresh trials of that anchor.
-compare::RefinedBoundaries RefineAnchorBoundaries(const model::ExperimentSpec& spec, const std::vector<compare::ResultRow>& rows,
+compare::RefinedBoundaries RefineAnchorBoundaries(const model::ExperimentSpec& spec,
+                                                  const std::vector<compare::ResultRow>& rows,
                                                   int steps, int threads) {
   compare::RefinedBoundaries out;
   for (model::Engine engine : spec.engines) {
@@ -271,7 +287,8 @@ compare::RefinedBoundaries RefineAnchorBoundaries(const model::ExperimentSpec& s
             BisectBoundary(m, steps, threads, [&](std::size_t l, std::size_t, double wing_deg) {
               model::ExperimentSpec e = at;
               e.control.single_stroke = attempt == "single_stroke";
-              const model::TrialPoint p{model::DegToRad(wing_deg), model::DegToRad(m.leg_deg[l]), phase};
+              const model::TrialPoint p{model::DegToRad(wing_deg), model::DegToRad(m.leg_deg[l]),
+                                        phase};
               return RunEngineTrial(engine, e, p).outcome == model::Outcome::kSuccess;
             });
         out[{where, std::string(model::EngineName(engine)) + "/" + attempt}] = pts;
@@ -283,12 +300,13 @@ compare::RefinedBoundaries RefineAnchorBoundaries(const model::ExperimentSpec& s
 
 }  // namespace
 
-
-std::string OutFolder(const std::string& out, const model::ExperimentSpec& spec, const std::string& started_utc,
-                      const std::string& suffix) {
+std::string OutFolder(const std::string& out, const model::ExperimentSpec& spec,
+                      const std::string& started_utc, const std::string& suffix) {
   if (!out.empty()) return out;
   std::string stamp = started_utc;
-  stamp.erase(std::remove_if(stamp.begin(), stamp.end(), [](char c) { return c == ':' || c == '-'; }), stamp.end());
+  stamp.erase(
+      std::remove_if(stamp.begin(), stamp.end(), [](char c) { return c == ':' || c == '-'; }),
+      stamp.end());
   return "results/" + spec.name + "-" + stamp + suffix;
 }
 
@@ -312,26 +330,33 @@ std::runtime_error FolderEnvironmentError(const fs::path& p, const std::string& 
 
 OutputFolder::OutputFolder(const std::string& dir, Use use) : dir_(dir) {
   if (dir.empty()) {
-    throw FolderError(dir, "is empty (allowed: a folder path; leave --out out for results/NAME-UTCSTAMP)");
+    throw FolderError(
+        dir, "is empty (allowed: a folder path; leave --out out for results/NAME-UTCSTAMP)");
   }
   std::error_code ec;
   const fs::file_status st = fs::status(dir_, ec);
-  if (fs::exists(st) && !fs::is_directory(st)) throw FolderError(dir, "is a file, not a folder (allowed: a new folder)");
+  if (fs::exists(st) && !fs::is_directory(st))
+    throw FolderError(dir, "is a file, not a folder (allowed: a new folder)");
   if (fs::is_directory(st)) {
-    const bool finished = fs::exists(dir_ / "manifest.json"), interrupted = fs::exists(dir_ / "run.json");
+    const bool finished = fs::exists(dir_ / "manifest.json"),
+               interrupted = fs::exists(dir_ / "run.json");
     if (finished) throw FolderError(dir, "already holds a finished run (allowed: a new folder)");
     if (use == Use::kResume && !interrupted) {
       throw FolderError(dir, "holds no interrupted run to resume (no run.json)");
     }
     if (use != Use::kResume && interrupted) {
-      throw FolderError(dir, use == Use::kRun ? "holds an interrupted run (allowed: --resume with the same config, or a new folder)"
-                                              : "holds an interrupted run (allowed: a new folder)");
+      throw FolderError(
+          dir,
+          use == Use::kRun
+              ? "holds an interrupted run (allowed: --resume with the same config, or a new folder)"
+              : "holds an interrupted run (allowed: a new folder)");
     }
     if (use != Use::kResume) {
       // A user's own files are never overwritten: only an empty folder (or our scratch) is new.
       for (const auto& entry : fs::directory_iterator(dir_, ec)) {
         if (IsOurScratch(entry.path())) continue;
-        throw FolderError(dir, "holds files that are not a selfright run (" + entry.path().filename().string() +
+        throw FolderError(dir, "holds files that are not a selfright run (" +
+                                   entry.path().filename().string() +
                                    "; allowed: a new or empty folder)");
       }
     }
@@ -348,15 +373,17 @@ OutputFolder::OutputFolder(const std::string& dir, Use use) : dir_(dir) {
     ::close(fd_);
     fd_ = -1;
     if (err == EWOULDBLOCK) {
-      throw std::runtime_error(dir_.string() + " is being written by another selfright process (it holds " + lock.string() +
-                               "); wait for it to finish or choose another --out");
+      throw std::runtime_error(dir_.string() +
+                               " is being written by another selfright process (it holds " +
+                               lock.string() + "); wait for it to finish or choose another --out");
     }
     throw FolderEnvironmentError(lock, "cannot lock", err);
   }
   // Scratch files of an earlier, interrupted process: the lock says no one else writes here.
   for (const fs::path& sub : {dir_, dir_ / "figures"}) {
     for (const auto& entry : fs::directory_iterator(sub, ec)) {
-      if (entry.path().filename() != kLockName && IsOurScratch(entry.path())) fs::remove(entry.path(), ec);
+      if (entry.path().filename() != kLockName && IsOurScratch(entry.path()))
+        fs::remove(entry.path(), ec);
     }
   }
 }
@@ -368,10 +395,12 @@ OutputFolder::~OutputFolder() {
   ::close(fd_);
 }
 
-void WriteFigures(const fs::path& dir, const std::vector<std::pair<std::string, std::string>>& figures,
+void WriteFigures(const fs::path& dir,
+                  const std::vector<std::pair<std::string, std::string>>& figures,
                   const model::OutputSettings& output) {
   const auto wants = [&](const char* f) {
-    return std::find(output.figure_formats.begin(), output.figure_formats.end(), f) != output.figure_formats.end();
+    return std::find(output.figure_formats.begin(), output.figure_formats.end(), f) !=
+           output.figure_formats.end();
   };
   for (const auto& [path, svg] : figures) {
     const fs::path p = dir / path;
@@ -382,15 +411,18 @@ void WriteFigures(const fs::path& dir, const std::vector<std::pair<std::string, 
   }
 }
 
-std::vector<std::string> ReportHeader(const model::ExperimentSpec& spec, const std::string& config_label,
+std::vector<std::string> ReportHeader(const model::ExperimentSpec& spec,
+                                      const std::string& config_label,
                                       const std::vector<std::string>& overrides) {
   std::vector<std::string> h;
-  h.push_back("Experiment `" + spec.name + "`" + (config_label.empty() ? std::string() : ", config " + config_label) + ".");
+  h.push_back("Experiment `" + spec.name + "`" +
+              (config_label.empty() ? std::string() : ", config " + config_label) + ".");
   for (const std::string& o : overrides) h.push_back("Override: `--set " + o + "`.");
   for (const auto& sw : spec.grid.sweep) {
     std::string vals;
     for (std::size_t i = 0; i < sw.values.size(); ++i) {
-      vals += (i ? ", " : "") + (sw.choices.empty() ? model::FormatDouble(sw.values[i]) : sw.choices[i]);
+      vals += (i ? ", " : "") +
+              (sw.choices.empty() ? model::FormatDouble(sw.values[i]) : sw.choices[i]);
     }
     h.push_back("Swept setting: `" + sw.key + "` = " + vals + ".");
   }
@@ -399,8 +431,9 @@ std::vector<std::string> ReportHeader(const model::ExperimentSpec& spec, const s
 
 std::string ProvenanceMarkdown(const model::ExperimentSpec& spec) {
   const nlohmann::json info = BuildInfo();
-  return "## Provenance\n\nconfig_hash `" + model::ConfigHash(spec) + "`; selfright " + JsonString(info, "version") + " (git " +
-         JsonString(info, "git_commit") + "); effective config and library versions in `manifest.json`.\n";
+  return "## Provenance\n\nconfig_hash `" + model::ConfigHash(spec) + "`; selfright " +
+         JsonString(info, "version") + " (git " + JsonString(info, "git_commit") +
+         "); effective config and library versions in `manifest.json`.\n";
 }
 
 Shard ParseShard(const std::string& text) {
@@ -408,25 +441,77 @@ Shard ParseShard(const std::string& text) {
     return model::InputError({model::InputProblem{"<command line>", 0, 0, "--shard", text, why}});
   };
   const std::size_t slash = text.find('/');
-  const std::string k = text.substr(0, slash), n = slash == std::string::npos ? "" : text.substr(slash + 1);
+  const std::string k = text.substr(0, slash),
+                    n = slash == std::string::npos ? "" : text.substr(slash + 1);
   const std::string max = std::to_string(kMaxShards);
   const auto digits = [&](const std::string& s) {
-    return !s.empty() && s.size() <= max.size() && s.find_first_not_of("0123456789") == std::string::npos;
+    return !s.empty() && s.size() <= max.size() &&
+           s.find_first_not_of("0123456789") == std::string::npos;
   };
-  if (!digits(k) || !digits(n)) throw bad("not K/N (allowed: K/N with 0 <= K < N, 1 <= N <= " + max + ")");
+  if (!digits(k) || !digits(n))
+    throw bad("not K/N (allowed: K/N with 0 <= K < N, 1 <= N <= " + max + ")");
   const Shard s{std::stoul(k), std::stoul(n)};
-  if (s.count < 1 || s.count > kMaxShards) throw bad("N outside the allowed range (allowed: 1 <= N <= " + max + ")");
-  if (s.index >= s.count) throw bad("K outside the allowed range (allowed: 0 <= K < N = " + n + ")");
+  if (s.count < 1 || s.count > kMaxShards)
+    throw bad("N outside the allowed range (allowed: 1 <= N <= " + max + ")");
+  if (s.index >= s.count)
+    throw bad("K outside the allowed range (allowed: 0 <= K < N = " + n + ")");
   return s;
 }
 
 namespace {
 
+/// The report's settings line: what each engine ran with (every setting: manifest.json).
+std::string SettingsLine(const model::ExperimentSpec& spec) {
+  std::ostringstream prov;
+  prov << "\nSettings: template integrator "
+       << model::IntegratorName(spec.template_settings.integrator) << "; Bullet "
+       << model::BulletSolverName(spec.bullet.solver) << " in "
+       << model::BulletCoordinatesName(spec.bullet.coordinates) << " coordinates, time step "
+       << model::FormatDouble(spec.bullet.time_step) << " s, landing steps in "
+       << spec.bullet.impact_substeps << " substeps; MuJoCo time step "
+       << model::FormatDouble(spec.mujoco.time_step) << " s; anchor motor ramp "
+       << model::FormatDouble(spec.anchor.motor_ramp) << " s, wing mass "
+       << model::FormatDouble(spec.anchor.wing_mass) << " kg (every setting: manifest.json).\n";
+  return prov.str();
+}
+
+/// The config's agreement thresholds against the report's maps: 1 when one is missed, each miss
+/// a line in `lines`.
+int CheckThresholds(const model::ExperimentSpec& spec, const nlohmann::json& agreement,
+                    std::string* threshold_lines) {
+  int rc = 0;
+  for (const auto& m : agreement["maps"]) {
+    if (JsonString(m, "pairing") != spec.thresholds.pairing ||
+        JsonString(m["a"], "engine") != model::kTemplateName)
+      continue;
+    const nlohmann::json& counts = spec.thresholds.certain_cells_only ? m["certain"] : m;
+    const double agr = counts["agreement"].is_null() ? 0.0 : counts["agreement"].get<double>();
+    const std::string what = "phase " + model::FormatDouble(m["phase"].get<double>()) + " " +
+                             spec.thresholds.pairing + " template vs " +
+                             JsonString(m["b"], "engine") +
+                             (spec.thresholds.certain_cells_only ? " (certain cells)" : "");
+    if (agr < spec.thresholds.min_agreement) {
+      rc = 1;
+      *threshold_lines += "threshold failed: " + what + " agreement " + model::FormatDouble(agr) +
+                          " < " + model::FormatDouble(spec.thresholds.min_agreement) + "\n";
+    }
+    const auto& off = m["mean_abs_boundary_offset_deg"];
+    if (!off.is_null() && off.get<double>() > spec.thresholds.max_mean_abs_offset_deg) {
+      rc = 1;
+      *threshold_lines += "threshold failed: " + what + " mean |boundary offset| " +
+                          model::FormatDouble(off.get<double>()) + " deg > " +
+                          model::FormatDouble(spec.thresholds.max_mean_abs_offset_deg) + " deg\n";
+    }
+  }
+  return rc;
+}
+
 /// The comparison stage of a finished run: results.csv, maps, pairings, figures, report,
 /// thresholds, then manifest.json last (it marks the folder complete). Shared by run and merge,
 /// so a merged folder is made by the same code as a single-machine one.
-int FinishRun(const model::ExperimentSpec& spec, const fs::path& dir, const std::string& csv, int refine, int threads,
-              const std::string& started, const nlohmann::json& extra_manifest, const std::vector<std::string>& header) {
+int FinishRun(const model::ExperimentSpec& spec, const fs::path& dir, const std::string& csv,
+              int refine, int threads, const std::string& started,
+              const nlohmann::json& extra_manifest, const std::vector<std::string>& header) {
   compare::WriteFileAtomic((dir / "results.csv").string(), csv);
   std::ostringstream prov;
   prov << ProvenanceMarkdown(spec);
@@ -434,15 +519,11 @@ int FinishRun(const model::ExperimentSpec& spec, const fs::path& dir, const std:
   compare::ReportContext ctx;
   if (refine > 0) {
     ctx.refined = RefineAnchorBoundaries(spec, rows, refine, threads);
-    prov << "\nAnchor boundaries refined by " << refine << " bisection steps along wing amplitude per leg amplitude "
+    prov << "\nAnchor boundaries refined by " << refine
+         << " bisection steps along wing amplitude per leg amplitude "
          << "(`refined_boundary_offset_deg` in agreement.json).\n";
   }
-  prov << "\nSettings: template integrator " << model::IntegratorName(spec.template_settings.integrator) << "; Bullet "
-       << model::BulletSolverName(spec.bullet.solver) << " in " << model::BulletCoordinatesName(spec.bullet.coordinates)
-       << " coordinates, time step " << model::FormatDouble(spec.bullet.time_step) << " s, landing steps in "
-       << spec.bullet.impact_substeps << " substeps; MuJoCo time step " << model::FormatDouble(spec.mujoco.time_step) << " s; anchor motor ramp "
-       << model::FormatDouble(spec.anchor.motor_ramp) << " s, wing mass " << model::FormatDouble(spec.anchor.wing_mass)
-       << " kg (every setting: manifest.json).\n";
+  prov << SettingsLine(spec);
   ctx.title = "selfright: " + spec.name;
   ctx.header = header;
   ctx.provenance_md = prov.str();
@@ -457,44 +538,30 @@ int FinishRun(const model::ExperimentSpec& spec, const fs::path& dir, const std:
     // report.html: the same, figures inline, map cells clickable (issue 18).
     std::string config = JsonString(extra_manifest, "config");
     if (!config.empty() && config.front() == '<') config.clear();  // the embedded default
-    compare::WriteFileAtomic((dir / "report.html").string(), compare::ReportHtml(rep.markdown, rep.figures, rows, config));
+    compare::WriteFileAtomic((dir / "report.html").string(),
+                             compare::ReportHtml(rep.markdown, rep.figures, rows, config));
   }
   // The MuJoCo model as MuJoCo loads it, so MuJoCo's own tools can open what ran (issue 14).
-  if (std::find(spec.engines.begin(), spec.engines.end(), model::Engine::kMujoco) != spec.engines.end()) {
+  if (std::find(spec.engines.begin(), spec.engines.end(), model::Engine::kMujoco) !=
+      spec.engines.end()) {
     compare::WriteFileAtomic((dir / "mujoco_model.xml").string(),
-                             mujoco_anchor::ModelXml(model::MakeAnchorTrialSpec(spec, spec.point), spec.mujoco, {},
-                                                     {0.0, -spec.robot.gravity}));
+                             mujoco_anchor::ModelXml(model::MakeAnchorTrialSpec(spec, spec.point),
+                                                     spec.mujoco, {}, {0.0, -spec.robot.gravity}));
   }
 
   // Threshold checks (CI agreement tests): the template against each anchor, on the certain
   // cells unless the config says all.
-  int rc = 0;
   std::string threshold_lines;
-  for (const auto& m : rep.agreement["maps"]) {
-    if (JsonString(m, "pairing") != spec.thresholds.pairing || JsonString(m["a"], "engine") != "template") continue;
-    const nlohmann::json& counts = spec.thresholds.certain_cells_only ? m["certain"] : m;
-    const double agr = counts["agreement"].is_null() ? 0.0 : counts["agreement"].get<double>();
-    const std::string what = "phase " + model::FormatDouble(m["phase"].get<double>()) + " " + spec.thresholds.pairing + " template vs " +
-                             JsonString(m["b"], "engine") + (spec.thresholds.certain_cells_only ? " (certain cells)" : "");
-    if (agr < spec.thresholds.min_agreement) {
-      rc = 1;
-      threshold_lines += "threshold failed: " + what + " agreement " + model::FormatDouble(agr) + " < " +
-                         model::FormatDouble(spec.thresholds.min_agreement) + "\n";
-    }
-    const auto& off = m["mean_abs_boundary_offset_deg"];
-    if (!off.is_null() && off.get<double>() > spec.thresholds.max_mean_abs_offset_deg) {
-      rc = 1;
-      threshold_lines += "threshold failed: " + what + " mean |boundary offset| " + model::FormatDouble(off.get<double>()) + " deg > " +
-                         model::FormatDouble(spec.thresholds.max_mean_abs_offset_deg) + " deg\n";
-    }
-  }
+  const int rc = CheckThresholds(spec, rep.agreement, &threshold_lines);
   const std::size_t n = model::CellCount(spec.grid);
-  nlohmann::json manifest = compare::MakeManifest(BuildInfo(), spec, threads, started, compare::UtcNow(), n);
+  nlohmann::json manifest =
+      compare::MakeManifest(BuildInfo(), spec, threads, started, compare::UtcNow(), n);
   manifest.update(extra_manifest);
   compare::WriteFileAtomic((dir / "manifest.json").string(), manifest.dump(2) + "\n");
   std::printf("%s", rep.summary.c_str());
   if (!threshold_lines.empty()) std::fprintf(stderr, "%s", threshold_lines.c_str());
-  std::printf("%zu cells x %zu sweeps; report: %s\n", n, SweepsOf(spec).size(), (dir / "report.md").string().c_str());
+  std::printf("%zu cells x %zu sweeps; report: %s\n", n, SweepsOf(spec).size(),
+              (dir / "report.md").string().c_str());
   return rc;
 }
 
@@ -502,76 +569,113 @@ nlohmann::json ShardJson(const Shard& s, std::size_t cells) {
   return {{"index", s.index}, {"count", s.count}, {"cells", cells}};
 }
 
-}  // namespace
-
-int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
-  const std::string hash = model::ConfigHash(spec);
-  const Shard shard = opt.shard;
-  const bool sharded = shard.count > 1;
-  const std::string started = compare::UtcNow();
-  const std::string out = OutFolder(opt.out, spec, started, sharded ? "-shard" + std::to_string(shard.index) : "");
-  const fs::path dir(out), partial = dir / "cells.partial.csv", marker = dir / "run.json";
-  const OutputFolder folder(out, opt.resume ? OutputFolder::Use::kResume : OutputFolder::Use::kRun);
-  const std::string shard_text = std::to_string(shard.index) + "/" + std::to_string(shard.count);
-  if (opt.resume) {
+/// run.json: on a resume, the folder's config and shard must be this run's; on a new run it is
+/// written, marking the folder as a run in progress.
+void CheckOrWriteMarker(const model::ExperimentSpec& spec, bool resume, const fs::path& marker,
+                        const std::string& out, const std::string& hash,
+                        const std::string& shard_text, const std::string& started) {
+  if (resume) {
     const auto m = nlohmann::json::parse(Slurp(marker), nullptr, false);
     if (m.is_discarded() || !m.is_object() || JsonString(m, "config_hash").empty()) {
-      throw model::InputError({model::InputProblem{marker.string(), 0, 0, "", "",
-                                                   "is damaged (not the JSON object with config_hash that run writes); "
-                                                   "the folder cannot be resumed, start a new one"}});
+      throw model::InputError(
+          {model::InputProblem{marker.string(), 0, 0, "", "",
+                               "is damaged (not the JSON object with config_hash that run writes); "
+                               "the folder cannot be resumed, start a new one"}});
     }
     const std::string was = JsonString(m, "config_hash");
     if (was != hash) {
-      throw FolderError(out, "was started with another config (config_hash " + was + ", this config " + hash +
-                                 "); resume it with the same config");
+      throw FolderError(out, "was started with another config (config_hash " + was +
+                                 ", this config " + hash + "); resume it with the same config");
     }
     const std::string was_shard = JsonString(m, "shard");
     if (was_shard != shard_text) {
-      throw FolderError(out, "was started as shard " + was_shard + ", not " + shard_text + "; resume it with --shard " + was_shard);
+      throw FolderError(out, "was started as shard " + was_shard + ", not " + shard_text +
+                                 "; resume it with --shard " + was_shard);
     }
   } else {
-    const nlohmann::json m{{"config_hash", hash}, {"shard", shard_text}, {"started_utc", started},
+    const nlohmann::json m{{"config_hash", hash},
+                           {"shard", shard_text},
+                           {"started_utc", started},
                            {"effective_config_toml", model::FormatEffectiveConfig(spec)}};
     compare::WriteFileAtomic(marker.string(), m.dump(2) + "\n");
   }
+}
 
-  const std::vector<Sweep> sweeps = SweepsOf(spec);
-  const std::size_t n = model::CellCount(spec.grid);
-  // Rows already finished (complete lines only: a line cut by an interruption is dropped).
+/// The rows of an interrupted run's cells.partial.csv, each checked against what this run would
+/// write; the file is rewritten with complete lines only.
+std::map<RowKey, std::string> ResumedRows(const model::ExperimentSpec& spec,
+                                          const std::vector<Sweep>& sweeps,
+                                          const fs::path& partial) {
   std::map<RowKey, std::string> done;
-  if (opt.resume && fs::exists(partial)) {
-    // Every complete line must be a row this run would write at that cell; a last line cut by
-    // the interruption (no newline) is dropped and its trial run again.
-    const std::string header = compare::ResultsCsvHeader(SweptKeys(spec));
-    std::size_t number = 0;
-    for (const std::string& line : CompleteLines(Slurp(partial))) {
-      ++number;
-      const std::string why = PartialRowProblem(spec, sweeps, header, line);
-      if (!why.empty()) {
-        throw model::InputError({model::InputProblem{partial.string(), static_cast<long>(number), 0, "", "",
-                                                     why + " (the file holds only rows run writes; "
-                                                     "delete the line to run that trial again)"}});
-      }
-      done[*KeyOfRow(line)] = line;
+  // Every complete line must be a row this run would write at that cell; a last line cut by
+  // the interruption (no newline) is dropped and its trial run again.
+  const std::string header = compare::ResultsCsvHeader(SweptKeys(spec));
+  std::size_t number = 0;
+  for (const std::string& line : CompleteLines(Slurp(partial))) {
+    ++number;
+    const std::string why = PartialRowProblem(spec, sweeps, header, line);
+    if (!why.empty()) {
+      throw model::InputError(
+          {model::InputProblem{partial.string(), static_cast<long>(number), 0, "", "",
+                               why + " (the file holds only rows run writes; "
+                                     "delete the line to run that trial again)"}});
     }
-    // Rewrite the partial file with complete lines only, so appends start on a fresh line.
-    std::string clean;
-    for (const auto& [k, line] : done) clean += line;
-    compare::WriteFileAtomic(partial.string(), clean);
+    done[*KeyOfRow(line)] = line;
   }
+  // Rewrite the partial file with complete lines only, so appends start on a fresh line.
+  std::string clean;
+  for (const auto& [k, line] : done) clean += line;
+  compare::WriteFileAtomic(partial.string(), clean);
+  return done;
+}
+
+/// A shard is a table of its cells and a manifest that says which; `selfright merge` makes the
+/// report from all shards (a partial map would be misleading).
+void WriteShard(const model::ExperimentSpec& spec, const fs::path& dir, const std::string& csv,
+                int threads, const std::string& started, const nlohmann::json& extra,
+                const Shard& shard, std::size_t cells, std::size_t n_sweeps) {
+  const std::size_t n = model::CellCount(spec.grid);
+  const std::string shard_text = std::to_string(shard.index) + "/" + std::to_string(shard.count);
+  compare::WriteFileAtomic((dir / "results.csv").string(), csv);
+  nlohmann::json manifest =
+      compare::MakeManifest(BuildInfo(), spec, threads, started, compare::UtcNow(), n);
+  manifest.update(extra);
+  manifest["shard"] = ShardJson(shard, cells);
+  manifest["files"] = {
+      {"results.csv", "this shard's rows only; `selfright merge` joins the shards"}};
+  compare::WriteFileAtomic((dir / "manifest.json").string(), manifest.dump(2) + "\n");
+  std::printf(
+      "shard %s: %zu of %zu cells x %zu sweeps in %s; join the shards with selfright merge\n",
+      shard_text.c_str(), cells, n, n_sweeps, dir.string().c_str());
+}
+
+/// The trials this shard still has to run: one per (representative cell, sweep) not yet done.
+/// `mine` receives the shard's cells.
+std::vector<cluster::Job> PlanTrials(const model::ExperimentSpec& spec,
+                                     const std::vector<Sweep>& sweeps, const Shard& shard,
+                                     const std::map<RowKey, std::string>& done,
+                                     std::vector<std::size_t>* mine) {
+  const std::size_t n = model::CellCount(spec.grid);
   std::vector<cluster::Job> jobs;
-  std::vector<std::size_t> mine;  // this shard's cells
   std::set<std::pair<std::size_t, std::size_t>> queued;  // (representative, sweep)
   for (std::size_t c = shard.index; c < n; c += shard.count) {
-    mine.push_back(c);
+    mine->push_back(c);
     for (std::size_t s = 0; s < sweeps.size(); ++s) {
       if (done.count(KeyOf(c, sweeps[s]))) continue;
       const std::size_t c0 = RepresentativeCell(spec, sweeps[s].engine, c);
       if (queued.insert({c0, s}).second) jobs.push_back({c0, s});
     }
   }
+  return jobs;
+}
+
+/// Runs the trials on worker processes (or MPI ranks), appending each one's rows to
+/// cells.partial.csv as it finishes and to `done`.
+void RunTrials(const model::ExperimentSpec& spec, const std::vector<Sweep>& sweeps,
+               const std::vector<cluster::Job>& jobs, const std::vector<std::size_t>& mine,
+               int threads, const fs::path& partial, const std::string& out, bool quiet,
+               std::map<RowKey, std::string>& done) {
   const std::set<std::size_t> mine_set(mine.begin(), mine.end());
-  const int threads = ResolveThreads(opt.threads);
   std::mutex mu;
   std::ofstream append(partial, std::ios::binary | std::ios::app);
   if (!append) throw FolderEnvironmentError(partial, "cannot append to", errno);
@@ -580,15 +684,20 @@ int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
   std::string write_error;
   std::atomic<bool> stop{false};
   // Progress: a start line, then lines a log can keep (issue 16); ETA per engine and variant.
-  const auto kind_of = [&](const Sweep& s) { return std::string(model::EngineName(s.engine)) + (s.variant.empty() ? "" : " " + s.variant); };
+  const auto kind_of = [&](const Sweep& s) {
+    return std::string(model::EngineName(s.engine)) + (s.variant.empty() ? "" : " " + s.variant);
+  };
   std::map<std::string, std::size_t> totals;
   for (const cluster::Job& j : jobs) ++totals[kind_of(sweeps[j.second])];
   std::string engines_text;
-  for (model::Engine e : spec.engines) engines_text += (engines_text.empty() ? "" : ", ") + std::string(model::EngineName(e));
-  Progress progress("selfright run: " + std::to_string(mine.size()) + " cells x " + std::to_string(sweeps.size()) + " sweeps (" +
-                        engines_text + "; " + std::to_string(spec.anchor_variants.size()) + " anchor variants) = " +
-                        std::to_string(jobs.size()) + " trials to run, " + std::to_string(threads) + " workers, into " + out,
-                    totals, threads, !opt.quiet);
+  for (model::Engine e : spec.engines)
+    engines_text += (engines_text.empty() ? "" : ", ") + std::string(model::EngineName(e));
+  Progress progress("selfright run: " + std::to_string(mine.size()) + " cells x " +
+                        std::to_string(sweeps.size()) + " sweeps (" + engines_text + "; " +
+                        std::to_string(spec.anchor_variants.size()) +
+                        " anchor variants) = " + std::to_string(jobs.size()) + " trials to run, " +
+                        std::to_string(threads) + " workers, into " + out,
+                    totals, threads, !quiet);
   const auto record = [&](std::size_t j, const std::string& rows, double seconds) {
     const cluster::Job job = jobs[j];
     const Sweep& s = sweeps[job.second];
@@ -609,8 +718,9 @@ int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
       append << text;
       append.flush();
       if (!append) {
-        write_error = "cannot write " + partial.string() + ": " + std::strerror(errno ? errno : EIO) +
-                      " (the rows written so far are kept; free space, then run again with --resume)";
+        write_error =
+            "cannot write " + partial.string() + ": " + std::strerror(errno ? errno : EIO) +
+            " (the rows written so far are kept; free space, then run again with --resume)";
         stop = true;
         return;
       }
@@ -625,7 +735,8 @@ int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
   } else {
     // Worker processes compute the rows; this process records them (ParallelMap).
     ParallelMap(
-        jobs.size(), threads, [&](std::size_t j) { return CellRows(spec, sweeps[jobs[j].second], jobs[j].first); },
+        jobs.size(), threads,
+        [&](std::size_t j) { return CellRows(spec, sweeps[jobs[j].second], jobs[j].first); },
         [&](std::size_t j, const std::string& rows, double seconds) {
           record(j, rows, seconds);
           return !stop;
@@ -634,6 +745,29 @@ int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
   append.close();
   if (!write_error.empty()) throw std::runtime_error(write_error);
   progress.Finish();
+}
+
+}  // namespace
+
+int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
+  const std::string hash = model::ConfigHash(spec);
+  const Shard shard = opt.shard;
+  const bool sharded = shard.count > 1;
+  const std::string started = compare::UtcNow();
+  const std::string out =
+      OutFolder(opt.out, spec, started, sharded ? "-shard" + std::to_string(shard.index) : "");
+  const fs::path dir(out), partial = dir / "cells.partial.csv", marker = dir / "run.json";
+  const OutputFolder folder(out, opt.resume ? OutputFolder::Use::kResume : OutputFolder::Use::kRun);
+  const std::string shard_text = std::to_string(shard.index) + "/" + std::to_string(shard.count);
+  CheckOrWriteMarker(spec, opt.resume, marker, out, hash, shard_text, started);
+  const std::vector<Sweep> sweeps = SweepsOf(spec);
+  // Rows already finished (complete lines only: a line cut by an interruption is dropped).
+  std::map<RowKey, std::string> done;
+  if (opt.resume && fs::exists(partial)) done = ResumedRows(spec, sweeps, partial);
+  std::vector<std::size_t> mine;  // this shard's cells
+  const std::vector<cluster::Job> jobs = PlanTrials(spec, sweeps, shard, done, &mine);
+  const int threads = ResolveThreads(opt.threads);
+  RunTrials(spec, sweeps, jobs, mine, threads, partial, out, opt.quiet, done);
 
   // results.csv in a fixed order: cell, then sweep (engine, attempt) as configured.
   std::string csv = compare::ResultsCsvHeader(SweptKeys(spec));
@@ -647,18 +781,10 @@ int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
   extra["command_line"] = opt.command_line;
   int rc = 0;
   if (sharded) {
-    // A shard is a table of its cells and a manifest that says which; `selfright merge` makes
-    // the report from all shards (a partial map would be misleading).
-    compare::WriteFileAtomic((dir / "results.csv").string(), csv);
-    nlohmann::json manifest = compare::MakeManifest(BuildInfo(), spec, threads, started, compare::UtcNow(), n);
-    manifest.update(extra);
-    manifest["shard"] = ShardJson(shard, mine.size());
-    manifest["files"] = {{"results.csv", "this shard's rows only; `selfright merge` joins the shards"}};
-    compare::WriteFileAtomic((dir / "manifest.json").string(), manifest.dump(2) + "\n");
-    std::printf("shard %s: %zu of %zu cells x %zu sweeps in %s; join the shards with selfright merge\n",
-                shard_text.c_str(), mine.size(), n, sweeps.size(), dir.string().c_str());
+    WriteShard(spec, dir, csv, threads, started, extra, shard, mine.size(), sweeps.size());
   } else {
-    rc = FinishRun(spec, dir, csv, opt.refine, threads, started, extra, ReportHeader(spec, opt.config_label, opt.overrides));
+    rc = FinishRun(spec, dir, csv, opt.refine, threads, started, extra,
+                   ReportHeader(spec, opt.config_label, opt.overrides));
   }
   fs::remove(partial);
   fs::remove(marker);
@@ -670,51 +796,74 @@ int RunJobWorker() {
   if (text.empty()) return 0;  // rank 0 stopped before handing anything out
   const model::ExperimentSpec spec = model::LoadConfigText(text, "<effective config from rank 0>");
   const std::vector<Sweep> sweeps = SweepsOf(spec);
-  cluster::Serve([&](const cluster::Job& job) { return CellRows(spec, sweeps.at(job.second), job.first); });
+  cluster::Serve(
+      [&](const cluster::Job& job) { return CellRows(spec, sweeps.at(job.second), job.first); });
   return 0;
 }
 
-int MergeJob(const MergeOptions& opt) {
-  const std::string started = compare::UtcNow();
-  const auto bad = [](const std::string& dir, const std::string& why) {
-    return model::InputError({model::InputProblem{"<command line>", 0, 0, "shard folder", dir, why}});
-  };
-  if (opt.shards.empty()) throw bad("(none)", "no shard folders given (allowed: one or more finished shard folders)");
-  struct ShardFolder {
-    std::string dir;
-    nlohmann::json manifest;
-  };
+namespace {
+
+model::InputError ShardError(const std::string& dir, const std::string& why) {
+  return model::InputError({model::InputProblem{"<command line>", 0, 0, "shard folder", dir, why}});
+}
+
+/// A finished shard folder and its manifest.
+struct ShardFolder {
+  std::string dir;
+  nlohmann::json manifest;
+};
+
+std::vector<ShardFolder> ReadShardFolders(const std::vector<std::string>& shards) {
+  const auto bad = ShardError;
   std::vector<ShardFolder> folders;
-  for (const std::string& d : opt.shards) {
+  for (const std::string& d : shards) {
     const fs::path m = fs::path(d) / "manifest.json";
     if (!fs::exists(m)) {
-      throw bad(d, fs::exists(fs::path(d) / "run.json") ? "holds an unfinished shard (finish it with run --resume)"
-                                                         : "holds no finished shard (no manifest.json)");
+      throw bad(d, fs::exists(fs::path(d) / "run.json")
+                       ? "holds an unfinished shard (finish it with run --resume)"
+                       : "holds no finished shard (no manifest.json)");
     }
     auto j = nlohmann::json::parse(Slurp(m), nullptr, false);
-    if (j.is_discarded() || JsonString(j, "config_hash").empty() || JsonString(j, "effective_config_toml").empty()) {
+    if (j.is_discarded() || JsonString(j, "config_hash").empty() ||
+        JsonString(j, "effective_config_toml").empty()) {
       throw bad(d, "manifest.json is unreadable or lacks config_hash / effective_config_toml");
     }
     folders.push_back({d, std::move(j)});
   }
+  return folders;
+}
+
+/// The config every shard ran, which must be one and the same.
+model::ExperimentSpec ShardsConfig(const std::vector<ShardFolder>& folders) {
+  const auto bad = ShardError;
   const std::string hash = JsonString(folders[0].manifest, "config_hash");
   for (const auto& f : folders) {
     if (JsonString(f.manifest, "config_hash") != hash) {
-      throw bad(f.dir, "was run with another config (config_hash " + JsonString(f.manifest, "config_hash") + ", " +
-                           folders[0].dir + " has " + hash + "); every shard must come from the same config");
+      throw bad(f.dir, "was run with another config (config_hash " +
+                           JsonString(f.manifest, "config_hash") + ", " + folders[0].dir + " has " +
+                           hash + "); every shard must come from the same config");
     }
   }
-  const model::ExperimentSpec spec =
-      model::LoadConfigText(JsonString(folders[0].manifest, "effective_config_toml"), folders[0].dir + "/manifest.json");
+  const model::ExperimentSpec spec = model::LoadConfigText(
+      JsonString(folders[0].manifest, "effective_config_toml"), folders[0].dir + "/manifest.json");
   if (model::ConfigHash(spec) != hash) {
-    throw bad(folders[0].dir, "manifest's effective config does not give its config_hash back (built by another selfright version?)");
+    throw bad(folders[0].dir,
+              "manifest's effective config does not give its config_hash back (built by another "
+              "selfright version?)");
   }
-  const std::vector<Sweep> sweeps = SweepsOf(spec);
+  return spec;
+}
+
+/// Every shard's rows by key, with the rows outside the grid and the duplicates as problems.
+std::map<RowKey, std::pair<std::string, std::size_t>> ShardRows(
+    const model::ExperimentSpec& spec, const std::vector<Sweep>& sweeps,
+    const std::vector<ShardFolder>& folders, std::vector<model::InputProblem>& problems) {
+  const auto bad = ShardError;
   const std::size_t n = model::CellCount(spec.grid);
   std::map<RowKey, std::pair<std::string, std::size_t>> rows;  // row, folder index
-  std::vector<model::InputProblem> problems;
-  std::map<std::pair<std::size_t, std::size_t>, std::set<std::size_t>> duplicates;  // (first, second folder) -> cells
-  std::map<std::size_t, std::set<std::size_t>> foreign;                              // folder -> cells not in the grid
+  std::map<std::pair<std::size_t, std::size_t>, std::set<std::size_t>>
+      duplicates;                                        // (first, second folder) -> cells
+  std::map<std::size_t, std::set<std::size_t>> foreign;  // folder -> cells not in the grid
   for (std::size_t i = 0; i < folders.size(); ++i) {
     const fs::path table = fs::path(folders[i].dir) / "results.csv";
     if (!fs::exists(table)) throw bad(folders[i].dir, "has no results.csv");
@@ -724,11 +873,12 @@ int MergeJob(const MergeOptions& opt) {
     }
     for (std::size_t l = 1; l < lines.size(); ++l) {
       const auto key = KeyOfRow(lines[l]);
-      if (!key) throw bad(folders[i].dir, "results.csv line " + std::to_string(l + 1) + " is damaged");
+      if (!key)
+        throw bad(folders[i].dir, "results.csv line " + std::to_string(l + 1) + " is damaged");
       const std::size_t cell = std::get<0>(*key);
       const bool known = cell < n && std::any_of(sweeps.begin(), sweeps.end(), [&](const Sweep& s) {
-        return KeyOf(cell, s) == *key;
-      });
+                           return KeyOf(cell, s) == *key;
+                         });
       if (!known) {
         foreign[i].insert(cell);
         continue;
@@ -747,6 +897,23 @@ int MergeJob(const MergeOptions& opt) {
                         "duplicates cells already in " + folders[pair.first].dir + ": " +
                             CellList(std::vector<std::size_t>(cells.begin(), cells.end()))});
   }
+  return rows;
+}
+
+}  // namespace
+
+int MergeJob(const MergeOptions& opt) {
+  const std::string started = compare::UtcNow();
+  if (opt.shards.empty()) {
+    throw ShardError("(none)",
+                     "no shard folders given (allowed: one or more finished shard folders)");
+  }
+  const std::vector<ShardFolder> folders = ReadShardFolders(opt.shards);
+  const model::ExperimentSpec spec = ShardsConfig(folders);
+  const std::vector<Sweep> sweeps = SweepsOf(spec);
+  const std::size_t n = model::CellCount(spec.grid);
+  std::vector<model::InputProblem> problems;
+  const auto rows = ShardRows(spec, sweeps, folders, problems);
   std::vector<std::size_t> missing;
   for (std::size_t c = 0; c < n; ++c) {
     for (const Sweep& s : sweeps) {
@@ -757,9 +924,10 @@ int MergeJob(const MergeOptions& opt) {
     }
   }
   if (!missing.empty()) {
-    problems.push_back({"<command line>", 0, 0, "shard folders", std::to_string(folders.size()) + " given",
-                        "cells missing from every shard (a shard not given or not finished?): " + CellList(missing) +
-                            " of " + std::to_string(n)});
+    problems.push_back({"<command line>", 0, 0, "shard folders",
+                        std::to_string(folders.size()) + " given",
+                        "cells missing from every shard (a shard not given or not finished?): " +
+                            CellList(missing) + " of " + std::to_string(n)});
   }
   if (!problems.empty()) throw model::InputError(problems);
 
@@ -771,11 +939,12 @@ int MergeJob(const MergeOptions& opt) {
   }
   nlohmann::json from = nlohmann::json::array();
   for (const auto& f : folders) {
-    from.push_back({{"folder", f.dir},
-                    {"shard", f.manifest.contains("shard") ? f.manifest["shard"] : nlohmann::json()},
-                    {"git_commit", JsonString(f.manifest, "git_commit")},
-                    {"started_utc", JsonString(f.manifest, "started_utc")},
-                    {"finished_utc", JsonString(f.manifest, "finished_utc")}});
+    from.push_back(
+        {{"folder", f.dir},
+         {"shard", f.manifest.contains("shard") ? f.manifest["shard"] : nlohmann::json()},
+         {"git_commit", JsonString(f.manifest, "git_commit")},
+         {"started_utc", JsonString(f.manifest, "started_utc")},
+         {"finished_utc", JsonString(f.manifest, "finished_utc")}});
   }
   std::vector<std::string> overrides;
   if (folders[0].manifest.contains("overrides") && folders[0].manifest["overrides"].is_array()) {
@@ -783,7 +952,8 @@ int MergeJob(const MergeOptions& opt) {
       if (o.is_string()) overrides.push_back(o.get<std::string>());
     }
   }
-  return FinishRun(spec, dir, csv, opt.refine, ResolveThreads(opt.threads), started, {{"merged_from", from}},
+  return FinishRun(spec, dir, csv, opt.refine, ResolveThreads(opt.threads), started,
+                   {{"merged_from", from}},
                    ReportHeader(spec, JsonString(folders[0].manifest, "config"), overrides));
 }
 

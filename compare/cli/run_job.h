@@ -25,15 +25,16 @@ inline constexpr std::size_t kMaxShards = 1000000;
 Shard ParseShard(const std::string& text);
 
 struct RunOptions {
-  std::string out;           ///< results folder ("" = results/NAME-UTCSTAMP)
-  int threads = 0;           ///< 0 = all cores
+  std::string out;  ///< results folder ("" = results/NAME-UTCSTAMP)
+  int threads = 0;  ///< 0 = all cores
   bool quiet = false;
   bool resume = false;
   int refine = 0;            ///< bisection steps of the anchor boundary per leg amplitude (0 = off)
   std::string config_label;  ///< the config's path (or the embedded default) for messages
   Shard shard;               ///< count > 1: run only this shard; no report (merge makes it)
-  std::vector<std::string> overrides;  ///< the --set texts, as typed (the report and manifest show them)
-  std::string command_line;            ///< the command as run (the manifest keeps it)
+  std::vector<std::string>
+      overrides;             ///< the --set texts, as typed (the report and manifest show them)
+  std::string command_line;  ///< the command as run (the manifest keeps it)
 };
 
 /// Runs the job; returns the exit code (0 ok, 1 a threshold failed). Throws InputError (exit 2)
@@ -42,8 +43,8 @@ struct RunOptions {
 int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt);
 
 /// `out`, or results/NAME-UTCSTAMP[suffix] when empty (`started_utc` as compare::UtcNow()).
-std::string OutFolder(const std::string& out, const model::ExperimentSpec& spec, const std::string& started_utc,
-                      const std::string& suffix = "");
+std::string OutFolder(const std::string& out, const model::ExperimentSpec& spec,
+                      const std::string& started_utc, const std::string& suffix = "");
 /// A results folder this process writes (issue 17). Refuses, with InputError naming --out: an
 /// empty path, a file, a folder holding a finished run, and one holding files that are not a
 /// selfright run (unless resuming; resuming needs run.json). Creates the folder, takes an
@@ -71,11 +72,13 @@ class OutputFolder {
 /// The report's provenance section: config hash, version, commit.
 std::string ProvenanceMarkdown(const model::ExperimentSpec& spec);
 /// Writes each figure's SVG under `dir`, and its PNG and PDF when [output] figure_formats asks.
-void WriteFigures(const std::filesystem::path& dir, const std::vector<std::pair<std::string, std::string>>& figures,
+void WriteFigures(const std::filesystem::path& dir,
+                  const std::vector<std::pair<std::string, std::string>>& figures,
                   const model::OutputSettings& output);
 /// The report's header lines: the experiment and its config, every --set override and every
 /// swept setting (issue 16).
-std::vector<std::string> ReportHeader(const model::ExperimentSpec& spec, const std::string& config_label,
+std::vector<std::string> ReportHeader(const model::ExperimentSpec& spec,
+                                      const std::string& config_label,
                                       const std::vector<std::string>& overrides);
 
 /// Ranks > 0 under mpirun: run the cells rank 0 hands out until it says stop; exit code.

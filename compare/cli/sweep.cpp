@@ -11,15 +11,15 @@
 
 #include <CLI/Version.hpp>
 #include <Eigen/Core>
-#include <boost/version.hpp>
-#include <fstream>
 #include <algorithm>
 #include <atomic>
-#include <chrono>
+#include <boost/version.hpp>
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <mutex>
 #include <new>
 #include <stdexcept>
@@ -27,11 +27,11 @@
 
 #include "bullet_anchor/precision.h"
 #include "compare/render.h"
-#include "mujoco_anchor/mujoco_engine.h"
-#include "model/config.h"
-#include "model/grid.h"
-#include "selfright/version.h"
 #include "engines.h"
+#include "experiment/config.h"
+#include "model/grid.h"
+#include "mujoco_anchor/mujoco_engine.h"
+#include "selfright/version.h"
 
 namespace selfright::cli {
 
@@ -69,7 +69,8 @@ struct SharedQueue {
   std::atomic<std::uint64_t> next{0};
   std::atomic<bool> stop{false};
 };
-static_assert(std::atomic<std::uint64_t>::is_always_lock_free && std::atomic<bool>::is_always_lock_free,
+static_assert(std::atomic<std::uint64_t>::is_always_lock_free &&
+                  std::atomic<bool>::is_always_lock_free,
               "the queue is shared between processes, so its atomics must not hide a lock");
 
 /// One answer on a worker's pipe: this header, then `size` bytes (the answer, or the message of
@@ -93,7 +94,8 @@ bool WriteAll(int fd, const char* p, std::size_t n) {
 }
 
 /// A worker's loop: take the next index, answer it, until none is left or the parent says stop.
-[[noreturn]] void WorkerLoop(SharedQueue* q, std::size_t n, int fd, const std::function<std::string(std::size_t)>& body) {
+[[noreturn]] void WorkerLoop(SharedQueue* q, std::size_t n, int fd,
+                             const std::function<std::string(std::size_t)>& body) {
   for (;;) {
     if (q->stop.load()) break;
     const std::uint64_t i = q->next.fetch_add(1);
@@ -113,7 +115,9 @@ bool WriteAll(int fd, const char* p, std::size_t n) {
     }
     h.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     h.size = answer.size();
-    if (!WriteAll(fd, reinterpret_cast<const char*>(&h), sizeof h) || !WriteAll(fd, answer.data(), answer.size())) ::_exit(3);
+    if (!WriteAll(fd, reinterpret_cast<const char*>(&h), sizeof h) ||
+        !WriteAll(fd, answer.data(), answer.size()))
+      ::_exit(3);
     if (!h.ok) break;
   }
   // _exit: no atexit handlers, no stdio buffers flushed twice, no leak check of the parent's heap.
@@ -142,44 +146,47 @@ class WorkerProcesses {
   std::vector<Worker> workers_;
 };
 
-void ParallelMapOnThreads(std::size_t n, int threads, const std::function<std::string(std::size_t)>& body,
-                          const std::function<bool(std::size_t, const std::string&, double)>& done) {
+void ParallelMapOnThreads(
+    std::size_t n, int threads, const std::function<std::string(std::size_t)>& body,
+    const std::function<bool(std::size_t, const std::string&, double)>& done) {
   std::mutex mu;
   std::atomic<bool> go{true};
   ParallelFor(n, threads, [&](std::size_t i) {
     if (!go) return;
     const auto t0 = std::chrono::steady_clock::now();
     const std::string answer = body(i);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::lock_guard<std::mutex> lock(mu);
     if (go && !done(i, answer, seconds)) go = false;
   });
 }
 
-}  // namespace
+/// What the parent has collected from its workers.
+struct Collected {
+  std::size_t answered = 0;
+  bool stopping = false;
+  std::string failure;
+};
 
-void ParallelMap(std::size_t n, int workers, const std::function<std::string(std::size_t)>& body,
-                 const std::function<bool(std::size_t, const std::string&, double)>& done, Workers kind) {
-  if (n == 0) return;
-  const int count = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(std::max(1, workers)), n));
-  if (kind == Workers::kThreads || count <= 1 || ThreadsOfThisProcess() != 1) return ParallelMapOnThreads(n, count, body, done);
-  WorkerProcesses procs;
-  void* page = ::mmap(nullptr, sizeof(SharedQueue), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
-  if (page == MAP_FAILED) return ParallelMapOnThreads(n, count, body, done);
-  procs.queue_ = new (page) SharedQueue();
-  // Nothing buffered may be written twice: a worker leaves by _exit, but flush anyway.
-  std::fflush(nullptr);
+/// Forks `count` workers that take trials from the shared queue; false when none could start
+/// (the caller then runs the trials on threads).
+bool StartWorkers(WorkerProcesses& procs, int count, std::size_t n,
+                  const std::function<std::string(std::size_t)>& body) {
   const pid_t parent = ::getpid();
   for (int k = 0; k < count; ++k) {
     int fds[2];
-    if (::pipe(fds) != 0) throw std::runtime_error(std::string("cannot open a pipe to a worker process: ") + std::strerror(errno));
+    if (::pipe(fds) != 0)
+      throw std::runtime_error(std::string("cannot open a pipe to a worker process: ") +
+                               std::strerror(errno));
     const pid_t pid = ::fork();
     if (pid < 0) {
       const int e = errno;
       ::close(fds[0]);
       ::close(fds[1]);
-      if (procs.workers_.empty()) return ParallelMapOnThreads(n, count, body, done);
-      std::fprintf(stderr, "note: %d of %d worker processes started (fork: %s)\n", k, count, std::strerror(e));
+      if (procs.workers_.empty()) return false;
+      std::fprintf(stderr, "note: %d of %d worker processes started (fork: %s)\n", k, count,
+                   std::strerror(e));
       break;
     }
     if (pid == 0) {
@@ -193,9 +200,40 @@ void ParallelMap(std::size_t n, int workers, const std::function<std::string(std
     ::close(fds[1]);
     procs.workers_.push_back({pid, fds[0], {}});
   }
-  std::size_t answered = 0;
-  bool stopping = false;
-  std::string failure;
+  return true;
+}
+
+/// The whole answers at the front of a worker's buffer, handed to `done` in arrival order; `at`
+/// receives how much of the buffer they took.
+void DrainAnswers(const std::string& buffer, std::size_t* at_out, Collected& st,
+                  const std::function<bool(std::size_t, const std::string&, double)>& done,
+                  WorkerProcesses& procs) {
+  std::size_t at = 0;
+  AnswerHeader h;
+  while (buffer.size() - at >= sizeof h) {
+    std::memcpy(&h, buffer.data() + at, sizeof h);
+    if (buffer.size() - at - sizeof h < h.size) break;
+    const std::string answer = buffer.substr(at + sizeof h, h.size);
+    at += sizeof h + h.size;
+    if (!h.ok) {
+      if (st.failure.empty())
+        st.failure = "trial " + std::to_string(h.index) + " failed in a worker process: " + answer;
+      st.stopping = true;
+      procs.queue_->stop = true;
+    } else if (!st.stopping) {
+      ++st.answered;
+      if (!done(static_cast<std::size_t>(h.index), answer, h.seconds)) {
+        st.stopping = true;
+        procs.queue_->stop = true;
+      }
+    }
+  }
+  *at_out = at;
+}
+
+/// Reads every worker's answers until each has closed its pipe.
+void CollectAnswers(WorkerProcesses& procs, Collected& st,
+                    const std::function<bool(std::size_t, const std::string&, double)>& done) {
   // One pollfd per worker, in worker order; a closed pipe's entry gets fd -1, which poll skips.
   std::vector<pollfd> fds;
   for (const auto& w : procs.workers_) fds.push_back({w.fd, POLLIN, 0});
@@ -204,7 +242,8 @@ void ParallelMap(std::size_t n, int workers, const std::function<std::string(std
   while (open > 0) {
     if (::poll(fds.data(), fds.size(), -1) < 0) {
       if (errno == EINTR) continue;
-      throw std::runtime_error(std::string("cannot wait for the worker processes: ") + std::strerror(errno));
+      throw std::runtime_error(std::string("cannot wait for the worker processes: ") +
+                               std::strerror(errno));
     }
     for (std::size_t k = 0; k < fds.size(); ++k) {
       if (fds[k].fd < 0 || !(fds[k].revents & (POLLIN | POLLHUP | POLLERR))) continue;
@@ -219,48 +258,65 @@ void ParallelMap(std::size_t n, int workers, const std::function<std::string(std
       }
       w.buffer.append(chunk, static_cast<std::size_t>(got));
       std::size_t at = 0;
-      AnswerHeader h;
-      while (w.buffer.size() - at >= sizeof h) {
-        std::memcpy(&h, w.buffer.data() + at, sizeof h);
-        if (w.buffer.size() - at - sizeof h < h.size) break;
-        const std::string answer = w.buffer.substr(at + sizeof h, h.size);
-        at += sizeof h + h.size;
-        if (!h.ok) {
-          if (failure.empty()) failure = "trial " + std::to_string(h.index) + " failed in a worker process: " + answer;
-          stopping = true;
-          procs.queue_->stop = true;
-        } else if (!stopping) {
-          ++answered;
-          if (!done(static_cast<std::size_t>(h.index), answer, h.seconds)) {
-            stopping = true;
-            procs.queue_->stop = true;
-          }
-        }
-      }
+      DrainAnswers(w.buffer, &at, st, done, procs);
       w.buffer.erase(0, at);
     }
   }
+}
+
+/// Waits for every worker; what went wrong with the last one that did not exit cleanly.
+std::string ReapWorkers(WorkerProcesses& procs) {
   std::string died;
   for (auto& w : procs.workers_) {
     int status = 0;
     if (::waitpid(w.pid, &status, 0) == w.pid) {
       w.pid = -1;
       if (WIFSIGNALED(status)) {
-        died = "a worker process was killed by signal " + std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) + ")";
+        died = "a worker process was killed by signal " + std::to_string(WTERMSIG(status)) + " (" +
+               strsignal(WTERMSIG(status)) + ")";
       } else if (WIFEXITED(status) && WEXITSTATUS(status) != 0) {
         died = "a worker process exited with status " + std::to_string(WEXITSTATUS(status));
       }
     }
   }
+  return died;
+}
+
+}  // namespace
+
+void ParallelMap(std::size_t n, int workers, const std::function<std::string(std::size_t)>& body,
+                 const std::function<bool(std::size_t, const std::string&, double)>& done,
+                 Workers kind) {
+  if (n == 0) return;
+  const int count =
+      static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(std::max(1, workers)), n));
+  if (kind == Workers::kThreads || count <= 1 || ThreadsOfThisProcess() != 1)
+    return ParallelMapOnThreads(n, count, body, done);
+  WorkerProcesses procs;
+  void* page = ::mmap(nullptr, sizeof(SharedQueue), PROT_READ | PROT_WRITE,
+                      MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+  if (page == MAP_FAILED) return ParallelMapOnThreads(n, count, body, done);
+  procs.queue_ = new (page) SharedQueue();
+  // Nothing buffered may be written twice: a worker leaves by _exit, but flush anyway.
+  std::fflush(nullptr);
+  if (!StartWorkers(procs, count, n, body)) return ParallelMapOnThreads(n, count, body, done);
+  Collected st;
+  CollectAnswers(procs, st, done);
+  const std::string died = ReapWorkers(procs);
+  const std::string& failure = st.failure;
+  const bool stopping = st.stopping;
+  const std::size_t answered = st.answered;
   if (!failure.empty()) throw std::runtime_error(failure);
   if (!stopping && answered != n) {
-    throw std::runtime_error((died.empty() ? std::string("the worker processes stopped") : died) + " with " +
-                             std::to_string(n - answered) + " of " + std::to_string(n) + " trials unanswered");
+    throw std::runtime_error((died.empty() ? std::string("the worker processes stopped") : died) +
+                             " with " + std::to_string(n - answered) + " of " + std::to_string(n) +
+                             " trials unanswered");
   }
 }
 
-std::vector<compare::BoundaryPoint> BisectBoundary(const compare::OutcomeMap& m, int steps, int workers,
-                                                   const std::function<bool(std::size_t, std::size_t, double)>& succeeds) {
+std::vector<compare::BoundaryPoint> BisectBoundary(
+    const compare::OutcomeMap& m, int steps, int workers,
+    const std::function<bool(std::size_t, std::size_t, double)>& succeeds) {
   std::vector<compare::BoundaryPoint> pts = compare::OutcomeBoundary(m);
   ParallelMap(
       pts.size(), workers,
@@ -268,9 +324,10 @@ std::vector<compare::BoundaryPoint> BisectBoundary(const compare::OutcomeMap& m,
         if (pts[l].kind != "crossing") return std::string();
         const auto above = std::lower_bound(m.wing_deg.begin(), m.wing_deg.end(), pts[l].wing_deg);
         const double half_step = above != m.wing_deg.end() ? *above - pts[l].wing_deg : 0.0;
-        double lo = pts[l].wing_deg - half_step, hi = pts[l].wing_deg + half_step;  // fails at lo, succeeds at hi
-        const std::size_t w_lo =
-            static_cast<std::size_t>(std::lower_bound(m.wing_deg.begin(), m.wing_deg.end(), lo) - m.wing_deg.begin());
+        double lo = pts[l].wing_deg - half_step,
+               hi = pts[l].wing_deg + half_step;  // fails at lo, succeeds at hi
+        const std::size_t w_lo = static_cast<std::size_t>(
+            std::lower_bound(m.wing_deg.begin(), m.wing_deg.end(), lo) - m.wing_deg.begin());
         for (int s = 0; s < steps; ++s) {
           const double mid = 0.5 * (lo + hi);
           (succeeds(l, w_lo, mid) ? hi : lo) = mid;
@@ -292,8 +349,8 @@ std::string ExactDouble(double x) {
 
 double ReadExactDouble(const std::string& text) { return std::strtod(text.c_str(), nullptr); }
 
-Progress::Progress(const std::string& start_line, std::map<std::string, std::size_t> totals, int threads, bool enabled,
-                   double log_interval_s)
+Progress::Progress(const std::string& start_line, std::map<std::string, std::size_t> totals,
+                   int threads, bool enabled, double log_interval_s)
     : totals_(std::move(totals)),
       threads_(std::max(1, threads)),
       enabled_(enabled),
@@ -338,16 +395,20 @@ void Progress::Print(bool last) {
   double left = 0;
   for (const auto& [k, n] : totals_) {
     const std::size_t d = done_[k];
-    left += static_cast<double>(n - std::min(n, d)) * (d ? cost_[k] / static_cast<double>(d) : mean_all);
+    left += static_cast<double>(n - std::min(n, d)) *
+            (d ? cost_[k] / static_cast<double>(d) : mean_all);
   }
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const double eta = left / threads_;
   if (tty_ && !last) {
-    std::fprintf(stderr, "\r%zu/%zu trials, %.0f s elapsed, about %.0f s left   ", done, total, elapsed, eta);
+    std::fprintf(stderr, "\r%zu/%zu trials, %.0f s elapsed, about %.0f s left   ", done, total,
+                 elapsed, eta);
   } else if (last) {
     std::fprintf(stderr, "%s%zu/%zu trials in %.1f s\n", tty_ ? "\r" : "", done, total, elapsed);
   } else {
-    std::fprintf(stderr, "progress: %zu/%zu trials, %.0f s elapsed, about %.0f s left\n", done, total, elapsed, eta);
+    std::fprintf(stderr, "progress: %zu/%zu trials, %.0f s elapsed, about %.0f s left\n", done,
+                 total, elapsed, eta);
   }
 }
 
@@ -358,22 +419,29 @@ void Progress::Print(bool last) {
 // computed; a field left out here would come back at its default and break
 // Sweep.BulletResultsAreIdenticalInWorkerProcesses.
 namespace selfright::model {
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(EnergyBudget, W_wing, W_leg, W_start, W_rotation, W_stop, W_leg_before, E_collision, E_cum,
-                                   E_barrier, margin, E0, E_min, theta_L_end, first_stroke, window_start, window_end, complete)
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(EventRecord, t, kind, tip, dE, contact_work, motor_work, modes_before, modes_after)
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Ledger, E_initial, E_final, wing_motor_work, leg_motor_work, friction_work, impact_work, residual)
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(AnchorDiagnostics, max_tracking_error_wing, max_tracking_error_wing_left,
-                                   max_tracking_error_wing_right, max_tracking_error_leg, max_penetration, max_out_of_plane,
-                                   contact_onsets, liftoffs, wing_tip_liftoffs_before_wing_stop, wing_motor_work, leg_motor_work,
-                                   contact_onset_loss, ramp, max_step_residual, solver_fallbacks, solver_unsettled, solver_jams,
-                                   solver_bracketed, impact_steps, present)
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrialResult, engine, outcome, reason, side, t_success, success_stroke, predicted_success, budget,
-                                   ledger, events, counts, anchor, t_end, steps)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(EnergyBudget, W_wing, W_leg, W_start, W_rotation, W_stop,
+                                   W_leg_before, E_collision, E_cum, E_barrier, margin, E0, E_min,
+                                   theta_L_end, first_stroke, window_start, window_end, complete)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(EventRecord, t, step, kind, tip, dE, contact_work, motor_work,
+                                   modes_before, modes_after)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Ledger, E_initial, E_final, wing_motor_work, leg_motor_work,
+                                   friction_work, impact_work, residual)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(AnchorDiagnostics, max_tracking_error_wing,
+                                   max_tracking_error_wing_left, max_tracking_error_wing_right,
+                                   max_tracking_error_leg, max_penetration, max_out_of_plane,
+                                   contact_onsets, liftoffs, wing_tip_liftoffs_before_wing_stop,
+                                   wing_motor_work, leg_motor_work, contact_onset_loss, ramp,
+                                   max_step_residual, solver_fallbacks, solver_unsettled,
+                                   solver_jams, solver_bracketed, impact_steps, present)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrialResult, engine, outcome, reason, side, t_success,
+                                   success_stroke, predicted_success, budget, ledger, events,
+                                   counts, anchor, t_end, steps)
 }  // namespace selfright::model
 
 namespace selfright::cli {
 
-std::vector<model::TrialResult> RunSweep(const model::ExperimentSpec& spec, model::Engine engine, const SweepOptions& opt) {
+std::vector<model::TrialResult> RunSweep(const model::ExperimentSpec& spec, model::Engine engine,
+                                         const SweepOptions& opt) {
   const std::size_t n = model::CellCount(spec.grid);
   std::vector<model::TrialResult> results(n);
   std::size_t done = 0;
@@ -398,13 +466,15 @@ std::vector<model::TrialResult> RunSweep(const model::ExperimentSpec& spec, mode
         return std::string(bytes.begin(), bytes.end());
       },
       [&](std::size_t c, const std::string& answer, double) {
-        if (!answer.empty()) results[c] = nlohmann::json::from_msgpack(answer).get<model::TrialResult>();
+        if (!answer.empty())
+          results[c] = nlohmann::json::from_msgpack(answer).get<model::TrialResult>();
         const std::size_t d = ++done;
         if (show && (d % 16 == 0 || d == n)) {
-          const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          const double el =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
           const double rate = static_cast<double>(d) / std::max(el, 1e-9);
-          std::fprintf(stderr, "\r%s: %zu/%zu cells, %.1f cells/s, %.0f s left   ", model::EngineName(engine), d, n, rate,
-                       static_cast<double>(n - d) / rate);
+          std::fprintf(stderr, "\r%s: %zu/%zu cells, %.1f cells/s, %.0f s left   ",
+                       model::EngineName(engine), d, n, rate, static_cast<double>(n - d) / rate);
           if (d == n) std::fprintf(stderr, "\n");
         }
         return true;
@@ -442,26 +512,30 @@ nlohmann::json HostInfo() {
 nlohmann::json BuildInfo() {
   const std::string commit = kGitCommit;
   const std::string dirty = "-dirty";
-  return {{"version", kVersion},
-          {"git_commit", kGitCommit},
-          {"tree_modified", commit.size() > dirty.size() && commit.compare(commit.size() - dirty.size(), dirty.size(), dirty) == 0},
-          {"compiler", kCompiler},
-          {"build_type", kBuildType},
-          {"machine", HostInfo()},
-          {"libraries",
-           {{"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) + "." +
-                          std::to_string(EIGEN_MINOR_VERSION)},
-            {"bullet", std::to_string(bullet_anchor::BulletVersion() / 100) + "." +
-                           std::to_string(bullet_anchor::BulletVersion() % 100) + " (double precision)"},
-            {"tomlplusplus", model::TomlppVersion()},
-            {"mujoco", mujoco_anchor::MujocoVersion()},
-            {"boost", std::to_string(BOOST_VERSION / 100000) + "." + std::to_string(BOOST_VERSION / 100 % 1000) + "." +
-                          std::to_string(BOOST_VERSION % 100)},
-            {"cli11", CLI11_VERSION},
-            {"librsvg_cairo", compare::RenderLibraryVersions()},
-            {"nlohmann_json", std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." +
-                                  std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." +
-                                  std::to_string(NLOHMANN_JSON_VERSION_PATCH)}}}};
+  return {
+      {"version", kVersion},
+      {"git_commit", kGitCommit},
+      {"tree_modified", commit.size() > dirty.size() &&
+                            commit.compare(commit.size() - dirty.size(), dirty.size(), dirty) == 0},
+      {"compiler", kCompiler},
+      {"build_type", kBuildType},
+      {"machine", HostInfo()},
+      {"libraries",
+       {{"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) +
+                      "." + std::to_string(EIGEN_MINOR_VERSION)},
+        {"bullet", std::to_string(bullet_anchor::BulletVersion() / 100) + "." +
+                       std::to_string(bullet_anchor::BulletVersion() % 100) +
+                       " (double precision)"},
+        {"tomlplusplus", model::TomlppVersion()},
+        {"mujoco", mujoco_anchor::MujocoVersion()},
+        {"boost", std::to_string(BOOST_VERSION / 100000) + "." +
+                      std::to_string(BOOST_VERSION / 100 % 1000) + "." +
+                      std::to_string(BOOST_VERSION % 100)},
+        {"cli11", CLI11_VERSION},
+        {"librsvg_cairo", compare::RenderLibraryVersions()},
+        {"nlohmann_json", std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." +
+                              std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." +
+                              std::to_string(NLOHMANN_JSON_VERSION_PATCH)}}}};
 }
 
 }  // namespace selfright::cli

@@ -24,8 +24,10 @@ struct SweepOptions {
 /// Runs one engine on every cell; results[i] is cell i. Bullet's trials run on ParallelMap's
 /// worker processes, each result coming back whole (every field, bit for bit); the template's and
 /// MuJoCo's, which share no state, on threads.
-std::vector<model::TrialResult> RunSweep(const model::ExperimentSpec& spec, model::Engine engine, const SweepOptions& opt);
-inline std::vector<model::TrialResult> RunTemplateSweep(const model::ExperimentSpec& spec, const SweepOptions& opt) {
+std::vector<model::TrialResult> RunSweep(const model::ExperimentSpec& spec, model::Engine engine,
+                                         const SweepOptions& opt);
+inline std::vector<model::TrialResult> RunTemplateSweep(const model::ExperimentSpec& spec,
+                                                        const SweepOptions& opt) {
   return RunSweep(spec, model::Engine::kTemplate, opt);
 }
 
@@ -62,9 +64,11 @@ void ParallelMap(std::size_t n, int workers, const std::function<std::string(std
 /// A map's outcome boundary bisected along wing amplitude at each leg amplitude l: from the
 /// grid's last failure (grid index w_lo) and the next amplitude, which succeeds, the bracket is
 /// halved `steps` times by succeeds(l, w_lo, wing_deg), a fresh trial; each leg amplitude's
-/// bisection runs on a ParallelMap worker. Rows without a crossing stay as OutcomeBoundary has them.
-std::vector<compare::BoundaryPoint> BisectBoundary(const compare::OutcomeMap& m, int steps, int workers,
-                                                   const std::function<bool(std::size_t, std::size_t, double)>& succeeds);
+/// bisection runs on a ParallelMap worker. Rows without a crossing stay as OutcomeBoundary has
+/// them.
+std::vector<compare::BoundaryPoint> BisectBoundary(
+    const compare::OutcomeMap& m, int steps, int workers,
+    const std::function<bool(std::size_t, std::size_t, double)>& succeeds);
 
 /// A double as text that reads back exactly (hexadecimal, "%a"), for answers of ParallelMap.
 std::string ExactDouble(double x);
@@ -78,8 +82,8 @@ double ReadExactDouble(const std::string& text);
 class Progress {
  public:
   /// `totals`: trials per kind. Prints the start line unless disabled.
-  Progress(const std::string& start_line, std::map<std::string, std::size_t> totals, int threads, bool enabled,
-           double log_interval_s = 5.0);
+  Progress(const std::string& start_line, std::map<std::string, std::size_t> totals, int threads,
+           bool enabled, double log_interval_s = 5.0);
   /// One trial of `kind` finished after `seconds` of its thread's time. Thread-safe.
   void Done(const std::string& kind, double seconds);
   /// The last line (elapsed time).

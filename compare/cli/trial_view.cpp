@@ -77,8 +77,12 @@ compare::ViewEngine ViewOfTrial(model::Engine engine, const model::ExperimentSpe
       if (b == a) continue;
       const double dt = v.samples[b].t - v.samples[a].t;
       auto& x = v.samples[i];
-      if (x.left_mode == "stick" && std::abs(v.samples[b].left_tip[0] - v.samples[a].left_tip[0]) / dt > kViewSlipSpeed) x.left_mode = "slide";
-      if (x.right_mode == "stick" && std::abs(v.samples[b].right_tip[0] - v.samples[a].right_tip[0]) / dt > kViewSlipSpeed) x.right_mode = "slide";
+      if (x.left_mode == "stick" &&
+          std::abs(v.samples[b].left_tip[0] - v.samples[a].left_tip[0]) / dt > kViewSlipSpeed)
+        x.left_mode = "slide";
+      if (x.right_mode == "stick" &&
+          std::abs(v.samples[b].right_tip[0] - v.samples[a].right_tip[0]) / dt > kViewSlipSpeed)
+        x.right_mode = "slide";
     }
   }
 
@@ -88,7 +92,8 @@ compare::ViewEngine ViewOfTrial(model::Engine engine, const model::ExperimentSpe
   // The landscape the barrier is measured on: wings at A_W, the leg where the first stroke ends.
   for (int d = -45; d <= 45; ++d) {
     const double roll = model::DegToRad(d);
-    v.landscape.push_back({roll, LandscapePotential(spec.robot, spec.point.wing_amplitude, v.result.budget.theta_L_end, roll, wing_mass)});
+    v.landscape.push_back({roll, LandscapePotential(spec.robot, spec.point.wing_amplitude,
+                                                    v.result.budget.theta_L_end, roll, wing_mass)});
   }
   v.barrier_top = v.result.budget.E_min + v.result.budget.E_barrier;
   return v;

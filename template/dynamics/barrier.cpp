@@ -112,7 +112,9 @@ DesignVerdict RunDesignAnalysis(const model::RobotParams& robot, const DesignBou
     ++out.samples;
   }
   for (std::size_t k = 0; k < 6; ++k) {
-    out.verdict[k] = out.min[k] >= 0 ? "increasing" : out.max[k] <= 0 ? "decreasing" : "not monotonic";
+    out.verdict[k] = out.min[k] >= 0   ? "increasing"
+                     : out.max[k] <= 0 ? "decreasing"
+                                       : "not monotonic";
   }
   return out;
 }

@@ -12,10 +12,11 @@ namespace selfright::tmpl {
 
 /// The six parameters E_barrier depends on (Sec. VII), SI and radians.
 struct BarrierParams {
-  double theta_w = 0, theta_l = 0;  ///< rad
+  double theta_w = 0, theta_l = 0;    ///< rad
   double M = 0, m = 0, R = 0, r = 0;  ///< kg, kg, m, m
 };
-inline constexpr std::array<const char*, 6> kBarrierParamNames{"theta_W", "theta_L", "M", "m", "R", "r"};
+inline constexpr std::array<const char*, 6> kBarrierParamNames{"theta_W", "theta_L", "M",
+                                                               "m",       "R",       "r"};
 
 /// Left and right roll barriers and the lower one, in J.
 struct Barrier {

@@ -56,7 +56,8 @@ void SplitTangential(std::array<Vec2, 2>& lam) {
 /// Assembles the rows and columns of the tip modes into [A; b], given the first 3 rows already
 /// hold the momentum or force balance. `v_rhs(i)` is the right-hand side of tip i's constraint.
 template <typename RhsFn>
-int AssembleTips(const Kinematics& k, const TipModes& modes, double mu, MatX& A, VecX& b, RhsFn rhs) {
+int AssembleTips(const Kinematics& k, const TipModes& modes, double mu, MatX& A, VecX& b,
+                 RhsFn rhs) {
   int col = 3, row = 3;
   for (std::size_t i = 0; i < 2; ++i) {
     const TipKinematics& t = k.tip[i];
@@ -118,10 +119,14 @@ int Unknowns(const TipModes& modes) {
 
 const char* TipModeName(TipMode m) {
   switch (m) {
-    case TipMode::kOff: return "off";
-    case TipMode::kStick: return "stick";
-    case TipMode::kSlideNeg: return "slide-";
-    case TipMode::kSlidePos: return "slide+";
+    case TipMode::kOff:
+      return "off";
+    case TipMode::kStick:
+      return "stick";
+    case TipMode::kSlideNeg:
+      return "slide-";
+    case TipMode::kSlidePos:
+      return "slide+";
   }
   return "?";
 }
@@ -133,7 +138,8 @@ std::string ModesName(const TipModes& modes) {
 ContactTolerances ContactTolerances::For(const model::RobotParams& robot) {
   const double weight = (robot.body_mass + robot.leg_mass) * robot.gravity;
   const double speed = std::sqrt(robot.gravity * robot.wing_length);
-  return ContactTolerances{1e-9 * weight, 1e-9 * robot.gravity, 1e-9 * speed, 1e-9 * robot.wing_length,
+  return ContactTolerances{1e-9 * weight, 1e-9 * robot.gravity, 1e-9 * speed,
+                           1e-9 * robot.wing_length,
                            1e-12 * (robot.body_mass + robot.leg_mass) * speed};
 }
 
@@ -152,7 +158,8 @@ namespace {
 /// with other right-hand sides, is the impulse balance of an event: `top` is the first three
 /// rows' right-hand side (k.h, or the momentum), `rhs(i)` tip i's constraint right-hand side.
 template <typename RhsFn>
-bool SolveBySchur(const Kinematics& k, const TipModes& modes, double mu, const Vec3& top, RhsFn rhs, VecX* x) {
+bool SolveBySchur(const Kinematics& k, const TipModes& modes, double mu, const Vec3& top, RhsFn rhs,
+                  VecX* x) {
   Eigen::Matrix<double, 3, 3> G = Eigen::Matrix<double, 3, 3>::Zero();
   Eigen::Matrix<double, 3, 3> H = Eigen::Matrix<double, 3, 3>::Zero();
   Vec3 r = Vec3::Zero();
@@ -213,7 +220,8 @@ bool SolveBySchur(const Kinematics& k, const TipModes& modes, double mu, const V
   // Residual of the full system A x = b, with A's norm from its blocks (as SolveSmall).
   const double res = std::sqrt((k.mass * qdd - G.leftCols(nc) * lam.head(nc) - top).squaredNorm() +
                                (H.topRows(nc) * qdd - r.head(nc)).squaredNorm());
-  const double a_norm = std::sqrt(k.mass.squaredNorm() + G.leftCols(nc).squaredNorm() + H.topRows(nc).squaredNorm());
+  const double a_norm =
+      std::sqrt(k.mass.squaredNorm() + G.leftCols(nc).squaredNorm() + H.topRows(nc).squaredNorm());
   const double b_norm = std::sqrt(top.squaredNorm() + r.head(nc).squaredNorm());
   const double x_norm = std::sqrt(qdd.squaredNorm() + lam.head(nc).squaredNorm());
   if (!(std::isfinite(res) && res <= 1e-9 * (1.0 + b_norm + a_norm * x_norm))) return false;
@@ -227,7 +235,8 @@ bool SolveBySchur(const Kinematics& k, const TipModes& modes, double mu, const V
 /// else (both tips stuck, statically indeterminate: minimum-norm solve; or the Schur complement
 /// failed its residual test) the full system.
 template <typename RhsFn>
-bool SolveModeSystem(const Kinematics& k, const TipModes& modes, double mu, const Vec3& top, RhsFn rhs, VecX* x) {
+bool SolveModeSystem(const Kinematics& k, const TipModes& modes, double mu, const Vec3& top,
+                     RhsFn rhs, VecX* x) {
   if (!BothStick(modes) && SolveBySchur(k, modes, mu, top, rhs, x)) return true;
   const int n = Unknowns(modes);
   MatX A = MatX::Zero(n, n);
@@ -266,8 +275,9 @@ ContactSolution SolveContactModes(const model::RobotParams& robot, const Kinemat
   return sol;
 }
 
-bool IsConsistent(const model::RobotParams& robot, const ContactTolerances& tol, const Kinematics& k,
-                  const TipModes& modes, const ContactSolution& sol, double* violation) {
+bool IsConsistent(const model::RobotParams& robot, const ContactTolerances& tol,
+                  const Kinematics& k, const TipModes& modes, const ContactSolution& sol,
+                  double* violation) {
   *violation = sol.solved ? 0.0 : std::numeric_limits<double>::infinity();
   if (!sol.solved) return false;
   double v = 0;
@@ -281,11 +291,13 @@ bool IsConsistent(const model::RobotParams& robot, const ContactTolerances& tol,
     const Vec2& f = sol.force[i];
     switch (modes[i]) {
       case TipMode::kOff:
-        if (Touching(tol, k.tip[i])) v = std::max(v, (-sol.tip_accel[i].y() - tol.accel) / tol.accel);
+        if (Touching(tol, k.tip[i]))
+          v = std::max(v, (-sol.tip_accel[i].y() - tol.accel) / tol.accel);
         break;
       case TipMode::kStick:
         v = std::max(v, (-f.y() - tol.force) / tol.force);
-        if (!BothStick(modes)) v = std::max(v, (std::abs(f.x()) - mu * f.y() - tol.force) / tol.force);
+        if (!BothStick(modes))
+          v = std::max(v, (std::abs(f.x()) - mu * f.y() - tol.force) / tol.force);
         break;
       case TipMode::kSlideNeg:
       case TipMode::kSlidePos: {
@@ -375,14 +387,191 @@ ModeChoice ChooseContactModes(const model::RobotParams& robot, const ContactTole
   return best;
 }
 
+namespace {
+
+/// Energy change and its split over the ground and the motors of a solved impulse.
+void FinishImpulse(const model::RobotParams& robot, const Kinematics& k, const Drive& before,
+                   const Drive& after, ImpulseResult& r) {
+  const double m = robot.leg_mass;
+  const Kinematics kp = CalcKinematics(robot, k.q, r.qd_plus, after);
+  r.dE = CalcKineticEnergy(robot, kp) - CalcKineticEnergy(robot, k);
+  if (r.paper_airborne) {
+    // The paper's rule needs an impulse no part of the robot supplies; its energy change is
+    // booked as leg motor work (docs/template.md).
+    r.motor_work_leg = r.dE;
+    return;
+  }
+  r.contact_work = 0;
+  for (std::size_t i = 0; i < 2; ++i)
+    r.contact_work += r.impulse[i].dot(0.5 * (k.tip[i].v + kp.tip[i].v));
+  // Impulsive motor work, linear impulse path: angular impulse times the mean relative rate.
+  const double J_leg = CrossY(k.r_BL, m * (kp.v_L - k.v_L));
+  r.motor_work_leg = J_leg * 0.5 * (before.omega_l + after.omega_l);
+  r.motor_work_wing = 0;
+  for (std::size_t i = 0; i < 2; ++i) {
+    const double J_w = -CrossY(k.tip[i].r_BT, r.impulse[i]);
+    r.motor_work_wing +=
+        J_w * model::TipSign(static_cast<model::Tip>(i)) * 0.5 * (before.omega_w + after.omega_w);
+  }
+}
+
+/// Whether a candidate is consistent: the ground pushes, stays in the cone, slides along the
+/// post-event slip, and a free touching tip does not move into the ground. `cone_only` stays
+/// true when the cone is the only rule broken.
+bool ImpulseConsistent(const TipModes& modes, const ImpulseResult& r,
+                       const std::array<Vec2, 2>& v_plus, const std::array<bool, 2>& touching,
+                       const ContactTolerances& tol, double mu, bool unbounded_stick,
+                       bool* cone_only) {
+  bool ok = true;
+  *cone_only = true;
+  for (std::size_t i = 0; i < 2; ++i) {
+    const Vec2& L = r.impulse[i];
+    switch (modes[i]) {
+      case TipMode::kOff:
+        if (touching[i] && v_plus[i].y() < -tol.speed) ok = *cone_only = false;
+        break;
+      case TipMode::kStick: {
+        if (L.y() < -tol.impulse) ok = *cone_only = false;
+        const double t =
+            BothStick(modes) ? std::abs(r.impulse[0].x() + r.impulse[1].x()) : std::abs(L.x());
+        const double nn = BothStick(modes) ? r.impulse[0].y() + r.impulse[1].y() : L.y();
+        if (!unbounded_stick && t > mu * nn + tol.impulse) ok = false;
+        break;
+      }
+      case TipMode::kSlideNeg:
+      case TipMode::kSlidePos:
+        if (L.y() < -tol.impulse) ok = *cone_only = false;
+        if (SlideSign(modes[i]) * v_plus[i].x() < -tol.speed) ok = *cone_only = false;
+        break;
+    }
+  }
+  return ok;
+}
+
+/// Eq. 21's candidate: the striking (or, at a motor event or double collision, every touching)
+/// tip fixed and every other tip free.
+bool IsPaperRule(const TipModes& modes, ImpulseKind kind, const std::array<bool, 2>& touching,
+                 int collider) {
+  for (std::size_t i = 0; i < 2; ++i) {
+    const bool fixed = kind == ImpulseKind::kActuation || kind == ImpulseKind::kDoubleCollision
+                           ? touching[i]
+                           : static_cast<int>(i) == collider;
+    if (fixed != (modes[i] == TipMode::kStick)) return false;
+    if (!fixed && modes[i] != TipMode::kOff) return false;
+  }
+  return true;
+}
+
+using PriorityKey = std::tuple<int, int, int, double>;
+
+/// The priority of a consistent candidate, smallest first (mirror-invariant, see
+/// docs/template.md).
+PriorityKey ImpulsePriority(const TipModes& modes, const ImpulseResult& r,
+                            const std::array<bool, 2>& touching, int collider, ImpulseKind kind,
+                            double mu) {
+  int k1 = 0, k2 = 0, k3 = 0;
+  double use = 0;
+  for (std::size_t i = 0; i < 2; ++i) {
+    if (!touching[i]) continue;
+    const bool is_collider = static_cast<int>(i) == collider;
+    const TipMode md = modes[i];
+    const int off = md == TipMode::kOff, stick = md == TipMode::kStick;
+    if (kind == ImpulseKind::kActuation || kind == ImpulseKind::kDoubleCollision) {
+      k1 += off;
+      k2 -= stick;
+    } else if (is_collider) {
+      k1 += off;     // the striking tip keeps contact
+      k2 += !stick;  // and is fixed (Eq. 21) when the cone allows
+    } else if (kind == ImpulseKind::kRest) {
+      k3 += !stick;  // rest: the other tip fixed too
+    } else {
+      k3 += md == TipMode::kOff ? 0 : (stick ? 1 : 2);  // the old pivot lifts if it can
+    }
+    if (stick && r.impulse[i].y() > 0)
+      use = std::max(use, std::abs(r.impulse[i].x()) / (mu * r.impulse[i].y()));
+  }
+  return PriorityKey{k1, k2, k3, use};
+}
+
+/// No tip touches: the paper's rule (Eq. 17 with omega_B unchanged) when the leg's rate jumps
+/// under it, else generalized momentum conserved.
+ImpulseResult AirborneImpulse(const model::RobotParams& robot, const Kinematics& k,
+                              const Kinematics& k_after_rates, const Drive& after,
+                              model::AirborneLegRule airborne_rule, bool leg_rate_jumps,
+                              const Vec3& momentum_rhs) {
+  const double M = robot.body_mass, m = robot.leg_mass;
+  ImpulseResult best;
+  best.modes = {TipMode::kOff, TipMode::kOff};
+  best.consistent_count = 1;
+  if (airborne_rule == model::AirborneLegRule::kPaper && leg_rate_jumps) {
+    // Eq. 17 with omega_B unchanged: CoM velocity and body roll rate kept, leg rate jumps.
+    best.paper_airborne = true;
+    const double phid = k.qd.z();
+    const Vec2 l1 = k_after_rates.J_L.col(2);
+    const Vec2 v_B = k.v_C - (m / (M + m)) * l1 * (phid + after.omega_l);
+    best.qd_plus = Vec3(v_B.x(), v_B.y(), phid);
+  } else {
+    // No external impulse: generalized momentum conserved (linear and angular about the CoM).
+    best.qd_plus = k.mass.fullPivLu().solve(momentum_rhs);
+  }
+  return best;
+}
+
+/// One candidate's impulse problem: the momentum balance rows, and the tip velocity after,
+/// J qd+ + d+ = 0 (stick) or its normal part = 0 (slide). False when it has no solution.
+bool SolveCandidate(const Kinematics& k, const Kinematics& k_after_rates, const TipModes& modes,
+                    double mu, const Vec3& top, ImpulseResult* r, std::array<Vec2, 2>* v_plus) {
+  auto tip_rhs = [&](std::size_t i) -> Vec2 { return -k_after_rates.tip[i].d; };
+  VecX x;
+  if (!SolveModeSystem(k, modes, mu, top, tip_rhs, &x)) return false;
+  r->modes = modes;
+  r->qd_plus = x.head<3>();
+  r->impulse = ReadTips(modes, mu, x);
+  if (BothStick(modes)) SplitTangential(r->impulse);
+  // Tip velocities after (same q and drive as k_after_rates: v = J qd+ + d, no trigonometry).
+  for (std::size_t i = 0; i < 2; ++i)
+    (*v_plus)[i] = k_after_rates.tip[i].J * r->qd_plus + k_after_rates.tip[i].d;
+  return true;
+}
+
+/// The modes each tip may take at an impulse: every mode when it touches, else off.
+std::array<std::vector<TipMode>, 2> CandidateModes(const std::array<bool, 2>& touching) {
+  std::array<std::vector<TipMode>, 2> cand;
+  for (std::size_t i = 0; i < 2; ++i) {
+    if (!touching[i])
+      cand[i] = {TipMode::kOff};
+    else
+      cand[i] = {kAllModes.begin(), kAllModes.end()};
+  }
+  return cand;
+}
+
+/// Counts a consistent candidate and keeps it when its priority is smaller than the best's (the
+/// best's cone-exit flag and the count survive the swap).
+void KeepBetter(const ImpulseResult& r, const PriorityKey& key, ImpulseResult* best,
+                PriorityKey* best_key) {
+  ++best->consistent_count;
+  if (best->consistent_count == 1 || key < *best_key) {
+    const bool cone_flag = best->cone_exit;
+    const int count = best->consistent_count;
+    *best = r;
+    best->cone_exit = cone_flag;
+    best->consistent_count = count;
+    *best_key = key;
+  }
+}
+
+}  // namespace
+
 ImpulseResult SolveImpulse(const model::RobotParams& robot, const ContactTolerances& tol,
                            const Kinematics& k, const Drive& before, const Drive& after,
                            ImpulseKind kind, int collider, model::AirborneLegRule airborne_rule,
                            model::PivotImpulseRule pivot_rule) {
   const double mu = robot.friction;
   // Eq. 21 at a motor event: a fixed tip takes whatever tangential impulse it needs.
-  const bool unbounded_stick = kind == ImpulseKind::kActuation && pivot_rule == model::PivotImpulseRule::kPaper;
-  const double M = robot.body_mass, m = robot.leg_mass;
+  const bool unbounded_stick =
+      kind == ImpulseKind::kActuation && pivot_rule == model::PivotImpulseRule::kPaper;
+  const double m = robot.leg_mass;
   // Generalized momentum before, with the leg's pre-event rate: p- = mass qd- + m J_L^T b_L-.
   const Vec3 p_minus = CalcGeneralizedMomentum(robot, k);
   const Kinematics k_after_rates = CalcKinematics(robot, k.q, k.qd, after);  // same q, new rates
@@ -394,105 +583,32 @@ ImpulseResult SolveImpulse(const model::RobotParams& robot, const ContactToleran
   }
 
   ImpulseResult best;
-  auto finish = [&](ImpulseResult& r) {
-    const Kinematics kp = CalcKinematics(robot, k.q, r.qd_plus, after);
-    r.dE = CalcKineticEnergy(robot, kp) - CalcKineticEnergy(robot, k);
-    if (r.paper_airborne) {
-      // The paper's rule needs an impulse no part of the robot supplies; its energy change is
-      // booked as leg motor work (docs/template.md).
-      r.motor_work_leg = r.dE;
-      return;
-    }
-    r.contact_work = 0;
-    for (std::size_t i = 0; i < 2; ++i) r.contact_work += r.impulse[i].dot(0.5 * (k.tip[i].v + kp.tip[i].v));
-    // Impulsive motor work, linear impulse path: angular impulse times the mean relative rate.
-    const double J_leg = CrossY(k.r_BL, m * (kp.v_L - k.v_L));
-    r.motor_work_leg = J_leg * 0.5 * (before.omega_l + after.omega_l);
-    r.motor_work_wing = 0;
-    for (std::size_t i = 0; i < 2; ++i) {
-      const double J_w = -CrossY(k.tip[i].r_BT, r.impulse[i]);
-      r.motor_work_wing += J_w * model::TipSign(static_cast<model::Tip>(i)) * 0.5 * (before.omega_w + after.omega_w);
-    }
-  };
+  auto finish = [&](ImpulseResult& r) { FinishImpulse(robot, k, before, after, r); };
 
   if (!touching[0] && !touching[1]) {
-    best.modes = {TipMode::kOff, TipMode::kOff};
-    best.consistent_count = 1;
-    if (airborne_rule == model::AirborneLegRule::kPaper && before.omega_l != after.omega_l) {
-      // Eq. 17 with omega_B unchanged: CoM velocity and body roll rate kept, leg rate jumps.
-      best.paper_airborne = true;
-      const double phid = k.qd.z();
-      const Vec2 l1 = k_after_rates.J_L.col(2);
-      const Vec2 v_B = k.v_C - (m / (M + m)) * l1 * (phid + after.omega_l);
-      best.qd_plus = Vec3(v_B.x(), v_B.y(), phid);
-    } else {
-      // No external impulse: generalized momentum conserved (linear and angular about the CoM).
-      best.qd_plus = k.mass.fullPivLu().solve(p_minus - lhs_bias);
-    }
+    best = AirborneImpulse(robot, k, k_after_rates, after, airborne_rule,
+                           before.omega_l != after.omega_l, p_minus - lhs_bias);
     finish(best);
     return best;
   }
 
-  std::array<std::vector<TipMode>, 2> cand;
-  for (std::size_t i = 0; i < 2; ++i) {
-    if (!touching[i]) cand[i] = {TipMode::kOff};
-    else cand[i] = {kAllModes.begin(), kAllModes.end()};
-  }
+  const std::array<std::vector<TipMode>, 2> cand = CandidateModes(touching);
 
-  using Key = std::tuple<int, int, int, double>;
+  using Key = PriorityKey;
   Key best_key{};
   ImpulseResult paper_rule;  // Eq. 21: the striking (or touching) tips fixed, the others free
   bool paper_rule_solved = false;
-  // Momentum balance rows, and the tip velocity after: J qd+ + d+ = 0 (stick) or its normal part
-  // = 0 (slide).
   const Vec3 top = p_minus - lhs_bias;
-  auto tip_rhs = [&](std::size_t i) -> Vec2 { return -k_after_rates.tip[i].d; };
   for (TipMode ml : cand[0]) {
     for (TipMode mr : cand[1]) {
       const TipModes modes{ml, mr};
-      VecX x;
-      if (!SolveModeSystem(k, modes, mu, top, tip_rhs, &x)) continue;
       ImpulseResult r;
-      r.modes = modes;
-      r.qd_plus = x.head<3>();
-      r.impulse = ReadTips(modes, mu, x);
-      if (BothStick(modes)) SplitTangential(r.impulse);
-      // Tip velocities after (same q and drive as k_after_rates: v = J qd+ + d, no trigonometry).
       std::array<Vec2, 2> v_plus;
-      for (std::size_t i = 0; i < 2; ++i) v_plus[i] = k_after_rates.tip[i].J * r.qd_plus + k_after_rates.tip[i].d;
-      // Consistency: ground pushes, stays in the cone, slides along the post-event slip, a free
-      // touching tip does not move into the ground.
-      bool ok = true, cone_only = true;
-      for (std::size_t i = 0; i < 2; ++i) {
-        const Vec2& L = r.impulse[i];
-        switch (modes[i]) {
-          case TipMode::kOff:
-            if (touching[i] && v_plus[i].y() < -tol.speed) ok = cone_only = false;
-            break;
-          case TipMode::kStick: {
-            if (L.y() < -tol.impulse) ok = cone_only = false;
-            const double t = BothStick(modes) ? std::abs(r.impulse[0].x() + r.impulse[1].x()) : std::abs(L.x());
-            const double nn = BothStick(modes) ? r.impulse[0].y() + r.impulse[1].y() : L.y();
-            if (!unbounded_stick && t > mu * nn + tol.impulse) ok = false;
-            break;
-          }
-          case TipMode::kSlideNeg:
-          case TipMode::kSlidePos:
-            if (L.y() < -tol.impulse) ok = cone_only = false;
-            if (SlideSign(modes[i]) * v_plus[i].x() < -tol.speed) ok = cone_only = false;
-            break;
-        }
-      }
-      const bool is_paper_rule = [&] {
-        for (std::size_t i = 0; i < 2; ++i) {
-          const bool fixed = kind == ImpulseKind::kActuation || kind == ImpulseKind::kDoubleCollision
-                                 ? touching[i]
-                                 : static_cast<int>(i) == collider;
-          if (fixed != (modes[i] == TipMode::kStick)) return false;
-          if (!fixed && modes[i] != TipMode::kOff) return false;
-        }
-        return true;
-      }();
+      if (!SolveCandidate(k, k_after_rates, modes, mu, top, &r, &v_plus)) continue;
+      bool cone_only = true;
+      const bool ok =
+          ImpulseConsistent(modes, r, v_plus, touching, tol, mu, unbounded_stick, &cone_only);
+      const bool is_paper_rule = IsPaperRule(modes, kind, touching, collider);
       if (kind == ImpulseKind::kRest && BothStick(modes)) {
         // Rest threshold reached (Zeno guard): both tips fixed even if one normal impulse is
         // slightly negative; its size is bounded by (M + m) v_rest (docs/template.md).
@@ -508,37 +624,8 @@ ImpulseResult SolveImpulse(const model::RobotParams& robot, const ContactToleran
         if (!ok && cone_only) best.cone_exit = true;
       }
       if (!ok) continue;
-      // Priority (mirror-invariant, see docs/template.md).
-      int k1 = 0, k2 = 0, k3 = 0;
-      double use = 0;
-      for (std::size_t i = 0; i < 2; ++i) {
-        if (!touching[i]) continue;
-        const bool is_collider = static_cast<int>(i) == collider;
-        const TipMode md = modes[i];
-        const int off = md == TipMode::kOff, stick = md == TipMode::kStick;
-        if (kind == ImpulseKind::kActuation || kind == ImpulseKind::kDoubleCollision) {
-          k1 += off;
-          k2 -= stick;
-        } else if (is_collider) {
-          k1 += off;      // the striking tip keeps contact
-          k2 += !stick;   // and is fixed (Eq. 21) when the cone allows
-        } else if (kind == ImpulseKind::kRest) {
-          k3 += !stick;   // rest: the other tip fixed too
-        } else {
-          k3 += md == TipMode::kOff ? 0 : (stick ? 1 : 2);  // the old pivot lifts if it can
-        }
-        if (stick && r.impulse[i].y() > 0) use = std::max(use, std::abs(r.impulse[i].x()) / (mu * r.impulse[i].y()));
-      }
-      const Key key{k1, k2, k3, use};
-      ++best.consistent_count;
-      if (best.consistent_count == 1 || key < best_key) {
-        const bool cone_flag = best.cone_exit;
-        const int count = best.consistent_count;
-        best = r;
-        best.cone_exit = cone_flag;
-        best.consistent_count = count;
-        best_key = key;
-      }
+      const Key key = ImpulsePriority(modes, r, touching, collider, kind, mu);
+      KeepBetter(r, key, &best, &best_key);
     }
   }
   if (best.consistent_count == 0) {

@@ -35,9 +35,9 @@ struct ContactSolution {
   Vec3 qdd = Vec3::Zero();
   std::array<Vec2, 2> force{Vec2::Zero(), Vec2::Zero()};  ///< (f, F) ground force on each tip
   std::array<Vec2, 2> tip_accel{Vec2::Zero(), Vec2::Zero()};
-  double leg_torque = 0;    ///< N m, motor torque on the leg about B
-  double wing_power = 0;    ///< W, both wing motors
-  double leg_power = 0;     ///< W
+  double leg_torque = 0;      ///< N m, motor torque on the leg about B
+  double wing_power = 0;      ///< W, both wing motors
+  double leg_power = 0;       ///< W
   double friction_power = 0;  ///< W (<= 0)
 };
 
@@ -46,8 +46,9 @@ ContactSolution SolveContactModes(const model::RobotParams& robot, const Kinemat
 
 /// Checks that a solution obeys the unilateral and Coulomb conditions of its modes.
 /// `violation` returns how far it is off (0 when consistent).
-bool IsConsistent(const model::RobotParams& robot, const ContactTolerances& tol, const Kinematics& k,
-                  const TipModes& modes, const ContactSolution& sol, double* violation);
+bool IsConsistent(const model::RobotParams& robot, const ContactTolerances& tol,
+                  const Kinematics& k, const TipModes& modes, const ContactSolution& sol,
+                  double* violation);
 
 /// A tip touches the ground: at (or below) it and not separating.
 bool Touching(const ContactTolerances& tol, const TipKinematics& t);

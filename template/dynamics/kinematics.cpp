@@ -70,8 +70,8 @@ Vec3 CalcGeneralizedMomentum(const model::RobotParams& robot, const Kinematics& 
 
 double CalcAngularMomentumAbout(const model::RobotParams& robot, const Kinematics& k,
                                 const Vec2& p_A) {
-  return robot.body_mass * CrossY(k.p_B - p_A, k.v_B) + robot.leg_mass * CrossY(k.p_L - p_A, k.v_L) +
-         robot.body_roll_inertia * k.qd.z();
+  return robot.body_mass * CrossY(k.p_B - p_A, k.v_B) +
+         robot.leg_mass * CrossY(k.p_L - p_A, k.v_L) + robot.body_roll_inertia * k.qd.z();
 }
 
 }  // namespace selfright::tmpl

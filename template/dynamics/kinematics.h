@@ -42,8 +42,8 @@ struct Kinematics {
   Vec2 b_L;  ///< leg velocity not from qdot: v_L = J_L qdot + b_L
   Vec2 c_L;  ///< leg acceleration bias (centripetal), a_L = J_L qddot + c_L
   std::array<TipKinematics, 2> tip;
-  Mat3 mass;  ///< generalized mass matrix
-  Vec3 h;     ///< generalized gravity + leg centripetal force: mass qddot = h + sum J^T lambda
+  Mat3 mass;      ///< generalized mass matrix
+  Vec3 h;         ///< generalized gravity + leg centripetal force: mass qddot = h + sum J^T lambda
   Vec2 p_C, v_C;  ///< centre of mass
 };
 

@@ -2,9 +2,9 @@
 // step's Hermite interpolant that event isolation searches before it takes real steps.
 #pragma once
 
+#include <Eigen/Dense>
 #include <array>
 #include <boost/numeric/odeint/stepper/runge_kutta_fehlberg78.hpp>
-#include <Eigen/Dense>
 
 namespace selfright::tmpl {
 
@@ -21,8 +21,8 @@ class Rkf78 {
   /// Step of size h from (t, y) whose slope f0 = rhs(t, y) is known (the previous step's end
   /// slope, or an evaluation at the phase's start). `rhs(t, y)` returns dy/dt.
   template <typename Rhs>
-  void Step(const Rhs& rhs, double t, const StateVec& y, const StateVec& f0, double h, StateVec* y_new,
-            StateVec* err) {
+  void Step(const Rhs& rhs, double t, const StateVec& y, const StateVec& f0, double h,
+            StateVec* y_new, StateVec* err) {
     auto system = [&rhs](const Array& x, Array& dxdt, double tt) {
       Eigen::Map<StateVec>(dxdt.data()) = rhs(tt, Eigen::Map<const StateVec>(x.data()));
     };
@@ -43,8 +43,8 @@ class Rkf78 {
 /// Hermite interpolant of q, qdot and qddot at both ends (all known from y and f; error
 /// O(h^6)), velocities its derivative, the work integrals the cubic Hermite of their values and
 /// rates. Used only to find where a guard crosses; the state at an event comes from real steps.
-inline StateVec HermiteAt(const StateVec& y0, const StateVec& f0, const StateVec& y1, const StateVec& f1, double h,
-                          double u) {
+inline StateVec HermiteAt(const StateVec& y0, const StateVec& f0, const StateVec& y1,
+                          const StateVec& f1, double h, double u) {
   const double u2 = u * u, u3 = u2 * u, u4 = u3 * u, u5 = u4 * u;
   // Quintic basis for (q0, h v0, h^2 a0, q1, h v1, h^2 a1) and its u-derivatives.
   const double H0 = 1 - 10 * u3 + 15 * u4 - 6 * u5, H1 = u - 6 * u3 + 8 * u4 - 3 * u5,
@@ -57,9 +57,12 @@ inline StateVec HermiteAt(const StateVec& y0, const StateVec& f0, const StateVec
   const V3 q0 = y0.segment<3>(0), v0 = y0.segment<3>(3), a0 = f0.segment<3>(3);
   const V3 q1 = y1.segment<3>(0), v1 = y1.segment<3>(3), a1 = f1.segment<3>(3);
   StateVec y;
-  y.segment<3>(0) = H0 * q0 + H1 * h * v0 + H2 * h * h * a0 + H3 * q1 + H4 * h * v1 + H5 * h * h * a1;
-  y.segment<3>(3) = (D0 * q0 + D1 * h * v0 + D2 * h * h * a0 + D3 * q1 + D4 * h * v1 + D5 * h * h * a1) / h;
-  y.segment<3>(6) = (2 * u3 - 3 * u2 + 1) * y0.segment<3>(6) + (u3 - 2 * u2 + u) * h * f0.segment<3>(6) +
+  y.segment<3>(0) =
+      H0 * q0 + H1 * h * v0 + H2 * h * h * a0 + H3 * q1 + H4 * h * v1 + H5 * h * h * a1;
+  y.segment<3>(3) =
+      (D0 * q0 + D1 * h * v0 + D2 * h * h * a0 + D3 * q1 + D4 * h * v1 + D5 * h * h * a1) / h;
+  y.segment<3>(6) = (2 * u3 - 3 * u2 + 1) * y0.segment<3>(6) +
+                    (u3 - 2 * u2 + u) * h * f0.segment<3>(6) +
                     (-2 * u3 + 3 * u2) * y1.segment<3>(6) + (u3 - u2) * h * f1.segment<3>(6);
   return y;
 }

@@ -1,7 +1,5 @@
-# model: units, frames, params, actuation profiles, experiment configs, result records.
-add_library(selfright_model STATIC errors.cpp actuation.cpp anchor_protocol.cpp config_schema.cpp config_reader.cpp
-  config_format.cpp config_cells.cpp trial_result.cpp)
-target_include_directories(selfright_model PUBLIC "${PROJECT_SOURCE_DIR}/template")
-target_link_libraries(selfright_model
-  PUBLIC Eigen3::Eigen
-  PRIVATE tomlplusplus::tomlplusplus selfright_generated selfright_warnings selfright_options)
+# model: units, frames, params, the engine list, actuation profiles, result records (Eigen only).
+add_library(selfright_model STATIC errors.cpp number_format.cpp experiment.cpp engines.cpp
+  actuation.cpp trial_result.cpp)
+selfright_include_root(selfright_model model "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(selfright_model PUBLIC Eigen3::Eigen PRIVATE selfright_warnings selfright_options)

@@ -14,10 +14,13 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 ProfileSegment Move(double t0, double t1, double a0, double a1) {
   return ProfileSegment{t0, t1, a0, a1, (a1 - a0) / (t1 - t0), true};
 }
-ProfileSegment Hold(double t0, double t1, double a) { return ProfileSegment{t0, t1, a, a, 0.0, false}; }
+ProfileSegment Hold(double t0, double t1, double a) {
+  return ProfileSegment{t0, t1, a, a, 0.0, false};
+}
 }  // namespace
 
-AngleSchedule::AngleSchedule(std::vector<ProfileSegment> segments) : segments_(std::move(segments)) {
+AngleSchedule::AngleSchedule(std::vector<ProfileSegment> segments)
+    : segments_(std::move(segments)) {
   SELFRIGHT_DEMAND(!segments_.empty());
 }
 
@@ -64,7 +67,8 @@ double AngleSchedule::RampedAngle(double t, double ramp) const {
 
 double AngleSchedule::RampedRate(double t, double ramp) const {
   if (ramp <= 0.0) return Rate(t);
-  return (AngleAtRestBefore(*this, t + 0.5 * ramp) - AngleAtRestBefore(*this, t - 0.5 * ramp)) / ramp;
+  return (AngleAtRestBefore(*this, t + 0.5 * ramp) - AngleAtRestBefore(*this, t - 0.5 * ramp)) /
+         ramp;
 }
 
 double AngleSchedule::RampedAcceleration(double t, double ramp) const {
@@ -103,7 +107,10 @@ void AngleSchedule::ReplaceFrom(double t, const std::vector<ProfileSegment>& tai
 
 ActuationProfile::ActuationProfile(const ActuationParams& act, const TrialPoint& point,
                                    bool hold_after_first_stroke, bool wait_for_control)
-    : act_(act), point_(point), single_stroke_(hold_after_first_stroke), waiting_(wait_for_control) {
+    : act_(act),
+      point_(point),
+      single_stroke_(hold_after_first_stroke),
+      waiting_(wait_for_control) {
   // Wings (Fig. 2B, blue): start at phase * T_leg (Fig. 1E caption), open at constant speed to
   // A_W, hold, close at constant speed, rest closed until the end of the wing period.
   const double a_w = point.wing_amplitude;
@@ -123,7 +130,8 @@ ActuationProfile::ActuationProfile(const ActuationParams& act, const TrialPoint&
 
   // Leg (Fig. 2B, red): at t = 0 it is at 0 in the middle of its first stroke toward +A_L, so the
   // first piece is a half stroke; then hold, full stroke to the other side, hold, ...
-  leg_ = AngleSchedule(LegSequence(0.0, 0.0, act.leg_first_direction, 0.5 * act.leg_stroke_duration, false));
+  leg_ = AngleSchedule(
+      LegSequence(0.0, 0.0, act.leg_first_direction, 0.5 * act.leg_stroke_duration, false));
   RebuildStrokes();
   if (single_stroke_ || waiting_) {
     // Cut the schedule at the first stroke's stop (single stroke) or at the first stroke that
@@ -133,7 +141,10 @@ ActuationProfile::ActuationProfile(const ActuationParams& act, const TrialPoint&
     double angle = 0.0;
     if (waiting_) {
       for (const LegStroke& s : strokes_) {
-        if (s.t_start > t_wing_stop_) { cut = s.t_start; break; }
+        if (s.t_start > t_wing_stop_) {
+          cut = s.t_start;
+          break;
+        }
       }
     }
     if (single_stroke_ && k >= 0) cut = std::min(cut, strokes_[static_cast<std::size_t>(k)].t_stop);
@@ -209,8 +220,9 @@ void ActuationProfile::StartLegStrokeAt(double t) {
   const double direction = angle > 0.0 ? -1.0 : angle < 0.0 ? 1.0 : act_.leg_first_direction;
   const double a_l = point_.leg_amplitude;
   // The stroke keeps its speed 2 A_L / T_stroke, so a stroke from 0 lasts half as long.
-  const double duration = a_l > 0.0 ? act_.leg_stroke_duration * std::abs(direction * a_l - angle) / (2.0 * a_l)
-                                    : act_.leg_stroke_duration;
+  const double duration =
+      a_l > 0.0 ? act_.leg_stroke_duration * std::abs(direction * a_l - angle) / (2.0 * a_l)
+                : act_.leg_stroke_duration;
   leg_.ReplaceFrom(t, LegSequence(t, angle, direction, duration, single_stroke_));
   RebuildStrokes();
 }

@@ -73,7 +73,7 @@ class ActuationProfile {
   const AngleSchedule& leg() const { return leg_; }
 
   double t_wing_start() const { return t_wing_start_; }
-  double t_wing_stop() const { return t_wing_stop_; }    ///< opening stops (Sec. IV.B.i)
+  double t_wing_stop() const { return t_wing_stop_; }  ///< opening stops (Sec. IV.B.i)
   double t_close_start() const { return t_close_start_; }
   double t_close_end() const { return t_close_end_; }
   double t_end() const { return t_end_; }  ///< end of the attempt: wings closed again

@@ -35,10 +35,10 @@ class InputError : public std::runtime_error {
 }  // namespace selfright::model
 
 /// Always-on invariant check: aborts with the condition, file and line (Drake's DEMAND).
-#define SELFRIGHT_DEMAND(cond)                                                         \
-  do {                                                                                 \
-    if (!(cond)) {                                                                     \
+#define SELFRIGHT_DEMAND(cond)                                                          \
+  do {                                                                                  \
+    if (!(cond)) {                                                                      \
       std::fprintf(stderr, "%s:%d: invariant failed: %s\n", __FILE__, __LINE__, #cond); \
-      std::abort();                                                                    \
-    }                                                                                  \
+      std::abort();                                                                     \
+    }                                                                                   \
   } while (false)

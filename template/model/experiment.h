@@ -13,25 +13,25 @@ namespace selfright::model {
 
 /// Mass and geometry of the template (Fig. 2A). All SI.
 struct RobotParams {
-  double body_mass = 0.21;          ///< M, kg, > 0, Fig. 2A
-  double leg_mass = 0.05;           ///< m, kg, > 0, Fig. 2A
-  double wing_length = 0.12;        ///< R, m, > 0, Fig. 2A
-  double leg_length = 0.07;         ///< r, m, > 0, Fig. 2A
-  double friction = 1.0;            ///< mu, wing tip on ground, >= 0, Fig. 2A
-  double gravity = 9.81;            ///< g, m/s^2, > 0
-  double body_roll_inertia = 0.0;   ///< I_B about B, kg m^2, >= 0; 0 in the paper (point mass)
+  double body_mass = 0.21;         ///< M, kg, > 0, Fig. 2A
+  double leg_mass = 0.05;          ///< m, kg, > 0, Fig. 2A
+  double wing_length = 0.12;       ///< R, m, > 0, Fig. 2A
+  double leg_length = 0.07;        ///< r, m, > 0, Fig. 2A
+  double friction = 1.0;           ///< mu, wing tip on ground, >= 0, Fig. 2A
+  double gravity = 9.81;           ///< g, m/s^2, > 0
+  double body_roll_inertia = 0.0;  ///< I_B about B, kg m^2, >= 0; 0 in the paper (point mass)
 };
 
 /// Prescribed motor profiles (Fig. 1E, 2B). Rates in rad/s, times in s.
 struct ActuationParams {
   double wing_opening_speed = DegToRad(300.0);  ///< omega_W opening, rad/s, > 0, Sec. III
   double wing_closing_speed = DegToRad(250.0);  ///< omega_W closing, rad/s, > 0, Sec. III
-  double wing_hold = 1.0;            ///< s, >= 0, time held fully open (not given in the paper)
-  double wing_period = 2.0;          ///< s, > 0, Sec. III; one attempt lasts one wing period
-  double leg_stroke_duration = 0.15; ///< s, > 0, Sec. III (constant, so omega_L = 2 A_L / 0.15 s)
-  double leg_hold = 0.25;            ///< s, >= 0, held at each extreme, Sec. V.B
-  double leg_period = 0.8;           ///< s, = 2 (stroke + hold), Sec. III
-  double leg_first_direction = 1.0;  ///< +1: first stroke toward +theta_L (Fig. 1E); -1 mirrors it
+  double wing_hold = 1.0;             ///< s, >= 0, time held fully open (not given in the paper)
+  double wing_period = 2.0;           ///< s, > 0, Sec. III; one attempt lasts one wing period
+  double leg_stroke_duration = 0.15;  ///< s, > 0, Sec. III (constant, so omega_L = 2 A_L / 0.15 s)
+  double leg_hold = 0.25;             ///< s, >= 0, held at each extreme, Sec. V.B
+  double leg_period = 0.8;            ///< s, = 2 (stroke + hold), Sec. III
+  double leg_first_direction = 1.0;   ///< +1: first stroke toward +theta_L (Fig. 1E); -1 mirrors it
 };
 
 /// One point of the swept space: what a single trial needs beyond the robot and profiles.
@@ -44,18 +44,19 @@ struct TrialPoint {
 /// The grid axes of a sweep; the cell index -> point mapping is in grid.h. Defaults: the
 /// paper's Fig. 7 grid (Sec. III) at the example bad and good phases of Fig. 1F.
 struct GridSpec {
-  std::vector<double> wing_amplitude{DegToRad(66.0), DegToRad(68.0), DegToRad(70.0), DegToRad(72.0),
-                                     DegToRad(74.0), DegToRad(76.0), DegToRad(78.0), DegToRad(80.0)};  ///< rad
+  std::vector<double> wing_amplitude{DegToRad(66.0), DegToRad(68.0), DegToRad(70.0),
+                                     DegToRad(72.0), DegToRad(74.0), DegToRad(76.0),
+                                     DegToRad(78.0), DegToRad(80.0)};  ///< rad
   std::vector<double> leg_amplitude{DegToRad(20.0), DegToRad(30.0), DegToRad(40.0), DegToRad(50.0),
                                     DegToRad(60.0)};  ///< rad
-  std::vector<double> phase{0.25, 0.5};  ///< dimensionless
+  std::vector<double> phase{0.25, 0.5};               ///< dimensionless
   /// Further swept parameters ([grid.sweep]): any numeric config key outside [trial] and
   /// [grid], with values in the key's file units, or a key with named choices (e.g.
   /// "control.strategy"). They vary slowest in the cell index.
   struct Swept {
-    std::string key;                 ///< dotted config key, e.g. "robot.friction_coefficient"
-    std::vector<double> values;      ///< as written in the file (degrees for _deg keys); for a
-                                     ///< choice key, 0, 1, ... indexing `choices`
+    std::string key;                   ///< dotted config key, e.g. "robot.friction_coefficient"
+    std::vector<double> values;        ///< as written in the file (degrees for _deg keys); for a
+                                       ///< choice key, 0, 1, ... indexing `choices`
     std::vector<std::string> choices;  ///< a choice key's values as written; empty for numbers
   };
   std::vector<Swept> sweep;
@@ -71,77 +72,92 @@ enum class AirborneLegRule {
 };
 /// What a motor start or stop does to a tip touching the ground (Eq. 21 vs Coulomb; issue 15).
 enum class PivotImpulseRule {
-  kCoulomb,  ///< the touching tips stay fixed only within the friction cone (mu); else they slide or lift off
-  kPaper,    ///< Eq. 21: the touching tips stay fixed whatever friction that takes; a tip that would pull lifts off
+  kCoulomb,  ///< the touching tips stay fixed only within the friction cone (mu); else they slide
+             ///< or lift off
+  kPaper,  ///< Eq. 21: the touching tips stay fixed whatever friction that takes; a tip that would
+           ///< pull lifts off
 };
 enum class ControlStrategy { kNone, kLegAfterCollision };
 enum class Engine { kTemplate, kBullet, kMujoco };
 /// How the Bullet anchor solves its joints and contacts each step (issue 13).
 enum class BulletSolver {
-  kSequentialImpulse,  ///< Bullet's projected Gauss-Seidel, cut off at solver_iterations (or the residual threshold)
+  kSequentialImpulse,  ///< Bullet's projected Gauss-Seidel, cut off at solver_iterations (or the
+                       ///< residual threshold)
   kMlcpDantzig,        ///< btMLCPSolver + btDantzigSolver: a direct solve of the step's mixed LCP
-  kMlcpCoulomb,        ///< the same, re-solved until the friction bounds match its own normal impulses
+  kMlcpCoulomb,  ///< the same, re-solved until the friction bounds match its own normal impulses
 };
 /// How the Bullet anchor represents the robot (issue 13, candidate 3).
 enum class BulletCoordinates {
-  kMaximal,  ///< btRigidBody parts joined by btHingeConstraint: the joints are constraint rows of the solve
-  kReduced,  ///< one btMultiBody (Featherstone): slide x, slide z and hinge y for the body, exact hinges; only contacts and drives are solved
+  kMaximal,  ///< btRigidBody parts joined by btHingeConstraint: the joints are constraint rows of
+             ///< the solve
+  kReduced,  ///< one btMultiBody (Featherstone): slide x, slide z and hinge y for the body, exact
+             ///< hinges; only contacts and drives are solved
 };
 
 /// Numerical settings of the template runner. Every tolerance has its reason in docs/template.md.
 struct TemplateSettings {
   Integrator integrator = Integrator::kAccurate;
   double relative_tolerance = 1e-11;  ///< Runge-Kutta-Fehlberg 7(8) local error, relative
-  double absolute_tolerance = 1e-13;  ///< Runge-Kutta-Fehlberg 7(8) local error, absolute (m, m/s, J)
+  double absolute_tolerance =
+      1e-13;  ///< Runge-Kutta-Fehlberg 7(8) local error, absolute (m, m/s, J)
   double event_time_tolerance = 1e-12;  ///< s, width of the bracket each guard root is refined to
-  double euler_time_step = 1e-4;      ///< s, paper_euler step, Sec. IV (as the paper did)
+  double euler_time_step = 1e-4;        ///< s, paper_euler step, Sec. IV (as the paper did)
   AirborneLegRule airborne_leg_rule = AirborneLegRule::kPaper;
   PivotImpulseRule pivot_impulse_rule = PivotImpulseRule::kPaper;
-  long max_events = 20000;            ///< cap on hybrid events per trial (ends with kEventCap)
-  long max_steps = 10000000;          ///< cap on integrator steps per trial (ends as a numerical fault)
-  double max_trial_wall_s = 300;      ///< s, wall-clock cap per trial: a safety valve, the one machine-dependent rule
-  double rest_speed = 1e-4;           ///< rest threshold on impact speed, in units of sqrt(g R)
+  long max_events = 20000;    ///< cap on hybrid events per trial (ends with kEventCap)
+  long max_steps = 10000000;  ///< cap on integrator steps per trial (ends as a numerical fault)
+  double max_trial_wall_s =
+      300;  ///< s, wall-clock cap per trial: a safety valve, the one machine-dependent rule
+  double rest_speed = 1e-4;  ///< rest threshold on impact speed, in units of sqrt(g R)
 };
 
 /// The "2-D" robot that every anchor engine builds (docs/anchor.md), and the rules both anchors
 /// measure it by (issues 4, 13, 14). Every value is recorded in the manifest.
 struct AnchorSettings {
-  double wing_mass = 0.002;          ///< kg, each wing rod (the template's wings are massless)
-  double tip_radius = 0.003;         ///< m, sphere at each wing tip (and the body and leg spheres)
-  double motor_ramp = 0.01;          ///< s, each motor rate change is ramped over this time (the robot's motors take < 0.04 s, Sec. III)
-  double success_hold = 0.03;        ///< s, CoM beyond the outer tip this long = success
-  double max_penetration = 0.005;    ///< m, deeper is a numerical fault
-  bool start_before_ramp = true;     ///< the trial starts at -motor_ramp / 2, where the first ramp begins (false: at t = 0)
-  long max_steps = 2000000;          ///< cap on time steps per anchor trial (duration / dt); a config past it is refused
-  double max_trial_wall_s = 300;     ///< s, wall-clock cap per anchor trial (ends as a numerical fault)
+  double wing_mass = 0.002;    ///< kg, each wing rod (the template's wings are massless)
+  double tip_radius = 0.003;   ///< m, sphere at each wing tip (and the body and leg spheres)
+  double motor_ramp = 0.01;    ///< s, each motor rate change is ramped over this time (the robot's
+                               ///< motors take < 0.04 s, Sec. III)
+  double success_hold = 0.03;  ///< s, CoM beyond the outer tip this long = success
+  double max_penetration = 0.005;  ///< m, deeper is a numerical fault
+  bool start_before_ramp =
+      true;  ///< the trial starts at -motor_ramp / 2, where the first ramp begins (false: at t = 0)
+  long max_steps =
+      2000000;  ///< cap on time steps per anchor trial (duration / dt); a config past it is refused
+  double max_trial_wall_s =
+      300;  ///< s, wall-clock cap per anchor trial (ends as a numerical fault)
 };
 
 /// The Bullet anchor's numerical settings (issues 4, 13). Every value is recorded in the manifest.
 struct BulletSettings {
-  double time_step = 1e-4;           ///< s, fixed step: stepSimulation(dt, 0, dt)
+  double time_step = 1e-4;  ///< s, fixed step: stepSimulation(dt, 0, dt)
   BulletSolver solver = BulletSolver::kMlcpCoulomb;
   BulletCoordinates coordinates = BulletCoordinates::kMaximal;
-  int solver_iterations = 10000;     ///< sequential impulse iteration cap (also the MLCPs' fallback), [1, 100000]
-  double solver_residual_threshold = 1e-12;  ///< sequential impulse: stop below this least-squares residual (0 = run every iteration)
-  bool split_impulse = false;        ///< penetration recovery by a separate position solve
+  int solver_iterations =
+      10000;  ///< sequential impulse iteration cap (also the MLCPs' fallback), [1, 100000]
+  double solver_residual_threshold = 1e-12;  ///< sequential impulse: stop below this least-squares
+                                             ///< residual (0 = run every iteration)
+  bool split_impulse = false;                ///< penetration recovery by a separate position solve
   /// mlcp_coulomb: start the friction-bound fixed point from the previous step's normal impulses
   /// (the solution branch the motion is on) rather than from Bullet's frictionless-normal bounds,
   /// which can land on a lift-off solution at a pivot (docs/anchor.md, "Which Coulomb solution").
   bool coulomb_warm_bounds = true;
-  double erp = 0.2;                  ///< error reduction parameter (joints and contacts)
-  double cfm = 1e-10;                ///< constraint force mixing (regularizes the MLCP)
+  double erp = 0.2;                          ///< error reduction parameter (joints and contacts)
+  double cfm = 1e-10;                        ///< constraint force mixing (regularizes the MLCP)
   double split_penetration_threshold = 0.0;  ///< m; Bullet's default -0.04 adds energy
-  double ground_margin = 0.0;        ///< m, collision margin of the ground plane
+  double ground_margin = 0.0;                ///< m, collision margin of the ground plane
   /// N m, each joint motor (impulse cap = torque * dt). Unbounded by default: the template's
   /// profiles are prescribed whatever torque they take, and a finite cap binds at impacts once
   /// the step is small enough (50 N m yielded 0.07 deg at dt 2.5e-5), so a time-step variant
   /// would change the robot, not only the numerics (docs/anchor.md).
   double motor_torque_cap = std::numeric_limits<double>::infinity();
-  double motor_position_gain = 1.0;  ///< fraction of a joint's position error corrected per step, (0, 1]
+  double motor_position_gain =
+      1.0;  ///< fraction of a joint's position error corrected per step, (0, 1]
   /// Substeps of a step in which a contact sphere lands (reaches the ground, or is still
   /// approaching it): Bullet resolves an impact within the step it happens in, with that whole
   /// step's gravity and drive impulses mixed in, so a landing's outcome carried an error of the
-  /// order of the step (docs/anchor.md, "Impacts in substeps"). 1: every step whole (before 2026-12-19).
+  /// order of the step (docs/anchor.md, "Impacts in substeps"). 1: every step whole (before
+  /// 2026-12-19).
   int impact_substeps = 8;
 };
 
@@ -150,41 +166,44 @@ enum class MujocoIntegrator { kEuler, kImplicit };
 enum class MujocoCone { kPyramidal, kElliptic };
 enum class MujocoSolver { kNewton, kCG, kPGS };
 struct MujocoSettings {
-  double time_step = 5e-5;           ///< s
+  double time_step = 5e-5;  ///< s
   MujocoIntegrator integrator = MujocoIntegrator::kImplicit;
   MujocoCone cone = MujocoCone::kElliptic;
   MujocoSolver solver = MujocoSolver::kNewton;
-  double tolerance = 1e-12;          ///< solver tolerance
-  int iterations = 100;              ///< solver iteration cap
-  double impratio = 10.0;            ///< ratio of friction to normal impedance (MuJoCo's impratio)
-  int noslip_iterations = 0;         ///< MuJoCo's no-slip post-pass on friction (0: off)
+  double tolerance = 1e-12;   ///< solver tolerance
+  int iterations = 100;       ///< solver iteration cap
+  double impratio = 10.0;     ///< ratio of friction to normal impedance (MuJoCo's impratio)
+  int noslip_iterations = 0;  ///< MuJoCo's no-slip post-pass on friction (0: off)
   double contact_time_constant = 4e-4;  ///< s, solref[0] of the wing-ground contacts (8 dt)
   double contact_damping_ratio = 5.0;   ///< solref[1]
   double contact_impedance_min = 0.99, contact_impedance_max = 0.999;  ///< solimp[0], solimp[1]
-  double contact_impedance_width = 0.001;  ///< m, solimp[2]
-  double drive_time_constant = 2e-4; ///< s, solref[0] of the joint drives (equality constraints)
-  double drive_impedance = 0.9999;   ///< solimp[0] = solimp[1] of the joint drives
+  double contact_impedance_width = 0.001;                              ///< m, solimp[2]
+  double drive_time_constant = 2e-4;  ///< s, solref[0] of the joint drives (equality constraints)
+  double drive_impedance = 0.9999;    ///< solimp[0] = solimp[1] of the joint drives
 };
 
 struct ControlSettings {
   ControlStrategy strategy = ControlStrategy::kNone;  ///< Sec. VI
-  bool single_stroke = false;  ///< leg holds after the first stroke after wing stop (Eq. 22's claim)
+  bool single_stroke =
+      false;  ///< leg holds after the first stroke after wing stop (Eq. 22's claim)
 };
 
 struct OutputSettings {
-  bool trajectories = false;  ///< write a trajectory CSV per cell (large)
+  bool trajectories = false;     ///< write a trajectory CSV per cell (large)
   double figure_width_in = 7.0;  ///< in: 3.5 a single column, 7 a double (issue 16)
   double figure_font_pt = 9.0;   ///< pt, the figures' text at that width
-  std::vector<std::string> figure_formats{"svg", "png", "pdf"};  ///< svg always; png and pdf rendered by librsvg + cairo
+  std::vector<std::string> figure_formats{
+      "svg", "png", "pdf"};  ///< svg always; png and pdf rendered by librsvg + cairo
 };
 
 /// Pass/fail thresholds `selfright run` checks after the comparison (CI agreement tests); the
 /// defaults never fail.
 struct AgreementThresholds {
-  std::string pairing = "whole_attempt";  ///< whole_attempt | single_stroke | prediction (template against each anchor)
-  bool certain_cells_only = true;         ///< judge agreement on the certain cells (issue 14), else on all
-  double min_agreement = 0.0;             ///< per map, fraction of agreeing cells
-  double max_mean_abs_offset_deg = 180.0; ///< per map, mean |boundary offset|, deg
+  std::string pairing = "whole_attempt";  ///< whole_attempt | single_stroke | prediction (template
+                                          ///< against each anchor)
+  bool certain_cells_only = true;  ///< judge agreement on the certain cells (issue 14), else on all
+  double min_agreement = 0.0;      ///< per map, fraction of agreeing cells
+  double max_mean_abs_offset_deg = 180.0;  ///< per map, mean |boundary offset|, deg
 };
 
 /// Degrees start, start + step, ..., stop (from an integer count, as config ranges are read),
@@ -192,7 +211,8 @@ struct AgreementThresholds {
 inline std::vector<double> DegRange(double start, double stop, double step) {
   std::vector<double> v;
   const long n = std::lround((stop - start) / step);
-  for (long i = 0; i <= n; ++i) v.push_back(DegToRad(i == n ? stop : start + static_cast<double>(i) * step));
+  for (long i = 0; i <= n; ++i)
+    v.push_back(DegToRad(i == n ? stop : start + static_cast<double>(i) * step));
   return v;
 }
 
@@ -206,8 +226,8 @@ enum class AnalysisKind {
 struct AnalysisSettings {
   AnalysisKind kind = AnalysisKind::kSweep;
   bool energy_figures = false;  ///< sweep: a heatmap of every budget term per engine and phase
-  std::vector<double> barrier_wing_angle = DegRange(5.0, 85.0, 5.0);   ///< rad (Fig. 4B axes)
-  std::vector<double> barrier_leg_angle = DegRange(-90.0, 90.0, 10.0); ///< rad
+  std::vector<double> barrier_wing_angle = DegRange(5.0, 85.0, 5.0);    ///< rad (Fig. 4B axes)
+  std::vector<double> barrier_leg_angle = DegRange(-90.0, 90.0, 10.0);  ///< rad
   std::vector<double> landscape_phases{0.25, 0.5};  ///< Fig. 5 trials at [trial]'s amplitudes
   long design_samples = 2000;                       ///< Sec. VII random designs
   long design_seed = 1;

@@ -21,31 +21,53 @@ inline bool IsSuccess(Outcome o) { return o == Outcome::kSuccess; }
 
 /// The paper's energy budget (Sec. V.B, Eq. 22), in J.
 struct EnergyBudget {
-  double W_wing = 0;        ///< E0 - E_min - W_leg_before
-  double W_leg = 0;         ///< W_start + W_rotation + W_stop of the first leg stroke
+  double W_wing = 0;  ///< E0 - E_min - W_leg_before
+  double W_leg = 0;   ///< W_start + W_rotation + W_stop of the first leg stroke
   double W_start = 0;
   double W_rotation = 0;
   double W_stop = 0;
-  double W_leg_before = 0;  ///< leg work of the first stroke before wing opening stopped
-  double E_collision = 0;   ///< total energy lost at collisions from wing stop to the next stroke
-  double E_cum = 0;         ///< W_wing + W_leg - E_collision (Eq. 22)
-  double E_barrier = 0;     ///< lower of the left and right roll barriers (Fig. 4)
-  double margin = 0;        ///< E_cum - E_barrier
-  double E0 = 0;            ///< mechanical energy when wing opening stops
-  double E_min = 0;         ///< potential energy at rest on both tips (Fig. 5 minimum)
-  double theta_L_end = 0;   ///< rad, leg angle at the end of the first stroke
-  int first_stroke = -1;    ///< index of the first leg stroke in the profile
-  double window_start = -1; ///< s, when E_collision's window opened (wing stop; -1: never)
-  double window_end = -1;   ///< s, when it closed (or the trial ended; -1: never opened)
-  bool complete = false;    ///< false when the trial ended before the budget window closed
+  double W_leg_before = 0;   ///< leg work of the first stroke before wing opening stopped
+  double E_collision = 0;    ///< total energy lost at collisions from wing stop to the next stroke
+  double E_cum = 0;          ///< W_wing + W_leg - E_collision (Eq. 22)
+  double E_barrier = 0;      ///< lower of the left and right roll barriers (Fig. 4)
+  double margin = 0;         ///< E_cum - E_barrier
+  double E0 = 0;             ///< mechanical energy when wing opening stops
+  double E_min = 0;          ///< potential energy at rest on both tips (Fig. 5 minimum)
+  double theta_L_end = 0;    ///< rad, leg angle at the end of the first stroke
+  int first_stroke = -1;     ///< index of the first leg stroke in the profile
+  double window_start = -1;  ///< s, when E_collision's window opened (wing stop; -1: never)
+  double window_end = -1;    ///< s, when it closed (or the trial ended; -1: never opened)
+  bool complete = false;     ///< false when the trial ended before the budget window closed
 };
 
-/// One hybrid event (x- / x+ notation): time, kind, tip, energy change and its split.
+/// What happened at an event. The template's guards and resets and an anchor's contact changes;
+/// spelled by EventKindName only where events are written out.
+enum class EventKind {
+  kCollision,       ///< a tip lands (template: the collision reset)
+  kLiftoff,         ///< a tip leaves the ground
+  kSlip,            ///< a stuck tip starts to slide (its own cone, or both tips' total cone)
+  kSlideStop,       ///< a sliding tip's velocity reaches zero
+  kContactMode,     ///< the contact modes were chosen again (template)
+  kPainleveJam,     ///< no consistent contact mode: the tips jammed by an impulse (template)
+  kWingStart,       ///< the wing motor starts opening
+  kWingStop,        ///< the wings reach full opening
+  kWingCloseStart,  ///< the wings start to close
+  kWingCloseStop,   ///< the wings are closed
+  kLegStart,        ///< a leg stroke starts
+  kLegStop,         ///< a leg stroke stops
+  kContactOnset,    ///< an anchor's part starts touching the ground
+};
+const char* EventKindName(EventKind k);
+
+/// One hybrid event (x- / x+ notation): time, step, kind, tip, energy change and its split.
 struct EventRecord {
   double t = 0;
-  std::string kind;     ///< collision, liftoff, stick, slip, slide_stop, wing_start, leg_start, ...
-  std::string tip;      ///< "left", "right", "both" or ""
-  double dE = 0;        ///< E+ - E-, J
+  /// Steps the engine had taken when the event happened: an anchor's fixed steps (the event is
+  /// seen at the end of this one), the template's accepted integrator steps.
+  long step = 0;
+  EventKind kind = EventKind::kCollision;
+  std::string tip;          ///< "left", "right", "both" or ""
+  double dE = 0;            ///< E+ - E-, J
   double contact_work = 0;  ///< work of the ground's impulse (<= 0), J
   double motor_work = 0;    ///< impulsive motor work, J
   std::string modes_before, modes_after;
@@ -54,32 +76,36 @@ struct EventRecord {
 /// Energy ledger over the whole trial (J): E(t_end) - E(0) = motor work + friction + impulses.
 struct Ledger {
   double E_initial = 0, E_final = 0;
-  double wing_motor_work = 0;   ///< continuous + impulsive
-  double leg_motor_work = 0;    ///< continuous + impulsive
-  double friction_work = 0;     ///< continuous sliding (<= 0)
-  double impact_work = 0;       ///< ground impulses (<= 0)
-  double residual = 0;          ///< E_final - E_initial - all of the above
+  double wing_motor_work = 0;  ///< continuous + impulsive
+  double leg_motor_work = 0;   ///< continuous + impulsive
+  double friction_work = 0;    ///< continuous sliding (<= 0)
+  double impact_work = 0;      ///< ground impulses (<= 0)
+  double residual = 0;         ///< E_final - E_initial - all of the above
 };
 
 /// What only the Bullet anchor measures (issue 4).
 struct AnchorDiagnostics {
   double max_tracking_error_wing = 0;  ///< rad, worst |q - q_ref| of either wing joint
   double max_tracking_error_wing_left = 0, max_tracking_error_wing_right = 0;  ///< rad, per joint
-  double max_tracking_error_leg = 0;   ///< rad
-  double max_penetration = 0;          ///< m, deepest tip sphere below the ground
-  double max_out_of_plane = 0;         ///< m, worst |y| of any body
+  double max_tracking_error_leg = 0;                                           ///< rad
+  double max_penetration = 0;   ///< m, deepest tip sphere below the ground
+  double max_out_of_plane = 0;  ///< m, worst |y| of any body
   long contact_onsets = 0, liftoffs = 0;
   /// A wing tip leaving the ground before the opening stops: sliding tips hopping (docs/anchor.md).
   long wing_tip_liftoffs_before_wing_stop = 0;
   double wing_motor_work = 0, leg_motor_work = 0;  ///< J, sum of the joints' power
-  double contact_onset_loss = 0;       ///< J, energy change over the steps with a contact onset
-  double ramp = 0;                     ///< s, motor ramp used (0 = instantaneous)
-  double max_step_residual = 0;        ///< J, worst one-step energy balance error
-  long solver_fallbacks = 0;           ///< steps whose direct solve failed (Bullet fell back to iterating)
-  long solver_unsettled = 0;           ///< steps whose friction bounds did not settle (Bullet's Coulomb MLCP)
-  long solver_jams = 0;                ///< steps with no sliding solution, solved jammed (Painleve; Bullet's Coulomb MLCP)
-  long solver_bracketed = 0;           ///< steps whose stalled friction bound was bracketed to consistency (Bullet's Coulomb MLCP)
-  long impact_steps = 0;               ///< steps taken in substeps because a contact landed in them (Bullet's impact_substeps)
+  double contact_onset_loss = 0;  ///< J, energy change over the steps with a contact onset
+  double ramp = 0;                ///< s, motor ramp used (0 = instantaneous)
+  double max_step_residual = 0;   ///< J, worst one-step energy balance error
+  long solver_fallbacks = 0;  ///< steps whose direct solve failed (Bullet fell back to iterating)
+  long solver_unsettled =
+      0;  ///< steps whose friction bounds did not settle (Bullet's Coulomb MLCP)
+  long solver_jams =
+      0;  ///< steps with no sliding solution, solved jammed (Painleve; Bullet's Coulomb MLCP)
+  long solver_bracketed = 0;  ///< steps whose stalled friction bound was bracketed to consistency
+                              ///< (Bullet's Coulomb MLCP)
+  long impact_steps =
+      0;  ///< steps taken in substeps because a contact landed in them (Bullet's impact_substeps)
   bool present = false;
 };
 
@@ -87,24 +113,25 @@ struct TrialResult {
   std::string engine = "template";
   Outcome outcome = Outcome::kFailure;
   std::string reason;
-  std::string side;           ///< "left", "right" or "" (no roll over)
-  double t_success = -1;      ///< s, -1 when none
-  int success_stroke = 0;     ///< 1 = within the first leg stroke's window, 2 = the next, ...
+  std::string side;                ///< "left", "right" or "" (no roll over)
+  double t_success = -1;           ///< s, -1 when none
+  int success_stroke = 0;          ///< 1 = within the first leg stroke's window, 2 = the next, ...
   bool predicted_success = false;  ///< E_cum > E_barrier (Eq. 22)
   EnergyBudget budget;
   Ledger ledger;
   std::vector<EventRecord> events;
   std::map<std::string, long> counts;  ///< special cases, see docs/template.md
-  AnchorDiagnostics anchor;   ///< filled by the Bullet anchor only
-  double t_end = 0;           ///< s, where the simulation stopped
-  long steps = 0;             ///< integrator steps taken
+  AnchorDiagnostics anchor;            ///< filled by the Bullet anchor only
+  double t_end = 0;                    ///< s, where the simulation stopped
+  long steps = 0;                      ///< integrator steps taken
 };
 
 /// One trajectory sample (the --trajectory CSV row).
 struct TrajectorySample {
   double t, x_B, z_B, roll, theta_W, theta_L, kinetic, potential;
   std::string mode;
-  double vx_B = 0, vz_B = 0, roll_rate = 0;  ///< m/s, m/s, rad/s (the body's velocity and roll rate)
+  double vx_B = 0, vz_B = 0,
+         roll_rate = 0;  ///< m/s, m/s, rad/s (the body's velocity and roll rate)
 };
 
 }  // namespace selfright::model

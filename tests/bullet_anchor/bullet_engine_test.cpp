@@ -2,7 +2,6 @@
 // planarity and fallbacks, the Coulomb solve against the converged iterative one). What every
 // anchor shows is in tests/model/anchor_protocol_test.cpp.
 #include "bullet_anchor/bullet_engine.h"
-#include "bullet_anchor/scene_parts.h"
 
 #include <gtest/gtest.h>
 
@@ -13,11 +12,12 @@
 #include <thread>
 #include <vector>
 
-#include "model/actuation.h"
-#include "model/anchor_protocol.h"
-#include "model/config.h"
-#include "model/frames.h"
+#include "anchor/anchor_protocol.h"
+#include "bullet_anchor/scene_parts.h"
 #include "dynamics/simulator.h"
+#include "experiment/config.h"
+#include "model/actuation.h"
+#include "model/frames.h"
 
 namespace selfright::bullet_anchor {
 namespace {
@@ -34,9 +34,7 @@ struct Scene {
   model::AnchorEngineFactory make() const { return BulletFactory(spec, e.bullet); }
 };
 
-
-
-TEST(BulletScene, TodaysSequentialImpulseSolverReboundsFromTheDrop) {
+TEST(BulletScene, LegacySequentialImpulseSolverReboundsFromTheDrop) {
   // The solver before issue 13 (sequential impulse cut off at 100 iterations): it does not
   // converge the momentum transfer and the stretched hinges push the body back up. Kept
   // selectable so its numbers reproduce; measured effective restitution 0.20 when issue 13 was
@@ -52,9 +50,6 @@ TEST(BulletScene, TodaysSequentialImpulseSolverReboundsFromTheDrop) {
   std::printf("drop, sequential impulse: restitution %.3g\n", p.restitution);
   EXPECT_GT(p.restitution, 0.1);
 }
-
-
-
 
 TEST(BulletTrial, MotionStaysInThePlaneUnderTheMlcpSolvers) {
   // btMLCPSolver builds its matrix without the bodies' linear and angular factors, so the
@@ -83,8 +78,9 @@ TEST(BulletTrial, CoulombSolverMatchesTheConvergedIterativeSolver) {
   const model::TrialResult si = RunBulletTrial(e, Point(76, 40, 0.0));
   e.bullet.solver = model::BulletSolver::kMlcpDantzig;
   const model::TrialResult dantzig = RunBulletTrial(e, Point(76, 40, 0.0));
-  std::printf("E0: coulomb %.5f J, sequential impulse %.5f J, dantzig %.5f J; unsettled steps %ld\n", coulomb.budget.E0, si.budget.E0,
-              dantzig.budget.E0, coulomb.anchor.solver_unsettled);
+  std::printf(
+      "E0: coulomb %.5f J, sequential impulse %.5f J, dantzig %.5f J; unsettled steps %ld\n",
+      coulomb.budget.E0, si.budget.E0, dantzig.budget.E0, coulomb.anchor.solver_unsettled);
   EXPECT_NEAR(coulomb.budget.E0, si.budget.E0, 1e-5);
   EXPECT_NEAR(coulomb.budget.margin, si.budget.margin, 1e-5);
   EXPECT_NEAR(coulomb.t_success, si.t_success, 1e-9);
@@ -113,9 +109,12 @@ TEST(BulletTrial, CoulombSolverHoldsThePivotWhereTheConvergedIterativeSolverDoes
   const model::TrialResult cold = RunBulletTrial(e, p);
   e.bullet.solver = model::BulletSolver::kSequentialImpulse;
   const model::TrialResult si = RunBulletTrial(e, p);
-  std::printf("(70, 40, 0.5) single stroke: warm %s t %.4f E_cum %.3f mJ; cold %s E_cum %.3f mJ; sequential impulse %s t %.4f E_cum %.3f mJ\n",
-              model::OutcomeName(warm.outcome), warm.t_success, warm.budget.E_cum * 1e3, model::OutcomeName(cold.outcome),
-              cold.budget.E_cum * 1e3, model::OutcomeName(si.outcome), si.t_success, si.budget.E_cum * 1e3);
+  std::printf(
+      "(70, 40, 0.5) single stroke: warm %s t %.4f E_cum %.3f mJ; cold %s E_cum %.3f mJ; "
+      "sequential impulse %s t %.4f E_cum %.3f mJ\n",
+      model::OutcomeName(warm.outcome), warm.t_success, warm.budget.E_cum * 1e3,
+      model::OutcomeName(cold.outcome), cold.budget.E_cum * 1e3, model::OutcomeName(si.outcome),
+      si.t_success, si.budget.E_cum * 1e3);
   ASSERT_EQ(si.outcome, model::Outcome::kSuccess);
   EXPECT_EQ(warm.outcome, model::Outcome::kSuccess);
   EXPECT_NEAR(warm.t_success, si.t_success, 1e-3);
@@ -128,15 +127,16 @@ TEST(BulletTrial, CoulombSolverSettlesStepsWhoseFrictionBoundStalls) {
   // fixed-point passes stall at a zero friction bound (the bound's consequence grows faster than
   // the bound, g(b) = c + 1.8 b measured) and the stuck solution is outside the cone. The
   // consistent bound between is bracketed (`solver_bracketed`: 309 steps until 2026-12-18, 3 since
-  // stuck tips keep their in-plane friction row, 12 with the landings in substeps, docs/anchor.md); before the bracketing, 299
-  // stalled steps went to the iterative solver at 10000 iterations (`solver_unsettled`, `solver_fallbacks`) and
-  // cost 1.6x a legacy trial. The bracketed solution is the one the iterative solver reached:
-  // on the default job's 320 Bullet trials no outcome changed and no energy moved by more than
-  // 6e-8 J (docs/anchor.md).
+  // stuck tips keep their in-plane friction row, 12 with the landings in substeps, docs/anchor.md);
+  // before the bracketing, 299 stalled steps went to the iterative solver at 10000 iterations
+  // (`solver_unsettled`, `solver_fallbacks`) and cost 1.6x a legacy trial. The bracketed solution
+  // is the one the iterative solver reached: on the default job's 320 Bullet trials no outcome
+  // changed and no energy moved by more than 6e-8 J (docs/anchor.md).
   const model::ExperimentSpec e = model::LoadPaperConfig();
   const model::TrialResult r = RunBulletTrial(e, Point(66, 20, 0.5));
-  std::printf("(66, 20, 0.5): bracketed %ld, jammed %ld, unsettled %ld, fallbacks %ld steps\n", r.anchor.solver_bracketed,
-              r.anchor.solver_jams, r.anchor.solver_unsettled, r.anchor.solver_fallbacks);
+  std::printf("(66, 20, 0.5): bracketed %ld, jammed %ld, unsettled %ld, fallbacks %ld steps\n",
+              r.anchor.solver_bracketed, r.anchor.solver_jams, r.anchor.solver_unsettled,
+              r.anchor.solver_fallbacks);
   EXPECT_GT(r.anchor.solver_bracketed, 0);  // the stall happens here, so the test tests it
   EXPECT_EQ(r.anchor.solver_unsettled, 0);
   EXPECT_EQ(r.anchor.solver_fallbacks, 0);
@@ -158,12 +158,15 @@ TEST(BulletTrial, DrivesDoNotYieldAtTheFinestTimeStepVariant) {
   const model::TrialResult ideal = RunBulletTrial(e, p);
   e.bullet.motor_torque_cap = 50;
   const model::TrialResult capped = RunBulletTrial(e, p);
-  std::printf("wing tracking at dt %g: unbounded drive %.3g deg, 50 N m cap %.3g deg\n", e.bullet.time_step,
-              model::RadToDeg(ideal.anchor.max_tracking_error_wing), model::RadToDeg(capped.anchor.max_tracking_error_wing));
-  // 1e-9 deg: the direct solve tracks to round-off (~1e-11 deg, AnchorConformance.JointsTrackTheProfiles).
+  std::printf("wing tracking at dt %g: unbounded drive %.3g deg, 50 N m cap %.3g deg\n",
+              e.bullet.time_step, model::RadToDeg(ideal.anchor.max_tracking_error_wing),
+              model::RadToDeg(capped.anchor.max_tracking_error_wing));
+  // 1e-9 deg: the direct solve tracks to round-off (~1e-11 deg,
+  // AnchorConformance.JointsTrackTheProfiles).
   EXPECT_LT(ideal.anchor.max_tracking_error_wing, DegToRad(1e-9));
   EXPECT_LT(ideal.anchor.max_tracking_error_leg, DegToRad(1e-9));
-  EXPECT_GT(capped.anchor.max_tracking_error_wing, DegToRad(1e-3));  // the cap binds here, so the test tests it
+  EXPECT_GT(capped.anchor.max_tracking_error_wing,
+            DegToRad(1e-3));  // the cap binds here, so the test tests it
 }
 
 TEST(BulletTrial, RocksTipToTipAfterTheLandingWhereTheTemplateLandsFlat) {
@@ -181,7 +184,8 @@ TEST(BulletTrial, RocksTipToTipAfterTheLandingWhereTheTemplateLandsFlat) {
   const model::TrialResult tmpl_result = tmpl::RunTemplateTrial(tmpl::MakeTrialSpec(e, p));
   int flat_landings = 0;
   for (const auto& ev : tmpl_result.events) {
-    if (ev.kind == "collision" && ev.t > prof.t_wing_stop() && ev.t < t_probe) flat_landings += ev.tip == "both";
+    if (ev.kind == model::EventKind::kCollision && ev.t > prof.t_wing_stop() && ev.t < t_probe)
+      flat_landings += ev.tip == "both";
   }
   EXPECT_EQ(flat_landings, 1);
   double energy[2] = {0, 0};
@@ -192,13 +196,16 @@ TEST(BulletTrial, RocksTipToTipAfterTheLandingWhereTheTemplateLandsFlat) {
     int onsets = 0;
     for (const auto& ev : r.events) {
       const bool wing_tip = ev.tip == "left" || ev.tip == "right";
-      if (ev.kind == "contact_onset" && wing_tip && ev.t > prof.t_wing_stop() && ev.t < t_probe) ++onsets;
+      if (ev.kind == model::EventKind::kContactOnset && wing_tip && ev.t > prof.t_wing_stop() &&
+          ev.t < t_probe)
+        ++onsets;
     }
-    const auto at = std::min_element(traj.begin(), traj.end(),
-                                     [&](const auto& a, const auto& b) { return std::abs(a.t - t_probe) < std::abs(b.t - t_probe); });
+    const auto at = std::min_element(traj.begin(), traj.end(), [&](const auto& a, const auto& b) {
+      return std::abs(a.t - t_probe) < std::abs(b.t - t_probe);
+    });
     energy[k] = at->kinetic + at->potential;
-    std::printf("dt %g: %d tip landings before %.2f s, E %.5f J, roll %.3f deg\n", e.bullet.time_step, onsets,
-                t_probe, energy[k], model::RadToDeg(at->roll));
+    std::printf("dt %g: %d tip landings before %.2f s, E %.5f J, roll %.3f deg\n",
+                e.bullet.time_step, onsets, t_probe, energy[k], model::RadToDeg(at->roll));
     EXPECT_GE(onsets, 3);                          // measured 7 and 6: rocking, not one landing
     EXPECT_LT(std::abs(at->roll), DegToRad(0.5));  // nearly flat: the rocking has died down
   }
@@ -209,12 +216,17 @@ TEST(BulletTrial, RocksTipToTipAfterTheLandingWhereTheTemplateLandsFlat) {
 /// 70 deg and the leg swings 30 deg and back by a smooth (raised-cosine) profile over 0.6 s.
 double TipSlideUnderASwingingLeg(const model::ExperimentSpec& e, bool* stayed_on_both_tips) {
   const model::AnchorTrialSpec spec = model::MakeAnchorTrialSpec(e, Point(70, 30, 0));
-  const auto engine = BulletFactory(spec, e.bullet)(model::AnchorPose{DegToRad(70), 0, 0}, model::PlanarVector{0, -e.robot.gravity});
+  const auto engine = BulletFactory(spec, e.bullet)(model::AnchorPose{DegToRad(70), 0, 0},
+                                                    model::PlanarVector{0, -e.robot.gravity});
   const double dt = engine->time_step(), A = DegToRad(30), T = 0.6, kPi = std::acos(-1.0);
   const auto leg = [&](double t) { return 0.5 * A * (1 - std::cos(2 * kPi * std::min(t, T) / T)); };
-  const auto leg_rate = [&](double t) { return t < T ? 0.5 * A * 2 * kPi / T * std::sin(2 * kPi * t / T) : 0.0; };
+  const auto leg_rate = [&](double t) {
+    return t < T ? 0.5 * A * 2 * kPi / T * std::sin(2 * kPi * t / T) : 0.0;
+  };
   std::array<double, 2> x0{};
-  for (int k = 0; k < 2; ++k) x0[static_cast<std::size_t>(k)] = engine->observation().contact_centre[static_cast<std::size_t>(1 + k)].x;
+  for (int k = 0; k < 2; ++k)
+    x0[static_cast<std::size_t>(k)] =
+        engine->observation().contact_centre[static_cast<std::size_t>(1 + k)].x;
   double slide = 0;
   *stayed_on_both_tips = true;
   for (long n = 0; static_cast<double>(n) * dt < T + 0.1; ++n) {
@@ -229,7 +241,8 @@ double TipSlideUnderASwingingLeg(const model::ExperimentSpec& e, bool* stayed_on
     engine->Step();
     const model::AnchorObservation& o = engine->observation();
     for (int k = 0; k < 2; ++k) {
-      slide = std::max(slide, std::abs(o.contact_centre[static_cast<std::size_t>(1 + k)].x - x0[static_cast<std::size_t>(k)]));
+      slide = std::max(slide, std::abs(o.contact_centre[static_cast<std::size_t>(1 + k)].x -
+                                       x0[static_cast<std::size_t>(k)]));
       *stayed_on_both_tips = *stayed_on_both_tips && o.touching[static_cast<std::size_t>(1 + k)];
     }
   }
@@ -244,12 +257,14 @@ TEST(BulletScene, TipsHeldByFrictionDoNotSlideUnderASwingingLeg) {
   // in-plane friction on that step and slid (measured before the fix: 9298 of 22118 contact
   // steps of the (70, 40, 0.5) single stroke, 2116 of them sliding faster than 1 um/s). Both
   // scenes ask for the second friction direction, so a stuck tip is held in x on every step.
-  for (const auto coordinates : {model::BulletCoordinates::kMaximal, model::BulletCoordinates::kReduced}) {
+  for (const auto coordinates :
+       {model::BulletCoordinates::kMaximal, model::BulletCoordinates::kReduced}) {
     model::ExperimentSpec e = model::LoadPaperConfig();
     e.bullet.coordinates = coordinates;
     bool on_both = false;
     const double slide = TipSlideUnderASwingingLeg(e, &on_both);
-    std::printf("%s coordinates: tips slide %.3g m under the swinging leg\n", model::BulletCoordinatesName(coordinates), slide);
+    std::printf("%s coordinates: tips slide %.3g m under the swinging leg\n",
+                model::BulletCoordinatesName(coordinates), slide);
     EXPECT_TRUE(on_both);
     EXPECT_LT(slide, 1e-9) << model::BulletCoordinatesName(coordinates);
   }
@@ -267,9 +282,11 @@ TEST(BulletTrial, ReducedCoordinatesHoldThePivotAsTheMaximalSceneDoes) {
   const model::TrialResult maximal = RunBulletTrial(e, p);
   e.bullet.coordinates = model::BulletCoordinates::kReduced;
   const model::TrialResult reduced = RunBulletTrial(e, p);
-  std::printf("(70, 40, 0.5) single stroke: maximal %s t %.4f E_cum %.3f mJ; reduced %s t %.4f E_cum %.3f mJ\n",
-              model::OutcomeName(maximal.outcome), maximal.t_success, maximal.budget.E_cum * 1e3,
-              model::OutcomeName(reduced.outcome), reduced.t_success, reduced.budget.E_cum * 1e3);
+  std::printf(
+      "(70, 40, 0.5) single stroke: maximal %s t %.4f E_cum %.3f mJ; reduced %s t %.4f E_cum %.3f "
+      "mJ\n",
+      model::OutcomeName(maximal.outcome), maximal.t_success, maximal.budget.E_cum * 1e3,
+      model::OutcomeName(reduced.outcome), reduced.t_success, reduced.budget.E_cum * 1e3);
   ASSERT_EQ(maximal.outcome, model::Outcome::kSuccess);
   EXPECT_EQ(reduced.outcome, model::Outcome::kSuccess);
   EXPECT_NEAR(reduced.t_success, maximal.t_success, 1e-3);
@@ -278,7 +295,8 @@ TEST(BulletTrial, ReducedCoordinatesHoldThePivotAsTheMaximalSceneDoes) {
 }
 
 TEST(BulletScene, StepsAreSubsteppedWhereAContactLandsAndNowhereElse) {
-  // The rule of ImpactSubsteps (scene_parts.h), part by part, at dt 1e-4 and g 9.81 (g dt ~ 1e-3 m/s).
+  // The rule of ImpactSubsteps (scene_parts.h), part by part, at dt 1e-4 and g 9.81 (g dt ~ 1e-3
+  // m/s).
   const double dt = 1e-4, g = 9.81;
   const auto substeps = [&](ContactApproach p) {
     std::array<ContactApproach, model::kAnchorParts> parts{};
@@ -286,15 +304,17 @@ TEST(BulletScene, StepsAreSubsteppedWhereAContactLandsAndNowhereElse) {
     parts[model::kAnchorLeftWing] = p;
     return ImpactSubsteps(parts, dt, g, 8);
   };
-  EXPECT_EQ(substeps({0.0, 0.0, true}), 1);          // resting or sliding on the ground
-  EXPECT_EQ(substeps({0.0, -0.5e-3, true}), 1);      // touching, approaching slower than g dt
-  EXPECT_EQ(substeps({5e-6, -2e-3, true}), 8);       // touching, still approaching: an impact in progress
-  EXPECT_EQ(substeps({25e-6, -0.1, false}), 8);      // 5 um up after two steps at 0.1 m/s: within the 10 um touch distance
-  EXPECT_EQ(substeps({35e-6, -0.1, false}), 1);      // 15 um up after two steps: still outside it
-  EXPECT_EQ(substeps({1e-3, -1.0, false}), 1);       // far up: lands in 10 steps, not in this one
+  EXPECT_EQ(substeps({0.0, 0.0, true}), 1);      // resting or sliding on the ground
+  EXPECT_EQ(substeps({0.0, -0.5e-3, true}), 1);  // touching, approaching slower than g dt
+  EXPECT_EQ(substeps({5e-6, -2e-3, true}),
+            8);  // touching, still approaching: an impact in progress
+  EXPECT_EQ(substeps({25e-6, -0.1, false}),
+            8);  // 5 um up after two steps at 0.1 m/s: within the 10 um touch distance
+  EXPECT_EQ(substeps({35e-6, -0.1, false}), 1);  // 15 um up after two steps: still outside it
+  EXPECT_EQ(substeps({1e-3, -1.0, false}), 1);   // far up: lands in 10 steps, not in this one
   std::array<ContactApproach, model::kAnchorParts> landing{};
   for (auto& q : landing) q = {0.0, -1.0, true};
-  EXPECT_EQ(ImpactSubsteps(landing, dt, g, 1), 1);   // impact_substeps = 1: every step whole
+  EXPECT_EQ(ImpactSubsteps(landing, dt, g, 1), 1);  // impact_substeps = 1: every step whole
   // Substep targets: linear between the step's ends, exactly the end at the last substep.
   model::AnchorDrive d;
   d.angle = {0.0, 0.1, 0.2, 0.3};
@@ -312,7 +332,8 @@ TEST(BulletTrial, LandingsInSubstepsLoseWhatAFineStepLoses) {
   // in 8 substeps (the default) 0.507 mJ, in both scenes (measured 2026-12-19; docs/anchor.md,
   // "Impacts in substeps"). Bounds: 0.05 mJ, five times the substepped error; 0.5 mJ, half the
   // whole steps' error.
-  for (const auto coordinates : {model::BulletCoordinates::kMaximal, model::BulletCoordinates::kReduced}) {
+  for (const auto coordinates :
+       {model::BulletCoordinates::kMaximal, model::BulletCoordinates::kReduced}) {
     model::ExperimentSpec e = model::LoadPaperConfig();
     e.bullet.coordinates = coordinates;
     e.control.single_stroke = true;
@@ -325,14 +346,18 @@ TEST(BulletTrial, LandingsInSubstepsLoseWhatAFineStepLoses) {
     model::ExperimentSpec fine = whole;
     fine.bullet.time_step = e.bullet.time_step / 8;
     const model::TrialResult reference = RunBulletTrial(fine, p);
-    std::printf("%s: E_collision %.4f mJ in %d substeps (%ld steps substepped), %.4f in whole steps, %.4f at dt %g\n",
-                model::BulletCoordinatesName(coordinates), substepped.budget.E_collision * 1e3, e.bullet.impact_substeps,
-                substepped.anchor.impact_steps, whole_steps.budget.E_collision * 1e3, reference.budget.E_collision * 1e3,
-                fine.bullet.time_step);
+    std::printf(
+        "%s: E_collision %.4f mJ in %d substeps (%ld steps substepped), %.4f in whole steps, %.4f "
+        "at dt %g\n",
+        model::BulletCoordinatesName(coordinates), substepped.budget.E_collision * 1e3,
+        e.bullet.impact_substeps, substepped.anchor.impact_steps,
+        whole_steps.budget.E_collision * 1e3, reference.budget.E_collision * 1e3,
+        fine.bullet.time_step);
     EXPECT_GT(substepped.anchor.impact_steps, 0);
     EXPECT_EQ(whole_steps.anchor.impact_steps, 0);
     EXPECT_NEAR(substepped.budget.E_collision, reference.budget.E_collision, 0.05e-3);
-    EXPECT_GT(std::abs(whole_steps.budget.E_collision - reference.budget.E_collision), 0.5e-3);  // the test tests it
+    EXPECT_GT(std::abs(whole_steps.budget.E_collision - reference.budget.E_collision),
+              0.5e-3);  // the test tests it
   }
 }
 
@@ -344,15 +369,10 @@ TEST(BulletTrial, SolverFallbacksAreCounted) {
   EXPECT_EQ(ok.anchor.solver_fallbacks, 0);
   e.bullet.cfm = 0;
   const model::TrialResult singular = RunBulletTrial(e, Point(76, 40, 0.5));
-  std::printf("fallbacks at cfm 0: %ld of %ld steps\n", singular.anchor.solver_fallbacks, singular.steps);
+  std::printf("fallbacks at cfm 0: %ld of %ld steps\n", singular.anchor.solver_fallbacks,
+              singular.steps);
   EXPECT_GT(singular.anchor.solver_fallbacks, 0);
 }
-
-
-
-
-
-
 
 }  // namespace
 }  // namespace selfright::bullet_anchor

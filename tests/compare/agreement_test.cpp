@@ -9,14 +9,16 @@ namespace {
 OutcomeMap Map(std::vector<std::vector<int>> o) {
   OutcomeMap m;
   m.wing_deg = {66, 68, 70, 72};
-  for (std::size_t l = 0; l < o.size(); ++l) m.leg_deg.push_back(20.0 + 10.0 * static_cast<double>(l));
+  for (std::size_t l = 0; l < o.size(); ++l)
+    m.leg_deg.push_back(20.0 + 10.0 * static_cast<double>(l));
   m.outcome = std::move(o);
   m.margin.assign(m.leg_deg.size(), std::vector<double>(m.wing_deg.size(), kNaN));
   return m;
 }
 
 TEST(Boundary, MidpointAboveTheLastFailure) {
-  const auto b = OutcomeBoundary(Map({{0, 0, 1, 1}, {0, 1, 1, 1}, {1, 1, 1, 1}, {0, 0, 0, 0}, {0, 1, 0, 1}, {1, 1, 1, 0}}));
+  const auto b = OutcomeBoundary(
+      Map({{0, 0, 1, 1}, {0, 1, 1, 1}, {1, 1, 1, 1}, {0, 0, 0, 0}, {0, 1, 0, 1}, {1, 1, 1, 0}}));
   EXPECT_EQ(b[0].kind, "crossing");
   EXPECT_DOUBLE_EQ(b[0].wing_deg, 69);
   EXPECT_DOUBLE_EQ(b[1].wing_deg, 67);
@@ -109,10 +111,10 @@ TEST(PaperAnalyses, PhaseRankingIsRobustToRoundOffTies) {
   for (const double eps : {1e-12, -1e-12}) {
     std::vector<ResultRow> rows;
     for (const double wing : {70.0, 72.0, 74.0, 76.0}) {
-      rows.push_back(Row(0.1, wing, wing >= 72, 0.002));         // 3 of 4
-      rows.push_back(Row(0.2, wing, true, 0.004));               // 4 of 4
-      rows.push_back(Row(0.7, wing, true, 0.004 + eps));         // its mirror image
-      rows.push_back(Row(0.3, wing, wing >= 76, -0.001));        // 1 of 4: bad
+      rows.push_back(Row(0.1, wing, wing >= 72, 0.002));   // 3 of 4
+      rows.push_back(Row(0.2, wing, true, 0.004));         // 4 of 4
+      rows.push_back(Row(0.7, wing, true, 0.004 + eps));   // its mirror image
+      rows.push_back(Row(0.3, wing, wing >= 76, -0.001));  // 1 of 4: bad
     }
     const auto rk = RankPhases(rows);
     ASSERT_EQ(rk.size(), 1u);
@@ -125,7 +127,8 @@ TEST(PaperAnalyses, PhaseRankingIsRobustToRoundOffTies) {
 // "good > bad" counts a difference only beyond round-off: 0 against -1e-16 is a tie.
 TEST(PaperAnalyses, ContrastIgnoresRoundOffDifferences) {
   std::vector<ResultRow> rows{Row(0.5, 70, true, 0.01, 0.0), Row(0.25, 70, false, -0.01, -1e-16),
-                              Row(0.5, 72, true, 0.01, -0.001), Row(0.25, 72, false, -0.01, -0.003)};
+                              Row(0.5, 72, true, 0.01, -0.001),
+                              Row(0.25, 72, false, -0.01, -0.003)};
   const auto rk = RankPhases(rows);
   ASSERT_EQ(rk.size(), 1u);
   ASSERT_EQ(rk[0].good, 0.5);
@@ -135,7 +138,8 @@ TEST(PaperAnalyses, ContrastIgnoresRoundOffDifferences) {
     EXPECT_EQ(c.good_greater, 1u);  // only the 72 deg cell, by 2 mJ
   }
   // Success against amplitude: a success followed by a failure further along wing amplitude.
-  std::vector<ResultRow> mono{Row(0.5, 70, true, 0.01), Row(0.5, 72, false, -0.01), Row(0.5, 74, true, 0.01)};
+  std::vector<ResultRow> mono{Row(0.5, 70, true, 0.01), Row(0.5, 72, false, -0.01),
+                              Row(0.5, 74, true, 0.01)};
   const auto m = CheckMonotonicity(mono);
   ASSERT_FALSE(m.empty());
   EXPECT_EQ(m[0].wing_violations, 1u);

@@ -5,11 +5,11 @@
 // else (another exception, a sanitizer report, a hang) is a crash.
 #include <cstddef>
 #include <cstdint>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
-#include "model/config.h"
+#include "experiment/config.h"
 #include "model/errors.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -23,7 +23,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       std::size_t pos = split + 1;
       while (pos <= input.size()) {
         const std::size_t nl = input.find('\n', pos);
-        overrides.push_back(ParseSetOverride(input.substr(pos, nl == std::string::npos ? std::string::npos : nl - pos)));
+        overrides.push_back(ParseSetOverride(
+            input.substr(pos, nl == std::string::npos ? std::string::npos : nl - pos)));
         if (nl == std::string::npos) break;
         pos = nl + 1;
       }
@@ -32,7 +33,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::string effective = FormatEffectiveConfig(spec);
     const ExperimentSpec again = LoadConfigText(effective, "<fuzz effective config>");
     if (ConfigHash(again) != ConfigHash(spec)) {
-      std::fprintf(stderr, "effective config does not load back to the same hash\n%s\n", effective.c_str());
+      std::fprintf(stderr, "effective config does not load back to the same hash\n%s\n",
+                   effective.c_str());
       std::abort();
     }
   } catch (const InputError& e) {

@@ -9,12 +9,12 @@
 #include <cstdio>
 #include <thread>
 
+#include "anchor/anchor_protocol.h"
 #include "bullet_anchor/bullet_engine.h"
-#include "model/actuation.h"
-#include "model/anchor_protocol.h"
-#include "model/config.h"
-#include "model/frames.h"
 #include "dynamics/simulator.h"
+#include "experiment/config.h"
+#include "model/actuation.h"
+#include "model/frames.h"
 
 namespace selfright::mujoco_anchor {
 namespace {
@@ -24,17 +24,6 @@ using model::DegToRad;
 model::TrialPoint Point(double wing_deg, double leg_deg, double phase) {
   return model::TrialPoint{DegToRad(wing_deg), DegToRad(leg_deg), phase};
 }
-
-
-
-
-
-
-
-
-
-
-
 
 TEST(MujocoTrial, EnergyAtWingStopIsTheTemplates) {
   // Issue 14's bar: the mechanical energy when wing opening stops (the anchor's at the end of the
@@ -47,10 +36,13 @@ TEST(MujocoTrial, EnergyAtWingStopIsTheTemplates) {
   model::ExperimentSpec e = model::LoadPaperConfig();
   const model::TrialResult r = RunMujocoTrial(e, Point(76, 40, 0.5));
   e.template_settings.pivot_impulse_rule = model::PivotImpulseRule::kCoulomb;
-  const double coulomb_e0 = tmpl::RunTemplateTrial(tmpl::MakeTrialSpec(e, Point(76, 40, 0.5))).budget.E0;
+  const double coulomb_e0 =
+      tmpl::RunTemplateTrial(tmpl::MakeTrialSpec(e, Point(76, 40, 0.5))).budget.E0;
   e.template_settings.pivot_impulse_rule = model::PivotImpulseRule::kPaper;
-  const double paper_e0 = tmpl::RunTemplateTrial(tmpl::MakeTrialSpec(e, Point(76, 40, 0.5))).budget.E0;
-  std::printf("E0: MuJoCo %.5f J, template %.5f J (coulomb), %.5f J (paper)\n", r.budget.E0, coulomb_e0, paper_e0);
+  const double paper_e0 =
+      tmpl::RunTemplateTrial(tmpl::MakeTrialSpec(e, Point(76, 40, 0.5))).budget.E0;
+  std::printf("E0: MuJoCo %.5f J, template %.5f J (coulomb), %.5f J (paper)\n", r.budget.E0,
+              coulomb_e0, paper_e0);
   EXPECT_NEAR(r.budget.E0, coulomb_e0, 1e-3);
   // The rule matters at this cell: the anchor sits nearer the Coulomb rule's E0 than the paper's.
   EXPECT_LT(std::abs(r.budget.E0 - coulomb_e0), std::abs(r.budget.E0 - paper_e0));
@@ -58,11 +50,14 @@ TEST(MujocoTrial, EnergyAtWingStopIsTheTemplates) {
 
 /// Wing-tip lift-offs (more than the 10 um touch rule) before the wing opening stops, as the
 /// trial's diagnostics count them, checked against its event log.
-long WingTipLiftoffsBeforeWingStop(const model::TrialResult& r, const model::ExperimentSpec& e, const model::TrialPoint& p) {
+long WingTipLiftoffsBeforeWingStop(const model::TrialResult& r, const model::ExperimentSpec& e,
+                                   const model::TrialPoint& p) {
   const model::ActuationProfile prof(e.actuation, p, false, false);
   long n = 0;
   for (const auto& ev : r.events) {
-    if (ev.kind == "liftoff" && (ev.tip == "left" || ev.tip == "right") && ev.t <= prof.t_wing_stop()) ++n;
+    if (ev.kind == model::EventKind::kLiftoff && (ev.tip == "left" || ev.tip == "right") &&
+        ev.t <= prof.t_wing_stop())
+      ++n;
   }
   EXPECT_EQ(r.anchor.wing_tip_liftoffs_before_wing_stop, n) << r.engine;
   return r.anchor.wing_tip_liftoffs_before_wing_stop;
@@ -80,12 +75,15 @@ TEST(MujocoTrial, SlidingTipsHopWithFrictionAsItsConvexContactModelSays) {
   const model::TrialPoint p = Point(70, 40, 0.5);
   e.robot.friction = 0;
   const long frictionless = WingTipLiftoffsBeforeWingStop(RunMujocoTrial(e, p), e, p);
-  const long bullet_frictionless = WingTipLiftoffsBeforeWingStop(bullet_anchor::RunBulletTrial(e, p), e, p);
+  const long bullet_frictionless =
+      WingTipLiftoffsBeforeWingStop(bullet_anchor::RunBulletTrial(e, p), e, p);
   e.robot.friction = 1;
   const long sliding = WingTipLiftoffsBeforeWingStop(RunMujocoTrial(e, p), e, p);
-  const long bullet_sliding = WingTipLiftoffsBeforeWingStop(bullet_anchor::RunBulletTrial(e, p), e, p);
-  std::printf("wing-tip lift-offs before the wing stop: MuJoCo %ld (mu 0), %ld (mu 1); Bullet %ld, %ld\n", frictionless, sliding,
-              bullet_frictionless, bullet_sliding);
+  const long bullet_sliding =
+      WingTipLiftoffsBeforeWingStop(bullet_anchor::RunBulletTrial(e, p), e, p);
+  std::printf(
+      "wing-tip lift-offs before the wing stop: MuJoCo %ld (mu 0), %ld (mu 1); Bullet %ld, %ld\n",
+      frictionless, sliding, bullet_frictionless, bullet_sliding);
   EXPECT_EQ(frictionless, bullet_frictionless);
   EXPECT_EQ(bullet_sliding, bullet_frictionless);
   EXPECT_GT(sliding, 10 * bullet_sliding);  // tens of hops, not a few
@@ -96,15 +94,14 @@ TEST(MujocoModel, TheGeneratedModelLoadsInMujoco) {
   const model::AnchorTrialSpec s = model::MakeAnchorTrialSpec(e, Point(76, 40, 0.5));
   const std::string xml = ModelXml(s, e.mujoco);
   EXPECT_NE(xml.find("<mujoco model=\"selfright_robot\">"), std::string::npos);
-  EXPECT_NE(xml.find("timestep=\"" + model::FormatDouble(e.mujoco.time_step) + "\""), std::string::npos);
+  EXPECT_NE(xml.find("timestep=\"" + model::FormatDouble(e.mujoco.time_step) + "\""),
+            std::string::npos);
   const auto engine = MujocoFactory(s, e.mujoco)(model::AnchorPose{DegToRad(30), 0, 0}, {0, -9.81});
   // The keyframe puts the tips on the ground: the wing-tip centres at the tip radius.
-  EXPECT_NEAR(engine->observation().contact_centre[model::kAnchorLeftWing].z, e.anchor.tip_radius, 1e-12);
+  EXPECT_NEAR(engine->observation().contact_centre[model::kAnchorLeftWing].z, e.anchor.tip_radius,
+              1e-12);
   EXPECT_NEAR(engine->observation().joint_angle[model::kAnchorRightWing], DegToRad(30), 1e-12);
 }
-
-
-
 
 }  // namespace
 }  // namespace selfright::mujoco_anchor

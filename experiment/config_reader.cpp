@@ -1,5 +1,7 @@
 // TOML experiment configs: parsing, validation against the schema, cross-field rules, --set
 // overrides, with every problem reported as FILE:LINE:COL: key = value: message.
+#include <toml++/toml.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -8,12 +10,12 @@
 #include <set>
 #include <sstream>
 #include <tuple>
-#include <toml++/toml.h>
 
 #include "config.h"
 #include "config_schema.h"
-#include "errors.h"
-#include "grid.h"
+#include "model/engines.h"
+#include "model/errors.h"
+#include "model/grid.h"
 #include "selfright/paper_config.h"
 
 namespace selfright::model {
@@ -49,16 +51,20 @@ std::string Nearest(const std::string& key, const std::vector<std::string>& know
   std::size_t best_d = std::numeric_limits<std::size_t>::max();
   for (const auto& k : known) {
     const std::size_t d = EditDistance(key, k);
-    if (d < best_d) { best_d = d; best = k; }
+    if (d < best_d) {
+      best_d = d;
+      best = k;
+    }
   }
   return best;
 }
 
 /// " (did you mean OPEN+key+CLOSE?)" with the nearest known key, or a plain note for a key too
 /// long to be a misspelling.
-std::string DidYouMean(const std::string& key, const std::vector<std::string>& known, const char* open = "",
-                       const char* close = "") {
-  if (key.size() > kLongestHintedKey) return " (no key is longer than " + std::to_string(kLongestHintedKey) + " characters)";
+std::string DidYouMean(const std::string& key, const std::vector<std::string>& known,
+                       const char* open = "", const char* close = "") {
+  if (key.size() > kLongestHintedKey)
+    return " (no key is longer than " + std::to_string(kLongestHintedKey) + " characters)";
   return std::string(" (did you mean ") + open + Nearest(key, known) + close + "?)";
 }
 
@@ -93,7 +99,8 @@ class Problems {
     InputProblem p;
     if (where.begin.line == 0 || (where.path && *where.path == kCommandLineSource)) {
       p.file = "<command line>";
-      if (auto it = flags_.find(key); it != flags_.end() && !it->second.empty()) key = it->second + " (" + key + ")";
+      if (auto it = flags_.find(key); it != flags_.end() && !it->second.empty())
+        key = it->second + " (" + key + ")";
     } else {
       p.file = file_;
       p.line = static_cast<long>(where.begin.line);
@@ -112,7 +119,8 @@ class Problems {
   void AddOverride(const std::string& key, std::string value, std::string msg) {
     auto it = flags_.find(key);
     const std::string flag = it != flags_.end() && !it->second.empty() ? it->second : "--set";
-    InputProblem p{"<command line>", 0, 0, flag + " (" + key + ")", std::move(value), std::move(msg)};
+    InputProblem p{"<command line>", 0, 0, flag + " (" + key + ")", std::move(value),
+                   std::move(msg)};
     list_.push_back(std::move(p));
   }
   bool empty() const { return list_.empty(); }
@@ -120,7 +128,8 @@ class Problems {
   /// True when a problem was already reported for this table (cross-field rules skip it).
   bool HasProblemIn(const std::string& table) const {
     for (const auto& p : list_) {
-      if (p.key.rfind(table + ".", 0) == 0 || p.key.find("(" + table + ".") != std::string::npos) return true;
+      if (p.key.rfind(table + ".", 0) == 0 || p.key.find("(" + table + ".") != std::string::npos)
+        return true;
     }
     return false;
   }
@@ -153,21 +162,23 @@ void ReadAxis(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Probl
     if (!k.range.Contains(v)) {
       const bool from_range = where.is_table();
       probs.Add(where.source(), path, from_range ? FormatDouble(v) : NodeText(where),
-                std::string(from_range ? "a value of the range is" : "is") + " outside the allowed range (allowed: " +
-                    k.range.Text() + ")");
+                std::string(from_range ? "a value of the range is" : "is") +
+                    " outside the allowed range (allowed: " + k.range.Text() + ")");
       return false;
     }
     return true;
   };
   if (const toml::array* arr = n.as_array()) {
     if (arr->empty()) {
-      probs.Add(n.source(), path, "[]", "empty list (allowed: a non-empty list of numbers, or {start, stop, step})");
+      probs.Add(n.source(), path, "[]",
+                "empty list (allowed: a non-empty list of numbers, or {start, stop, step})");
       return;
     }
     for (const toml::node& e : *arr) {
       double v = 0;
       if (!ReadNumber(e, &v)) {
-        probs.Add(e.source(), path, NodeText(e), "not a number (allowed: numbers in " + k.range.Text() + ")");
+        probs.Add(e.source(), path, NodeText(e),
+                  "not a number (allowed: numbers in " + k.range.Text() + ")");
         continue;
       }
       if (check(v, e)) values.push_back(v);
@@ -184,7 +195,8 @@ void ReadAxis(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Probl
     for (auto&& [key, val] : *t) {
       const std::string kk(key.str());
       if (kk != "start" && kk != "stop" && kk != "step") {
-        probs.Add(key.source(), path + "." + kk, NodeText(val), "unknown key (allowed: start, stop, step)");
+        probs.Add(key.source(), path + "." + kk, NodeText(val),
+                  "unknown key (allowed: start, stop, step)");
         ok = false;
       }
     }
@@ -192,7 +204,8 @@ void ReadAxis(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Probl
       const toml::node* pn = t->get(part);
       double v = 0;
       if (!pn) {
-        probs.Add(n.source(), path + "." + part, "", "missing (a range needs start, stop and step)");
+        probs.Add(n.source(), path + "." + part, "",
+                  "missing (a range needs start, stop and step)");
         ok = false;
       } else if (!ReadNumber(*pn, &v)) {
         probs.Add(pn->source(), path + "." + part, NodeText(*pn), "not a number");
@@ -203,11 +216,13 @@ void ReadAxis(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Probl
     }
     if (!ok) return;
     if (!(step > 0)) {
-      probs.Add(t->get("step")->source(), path + ".step", NodeText(*t->get("step")), "must be > 0 (allowed: (0, inf))");
+      probs.Add(t->get("step")->source(), path + ".step", NodeText(*t->get("step")),
+                "must be > 0 (allowed: (0, inf))");
       return;
     }
     if (!(stop >= start)) {
-      probs.Add(t->get("stop")->source(), path + ".stop", NodeText(*t->get("stop")), "must be >= start = " + FormatDouble(start));
+      probs.Add(t->get("stop")->source(), path + ".stop", NodeText(*t->get("stop")),
+                "must be >= start = " + FormatDouble(start));
       return;
     }
     // Values come from an integer count (start + k * step), never a running sum.
@@ -228,7 +243,8 @@ void ReadAxis(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Probl
       values.push_back(v);
     }
   } else {
-    probs.Add(n.source(), path, NodeText(n), "wrong type (allowed: a list of numbers, or {start, stop, step})");
+    probs.Add(n.source(), path, NodeText(n),
+              "wrong type (allowed: a list of numbers, or {start, stop, step})");
     return;
   }
   for (double& v : values) v *= k.scale;
@@ -242,7 +258,8 @@ std::vector<std::string> ReadNameList(const KeySpec& k, const toml::node& n, Pro
   for (const auto& ch : k.choices) allowed += (allowed.empty() ? "" : ", ") + ("\"" + ch + "\"");
   const toml::array* arr = n.as_array();
   if (!arr || arr->empty()) {
-    probs.Add(n.source(), k.Path(), NodeText(n), "expected a non-empty list (allowed: " + allowed + ")");
+    probs.Add(n.source(), k.Path(), NodeText(n),
+              "expected a non-empty list (allowed: " + allowed + ")");
     return {};
   }
   std::vector<std::string> names;
@@ -268,11 +285,13 @@ void ReadKey(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Proble
     case Kind::kDouble: {
       double v = 0;
       if (!ReadNumber(n, &v)) {
-        probs.Add(n.source(), path, NodeText(n), "wrong type: expected a number (allowed: " + k.range.Text() + ")");
+        probs.Add(n.source(), path, NodeText(n),
+                  "wrong type: expected a number (allowed: " + k.range.Text() + ")");
         return;
       }
       if (!k.range.Contains(v)) {
-        probs.Add(n.source(), path, NodeText(n), "outside the allowed range (allowed: " + k.range.Text() + ")");
+        probs.Add(n.source(), path, NodeText(n),
+                  "outside the allowed range (allowed: " + k.range.Text() + ")");
         return;
       }
       k.num(spec) = v * k.scale;
@@ -280,7 +299,8 @@ void ReadKey(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Proble
     }
     case Kind::kInt: {
       if (!n.is_integer()) {
-        probs.Add(n.source(), path, NodeText(n), "wrong type: expected an integer (allowed: " + k.range.Text() + ")");
+        probs.Add(n.source(), path, NodeText(n),
+                  "wrong type: expected an integer (allowed: " + k.range.Text() + ")");
         return;
       }
       const double v = static_cast<double>(*n.value<int64_t>());
@@ -289,7 +309,8 @@ void ReadKey(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Proble
         return;
       }
       if (!k.range.Contains(v)) {
-        probs.Add(n.source(), path, NodeText(n), "outside the allowed range (allowed: " + k.range.Text() + ")");
+        probs.Add(n.source(), path, NodeText(n),
+                  "outside the allowed range (allowed: " + k.range.Text() + ")");
         return;
       }
       k.set_int(spec, static_cast<long>(v));
@@ -311,8 +332,10 @@ void ReadKey(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Proble
       const std::string v = *n.value<std::string>();
       if (!k.set_text(spec, v)) {
         std::string allowed;
-        for (const auto& c : k.choices) allowed += (allowed.empty() ? "" : ", ") + ("\"" + c + "\"");
-        if (allowed.empty()) allowed = "1 to 64 of the characters A-Z a-z 0-9 . _ -, not first '.' or '-'";
+        for (const auto& c : k.choices)
+          allowed += (allowed.empty() ? "" : ", ") + ("\"" + c + "\"");
+        if (allowed.empty())
+          allowed = "1 to 64 of the characters A-Z a-z 0-9 . _ -, not first '.' or '-'";
         probs.Add(n.source(), path, NodeText(n), "not an allowed value (allowed: " + allowed + ")");
       }
       return;
@@ -324,7 +347,8 @@ void ReadKey(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Proble
       const std::vector<std::string> names = ReadNameList(k, n, probs);
       if (!names.empty()) {
         if (std::find(names.begin(), names.end(), "svg") == names.end()) {
-          probs.Add(n.source(), path, NodeText(n), "must include \"svg\" (the PNG and PDF are made from it)");
+          probs.Add(n.source(), path, NodeText(n),
+                    "must include \"svg\" (the PNG and PDF are made from it)");
           return;
         }
         spec.output.figure_formats = names;
@@ -349,7 +373,7 @@ void ReadKey(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Proble
       } else if (!names.empty()) {
         spec.engines.clear();
         for (const auto& name : names) {
-          spec.engines.push_back(name == "bullet" ? Engine::kBullet : name == "mujoco" ? Engine::kMujoco : Engine::kTemplate);
+          spec.engines.push_back(FindEngine(name)->engine);  // names checked by the schema
         }
       }
       return;
@@ -358,10 +382,70 @@ void ReadKey(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Proble
 }
 
 /// [grid.sweep]: "table.key" = [values...] for any numeric key outside [trial] and [grid].
+/// A swept key with named choices: each value one of the key's, listed once (the values are
+/// the choices' indices); nullopt after a problem.
+std::optional<GridSpec::Swept> SweptChoices(const KeySpec& k, const std::string& name,
+                                            const std::string& path, const toml::array& arr,
+                                            Problems& probs) {
+  const KeySpec* ks = &k;
+  const toml::array* pa = &arr;
+  GridSpec::Swept s{name, {}, {}};
+  bool ok = true;
+  std::string allowed;
+  for (const auto& c : ks->choices) allowed += (allowed.empty() ? "" : ", ") + ("\"" + c + "\"");
+  for (const toml::node& e : *pa) {
+    const std::optional<std::string> v = e.value<std::string>();
+    if (!e.is_string() ||
+        std::find(ks->choices.begin(), ks->choices.end(), *v) == ks->choices.end()) {
+      probs.Add(e.source(), path, NodeText(e),
+                "not one of the key's choices (allowed: " + allowed + ")");
+      ok = false;
+      continue;
+    }
+    if (std::find(s.choices.begin(), s.choices.end(), *v) != s.choices.end()) {
+      probs.Add(e.source(), path, NodeText(e), "listed twice (each value once)");
+      ok = false;
+      continue;
+    }
+    s.values.push_back(static_cast<double>(s.choices.size()));
+    s.choices.push_back(*v);
+  }
+  if (!ok) return std::nullopt;
+  return s;
+}
+
+/// A swept numeric key: each value in the key's range, strictly increasing; nullopt after a
+/// problem.
+std::optional<GridSpec::Swept> SweptNumbers(const KeySpec& k, const std::string& name,
+                                            const std::string& path, const toml::array& arr,
+                                            Problems& probs) {
+  const KeySpec* ks = &k;
+  const toml::array* pa = &arr;
+  GridSpec::Swept s{name, {}, {}};
+  bool ok = true;
+  for (const toml::node& e : *pa) {
+    double v = 0;
+    if (!ReadNumber(e, &v) || !ks->range.Contains(v)) {
+      probs.Add(e.source(), path, NodeText(e),
+                "not a number in the key's range (allowed: " + ks->range.Text() + ")");
+      ok = false;
+      continue;
+    }
+    if (!s.values.empty() && !(v > s.values.back())) {
+      probs.Add(e.source(), path, NodeText(e), "values must be strictly increasing");
+      ok = false;
+    }
+    s.values.push_back(v);
+  }
+  if (!ok) return std::nullopt;
+  return s;
+}
+
 void ReadSweep(const toml::node& n, ExperimentSpec& spec, Problems& probs) {
   const toml::table* t = n.as_table();
   if (!t) {
-    probs.Add(n.source(), "grid.sweep", NodeText(n), "expected a table of \"table.key\" = [values] entries");
+    probs.Add(n.source(), "grid.sweep", NodeText(n),
+              "expected a table of \"table.key\" = [values] entries");
     return;
   }
   std::vector<std::string> sweepable;
@@ -374,64 +458,33 @@ void ReadSweep(const toml::node& n, ExperimentSpec& spec, Problems& probs) {
     const std::string path = "grid.sweep." + name;
     const KeySpec* ks = FindKey(name);
     if (ks && (ks->table == "trial" || ks->table == "grid")) {
-      probs.Add(key.source(), path, NodeText(val), "wing amplitude, leg amplitude and phase are the grid's own axes: list "
-                                                   "their values in [grid] (allowed here: numeric keys of other tables)");
+      probs.Add(key.source(), path, NodeText(val),
+                "wing amplitude, leg amplitude and phase are the grid's own axes: list "
+                "their values in [grid] (allowed here: numeric keys of other tables)");
       continue;
     }
     if (!ks || !IsSweepable(*ks)) {
       probs.Add(key.source(), path, NodeText(val),
-                "not a sweepable key: a numeric key, or a key with named choices, outside [trial] and [grid]" +
+                "not a sweepable key: a numeric key, or a key with named choices, outside [trial] "
+                "and [grid]" +
                     DidYouMean(name, sweepable));
       continue;
     }
     const toml::array* arr = val.as_array();
     if (!arr || arr->empty()) {
       probs.Add(val.source(), path, NodeText(val),
-                ks->kind == Kind::kString ? "expected a non-empty list of strings" : "expected a non-empty list of numbers");
+                ks->kind == Kind::kString ? "expected a non-empty list of strings"
+                                          : "expected a non-empty list of numbers");
       continue;
     }
-    if (ks->kind == Kind::kString) {
-      GridSpec::Swept s{name, {}, {}};
-      bool ok = true;
-      std::string allowed;
-      for (const auto& c : ks->choices) allowed += (allowed.empty() ? "" : ", ") + ("\"" + c + "\"");
-      for (const toml::node& e : *arr) {
-        const std::optional<std::string> v = e.value<std::string>();
-        if (!e.is_string() || std::find(ks->choices.begin(), ks->choices.end(), *v) == ks->choices.end()) {
-          probs.Add(e.source(), path, NodeText(e), "not one of the key's choices (allowed: " + allowed + ")");
-          ok = false;
-          continue;
-        }
-        if (std::find(s.choices.begin(), s.choices.end(), *v) != s.choices.end()) {
-          probs.Add(e.source(), path, NodeText(e), "listed twice (each value once)");
-          ok = false;
-          continue;
-        }
-        s.values.push_back(static_cast<double>(s.choices.size()));
-        s.choices.push_back(*v);
-      }
-      if (ok) listed.emplace_back(key.source().begin.line, std::move(s));
-      continue;
-    }
-    GridSpec::Swept s{name, {}, {}};
-    bool ok = true;
-    for (const toml::node& e : *arr) {
-      double v = 0;
-      if (!ReadNumber(e, &v) || !ks->range.Contains(v)) {
-        probs.Add(e.source(), path, NodeText(e), "not a number in the key's range (allowed: " + ks->range.Text() + ")");
-        ok = false;
-        continue;
-      }
-      if (!s.values.empty() && !(v > s.values.back())) {
-        probs.Add(e.source(), path, NodeText(e), "values must be strictly increasing");
-        ok = false;
-      }
-      s.values.push_back(v);
-    }
-    if (ok) listed.emplace_back(key.source().begin.line, std::move(s));
+    std::optional<GridSpec::Swept> s = ks->kind == Kind::kString
+                                           ? SweptChoices(*ks, name, path, *arr, probs)
+                                           : SweptNumbers(*ks, name, path, *arr, probs);
+    if (s) listed.emplace_back(key.source().begin.line, std::move(*s));
   }
   // TOML tables are unordered (toml++ sorts keys): keep the order in which the file lists them.
-  std::stable_sort(listed.begin(), listed.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::stable_sort(listed.begin(), listed.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
   for (auto& [line, s] : listed) spec.grid.sweep.push_back(std::move(s));
 }
 
@@ -450,8 +503,9 @@ void CrossFieldChecks(const toml::table& root, const ExperimentSpec& spec, Probl
     for (const auto& s : spec.grid.sweep) cells *= static_cast<double>(s.values.size());
     if (cells > static_cast<double>(spec.grid.max_cells)) {
       probs.Add(where("grid", "max_cells"), "grid.max_cells", std::to_string(spec.grid.max_cells),
-                "the grid has " + FormatDouble(cells) + " cells, more than the cap (allowed: at most grid.max_cells; "
-                "raise it to run a larger grid)");
+                "the grid has " + FormatDouble(cells) +
+                    " cells, more than the cap (allowed: at most grid.max_cells; "
+                    "raise it to run a larger grid)");
       return;
     }
   }
@@ -472,7 +526,8 @@ void CrossFieldChecks(const toml::table& root, const ExperimentSpec& spec, Probl
   // Leg: a half period is one stroke and one hold (Fig. 2B), so the period must be 2 (s + h).
   const double leg_cycle = 2.0 * (a.leg_stroke_duration + a.leg_hold);
   if (std::abs(leg_cycle - a.leg_period) > 1e-9 * a.leg_period) {
-    probs.Add(where("actuation", "leg_period_s"), "actuation.leg_period_s", FormatDouble(a.leg_period),
+    probs.Add(where("actuation", "leg_period_s"), "actuation.leg_period_s",
+              FormatDouble(a.leg_period),
               "must equal 2 * (leg_stroke_duration_s + leg_hold_s) = " + FormatDouble(leg_cycle) +
                   " (a half period is one stroke then one hold)");
   }
@@ -486,10 +541,12 @@ void CrossFieldChecks(const toml::table& root, const ExperimentSpec& spec, Probl
     const double steps = std::ceil(anchor_duration / dt);
     if (steps > static_cast<double>(spec.anchor.max_steps)) {
       const char* table = bullet ? "bullet" : "mujoco";
-      probs.Add(where(table, "time_step_s"), std::string(table) + ".time_step_s", FormatDouble(dt),
-                "a trial of " + FormatDouble(anchor_duration) + " s would take " + FormatDouble(steps) +
-                    " steps, more than anchor.max_steps = " + std::to_string(spec.anchor.max_steps) +
-                    " (allowed: >= " + FormatDouble(anchor_duration / static_cast<double>(spec.anchor.max_steps)) + " s)");
+      probs.Add(
+          where(table, "time_step_s"), std::string(table) + ".time_step_s", FormatDouble(dt),
+          "a trial of " + FormatDouble(anchor_duration) + " s would take " + FormatDouble(steps) +
+              " steps, more than anchor.max_steps = " + std::to_string(spec.anchor.max_steps) +
+              " (allowed: >= " +
+              FormatDouble(anchor_duration / static_cast<double>(spec.anchor.max_steps)) + " s)");
     }
   }
   if (probs.HasProblemIn("trial") || probs.HasProblemIn("grid")) return;
@@ -498,9 +555,10 @@ void CrossFieldChecks(const toml::table& root, const ExperimentSpec& spec, Probl
   for (double w : spec.grid.wing_amplitude) a_max = std::max(a_max, w);
   const double busy = a_max / a.wing_opening_speed + a.wing_hold + a_max / a.wing_closing_speed;
   if (busy > a.wing_period + 1e-12) {
-    probs.Add(where("actuation", "wing_period_s"), "actuation.wing_period_s", FormatDouble(a.wing_period),
-              "too short: opening + hold + closing at wing amplitude " + FormatDouble(RadToDeg(a_max)) +
-                  " deg takes " + FormatDouble(busy) + " s (allowed: >= " + FormatDouble(busy) + ")");
+    probs.Add(
+        where("actuation", "wing_period_s"), "actuation.wing_period_s", FormatDouble(a.wing_period),
+        "too short: opening + hold + closing at wing amplitude " + FormatDouble(RadToDeg(a_max)) +
+            " deg takes " + FormatDouble(busy) + " s (allowed: >= " + FormatDouble(busy) + ")");
   }
 }
 
@@ -520,13 +578,15 @@ ExperimentSpec Load(const toml::table& root, Problems& probs) {
     if (!tables.count(tname) || !t) {
       std::vector<std::string> tl(tables.begin(), tables.end());
       probs.Add(tkey.source(), tname, t ? "" : NodeText(tnode),
-                std::string(t ? "unknown table" : "unknown top-level key") + DidYouMean(tname, tl, "[", "]"));
+                std::string(t ? "unknown table" : "unknown top-level key") +
+                    DidYouMean(tname, tl, "[", "]"));
       continue;
     }
     for (auto&& [key, val] : *t) {
       const std::string path = tname + "." + std::string(key.str());
       if (path == "grid.sweep") continue;  // read above
-      auto it = std::find_if(schema.begin(), schema.end(), [&](const KeySpec& k) { return k.Path() == path; });
+      auto it = std::find_if(schema.begin(), schema.end(),
+                             [&](const KeySpec& k) { return k.Path() == path; });
       if (it == schema.end()) {
         probs.Add(key.source(), path, NodeText(val), "unknown key" + DidYouMean(path, known));
         continue;
@@ -561,8 +621,10 @@ void ApplyOverrides(toml::table& root, const ConfigOverrides& overrides, Problem
   for (const auto& [path, text, flag] : overrides) {
     (void)flag;
     // One line each: a newline would let the text carry further keys or tables.
-    if (path.find_first_of("\r\n") != std::string::npos || text.find_first_of("\r\n") != std::string::npos) {
-      probs.AddOverride(path, "", "an override is one line (allowed: TABLE.KEY=VALUE without line breaks)");
+    if (path.find_first_of("\r\n") != std::string::npos ||
+        text.find_first_of("\r\n") != std::string::npos) {
+      probs.AddOverride(path, "",
+                        "an override is one line (allowed: TABLE.KEY=VALUE without line breaks)");
       continue;
     }
     toml::table parsed;
@@ -585,12 +647,15 @@ void ApplyOverrides(toml::table& root, const ConfigOverrides& overrides, Problem
       }
     }
     if (!ok) {
-      probs.AddOverride(path, text, "not a TOML key path = value (e.g. grid.phase=[0.5] or 'grid.sweep.\"robot.friction_coefficient\"=[0.6, 1.0]')");
+      probs.AddOverride(path, text,
+                        "not a TOML key path = value (e.g. grid.phase=[0.5] or "
+                        "'grid.sweep.\"robot.friction_coefficient\"=[0.6, 1.0]')");
       continue;
     }
     const auto head = parsed.begin();
     if (parsed.size() != 1 || !head->second.is_table()) {
-      probs.AddOverride(path, text, "an override names a key inside a table (allowed: TABLE.KEY=VALUE)");
+      probs.AddOverride(path, text,
+                        "an override names a key inside a table (allowed: TABLE.KEY=VALUE)");
       continue;
     }
     const std::string table(head->first.str());
@@ -602,7 +667,8 @@ void ApplyOverrides(toml::table& root, const ConfigOverrides& overrides, Problem
   }
 }
 
-ExperimentSpec LoadTable(toml::table root, const std::string& source, const ConfigOverrides& overrides) {
+ExperimentSpec LoadTable(toml::table root, const std::string& source,
+                         const ConfigOverrides& overrides) {
   Problems probs(source, overrides);
   ApplyOverrides(root, overrides, probs);
   ExperimentSpec spec = Load(root, probs);
@@ -621,8 +687,11 @@ ExperimentSpec LoadConfigText(const std::string& text, const std::string& source
   try {
     root = toml::parse(text, source_name);
   } catch (const toml::parse_error& e) {
-    InputProblem p{source_name, static_cast<long>(e.source().begin.line),
-                   static_cast<long>(e.source().begin.column), "", "",
+    InputProblem p{source_name,
+                   static_cast<long>(e.source().begin.line),
+                   static_cast<long>(e.source().begin.column),
+                   "",
+                   "",
                    "TOML syntax error: " + std::string(e.description())};
     throw InputError({p});
   }
@@ -632,9 +701,11 @@ ExperimentSpec LoadConfigText(const std::string& text, const std::string& source
 ConfigOverride ParseSetOverride(const std::string& s) {
   const std::size_t eq = s.find('=');
   const std::string key = s.substr(0, eq);
-  if (eq == std::string::npos || key.find('.') == std::string::npos || key.front() == '.' || key.back() == '.') {
-    throw InputError({InputProblem{"<command line>", 0, 0, "--set", s,
-                                   "not TABLE.KEY=VALUE (e.g. --set grid.phase=[0.5] or --set trial.phase=0.25)"}});
+  if (eq == std::string::npos || key.find('.') == std::string::npos || key.front() == '.' ||
+      key.back() == '.') {
+    throw InputError({InputProblem{
+        "<command line>", 0, 0, "--set", s,
+        "not TABLE.KEY=VALUE (e.g. --set grid.phase=[0.5] or --set trial.phase=0.25)"}});
   }
   return {key, s.substr(eq + 1), "--set"};
 }
@@ -642,7 +713,8 @@ ConfigOverride ParseSetOverride(const std::string& s) {
 ExperimentSpec LoadConfigFile(const std::string& path, const ConfigOverrides& overrides) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
-    throw InputError({InputProblem{path, 0, 0, "", "", "is a directory, not a config file (give one .toml file)"}});
+    throw InputError({InputProblem{path, 0, 0, "", "",
+                                   "is a directory, not a config file (give one .toml file)"}});
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
@@ -654,7 +726,8 @@ ExperimentSpec LoadConfigFile(const std::string& path, const ConfigOverrides& ov
 }
 
 std::string TomlppVersion() {
-  return std::to_string(TOML_LIB_MAJOR) + "." + std::to_string(TOML_LIB_MINOR) + "." + std::to_string(TOML_LIB_PATCH);
+  return std::to_string(TOML_LIB_MAJOR) + "." + std::to_string(TOML_LIB_MINOR) + "." +
+         std::to_string(TOML_LIB_PATCH);
 }
 
 const char* PaperConfigText() { return kPaperConfigToml; }

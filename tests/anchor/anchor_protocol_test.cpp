@@ -3,7 +3,7 @@
 // zero ramp, the paper's good-phase cell and the Sec. VI control. Engine-specific checks live in
 // tests/bullet_anchor/ and tests/mujoco_anchor/. Each bound is stated beside what the engine
 // measures with its default settings (docs/anchor.md).
-#include "model/anchor_protocol.h"
+#include "anchor/anchor_protocol.h"
 
 #include <gtest/gtest.h>
 
@@ -15,8 +15,8 @@
 #include <utility>
 
 #include "bullet_anchor/bullet_engine.h"
+#include "experiment/config.h"
 #include "model/actuation.h"
-#include "model/config.h"
 #include "model/frames.h"
 #include "mujoco_anchor/mujoco_engine.h"
 
@@ -27,13 +27,18 @@ namespace {
 struct EngineCase {
   std::string name;
   AnchorEngineFactory (*factory)(const AnchorTrialSpec&, const ExperimentSpec&);
-  TrialResult (*run)(const ExperimentSpec&, const TrialPoint&, std::vector<TrajectorySample>*, double);
-  double drop_rise_m;        ///< CoM rise after the 2 cm drop: Bullet's rigid contact ~1e-11 m, MuJoCo's soft one 0.12 mm
-  double penetration_m;      ///< deepest tip: Bullet ~1e-11 m, MuJoCo 0.12 mm at the drop's impact
-  double tracking_deg;       ///< joint tracking: Bullet's direct solve ~1e-11 deg, MuJoCo's soft drives 0.004 deg
+  TrialResult (*run)(const ExperimentSpec&, const TrialPoint&, std::vector<TrajectorySample>*,
+                     double);
+  double drop_rise_m;  ///< CoM rise after the 2 cm drop: Bullet's rigid contact ~1e-11 m, MuJoCo's
+                       ///< soft one 0.12 mm
+  double penetration_m;  ///< deepest tip: Bullet ~1e-11 m, MuJoCo 0.12 mm at the drop's impact
+  double tracking_deg;   ///< joint tracking: Bullet's direct solve ~1e-11 deg, MuJoCo's soft drives
+                         ///< 0.004 deg
 };
 
-AnchorEngineFactory BulletOf(const AnchorTrialSpec& s, const ExperimentSpec& e) { return bullet_anchor::BulletFactory(s, e.bullet); }
+AnchorEngineFactory BulletOf(const AnchorTrialSpec& s, const ExperimentSpec& e) {
+  return bullet_anchor::BulletFactory(s, e.bullet);
+}
 /// The Bullet anchor in reduced coordinates (one btMultiBody, `bullet.coordinates = "reduced"`).
 ExperimentSpec Reduced(ExperimentSpec e) {
   e.bullet.coordinates = BulletCoordinates::kReduced;
@@ -42,10 +47,13 @@ ExperimentSpec Reduced(ExperimentSpec e) {
 AnchorEngineFactory BulletReducedOf(const AnchorTrialSpec& s, const ExperimentSpec& e) {
   return bullet_anchor::BulletFactory(s, Reduced(e).bullet);
 }
-TrialResult RunBulletReduced(const ExperimentSpec& e, const TrialPoint& p, std::vector<TrajectorySample>* t, double dt) {
+TrialResult RunBulletReduced(const ExperimentSpec& e, const TrialPoint& p,
+                             std::vector<TrajectorySample>* t, double dt) {
   return bullet_anchor::RunBulletTrial(Reduced(e), p, t, dt);
 }
-AnchorEngineFactory MujocoOf(const AnchorTrialSpec& s, const ExperimentSpec& e) { return mujoco_anchor::MujocoFactory(s, e.mujoco); }
+AnchorEngineFactory MujocoOf(const AnchorTrialSpec& s, const ExperimentSpec& e) {
+  return mujoco_anchor::MujocoFactory(s, e.mujoco);
+}
 
 const EngineCase kEngines[] = {
     {"bullet", &BulletOf, &bullet_anchor::RunBulletTrial, 1e-5, 1e-4, 0.01},
@@ -53,21 +61,25 @@ const EngineCase kEngines[] = {
     {"mujoco", &MujocoOf, &mujoco_anchor::RunMujocoTrial, 2e-4, 2e-4, 0.05},
 };
 
-TrialPoint Point(double wing_deg, double leg_deg, double phase) { return TrialPoint{DegToRad(wing_deg), DegToRad(leg_deg), phase}; }
+TrialPoint Point(double wing_deg, double leg_deg, double phase) {
+  return TrialPoint{DegToRad(wing_deg), DegToRad(leg_deg), phase};
+}
 
 class AnchorConformance : public ::testing::TestWithParam<EngineCase> {
  protected:
   ExperimentSpec e = LoadPaperConfig();
   AnchorTrialSpec spec = MakeAnchorTrialSpec(e, Point(70, 0, 0));
   AnchorEngineFactory make() const { return GetParam().factory(spec, e); }
-  TrialResult Run(const TrialPoint& p, std::vector<TrajectorySample>* traj = nullptr, double dt = 1e-3) const {
+  TrialResult Run(const TrialPoint& p, std::vector<TrajectorySample>* traj = nullptr,
+                  double dt = 1e-3) const {
     return GetParam().run(e, p, traj, dt);
   }
 };
 
 TEST_P(AnchorConformance, RestsOnBothTipsWithoutDrift) {
   const SceneProbe p = ProbeRest(spec, make(), DegToRad(70), 1.0);
-  std::printf("%s rest: drift %.3g m, penetration %.3g m\n", GetParam().name.c_str(), p.max_drift, p.max_penetration);
+  std::printf("%s rest: drift %.3g m, penetration %.3g m\n", GetParam().name.c_str(), p.max_drift,
+              p.max_penetration);
   EXPECT_LT(p.max_drift, 1e-5);  // the issues' 0.01 mm in 1 s
   EXPECT_LT(p.max_penetration, 1e-4);
 }
@@ -77,9 +89,11 @@ TEST_P(AnchorConformance, ATipTouchesWithinTenMicrometresOfTheGround) {
   // within kAnchorTouchDistance of the ground, whether or not the engine's contact acts yet.
   // MuJoCo lists a sphere-plane contact only once it penetrates unless the geoms have a margin;
   // without one this test's 5 um lift reads as off the ground there.
-  for (const auto& [lift, touching] : {std::pair<double, bool>{0.0, true}, {0.5 * kAnchorTouchDistance, true},
-                                        {2 * kAnchorTouchDistance, false}}) {
-    const std::unique_ptr<AnchorEngine> engine = make()(AnchorPose{DegToRad(70), 0, lift}, PlanarVector{0, -9.81});
+  for (const auto& [lift, touching] : {std::pair<double, bool>{0.0, true},
+                                       {0.5 * kAnchorTouchDistance, true},
+                                       {2 * kAnchorTouchDistance, false}}) {
+    const std::unique_ptr<AnchorEngine> engine =
+        make()(AnchorPose{DegToRad(70), 0, lift}, PlanarVector{0, -9.81});
     AnchorDrive hold;
     hold.angle = {0.0, DegToRad(70), DegToRad(70), 0.0};
     hold.angle_end = hold.angle;
@@ -96,8 +110,8 @@ TEST_P(AnchorConformance, DropOntoTheTipsIsPlastic) {
   // A 2 cm drop (0.63 m/s impact) with restitution 0: effective restitution <= 0.02 (the bar of
   // issues 13 and 14). Measured: Bullet 4e-8, MuJoCo 0.0096.
   const SceneProbe p = ProbeDrop(spec, make(), DegToRad(70), 0.02, 0.5);
-  std::printf("%s drop: restitution %.3g, CoM rise %.3g m, penetration %.3g m\n", GetParam().name.c_str(), p.restitution, p.max_rebound,
-              p.max_penetration);
+  std::printf("%s drop: restitution %.3g, CoM rise %.3g m, penetration %.3g m\n",
+              GetParam().name.c_str(), p.restitution, p.max_rebound, p.max_penetration);
   EXPECT_LE(p.restitution, 0.02);
   EXPECT_LT(p.max_rebound, GetParam().drop_rise_m);
   EXPECT_LT(p.max_penetration, GetParam().penetration_m);
@@ -112,8 +126,8 @@ TEST_P(AnchorConformance, FrictionOneSticksAt44AndSlidesAt46Degrees) {
   const double incline = DegToRad(46);
   const SlopeProbe slide = ProbeIncline(spec, make(), DegToRad(30), incline, 0.5);
   const double expected = 9.81 * (std::sin(incline) - std::cos(incline));
-  std::printf("%s incline: 44 deg moves %.3g m; 46 deg slides at %.5f m/s^2 against %.5f\n", GetParam().name.c_str(), stick.displacement,
-              slide.acceleration, expected);
+  std::printf("%s incline: 44 deg moves %.3g m; 46 deg slides at %.5f m/s^2 against %.5f\n",
+              GetParam().name.c_str(), stick.displacement, slide.acceleration, expected);
   EXPECT_NEAR(slide.acceleration, expected, 0.02 * expected);
 }
 
@@ -128,7 +142,8 @@ TEST_P(AnchorConformance, SymmetricTrialStaysSymmetricUntilTheWingsClose) {
   for (const auto& x : traj) {
     if (x.t < prof.t_close_start()) worst = std::max(worst, std::abs(x.roll));
   }
-  std::printf("%s symmetric trial: roll <= %.3g deg before closing\n", GetParam().name.c_str(), RadToDeg(worst));
+  std::printf("%s symmetric trial: roll <= %.3g deg before closing\n", GetParam().name.c_str(),
+              RadToDeg(worst));
   EXPECT_LE(worst, DegToRad(0.01));
   EXPECT_TRUE(r.side.empty());
 }
@@ -138,8 +153,9 @@ TEST_P(AnchorConformance, JointsTrackTheProfiles) {
   for (double leg : {20.0, 60.0}) {
     for (double phase : {0.25, 0.5}) {
       const TrialResult r = Run(Point(80, leg, phase));
-      std::printf("%s tracking (80, %g, %g): wing %.3g deg, leg %.3g deg\n", GetParam().name.c_str(), leg, phase,
-                  RadToDeg(r.anchor.max_tracking_error_wing), RadToDeg(r.anchor.max_tracking_error_leg));
+      std::printf("%s tracking (80, %g, %g): wing %.3g deg, leg %.3g deg\n",
+                  GetParam().name.c_str(), leg, phase, RadToDeg(r.anchor.max_tracking_error_wing),
+                  RadToDeg(r.anchor.max_tracking_error_leg));
       EXPECT_LT(r.anchor.max_tracking_error_wing, DegToRad(GetParam().tracking_deg));
       EXPECT_LT(r.anchor.max_tracking_error_leg, DegToRad(GetParam().tracking_deg));
     }
@@ -168,7 +184,8 @@ TEST_P(AnchorConformance, LedgerClosesWithinAMillijoule) {
   // 2e-5 J, of ~0.5 J of motor work.
   for (double leg : {20.0, 40.0, 60.0}) {
     const TrialResult r = Run(Point(76, leg, 0.5));
-    std::printf("%s ledger (76, %g, 0.5): residual %.3g J\n", GetParam().name.c_str(), leg, r.ledger.residual);
+    std::printf("%s ledger (76, %g, 0.5): residual %.3g J\n", GetParam().name.c_str(), leg,
+                r.ledger.residual);
     EXPECT_LT(std::abs(r.ledger.residual), 1e-3) << "leg " << leg;
     EXPECT_LT(r.ledger.impact_work, 0);  // the ground only takes
   }
@@ -185,7 +202,8 @@ TEST_P(AnchorConformance, AgreesWithTheTemplateOnAGoodPhaseCell) {
   // The template rolls left at 0.792 s in its first stroke at (76, 40, 0.5). Measured: Bullet
   // 0.783 s, MuJoCo 0.780 s (the anchors' motors take 10 ms to stop; the template's stop at once).
   const TrialResult r = Run(Point(76, 40, 0.5));
-  std::printf("%s (76, 40, 0.5): %s %s at %.4f s\n", GetParam().name.c_str(), OutcomeName(r.outcome), r.side.c_str(), r.t_success);
+  std::printf("%s (76, 40, 0.5): %s %s at %.4f s\n", GetParam().name.c_str(),
+              OutcomeName(r.outcome), r.side.c_str(), r.t_success);
   EXPECT_EQ(r.outcome, Outcome::kSuccess);
   EXPECT_EQ(r.side, "left");
   EXPECT_NEAR(r.t_success, 0.792, 0.02);
@@ -211,7 +229,8 @@ TEST_P(AnchorConformance, ControlStartsTheLegStrokeAtTheFirstCollisionAfterWingS
   const double ramp = e.anchor.motor_ramp, t_stop = prof.t_wing_stop() + 0.5 * ramp;
   double t_c = -1;
   for (const auto& ev : ctl.events) {
-    if (ev.t > t_stop && ev.kind == "contact_onset" && (ev.tip == "left" || ev.tip == "right")) {
+    if (ev.t > t_stop && ev.kind == model::EventKind::kContactOnset &&
+        (ev.tip == "left" || ev.tip == "right")) {
       t_c = ev.t;
       break;
     }
@@ -223,12 +242,15 @@ TEST_P(AnchorConformance, ControlStartsTheLegStrokeAtTheFirstCollisionAfterWingS
   EXPECT_LT(std::abs(at - before), DegToRad(0.5)) << "the leg moved before the collision";
   EXPECT_GT(std::abs(after - at), DegToRad(3.0)) << "the leg did not stroke after the collision";
   // Without control the leg is still holding over the same interval.
-  EXPECT_LT(std::abs(LegAngleAt(free_traj, t_c + ramp + 0.02) - LegAngleAt(free_traj, t_c)), DegToRad(0.5));
+  EXPECT_LT(std::abs(LegAngleAt(free_traj, t_c + ramp + 0.02) - LegAngleAt(free_traj, t_c)),
+            DegToRad(0.5));
   EXPECT_NE(free_run.budget.W_start, ctl.budget.W_start);
 }
 
 INSTANTIATE_TEST_SUITE_P(Engines, AnchorConformance, ::testing::ValuesIn(kEngines),
-                         [](const ::testing::TestParamInfo<EngineCase>& i) { return i.param.name; });
+                         [](const ::testing::TestParamInfo<EngineCase>& i) {
+                           return i.param.name;
+                         });
 
 }  // namespace
 }  // namespace selfright::model

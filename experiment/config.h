@@ -2,10 +2,11 @@
 #pragma once
 
 #include <cstdint>
-#include <vector>
 #include <string>
+#include <vector>
 
-#include "experiment.h"
+#include "model/experiment.h"
+#include "model/number_format.h"
 
 namespace selfright::model {
 
@@ -40,6 +41,9 @@ const char* PaperConfigText();
 std::string FormatEffectiveConfig(const ExperimentSpec& spec);
 /// Every key with what it accepts (range, choices) and why (`selfright check --ranges`).
 std::string FormatKeyRanges();
+/// docs/reference.md: every key as a markdown table row, its value in `defaults`, what it accepts
+/// and why.
+std::string FormatReference(const ExperimentSpec& defaults);
 
 /// The experiment as it applies to one cell: [grid.sweep] values set on their keys.
 ExperimentSpec SpecForCell(const ExperimentSpec& spec, std::size_t cell);
@@ -51,8 +55,5 @@ std::string ConfigHash(const ExperimentSpec& spec);
 
 /// The toml++ version this was built with, e.g. "3.3.0".
 std::string TomlppVersion();
-
-/// Shortest text that reads back as exactly `v` (std::to_chars).
-std::string FormatDouble(double v);
 
 }  // namespace selfright::model

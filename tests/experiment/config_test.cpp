@@ -1,5 +1,5 @@
 // Config loader: the paper's values, and one test per kind of bad input (key and line named).
-#include "model/config.h"
+#include "experiment/config.h"
 
 #include <gtest/gtest.h>
 
@@ -78,7 +78,9 @@ TEST(ConfigLoader, OutOfRangeNamesTheAllowedRange) {
   EXPECT_EQ(p[0].key, "trial.wing_amplitude_deg");
   EXPECT_EQ(p[0].value, "90");
   EXPECT_NE(p[0].message.find("(0, 90)"), std::string::npos);
-  EXPECT_EQ(p[0].Format(), "t.toml:2:22: trial.wing_amplitude_deg = 90: outside the allowed range (allowed: (0, 90))");
+  EXPECT_EQ(
+      p[0].Format(),
+      "t.toml:2:22: trial.wing_amplitude_deg = 90: outside the allowed range (allowed: (0, 90))");
 }
 
 TEST(ConfigLoader, NegativeMassAndPhaseOfOneAreRejected) {
@@ -90,7 +92,8 @@ TEST(ConfigLoader, NegativeMassAndPhaseOfOneAreRejected) {
 }
 
 TEST(ConfigLoader, EveryProblemIsListedNotJustTheFirst) {
-  const auto p = ProblemsOf("[robot]\nbody_mass_kg = 0\nleg_mass_kg = 0\n[template]\nintegrator = \"rk4\"\n[nope]\n");
+  const auto p = ProblemsOf(
+      "[robot]\nbody_mass_kg = 0\nleg_mass_kg = 0\n[template]\nintegrator = \"rk4\"\n[nope]\n");
   EXPECT_EQ(p.size(), 4u);
 }
 
@@ -108,7 +111,8 @@ TEST(ConfigLoader, CrossFieldWingMotionMustFitInItsPeriod) {
 }
 
 TEST(ConfigLoader, RangeAxesExpandFromAnIntegerCount) {
-  const ExperimentSpec s = LoadConfigText("[grid]\nphase = { start = 0.0, stop = 0.99, step = 0.01 }\n", "t.toml");
+  const ExperimentSpec s =
+      LoadConfigText("[grid]\nphase = { start = 0.0, stop = 0.99, step = 0.01 }\n", "t.toml");
   ASSERT_EQ(s.grid.phase.size(), 100u);
   EXPECT_DOUBLE_EQ(s.grid.phase[37], 0.37);
   const auto p = ProblemsOf("[grid]\nphase = { start = 0.0, stop = 0.5, step = 0.3 }\n");
@@ -148,7 +152,8 @@ namespace {
 
 TEST(ConfigLoader, StructDefaultsAreThePaperConfig) {
   // A key left out of a config takes the struct default; those must be the paper's values.
-  EXPECT_EQ(FormatEffectiveConfig(LoadConfigText("", "empty.toml")), FormatEffectiveConfig(LoadPaperConfig()));
+  EXPECT_EQ(FormatEffectiveConfig(LoadConfigText("", "empty.toml")),
+            FormatEffectiveConfig(LoadPaperConfig()));
 }
 
 }  // namespace
@@ -160,7 +165,8 @@ namespace {
 TEST(GridSweep, AnyNumericKeyCanBeSweptAndVariesSlowest) {
   const std::string text =
       "[grid]\nwing_amplitude_deg = [70.0, 76.0]\nleg_amplitude_deg = [40.0]\nphase = [0.5]\n"
-      "[grid.sweep]\n\"robot.friction_coefficient\" = [0.6, 1.0]\n\"actuation.wing_opening_speed_deg_per_s\" = [250.0, 300.0, 350.0]\n";
+      "[grid.sweep]\n\"robot.friction_coefficient\" = [0.6, "
+      "1.0]\n\"actuation.wing_opening_speed_deg_per_s\" = [250.0, 300.0, 350.0]\n";
   const ExperimentSpec s = LoadConfigText(text, "t.toml");
   ASSERT_EQ(s.grid.sweep.size(), 2u);
   EXPECT_EQ(CellCount(s.grid), 2u * 2u * 3u);
@@ -169,7 +175,8 @@ TEST(GridSweep, AnyNumericKeyCanBeSweptAndVariesSlowest) {
   const ExperimentSpec c7 = SpecForCell(s, 7);
   EXPECT_DOUBLE_EQ(c7.robot.friction, 1.0);
   EXPECT_NEAR(c7.actuation.wing_opening_speed, DegToRad(250.0), 1e-15);  // degrees converted once
-  EXPECT_EQ(CellSetting(s, 7), "robot.friction_coefficient=1;actuation.wing_opening_speed_deg_per_s=250");
+  EXPECT_EQ(CellSetting(s, 7),
+            "robot.friction_coefficient=1;actuation.wing_opening_speed_deg_per_s=250");
   EXPECT_EQ(CellSetting(LoadPaperConfig(), 3), "");
   // The effective config keeps the sweep and reads back to the same experiment.
   EXPECT_EQ(ConfigHash(LoadConfigText(FormatEffectiveConfig(s), "e.toml")), ConfigHash(s));
@@ -178,7 +185,9 @@ TEST(GridSweep, AnyNumericKeyCanBeSweptAndVariesSlowest) {
 TEST(GridSweep, CrossFieldRulesHoldForEverySweptSetting) {
   // Wing hold 1.5 s fits at 300 deg/s (0.27 + 1.5 + 0.32 s <= 2 s at 80 deg) only barely;
   // at 150 deg/s opening it does not.
-  const auto text = "[actuation]\nwing_hold_s = 1.3\n[grid.sweep]\n\"actuation.wing_opening_speed_deg_per_s\" = [150.0, 300.0]\n";
+  const auto text =
+      "[actuation]\nwing_hold_s = 1.3\n[grid.sweep]\n\"actuation.wing_opening_speed_deg_per_s\" = "
+      "[150.0, 300.0]\n";
   try {
     LoadConfigText(text, "t.toml");
     FAIL() << "expected an InputError";
@@ -199,8 +208,9 @@ TEST(GridSweep, ChoiceKeysCanBeSweptByName) {
   EXPECT_EQ(CellSetting(s, 1), "control.strategy=leg_after_collision");
   EXPECT_EQ(ConfigHash(LoadConfigText(FormatEffectiveConfig(s), "e.toml")), ConfigHash(s));
   // A value that is not a choice, a repeated value, and a free-text key are each refused.
-  for (const std::string bad : {"\"control.strategy\" = [\"none\", \"sometimes\"]",
-                                "\"control.strategy\" = [\"none\", \"none\"]", "\"experiment.name\" = [\"a\", \"b\"]"}) {
+  for (const std::string bad :
+       {"\"control.strategy\" = [\"none\", \"sometimes\"]",
+        "\"control.strategy\" = [\"none\", \"none\"]", "\"experiment.name\" = [\"a\", \"b\"]"}) {
     try {
       LoadConfigText("[grid.sweep]\n" + bad + "\n", "t.toml");
       ADD_FAILURE() << "accepted " << bad;

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "config.h"
-#include "experiment.h"
+#include "model/experiment.h"
 
 namespace selfright::model::config_detail {
 

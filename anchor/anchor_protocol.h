@@ -11,13 +11,18 @@
 #include <string>
 #include <vector>
 
-#include "experiment.h"
-#include "trial_result.h"
+#include "model/experiment.h"
+#include "model/trial_result.h"
 
 namespace selfright::model {
 
 /// The parts of the "2-D" robot, in the order every anchor uses (docs/anchor.md).
-enum AnchorPart : int { kAnchorBody = 0, kAnchorLeftWing = 1, kAnchorRightWing = 2, kAnchorLeg = 3 };
+enum AnchorPart : int {
+  kAnchorBody = 0,
+  kAnchorLeftWing = 1,
+  kAnchorRightWing = 2,
+  kAnchorLeg = 3
+};
 inline constexpr int kAnchorParts = 4;
 /// A part whose contact sphere is this close to the ground touches it (m): a hundredth of the 3 mm
 /// tip radius, one rule for every engine's contact events (Bullet's manifold points, MuJoCo's
@@ -40,18 +45,20 @@ struct AnchorPose {
 
 /// What an engine reports of its robot after each step (and after it is built).
 struct AnchorObservation {
-  std::array<PlanarVector, kAnchorParts> contact_centre{};  ///< m, centre of each part's contact sphere
-  std::array<PlanarVector, kAnchorParts> velocity{};        ///< m/s, of each part's centre of mass
-  std::array<bool, kAnchorParts> touching{};                ///< in contact with the ground
-  std::array<double, kAnchorParts> joint_angle{};  ///< rad, template convention; [kAnchorBody] unused
-  PlanarVector body;           ///< m, the body's centre (B)
-  PlanarVector com;            ///< m, centre of mass of the whole robot
-  PlanarVector com_velocity;   ///< m/s
-  double body_roll = 0;        ///< rad, unwrapped, positive clockwise (frames.h)
-  double kinetic = 0;          ///< J
-  double potential = 0;        ///< J, sum of m g . p over the parts (zero at the origin)
-  double out_of_plane = 0;     ///< m, worst |y| of any part (0 for planar coordinates)
-  std::string fault;           ///< non-empty when the engine itself reports numerical trouble
+  std::array<PlanarVector, kAnchorParts>
+      contact_centre{};                               ///< m, centre of each part's contact sphere
+  std::array<PlanarVector, kAnchorParts> velocity{};  ///< m/s, of each part's centre of mass
+  std::array<bool, kAnchorParts> touching{};          ///< in contact with the ground
+  std::array<double, kAnchorParts>
+      joint_angle{};          ///< rad, template convention; [kAnchorBody] unused
+  PlanarVector body;          ///< m, the body's centre (B)
+  PlanarVector com;           ///< m, centre of mass of the whole robot
+  PlanarVector com_velocity;  ///< m/s
+  double body_roll = 0;       ///< rad, unwrapped, positive clockwise (frames.h)
+  double kinetic = 0;         ///< J
+  double potential = 0;       ///< J, sum of m g . p over the parts (zero at the origin)
+  double out_of_plane = 0;    ///< m, worst |y| of any part (0 for planar coordinates)
+  std::string fault;          ///< non-empty when the engine itself reports numerical trouble
 };
 
 /// Work done on the robot over the last step, J.
@@ -88,7 +95,8 @@ class AnchorEngine {
 };
 
 /// Builds a fresh engine (a new world) with the robot in `pose` under `gravity` (m/s^2).
-using AnchorEngineFactory = std::function<std::unique_ptr<AnchorEngine>(const AnchorPose& pose, PlanarVector gravity)>;
+using AnchorEngineFactory =
+    std::function<std::unique_ptr<AnchorEngine>(const AnchorPose& pose, PlanarVector gravity)>;
 
 /// Everything a trial needs beyond the engine.
 struct AnchorTrialSpec {
@@ -103,36 +111,40 @@ AnchorTrialSpec MakeAnchorTrialSpec(const ExperimentSpec& e, const TrialPoint& p
 /// Runs one trial on a fresh engine from `make`. Numerical trouble is an outcome, not a crash.
 /// `trajectory` receives a sample every `sample_interval` s (at the first step at or after each
 /// multiple of it).
-TrialResult RunAnchorTrial(const AnchorTrialSpec& spec, const std::string& engine_name, const AnchorEngineFactory& make,
-                           std::vector<TrajectorySample>* trajectory = nullptr, double sample_interval = 1e-3);
+TrialResult RunAnchorTrial(const AnchorTrialSpec& spec, const std::string& engine_name,
+                           const AnchorEngineFactory& make,
+                           std::vector<TrajectorySample>* trajectory = nullptr,
+                           double sample_interval = 1e-3);
 
 /// The same scene driven by the same joint references for `steps` steps, with nothing else per
 /// step: the baseline of the harness-overhead benchmark. Returns the body's final height.
 double BareStepLoop(const AnchorTrialSpec& spec, const AnchorEngineFactory& make, long steps);
 
 /// The barrier of the anchor's own mass distribution (wing rods included): the CoM rising from
-/// rest on both tips to straight above the lower-barrier tip (Fig. 4A), tip-sphere centres as pivots.
+/// rest on both tips to straight above the lower-barrier tip (Fig. 4A), tip-sphere centres as
+/// pivots.
 double AnchorBarrier(const AnchorTrialSpec& s, double theta_w, double theta_l);
 
 /// Scene-level checks (each builds a fresh engine).
 struct SceneProbe {
-  double max_drift = 0;       ///< m, largest displacement of the body from its start
-  double max_rebound = 0;     ///< m, largest rise of the CoM above its lowest point after touch-down
-  double restitution = 0;     ///< largest upward CoM speed after touch-down / impact speed
-  double max_penetration = 0; ///< m
+  double max_drift = 0;    ///< m, largest displacement of the body from its start
+  double max_rebound = 0;  ///< m, largest rise of the CoM above its lowest point after touch-down
+  double restitution = 0;  ///< largest upward CoM speed after touch-down / impact speed
+  double max_penetration = 0;  ///< m
 };
 /// Robot resting on both tips, wings held at `wing_angle`, leg at 0, for `duration` s.
-SceneProbe ProbeRest(const AnchorTrialSpec& spec, const AnchorEngineFactory& make, double wing_angle, double duration);
+SceneProbe ProbeRest(const AnchorTrialSpec& spec, const AnchorEngineFactory& make,
+                     double wing_angle, double duration);
 /// Robot with wings held at `wing_angle` dropped from `height` (m) above the ground.
-SceneProbe ProbeDrop(const AnchorTrialSpec& spec, const AnchorEngineFactory& make, double wing_angle, double height,
-                     double duration);
+SceneProbe ProbeDrop(const AnchorTrialSpec& spec, const AnchorEngineFactory& make,
+                     double wing_angle, double height, double duration);
 /// Robot resting on both tips on a slope of `incline` rad (gravity tilted, joints held): mean
 /// acceleration of the CoM along the slope over the last 80 % of `duration` (m/s^2, down-slope
 /// positive) and its displacement.
 struct SlopeProbe {
   double acceleration = 0, displacement = 0;
 };
-SlopeProbe ProbeIncline(const AnchorTrialSpec& spec, const AnchorEngineFactory& make, double wing_angle, double incline,
-                        double duration);
+SlopeProbe ProbeIncline(const AnchorTrialSpec& spec, const AnchorEngineFactory& make,
+                        double wing_angle, double incline, double duration);
 
 }  // namespace selfright::model

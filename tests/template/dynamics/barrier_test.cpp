@@ -17,9 +17,12 @@ BarrierParams Paper(double tw_deg, double tl_deg) {
 }
 
 // Hand computation (python, printed in docs/template.md): x_c = m r sin(tl)/(M+m),
-// z_c = R sin(tw) + m r cos(tl)/(M+m), h = R cos(tw); side barrier (M+m) g (hypot(h -+ x_c, z_c) - z_c).
+// z_c = R sin(tw) + m r cos(tl)/(M+m), h = R cos(tw); side barrier (M+m) g (hypot(h -+ x_c, z_c) -
+// z_c).
 TEST(Barrier, MatchesHandComputationAtThreePoints) {
-  struct Case { double tw, tl, left, right; };
+  struct Case {
+    double tw, tl, left, right;
+  };
   const Case cases[] = {{76, 40, 0.013985627199236725, 0.004151489846739061},
                         {66, -20, 0.019754309247412172, 0.028456758054020974},
                         {80, 60, 0.010604966337345239, 0.0008592100400367166}};

@@ -6,8 +6,8 @@
 
 #include <cmath>
 
-#include "../tolerances.h"
 #include "model/frames.h"
+#include "tolerances.h"
 
 namespace selfright::tmpl {
 namespace {
@@ -16,7 +16,8 @@ using model::DegToRad;
 
 /// State with both tips on level ground at wing angle tw, body level, moving as the wing
 /// opening at rate ww demands (eq. 3), leg at angle tl and rate wl.
-Kinematics OpeningState(const model::RobotParams& rp, double tw, double ww, double tl, double wl, double vx = 0) {
+Kinematics OpeningState(const model::RobotParams& rp, double tw, double ww, double tl, double wl,
+                        double vx = 0) {
   const Vec3 q(0, rp.wing_length * std::sin(tw), 0);
   const Vec3 qd(vx, ww * rp.wing_length * std::cos(tw), 0);
   return CalcKinematics(rp, q, qd, Drive{tw, ww, tl, wl});
@@ -29,7 +30,8 @@ TEST(ContactModes, SymmetricOpeningHasEqualNormalsAndCoulombFriction) {
   // Tips move inward: left slides +x, right slides -x.
   EXPECT_GT(k.tip[0].v.x(), 0);
   EXPECT_LT(k.tip[1].v.x(), 0);
-  const ContactSolution s = SolveContactModes(rp, k, Drive{tw, ww, 0, 0}, {TipMode::kSlidePos, TipMode::kSlideNeg});
+  const ContactSolution s =
+      SolveContactModes(rp, k, Drive{tw, ww, 0, 0}, {TipMode::kSlidePos, TipMode::kSlideNeg});
   ASSERT_TRUE(s.solved);
   EXPECT_NEAR(s.force[0].y(), s.force[1].y(), test::kAlgebraRel * s.force[0].y());
   EXPECT_NEAR(s.qdd.x(), 0, 1e-12);  // no lateral motion
@@ -46,8 +48,8 @@ TEST(ContactModes, MovingTouchingTipSlidesAlongItsMotion) {
   const model::RobotParams rp;
   const double tw = DegToRad(20);  // CoM low enough (h / half-width < 1 / mu) not to tip over
   // Wings held, whole robot sliding to +x at 0.1 m/s on both tips.
-  const Kinematics k = CalcKinematics(rp, Vec3(0, rp.wing_length * std::sin(tw), 0), Vec3(0.1, 0, 0),
-                                      Drive{tw, 0, 0, 0});
+  const Kinematics k = CalcKinematics(rp, Vec3(0, rp.wing_length * std::sin(tw), 0),
+                                      Vec3(0.1, 0, 0), Drive{tw, 0, 0, 0});
   const ContactTolerances tol = ContactTolerances::For(rp);
   const ModeChoice c = ChooseContactModes(rp, tol, k, Drive{tw, 0, 0, 0}, {0, 0});
   ASSERT_FALSE(c.fallback);
@@ -65,9 +67,10 @@ TEST(ContactModes, HighCoMSlidingIsAPainleveCase) {
   // mode is consistent; the simulator resolves it by an impulsive jam (docs/template.md).
   const model::RobotParams rp;
   const double tw = DegToRad(60);
-  const Kinematics k = CalcKinematics(rp, Vec3(0, rp.wing_length * std::sin(tw), 0), Vec3(0.1, 0, 0),
-                                      Drive{tw, 0, 0, 0});
-  const ModeChoice c = ChooseContactModes(rp, ContactTolerances::For(rp), k, Drive{tw, 0, 0, 0}, {0, 0});
+  const Kinematics k = CalcKinematics(rp, Vec3(0, rp.wing_length * std::sin(tw), 0),
+                                      Vec3(0.1, 0, 0), Drive{tw, 0, 0, 0});
+  const ModeChoice c =
+      ChooseContactModes(rp, ContactTolerances::For(rp), k, Drive{tw, 0, 0, 0}, {0, 0});
   EXPECT_TRUE(c.fallback);
   EXPECT_EQ(c.consistent_count, 0);
 }
@@ -76,20 +79,24 @@ TEST(ContactModes, BothTipsNeverStickWhileTheWingsMove) {
   const model::RobotParams rp;
   const double tw = DegToRad(50), ww = DegToRad(300);
   const Kinematics k = OpeningState(rp, tw, ww, DegToRad(20), 5.0);
-  const ContactSolution both = SolveContactModes(rp, k, Drive{tw, ww, DegToRad(20), 5.0}, {TipMode::kStick, TipMode::kStick});
+  const ContactSolution both = SolveContactModes(rp, k, Drive{tw, ww, DegToRad(20), 5.0},
+                                                 {TipMode::kStick, TipMode::kStick});
   EXPECT_FALSE(both.solved);  // tip separation changes: the two stick constraints contradict
-  const ModeChoice c = ChooseContactModes(rp, ContactTolerances::For(rp), k, Drive{tw, ww, DegToRad(20), 5.0}, {0, 0});
+  const ModeChoice c = ChooseContactModes(rp, ContactTolerances::For(rp), k,
+                                          Drive{tw, ww, DegToRad(20), 5.0}, {0, 0});
   EXPECT_FALSE(c.modes[0] == TipMode::kStick && c.modes[1] == TipMode::kStick);
 }
 
 /// Body pivoting about the right tip (leg held): a velocity field rigidly rotating about it.
-Kinematics PivotState(const model::RobotParams& rp, double tw, double phi, double phid, double tl, double wl) {
+Kinematics PivotState(const model::RobotParams& rp, double tw, double phi, double phid, double tl,
+                      double wl) {
   // Right tip at the origin: p_B = -R (cos b, -sin b), b = phi + tw.
   const double b = phi + tw, R = rp.wing_length;
   const Vec2 pB(-R * std::cos(b), R * std::sin(b));
   // Rigid rotation about the tip: v = phid * (z, -x) of the offset (clockwise positive).
   const Vec2 vB(phid * pB.y(), -phid * pB.x());
-  return CalcKinematics(rp, Vec3(pB.x(), pB.y(), phi), Vec3(vB.x(), vB.y(), phid), Drive{tw, 0, tl, wl});
+  return CalcKinematics(rp, Vec3(pB.x(), pB.y(), phi), Vec3(vB.x(), vB.y(), phid),
+                        Drive{tw, 0, tl, wl});
 }
 
 TEST(ImpulseReset, CollisionConservesAngularMomentumAboutTheNewTipAndLosesEnergy) {
@@ -100,12 +107,13 @@ TEST(ImpulseReset, CollisionConservesAngularMomentumAboutTheNewTipAndLosesEnergy
   const Kinematics k = PivotState(rp, tw, phi, phid, DegToRad(30), 0.0);
   ASSERT_LT(k.tip[0].v.y(), 0);
   const Drive d{tw, 0, DegToRad(30), 0};
-  const ImpulseResult r = SolveImpulse(rp, ContactTolerances::For(rp), k, d, d, ImpulseKind::kCollision, 0,
-                                       model::AirborneLegRule::kPaper);
+  const ImpulseResult r = SolveImpulse(rp, ContactTolerances::For(rp), k, d, d,
+                                       ImpulseKind::kCollision, 0, model::AirborneLegRule::kPaper);
   const Kinematics kp = CalcKinematics(rp, k.q, r.qd_plus, d);
   EXPECT_EQ(r.modes[0], TipMode::kStick);
   EXPECT_EQ(r.modes[1], TipMode::kOff);
-  const double L0 = CalcAngularMomentumAbout(rp, k, k.tip[0].p), L1 = CalcAngularMomentumAbout(rp, kp, k.tip[0].p);
+  const double L0 = CalcAngularMomentumAbout(rp, k, k.tip[0].p),
+               L1 = CalcAngularMomentumAbout(rp, kp, k.tip[0].p);
   EXPECT_NEAR(L1, L0, test::kAlgebraRel * std::abs(L0));  // Eq. 21
   EXPECT_LT(r.dE, 0);
   EXPECT_NEAR(kp.tip[0].v.norm(), 0, 1e-12);  // the struck tip is fixed
@@ -128,16 +136,19 @@ TEST(ImpulseReset, LegStartAndStopConserveAngularMomentumAboutThePivot) {
                                              model::AirborneLegRule::kPaper);
     const Kinematics ks = CalcKinematics(rp, k.q, start.qd_plus, after);
     const double L0 = CalcAngularMomentumAbout(rp, k, k.tip[1].p);
-    EXPECT_NEAR(CalcAngularMomentumAbout(rp, ks, k.tip[1].p), L0, 1e-12 * std::max(1.0, std::abs(L0)));
+    EXPECT_NEAR(CalcAngularMomentumAbout(rp, ks, k.tip[1].p), L0,
+                1e-12 * std::max(1.0, std::abs(L0)));
     if (start.modes[1] == TipMode::kStick) {
       ++fixed;
       EXPECT_GT(start.impulse[1].y(), 0);
       EXPECT_NEAR(ks.tip[1].v.norm(), 0, 1e-12);
-      EXPECT_GT(start.motor_work_leg, 0);  // a start against a fixed pivot injects energy (Sec. V.B)
-      const ImpulseResult stop = SolveImpulse(rp, tol, ks, after, before, ImpulseKind::kActuation, -1,
-                                              model::AirborneLegRule::kPaper);
+      EXPECT_GT(start.motor_work_leg,
+                0);  // a start against a fixed pivot injects energy (Sec. V.B)
+      const ImpulseResult stop = SolveImpulse(rp, tol, ks, after, before, ImpulseKind::kActuation,
+                                              -1, model::AirborneLegRule::kPaper);
       const Kinematics kt = CalcKinematics(rp, k.q, stop.qd_plus, before);
-      EXPECT_NEAR(CalcAngularMomentumAbout(rp, kt, k.tip[1].p), L0, 1e-12 * std::max(1.0, std::abs(L0)));
+      EXPECT_NEAR(CalcAngularMomentumAbout(rp, kt, k.tip[1].p), L0,
+                  1e-12 * std::max(1.0, std::abs(L0)));
     } else {
       EXPECT_EQ(start.modes[1], TipMode::kOff);
       EXPECT_GE(ks.tip[1].v.y(), 0);
@@ -155,15 +166,17 @@ TEST(ImpulseReset, AirborneLegStartFollowsTheChosenRule) {
   const Kinematics k = CalcKinematics(rp, Vec3(0, 0.2, 0), Vec3(0.01, 0.5, 0), Drive{tw, 0, 0, 0});
   const Drive before{tw, 0, 0, 0}, after{tw, 0, 0, 8.0};
   const ContactTolerances tol = ContactTolerances::For(rp);
-  const ImpulseResult paper = SolveImpulse(rp, tol, k, before, after, ImpulseKind::kActuation, -1, model::AirborneLegRule::kPaper);
+  const ImpulseResult paper = SolveImpulse(rp, tol, k, before, after, ImpulseKind::kActuation, -1,
+                                           model::AirborneLegRule::kPaper);
   const Kinematics kp = CalcKinematics(rp, k.q, paper.qd_plus, after);
   EXPECT_NEAR(kp.v_C.x(), k.v_C.x(), 1e-14);  // CoM velocity kept (eq. 18)
   EXPECT_NEAR(kp.v_C.y(), k.v_C.y(), 1e-14);
-  EXPECT_DOUBLE_EQ(paper.qd_plus.z(), 0.0);    // body frame does not rotate (eq. 17)
+  EXPECT_DOUBLE_EQ(paper.qd_plus.z(), 0.0);  // body frame does not rotate (eq. 17)
   const ImpulseResult am = SolveImpulse(rp, tol, k, before, after, ImpulseKind::kActuation, -1,
                                         model::AirborneLegRule::kAngularMomentum);
   const Kinematics ka = CalcKinematics(rp, k.q, am.qd_plus, after);
-  EXPECT_NEAR(CalcAngularMomentumAbout(rp, ka, k.p_C), CalcAngularMomentumAbout(rp, k, k.p_C), 1e-14);
+  EXPECT_NEAR(CalcAngularMomentumAbout(rp, ka, k.p_C), CalcAngularMomentumAbout(rp, k, k.p_C),
+              1e-14);
   EXPECT_LT(am.qd_plus.z(), 0);  // the body counter-rotates
 }
 

@@ -14,10 +14,10 @@ TEST(ActuationProfile, LegScheduleMatchesFig2B) {
   p.phase = 0.5;
   const ActuationProfile prof(ActuationParams{}, p, false, false);
   const double wl = 2 * p.leg_amplitude / 0.15;
-  EXPECT_NEAR(prof.leg().Rate(0.0), wl, 1e-12);          // middle of the first stroke, toward +A_L
+  EXPECT_NEAR(prof.leg().Rate(0.0), wl, 1e-12);  // middle of the first stroke, toward +A_L
   EXPECT_NEAR(prof.leg().Angle(0.075), p.leg_amplitude, 1e-15);
-  EXPECT_EQ(prof.leg().Rate(0.2), 0.0);                  // hold to 0.325 s
-  EXPECT_NEAR(prof.leg().Rate(0.4), -wl, 1e-12);         // stroke to -A_L by 0.475 s
+  EXPECT_EQ(prof.leg().Rate(0.2), 0.0);           // hold to 0.325 s
+  EXPECT_NEAR(prof.leg().Rate(0.4), -wl, 1e-12);  // stroke to -A_L by 0.475 s
   EXPECT_NEAR(prof.leg().Angle(0.475), -p.leg_amplitude, 1e-15);
   EXPECT_NEAR(prof.leg().NextBreakpoint(0.475), 0.725, 1e-15);
   EXPECT_NEAR(prof.t_wing_start(), 0.4, 1e-15);
@@ -65,7 +65,8 @@ TEST(ActuationProfile, MirroredDirectionMirrorsTheLeg) {
   const ActuationProfile plus(a, p, false, false);
   a.leg_first_direction = -1;
   const ActuationProfile minus(a, p, false, false);
-  for (double t = 0; t < 2.0; t += 0.0173) EXPECT_DOUBLE_EQ(plus.leg().Angle(t), -minus.leg().Angle(t));
+  for (double t = 0; t < 2.0; t += 0.0173)
+    EXPECT_DOUBLE_EQ(plus.leg().Angle(t), -minus.leg().Angle(t));
 }
 
 }  // namespace

@@ -1,8 +1,8 @@
 // Cell specs: the experiment as it applies to one cell of a [grid.sweep].
 #include "config.h"
 #include "config_schema.h"
-#include "errors.h"
-#include "grid.h"
+#include "model/errors.h"
+#include "model/grid.h"
 
 namespace selfright::model {
 
@@ -32,7 +32,8 @@ std::string CellSetting(const ExperimentSpec& spec, std::size_t cell) {
   std::string s;
   for (std::size_t i = 0; i < v.size(); ++i) {
     const GridSpec::Swept& sw = spec.grid.sweep[i];
-    s += (i ? ";" : "") + sw.key + "=" + (sw.choices.empty() ? FormatDouble(v[i]) : sw.choices.at(static_cast<std::size_t>(v[i])));
+    s += (i ? ";" : "") + sw.key + "=" +
+         (sw.choices.empty() ? FormatDouble(v[i]) : sw.choices.at(static_cast<std::size_t>(v[i])));
   }
   return s;
 }

@@ -7,14 +7,14 @@
 #include <cmath>
 #include <cstdio>
 
-#include "../tolerances.h"
 #include "dynamics/contact.h"
-#include "dynamics/rkf78.h"
 #include "dynamics/kinematics.h"
+#include "dynamics/rkf78.h"
+#include "experiment/config.h"
 #include "model/actuation.h"
-#include "model/config.h"
 #include "model/frames.h"
 #include "model/grid.h"
+#include "tolerances.h"
 
 namespace selfright::tmpl {
 namespace {
@@ -45,8 +45,10 @@ TEST(TemplateTrial, FreeFlightIsAParabolaAndTheLegDoesNoWork) {
     if (a.mode != "off/off" || b.mode != "off/off" || c.mode != "off/off") continue;
     const double h1 = b.t - a.t, h2 = c.t - b.t;
     if (std::abs(h1 - h2) > 1e-12 || h1 < 1e-4) continue;
-    const double acc = (CoMz(spec.robot, c) - 2 * CoMz(spec.robot, b) + CoMz(spec.robot, a)) / (h1 * h1);
-    EXPECT_NEAR(acc, -spec.robot.gravity, 1e-5);  // second difference of a parabola, round-off / h^2
+    const double acc =
+        (CoMz(spec.robot, c) - 2 * CoMz(spec.robot, b) + CoMz(spec.robot, a)) / (h1 * h1);
+    EXPECT_NEAR(acc, -spec.robot.gravity,
+                1e-5);  // second difference of a parabola, round-off / h^2
     EXPECT_NEAR(c.kinetic + c.potential, a.kinetic + a.potential, 1e-12);  // no work in the air
     ++checked;
   }
@@ -66,9 +68,12 @@ TEST(TemplateTrial, PhaseZeroIsTheLimitFromAbove) {
       for (double l : e.grid.leg_amplitude) {
         model::ExperimentSpec x = e;
         x.control.single_stroke = single;
-        const auto run = [&](double phase) { return RunTemplateTrial(MakeTrialSpec(x, model::TrialPoint{w, l, phase})); };
+        const auto run = [&](double phase) {
+          return RunTemplateTrial(MakeTrialSpec(x, model::TrialPoint{w, l, phase}));
+        };
         const model::TrialResult r0 = run(0.0), r1 = run(1e-9), rh = run(0.5);
-        const std::string at = std::to_string(model::RadToDeg(w)) + ", " + std::to_string(model::RadToDeg(l)) + (single ? ", single" : "");
+        const std::string at = std::to_string(model::RadToDeg(w)) + ", " +
+                               std::to_string(model::RadToDeg(l)) + (single ? ", single" : "");
         EXPECT_EQ(r0.outcome, r1.outcome) << at;
         EXPECT_EQ(r0.side, r1.side) << at;
         EXPECT_NEAR(r0.budget.margin, r1.budget.margin, 1e-9) << at;
@@ -90,7 +95,9 @@ TEST(TemplateTrial, TheCoincidentCellOfTheIssueGivesTheLimit) {
   // -5.36 mJ while phase 1e-9 and 0.5 succeeded with +20.14 mJ (issue 15): the same now.
   model::ExperimentSpec e = model::LoadPaperConfig();
   e.control.single_stroke = true;
-  const auto run = [&](double phase) { return RunTemplateTrial(MakeTrialSpec(e, model::TrialPoint{DegToRad(74), DegToRad(40), phase})); };
+  const auto run = [&](double phase) {
+    return RunTemplateTrial(MakeTrialSpec(e, model::TrialPoint{DegToRad(74), DegToRad(40), phase}));
+  };
   const model::TrialResult r0 = run(0.0), r1 = run(1e-9);
   EXPECT_EQ(r0.outcome, r1.outcome);
   EXPECT_NEAR(r0.budget.margin, r1.budget.margin, 1e-9);
@@ -133,11 +140,12 @@ TEST(TemplateTrial, LandingTimeOfTheWingStopHopMatchesTheClosedForm) {
   const TrialSpec spec = Spec(76, 0, 0.5);
   const model::TrialResult r = RunTemplateTrial(spec);
   const model::ActuationProfile prof(spec.actuation, spec.point, false, false);
-  const double vz = spec.actuation.wing_opening_speed * spec.robot.wing_length * std::cos(spec.point.wing_amplitude);
+  const double vz = spec.actuation.wing_opening_speed * spec.robot.wing_length *
+                    std::cos(spec.point.wing_amplitude);
   const double t_land = prof.t_wing_stop() + 2 * vz / spec.robot.gravity;
   double t_first = -1;
   for (const auto& e : r.events) {
-    if (e.kind == "collision") {
+    if (e.kind == model::EventKind::kCollision) {
       t_first = e.t;
       break;
     }
@@ -166,7 +174,8 @@ TEST(TemplateTrial, PivotWithLegHeldIsARigidPendulumOfTheRightPeriod) {
   const double phi0 = 0.5 * (lo + hi), amp = 1e-3;
   const Kinematics k0 = CalcKinematics(rp, pose(phi0), Vec3::Zero(), d);
   const double I_A = rp.body_mass * k0.p_B.squaredNorm() + rp.leg_mass * k0.p_L.squaredNorm();
-  const double T = 2 * model::kPi * std::sqrt(I_A / ((rp.body_mass + rp.leg_mass) * 9.81 * k0.p_C.norm()));
+  const double T =
+      2 * model::kPi * std::sqrt(I_A / ((rp.body_mass + rp.leg_mass) * 9.81 * k0.p_C.norm()));
   // Integrate the stick mode on the right tip and time the zero crossings of phi - phi0.
   auto rhs = [&](double, const StateVec& y) {
     const Kinematics k = CalcKinematics(rp, y.segment<3>(0), y.segment<3>(3), d);
@@ -197,7 +206,7 @@ TEST(TemplateTrial, PivotWithLegHeldIsARigidPendulumOfTheRightPeriod) {
     const Kinematics k = CalcKinematics(rp, y.segment<3>(0), y.segment<3>(3), d);
     const double e = CalcKineticEnergy(rp, k) + CalcPotentialEnergy(rp, k);
     if (i == 0) e0 = e;
-    EXPECT_NEAR(e, e0, 1e-13);  // the pivot does no work, the held leg none either
+    EXPECT_NEAR(e, e0, 1e-13);                   // the pivot does no work, the held leg none either
     EXPECT_NEAR((k.tip[1].p).norm(), 0, 1e-12);  // the tip stays fixed
   }
   ASSERT_GE(crossings, 6);
@@ -211,9 +220,10 @@ TEST(TemplateTrial, LedgerClosesOnEveryCellOfThePaperGrid) {
     const model::TrialResult r = RunTemplateTrial(MakeTrialSpec(e, model::CellPoint(e.grid, c)));
     EXPECT_LT(std::abs(r.ledger.residual), test::kLedgerJ) << "cell " << c;
     EXPECT_TRUE(r.outcome == model::Outcome::kSuccess || r.outcome == model::Outcome::kFailure ||
-                r.outcome == model::Outcome::kSuccessWhileClosing) << "cell " << c << ": " << r.reason;
+                r.outcome == model::Outcome::kSuccessWhileClosing)
+        << "cell " << c << ": " << r.reason;
     for (const auto& ev : r.events) {
-      if (ev.kind == "collision") {
+      if (ev.kind == model::EventKind::kCollision) {
         EXPECT_LE(ev.contact_work, 1e-15) << "cell " << c;  // the ground only takes energy
       }
     }
@@ -227,7 +237,7 @@ TEST(TemplateTrial, CollisionsWithMotorsHeldNeverGainEnergy) {
     const model::TrialResult r = RunTemplateTrial(Spec(wing, 0, 0.5));
     int n = 0;
     for (const auto& ev : r.events) {
-      if (ev.kind != "collision") continue;
+      if (ev.kind != model::EventKind::kCollision) continue;
       EXPECT_LE(ev.dE, 1e-15);
       ++n;
     }
@@ -264,8 +274,9 @@ TEST(TemplateTrial, SingleStrokePredictionMatchesSimulationOnThePaperGrid) {
     if (sim == r.predicted_success) {
       ++agree;
     } else {
-      std::printf("disagreement: wing %g leg %g phase %g sim %s margin %.6f J\n", model::RadToDeg(p.wing_amplitude),
-                  model::RadToDeg(p.leg_amplitude), p.phase, model::OutcomeName(r.outcome), r.budget.margin);
+      std::printf("disagreement: wing %g leg %g phase %g sim %s margin %.6f J\n",
+                  model::RadToDeg(p.wing_amplitude), model::RadToDeg(p.leg_amplitude), p.phase,
+                  model::OutcomeName(r.outcome), r.budget.margin);
     }
   }
   // Measured: 80 of 80 (selfright run configs with single_stroke = true; docs/template.md).
@@ -280,9 +291,11 @@ TEST(TemplateTrial, PaperEulerIsComparedNotAssumedEqual) {
       TrialSpec acc = Spec(wing, leg, 0.5), eul = acc;
       eul.settings.integrator = model::Integrator::kPaperEuler;
       const model::TrialResult ra = RunTemplateTrial(acc), re = RunTemplateTrial(eul);
-      std::printf("wing %g leg %g: accurate %s E_cum %.6f J residual %.2e J | paper_euler %s E_cum %.6f J residual %.2e J\n",
-                  wing, leg, model::OutcomeName(ra.outcome), ra.budget.E_cum, ra.ledger.residual,
-                  model::OutcomeName(re.outcome), re.budget.E_cum, re.ledger.residual);
+      std::printf(
+          "wing %g leg %g: accurate %s E_cum %.6f J residual %.2e J | paper_euler %s E_cum %.6f J "
+          "residual %.2e J\n",
+          wing, leg, model::OutcomeName(ra.outcome), ra.budget.E_cum, ra.ledger.residual,
+          model::OutcomeName(re.outcome), re.budget.E_cum, re.ledger.residual);
       // Euler's energy error is first order in dt; the accurate mode's is at round-off.
       EXPECT_GT(std::abs(re.ledger.residual), 1e3 * std::abs(ra.ledger.residual));
       EXPECT_LT(std::abs(re.budget.E_cum - ra.budget.E_cum), 0.05);  // same physics, same magnitude
@@ -300,9 +313,9 @@ TEST(TemplateTrial, ControlStartsTheLegRightAfterTheFirstCollision) {
   const model::TrialResult r = RunTemplateTrial(spec);
   double t_stop = -1, t_coll = -1, t_leg = -1;
   for (const auto& e : r.events) {
-    if (e.kind == "wing_stop") t_stop = e.t;
-    if (t_stop >= 0 && t_coll < 0 && e.kind == "collision") t_coll = e.t;
-    if (t_coll >= 0 && t_leg < 0 && e.kind == "leg_start") t_leg = e.t;
+    if (e.kind == model::EventKind::kWingStop) t_stop = e.t;
+    if (t_stop >= 0 && t_coll < 0 && e.kind == model::EventKind::kCollision) t_coll = e.t;
+    if (t_coll >= 0 && t_leg < 0 && e.kind == model::EventKind::kLegStart) t_leg = e.t;
   }
   ASSERT_GT(t_coll, 0);
   EXPECT_DOUBLE_EQ(t_leg, t_coll);
@@ -347,8 +360,9 @@ TEST(TemplateTrial, EventTimesAgreeWithATightlyConvergedRun) {
   int collisions = 0;
   for (std::size_t i = 0; i < a.events.size(); ++i) {
     EXPECT_EQ(a.events[i].kind, b.events[i].kind) << "event " << i;
-    EXPECT_NEAR(a.events[i].t, b.events[i].t, test::kEventTimeS) << "event " << i << " " << a.events[i].kind;
-    collisions += a.events[i].kind == "collision";
+    EXPECT_NEAR(a.events[i].t, b.events[i].t, test::kEventTimeS)
+        << "event " << i << " " << model::EventKindName(a.events[i].kind);
+    collisions += a.events[i].kind == model::EventKind::kCollision;
   }
   EXPECT_GE(collisions, 3);
   EXPECT_NEAR(a.budget.E_cum, b.budget.E_cum, test::kLedgerJ);
@@ -365,7 +379,7 @@ TEST(TemplateTrial, EveryCollisionIsIsolatedAtTheGround) {
     std::vector<model::TrajectorySample> traj;
     const model::TrialResult r = RunTemplateTrial(spec, &traj);
     for (const auto& ev : r.events) {
-      if (ev.kind != "collision" || ev.tip == "both") continue;
+      if (ev.kind != model::EventKind::kCollision || ev.tip == "both") continue;
       const std::size_t tip = ev.tip == "left" ? 0 : 1;
       for (const auto& s : traj) {
         if (s.t != ev.t) continue;

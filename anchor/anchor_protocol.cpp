@@ -1,0 +1,609 @@
+// The anchor trial protocol shared by every engine: drive, events, outcome, budget, diagnostics.
+// Decisions and measurements are in docs/anchor.md.
+#include "anchor_protocol.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "model/actuation.h"
+#include "model/frames.h"
+#include "model/number_format.h"
+
+namespace selfright::model {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+/// Slack on comparisons of step times with window edges: step times are t_begin + k dt, so an
+/// edge that falls on a step must not be missed by round-off (1e-12 s is 1e-8 of the smallest
+/// step).
+constexpr double kTimeSlack = 1e-12;
+/// A part faster than this is a runaway state (the robot's fastest point moves at ~2 m/s).
+constexpr double kRunawaySpeed = 100.0;
+
+double TotalMass(const AnchorTrialSpec& s) {
+  return s.robot.body_mass + s.robot.leg_mass + 2.0 * s.anchor.wing_mass;
+}
+
+/// Joint references at t on the ramped profiles (template convention: both wings share theta_W).
+struct References {
+  std::array<double, kAnchorParts> angle{}, rate{}, accel{};
+};
+References ReferencesAt(const ActuationProfile& prof, double t, double ramp) {
+  References r;
+  const double w = prof.wing().RampedAngle(t, ramp), l = prof.leg().RampedAngle(t, ramp);
+  const double wr = prof.wing().RampedRate(t, ramp), lr = prof.leg().RampedRate(t, ramp);
+  const double wa = prof.wing().RampedAcceleration(t, ramp),
+               la = prof.leg().RampedAcceleration(t, ramp);
+  r.angle = {0.0, w, w, l};
+  r.rate = {0.0, wr, wr, lr};
+  r.accel = {0.0, wa, wa, la};
+  return r;
+}
+
+AnchorDrive DriveFor(const ActuationProfile& prof, double t, double t1, double ramp) {
+  const References a = ReferencesAt(prof, t, ramp), b = ReferencesAt(prof, t1, ramp);
+  AnchorDrive d;
+  d.t = t;
+  d.t1 = t1;
+  d.angle = a.angle;
+  d.rate = a.rate;
+  d.accel = a.accel;
+  d.angle_end = b.angle;
+  for (int j = 0; j < kAnchorParts; ++j) {
+    const auto u = static_cast<std::size_t>(j);
+    // The mean rate over the step, exact for the ramped profile.
+    d.mean_rate[u] = (b.angle[u] - a.angle[u]) / (t1 - t);
+  }
+  return d;
+}
+
+/// A drive that holds the joints at fixed angles.
+AnchorDrive HoldDrive(double wing_angle, double leg_angle) {
+  AnchorDrive d;
+  d.angle = {0.0, wing_angle, wing_angle, leg_angle};
+  d.angle_end = d.angle;
+  return d;
+}
+
+}  // namespace
+
+const char* AnchorPartName(int part) {
+  switch (part) {
+    case kAnchorBody:
+      return "body";
+    case kAnchorLeftWing:
+      return "left";
+    case kAnchorRightWing:
+      return "right";
+    case kAnchorLeg:
+      return "leg";
+  }
+  return "?";
+}
+
+AnchorTrialSpec MakeAnchorTrialSpec(const ExperimentSpec& e, const TrialPoint& point) {
+  return AnchorTrialSpec{e.robot, e.actuation, point, e.anchor, e.control};
+}
+
+double AnchorBarrier(const AnchorTrialSpec& s, double tw, double tl) {
+  const double M = s.robot.body_mass, m = s.robot.leg_mass, mw = s.anchor.wing_mass;
+  const double R = s.robot.wing_length, r = s.robot.leg_length, mt = M + m + 2 * mw;
+  const double xc = m * r * std::sin(tl) / mt;
+  // Above the tip centres; each wing rod's mass sits at its middle, (R / 2) sin(tw) up.
+  const double zc = ((M + m + mw) * R * std::sin(tw) + m * r * std::cos(tl)) / mt;
+  const double h = R * std::cos(tw);
+  auto side = [&](double dx) {
+    return dx <= 0 ? 0.0 : mt * s.robot.gravity * (std::hypot(dx, zc) - zc);
+  };
+  return std::min(side(h + xc), side(h - xc));
+}
+
+namespace {
+
+/// One anchor trial, stage by stage. Each step of the loop in Run() is: Drive (the references of
+/// the ramped profiles), Step (the engine), Observe (energy, budget terms, contact events,
+/// diagnostics), Judge (numerical faults, then the outcome), and a trajectory sample. Finish()
+/// closes the ledger and the budget in the template's terms.
+class AnchorTrial {
+ public:
+  AnchorTrial(const AnchorTrialSpec& spec, const std::string& engine_name,
+              const AnchorEngineFactory& make, std::vector<TrajectorySample>* trajectory,
+              double sample_interval);
+  TrialResult Run();
+
+ private:
+  /// What one step measured, for the stages after it.
+  struct StepRecord {
+    double t = 0, t1 = 0;
+    double e_before = 0, e_after = 0, roll_before = 0;
+    double motor_work = 0;
+    AnchorDrive drive;
+  };
+
+  double Energy(const AnchorObservation& o) const { return o.kinetic + o.potential - pe_ref_; }
+  /// The budget windows (Sec. V.B) on the template's instants, widened by the ramp; again after
+  /// the control changes the strokes.
+  void Windows();
+  bool WallClockCapPassed(long k);
+  StepRecord DriveAndStep(long k);
+  void Observe(StepRecord& s);
+  void BudgetTerms(const StepRecord& s, double leg_w, double ground);
+  void ContactEvents(const StepRecord& s);
+  void Diagnostics(const StepRecord& s);
+  /// Numerical faults and the outcome; true when the trial ends at this step.
+  bool Judge(const StepRecord& s);
+  void Sample(const StepRecord& s);
+  void Finish();
+  void FinishBudget();
+
+  const AnchorTrialSpec& spec_;
+  const AnchorSettings& as_;
+  std::vector<TrajectorySample>* trajectory_;
+  const double sample_interval_;
+  const double ramp_, half_, a_, g_;
+  // Sec. VI control: after wing stop the leg waits for the first wing-tip contact onset (the
+  // anchor's collision), then strokes. The ramp is a centred box filter, so a stroke whose ramp
+  // begins at the step that saw the contact starts nominally half a ramp later.
+  const bool controlled_;
+  ActuationProfile prof_;
+  const std::unique_ptr<AnchorEngine> engine_;
+  const double dt_;
+  /// Potential energy is zero with every part's centre at the tip radius (lying on the ground).
+  const double pe_ref_;
+  const std::chrono::steady_clock::time_point wall_start_ = std::chrono::steady_clock::now();
+  double t_begin_ = 0;
+  TrialResult res_;
+
+  std::array<double, kAnchorParts> joint_work_{};
+  double ground_work_total_ = 0, step_residual_max_ = 0;
+  std::array<bool, kAnchorParts> touching_{};
+  double cross_start_ = -1;
+  int cross_side_ = 0;
+  double next_sample_ = 0;
+  double t_stop_wing_ = 0;
+  int k1_ = -1;
+  double t_window_end_ = 0;
+  bool control_seen_ = false;
+  double control_start_ = kInf;
+  double stroke_leg_work_ = 0;
+  bool e0_taken_ = false;
+};
+
+AnchorTrial::AnchorTrial(const AnchorTrialSpec& spec, const std::string& engine_name,
+                         const AnchorEngineFactory& make, std::vector<TrajectorySample>* trajectory,
+                         double sample_interval)
+    : spec_(spec),
+      as_(spec.anchor),
+      trajectory_(trajectory),
+      sample_interval_(sample_interval),
+      ramp_(spec.anchor.motor_ramp),
+      half_(0.5 * spec.anchor.motor_ramp),
+      a_(spec.anchor.tip_radius),
+      g_(spec.robot.gravity),
+      controlled_(spec.control.strategy == ControlStrategy::kLegAfterCollision),
+      prof_(spec.actuation, spec.point, spec.control.single_stroke, controlled_),
+      engine_(make(AnchorPose{}, PlanarVector{0.0, -g_})),
+      dt_(engine_->time_step()),
+      pe_ref_(g_ * a_ * TotalMass(spec)) {
+  res_.engine = engine_name;
+  AnchorDiagnostics& D = res_.anchor;
+  D.present = true;
+  D.ramp = ramp_;
+  res_.ledger.E_initial = Energy(engine_->observation());
+  // The ramped reference is the profile smoothed by a centred box, so a motor that starts at
+  // t = 0 (the leg, and the wings at phase 0) begins to accelerate at -ramp / 2. The robot is at
+  // rest until then (Sec. IV: static at t = 0), so the trial starts there: at its first step
+  // reference and robot agree. Starting at 0 instead leaves the leg 0.67 deg behind its reference
+  // (A_L = 40 deg), which an exact solver closes within a step or two with a velocity spike that
+  // grows as dt shrinks.
+  t_begin_ = as_.start_before_ramp ? -half_ : 0.0;
+  touching_ = engine_->observation().touching;
+  next_sample_ = t_begin_;
+  t_stop_wing_ = prof_.t_wing_stop() + half_;
+  Windows();
+}
+
+void AnchorTrial::Windows() {
+  // E_collision's window (docs/compare.md, the same for every engine): from the end of the wing
+  // stop's ramp until the stroke after the first starts, or would start: the first stroke's stop
+  // plus one leg hold, so a single-stroke attempt and a whole attempt share one budget.
+  const auto& strokes = prof_.strokes();
+  k1_ = prof_.first_stroke();
+  t_window_end_ = prof_.t_end();
+  if (k1_ >= 0) {
+    const auto u = static_cast<std::size_t>(k1_);
+    t_window_end_ = std::min(t_window_end_, strokes[u].t_stop + spec_.actuation.leg_hold - half_);
+    if (u + 1 < strokes.size())
+      t_window_end_ = std::min(t_window_end_, strokes[u + 1].t_start - half_);
+  }
+  res_.budget.first_stroke = k1_;
+}
+
+TrialResult AnchorTrial::Run() {
+  const double t_end = prof_.t_end() + as_.success_hold;
+  const long n_steps = static_cast<long>(std::ceil((t_end - t_begin_) / dt_));
+  for (long k = 0; k < n_steps; ++k) {
+    if (WallClockCapPassed(k)) break;
+    StepRecord s = DriveAndStep(k);
+    Observe(s);
+    if (Judge(s)) break;
+    Sample(s);
+    res_.t_end = s.t1;
+  }
+  if (res_.outcome == Outcome::kFailure && res_.reason.empty()) {
+    res_.reason = "wings closed without rolling over";
+  }
+  Finish();
+  return res_;
+}
+
+bool AnchorTrial::WallClockCapPassed(long k) {
+  // A safety valve, read every 256 steps: the one rule that depends on the machine.
+  if ((k & 255) != 255 ||
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count() <=
+          as_.max_trial_wall_s) {
+    return false;
+  }
+  res_.outcome = Outcome::kNumericalFault;
+  res_.reason = "wall-clock cap: the trial ran past " + FormatDouble(as_.max_trial_wall_s) +
+                " s (anchor.max_trial_wall_s) at t = " +
+                std::to_string(t_begin_ + static_cast<double>(k) * dt_) + " s";
+  return true;
+}
+
+AnchorTrial::StepRecord AnchorTrial::DriveAndStep(long k) {
+  StepRecord s;
+  s.t = t_begin_ + static_cast<double>(k) * dt_;
+  s.t1 = t_begin_ + static_cast<double>(k + 1) * dt_;
+  // The controlled stroke enters the profile before any reference reads past its start (the
+  // reference at t1 averages the profile over [t1 - ramp/2, t1 + ramp/2]).
+  if (s.t1 + half_ >= control_start_ - kTimeSlack) {
+    if (prof_.LegHolding(control_start_)) prof_.StartLegStrokeAt(control_start_);
+    control_start_ = kInf;
+    Windows();
+  }
+  s.drive = DriveFor(prof_, s.t, s.t1, ramp_);
+  s.e_before = Energy(engine_->observation());
+  s.roll_before = engine_->observation().body_roll;
+  engine_->Drive(s.drive);
+  engine_->Step();
+  ++res_.steps;
+  s.e_after = Energy(engine_->observation());
+  return s;
+}
+
+void AnchorTrial::Observe(StepRecord& s) {
+  const AnchorStepWork& w = engine_->last_work();
+  double motor_work = 0;
+  for (int j = 1; j < kAnchorParts; ++j) {
+    joint_work_[static_cast<std::size_t>(j)] += w.joint[static_cast<std::size_t>(j)];
+    motor_work += w.joint[static_cast<std::size_t>(j)];
+  }
+  s.motor_work = motor_work;
+  ground_work_total_ += w.ground;
+  step_residual_max_ =
+      std::max(step_residual_max_, std::abs((s.e_after - s.e_before) - motor_work - w.ground));
+  BudgetTerms(s, w.joint[kAnchorLeg], w.ground);
+  ContactEvents(s);
+  touching_ = engine_->observation().touching;
+  Diagnostics(s);
+}
+
+void AnchorTrial::BudgetTerms(const StepRecord& s, double leg_w, double ground) {
+  // The first stroke's leg work, split into start (the ramp around its start), stop (the ramp
+  // around its stop, or the one step holding the impulse when ramp = 0) and rotation between.
+  EnergyBudget& B = res_.budget;
+  const auto& strokes = prof_.strokes();
+  if (k1_ >= 0) {
+    const auto& st = strokes[static_cast<std::size_t>(k1_)];
+    const double lo = st.t_start - half_, hi = st.t_stop + half_;
+    if (s.t >= lo - kTimeSlack && s.t < hi + dt_ - kTimeSlack) {
+      stroke_leg_work_ += leg_w;
+      if (s.t < st.t_start + half_ + dt_ - kTimeSlack)
+        B.W_start += leg_w;
+      else if (s.t >= st.t_stop - half_ - kTimeSlack)
+        B.W_stop += leg_w;
+      else
+        B.W_rotation += leg_w;
+    }
+  }
+  if (!e0_taken_ && s.t1 >= t_stop_wing_ - kTimeSlack) {
+    e0_taken_ = true;
+    B.E0 = s.e_after;
+    // A bad phase: the first stroke was already running when the wings stopped.
+    if (k1_ >= 0 && strokes[static_cast<std::size_t>(k1_)].t_start < prof_.t_wing_stop())
+      B.W_leg_before = stroke_leg_work_;
+  }
+  if (s.t1 > t_stop_wing_ && s.t < t_window_end_) B.E_collision -= ground;
+}
+
+void AnchorTrial::ContactEvents(const StepRecord& s) {
+  // From the engine's contacts after the step.
+  const AnchorObservation& o = engine_->observation();
+  const AnchorStepWork& w = engine_->last_work();
+  AnchorDiagnostics& D = res_.anchor;
+  for (int i = 0; i < kAnchorParts; ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    if (o.touching[ui] == touching_[ui]) continue;
+    EventRecord e;
+    e.t = s.t1;
+    e.step = res_.steps;
+    e.kind = o.touching[ui] ? EventKind::kContactOnset : EventKind::kLiftoff;
+    e.tip = AnchorPartName(i);
+    e.dE = s.e_after - s.e_before;
+    e.contact_work = w.ground;
+    e.motor_work = s.motor_work;
+    const bool wing_tip = i == kAnchorLeftWing || i == kAnchorRightWing;
+    if (o.touching[ui]) {
+      ++D.contact_onsets;
+      D.contact_onset_loss += w.ground;
+      if (controlled_ && wing_tip && !control_seen_ && s.t1 > t_stop_wing_ &&
+          prof_.waiting_for_control()) {
+        // The first collision after wing stop: stroke now, or right after a running stroke.
+        control_seen_ = true;
+        control_start_ = s.t1 + half_;
+        for (const auto& st : prof_.strokes()) {
+          if (st.t_start - half_ <= s.t1 && s.t1 < st.t_stop + half_) {
+            control_start_ = std::max(control_start_, st.t_stop);
+            ++res_.counts["control_deferred"];
+          }
+        }
+      }
+    } else {
+      ++D.liftoffs;
+      if (wing_tip && s.t1 <= prof_.t_wing_stop()) ++D.wing_tip_liftoffs_before_wing_stop;
+    }
+    res_.events.push_back(e);
+  }
+}
+
+void AnchorTrial::Diagnostics(const StepRecord& s) {
+  const AnchorObservation& o = engine_->observation();
+  AnchorDiagnostics& D = res_.anchor;
+  double worst = 0;
+  for (int i = 0; i < kAnchorParts; ++i) {
+    worst = std::max(worst, a_ - o.contact_centre[static_cast<std::size_t>(i)].z);
+  }
+  D.max_out_of_plane = std::max(D.max_out_of_plane, o.out_of_plane);
+  D.max_penetration = std::max(D.max_penetration, worst);
+  const double w_ref = s.drive.angle_end[kAnchorLeftWing], l_ref = s.drive.angle_end[kAnchorLeg];
+  D.max_tracking_error_wing_left =
+      std::max(D.max_tracking_error_wing_left, std::abs(o.joint_angle[kAnchorLeftWing] - w_ref));
+  D.max_tracking_error_wing_right =
+      std::max(D.max_tracking_error_wing_right, std::abs(o.joint_angle[kAnchorRightWing] - w_ref));
+  D.max_tracking_error_wing =
+      std::max(D.max_tracking_error_wing_left, D.max_tracking_error_wing_right);
+  D.max_tracking_error_leg =
+      std::max(D.max_tracking_error_leg, std::abs(o.joint_angle[kAnchorLeg] - l_ref));
+}
+
+bool AnchorTrial::Judge(const StepRecord& s) {
+  const AnchorObservation& o = engine_->observation();
+  double worst = 0;
+  bool finite = std::isfinite(s.e_after);
+  for (int i = 0; i < kAnchorParts; ++i) {
+    const PlanarVector& p = o.contact_centre[static_cast<std::size_t>(i)];
+    const PlanarVector& v = o.velocity[static_cast<std::size_t>(i)];
+    finite = finite && std::isfinite(p.x) && std::isfinite(p.z) && std::isfinite(v.x) &&
+             std::isfinite(v.z);
+    worst = std::max(worst, a_ - p.z);
+    if (std::hypot(v.x, v.z) > kRunawaySpeed) finite = false;
+  }
+  const auto fault = [&](const std::string& why) {
+    res_.outcome = Outcome::kNumericalFault;
+    res_.reason = why;
+    return true;
+  };
+  if (!o.fault.empty()) return fault(o.fault + " at t = " + std::to_string(s.t1) + " s");
+  if (!finite) return fault("non-finite or runaway state at t = " + std::to_string(s.t1) + " s");
+  if (worst > as_.max_penetration) {
+    return fault("penetration " + std::to_string(worst) +
+                 " m beyond the bound at t = " + std::to_string(s.t1) + " s");
+  }
+  // Outcome: the CoM beyond the outer tip, staying there for success_hold.
+  const double xl = o.contact_centre[kAnchorLeftWing].x, xr = o.contact_centre[kAnchorRightWing].x;
+  const int side = o.com.x > xr && o.com.x > xl ? 1 : (o.com.x < xl && o.com.x < xr ? -1 : 0);
+  if (side != 0 && side == cross_side_) {
+    if (s.t1 - cross_start_ >= as_.success_hold - kTimeSlack) {
+      res_.t_success = cross_start_;
+      res_.side = side > 0 ? "right" : "left";
+      res_.outcome =
+          cross_start_ < prof_.t_close_start() ? Outcome::kSuccess : Outcome::kSuccessWhileClosing;
+      res_.reason = "CoM passed over the " + res_.side + " wing tip and stayed beyond it " +
+                    std::to_string(as_.success_hold) + " s";
+      res_.t_end = s.t1;
+      return true;
+    }
+  } else {
+    cross_side_ = side;
+    cross_start_ = side != 0 ? s.t1 : -1;
+  }
+  return false;
+}
+
+void AnchorTrial::Sample(const StepRecord& s) {
+  if (!trajectory_ || s.t1 < next_sample_ - kTimeSlack) return;
+  const AnchorObservation& o = engine_->observation();
+  next_sample_ +=
+      sample_interval_ * std::max(1.0, std::floor((s.t1 - next_sample_) / sample_interval_) + 1.0);
+  const std::string mode = std::string(o.touching[kAnchorLeftWing] ? "contact" : "off") + "/" +
+                           (o.touching[kAnchorRightWing] ? "contact" : "off");
+  trajectory_->push_back(TrajectorySample{
+      s.t1, o.body.x, o.body.z - a_, o.body_roll, o.joint_angle[kAnchorRightWing],
+      o.joint_angle[kAnchorLeg], o.kinetic, o.potential - pe_ref_, mode, o.velocity[kAnchorBody].x,
+      o.velocity[kAnchorBody].z, (o.body_roll - s.roll_before) / dt_});
+}
+
+void AnchorTrial::Finish() {
+  // Ledger: E(end) - E(0) = joint work + ground work, each measured by the engine from its own
+  // forces or impulses at mean step velocities.
+  Ledger& L = res_.ledger;
+  AnchorDiagnostics& D = res_.anchor;
+  L.E_final = Energy(engine_->observation());
+  L.wing_motor_work = joint_work_[kAnchorLeftWing] + joint_work_[kAnchorRightWing];
+  L.leg_motor_work = joint_work_[kAnchorLeg];
+  L.impact_work = ground_work_total_;
+  L.residual = L.E_final - L.E_initial - (L.wing_motor_work + L.leg_motor_work + L.impact_work);
+  D.wing_motor_work = L.wing_motor_work;
+  D.leg_motor_work = L.leg_motor_work;
+  D.max_step_residual = step_residual_max_;
+  engine_->AddDiagnostics(D);
+  FinishBudget();
+}
+
+void AnchorTrial::FinishBudget() {
+  // The budget in the template's terms (Sec. V.B), on the anchor's own mass distribution.
+  EnergyBudget& B = res_.budget;
+  const auto& strokes = prof_.strokes();
+  if (k1_ >= 0) {
+    const auto& s = strokes[static_cast<std::size_t>(k1_)];
+    B.theta_L_end = prof_.leg().Angle(s.t_stop);
+    B.complete = res_.t_end >= s.t_stop + half_;
+  }
+  const double tw = spec_.point.wing_amplitude;
+  const double M = spec_.robot.body_mass, m = spec_.robot.leg_mass, R = spec_.robot.wing_length,
+               r = spec_.robot.leg_length;
+  // The potential minimum at rest on both tips, of the anchor's own masses: the wing rods' centres
+  // sit (R / 2) sin A_W above the tip centres (the template's wings are massless).
+  const double mw = spec_.anchor.wing_mass;
+  B.E_min = g_ * (M * R * std::sin(tw) + m * (R * std::sin(tw) + r * std::cos(B.theta_L_end)) +
+                  2.0 * mw * 0.5 * R * std::sin(tw));
+  B.E_barrier = AnchorBarrier(spec_, tw, B.theta_L_end);
+  B.W_leg = B.W_start + B.W_rotation + B.W_stop;
+  if (e0_taken_) {
+    B.window_start = t_stop_wing_;
+    B.window_end = std::min(t_window_end_, res_.t_end);
+  }
+  B.W_wing = B.E0 - B.E_min - B.W_leg_before;
+  B.E_cum = B.W_wing + B.W_leg - B.E_collision;
+  B.margin = B.E_cum - B.E_barrier;
+  res_.predicted_success = B.margin > 0;
+  if (res_.t_success >= 0 && k1_ >= 0) {
+    int n = 0;
+    for (std::size_t i = static_cast<std::size_t>(k1_); i < strokes.size(); ++i)
+      n += strokes[i].t_start <= res_.t_success;
+    res_.success_stroke = n;
+  }
+}
+
+}  // namespace
+
+TrialResult RunAnchorTrial(const AnchorTrialSpec& spec, const std::string& engine_name,
+                           const AnchorEngineFactory& make,
+                           std::vector<TrajectorySample>* trajectory, double sample_interval) {
+  return AnchorTrial(spec, engine_name, make, trajectory, sample_interval).Run();
+}
+
+double BareStepLoop(const AnchorTrialSpec& spec, const AnchorEngineFactory& make, long steps) {
+  // The same scene driven by the same references (the scene's input), and nothing else: no
+  // energies, work, contact events, diagnostics or outcome checks.
+  const std::unique_ptr<AnchorEngine> engine =
+      make(AnchorPose{}, PlanarVector{0.0, -spec.robot.gravity});
+  const ActuationProfile prof(spec.actuation, spec.point, spec.control.single_stroke, false);
+  const double dt = engine->time_step(), ramp = spec.anchor.motor_ramp;
+  const double t_begin = spec.anchor.start_before_ramp ? -0.5 * ramp : 0.0;
+  for (long k = 0; k < steps; ++k) {
+    const double t = t_begin + static_cast<double>(k) * dt,
+                 t1 = t_begin + static_cast<double>(k + 1) * dt;
+    engine->Drive(DriveFor(prof, t, t1, ramp));
+    engine->Step();
+  }
+  return engine->observation().body.z;
+}
+
+SceneProbe ProbeRest(const AnchorTrialSpec& spec, const AnchorEngineFactory& make,
+                     double wing_angle, double duration) {
+  const std::unique_ptr<AnchorEngine> engine =
+      make(AnchorPose{wing_angle, 0.0, 0.0}, PlanarVector{0.0, -spec.robot.gravity});
+  const PlanarVector p0 = engine->observation().body;
+  SceneProbe out;
+  const AnchorDrive hold = HoldDrive(wing_angle, 0.0);
+  const long n = std::lround(duration / engine->time_step());
+  for (long k = 0; k < n; ++k) {
+    engine->Drive(hold);
+    engine->Step();
+    const AnchorObservation& o = engine->observation();
+    out.max_drift = std::max(out.max_drift, std::hypot(o.body.x - p0.x, o.body.z - p0.z));
+    for (int i : {kAnchorLeftWing, kAnchorRightWing}) {
+      out.max_penetration =
+          std::max(out.max_penetration,
+                   spec.anchor.tip_radius - o.contact_centre[static_cast<std::size_t>(i)].z);
+    }
+  }
+  return out;
+}
+
+SceneProbe ProbeDrop(const AnchorTrialSpec& spec, const AnchorEngineFactory& make,
+                     double wing_angle, double height, double duration) {
+  const std::unique_ptr<AnchorEngine> engine =
+      make(AnchorPose{wing_angle, 0.0, height}, PlanarVector{0.0, -spec.robot.gravity});
+  SceneProbe out;
+  const AnchorDrive hold = HoldDrive(wing_angle, 0.0);
+  bool landed = false;
+  double v_impact = 0, v_up = 0, z_low = kInf;
+  const long n = std::lround(duration / engine->time_step());
+  for (long k = 0; k < n; ++k) {
+    engine->Drive(hold);
+    const double vz_before = engine->observation().com_velocity.z;
+    engine->Step();
+    const AnchorObservation& o = engine->observation();
+    if (!landed && (o.touching[kAnchorLeftWing] || o.touching[kAnchorRightWing])) {
+      landed = true;
+      v_impact = -vz_before;
+    }
+    if (landed) {
+      // Rebound: the CoM's largest upward speed after touch-down (as a fraction of the impact
+      // speed, an effective restitution) and its rise above its lowest point.
+      v_up = std::max(v_up, o.com_velocity.z);
+      z_low = std::min(z_low, o.com.z);
+      out.max_rebound = std::max(out.max_rebound, o.com.z - z_low);
+    }
+    for (int i : {kAnchorLeftWing, kAnchorRightWing}) {
+      out.max_penetration =
+          std::max(out.max_penetration,
+                   spec.anchor.tip_radius - o.contact_centre[static_cast<std::size_t>(i)].z);
+    }
+  }
+  out.restitution = v_impact > 0 ? v_up / v_impact : 0.0;
+  return out;
+}
+
+SlopeProbe ProbeIncline(const AnchorTrialSpec& spec, const AnchorEngineFactory& make,
+                        double wing_angle, double incline, double duration) {
+  // Tilting gravity by `incline` about y is the same as tilting the ground the other way.
+  const double g = spec.robot.gravity;
+  const std::unique_ptr<AnchorEngine> engine =
+      make(AnchorPose{wing_angle, 0.0, 0.0},
+           PlanarVector{g * std::sin(incline), -g * std::cos(incline)});
+  const AnchorDrive hold = HoldDrive(wing_angle, 0.0);
+  const double x0 = engine->observation().com.x;
+  const long n = std::lround(duration / engine->time_step());
+  // Acceleration: the least-squares slope of the CoM velocity against time over the last 80 % of
+  // the run (after the contact has settled), so that a soft contact's small oscillations average
+  // out instead of deciding the result through two end points; displacement over the whole run.
+  const long k_from = n / 5;
+  double st = 0, sv = 0, stt = 0, stv = 0, count = 0;
+  for (long k = 0; k < n; ++k) {
+    engine->Drive(hold);
+    engine->Step();
+    if (k + 1 >= k_from) {
+      const double t = static_cast<double>(k + 1) * engine->time_step(),
+                   v = engine->observation().com_velocity.x;
+      st += t;
+      sv += v;
+      stt += t * t;
+      stv += t * v;
+      count += 1;
+    }
+  }
+  SlopeProbe out;
+  const AnchorObservation& o = engine->observation();
+  out.displacement = o.com.x - x0;
+  out.acceleration = (count * stv - st * sv) / (count * stt - st * st);
+  return out;
+}
+
+}  // namespace selfright::model
