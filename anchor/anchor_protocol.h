@@ -1,4 +1,4 @@
-// What every anchor engine measures the same way (issues 4, 13, 14): the "2-D" robot's trial
+// What every anchor engine measures the same way: the "2-D" robot's trial
 // protocol. An engine supplies its scene and its step behind AnchorEngine; this unit drives the
 // joints on the ramped profiles, logs contact events, judges the outcome, splits the energy
 // budget into the template's terms (Sec. V.B) and fills the diagnostics and trajectory samples.

@@ -54,7 +54,7 @@ model::TrialPoint Point(double wing, double leg, double phase) {
   return model::TrialPoint{model::DegToRad(wing), model::DegToRad(leg), phase};
 }
 
-/// Today's (before issue 13) Bullet solver: sequential impulse cut off at 100 iterations, split
+/// The legacy Bullet solver: sequential impulse cut off at 100 iterations, split
 /// impulse on, cfm 0, every step whole, and the trial starting at t = 0.
 model::ExperimentSpec LegacyBullet(model::ExperimentSpec e) {
   e.bullet.impact_substeps = 1;
@@ -287,7 +287,7 @@ void AnchorOverheadRow() {
 void BulletAgainstLegacyRows() {
   const model::ExperimentSpec pe = Paper();
   const model::TrialPoint cell = FailingCell();
-  // Bullet default against today's solver (issue 13), interleaved, fastest of 3, on a failing
+  // Bullet default against the legacy solver, interleaved, fastest of 3, on a failing
   // cell (the whole 2.3 s attempt) and on the good-phase cell of the paper.
   for (const model::TrialPoint& p : {cell, Point(76, 40, 0.5)}) {
     double t_new = 1e30, t_old = 1e30;
@@ -319,7 +319,7 @@ void BulletAgainstLegacyRows() {
 void ReducedCoordinateRows() {
   const model::ExperimentSpec pe = Paper();
   const model::TrialPoint cell = FailingCell();
-  // Issue 13's candidate 3 against the default: the same robot as one btMultiBody (exact hinges,
+  // The candidate 3 against the default: the same robot as one btMultiBody (exact hinges,
   // bullet.coordinates = "reduced"), interleaved, fastest of 3, per simulated second; no goal (the
   // default is chosen by convergence, docs/anchor.md).
   for (const model::TrialPoint& p : {cell, Point(76, 40, 0.5)}) {
@@ -344,7 +344,7 @@ void ReducedCoordinateRows() {
 void MujocoRows() {
   const model::ExperimentSpec pe = Paper();
   const model::TrialPoint cell = FailingCell();
-  // MuJoCo against Bullet at their defaults (issue 14: at most 1.5x), interleaved, fastest of 3,
+  // MuJoCo against Bullet at their defaults (at most 1.5x), interleaved, fastest of 3,
   // on the same two cells.
   for (const model::TrialPoint& p : {cell, Point(76, 40, 0.5)}) {
     double t_mj = 1e30, t_bt = 1e30;

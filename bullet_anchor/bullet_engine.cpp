@@ -42,7 +42,7 @@ double Unwrap(double wrapped, double previous) {
 }
 
 /// btMLCPSolver whose friction bounds are made Coulomb-consistent with the solution's own normal
-/// impulses (CoulombBounds, issue 13).
+/// impulses (CoulombBounds).
 class CoulombMlcpSolver : public btMLCPSolver {
  public:
   CoulombMlcpSolver(btMLCPSolverInterface* lcp, bool warm_bounds)

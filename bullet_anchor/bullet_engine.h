@@ -1,5 +1,5 @@
 // The Bullet anchor: the "2-D" robot (Sec. V.C) as planar rigid bodies and hinge motors in
-// Bullet (issues 4, 13). Only its scene and its step live here; what a trial measures is the
+// Bullet. Only its scene and its step live here; what a trial measures is the
 // engine-neutral protocol (model/anchor_protocol.h).
 #pragma once
 

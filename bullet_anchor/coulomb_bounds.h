@@ -1,4 +1,4 @@
-// Coulomb-consistent friction bounds for Bullet's MLCP (issue 13), shared by the maximal- and
+// Coulomb-consistent friction bounds for Bullet's MLCP, shared by the maximal- and
 // reduced-coordinate scenes: each hands its step's MLCP (A, b, bounds, friction dependencies) here.
 #pragma once
 

@@ -1,4 +1,4 @@
-// The Bullet anchor in reduced coordinates (issue 13, candidate 3): the "2-D" robot as one
+// The Bullet anchor in reduced coordinates: the "2-D" robot as one
 // btMultiBody (Featherstone's articulated-body algorithm) whose hinges are exact, so the step's
 // solve has only the contacts and the drives. Same parts, masses, contact spheres, ground and
 // drives as the maximal-coordinate scene (bullet_engine.cpp); docs/anchor.md has the measurements.

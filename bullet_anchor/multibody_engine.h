@@ -1,4 +1,4 @@
-// The Bullet anchor in reduced coordinates (issue 13, candidate 3, `bullet.coordinates =
+// The Bullet anchor in reduced coordinates (candidate 3, `bullet.coordinates =
 // "reduced"`): one btMultiBody with exact hinges, behind the same engine-neutral protocol.
 #pragma once
 

@@ -17,8 +17,8 @@ void ConfigureSolverInfo(btContactSolverInfo& info, const model::BulletSettings&
   // Two friction directions: Bullet aims a rigid body's first friction row along the tip's slip
   // before the solve, but where the tip does not slip (< 1.5e-8 m/s: every stuck tip) along a
   // fixed tangent that on the ground is y, out of the plane, and a multibody's always along that
-  // tangent; with one row such a tip had no in-plane friction on that step and slid (found
-  // 2026-12-18, BulletScene.TipsHeldByFrictionDoNotSlideUnderASwingingLeg). The second row is
+  // tangent; with one row such a tip would have no in-plane friction on that step and slide
+  // (BulletScene.TipsHeldByFrictionDoNotSlideUnderASwingingLeg). The second row is
   // then x; where the first is x the second is y, which no planar part can load (impulse 0).
   info.m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_SIMD | SOLVER_USE_2_FRICTION_DIRECTIONS;
   info.m_restitution = 0;

@@ -33,7 +33,7 @@ if(SELFRIGHT_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
 endif()
 
-# MuJoCo 2.2.2 (libmujoco-dev), the second anchor engine (issue 14). Debian's mujocoConfig.cmake
+# MuJoCo 2.2.2 (libmujoco-dev), the second anchor engine. Debian's mujocoConfig.cmake
 # puts /usr/include/libqhull_r/ on the imported target's include path, a folder no installed
 # package provides, and CMake rejects an imported target with a missing include folder; so, as
 # for Bullet, we make the target here from the header and the library.
@@ -44,6 +44,6 @@ target_include_directories(selfright_mujoco SYSTEM INTERFACE "${SELFRIGHT_MUJOCO
 target_link_libraries(selfright_mujoco INTERFACE "${SELFRIGHT_MUJOCO_LIBRARY}")
 
 # librsvg + cairo (librsvg2-dev, libcairo2-dev): PNG and PDF copies of every SVG figure, rendered
-# in-process by the same library rsvg-convert uses (issue 16), through pkg-config.
+# in-process by the same library rsvg-convert uses, through pkg-config.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SELFRIGHT_RSVG REQUIRED IMPORTED_TARGET librsvg-2.0 cairo cairo-pdf cairo-png)

@@ -1,4 +1,4 @@
-// The paper's claims measured on a results table (issue 6): which phases are good and bad,
+// The paper's claims measured on a results table: which phases are good and bad,
 // how each budget term differs between them, whether success grows with both amplitudes, and
 // heatmaps of every budget term (Figs. 6, 8). Pure: rows in, JSON, Markdown and SVG out.
 #pragma once

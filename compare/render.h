@@ -1,4 +1,4 @@
-// PNG and PDF copies of SVG figures, rendered in-process by librsvg and cairo (issue 16).
+// PNG and PDF copies of SVG figures, rendered in-process by librsvg and cairo.
 #pragma once
 
 #include <string>

@@ -176,7 +176,7 @@ std::vector<ResultRow> ParseResultsCsv(const std::string& text) {
       r.W_stop_J = opt("W_stop_J");
       r.E_cum_J = opt("E_cum_J");
       r.E_barrier_J = opt("E_barrier_J");
-      // Blank for the template's rows, absent from tables written before 2026-12-18.
+      // Blank for the template's rows; a table without the column reads NaN.
       const auto tips = col.find("wing_tip_liftoffs_before_wing_stop");
       r.tip_liftoffs =
           tips != col.end() && !f[tips->second].empty() ? std::stod(f[tips->second]) : kNaN;

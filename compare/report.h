@@ -43,7 +43,7 @@ std::map<MapKey, OutcomeMap> MapsOf(const std::vector<ResultRow>& rows, const st
 std::vector<std::string> EnginesOf(const std::vector<ResultRow>& rows);
 bool IsAnchorName(const std::string& engine);
 
-/// Whether the anchors are sure of a cell (issue 14): certain where every anchor has a valid
+/// Whether the anchors are sure of a cell: certain where every anchor has a valid
 /// outcome, the anchors agree with each other and each keeps its outcome under every numerical
 /// variant in the rows; otherwise uncertain, with the reason.
 struct CellCertainty {
@@ -58,7 +58,7 @@ CertaintyMaps Certainty(const std::vector<ResultRow>& rows, const std::string& a
 /// engine + "/" + attempt), one point per leg amplitude of the grid.
 using RefinedBoundaries = std::map<std::pair<MapKey, std::string>, std::vector<BoundaryPoint>>;
 
-/// What the report says about how it was made, beside the rows (issue 16).
+/// What the report says about how it was made, beside the rows.
 struct ReportContext {
   std::string title;  ///< e.g. "selfright: paper"
   std::vector<std::string>

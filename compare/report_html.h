@@ -1,4 +1,4 @@
-// report.html (issue 18): report.md as one self-contained page, figures inline, and a click on
+// report.html: report.md as one self-contained page, figures inline, and a click on
 // a map cell shows that cell's rows and the command that makes its trial view.
 #pragma once
 

@@ -25,7 +25,7 @@ using model::FormatDouble;
 void WriteFileAtomic(const std::string& path, const std::string& content) {
   const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
   const auto fail = [&](const std::string& what, int err) {
-    std::remove(tmp.c_str());  // nothing left behind (issue 17)
+    std::remove(tmp.c_str());  // nothing left behind
     return std::runtime_error(what + " " + path + ": " + std::strerror(err ? err : EIO));
   };
   {

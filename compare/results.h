@@ -45,7 +45,7 @@ nlohmann::json TrialJson(const model::TrialPoint& point, const model::TrialResul
 
 /// Trajectory CSV (t, mode, body x, z, roll, wing and leg angles, energies).
 std::string TrajectoryCsv(const std::vector<model::TrajectorySample>& samples);
-/// Samples at t0 + k / hz from the first record to the last (issue 18): positions by cubic
+/// Samples at t0 + k / hz from the first record to the last: positions by cubic
 /// Hermite interpolation with the recorded velocities (the integrator's own dense output for
 /// them), wing and leg angles, energies and velocities linearly (the angles are piecewise linear
 /// in time and the template's steps end at every motor breakpoint). Modes are the record's at or

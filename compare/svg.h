@@ -11,7 +11,7 @@
 
 namespace selfright::compare {
 
-/// Size of a figure as it will be printed (issue 16): single column 3.5 in, double 7 in.
+/// Size of a figure as it will be printed: single column 3.5 in, double 7 in.
 struct FigureStyle {
   double width_in = 7.0;  ///< in, (0, 20]
   double font_pt = 9.0;   ///< pt, text at that width, [4, 24]

@@ -1,4 +1,4 @@
-// The trial view page (issue 18). The data is embedded as JSON; the page's own script draws the
+// The trial view page. The data is embedded as JSON; the page's own script draws the
 // robot, the time plots and the landscape from it, so the file opens from disk with no network.
 #include "view.h"
 

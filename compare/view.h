@@ -1,4 +1,4 @@
-// A trial as one self-contained HTML page (issue 18): the robot of each engine drawn to scale and
+// A trial as one self-contained HTML page: the robot of each engine drawn to scale and
 // animated, time plots with every event and the budget window, and the energy path on the
 // potential energy landscape. Pure: the caller runs the trials and computes the positions.
 #pragma once

@@ -39,7 +39,7 @@ std::size_t EditDistance(const std::string& a, const std::string& b) {
 }
 
 /// No key is longer than this; a longer typed one is no misspelling worth an edit distance (a
-/// 20 MB key took 74 s, issue 17).
+/// 20 MB key took 74 s).
 constexpr std::size_t kLongestHintedKey = 128;
 
 std::string Nearest(const std::string& key, const std::vector<std::string>& known) {

@@ -223,7 +223,7 @@ const std::vector<KeySpec>& Schema() {
         [](auto& e) -> auto& { return e.anchor.max_steps; });
     dbl("anchor", "max_trial_wall_s", Closed(1, 86400), 1,
         [](ExperimentSpec& e) -> double& { return e.anchor.max_trial_wall_s; });
-    // Bullet anchor (issues 4, 13).
+    // Bullet anchor.
     dbl("bullet", "time_step_s", Closed(1e-6, 1e-2), 1,
         [](ExperimentSpec& e) -> double& { return e.bullet.time_step; });
     choice(
@@ -259,7 +259,7 @@ const std::vector<KeySpec>& Schema() {
     integer(
         "bullet", "impact_substeps", Closed(1, 1024),
         [](auto& e) -> auto& { return e.bullet.impact_substeps; });
-    // MuJoCo anchor (issue 14).
+    // MuJoCo anchor.
     dbl("mujoco", "time_step_s", Closed(1e-7, 1e-2), 1,
         [](ExperimentSpec& e) -> double& { return e.mujoco.time_step; });
     choice(
@@ -363,7 +363,7 @@ const std::vector<KeySpec>& Schema() {
                 {}};
       s.push_back(std::move(k));
     }
-    // What `selfright run` does with the config (issue 6).
+    // What `selfright run` does with the config.
     choice(
         "analysis", "kind", {"sweep", "barrier_map", "energy_landscape", "design"},
         std::vector{AnalysisKind::kSweep, AnalysisKind::kBarrierMap, AnalysisKind::kEnergyLandscape,

@@ -1,4 +1,4 @@
-// The MuJoCo anchor: the "2-D" robot (Sec. V.C) in MuJoCo 2.2.2 (issue 14), a second engine of
+// The MuJoCo anchor: the "2-D" robot (Sec. V.C) in MuJoCo 2.2.2, a second engine of
 // another design (generalized coordinates, soft contacts solved to a tolerance by Newton's
 // method), so that engine artifacts can be told from template errors. Only its scene (an MJCF
 // made from the config) and its step live here; what a trial measures is the engine-neutral

@@ -13,8 +13,8 @@ function(selfright_test name)
 endfunction()
 
 # Every TIMEOUT here is a hang guard sized for the release build. ASan + UBSan at -O1 runs the
-# same trials about 2.2x slower (agreement.ci_grid alone on the 2-core machine, 2026-12-16: 30.6 s
-# release, 66.5 s sanitizer), and among the parallel sanitizer suite on a CI machine that test
+# same trials about 2.2x slower (agreement.ci_grid alone on a 2-core machine: 30.6 s release,
+# 66.5 s sanitizer), and among the parallel sanitizer suite on a CI machine that test
 # ran past 180 s, so sanitizer builds scale each guard by 3. No test asserts a time. Tests
 # without a guard of their own get the test preset's default: 600 s, 1800 s in the sanitizer
 # presets (dev, ci; CMakePresets.json).
@@ -39,9 +39,16 @@ selfright_test(simulator_test LINK selfright_template selfright_experiment
   SOURCES template/dynamics/simulator_test.cpp)
 selfright_test(barrier_test LINK selfright_template SOURCES template/dynamics/barrier_test.cpp)
 selfright_test(precision_test LINK selfright_bullet_anchor SOURCES bullet_anchor/precision_test.cpp)
+# Bullet's MLCP types appear in the test itself.
+selfright_test(coulomb_bounds_test LINK selfright_bullet_anchor selfright_bullet
+  SOURCES bullet_anchor/coulomb_bounds_test.cpp)
 selfright_test(results_test LINK selfright_compare selfright_experiment SOURCES compare/results_test.cpp)
 selfright_test(sweep_test LINK selfright_cli SOURCES compare/cli/sweep_test.cpp)
 selfright_test(agreement_test LINK selfright_compare SOURCES compare/agreement_test.cpp)
+selfright_test(analysis_test LINK selfright_compare SOURCES compare/analysis_test.cpp)
+selfright_test(report_test LINK selfright_compare SOURCES compare/report_test.cpp)
+selfright_test(svg_test LINK selfright_compare SOURCES compare/svg_test.cpp)
+selfright_test(report_html_test LINK selfright_compare SOURCES compare/report_html_test.cpp)
 selfright_test(view_test LINK selfright_compare selfright_template selfright_experiment
   SOURCES compare/view_test.cpp)
 selfright_test(trial_view_test LINK selfright_cli SOURCES compare/cli/trial_view_test.cpp)
@@ -104,13 +111,13 @@ add_test(NAME cli.phase_leg_figure COMMAND sh -c
 add_test(NAME cli.refine COMMAND sh -c
   "rm -rf \"$2\" && \"$1\" run \"$3\" --out \"$2\" --quiet --refine 2 >/dev/null && grep -q '\"refined_mean_abs_boundary_offset_deg\": [0-9]' \"$2/agreement.json\""
   sh ${SR} "${CMAKE_CURRENT_BINARY_DIR}/refine_work" "${CMAKE_CURRENT_SOURCE_DIR}/cli/resume.toml")
-# Issue 18's bar: one page, every engine, no external URL.
+# The bar: one page, every engine, no external URL.
 add_test(NAME cli.trial_view_all_engines COMMAND sh -c
   "rm -f \"$2\" && \"$1\" trial --engine all --wing-amplitude-deg 76 --leg-amplitude-deg 40 --phase 0.5 --view \"$2\" >/dev/null && grep -q '<!DOCTYPE html>' \"$2\" && grep -q '\"name\":\"mujoco\"' \"$2\" && ! grep -qE 'src=\"http|href=\"http|<link|@import' \"$2\""
   sh ${SR} "${CMAKE_CURRENT_BINARY_DIR}/view_all.html")
 add_test(NAME cli.check_ranges COMMAND ${SR} check --ranges)
 set_tests_properties(cli.check_ranges PROPERTIES PASS_REGULAR_EXPRESSION "body_mass_kg: \\[1e-04, 1000\\]  # M, Fig. 2A.*max_cells: \\[1, 1e\\+09\\], an integer")
-# Issue 17: every bad-input and environment case exits 2 or 1 with one line naming the file or
+# Every bad-input and environment case exits 2 or 1 with one line naming the file or
 # key, without a hang and without leaving anything behind.
 add_test(NAME cli.hardening COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/cli/hardening_test.sh" ${SR}
   "${CMAKE_CURRENT_SOURCE_DIR}/cli/resume.toml" "${CMAKE_CURRENT_SOURCE_DIR}/cli/tiny.toml" "${CMAKE_CURRENT_BINARY_DIR}/hardening_work")
@@ -130,7 +137,7 @@ if(SELFRIGHT_MPI)
   set_tests_properties(scaleout.mpirun_np3 PROPERTIES LABELS scaleout)
   selfright_timeout(600 scaleout.mpirun_np3)
 endif()
-# Issue 6: the paper's analyses as config files; reduced versions run and their figures render.
+# The paper's analyses as config files; reduced versions run and their figures render.
 add_test(NAME experiments.configs_reduced COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/cli/experiments_test.sh" ${SR}
   "${PROJECT_SOURCE_DIR}/configs" "${CMAKE_CURRENT_BINARY_DIR}/experiments_work")
 set_tests_properties(experiments.configs_reduced PROPERTIES LABELS experiments)
@@ -140,8 +147,8 @@ add_test(NAME bench.smoke COMMAND selfright_bench --benchmark_filter=BM_Template
 set_tests_properties(bench.smoke PROPERTIES PASS_REGULAR_EXPRESSION "BM_TemplateTrial/0")
 selfright_test(mujoco_engine_test LINK selfright_mujoco_anchor selfright_bullet_anchor selfright_template
   selfright_experiment SOURCES mujoco_anchor/mujoco_engine_test.cpp)
-# Issue 13: the Bullet anchor's maps stay put when its solve is refined (time step /2, /4, a
-# tighter solve), on cells next to the good-phase boundary; the solver before issue 13 does not.
+# The Bullet anchor's maps stay put when its solve is refined (time step /2, /4, a
+# tighter solve), on cells next to the good-phase boundary; the legacy solver does not.
 add_test(NAME convergence.bullet_default COMMAND ${SR} convergence "${CMAKE_CURRENT_SOURCE_DIR}/cli/convergence.toml" --quiet)
 add_test(NAME convergence.bullet_legacy_moves COMMAND sh -c
   "\"$1\" convergence \"$2\" --quiet --set 'bullet.solver=\"sequential_impulse\"' --set bullet.solver_iterations=100 --set bullet.solver_residual_threshold=0 --set bullet.split_impulse=true --set bullet.cfm=0 --set bullet.impact_substeps=1 --set anchor.start_before_ramp=false; test $? -eq 1"
@@ -160,7 +167,7 @@ selfright_timeout(180 convergence.bullet_default convergence.bullet_legacy_moves
   convergence.shift_without_sensitive)
 selfright_test(anchor_protocol_test LINK selfright_anchor selfright_bullet_anchor selfright_mujoco_anchor
   selfright_experiment SOURCES anchor/anchor_protocol_test.cpp)
-# Issue 16: figures and tables labelled from what ran, settings against settings, logs.
+# Figures and tables labelled from what ran, settings against settings, logs.
 add_test(NAME cli.reports_say_what_ran COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/cli/reports_test.sh" ${SR}
   "${CMAKE_CURRENT_SOURCE_DIR}/cli/tiny.toml" "${CMAKE_CURRENT_BINARY_DIR}/reports_work")
 selfright_timeout(300 cli.reports_say_what_ran)

@@ -94,7 +94,7 @@ int CmdCompare(const CompareOptions& opt) {
     std::printf("%-8g %6zu %10s %7s %6zu %6zu %12s %s\n", phase, g.cells,
                 Fmt(g.agreement, 3).c_str(), Fmt(g.kappa, 3).c_str(), g.a_only, g.b_only,
                 Fmt(g.mean_abs_offset_deg, 2).c_str(), where.first.c_str());
-    // The signed boundary shift per leg amplitude (issue 16), B against A.
+    // The signed boundary shift per leg amplitude, B against A.
     const auto shifts = compare::BoundaryShifts(a, it->second, a_margin, false);
     std::printf("%s", compare::BoundaryShiftTable(shifts, opt.dir_a, opt.dir_b).c_str());
     nlohmann::json j = AgreementJson(phase, g);

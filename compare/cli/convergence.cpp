@@ -361,7 +361,7 @@ void ConvergenceStudy::VariantMap(
   const double allowed =
       (a == "single_stroke" ? bars.max_flip_fraction_single_stroke : bars.max_flip_fraction_whole) *
       static_cast<double>(g.cells);
-  // The shift bar is on boundaries measured by bisection (issue 13): on grid boundaries a
+  // The shift bar is on boundaries measured by bisection: on grid boundaries a
   // single flip next to the boundary moves a row by a whole grid step.
   const bool shift_ok =
       opt.refine == 0 || std::isnan(refined_shift) || refined_shift <= bars.max_mean_abs_shift_deg;
@@ -369,8 +369,8 @@ void ConvergenceStudy::VariantMap(
   if (v.kind == VariantKind::kPhysical) {
     verdict = "physical (not judged)";
   } else if (static_cast<double>(flips) <= allowed + 1e-9 && shift_ok) {
-    // Every flip counts against the bar; the sensitive ones are reported beside it (issue
-    // 13: the count is part of the result, not a way around it).
+    // Every flip counts against the bar; the sensitive ones are reported beside it (the count
+    // is part of the result, not a way around it).
     verdict = "converged";
   } else {
     verdict = "not converged";

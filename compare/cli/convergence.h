@@ -1,5 +1,5 @@
 // `selfright convergence`: each anchor's maps under numerical variants of its own settings, with a
-// verdict per map, and the motor-ramp variants reported apart (issue 13).
+// verdict per map, and the motor-ramp variants reported apart.
 #pragma once
 
 #include <string>
@@ -16,7 +16,7 @@ struct ConvergenceOptions {
       0;  ///< bisection steps measuring each map's boundary shift (0: grid boundaries only)
 };
 
-/// The bars a numerical variant's map must meet against the default's (issue 13): at most
+/// The bars a numerical variant's map must meet against the default's: at most
 /// 1 flip per 40 cells on a single-stroke map, 2 per 40 on a whole-attempt map, and a mean
 /// |boundary shift| <= 0.5 deg where bisection (--refine) measures the boundaries.
 struct ConvergenceBars {
@@ -27,7 +27,7 @@ struct ConvergenceBars {
 
 /// Amplitude perturbation (deg, wing and leg) under which a cell whose outcome flips with a
 /// numerical variant is tested at the default settings: a flip under a change this small is the
-/// dynamics' sensitivity, not the solver's (issue 13 suggests 0.1 deg).
+/// dynamics' sensitivity, not the solver's.
 inline constexpr double kSensitivityProbeDeg = 0.1;
 
 /// Runs every anchor of `[engines] run` (the template is skipped) under each variant, for every

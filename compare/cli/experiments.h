@@ -1,4 +1,4 @@
-// `selfright run` for the analyses that are not engine-vs-engine sweeps (issue 6):
+// `selfright run` for the analyses that are not engine-vs-engine sweeps:
 // [analysis] kind = "barrier_map" (Fig. 4B), "energy_landscape" (Fig. 5), "design" (Sec. VII).
 #pragma once
 

@@ -71,7 +71,7 @@ std::vector<Sweep> SweepsOf(const model::ExperimentSpec& spec) {
   for (model::Engine e : spec.engines) {
     for (const std::string& a : spec.attempts) sweeps.push_back({e, a, ""});
   }
-  // Every anchor's numerical variants (issue 14), after the engines' own sweeps.
+  // Every anchor's numerical variants, after the engines' own sweeps.
   for (model::Engine e : spec.engines) {
     if (!IsAnchor(e)) continue;
     for (const std::string& v : spec.anchor_variants) {
@@ -105,7 +105,7 @@ bool SweptKeyAffects(const std::string& key, model::Engine e) {
 }
 
 /// The cells whose trials of `engine` are the same trial as cell `c0`'s: those that differ from
-/// it only in swept keys the engine does not read (issue 15: a template rule swept beside the
+/// it only in swept keys the engine does not read (a template rule swept beside the
 /// anchors runs each anchor once). `c0` is the representative: those digits at 0.
 std::vector<std::size_t> SameTrialCells(const model::ExperimentSpec& spec, model::Engine engine,
                                         std::size_t c0) {
@@ -195,7 +195,7 @@ std::vector<std::string> CompleteLines(const std::string& text) {
 }
 
 /// Why a line of cells.partial.csv is not a row this run writes ("" when it is): resume copies
-/// these rows into results.csv, so each must be of this grid, its sweeps and its cell (issue 17).
+/// these rows into results.csv, so each must be of this grid, its sweeps and its cell.
 std::string PartialRowProblem(const model::ExperimentSpec& spec, const std::vector<Sweep>& sweeps,
                               const std::string& header, const std::string& line) {
   const auto key = KeyOfRow(line);
@@ -535,13 +535,13 @@ int FinishRun(const model::ExperimentSpec& spec, const fs::path& dir, const std:
   compare::WriteFileAtomic((dir / "energy_comparison.csv").string(), rep.energy_csv);
   compare::WriteFileAtomic((dir / "report.md").string(), rep.markdown);
   {
-    // report.html: the same, figures inline, map cells clickable (issue 18).
+    // report.html: the same, figures inline, map cells clickable.
     std::string config = JsonString(extra_manifest, "config");
     if (!config.empty() && config.front() == '<') config.clear();  // the embedded default
     compare::WriteFileAtomic((dir / "report.html").string(),
                              compare::ReportHtml(rep.markdown, rep.figures, rows, config));
   }
-  // The MuJoCo model as MuJoCo loads it, so MuJoCo's own tools can open what ran (issue 14).
+  // The MuJoCo model as MuJoCo loads it, so MuJoCo's own tools can open what ran.
   if (std::find(spec.engines.begin(), spec.engines.end(), model::Engine::kMujoco) !=
       spec.engines.end()) {
     compare::WriteFileAtomic((dir / "mujoco_model.xml").string(),
@@ -680,10 +680,10 @@ void RunTrials(const model::ExperimentSpec& spec, const std::vector<Sweep>& swee
   std::ofstream append(partial, std::ios::binary | std::ios::app);
   if (!append) throw FolderEnvironmentError(partial, "cannot append to", errno);
   // A failed write (a full disk) stops the run at once: the rows on disk are then all a resume
-  // can trust, and it reruns the rest (issue 17).
+  // can trust, and it reruns the rest.
   std::string write_error;
   std::atomic<bool> stop{false};
-  // Progress: a start line, then lines a log can keep (issue 16); ETA per engine and variant.
+  // Progress: a start line, then lines a log can keep; ETA per engine and variant.
   const auto kind_of = [&](const Sweep& s) {
     return std::string(model::EngineName(s.engine)) + (s.variant.empty() ? "" : " " + s.variant);
   };

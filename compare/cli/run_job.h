@@ -45,7 +45,7 @@ int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt);
 /// `out`, or results/NAME-UTCSTAMP[suffix] when empty (`started_utc` as compare::UtcNow()).
 std::string OutFolder(const std::string& out, const model::ExperimentSpec& spec,
                       const std::string& started_utc, const std::string& suffix = "");
-/// A results folder this process writes (issue 17). Refuses, with InputError naming --out: an
+/// A results folder this process writes. Refuses, with InputError naming --out: an
 /// empty path, a file, a folder holding a finished run, and one holding files that are not a
 /// selfright run (unless resuming; resuming needs run.json). Creates the folder, takes an
 /// exclusive advisory lock (DIR/.selfright.lock, flock) held for the object's life, and removes
@@ -76,7 +76,7 @@ void WriteFigures(const std::filesystem::path& dir,
                   const std::vector<std::pair<std::string, std::string>>& figures,
                   const model::OutputSettings& output);
 /// The report's header lines: the experiment and its config, every --set override and every
-/// swept setting (issue 16).
+/// swept setting.
 std::vector<std::string> ReportHeader(const model::ExperimentSpec& spec,
                                       const std::string& config_label,
                                       const std::vector<std::string>& overrides);

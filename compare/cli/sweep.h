@@ -74,7 +74,7 @@ std::vector<compare::BoundaryPoint> BisectBoundary(
 std::string ExactDouble(double x);
 double ReadExactDouble(const std::string& text);
 
-/// Progress of a batch of trials on stderr that works in a terminal and in a log (issue 16): a
+/// Progress of a batch of trials on stderr that works in a terminal and in a log: a
 /// start line; then on a terminal one line rewritten in place at most twice a second, and
 /// otherwise a new line every `log_interval_s`; a last line when done. The ETA comes from the
 /// measured cost of finished trials per kind (engine), times the trials of that kind left, over

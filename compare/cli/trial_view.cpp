@@ -1,4 +1,4 @@
-// `selfright trial --view`: the trials of the page, sampled uniformly (issue 18).
+// `selfright trial --view`: the trials of the page, sampled uniformly.
 #include "trial_view.h"
 
 #include <algorithm>

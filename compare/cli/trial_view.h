@@ -1,4 +1,4 @@
-// `selfright trial --view FILE.html` (issue 18): each engine's trial at one point, sampled
+// `selfright trial --view FILE.html`: each engine's trial at one point, sampled
 // uniformly, turned into the page of compare/view.h.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Variants of an anchor's settings (issues 13, 14): the numerical ones that a converged anchor's
+// Variants of an anchor's settings: the numerical ones that a converged anchor's
 // maps must not depend on, and the physical ones (the motor ramp) reported apart from them.
 #pragma once
 

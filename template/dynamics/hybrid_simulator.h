@@ -126,7 +126,7 @@ class Simulator {
     res_.reason = why;
   }
   /// Counts one integrator step (accepted or rejected) against the trial's caps; true, with the
-  /// trial ended as a numerical fault, once a cap is passed (issue 17: no accepted input may
+  /// trial ended as a numerical fault, once a cap is passed (no accepted input may
   /// hang a sweep). The wall clock is read every 256 steps.
   bool OverBudget() {
     ++attempted_steps_;

@@ -6,7 +6,7 @@ namespace selfright::model {
 namespace {
 
 /// Longest key or value an error line echoes; a longer one is cut, with its length said (a 20 MB
-/// key must not be written back whole, issue 17).
+/// key must not be written back whole).
 constexpr std::size_t kEchoMax = 80;
 
 /// A field made safe for one line of a terminal or log: control bytes (newlines, ESC, BEL, NUL)

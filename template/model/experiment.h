@@ -60,7 +60,7 @@ struct GridSpec {
     std::vector<std::string> choices;  ///< a choice key's values as written; empty for numbers
   };
   std::vector<Swept> sweep;
-  /// Cap on the number of cells (axes x sweep values), checked before anything runs (issue 17).
+  /// Cap on the number of cells (axes x sweep values), checked before anything runs.
   long max_cells = 1000000;
 };
 
@@ -70,7 +70,7 @@ enum class AirborneLegRule {
   kPaper,            ///< body frame keeps its rotation rate, CoM velocity unchanged (Eq. 17)
   kAngularMomentum,  ///< angular momentum about the CoM conserved (no external impulse)
 };
-/// What a motor start or stop does to a tip touching the ground (Eq. 21 vs Coulomb; issue 15).
+/// What a motor start or stop does to a tip touching the ground (Eq. 21 vs Coulomb).
 enum class PivotImpulseRule {
   kCoulomb,  ///< the touching tips stay fixed only within the friction cone (mu); else they slide
              ///< or lift off
@@ -79,14 +79,14 @@ enum class PivotImpulseRule {
 };
 enum class ControlStrategy { kNone, kLegAfterCollision };
 enum class Engine { kTemplate, kBullet, kMujoco };
-/// How the Bullet anchor solves its joints and contacts each step (issue 13).
+/// How the Bullet anchor solves its joints and contacts each step.
 enum class BulletSolver {
   kSequentialImpulse,  ///< Bullet's projected Gauss-Seidel, cut off at solver_iterations (or the
                        ///< residual threshold)
   kMlcpDantzig,        ///< btMLCPSolver + btDantzigSolver: a direct solve of the step's mixed LCP
   kMlcpCoulomb,  ///< the same, re-solved until the friction bounds match its own normal impulses
 };
-/// How the Bullet anchor represents the robot (issue 13, candidate 3).
+/// How the Bullet anchor represents the robot.
 enum class BulletCoordinates {
   kMaximal,  ///< btRigidBody parts joined by btHingeConstraint: the joints are constraint rows of
              ///< the solve
@@ -112,7 +112,7 @@ struct TemplateSettings {
 };
 
 /// The "2-D" robot that every anchor engine builds (docs/anchor.md), and the rules both anchors
-/// measure it by (issues 4, 13, 14). Every value is recorded in the manifest.
+/// measure it by. Every value is recorded in the manifest.
 struct AnchorSettings {
   double wing_mass = 0.002;    ///< kg, each wing rod (the template's wings are massless)
   double tip_radius = 0.003;   ///< m, sphere at each wing tip (and the body and leg spheres)
@@ -128,7 +128,7 @@ struct AnchorSettings {
       300;  ///< s, wall-clock cap per anchor trial (ends as a numerical fault)
 };
 
-/// The Bullet anchor's numerical settings (issues 4, 13). Every value is recorded in the manifest.
+/// The Bullet anchor's numerical settings. Every value is recorded in the manifest.
 struct BulletSettings {
   double time_step = 1e-4;  ///< s, fixed step: stepSimulation(dt, 0, dt)
   BulletSolver solver = BulletSolver::kMlcpCoulomb;
@@ -156,12 +156,11 @@ struct BulletSettings {
   /// Substeps of a step in which a contact sphere lands (reaches the ground, or is still
   /// approaching it): Bullet resolves an impact within the step it happens in, with that whole
   /// step's gravity and drive impulses mixed in, so a landing's outcome carried an error of the
-  /// order of the step (docs/anchor.md, "Impacts in substeps"). 1: every step whole (before
-  /// 2026-12-19).
+  /// order of the step (docs/anchor.md, "Impacts in substeps"). 1: every step whole.
   int impact_substeps = 8;
 };
 
-/// The MuJoCo anchor's numerical settings (issue 14). Every value is recorded in the manifest.
+/// The MuJoCo anchor's numerical settings. Every value is recorded in the manifest.
 enum class MujocoIntegrator { kEuler, kImplicit };
 enum class MujocoCone { kPyramidal, kElliptic };
 enum class MujocoSolver { kNewton, kCG, kPGS };
@@ -190,7 +189,7 @@ struct ControlSettings {
 
 struct OutputSettings {
   bool trajectories = false;     ///< write a trajectory CSV per cell (large)
-  double figure_width_in = 7.0;  ///< in: 3.5 a single column, 7 a double (issue 16)
+  double figure_width_in = 7.0;  ///< in: 3.5 a single column, 7 a double
   double figure_font_pt = 9.0;   ///< pt, the figures' text at that width
   std::vector<std::string> figure_formats{
       "svg", "png", "pdf"};  ///< svg always; png and pdf rendered by librsvg + cairo
@@ -199,10 +198,10 @@ struct OutputSettings {
 /// Pass/fail thresholds `selfright run` checks after the comparison (CI agreement tests); the
 /// defaults never fail.
 struct AgreementThresholds {
-  std::string pairing = "whole_attempt";  ///< whole_attempt | single_stroke | prediction (template
-                                          ///< against each anchor)
-  bool certain_cells_only = true;  ///< judge agreement on the certain cells (issue 14), else on all
-  double min_agreement = 0.0;      ///< per map, fraction of agreeing cells
+  std::string pairing = "whole_attempt";   ///< whole_attempt | single_stroke | prediction (template
+                                           ///< against each anchor)
+  bool certain_cells_only = true;          ///< judge agreement on the certain cells, else on all
+  double min_agreement = 0.0;              ///< per map, fraction of agreeing cells
   double max_mean_abs_offset_deg = 180.0;  ///< per map, mean |boundary offset|, deg
 };
 
@@ -216,7 +215,7 @@ inline std::vector<double> DegRange(double start, double stop, double step) {
   return v;
 }
 
-/// What `selfright run` does with a config (issue 6: one config file per paper analysis).
+/// What `selfright run` does with a config (one config file per paper analysis).
 enum class AnalysisKind {
   kSweep,            ///< engines x attempts over the grid, then the comparison (Figs. 1F, 6-9)
   kBarrierMap,       ///< E_barrier over wing angle x leg angle (Fig. 4B); no trials
@@ -250,7 +249,7 @@ struct ExperimentSpec {
   /// What `selfright run` sweeps per engine: the whole attempt and/or the single stroke.
   std::vector<std::string> attempts{"whole", "single_stroke"};
   /// Numerical variants `selfright run` adds for every anchor, to tell certain cells from
-  /// uncertain ones (issue 14): "time_step/2", "time_step/4", "solver".
+  /// uncertain ones: "time_step/2", "time_step/4", "solver".
   std::vector<std::string> anchor_variants{"time_step/2"};
   OutputSettings output;
   AgreementThresholds thresholds;

@@ -83,7 +83,7 @@ struct Ledger {
   double residual = 0;         ///< E_final - E_initial - all of the above
 };
 
-/// What only the Bullet anchor measures (issue 4).
+/// What only the Bullet anchor measures.
 struct AnchorDiagnostics {
   double max_tracking_error_wing = 0;  ///< rad, worst |q - q_ref| of either wing joint
   double max_tracking_error_wing_left = 0, max_tracking_error_wing_right = 0;  ///< rad, per joint

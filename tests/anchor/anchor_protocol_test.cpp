@@ -1,4 +1,4 @@
-// What every anchor must show, checked the same way for each engine (issues 4, 13, 14): rest,
+// What every anchor must show, checked the same way for each engine: rest,
 // drop, incline, the symmetric trial, joint tracking, determinism across threads, the ledger, a
 // zero ramp, the paper's good-phase cell and the Sec. VI control. Engine-specific checks live in
 // tests/bullet_anchor/ and tests/mujoco_anchor/. Each bound is stated beside what the engine
@@ -107,8 +107,8 @@ TEST_P(AnchorConformance, ATipTouchesWithinTenMicrometresOfTheGround) {
 }
 
 TEST_P(AnchorConformance, DropOntoTheTipsIsPlastic) {
-  // A 2 cm drop (0.63 m/s impact) with restitution 0: effective restitution <= 0.02 (the bar of
-  // issues 13 and 14). Measured: Bullet 4e-8, MuJoCo 0.0096.
+  // A 2 cm drop (0.63 m/s impact) with restitution 0: effective restitution <= 0.02 (the anchors'
+  // bar). Measured: Bullet 4e-8, MuJoCo 0.0096.
   const SceneProbe p = ProbeDrop(spec, make(), DegToRad(70), 0.02, 0.5);
   std::printf("%s drop: restitution %.3g, CoM rise %.3g m, penetration %.3g m\n",
               GetParam().name.c_str(), p.restitution, p.max_rebound, p.max_penetration);
@@ -149,7 +149,7 @@ TEST_P(AnchorConformance, SymmetricTrialStaysSymmetricUntilTheWingsClose) {
 }
 
 TEST_P(AnchorConformance, JointsTrackTheProfiles) {
-  // Issue 14's bar is 0.5 deg; each engine is held to what it does (EngineCase::tracking_deg).
+  // The bar is 0.5 deg; each engine is held to what it does (EngineCase::tracking_deg).
   for (double leg : {20.0, 60.0}) {
     for (double phase : {0.25, 0.5}) {
       const TrialResult r = Run(Point(80, leg, phase));

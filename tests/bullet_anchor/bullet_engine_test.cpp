@@ -35,10 +35,10 @@ struct Scene {
 };
 
 TEST(BulletScene, LegacySequentialImpulseSolverReboundsFromTheDrop) {
-  // The solver before issue 13 (sequential impulse cut off at 100 iterations): it does not
+  // The legacy solver (sequential impulse cut off at 100 iterations): it does not
   // converge the momentum transfer and the stretched hinges push the body back up. Kept
-  // selectable so its numbers reproduce; measured effective restitution 0.20 when issue 13 was
-  // filed, 0.13 on 2026-12-19 (every step whole, as then).
+  // selectable so its numbers reproduce; measured effective restitution 0.13 (every step
+  // whole).
   Scene s;
   s.e.bullet.solver = model::BulletSolver::kSequentialImpulse;
   s.e.bullet.solver_iterations = 100;
@@ -126,9 +126,9 @@ TEST(BulletTrial, CoulombSolverSettlesStepsWhoseFrictionBoundStalls) {
   // (66, 20, 0.5) fails and runs the whole attempt; while a tip is loaded by its hinge the
   // fixed-point passes stall at a zero friction bound (the bound's consequence grows faster than
   // the bound, g(b) = c + 1.8 b measured) and the stuck solution is outside the cone. The
-  // consistent bound between is bracketed (`solver_bracketed`: 309 steps until 2026-12-18, 3 since
-  // stuck tips keep their in-plane friction row, 12 with the landings in substeps, docs/anchor.md);
-  // before the bracketing, 299 stalled steps went to the iterative solver at 10000 iterations
+  // consistent bound between is bracketed (`solver_bracketed`: 12 steps with two friction rows and
+  // the landings in substeps, docs/anchor.md); without the bracketing, 299 stalled steps go to the
+  // iterative solver at 10000 iterations
   // (`solver_unsettled`, `solver_fallbacks`) and cost 1.6x a legacy trial. The bracketed solution
   // is the one the iterative solver reached: on the default job's 320 Bullet trials no outcome
   // changed and no energy moved by more than 6e-8 J (docs/anchor.md).
@@ -146,10 +146,10 @@ TEST(BulletTrial, CoulombSolverSettlesStepsWhoseFrictionBoundStalls) {
 TEST(BulletTrial, DrivesDoNotYieldAtTheFinestTimeStepVariant) {
   // The template's profiles are prescribed whatever torque they take; so are MuJoCo's equality
   // drives. Bullet's motors are capped per step at torque * dt, so a finite cap that holds at the
-  // default step binds at impacts once the step is small: with 50 N m (the default until
-  // 2026-12-16) this single stroke at dt 2.5e-5 (the default's dt/4 variant) let the wings yield
-  // 0.07 deg, and the whole-attempt map at phase 0.25 moved by 7 of 40 cells between dt 5e-5 and
-  // 1.25e-5 (docs/anchor.md). The default drive is unbounded.
+  // default step binds at impacts once the step is small: with 50 N m this single stroke at
+  // dt 2.5e-5 (the default's dt/4 variant) let the wings yield 0.07 deg, and the whole-attempt map
+  // at phase 0.25 moved by 7 of 40 cells between dt 5e-5 and 1.25e-5 (docs/anchor.md). The default
+  // drive is unbounded.
   model::ExperimentSpec e = model::LoadPaperConfig();
   EXPECT_TRUE(std::isinf(e.bullet.motor_torque_cap));
   e.bullet.time_step = e.bullet.time_step / 4;
@@ -271,7 +271,7 @@ TEST(BulletScene, TipsHeldByFrictionDoNotSlideUnderASwingingLeg) {
 }
 
 TEST(BulletTrial, ReducedCoordinatesHoldThePivotAsTheMaximalSceneDoes) {
-  // Issue 13's third candidate: the robot as one btMultiBody. Bullet does not warm-start
+  // The third candidate: the robot as one btMultiBody. Bullet does not warm-start
   // multibody contacts, so the Coulomb bounds' previous-step normals are read from the contact
   // points; started cold instead, this scene took the lift-off solution at the leg stop of
   // (70, 40, 0.5) and the stroke failed (margin -11.0 mJ). Measured with the warm normals: success
@@ -329,7 +329,7 @@ TEST(BulletTrial, LandingsInSubstepsLoseWhatAFineStepLoses) {
   // drive impulses mixed into it, so a landing's outcome is off by the order of the step. At
   // (80, 20, 0.5), single stroke, the collision loss at dt 1e-4 in whole steps was 1.442 mJ
   // against 0.517-0.518 mJ at dt 1.25e-5 and 3.125e-6 (converged); with the landing steps taken
-  // in 8 substeps (the default) 0.507 mJ, in both scenes (measured 2026-12-19; docs/anchor.md,
+  // in 8 substeps (the default) 0.507 mJ, in both scenes (docs/anchor.md,
   // "Impacts in substeps"). Bounds: 0.05 mJ, five times the substepped error; 0.5 mJ, half the
   // whole steps' error.
   for (const auto coordinates :

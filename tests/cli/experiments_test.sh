@@ -1,5 +1,5 @@
 #!/bin/sh
-# Issue 6: every experiment config in configs/ validates, and a reduced version of each (the same
+# Every experiment config in configs/ validates, and a reduced version of each (the same
 # file with --set overrides shrinking its grid) runs to a finished results folder whose figures
 # a real renderer (rsvg-convert) draws, and whose report holds the analysis it is for.
 set -eu

@@ -1,5 +1,5 @@
 #!/bin/sh
-# Issue 17's thirteen cases, each as a user would meet it: the exit code (2 for input, 1 for the
+# The thirteen cases, each as a user would meet it: the exit code (2 for input, 1 for the
 # environment), a one-line message naming the file or key, no hang, and nothing left behind.
 # Usage: hardening_test.sh SELFRIGHT RESUME_TOML TINY_TOML WORK
 set -u

@@ -1,5 +1,5 @@
 #!/bin/sh
-# Issue 18: report.html of a finished run renders in a real browser with no script error, and
+# Report.html of a finished run renders in a real browser with no script error, and
 # every cell of its phase maps is clickable. Skipped (exit 0, saying so) without chromium.
 set -eu
 dir="$1"

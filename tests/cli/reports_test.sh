@@ -1,5 +1,5 @@
 #!/bin/sh
-# Issue 16: reports that say what was run. For each subset of engines, every figure's title and
+# Reports that say what was run. For each subset of engines, every figure's title and
 # legend name only engines that ran and the report's table has rows; a two-setting sweep prints
 # and writes the signed per-row boundary shift, and `compare A B` prints the same table; progress
 # reaches a log; `trial --set` works; figures come as PNG and PDF too.

@@ -120,7 +120,7 @@ TEST(ResultsFolder, TheReportSaysHowMuchEachAnchorsTipsHoppedPerMap) {
 }
 
 TEST(ResultsFolder, AFailureHasNoSuccessTime) {
-  // Issue 16: a failure's t_success_s is an empty field (NaN to a CSV reader), not -1.
+  // A failure's t_success_s is an empty field (NaN to a CSV reader), not -1.
   model::TrialResult fail;
   fail.outcome = model::Outcome::kFailure;
   model::TrialResult ok = fail;

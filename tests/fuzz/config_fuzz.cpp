@@ -1,4 +1,4 @@
-// libFuzzer target for the config loader and the --set parser (issue 17), built by the fuzz
+// libFuzzer target for the config loader and the --set parser, built by the fuzz
 // preset with ASan + UBSan. An input is a config text, optionally followed by a 0xFF byte and
 // --set texts separated by newlines. Every input must either load or throw InputError; one
 // that loads must print an effective config that loads back to the same config hash. Anything

@@ -1,6 +1,6 @@
-// What only the MuJoCo anchor shows: the energy at wing stop against the template's (issue 14's
+// What only the MuJoCo anchor shows: the energy at wing stop against the template's (the anchors'
 // diagnostic), its sliding tips' hops, and the generated model. What every anchor shows is in
-// tests/model/anchor_protocol_test.cpp.
+// tests/anchor/anchor_protocol_test.cpp.
 #include "mujoco_anchor/mujoco_engine.h"
 
 #include <gtest/gtest.h>
@@ -26,9 +26,9 @@ model::TrialPoint Point(double wing_deg, double leg_deg, double phase) {
 }
 
 TEST(MujocoTrial, EnergyAtWingStopIsTheTemplates) {
-  // Issue 14's bar: the mechanical energy when wing opening stops (the anchor's at the end of the
+  // The bar: the mechanical energy when wing opening stops (the anchor's at the end of the
   // stop's ramp), within 1 mJ of the template's at (76, 40, 0.5). The template's E0 here depends
-  // on its pivot rule (issue 15): the leg stops at t = 0.475 s while both tips slide, and Eq. 21
+  // on its pivot rule: the leg stops at t = 0.475 s while both tips slide, and Eq. 21
   // holds the stopped tip fixed whatever friction that takes, where Coulomb friction (mu = 1)
   // lets it slip. Measured: MuJoCo 335.66 mJ, template 334.73 mJ (coulomb), 338.49 mJ (paper).
   // The bar is against the Coulomb rule, the friction law both engines simulate; the paper

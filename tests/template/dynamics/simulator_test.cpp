@@ -56,7 +56,7 @@ TEST(TemplateTrial, FreeFlightIsAParabolaAndTheLegDoesNoWork) {
 }
 
 TEST(TemplateTrial, PhaseZeroIsTheLimitFromAbove) {
-  // Issue 15: at phase 0 the wing start and the leg start fall on one instant. They are applied
+  // At phase 0 the wing start and the leg start fall on one instant. They are applied
   // as the limit of the wing coming just after the leg, so phase 0 gives what phase 1e-9 gives
   // (outcome, margin within 1e-9 J) and mirrors phase 0.5 (the leg at 0 moving toward +A_L as
   // the wings start, against toward -A_L): the other side, the same margin. On the Fig. 7 grid,
@@ -92,7 +92,7 @@ TEST(TemplateTrial, PhaseZeroIsTheLimitFromAbove) {
 
 TEST(TemplateTrial, TheCoincidentCellOfTheIssueGivesTheLimit) {
   // `trial --phase 0 --wing-amplitude-deg 74 --leg-amplitude-deg 40 --single-stroke` failed with
-  // -5.36 mJ while phase 1e-9 and 0.5 succeeded with +20.14 mJ (issue 15): the same now.
+  // -5.36 mJ while phase 1e-9 and 0.5 succeeded with +20.14 mJ: the same now.
   model::ExperimentSpec e = model::LoadPaperConfig();
   e.control.single_stroke = true;
   const auto run = [&](double phase) {
