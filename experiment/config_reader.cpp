@@ -381,22 +381,19 @@ void ReadKey(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Proble
   }
 }
 
-/// [grid.sweep]: "table.key" = [values...] for any numeric key outside [trial] and [grid].
 /// A swept key with named choices: each value one of the key's, listed once (the values are
 /// the choices' indices); nullopt after a problem.
-std::optional<GridSpec::Swept> SweptChoices(const KeySpec& k, const std::string& name,
-                                            const std::string& path, const toml::array& arr,
+std::optional<GridSpec::Swept> SweptChoices(const KeySpec& key, const std::string& name,
+                                            const std::string& path, const toml::array& values,
                                             Problems& probs) {
-  const KeySpec* ks = &k;
-  const toml::array* pa = &arr;
   GridSpec::Swept s{name, {}, {}};
   bool ok = true;
   std::string allowed;
-  for (const auto& c : ks->choices) allowed += (allowed.empty() ? "" : ", ") + ("\"" + c + "\"");
-  for (const toml::node& e : *pa) {
+  for (const auto& c : key.choices) allowed += (allowed.empty() ? "" : ", ") + ("\"" + c + "\"");
+  for (const toml::node& e : values) {
     const std::optional<std::string> v = e.value<std::string>();
     if (!e.is_string() ||
-        std::find(ks->choices.begin(), ks->choices.end(), *v) == ks->choices.end()) {
+        std::find(key.choices.begin(), key.choices.end(), *v) == key.choices.end()) {
       probs.Add(e.source(), path, NodeText(e),
                 "not one of the key's choices (allowed: " + allowed + ")");
       ok = false;
@@ -416,18 +413,16 @@ std::optional<GridSpec::Swept> SweptChoices(const KeySpec& k, const std::string&
 
 /// A swept numeric key: each value in the key's range, strictly increasing; nullopt after a
 /// problem.
-std::optional<GridSpec::Swept> SweptNumbers(const KeySpec& k, const std::string& name,
-                                            const std::string& path, const toml::array& arr,
+std::optional<GridSpec::Swept> SweptNumbers(const KeySpec& key, const std::string& name,
+                                            const std::string& path, const toml::array& values,
                                             Problems& probs) {
-  const KeySpec* ks = &k;
-  const toml::array* pa = &arr;
   GridSpec::Swept s{name, {}, {}};
   bool ok = true;
-  for (const toml::node& e : *pa) {
+  for (const toml::node& e : values) {
     double v = 0;
-    if (!ReadNumber(e, &v) || !ks->range.Contains(v)) {
+    if (!ReadNumber(e, &v) || !key.range.Contains(v)) {
       probs.Add(e.source(), path, NodeText(e),
-                "not a number in the key's range (allowed: " + ks->range.Text() + ")");
+                "not a number in the key's range (allowed: " + key.range.Text() + ")");
       ok = false;
       continue;
     }
@@ -441,6 +436,7 @@ std::optional<GridSpec::Swept> SweptNumbers(const KeySpec& k, const std::string&
   return s;
 }
 
+/// [grid.sweep]: "table.key" = [values...] for any numeric key outside [trial] and [grid].
 void ReadSweep(const toml::node& n, ExperimentSpec& spec, Problems& probs) {
   const toml::table* t = n.as_table();
   if (!t) {
