@@ -16,6 +16,7 @@
 
 #include "coulomb_bounds.h"
 #include "model/actuation.h"
+#include "model/engines.h"
 #include "model/frames.h"
 #include "multibody_engine.h"
 #include "scene_parts.h"
@@ -425,8 +426,8 @@ model::TrialResult RunBulletTrial(const model::ExperimentSpec& e, const model::T
                                   std::vector<model::TrajectorySample>* trajectory,
                                   double sample_interval) {
   const model::AnchorTrialSpec spec = model::MakeAnchorTrialSpec(e, point);
-  return model::RunAnchorTrial(spec, "bullet", BulletFactory(spec, e.bullet), trajectory,
-                               sample_interval);
+  return model::RunAnchorTrial(spec, model::EngineName(model::Engine::kBullet),
+                               BulletFactory(spec, e.bullet), trajectory, sample_interval);
 }
 
 }  // namespace selfright::bullet_anchor

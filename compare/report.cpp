@@ -125,6 +125,14 @@ nlohmann::json CountsJson(const Counts& c) {
 
 std::string Sig(double v) { return Fmt(v, 4, true); }
 
+/// The items' texts joined by ", ".
+template <typename Items, typename Text>
+std::string Join(const Items& items, Text text) {
+  std::string s;
+  for (const auto& i : items) s += (s.empty() ? "" : ", ") + text(i);
+  return s;
+}
+
 }  // namespace
 
 std::vector<ResultRow> ParseResultsCsv(const std::string& text) {
@@ -463,35 +471,23 @@ const CertaintyGrid* ReportBuilder::CertaintyOf(const std::string& attempt, cons
 void ReportBuilder::Header() {
   md << "# " << ctx.title << "\n\n";
   for (const std::string& h : ctx.header) md << h << "  \n";
-  md << "\nEngines: " <<
-      [&] {
-        std::string s;
-        for (const auto& e : engines) s += (s.empty() ? "" : ", ") + e;
-        return s;
-      }()
-     << "; attempts: " <<
-      [&] {
-        std::string s;
-        for (const auto& a : attempts)
-          s += (s.empty() ? "" : ", ") +
-               (a == "whole" ? std::string("whole attempt") : std::string("single stroke"));
-        return s;
-      }()
+  const auto same = [](const std::string& v) { return v; };
+  const auto attempt_name = [](const std::string& a) {
+    return a == "whole" ? std::string("whole attempt") : std::string("single stroke");
+  };
+  md << "\nEngines: " << Join(engines, same) << "; attempts: " << Join(attempts, attempt_name)
      << "; grid " << wv.size() << " wing x " << lv.size() << " leg amplitudes x " << phases.size()
      << " phases"
      << (settings.size() > 1 ? " x " + std::to_string(settings.size()) + " settings"
                              : std::string())
      << ".\n\n";
-  md << "Success means the CoM passed over a wing tip before the wings started to close. A cell is *certain* where every "
-        "anchor has a valid outcome, the anchors agree with each other, and each keeps its outcome under its numerical "
-        "variants in this run ("
-     << (variant_names.empty() ? std::string("none were run") : [&] {
-          std::string s;
-          for (const auto& v : variant_names) s += (s.empty() ? "" : ", ") + v;
-          return s;
-        }())
-     << "); elsewhere *uncertain*: no template-anchor difference there can be blamed on either. Boundary offset: B's boundary "
-        "minus A's, in degrees of wing amplitude (positive: B needs more).\n\n";
+  md << "Success means the CoM passed over a wing tip before the wings started to close. A cell "
+        "is *certain* where every anchor has a valid outcome, the anchors agree with each other, "
+        "and each keeps its outcome under its numerical variants in this run ("
+     << (variant_names.empty() ? std::string("none were run") : Join(variant_names, same))
+     << "); elsewhere *uncertain*: no template-anchor difference there can be blamed on either. "
+        "Boundary offset: B's boundary minus A's, in degrees of wing amplitude (positive: B needs "
+        "more).\n\n";
   if (anchors.size() < 2 && variant_names.empty() && !anchors.empty()) {
     md << "With one anchor and no numerical variants, certainty is not established: every valid "
           "cell counts as certain.\n\n";

@@ -15,6 +15,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "model/engines.h"
 #include "model/number_format.h"
 
 namespace selfright::mujoco_anchor {
@@ -375,11 +376,11 @@ model::TrialResult RunMujocoTrial(const model::ExperimentSpec& e, const model::T
                                   double sample_interval) {
   const model::AnchorTrialSpec spec = model::MakeAnchorTrialSpec(e, point);
   try {
-    return model::RunAnchorTrial(spec, "mujoco", MujocoFactory(spec, e.mujoco), trajectory,
-                                 sample_interval);
+    return model::RunAnchorTrial(spec, model::EngineName(model::Engine::kMujoco),
+                                 MujocoFactory(spec, e.mujoco), trajectory, sample_interval);
   } catch (const std::runtime_error& err) {
     model::TrialResult r;
-    r.engine = "mujoco";
+    r.engine = model::EngineName(model::Engine::kMujoco);
     r.outcome = model::Outcome::kNumericalFault;
     r.reason = err.what();
     return r;

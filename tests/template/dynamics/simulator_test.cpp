@@ -90,7 +90,7 @@ TEST(TemplateTrial, PhaseZeroIsTheLimitFromAbove) {
   EXPECT_EQ(cells, 80);
 }
 
-TEST(TemplateTrial, TheCoincidentCellOfTheIssueGivesTheLimit) {
+TEST(TemplateTrial, APhaseZeroCellWithCoincidentStartsGivesTheLimit) {
   // `trial --phase 0 --wing-amplitude-deg 74 --leg-amplitude-deg 40 --single-stroke` failed with
   // -5.36 mJ while phase 1e-9 and 0.5 succeeded with +20.14 mJ: the same now.
   model::ExperimentSpec e = model::LoadPaperConfig();
