@@ -120,6 +120,7 @@ class AnchorTrial {
     double t = 0, t1 = 0;
     double e_before = 0, e_after = 0, roll_before = 0;
     double motor_work = 0;
+    double penetration = 0;  ///< m, the deepest part's contact sphere below the ground
     AnchorDrive drive;
   };
 
@@ -132,7 +133,7 @@ class AnchorTrial {
   void Observe(StepRecord& s);
   void BudgetTerms(const StepRecord& s, double leg_w, double ground);
   void ContactEvents(const StepRecord& s);
-  void Diagnostics(const StepRecord& s);
+  void Diagnostics(StepRecord& s);
   /// Numerical faults and the outcome; true when the trial ends at this step.
   bool Judge(const StepRecord& s);
   void Sample(const StepRecord& s);
@@ -360,15 +361,15 @@ void AnchorTrial::ContactEvents(const StepRecord& s) {
   }
 }
 
-void AnchorTrial::Diagnostics(const StepRecord& s) {
+void AnchorTrial::Diagnostics(StepRecord& s) {
   const AnchorObservation& o = engine_->observation();
   AnchorDiagnostics& D = res_.anchor;
-  double worst = 0;
+  s.penetration = 0;
   for (int i = 0; i < kAnchorParts; ++i) {
-    worst = std::max(worst, a_ - o.contact_centre[static_cast<std::size_t>(i)].z);
+    s.penetration = std::max(s.penetration, a_ - o.contact_centre[static_cast<std::size_t>(i)].z);
   }
   D.max_out_of_plane = std::max(D.max_out_of_plane, o.out_of_plane);
-  D.max_penetration = std::max(D.max_penetration, worst);
+  D.max_penetration = std::max(D.max_penetration, s.penetration);
   const double w_ref = s.drive.angle_end[kAnchorLeftWing], l_ref = s.drive.angle_end[kAnchorLeg];
   D.max_tracking_error_wing_left =
       std::max(D.max_tracking_error_wing_left, std::abs(o.joint_angle[kAnchorLeftWing] - w_ref));
@@ -382,14 +383,12 @@ void AnchorTrial::Diagnostics(const StepRecord& s) {
 
 bool AnchorTrial::Judge(const StepRecord& s) {
   const AnchorObservation& o = engine_->observation();
-  double worst = 0;
   bool finite = std::isfinite(s.e_after);
   for (int i = 0; i < kAnchorParts; ++i) {
     const PlanarVector& p = o.contact_centre[static_cast<std::size_t>(i)];
     const PlanarVector& v = o.velocity[static_cast<std::size_t>(i)];
     finite = finite && std::isfinite(p.x) && std::isfinite(p.z) && std::isfinite(v.x) &&
              std::isfinite(v.z);
-    worst = std::max(worst, a_ - p.z);
     if (std::hypot(v.x, v.z) > kRunawaySpeed) finite = false;
   }
   const auto fault = [&](const std::string& why) {
@@ -399,8 +398,8 @@ bool AnchorTrial::Judge(const StepRecord& s) {
   };
   if (!o.fault.empty()) return fault(o.fault + " at t = " + std::to_string(s.t1) + " s");
   if (!finite) return fault("non-finite or runaway state at t = " + std::to_string(s.t1) + " s");
-  if (worst > as_.max_penetration) {
-    return fault("penetration " + std::to_string(worst) +
+  if (s.penetration > as_.max_penetration) {
+    return fault("penetration " + std::to_string(s.penetration) +
                  " m beyond the bound at t = " + std::to_string(s.t1) + " s");
   }
   // Outcome: the CoM beyond the outer tip, staying there for success_hold.
