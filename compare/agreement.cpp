@@ -73,6 +73,41 @@ std::vector<BoundaryPoint> MarginBoundary(const OutcomeMap& m) {
   return out;
 }
 
+std::vector<double> SharedValues(const std::vector<double>& a, const std::vector<double>& b) {
+  std::vector<double> out;
+  for (double x : a) {
+    if (std::any_of(b.begin(), b.end(), [&](double y) { return std::abs(x - y) <= kAxisMatchDeg; }))
+      out.push_back(x);
+  }
+  return out;
+}
+
+OutcomeMap OnGrid(const OutcomeMap& m, const std::vector<double>& wing,
+                  const std::vector<double>& leg) {
+  const auto index = [](const std::vector<double>& axis, double v) {
+    std::size_t i = 0;
+    while (i < axis.size() && std::abs(axis[i] - v) > kAxisMatchDeg) ++i;
+    return i;
+  };
+  OutcomeMap out;
+  out.phase = m.phase;
+  out.wing_deg = wing;
+  out.leg_deg = leg;
+  for (double l : leg) {
+    const std::size_t li = index(m.leg_deg, l);
+    std::vector<int> o;
+    std::vector<double> g;
+    for (double w : wing) {
+      const std::size_t wi = index(m.wing_deg, w);
+      o.push_back(m.outcome.at(li).at(wi));
+      g.push_back(li < m.margin.size() && wi < m.margin[li].size() ? m.margin[li][wi] : kNaN);
+    }
+    out.outcome.push_back(o);
+    out.margin.push_back(g);
+  }
+  return out;
+}
+
 double CohensKappa(std::size_t ss, std::size_t ff, std::size_t a_only, std::size_t b_only) {
   const double n = static_cast<double>(ss + ff + a_only + b_only);
   if (n == 0) return kNaN;

@@ -44,6 +44,15 @@ std::vector<BoundaryPoint> OutcomeBoundary(const OutcomeMap& m);
 /// negative to positive along wing amplitude.
 std::vector<BoundaryPoint> MarginBoundary(const OutcomeMap& m);
 
+/// The values two strictly increasing axes share (equal within kAxisMatchDeg).
+std::vector<double> SharedValues(const std::vector<double>& a, const std::vector<double>& b);
+/// Two results folders' grid values count as the same when this close: the CSV keeps 9 decimals
+/// of each degree value and of the phase.
+inline constexpr double kAxisMatchDeg = 1e-6;
+/// The map on a sub-grid of its own (`wing` and `leg` values it has, within kAxisMatchDeg).
+OutcomeMap OnGrid(const OutcomeMap& m, const std::vector<double>& wing,
+                  const std::vector<double>& leg);
+
 /// Agreement of two maps on the same grid (cells where either is invalid are left out).
 struct Agreement {
   std::size_t cells = 0, both_succeed = 0, both_fail = 0, a_only = 0, b_only = 0;

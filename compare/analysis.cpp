@@ -217,19 +217,26 @@ nlohmann::json StartStopCancellation(const std::vector<ResultRow>& rows, const P
   return cancel;
 }
 
-/// Each budget term at the good phase against the bad phase, cell by cell.
+/// Each budget term at the good phase against the bad phase, cell by cell. Attempts of one
+/// engine whose tables are equal number for number (the budget is measured over the first leg
+/// stroke, which the whole attempt and the single stroke share) are printed once, naming both.
 nlohmann::json PhaseContrastSection(const std::vector<ResultRow>& rows,
                                     const std::vector<PhaseRanking>& rankings,
                                     std::ostringstream& md) {
   nlohmann::json jc = nlohmann::json::array();
+  struct Table {
+    const PhaseRanking* pr;
+    std::string body;
+    std::vector<std::string> attempts;
+  };
+  std::vector<Table> tables;
   for (const PhaseRanking& pr : rankings) {
     if (pr.phases.size() < 2 || pr.good == pr.bad) continue;
     const std::vector<TermContrast> cs = ContrastPhases(rows, pr);
     nlohmann::json terms = nlohmann::json::array();
-    md << "### Good phase " << G(pr.good) << " vs bad phase " << G(pr.bad) << " (" << pr.engine
-       << ", " << pr.attempt << (pr.setting.empty() ? "" : ", " + pr.setting)
-       << ")\n\n| term | cells | good > bad (by > 1e-9 J) | mean at good (mJ) | mean at bad "
-       << "(mJ) | mean abs difference (mJ) |\n| --- | --- | --- | --- | --- | --- |\n";
+    std::ostringstream body;
+    body << "| term | cells | good > bad (by > 1e-9 J) | mean at good (mJ) | mean at bad "
+         << "(mJ) | mean abs difference (mJ) |\n| --- | --- | --- | --- | --- | --- |\n";
     for (const TermContrast& c : cs) {
       terms.push_back({{"term", c.term},
                        {"cells", c.cells},
@@ -237,12 +244,12 @@ nlohmann::json PhaseContrastSection(const std::vector<ResultRow>& rows,
                        {"mean_good_J", c.mean_good_J},
                        {"mean_bad_J", c.mean_bad_J},
                        {"mean_abs_difference_J", c.mean_abs_difference_J}});
-      md << "| " << c.term << " | " << c.cells << " | " << c.good_greater << " | "
-         << Mj(c.mean_good_J) << " | " << Mj(c.mean_bad_J) << " | " << Mj(c.mean_abs_difference_J)
-         << " |\n";
+      body << "| " << c.term << " | " << c.cells << " | " << c.good_greater << " | "
+           << Mj(c.mean_good_J) << " | " << Mj(c.mean_bad_J) << " | " << Mj(c.mean_abs_difference_J)
+           << " |\n";
     }
     // W_start and W_stop: how nearly they cancel, at each of the two phases.
-    const nlohmann::json cancel = StartStopCancellation(rows, pr, md);
+    const nlohmann::json cancel = StartStopCancellation(rows, pr, body);
     jc.push_back({{"setting", pr.setting},
                   {"engine", pr.engine},
                   {"attempt", pr.attempt},
@@ -250,6 +257,28 @@ nlohmann::json PhaseContrastSection(const std::vector<ResultRow>& rows,
                   {"bad_phase", pr.bad},
                   {"terms", terms},
                   {"start_stop_cancellation", cancel}});
+    const auto same = std::find_if(tables.begin(), tables.end(), [&](const Table& t) {
+      return t.pr->setting == pr.setting && t.pr->engine == pr.engine && t.pr->good == pr.good &&
+             t.pr->bad == pr.bad && t.body == body.str();
+    });
+    if (same != tables.end())
+      same->attempts.push_back(pr.attempt);
+    else
+      tables.push_back({&pr, body.str(), {pr.attempt}});
+  }
+  for (const Table& t : tables) {
+    std::string attempts;
+    for (std::size_t i = 0; i < t.attempts.size(); ++i)
+      attempts += (i == 0 ? "" : i + 1 == t.attempts.size() ? " and " : ", ") + t.attempts[i];
+    md << "### Good phase " << G(t.pr->good) << " vs bad phase " << G(t.pr->bad) << " ("
+       << t.pr->engine << ", " << attempts << (t.pr->setting.empty() ? "" : ", " + t.pr->setting)
+       << ")\n\n";
+    if (t.attempts.size() > 1) {
+      md << "The " << attempts
+         << " tables are equal number for number, so they are printed once: the budget is "
+            "measured over the first leg stroke after wing stop, which these attempts share.\n\n";
+    }
+    md << t.body;
   }
   return jc;
 }

@@ -14,6 +14,7 @@
 #include "analysis.h"
 #include "format.h"
 #include "model/engines.h"
+#include "results.h"
 #include "svg.h"
 
 namespace selfright::compare {
@@ -165,11 +166,11 @@ std::vector<ResultRow> ParseResultsCsv(const std::string& text) {
       r.cell = std::stoul(f[col["cell_index"]]);
       r.engine = f[col["engine"]];
       r.attempt = f[col["attempt"]];
-      r.variant = col.count("variant") ? f[col["variant"]] : "";
+      r.variant = col.count("variant") ? NameFromCsv(f[col["variant"]]) : "";
       r.wing_deg = std::stod(f[col["wing_amplitude_deg"]]);
       r.leg_deg = std::stod(f[col["leg_amplitude_deg"]]);
       r.phase = std::stod(f[col["phase"]]);
-      r.setting = f[col["setting"]];
+      r.setting = NameFromCsv(f[col["setting"]]);
       r.outcome = f[col["outcome"]];
       r.predicted = f[col["predicted_outcome"]];
       r.margin_J = std::stod(f[col["margin_J"]]);
@@ -370,6 +371,7 @@ struct ReportBuilder {
   void Header();
   void MapSection(const MapKey& where, const SideMaps& bys);
   void MapCertainty(const MapKey& where);
+  std::string CertaintyBasis(const MapKey& where, nlohmann::json* j) const;
   void MapHops(const MapKey& where);
   void PairingRow(const MapKey& where, const SideMaps& bys, const Pairing& p,
                   const std::string& fig);
@@ -380,16 +382,17 @@ struct ReportBuilder {
   nlohmann::json RefinedJson(const MapKey& where, const Pairing& p,
                              const std::vector<BoundaryPoint>& ab, double* refined_mean) const;
   void OneEngineRows(const MapKey& where, const SideMaps& bys);
-  void MapFigure(const MapKey& where, const SideMaps& bys, const std::string& fig,
-                 const std::string& where_text);
+  void MapFigure(const MapKey& where, const SideMaps& bys, const std::string& att,
+                 const std::string& fig, const std::string& where_text);
   void SettingsAgainstAnchors();
   void SettingsAgainstFirst();
   void SettingCurves(const std::string& e, const char* att, double phase, const std::string& s0,
                      const std::map<MapKey, OutcomeMap>& em);
   std::vector<double> AnchorUncertainty(const std::string& e, const char* att, const std::string& s,
                                         double phase, const OutcomeMap& m);
-  Curve SettingShift(const std::string& e, const char* att, double phase, const std::string& s0,
-                     const OutcomeMap& base, const std::string& s, const OutcomeMap& m);
+  BoundaryLine SettingShift(const std::string& e, const char* att, double phase,
+                            const std::string& s0, const OutcomeMap& base, const std::string& s,
+                            const OutcomeMap& m);
   void PhaseLegFigures();
   void EnergyCsv();
   ReportFiles Finish();
@@ -507,12 +510,30 @@ void ReportBuilder::MapSection(const MapKey& where, const SideMaps& bys) {
       (settings.size() > 1 ? "s" + std::to_string(setting_index.at(setting)) + "_"
                            : std::string()) +
       "phase_" + Sig(phase);
-  const std::string fig = "figures/" + tag + ".svg";
+  // One figure per attempt: the whole attempt's map, and the single stroke's with the Eq. 22
+  // boundary (the paper's Fig. 7), so that no panel carries more than four boundary lines.
+  std::vector<std::pair<std::string, std::string>> fig;  // attempt, file; whole first
+  for (const char* att : {"whole", "single_stroke"}) {
+    if (attempts.count(att))
+      fig.emplace_back(
+          att,
+          "figures/" + (std::string(att) == "whole" ? "" : std::string(att) + "_") + tag + ".svg");
+  }
+  const auto fig_of = [&](const std::string& att) {
+    const std::string a = att == "prediction" ? "single_stroke" : att;
+    for (const auto& [x, f] : fig) {
+      if (x == a) return f;
+    }
+    return std::string();
+  };
   const std::string where_text = "phase " + Sig(phase) + (setting.empty() ? "" : ", " + setting);
   md << "## " << where_text << "\n\n";
   MapCertainty(where);
   MapHops(where);
-  md << "![" << where_text << "](" << fig << ")\n\n";
+  for (const auto& [att, f] : fig) {
+    md << "![" << where_text << ", " << (att == "whole" ? "whole attempt" : "single stroke") << "]("
+       << f << ")\n\n";
+  }
   md << "| A | B | cells | A successes | B successes | agreement | kappa | A only | B only | "
         "mean abs boundary offset (deg) | "
         "certain cells | agreement on certain | kappa on certain |\n| --- | --- | --- | --- | "
@@ -521,17 +542,56 @@ void ReportBuilder::MapSection(const MapKey& where, const SideMaps& bys) {
   for (const Pairing& p : pairings) {
     if (!bys.count(p.a) || !bys.count(p.b)) continue;
     any_pairing = true;
-    PairingRow(where, bys, p, fig);
+    PairingRow(where, bys, p, fig_of(p.a.attempt));
   }
   if (!any_pairing) OneEngineRows(where, bys);
   md << "\n";
-  MapFigure(where, bys, fig, where_text);
+  for (const auto& [att, f] : fig) MapFigure(where, bys, att, f, where_text);
+}
+
+/// What certainty rests on for one map: the anchors that ran on it and each one's numerical
+/// variants. One anchor alone cannot be checked against another, so the report says so.
+std::string ReportBuilder::CertaintyBasis(const MapKey& where, nlohmann::json* j) const {
+  std::vector<std::string> here;
+  std::map<std::string, std::set<std::string>> vars;
+  for (const auto& r : all_rows) {
+    if (!IsAnchorName(r.engine) || r.setting != where.first || r.phase != where.second) continue;
+    if (std::find(here.begin(), here.end(), r.engine) == here.end()) here.push_back(r.engine);
+    if (!r.variant.empty()) vars[r.engine].insert(r.variant);
+  }
+  std::sort(here.begin(), here.end());
+  std::string text;
+  nlohmann::json ja = nlohmann::json::array();
+  for (const std::string& a : here) {
+    const auto& v = vars[a];
+    text += (text.empty() ? "" : " and ") + a + " (" +
+            (v.empty() ? std::string("no variants")
+                       : std::string(v.size() == 1 ? "variant " : "variants ") +
+                             Join(v, [](const std::string& x) { return x; })) +
+            ")";
+    ja.push_back({{"anchor", a}, {"variants", std::vector<std::string>(v.begin(), v.end())}});
+  }
+  *j = ja;
+  if (here.empty()) return "";
+  std::string line_md = "Certainty on this map rests on " + text + ".";
+  if (here.size() == 1) {
+    line_md +=
+        vars[here[0]].empty()
+            ? " **One anchor without variants: certainty is not established here; every valid "
+              "cell counts as certain.**"
+            : " **One anchor alone defines it: its cells are not checked against a second "
+              "engine, so \"agreement on certain cells\" here is not comparable with a map "
+              "whose certainty two anchors define.**";
+  }
+  return line_md + "\n\n";
 }
 
 /// Certainty of one map, per attempt.
 void ReportBuilder::MapCertainty(const MapKey& where) {
   const double phase = where.second;
   const std::string& setting = where.first;
+  nlohmann::json basis;
+  md << CertaintyBasis(where, &basis);
   // Certainty of this map, per attempt.
   for (const char* att : {"whole", "single_stroke"}) {
     const auto* cm = CertaintyOf(att, where);
@@ -557,6 +617,7 @@ void ReportBuilder::MapCertainty(const MapKey& where) {
     jcert.push_back({{"setting", setting},
                      {"phase", phase},
                      {"attempt", att},
+                     {"defined_by", basis},
                      {"cells", n},
                      {"certain", n_certain},
                      {"uncertain", n - n_certain},
@@ -737,64 +798,47 @@ void ReportBuilder::OneEngineRows(const MapKey& where, const SideMaps& bys) {
   }
 }
 
-void ReportBuilder::MapFigure(const MapKey& where, const SideMaps& bys, const std::string& fig,
-                              const std::string& where_text) {
-  // Figure: a margin heatmap (the template's Eq. 22 when it ran), each anchor's outcomes as
-  // markers, boundary lines of what ran, uncertain cells hatched.
-  const std::string marker_attempt = attempts.count("whole") ? "whole" : "single_stroke";
+void ReportBuilder::MapFigure(const MapKey& where, const SideMaps& bys, const std::string& att,
+                              const std::string& fig, const std::string& where_text) {
+  // One attempt's figure: the template's margin as a heatmap (Eq. 22, the same budget for both
+  // attempts), every engine's outcomes as markers, every engine's boundary (and, for the single
+  // stroke, the Eq. 22 boundary), that attempt's uncertain cells hatched.
+  const std::string att_name = att == "whole" ? "whole attempt" : "single stroke";
   OverlaySpec spec;
   spec.wing_deg = wv;
   spec.leg_deg = lv;
-  const Side heat_side =
-      has_template ? Side{model::kTemplateName, attempts.count("whole") ? "whole" : "single_stroke"}
-                   : Side{anchors.empty() ? engines.front() : anchors.front(), marker_attempt};
+  const Side heat_side = has_template
+                             ? Side{model::kTemplateName, att}
+                             : Side{anchors.empty() ? engines.front() : anchors.front(), att};
   if (bys.count(heat_side)) {
     spec.has_heat = true;
     spec.heat = bys.at(heat_side).margin;
     spec.heat_label = heat_side.engine + " E_cum - E_barrier (mJ)";
   }
-  std::string title = where_text + ": ";
-  if (spec.has_heat) title += heat_side.engine + " margin";
-  for (const std::string& e : anchors) {
-    const Side s{e, marker_attempt};
-    if (!bys.count(s)) continue;
-    spec.markers.push_back({s.Name(), EngineShape(e), bys.at(s)});
+  for (const std::string& e : engines) {
+    const Side s{e, att};
+    if (bys.count(s)) spec.markers.push_back({e, EngineShape(e), bys.at(s)});
   }
-  if (anchors.empty() && bys.count(Side{model::kTemplateName, marker_attempt})) {
-    spec.markers.push_back({Side{model::kTemplateName, marker_attempt}.Name(),
-                            EngineShape(model::kTemplateName),
-                            bys.at(Side{model::kTemplateName, marker_attempt})});
-  }
-  if (!spec.markers.empty()) {
-    title += spec.has_heat ? ", " : "";
-    std::string who;
-    for (const auto& m : spec.markers) who += (who.empty() ? "" : ", ") + m.label;
-    title += who + " outcomes";
-  }
-  if (has_template && bys.count(Side{model::kTemplateName, "prediction"}) &&
-      attempts.count("whole")) {
-    spec.lines.push_back({"template Eq. 22 boundary (margin = 0)", "#7a7a7a", false,
+  if (has_template && att == "single_stroke" &&
+      bys.count(Side{model::kTemplateName, "prediction"})) {
+    spec.lines.push_back({"template Eq. 22 (margin = 0)", "#9a9a9a", false,
                           MarginBoundary(bys.at(Side{model::kTemplateName, "prediction"}))});
   }
   for (const std::string& e : engines) {
-    for (const char* att : {"whole", "single_stroke"}) {
-      const Side s{e, att};
-      if (!bys.count(s)) continue;
-      spec.lines.push_back({s.Name() + " boundary", EngineColour(e),
-                            std::string(att) == "single_stroke", OutcomeBoundary(bys.at(s))});
-    }
+    const Side s{e, att};
+    if (bys.count(s))
+      spec.lines.push_back({e + " boundary", EngineColour(e), false, OutcomeBoundary(bys.at(s))});
   }
-  if (const auto* cm = CertaintyOf(marker_attempt, where);
+  if (const auto* cm = CertaintyOf(att, where);
       cm && (anchors.size() > 1 || !variant_names.empty())) {
     spec.uncertain.assign(lv.size(), std::vector<bool>(wv.size(), false));
     for (std::size_t l = 0; l < lv.size(); ++l) {
       for (std::size_t w = 0; w < wv.size(); ++w) spec.uncertain[l][w] = !(*cm)[l][w].certain;
     }
-    spec.uncertain_label =
-        "uncertain (" + std::string(marker_attempt == "whole" ? "whole attempt" : "single stroke") +
-        ")";
+    spec.uncertain_label = "uncertain cell";
   }
-  spec.title = title;
+  spec.title = where_text + ", " + att_name + ": outcomes and boundaries" +
+               (spec.has_heat ? " over the " + heat_side.engine + " margin" : "");
   out.figures.push_back({fig, OverlaySvg(spec, ctx.style)});
 }
 
@@ -872,21 +916,22 @@ void ReportBuilder::SettingsAgainstFirst() {
 void ReportBuilder::SettingCurves(const std::string& e, const char* att, double phase,
                                   const std::string& s0, const std::map<MapKey, OutcomeMap>& em) {
   const OutcomeMap& base = em.at({s0, phase});
-  std::vector<Curve> curves;
+  // Drawn as the maps are (wing amplitude across, leg amplitude up), one boundary per setting.
+  OverlaySpec spec;
+  spec.wing_deg = wv;
+  spec.leg_deg = lv;
   for (const std::string& s : settings) {
     if (!em.count({s, phase})) continue;
-    curves.push_back(SettingShift(e, att, phase, s0, base, s, em.at({s, phase})));
+    spec.lines.push_back(SettingShift(e, att, phase, s0, base, s, em.at({s, phase})));
   }
   static const char* kPalette[] = {"black", "#e08000", "#2a7f3f", "#1f4e9e", "#b0263a", "#7a3fb0"};
-  for (std::size_t i = 0; i < curves.size(); ++i) {
-    curves[i].colour = kPalette[i % 6];
-    curves[i].dashed = i >= 6;
+  for (std::size_t i = 0; i < spec.lines.size(); ++i) {
+    spec.lines[i].colour = kPalette[i % 6];
+    spec.lines[i].dashed = i >= 6;
   }
+  spec.title = Side{e, att}.Name() + " boundary per setting, phase " + Sig(phase);
   const std::string f = "figures/settings_" + e + "_" + att + "_phase_" + Sig(phase) + ".svg";
-  out.figures.push_back(
-      {f, CurvesSvg(Side{e, att}.Name() + " boundary per setting, phase " + Sig(phase),
-                    "leg oscillation amplitude (deg)", "boundary wing amplitude (deg)", curves, {},
-                    kNaN, kNaN, ctx.style)});
+  out.figures.push_back({f, OverlaySvg(spec, ctx.style)});
   md << "![" << Side{e, att}.Name() << " boundary per setting, phase " << Sig(phase) << "](" << f
      << ")\n\n";
 }
@@ -919,9 +964,9 @@ std::vector<double> ReportBuilder::AnchorUncertainty(const std::string& e, const
 }
 
 /// One setting against the first: its rows of the report and of agreement.json, and its curve.
-Curve ReportBuilder::SettingShift(const std::string& e, const char* att, double phase,
-                                  const std::string& s0, const OutcomeMap& base,
-                                  const std::string& s, const OutcomeMap& m) {
+BoundaryLine ReportBuilder::SettingShift(const std::string& e, const char* att, double phase,
+                                         const std::string& s0, const OutcomeMap& base,
+                                         const std::string& s, const OutcomeMap& m) {
   const bool from_margin = std::string(att) == "prediction";
   const auto shifts = BoundaryShifts(base, m, from_margin, from_margin);
   const std::vector<double> unc = AnchorUncertainty(e, att, s, phase, m);
@@ -968,12 +1013,8 @@ Curve ReportBuilder::SettingShift(const std::string& e, const char* att, double 
                   {"base_setting", s0},
                   {"setting", s},
                   {"rows", jrows}});
-  Curve c{s.empty() ? "-" : s, "", false, {}};
-  const auto mb = from_margin ? MarginBoundary(m) : OutcomeBoundary(m);
-  for (std::size_t l = 0; l < lv.size(); ++l) {
-    if (mb[l].kind == "crossing") c.points.push_back({lv[l], mb[l].wing_deg});
-  }
-  return c;
+  return BoundaryLine{s.empty() ? "-" : s, "", false,
+                      from_margin ? MarginBoundary(m) : OutcomeBoundary(m)};
 }
 
 /// Phase x leg amplitude maps (Fig. 1F layout) when the grid has several phases.
@@ -1017,9 +1058,9 @@ void ReportBuilder::EnergyCsv() {
   }
   for (const auto& [cell, byeng] : per_cell) {
     const ResultRow& any = *byeng.begin()->second;
+    const std::string setting = CsvName(any.setting);
     ecsv << cell << ","
-         << (any.setting.find_first_of(",\"") == std::string::npos ? any.setting
-                                                                   : "\"" + any.setting + "\"")
+         << (setting.find_first_of(",\"") == std::string::npos ? setting : "\"" + setting + "\"")
          << "," << any.phase << "," << any.wing_deg << "," << any.leg_deg;
     for (const std::string& e : engines) {
       auto it = byeng.find(e);
@@ -1049,6 +1090,21 @@ ReportFiles ReportBuilder::Finish() {
   out.agreement["settings"] = jset;
   out.agreement["analyses"] = pa.json;
   out.markdown = md.str();
+  // Under the terminal table: what its `certain` columns rest on.
+  if (!anchors.empty()) {
+    const auto same = [](const std::string& v) { return v; };
+    const std::string vars =
+        variant_names.empty() ? std::string("none were run") : Join(variant_names, same);
+    if (anchors.size() > 1)
+      sum << "certain: the anchors (" << Join(anchors, same)
+          << ") agree and keep their outcomes under their numerical variants (" << vars << ")\n";
+    else if (variant_names.empty())
+      sum << "certain: not established (one anchor, " << anchors[0]
+          << ", and no numerical variants): every valid cell counts as certain\n";
+    else
+      sum << "certain: one anchor alone defines it (" << anchors[0] << " under " << vars
+          << "); not comparable with a run whose certainty two anchors define\n";
+  }
   out.summary = sum.str();
   return out;
 }

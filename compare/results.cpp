@@ -70,11 +70,13 @@ nlohmann::json MakeManifest(const nlohmann::json& build_info, const model::Exper
   m["started_utc"] = started;
   m["finished_utc"] = finished;
   m["files"] = {
-      {"results.csv", "one row per cell, engine and attempt, keyed by cell_index"},
+      {"results.csv",
+       "one row per cell, engine, attempt and variant, keyed by cell_index; every column, its "
+       "unit and meaning: selfright check --columns"},
       {"agreement.json", "per map (phase) and pairing: counts, agreement, kappa, boundary offsets"},
       {"report.md", "the same in words, with the figures"},
       {"energy_comparison.csv", "W_wing, W_leg, E_collision of both engines per cell"},
-      {"figures/", "SVG overlays per phase"}};
+      {"figures/", "SVG overlays per map and attempt, with PNG and PDF copies"}};
   return m;
 }
 
@@ -96,31 +98,128 @@ std::string Quote(const std::string& s) {
 }
 }  // namespace
 
+std::string CsvName(const std::string& v) { return v.empty() ? kDefaultName : v; }
+std::string NameFromCsv(const std::string& f) { return f == kDefaultName ? std::string() : f; }
+
+double EchoDeg(double rad) { return std::round(model::RadToDeg(rad) * 1e9) / 1e9; }
+
+const std::vector<CsvColumn>& ResultsCsvColumns() {
+  static const std::vector<CsvColumn> kColumns = {
+      {"cell_index", "",
+       "the cell of the grid (config order: wing fastest, then leg, phase, "
+       "then the [grid.sweep] keys)"},
+      {"engine", "", "template, bullet or mujoco"},
+      {"attempt", "",
+       "whole (every leg stroke) or single_stroke (the leg holds after the first "
+       "stroke after wing stop)"},
+      {"variant", "",
+       "default (the engine's own settings) or an anchor's numerical variant, "
+       "e.g. time_step/2; variant rows only decide certainty"},
+      {"wing_amplitude_deg", "deg", "wing opening amplitude A_W, as the config gives it"},
+      {"leg_amplitude_deg", "deg", "leg oscillation amplitude A_L, as the config gives it"},
+      {"phase", "", "phase between wing and leg motion, dt / T_leg, in [0, 1)"},
+      {"setting", "",
+       "the cell's [grid.sweep] values as key=value;...; default when nothing "
+       "else is swept (each swept key also has its own column after this one)"},
+      {"outcome", "",
+       "success, success_while_closing (the roll came while the wings closed: a "
+       "failure for the maps), failure, or a reason the trial has no valid "
+       "outcome (numerical_fault, event_cap, ...)"},
+      {"success", "",
+       "true for outcome success (the maps' success), false for any other valid "
+       "outcome, empty when the trial has no valid outcome"},
+      {"reason", "", "why the trial ended, in words"},
+      {"side", "",
+       "the wing tip the robot rolled over (left or right); empty when it did not roll over"},
+      {"t_success_s", "s", "time the CoM passed over the tip; empty when it did not roll over"},
+      {"success_stroke", "",
+       "the leg stroke the roll came in, 1 the budget's first; empty "
+       "when it did not roll over"},
+      {"predicted_outcome", "", "the Eq. 22 verdict: success when E_cum > E_barrier"},
+      {"W_wing_J", "J", "wing work, E0 - E_min - W_leg_before"},
+      {"W_leg_J", "J", "leg work of the first stroke, W_start + W_rotation + W_stop"},
+      {"W_start_J", "J", "leg motor work at the first stroke's start impulse"},
+      {"W_rotation_J", "J", "leg motor work during the first stroke's rotation"},
+      {"W_stop_J", "J", "leg motor work at the first stroke's stop impulse"},
+      {"W_leg_before_J", "J", "leg motor work before wing stop"},
+      {"E_collision_J", "J",
+       "energy lost at collisions from wing stop until the next stroke "
+       "starts"},
+      {"E_cum_J", "J", "accumulated energy, W_wing + W_leg - E_collision (Eq. 22)"},
+      {"E_barrier_J", "J", "potential energy barrier, the lower side"},
+      {"margin_J", "J", "E_cum - E_barrier"},
+      {"E0_J", "J", "mechanical energy at wing stop"},
+      {"budget_complete", "",
+       "true, or false when the trial ended before the first stroke "
+       "finished (the terms hold what had accumulated)"},
+      {"ledger_residual_J", "J", "E(end) - E(0) minus the booked work of the whole trial"},
+      {"events", "", "events of the trial (collisions, motor starts and stops, mode changes)"},
+      {"steps", "", "integrator steps (the template's accepted and rejected, an engine's own)"},
+      {"t_end_s", "s", "time the trial ended"},
+      {"ambiguous_contact_mode", "", "count: several consistent contact modes (docs/template.md)"},
+      {"no_consistent_contact_mode", "", "count: no consistent contact mode"},
+      {"ambiguous_impulse", "", "count: several consistent impulses"},
+      {"no_consistent_impulse", "", "count: no consistent impulse, Eq. 21 applied anyway"},
+      {"impulse_cone_exit", "", "count: Eq. 21 rejected for leaving the friction cone"},
+      {"pivot_slip", "", "count: a pivot that slid at an impulse"},
+      {"airborne_leg_events", "", "count: leg starts or stops in the air"},
+      {"rest_snaps", "", "count: slow impacts ended as rest on both tips"},
+      {"painleve_jam", "", "count: Painleve cases resolved by a jam"},
+      {"control_deferred", "", "count: controlled strokes deferred to a stroke's end"},
+      {"wing_tip_liftoffs_before_wing_stop", "",
+       "an anchor's count of its wing tips leaving the "
+       "ground while the wings open; empty for the "
+       "template"},
+  };
+  return kColumns;
+}
+
+std::string ResultsCsvColumnsMarkdown() {
+  std::string md =
+      "# results.csv columns\n\nGenerated by `selfright check --columns`; a test keeps this "
+      "page equal to its output.\n\nOne row per cell, engine, attempt and variant, in cell "
+      "order. Units: SI inside, in the column name's suffix (`_J` joules, `_s` seconds, `_deg` "
+      "degrees, the one unit that is not SI, at the I/O boundary only); a column without a "
+      "suffix has no unit. report.md and report.html show energies in mJ; results.csv, "
+      "agreement.json and `trial --json` keep J. An empty field is a missing value (pandas "
+      "reads NaN); `true` and `false` are booleans. Angles are echoed as the config gives them "
+      "(rounded to 1e-9 deg).\n\n| column | unit | meaning |\n| --- | --- | --- |\n";
+  for (const CsvColumn& c : ResultsCsvColumns()) {
+    md += "| `" + std::string(c.name) + "` | " + (*c.unit ? c.unit : "-") + " | " + c.meaning +
+          " |\n";
+    if (std::string(c.name) == "setting")
+      md += "| *each [grid.sweep] key* | its unit | the cell's value of that key |\n";
+  }
+  return md;
+}
+
 std::string ResultsCsvHeader(const std::vector<std::string>& swept_keys) {
-  std::string h =
-      "cell_index,engine,attempt,variant,wing_amplitude_deg,leg_amplitude_deg,phase,setting";
-  for (const std::string& k : swept_keys) h += "," + Quote(k);
-  h += ",outcome,reason,side,t_success_s,"
-       "success_stroke,predicted_outcome,W_wing_J,W_leg_J,W_start_J,W_rotation_J,W_stop_J,W_leg_"
-       "before_J,"
-       "E_collision_J,E_cum_J,E_barrier_J,margin_J,E0_J,budget_complete,ledger_residual_J,events,"
-       "steps,t_end_s";
-  for (const char* c : kCountColumns) h += std::string(",") + c;
-  return h + ",wing_tip_liftoffs_before_wing_stop\n";
+  std::string h;
+  for (const CsvColumn& c : ResultsCsvColumns()) {
+    h += (h.empty() ? "" : ",") + std::string(c.name);
+    if (std::string(c.name) == "setting") {
+      for (const std::string& k : swept_keys) h += "," + Quote(k);
+    }
+  }
+  return h + "\n";
 }
 
 std::string ResultsCsvRow(const RowContext& at, const model::TrialResult& r) {
   const model::EnergyBudget& b = r.budget;
   const model::TrialPoint& p = at.point;
+  const bool success = r.outcome == model::Outcome::kSuccess;
+  const bool failed = r.t_success < 0;
   std::ostringstream os;
-  os << at.cell << "," << r.engine << "," << at.attempt << "," << Quote(at.variant) << ","
-     << FormatDouble(std::round(model::RadToDeg(p.wing_amplitude) * 1e9) / 1e9) << ","
-     << FormatDouble(std::round(model::RadToDeg(p.leg_amplitude) * 1e9) / 1e9) << ","
-     << FormatDouble(p.phase) << "," << Quote(at.setting);
+  os << at.cell << "," << r.engine << "," << at.attempt << "," << Quote(CsvName(at.variant)) << ","
+     << FormatDouble(EchoDeg(p.wing_amplitude)) << "," << FormatDouble(EchoDeg(p.leg_amplitude))
+     << "," << FormatDouble(p.phase) << "," << Quote(CsvName(at.setting));
   for (const std::string& v : at.swept_values) os << "," << Quote(v);
-  os << "," << model::OutcomeName(r.outcome) << "," << Quote(r.reason) << "," << r.side << ","
-     << (r.t_success >= 0 ? FormatDouble(r.t_success) : std::string()) << "," << r.success_stroke
-     << "," << (r.predicted_success ? "success" : "failure");
+  os << "," << model::OutcomeName(r.outcome) << ","
+     << (model::IsValidOutcome(r.outcome) ? (success ? "true" : "false") : "") << ","
+     << Quote(r.reason) << "," << r.side << ","
+     << (failed ? std::string() : FormatDouble(r.t_success)) << ","
+     << (failed ? std::string() : std::to_string(r.success_stroke)) << ","
+     << (r.predicted_success ? "success" : "failure");
   for (double v : {b.W_wing, b.W_leg, b.W_start, b.W_rotation, b.W_stop, b.W_leg_before,
                    b.E_collision, b.E_cum, b.E_barrier, b.margin, b.E0}) {
     os << "," << FormatDouble(v);
@@ -140,8 +239,8 @@ nlohmann::json TrialJson(const model::TrialPoint& p, const model::TrialResult& r
   const model::EnergyBudget& b = r.budget;
   nlohmann::json j;
   j["engine"] = r.engine;
-  j["wing_amplitude_deg"] = model::RadToDeg(p.wing_amplitude);
-  j["leg_amplitude_deg"] = model::RadToDeg(p.leg_amplitude);
+  j["wing_amplitude_deg"] = EchoDeg(p.wing_amplitude);
+  j["leg_amplitude_deg"] = EchoDeg(p.leg_amplitude);
   j["phase"] = p.phase;
   j["outcome"] = model::OutcomeName(r.outcome);
   j["reason"] = r.reason;

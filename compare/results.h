@@ -25,6 +25,25 @@ nlohmann::json MakeManifest(const nlohmann::json& build_info, const model::Exper
                             int threads, const std::string& started, const std::string& finished,
                             std::size_t cells);
 
+/// What the `variant` and `setting` columns hold for an engine's own settings and for a run
+/// with nothing swept ("" inside: ResultRow and RowContext keep the empty string).
+inline constexpr const char* kDefaultName = "default";
+/// "" as kDefaultName, anything else unchanged (the CSV's spelling of a variant or setting).
+std::string CsvName(const std::string& variant_or_setting);
+/// kDefaultName as "", anything else unchanged (a CSV field read back).
+std::string NameFromCsv(const std::string& field);
+
+/// One results.csv column: its name, its unit ("" when it has none) and what it holds.
+struct CsvColumn {
+  const char* name;
+  const char* unit;
+  const char* meaning;
+};
+/// Every column of results.csv in order; the [grid.sweep] keys come after `setting`.
+const std::vector<CsvColumn>& ResultsCsvColumns();
+/// docs/columns.md: the column dictionary as markdown (`selfright check --columns`).
+std::string ResultsCsvColumnsMarkdown();
+
 /// The results.csv header (units in every numeric column name); `swept_keys` are the
 /// [grid.sweep] keys, each its own column after `setting`.
 std::string ResultsCsvHeader(const std::vector<std::string>& swept_keys = {});
@@ -39,6 +58,10 @@ struct RowContext {
 };
 /// One results.csv row. A time the trial has not (t_success_s of a failure) is an empty field.
 std::string ResultsCsvRow(const RowContext& at, const model::TrialResult& r);
+
+/// An input angle in degrees as given: the radians converted back, rounded to 1e-9 deg (a grid
+/// value of 30 deg reads 30, not 29.999999999999996).
+double EchoDeg(double rad);
 
 /// A trial as the JSON object of `selfright trial --json`.
 nlohmann::json TrialJson(const model::TrialPoint& point, const model::TrialResult& r);

@@ -180,10 +180,17 @@ std::vector<std::string> Labels(const std::vector<double>& v) {
   return out;
 }
 
-void Axes(std::ostringstream& os, const Layout& L, const Axis& x, const Axis& y,
+/// The plot rectangle and font size the axes are drawn in (px).
+struct Frame {
+  double left, right, top, bottom, fs;
+};
+
+/// The axes box, a tick at each axis value (thinned when labels would overlap) and both labels.
+void Axes(std::ostringstream& os, const Frame& L, const Axis& x, const Axis& y,
           const std::string& xl, const std::string& yl) {
-  os << "<rect x='" << Num(L.left) << "' y='" << Num(L.top) << "' width='" << Num(L.right - L.left)
-     << "' height='" << Num(L.bottom - L.top) << "' fill='none' stroke='black'/>\n";
+  os << "<rect class='axes' x='" << Num(L.left) << "' y='" << Num(L.top) << "' width='"
+     << Num(L.right - L.left) << "' height='" << Num(L.bottom - L.top)
+     << "' fill='none' stroke='black'/>\n";
   const auto xs = Labels(x.v), ys = Labels(y.v);
   for (std::size_t i :
        ThinTicks(x.v.size(), std::abs(x.Px(x.v.back()) - x.Px(x.v.front())), MaxChars(xs), L.fs)) {
@@ -202,12 +209,17 @@ void Axes(std::ostringstream& os, const Layout& L, const Axis& x, const Axis& y,
        << Num(L.left - 0.6 * L.fs) << "' y='" << Num(py + 0.35 * L.fs) << "' font-size='"
        << Num(L.fs) << "' text-anchor='end'>" << ys[i] << "</text>\n";
   }
-  os << "<text x='" << Num(0.5 * (L.left + L.right)) << "' y='" << Num(L.bottom + 2.7 * L.fs)
-     << "' font-size='" << Num(L.fs) << "' text-anchor='middle'>" << Escape(xl) << "</text>\n";
+  os << "<text class='xlabel' x='" << Num(0.5 * (L.left + L.right)) << "' y='"
+     << Num(L.bottom + 2.7 * L.fs) << "' font-size='" << Num(L.fs) << "' text-anchor='middle'>"
+     << Escape(xl) << "</text>\n";
   const double yc = 0.5 * (L.top + L.bottom), xlab = 0.9 * L.fs;
-  os << "<text x='" << Num(xlab) << "' y='" << Num(yc) << "' font-size='" << Num(L.fs)
-     << "' text-anchor='middle' transform='rotate(-90 " << Num(xlab) << " " << Num(yc) << ")'>"
-     << Escape(yl) << "</text>\n";
+  os << "<text class='ylabel' x='" << Num(xlab) << "' y='" << Num(yc) << "' font-size='"
+     << Num(L.fs) << "' text-anchor='middle' transform='rotate(-90 " << Num(xlab) << " " << Num(yc)
+     << ")'>" << Escape(yl) << "</text>\n";
+}
+void Axes(std::ostringstream& os, const Layout& L, const Axis& x, const Axis& y,
+          const std::string& xl, const std::string& yl) {
+  Axes(os, Frame{L.left, L.right, L.top, L.bottom, L.fs}, x, y, xl, yl);
 }
 
 std::string Header(const Layout& L) {
@@ -240,7 +252,7 @@ void ColourBar(std::ostringstream& os, const Layout& L, double x, double y, doub
   }
   os << "\n<rect x='" << Num(x) << "' y='" << Num(y0) << "' width='" << Num(bw) << "' height='"
      << Num(h) << "' fill='none' stroke='black' stroke-width='0.5'/>\n";
-  for (double t : NiceTicks(lo, hi, std::max(2, static_cast<int>(h / (1.3 * L.fs))))) {
+  for (double t : NiceTicks(lo, hi, std::max(2, static_cast<int>(std::lround(h / (1.3 * L.fs)))))) {
     const double py = y0 + (hi - t) / (hi - lo) * h;
     os << "<line x1='" << Num(x + bw) << "' y1='" << Num(py) << "' x2='" << Num(x + bw + 0.3 * L.fs)
        << "' y2='" << Num(py)
@@ -281,12 +293,18 @@ bool Drawable(const BoundaryLine& b) {
 std::vector<double> NiceTicks(double lo, double hi, int max_ticks) {
   std::vector<double> out;
   if (!(hi > lo) || max_ticks < 2) return {lo};
+  // The smallest round step whose ticks inside [lo, hi] number at most max_ticks: counting the
+  // ticks themselves, not the intervals, so that a range of +-41 gets -40, -20, 0, 20, 40 rather
+  // than the one tick a step of 50 leaves (2.5 between 2 and 5: +-41 in four ticks is -25, 0, 25).
   const double raw = (hi - lo) / (max_ticks - 1);
   const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  const auto count = [&](double step) {
+    return std::floor(hi / step + 1e-9) - std::ceil(lo / step - 1e-9) + 1;
+  };
   double step = mag;
-  for (double m : {1.0, 2.0, 5.0, 10.0}) {
+  for (double m : {1.0, 2.0, 2.5, 5.0, 10.0, 20.0}) {
     step = m * mag;
-    if ((hi - lo) / step <= max_ticks - 1) break;
+    if (count(step) <= max_ticks) break;
   }
   for (double t = std::ceil(lo / step - 1e-9) * step; t <= hi + 1e-9 * step; t += step)
     out.push_back(std::abs(t) < 1e-12 * step ? 0.0 : t);
@@ -338,11 +356,11 @@ void OverlayCells(std::ostringstream& os, const OverlaySpec& sp, const Axis& x, 
 
 /// Each marker set's outcomes, the sets side by side in each cell.
 void OverlayMarkers(std::ostringstream& os, const OverlaySpec& sp, const Axis& x, const Axis& y,
-                    const Layout& L) {
+                    double fs) {
   const double cell_w = std::abs(x.Px(x.Edge(0, true)) - x.Px(x.Edge(0, false)));
   const double cell_h = std::abs(y.Px(y.Edge(0, true)) - y.Px(y.Edge(0, false)));
   const double n_sets = static_cast<double>(std::max<std::size_t>(1, sp.markers.size()));
-  const double r = std::min({0.35 * cell_w / n_sets, 0.28 * cell_h, 0.55 * L.fs});
+  const double r = std::min({0.35 * cell_w / n_sets, 0.28 * cell_h, 0.55 * fs});
   for (std::size_t s = 0; s < sp.markers.size(); ++s) {
     const MarkerSet& m = sp.markers[s];
     const double dx =
@@ -352,8 +370,8 @@ void OverlayMarkers(std::ostringstream& os, const OverlaySpec& sp, const Axis& x
         const int o = m.map.at(l, w);
         const double cx = x.Px(sp.wing_deg[w]) + dx, cy = y.Px(sp.leg_deg[l]);
         if (o < 0) {
-          os << "<text class='marker' x='" << Num(cx) << "' y='" << Num(cy + 0.35 * L.fs)
-             << "' font-size='" << Num(L.fs) << "' text-anchor='middle'>?</text>\n";
+          os << "<text class='marker' x='" << Num(cx) << "' y='" << Num(cy + 0.35 * fs)
+             << "' font-size='" << Num(fs) << "' text-anchor='middle'>?</text>\n";
         } else {
           MarkerShape(os, m.shape, cx, cy, r, o == 1, "marker");
           os << "\n";
@@ -363,10 +381,20 @@ void OverlayMarkers(std::ostringstream& os, const OverlaySpec& sp, const Axis& x
   }
 }
 
+/// Stroke width of the i-th of n boundary lines: the first widest, each later one narrower, so
+/// that lines on the same cells stay visible as nested stripes instead of hiding each other.
+double LineWidth(std::size_t i, std::size_t n, double fs) {
+  const double widest = 0.5 * fs, narrowest = 0.16 * fs;
+  return n <= 1
+             ? 0.25 * fs
+             : widest - (widest - narrowest) * static_cast<double>(i) / static_cast<double>(n - 1);
+}
+
 /// The boundary lines through the crossings of each row.
 void OverlayLines(std::ostringstream& os, const std::vector<const BoundaryLine*>& lines,
-                  const OverlaySpec& sp, const Axis& x, const Axis& y, const Layout& L) {
-  for (const BoundaryLine* b : lines) {
+                  const OverlaySpec& sp, const Axis& x, const Axis& y, double fs) {
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const BoundaryLine* b = lines[i];
     std::ostringstream pts;
     int n = 0;
     for (std::size_t l = 0; l < b->points.size() && l < sp.leg_deg.size(); ++l) {
@@ -385,47 +413,127 @@ void OverlayLines(std::ostringstream& os, const std::vector<const BoundaryLine*>
       }
     }
     os << "<polyline class='boundary' points='" << pts.str() << "' fill='none' stroke='"
-       << b->colour << "' stroke-width='" << Num(0.22 * L.fs) << "'"
+       << b->colour << "' stroke-width='" << Num(LineWidth(i, lines.size(), fs)) << "'"
        << (b->dashed ? " stroke-dasharray='6,4'" : "") << "><title>" << Escape(b->label)
        << "</title></polyline>\n";
   }
 }
 
-/// The legend: colour bar, then one entry per drawn thing.
-void OverlayLegend(std::ostringstream& os, const OverlaySpec& sp,
-                   const std::vector<const BoundaryLine*>& lines, const Layout& L, double vmax,
-                   bool any_uncertain) {
-  double first_y = L.legend_y;
-  if (sp.has_heat) {
-    ColourBar(os, L, L.legend_x, L.legend_y, -vmax * 1e3, vmax * 1e3, sp.heat_label,
-              [&](double v) { return Diverging(v, vmax * 1e3); });
-    first_y += 9.0 * L.fs;
+/// Where the overlay's parts go: the plot, a colour bar to its right, the legend below it in as
+/// many columns as fit. Both sit outside the axes.
+struct OverlayLayout {
+  std::vector<std::string> title;
+  double W = 0, H = 0, fs = 0;
+  double left = 0, right = 0, top = 0, bottom = 0;  ///< plot area
+  double bar_x = 0;                                 ///< colour bar's left edge
+  double legend_y = 0, column_w = 0;
+  std::size_t columns = 1;
+  double EntryX(std::size_t i) const { return left + static_cast<double>(i % columns) * column_w; }
+  double EntryY(std::size_t i) const {
+    return legend_y + static_cast<double>(i / columns) * 1.5 * fs;
   }
+  OverlayLayout(const FigureStyle& st, const std::string& title_text, std::size_t y_tick_chars,
+                std::size_t bar_tick_chars, bool colour_bar, std::size_t nx, std::size_t ny,
+                std::size_t legend_chars, std::size_t legend_entries) {
+    W = std::clamp(st.width_in, 1.0, 20.0) * kPxPerIn;
+    fs = std::clamp(st.font_pt, 4.0, 24.0) * kPxPerPt;
+    title =
+        Wrap(title_text,
+             static_cast<std::size_t>(std::max(10.0, (W - 2.0 * fs) / (kCharWidth * 1.1 * fs))));
+    left = fs * (2.2 + kCharWidth * static_cast<double>(std::max<std::size_t>(y_tick_chars, 2)));
+    top = (1.1 + 1.35 * static_cast<double>(title.size())) * fs;
+    // The colour bar: the bar, its tick labels and its title turned along it.
+    const double bar_w =
+        colour_bar ? 1.2 * fs + 0.8 * fs +
+                         kCharWidth * 0.9 * fs * static_cast<double>(bar_tick_chars) + 2.2 * fs
+                   : 0.0;
+    right = W - 1.2 * fs - bar_w;
+    bar_x = right + 1.2 * fs;
+    // Cells as near square as the width allows, the plot between 0.3 and 0.62 of the width tall.
+    const double cell = (right - left) / static_cast<double>(std::max<std::size_t>(nx, 1));
+    const double plot_h =
+        std::clamp(cell * static_cast<double>(std::max<std::size_t>(ny, 1)), 0.3 * W, 0.62 * W);
+    bottom = top + plot_h;
+    legend_y = bottom + 4.0 * fs;
+    column_w = static_cast<double>(legend_chars) * kCharWidth * fs + 3.0 * fs;
+    columns = std::max<std::size_t>(
+        1, std::min<std::size_t>(3, static_cast<std::size_t>((W - left) / column_w)));
+    const double rows =
+        std::ceil(static_cast<double>(legend_entries) / static_cast<double>(columns));
+    H = legend_y + rows * 1.5 * fs + 0.5 * fs;
+  }
+};
+
+/// The colour bar beside the plot: as tall as the plot, round ticks with their values, its title
+/// (with the unit) turned along it.
+void OverlayColourBar(std::ostringstream& os, const OverlayLayout& L, double vmax_display,
+                      const std::string& label) {
+  const double x = L.bar_x, y0 = L.top, h = L.bottom - L.top, bw = 1.2 * L.fs;
+  const double lo = -vmax_display, hi = vmax_display;
+  const int steps = 60;
+  for (int i = 0; i < steps; ++i) {
+    const double v = hi - (hi - lo) * (i + 0.5) / steps;
+    os << "<rect x='" << Num(x) << "' y='" << Num(y0 + h * i / steps) << "' width='" << Num(bw)
+       << "' height='" << Num(h / steps + 0.3) << "' fill='" << Diverging(v, vmax_display) << "'/>";
+  }
+  os << "\n<rect x='" << Num(x) << "' y='" << Num(y0) << "' width='" << Num(bw) << "' height='"
+     << Num(h) << "' fill='none' stroke='black' stroke-width='0.5'/>\n";
+  std::size_t widest = 1;
+  const int max_ticks = std::max(3, static_cast<int>(h / (2.0 * L.fs)));
+  for (double t : NiceTicks(lo, hi, max_ticks)) {
+    const double py = y0 + (hi - t) / (hi - lo) * h;
+    widest = std::max(widest, Tick(t).size());
+    os << "<line x1='" << Num(x + bw) << "' y1='" << Num(py) << "' x2='" << Num(x + bw + 0.3 * L.fs)
+       << "' y2='" << Num(py)
+       << "' stroke='black' stroke-width='0.5'/><text class='colourbar-tick' x='"
+       << Num(x + bw + 0.5 * L.fs) << "' y='" << Num(py + 0.32 * L.fs) << "' font-size='"
+       << Num(0.9 * L.fs) << "'>" << Tick(t) << "</text>";
+  }
+  const double lx = x + bw + 0.8 * L.fs + kCharWidth * 0.9 * L.fs * static_cast<double>(widest) +
+                    1.0 * L.fs,
+               ly = y0 + 0.5 * h;
+  os << "\n<text class='colourbar-label' x='" << Num(lx) << "' y='" << Num(ly) << "' font-size='"
+     << Num(0.9 * L.fs) << "' text-anchor='middle' transform='rotate(90 " << Num(lx) << " "
+     << Num(ly) << ")'>" << Escape(label) << "</text>\n";
+}
+
+/// The legend below the plot: one entry per marker set (its shape), one saying what filled and
+/// open mean, one per drawn line, and the hatch.
+void OverlayLegend(std::ostringstream& os, const OverlaySpec& sp,
+                   const std::vector<const BoundaryLine*>& lines, const OverlayLayout& L,
+                   bool any_uncertain) {
   std::size_t item = 0;
   const auto entry = [&](const std::string& text) {
-    const double ex = L.EntryX(item), ey = L.EntryY(item, first_y);
-    os << "<text class='legend' x='" << Num(ex + 2.0 * L.fs) << "' y='" << Num(ey + 0.35 * L.fs)
-       << "' font-size='" << Num(L.fs) << "'>" << Escape(text) << "</text>\n";
+    os << "<text class='legend' x='" << Num(L.EntryX(item) + 2.2 * L.fs) << "' y='"
+       << Num(L.EntryY(item) + 0.35 * L.fs) << "' font-size='" << Num(L.fs) << "'>" << Escape(text)
+       << "</text>\n";
     ++item;
   };
   for (const MarkerSet& m : sp.markers) {
-    for (const bool success : {true, false}) {
-      MarkerShape(os, m.shape, L.EntryX(item) + 0.7 * L.fs, L.EntryY(item, first_y), 0.45 * L.fs,
-                  success, "legend-marker");
-      entry(m.label + (success ? ": success" : ": failure"));
-    }
+    MarkerShape(os, m.shape, L.EntryX(item) + 0.8 * L.fs, L.EntryY(item), 0.45 * L.fs, true,
+                "legend-marker");
+    entry(m.label);
   }
-  for (const BoundaryLine* b : lines) {
-    const double ex = L.EntryX(item), ey = L.EntryY(item, first_y);
-    os << "<line x1='" << Num(ex) << "' y1='" << Num(ey) << "' x2='" << Num(ex + 1.5 * L.fs)
-       << "' y2='" << Num(ey) << "' stroke='" << b->colour << "' stroke-width='" << Num(0.22 * L.fs)
-       << "'" << (b->dashed ? " stroke-dasharray='6,4'" : "") << "/>";
+  if (!sp.markers.empty()) {
+    MarkerShape(os, "circle", L.EntryX(item) + 0.3 * L.fs, L.EntryY(item), 0.4 * L.fs, true,
+                "legend-marker");
+    MarkerShape(os, "circle", L.EntryX(item) + 1.3 * L.fs, L.EntryY(item), 0.4 * L.fs, false,
+                "legend-marker");
+    entry("filled: success, open: failure");
+  }
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const BoundaryLine* b = lines[i];
+    const double ex = L.EntryX(item), ey = L.EntryY(item);
+    os << "<line x1='" << Num(ex) << "' y1='" << Num(ey) << "' x2='" << Num(ex + 1.7 * L.fs)
+       << "' y2='" << Num(ey) << "' stroke='" << b->colour << "' stroke-width='"
+       << Num(LineWidth(i, lines.size(), L.fs)) << "'"
+       << (b->dashed ? " stroke-dasharray='6,4'" : "") << "/>";
     entry(b->label);
   }
   if (any_uncertain) {
-    const double ex = L.EntryX(item), ey = L.EntryY(item, first_y);
+    const double ex = L.EntryX(item), ey = L.EntryY(item);
     os << "<rect x='" << Num(ex) << "' y='" << Num(ey - 0.5 * L.fs) << "' width='"
-       << Num(1.4 * L.fs) << "' height='" << Num(L.fs)
+       << Num(1.7 * L.fs) << "' height='" << Num(L.fs)
        << "' fill='url(#hatch)' stroke='#555555' stroke-width='0.5'/>";
     entry(sp.uncertain_label);
   }
@@ -436,10 +544,8 @@ void OverlayLegend(std::ostringstream& os, const OverlaySpec& sp,
 std::string OverlaySvg(const OverlaySpec& sp, const FigureStyle& style) {
   // Legend entries (what is drawn, and nothing else).
   std::vector<std::string> legend;
-  for (const MarkerSet& m : sp.markers) {
-    legend.push_back(m.label + ": success");
-    legend.push_back(m.label + ": failure");
-  }
+  for (const MarkerSet& m : sp.markers) legend.push_back(m.label);
+  if (!sp.markers.empty()) legend.push_back("filled: success, open: failure");
   std::vector<const BoundaryLine*> lines;
   for (const BoundaryLine& b : sp.lines) {
     if (Drawable(b)) {
@@ -452,17 +558,6 @@ std::string OverlaySvg(const OverlaySpec& sp, const FigureStyle& style) {
     for (bool u : row) any_uncertain = any_uncertain || u;
   }
   if (any_uncertain) legend.push_back(sp.uncertain_label);
-  std::size_t legend_chars = MaxChars(legend);
-  if (sp.has_heat) legend_chars = std::max(legend_chars, sp.heat_label.size());
-  const Layout L(style, sp.title, MaxChars(Labels(sp.leg_deg)), legend_chars, legend.size(),
-                 sp.has_heat);
-  std::ostringstream os;
-  os << Header(L);
-  os << "<defs><pattern id='hatch' width='6' height='6' patternUnits='userSpaceOnUse' "
-        "patternTransform='rotate(45)'>"
-        "<line x1='0' y1='0' x2='0' y2='6' stroke='#555555' "
-        "stroke-width='1.2'/></pattern></defs>\n";
-  const Axis x(sp.wing_deg, L.left, L.right), y(sp.leg_deg, L.bottom, L.top);
   double vmax = 0;
   if (sp.has_heat) {
     for (const auto& row : sp.heat) {
@@ -472,11 +567,32 @@ std::string OverlaySvg(const OverlaySpec& sp, const FigureStyle& style) {
     }
   }
   if (vmax <= 0) vmax = 1e-3;
+  const OverlayLayout L(style, sp.title, MaxChars(Labels(sp.leg_deg)),
+                        Tick(-std::floor(vmax * 1e3)).size() + 1, sp.has_heat, sp.wing_deg.size(),
+                        sp.leg_deg.size(), MaxChars(legend), legend.size());
+  std::ostringstream os;
+  const double w_in = L.W / kPxPerIn, h_in = L.H / kPxPerIn;
+  os << "<?xml version='1.0' encoding='UTF-8'?>\n<svg xmlns='http://www.w3.org/2000/svg' width='"
+     << Num(w_in) << "in' height='" << Num(h_in) << "in' viewBox='0 0 " << Num(L.W) << " "
+     << Num(L.H) << "' font-family='DejaVu Sans, sans-serif'>\n";
+  os << "<rect width='100%' height='100%' fill='white'/>\n";
+  for (std::size_t i = 0; i < L.title.size(); ++i) {
+    os << "<text class='title' x='" << Num(0.5 * L.W) << "' y='"
+       << Num((1.4 + 1.35 * static_cast<double>(i)) * L.fs) << "' font-size='" << Num(1.1 * L.fs)
+       << "' text-anchor='middle'>" << Escape(L.title[i]) << "</text>\n";
+  }
+  os << "<defs><pattern id='hatch' width='6' height='6' patternUnits='userSpaceOnUse' "
+        "patternTransform='rotate(45)'>"
+        "<line x1='0' y1='0' x2='0' y2='6' stroke='#555555' "
+        "stroke-width='1.2'/></pattern></defs>\n";
+  const Axis x(sp.wing_deg, L.left, L.right), y(sp.leg_deg, L.bottom, L.top);
   OverlayCells(os, sp, x, y, vmax);
-  OverlayMarkers(os, sp, x, y, L);
-  OverlayLines(os, lines, sp, x, y, L);
-  Axes(os, L, x, y, "wing opening amplitude (deg)", "leg oscillation amplitude (deg)");
-  OverlayLegend(os, sp, lines, L, vmax, any_uncertain);
+  OverlayLines(os, lines, sp, x, y, L.fs);
+  OverlayMarkers(os, sp, x, y, L.fs);
+  Axes(os, Frame{L.left, L.right, L.top, L.bottom, L.fs}, x, y, "wing opening amplitude (deg)",
+       "leg oscillation amplitude (deg)");
+  if (sp.has_heat) OverlayColourBar(os, L, vmax * 1e3, sp.heat_label);
+  OverlayLegend(os, sp, lines, L, any_uncertain);
   os << "</svg>\n";
   return os.str();
 }

@@ -81,7 +81,7 @@ std::string CurvesSvg(const std::string& title, const std::string& x_label,
                       const std::vector<Dot>& dots, double y_lo = kNaN, double y_hi = kNaN,
                       const FigureStyle& style = {});
 
-/// Round tick values covering [lo, hi] (steps of 1, 2 or 5 times a power of ten), at most
+/// Round tick values covering [lo, hi] (steps of 1, 2, 2.5 or 5 times a power of ten), at most
 /// `max_ticks` of them.
 std::vector<double> NiceTicks(double lo, double hi, int max_ticks);
 /// Every `stride`-th value of `values` starting with the first, so that labels of `max_chars`

@@ -172,6 +172,12 @@ selfright_test(anchor_protocol_test LINK selfright_anchor selfright_bullet_ancho
 add_test(NAME cli.reports_say_what_ran COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/cli/reports_test.sh" ${SR}
   "${CMAKE_CURRENT_SOURCE_DIR}/cli/tiny.toml" "${CMAKE_CURRENT_BINARY_DIR}/reports_work")
 selfright_timeout(300 cli.reports_say_what_ran)
+# compare on any two folders: itself gives zero, different grids compare on what they share.
+add_test(NAME cli.compare_any_two_folders COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/cli/compare_test.sh" ${SR}
+  "${CMAKE_CURRENT_BINARY_DIR}/compare_work")
+selfright_timeout(300 cli.compare_any_two_folders)
 # docs/reference.md is generated from the config schema: the page and the code must agree.
 add_test(NAME docs.reference_is_current COMMAND sh -c "\"$1\" check --reference | diff -u \"$2\" -"
   sh ${SR} "${PROJECT_SOURCE_DIR}/docs/reference.md")
+add_test(NAME docs.columns_are_current COMMAND sh -c "\"$1\" check --columns | diff -u \"$2\" -"
+  sh ${SR} "${PROJECT_SOURCE_DIR}/docs/columns.md")

@@ -1,6 +1,7 @@
 // Folder-to-folder agreement.
 #include "analysis_commands.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -61,69 +62,155 @@ nlohmann::json AgreementJson(double phase, const compare::Agreement& g) {
 
 }  // namespace
 
+namespace {
+
+/// A side's boundary the way the run's own report draws it: the margin's zero contour for the
+/// Eq. 22 prediction, the outcome boundary otherwise.
+std::vector<compare::BoundaryPoint> BoundaryOf(const compare::OutcomeMap& m,
+                                               const std::string& attempt) {
+  return attempt == "prediction" ? compare::MarginBoundary(m) : compare::OutcomeBoundary(m);
+}
+
+bool PhaseWanted(const std::vector<double>& phases, double phase) {
+  return phases.empty() || std::any_of(phases.begin(), phases.end(), [&](double p) {
+           return std::abs(p - phase) <= compare::kAxisMatchDeg;
+         });
+}
+
+std::string MapName(const compare::MapKey& k) {
+  return "phase " + model::FormatDouble(k.second) + (k.first.empty() ? "" : " (" + k.first + ")");
+}
+
+nlohmann::json ShiftRowsJson(const std::vector<compare::BoundaryShiftRow>& shifts) {
+  const auto num = [](double x) {
+    return std::isnan(x) ? nlohmann::json(nullptr) : nlohmann::json(x);
+  };
+  nlohmann::json rows = nlohmann::json::array();
+  for (const auto& r : shifts) {
+    rows.push_back({{"leg_amplitude_deg", r.leg_deg},
+                    {"a_boundary_deg", num(r.a.wing_deg)},
+                    {"a_boundary", r.a.kind},
+                    {"b_boundary_deg", num(r.b.wing_deg)},
+                    {"b_boundary", r.b.kind},
+                    {"shift_deg", num(r.shift_deg)},
+                    {"gained", r.gained},
+                    {"lost", r.lost}});
+  }
+  return rows;
+}
+
+}  // namespace
+
+std::string CompareAttemptOfB(const CompareOptions& opt) {
+  return !opt.attempt_b.empty()        ? opt.attempt_b
+         : opt.attempt == "prediction" ? std::string("single_stroke")
+                                       : opt.attempt;
+}
+
 int CmdCompare(const CompareOptions& opt) {
   const auto a_rows = LoadRows(opt.dir_a, "DIR_A"), b_rows = LoadRows(opt.dir_b, "DIR_B");
-  const std::string att_b = !opt.attempt_b.empty()        ? opt.attempt_b
-                            : opt.attempt == "prediction" ? "single_stroke"
-                                                          : opt.attempt;
-  const auto am = compare::MapsOf(a_rows, opt.engine_a, opt.attempt),
-             bm = compare::MapsOf(b_rows, opt.engine_b, att_b);
+  const std::string att_b = CompareAttemptOfB(opt);
+  auto am = compare::MapsOf(a_rows, opt.engine_a, opt.attempt);
+  const auto bm = compare::MapsOf(b_rows, opt.engine_b, att_b);
   if (am.empty() || bm.empty()) {
     throw model::InputError({model::InputProblem{
         "<command line>", 0, 0, am.empty() ? "--engine-a" : "--engine-b",
         am.empty() ? opt.engine_a + "/" + opt.attempt : opt.engine_b + "/" + att_b,
         "no rows of that engine and attempt in the folder"}});
   }
+  // The --phase filter: each value must be a phase of A's maps.
+  for (double p : opt.phases) {
+    if (std::none_of(am.begin(), am.end(), [&](const auto& kv) {
+          return std::abs(kv.first.second - p) <= compare::kAxisMatchDeg;
+        })) {
+      std::string have;
+      for (const auto& [k, m] : am)
+        have += (have.empty() ? "" : ", ") + model::FormatDouble(k.second);
+      throw model::InputError(
+          {model::InputProblem{"<command line>", 0, 0, "--phase", model::FormatDouble(p),
+                               "not a phase of DIR_A (allowed: " + have + ")"}});
+    }
+  }
+  for (auto it = am.begin(); it != am.end();) {
+    it = PhaseWanted(opt.phases, it->first.second) ? std::next(it) : am.erase(it);
+  }
+  // Maps of A that B lacks, and the other way, are named and left out; shared maps are compared
+  // on the cells both grids have. Everything is written once nothing can fail any more.
+  std::string notes, only_a, only_b;
+  for (const auto& [k, m] : am) {
+    if (!bm.count(k)) only_a += (only_a.empty() ? "" : ", ") + MapName(k);
+  }
+  for (const auto& [k, m] : bm) {
+    if (!am.count(k) && PhaseWanted(opt.phases, k.second))
+      only_b += (only_b.empty() ? "" : ", ") + MapName(k);
+  }
+  if (!only_a.empty()) notes += "only in A, not compared: " + only_a + "\n";
+  if (!only_b.empty()) notes += "only in B, not compared: " + only_b + "\n";
   nlohmann::json maps = nlohmann::json::array();
-  std::printf("A = %s %s (%s), B = %s %s (%s)\n%-8s %6s %10s %7s %6s %6s %12s\n",
-              opt.engine_a.c_str(), opt.attempt.c_str(), opt.dir_a.c_str(), opt.engine_b.c_str(),
-              att_b.c_str(), opt.dir_b.c_str(), "phase", "cells", "agreement", "kappa", "A_only",
-              "B_only", "offset_deg");
-  for (const auto& [where, a] : am) {
-    const double phase = where.second;
+  std::ostringstream table;
+  char line[256];
+  std::size_t compared = 0;
+  for (const auto& [where, a_full] : am) {
     auto it = bm.find(where);
-    if (it == bm.end() || it->second.wing_deg != a.wing_deg || it->second.leg_deg != a.leg_deg) {
-      throw model::InputError({model::InputProblem{
-          "<command line>", 0, 0, "DIR_B", opt.dir_b,
-          "its grid differs from DIR_A's at phase " + model::FormatDouble(phase)}});
+    if (it == bm.end()) continue;
+    const compare::OutcomeMap& b_full = it->second;
+    const auto wing = compare::SharedValues(a_full.wing_deg, b_full.wing_deg);
+    const auto leg = compare::SharedValues(a_full.leg_deg, b_full.leg_deg);
+    const std::size_t a_cells = a_full.wing_deg.size() * a_full.leg_deg.size(),
+                      b_cells = b_full.wing_deg.size() * b_full.leg_deg.size(),
+                      shared = wing.size() * leg.size();
+    if (shared == 0) {
+      notes += MapName(where) + ": the grids share no cell, not compared\n";
+      continue;
     }
-    const bool a_margin = opt.attempt == "prediction";
-    const auto ab = a_margin ? compare::MarginBoundary(a) : compare::OutcomeBoundary(a);
-    const compare::Agreement g =
-        compare::Compare(a, it->second, ab, compare::OutcomeBoundary(it->second));
-    std::printf("%-8g %6zu %10s %7s %6zu %6zu %12s %s\n", phase, g.cells,
-                Fmt(g.agreement, 3).c_str(), Fmt(g.kappa, 3).c_str(), g.a_only, g.b_only,
-                Fmt(g.mean_abs_offset_deg, 2).c_str(), where.first.c_str());
+    if (shared != a_cells || shared != b_cells) {
+      notes += MapName(where) + ": compared on the " + std::to_string(shared) +
+               " cells both grids have (A " + std::to_string(a_cells) + ", B " +
+               std::to_string(b_cells) + "): wing " + model::FormatDouble(wing.front()) + " to " +
+               model::FormatDouble(wing.back()) + " deg (" + std::to_string(wing.size()) +
+               " values), leg " + model::FormatDouble(leg.front()) + " to " +
+               model::FormatDouble(leg.back()) + " deg (" + std::to_string(leg.size()) +
+               " values)\n";
+    }
+    ++compared;
+    const compare::OutcomeMap a = compare::OnGrid(a_full, wing, leg),
+                              b = compare::OnGrid(b_full, wing, leg);
+    const auto ab = BoundaryOf(a, opt.attempt), bb = BoundaryOf(b, att_b);
+    const compare::Agreement g = compare::Compare(a, b, ab, bb);
+    std::snprintf(line, sizeof line, "%-8g %6zu %10s %7s %6zu %6zu %12s %s\n", where.second,
+                  g.cells, Fmt(g.agreement, 3).c_str(), Fmt(g.kappa, 3).c_str(), g.a_only, g.b_only,
+                  Fmt(g.mean_abs_offset_deg, 2).c_str(), where.first.c_str());
+    table << line;
     // The signed boundary shift per leg amplitude, B against A.
-    const auto shifts = compare::BoundaryShifts(a, it->second, a_margin, false);
-    std::printf("%s", compare::BoundaryShiftTable(shifts, opt.dir_a, opt.dir_b).c_str());
-    nlohmann::json j = AgreementJson(phase, g);
+    const auto shifts =
+        compare::BoundaryShifts(a, b, opt.attempt == "prediction", att_b == "prediction");
+    table << compare::BoundaryShiftTable(shifts, opt.dir_a, opt.dir_b);
+    nlohmann::json j = AgreementJson(where.second, g);
     j["setting"] = where.first;
-    nlohmann::json rows = nlohmann::json::array();
-    for (const auto& r : shifts) {
-      rows.push_back({{"leg_amplitude_deg", r.leg_deg},
-                      {"a_boundary_deg", std::isnan(r.a.wing_deg) ? nlohmann::json(nullptr)
-                                                                  : nlohmann::json(r.a.wing_deg)},
-                      {"a_boundary", r.a.kind},
-                      {"b_boundary_deg", std::isnan(r.b.wing_deg) ? nlohmann::json(nullptr)
-                                                                  : nlohmann::json(r.b.wing_deg)},
-                      {"b_boundary", r.b.kind},
-                      {"shift_deg", std::isnan(r.shift_deg) ? nlohmann::json(nullptr)
-                                                            : nlohmann::json(r.shift_deg)},
-                      {"gained", r.gained},
-                      {"lost", r.lost}});
-    }
-    j["rows"] = rows;
+    j["a_cells"] = a_cells;
+    j["b_cells"] = b_cells;
+    j["rows"] = ShiftRowsJson(shifts);
     maps.push_back(j);
+  }
+  if (compared == 0) {
+    throw model::InputError({model::InputProblem{
+        "<command line>", 0, 0, "DIR_B", opt.dir_b,
+        "shares no map and cell with DIR_A" +
+            (notes.empty() ? std::string() : " (" + notes.substr(0, notes.size() - 1) + ")")}});
   }
   if (!opt.out.empty()) {
     compare::CreateFolder(opt.out);
     const nlohmann::json j{
         {"a", {{"dir", opt.dir_a}, {"engine", opt.engine_a}, {"attempt", opt.attempt}}},
         {"b", {{"dir", opt.dir_b}, {"engine", opt.engine_b}, {"attempt", att_b}}},
+        {"not_compared", notes},
         {"maps", maps}};
     compare::WriteFileAtomic((fs::path(opt.out) / "agreement.json").string(), j.dump(2) + "\n");
   }
+  std::printf("A = %s %s (%s), B = %s %s (%s)\n%s%-8s %6s %10s %7s %6s %6s %12s\n%s",
+              opt.engine_a.c_str(), opt.attempt.c_str(), opt.dir_a.c_str(), opt.engine_b.c_str(),
+              att_b.c_str(), opt.dir_b.c_str(), notes.c_str(), "phase", "cells", "agreement",
+              "kappa", "A_only", "B_only", "offset_deg", table.str().c_str());
   return 0;
 }
 

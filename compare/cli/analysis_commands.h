@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "model/experiment.h"
 
@@ -13,7 +14,10 @@ struct CompareOptions {
   std::string attempt = "whole";  ///< whole | single_stroke | prediction (for A)
   std::string attempt_b;  ///< default: the same as A's ("single_stroke" when A is "prediction")
   std::string out;        ///< optional: write agreement.json there
+  std::vector<double> phases;  ///< only these phases of A's maps; empty: every phase
 };
+/// B's attempt: --attempt-b, else A's ("single_stroke" when A is "prediction").
+std::string CompareAttemptOfB(const CompareOptions& opt);
 /// Agreement between two results folders on the same grid; exit code.
 int CmdCompare(const CompareOptions& opt);
 

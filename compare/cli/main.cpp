@@ -65,7 +65,11 @@ model::ExperimentSpec LoadSpec(const std::string& path, const model::ConfigOverr
 
 // ---------------------------------------------------------------- check
 int CmdCheck(const std::string& path, const model::ConfigOverrides& sets, bool ranges,
-             bool reference) {
+             bool reference, bool columns) {
+  if (columns) {
+    std::cout << compare::ResultsCsvColumnsMarkdown();
+    return kExitOk;
+  }
   if (reference) {
     // Every key's default is the embedded paper.toml's: the experiment run runs without a config.
     std::cout << model::FormatReference(model::LoadPaperConfig());
@@ -348,7 +352,7 @@ struct Command {
 Command AddCheck(CLI::App& app) {
   struct Args {
     std::string config;
-    bool ranges = false, reference = false;
+    bool ranges = false, reference = false, columns = false;
     std::vector<std::string> sets;
   };
   auto a = std::make_shared<Args>();
@@ -358,10 +362,12 @@ Command AddCheck(CLI::App& app) {
   check->add_flag("--ranges", a->ranges, "list every key's allowed values and the reason for them");
   check->add_flag("--reference", a->reference,
                   "print docs/reference.md: every key's default, allowed values and reason");
+  check->add_flag("--columns", a->columns,
+                  "print docs/columns.md: every results.csv column, its unit and meaning");
   check->add_option("--set", a->sets,
                     "TABLE.KEY=VALUE: override a config key with a TOML value; repeatable");
   return {check, [a](const std::string&) {
-            return CmdCheck(a->config, ParseSets(a->sets), a->ranges, a->reference);
+            return CmdCheck(a->config, ParseSets(a->sets), a->ranges, a->reference, a->columns);
           }};
 }
 
@@ -463,6 +469,10 @@ Command AddMerge(CLI::App& app) {
   return {merge, [m](const std::string&) { return cli::MergeJob(*m); }};
 }
 
+/// The attempts `compare` reads: each side's rows of one attempt ("prediction": the template's
+/// Eq. 22 verdicts, boundary from the margin's zero contour, as in the run's own report).
+const std::string kCompareAttempts = "whole, single_stroke, prediction";
+
 int RunCompare(const cli::CompareOptions& cmp) {
   for (const auto& [flag, v] : {std::pair<const char*, std::string>{"--engine-a", cmp.engine_a},
                                 {"--engine-b", cmp.engine_b}}) {
@@ -472,10 +482,12 @@ int RunCompare(const cli::CompareOptions& cmp) {
                                "unknown engine (allowed: " + model::EngineNames() + ")"}});
     }
   }
-  if (cmp.attempt != "whole" && cmp.attempt != "single_stroke" && cmp.attempt != "prediction") {
-    throw model::InputError(
-        {model::InputProblem{"<command line>", 0, 0, "--attempt", cmp.attempt,
-                             "unknown attempt (allowed: whole, single_stroke, prediction)"}});
+  for (const auto& [flag, v] : {std::pair<const char*, std::string>{"--attempt", cmp.attempt},
+                                {"--attempt-b", cli::CompareAttemptOfB(cmp)}}) {
+    if (v != "whole" && v != "single_stroke" && v != "prediction") {
+      throw model::InputError({model::InputProblem{
+          "<command line>", 0, 0, flag, v, "unknown attempt (allowed: " + kCompareAttempts + ")"}});
+    }
   }
   return cli::CmdCompare(cmp);
 }
@@ -484,8 +496,8 @@ Command AddCompare(CLI::App& app) {
   auto cmp = std::make_shared<cli::CompareOptions>();
   auto* compare_cmd =
       app.add_subcommand("compare",
-                         "Agreement between two results folders on the same grid, and B's signed "
-                         "boundary shift against A per leg amplitude");
+                         "Agreement between two results folders on the maps and cells they share, "
+                         "and B's signed boundary shift against A per leg amplitude");
   compare_cmd->add_option("DIR_A", cmp->dir_a, "results folder A")->required();
   compare_cmd->add_option("DIR_B", cmp->dir_b, "results folder B")->required();
   compare_cmd
@@ -498,7 +510,10 @@ Command AddCompare(CLI::App& app) {
       ->capture_default_str();
   compare_cmd->add_option(
       "--attempt-b", cmp->attempt_b,
-      "B's rows: whole | single_stroke (default: as A; single_stroke for prediction)");
+      "B's rows: whole | single_stroke | prediction (default: as A; single_stroke for prediction)");
+  compare_cmd->add_option("--phase", cmp->phases,
+                          "compare only this phase of A's maps; repeatable (default: every phase "
+                          "both folders have)");
   compare_cmd->add_option("--out", cmp->out, "also write agreement.json into this folder");
   return {compare_cmd, [cmp](const std::string&) { return RunCompare(*cmp); }};
 }

@@ -180,7 +180,7 @@ std::optional<RowKey> KeyOfRow(const std::string& line) {
   if (cell.empty() || cell.size() > 18 ||
       cell.find_first_not_of("0123456789") != std::string::npos || !ls)
     return std::nullopt;
-  return RowKey{std::stoul(cell), engine, attempt, variant};
+  return RowKey{std::stoul(cell), engine, attempt, compare::NameFromCsv(variant)};
 }
 
 /// The complete lines of a text (a last line without its newline is dropped).

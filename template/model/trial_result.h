@@ -18,6 +18,10 @@ enum class Outcome {
 
 const char* OutcomeName(Outcome o);
 inline bool IsSuccess(Outcome o) { return o == Outcome::kSuccess; }
+/// A success, a success while closing or a failure: the outcomes a map can hold.
+inline bool IsValidOutcome(Outcome o) {
+  return o == Outcome::kSuccess || o == Outcome::kSuccessWhileClosing || o == Outcome::kFailure;
+}
 
 /// The paper's energy budget (Sec. V.B, Eq. 22), in J.
 struct EnergyBudget {

@@ -83,5 +83,27 @@ TEST(Agreement, KappaOfPerfectDisagreementIsMinusOne) {
   EXPECT_DOUBLE_EQ(CohensKappa(5, 5, 0, 0), 1.0);
 }
 
+TEST(Agreement, TwoGridsAreComparedOnTheCellsTheyShare) {
+  // A: wing 66..72 at legs 20, 30; B: wing 68, 70, 74 (as a CSV reads them back, 1e-9 off) at
+  // leg 30 only. They share wing 68 and 70 at leg 30, and each sub-map keeps its own outcomes.
+  const OutcomeMap a = Map({{0, 0, 1, 1}, {0, 1, 1, 1}});
+  OutcomeMap b;
+  b.wing_deg = {68 + 1e-9, 70, 74};
+  b.leg_deg = {30};
+  b.outcome = {{0, 1, 1}};
+  b.margin = {{-1e-3, 2e-3, 3e-3}};
+  const auto wing = SharedValues(a.wing_deg, b.wing_deg), leg = SharedValues(a.leg_deg, b.leg_deg);
+  ASSERT_EQ(wing.size(), 2u);
+  EXPECT_DOUBLE_EQ(wing[0], 68);
+  ASSERT_EQ(leg, std::vector<double>{30});
+  const OutcomeMap as = OnGrid(a, wing, leg), bs = OnGrid(b, wing, leg);
+  EXPECT_EQ(as.outcome, (std::vector<std::vector<int>>{{1, 1}}));
+  EXPECT_EQ(bs.outcome, (std::vector<std::vector<int>>{{0, 1}}));
+  EXPECT_DOUBLE_EQ(bs.margin[0][1], 2e-3);
+  const Agreement g = Compare(as, bs, OutcomeBoundary(as), OutcomeBoundary(bs));
+  EXPECT_EQ(g.cells, 2u);
+  EXPECT_EQ(g.a_only, 1u);
+}
+
 }  // namespace
 }  // namespace selfright::compare

@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+#include <vector>
+
 namespace selfright::compare {
 namespace {
 
@@ -58,6 +61,35 @@ TEST(PaperAnalyses, ContrastIgnoresRoundOffDifferences) {
   const auto m = CheckMonotonicity(mono);
   ASSERT_FALSE(m.empty());
   EXPECT_EQ(m[0].wing_violations, 1u);
+}
+
+std::size_t Count(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
+  return n;
+}
+
+// Two attempts whose good-vs-bad tables are equal number for number get one table that names
+// both and says why; a table that differs in one number is printed on its own.
+TEST(PaperAnalyses, EqualContrastTablesArePrintedOnce) {
+  std::vector<ResultRow> rows;
+  for (const char* attempt : {"single_stroke", "whole"}) {
+    for (const double wing : {70.0, 72.0}) {
+      for (const double phase : {0.25, 0.5}) {
+        ResultRow r = Row(phase, wing, phase == 0.5, phase == 0.5 ? 0.01 : -0.01);
+        r.attempt = attempt;
+        rows.push_back(r);
+      }
+    }
+  }
+  const std::string same = AnalyseRows(rows, false).markdown;
+  EXPECT_EQ(Count(same, "### Good phase 0.5 vs bad phase 0.25"), 1u) << same;
+  EXPECT_NE(same.find("(template, single_stroke and whole)"), std::string::npos) << same;
+  EXPECT_NE(same.find("tables are equal number for number"), std::string::npos);
+  rows.back().W_stop_J = -0.002;  // the whole attempt's (72, 0.5) cell now differs
+  const std::string differ = AnalyseRows(rows, false).markdown;
+  EXPECT_EQ(Count(differ, "### Good phase 0.5 vs bad phase 0.25"), 2u) << differ;
+  EXPECT_EQ(differ.find("equal number for number"), std::string::npos);
 }
 
 }  // namespace

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -119,6 +121,72 @@ TEST(Report, OneFigurePerMapWithTheUncertainCellHatched) {
     ++hatched;
   EXPECT_EQ(cells, 4u);
   EXPECT_EQ(hatched, 1u);
+}
+
+std::vector<std::string> LegendOf(const std::string& svg) {
+  std::vector<std::string> out;
+  const std::string open = "<text class='legend'";
+  for (std::size_t p = svg.find(open); p != std::string::npos; p = svg.find(open, p + 1)) {
+    const std::size_t b = svg.find('>', p) + 1;
+    out.push_back(svg.substr(b, svg.find('<', b) - b));
+  }
+  return out;
+}
+
+// A figure per attempt, each with every engine's outcomes as markers and at most four boundary
+// lines: the whole attempt's (one per engine) and the single stroke's (one per engine and the
+// template's Eq. 22 boundary, the paper's Fig. 7).
+TEST(Report, EachAttemptHasItsFigureWithEveryEnginesMarkersAndAtMostFourLines) {
+  std::vector<ResultRow> rows = Rows();
+  for (std::size_t c = 0; c < 4; ++c) {
+    for (const char* e : {"template", "bullet", "mujoco"})
+      rows.push_back(Row(e, "single_stroke", "", c, c % 2 == 1));
+  }
+  const ReportFiles rep = MakeReport(rows, ReportContext{});
+  std::map<std::string, std::string> figs(rep.figures.begin(), rep.figures.end());
+  ASSERT_TRUE(figs.count("figures/phase_0.5.svg"));
+  ASSERT_TRUE(figs.count("figures/single_stroke_phase_0.5.svg"));
+  EXPECT_NE(rep.markdown.find("(figures/single_stroke_phase_0.5.svg)"), std::string::npos);
+  for (const auto& [name, lines] : std::map<std::string, std::vector<std::string>>{
+           {"figures/phase_0.5.svg", {"template boundary", "bullet boundary", "mujoco boundary"}},
+           {"figures/single_stroke_phase_0.5.svg",
+            {"template Eq. 22 (margin = 0)", "template boundary", "bullet boundary",
+             "mujoco boundary"}}}) {
+    const auto legend = LegendOf(figs.at(name));
+    for (const char* e : {"template", "bullet", "mujoco"})
+      EXPECT_NE(std::find(legend.begin(), legend.end(), e), legend.end()) << name << " " << e;
+    std::vector<std::string> drawn;
+    for (const auto& l : legend) {
+      if (l.find("boundary") != std::string::npos || l.find("Eq. 22") != std::string::npos)
+        drawn.push_back(l);
+    }
+    EXPECT_EQ(drawn, lines) << name;
+    EXPECT_LE(drawn.size(), 4u);
+  }
+}
+
+// The report says at the top of each map what its certainty rests on, and warns when one
+// anchor alone defines it: the same outcomes give other "certain" counts with other anchors.
+TEST(Report, TheCertaintyLineNamesItsAnchorsAndVariants) {
+  const ReportFiles both = MakeReport(Rows(), ReportContext{});
+  EXPECT_NE(both.markdown.find("Certainty on this map rests on bullet (variant time_step/2) and "
+                               "mujoco (no variants)."),
+            std::string::npos)
+      << both.markdown;
+  EXPECT_EQ(both.markdown.find("One anchor alone"), std::string::npos);
+  std::vector<ResultRow> bullet_only;
+  for (const auto& r : Rows()) {
+    if (r.engine != "mujoco") bullet_only.push_back(r);
+  }
+  const ReportFiles one = MakeReport(bullet_only, ReportContext{});
+  EXPECT_NE(one.markdown.find("Certainty on this map rests on bullet (variant time_step/2). "
+                              "**One anchor alone defines it"),
+            std::string::npos)
+      << one.markdown;
+  EXPECT_NE(one.summary.find("one anchor alone"), std::string::npos) << one.summary;
+  const auto& basis = one.agreement.at("certainty").at(0).at("defined_by");
+  ASSERT_EQ(basis.size(), 1u);
+  EXPECT_EQ(basis[0].at("anchor"), "bullet");
 }
 
 }  // namespace

@@ -61,6 +61,7 @@ TEST(ResultsFolder, NumericColumnsCarryUnits) {
       "outcome",
       "reason",
       "side",
+      "success",
       "success_stroke",
       "predicted_outcome",
       "budget_complete",
@@ -78,6 +79,80 @@ TEST(ResultsFolder, NumericColumnsCarryUnits) {
         col.size() > 2 && (col.rfind("_J") == col.size() - 2 || col.rfind("_s") == col.size() - 2 ||
                            col.rfind("_deg") == col.size() - 4);
     EXPECT_TRUE(has_unit) << col;
+  }
+}
+
+std::vector<std::string> Fields(const std::string& line) {
+  std::vector<std::string> f;
+  std::stringstream ss(line);
+  std::string x;
+  while (std::getline(ss, x, ',')) f.push_back(x);
+  if (!line.empty() && line.back() == ',') f.push_back("");
+  return f;
+}
+
+TEST(ResultsFolder, RowsNameTheDefaultsAndSayYesOrNoExplicitly) {
+  // What pandas and str.startswith read: the default variant and setting by name, a boolean
+  // success that is false for a success while closing and empty without a valid outcome, no
+  // stroke or time for a robot that did not roll over, and 30 deg echoed as 30.
+  const std::string header = ResultsCsvHeader();
+  const auto names = Fields(header.substr(0, header.size() - 1));
+  const auto col = [&](const std::string& n) {
+    return static_cast<std::size_t>(std::find(names.begin(), names.end(), n) - names.begin());
+  };
+  ASSERT_EQ(names.size(), ResultsCsvColumns().size());
+  const std::pair<model::Outcome, const char*> cases[] = {
+      {model::Outcome::kSuccess, "true"},
+      {model::Outcome::kSuccessWhileClosing, "false"},
+      {model::Outcome::kFailure, "false"},
+      {model::Outcome::kNumericalFault, ""}};
+  std::string csv = header;
+  for (const auto& [outcome, success] : cases) {
+    model::TrialResult r;
+    r.engine = "template";
+    r.outcome = outcome;
+    const bool rolled =
+        outcome == model::Outcome::kSuccess || outcome == model::Outcome::kSuccessWhileClosing;
+    r.t_success = rolled ? 1.25 : -1;
+    r.success_stroke = rolled ? 2 : 0;
+    RowContext at;
+    at.attempt = "whole";
+    at.point = model::TrialPoint{model::DegToRad(30), model::DegToRad(70), 0.5};
+    const std::string row = ResultsCsvRow(at, r);
+    csv += row;
+    const auto f = Fields(row.substr(0, row.size() - 1));
+    ASSERT_EQ(f.size(), names.size()) << row;
+    EXPECT_EQ(f[col("success")], success) << model::OutcomeName(outcome);
+    EXPECT_EQ(f[col("variant")], "default");
+    EXPECT_EQ(f[col("setting")], "default");
+    EXPECT_EQ(f[col("wing_amplitude_deg")], "30");
+    EXPECT_EQ(f[col("success_stroke")], rolled ? "2" : "");
+    EXPECT_EQ(f[col("t_success_s")], rolled ? "1.25" : "");
+  }
+  // Read back, the defaults are the empty names the report and resume use inside.
+  for (const ResultRow& r : ParseResultsCsv(csv)) {
+    EXPECT_EQ(r.variant, "");
+    EXPECT_EQ(r.setting, "");
+  }
+  model::TrialResult r;
+  r.engine = "template";
+  EXPECT_EQ(TrialJson(model::TrialPoint{model::DegToRad(30), model::DegToRad(70), 0.5}, r)
+                .at("wing_amplitude_deg")
+                .get<double>(),
+            30.0);
+}
+
+TEST(ResultsFolder, TheColumnDictionaryNamesEveryColumnWithItsUnit) {
+  const std::string md = ResultsCsvColumnsMarkdown();
+  for (const CsvColumn& c : ResultsCsvColumns()) {
+    EXPECT_NE(md.find("| `" + std::string(c.name) + "` | " + (*c.unit ? c.unit : "-") + " |"),
+              std::string::npos)
+        << c.name;
+    // A column with a unit says it in its name.
+    if (*c.unit) {
+      const std::string n = c.name, u = std::string("_") + c.unit;
+      EXPECT_EQ(n.substr(n.size() - u.size()), u) << n;
+    }
   }
 }
 

@@ -3,8 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 namespace selfright::compare {
 namespace {
@@ -13,6 +15,23 @@ std::size_t Count(const std::string& text, const std::string& what) {
   std::size_t n = 0;
   for (std::size_t p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
   return n;
+}
+
+/// The text of every <text class='cls' ...> element, in order.
+std::vector<std::string> Texts(const std::string& svg, const std::string& cls) {
+  std::vector<std::string> out;
+  const std::string open = "<text class='" + cls + "'";
+  for (std::size_t p = svg.find(open); p != std::string::npos; p = svg.find(open, p + 1)) {
+    const std::size_t b = svg.find('>', p) + 1;
+    out.push_back(svg.substr(b, svg.find('<', b) - b));
+  }
+  return out;
+}
+
+/// The numeric attribute `name` of the first element holding `marker` from position `from`.
+double Attr(const std::string& svg, std::size_t from, const std::string& name) {
+  const std::size_t a = svg.find(" " + name + "='", from) + name.size() + 3;
+  return std::stod(svg.substr(a, svg.find('\'', a) - a));
 }
 
 OutcomeMap Map() {
@@ -82,7 +101,92 @@ TEST(OverlaySvg, EscapesLabels) {
   EXPECT_NE(svg.find("x &lt;y&gt;"), std::string::npos);
 }
 
-// Ticks are round numbers (1, 2 or 5 times a power of ten) covering the range, at most as many
+// Every figure kind read back from its SVG as a reader of the paper would: each axis has its
+// tick labels, the colour bar has at least three (negative, zero, positive) and its unit, and
+// the legend names exactly what is drawn, outside the axes.
+TEST(Figures, EveryKindHasItsTickLabelsAndLegendEntries) {
+  const std::vector<double> wing{66, 68, 70, 72, 74, 76, 78, 80}, leg{20, 30, 40, 50, 60};
+  OverlaySpec sp;
+  sp.title = "phase 0.5, whole attempt";
+  sp.wing_deg = wing;
+  sp.leg_deg = leg;
+  sp.has_heat = true;
+  sp.heat_label = "template E_cum - E_barrier (mJ)";
+  OutcomeMap m;
+  m.wing_deg = wing;
+  m.leg_deg = leg;
+  for (std::size_t l = 0; l < leg.size(); ++l) {
+    sp.heat.emplace_back();
+    m.outcome.emplace_back();
+    for (std::size_t w = 0; w < wing.size(); ++w) {
+      sp.heat.back().push_back(1e-3 * (static_cast<double>(w + l) * 6.0 - 20.0));  // -20..46 mJ
+      m.outcome.back().push_back(w + l >= 5 ? 1 : 0);
+    }
+  }
+  m.margin = sp.heat;
+  for (const char* e : {"template", "bullet", "mujoco"})
+    sp.markers.push_back({e, std::string(e) == "template" ? "diamond" : "circle", m});
+  for (const char* e : {"template", "bullet", "mujoco"})
+    sp.lines.push_back({std::string(e) + " boundary", "black", false, OutcomeBoundary(m)});
+  sp.uncertain.assign(leg.size(), std::vector<bool>(wing.size(), false));
+  sp.uncertain[0][0] = true;
+  sp.uncertain_label = "uncertain";
+  const std::string svg = OverlaySvg(sp);
+  EXPECT_EQ(Texts(svg, "xtick"),
+            (std::vector<std::string>{"66", "68", "70", "72", "74", "76", "78", "80"}));
+  EXPECT_EQ(Texts(svg, "ytick"), (std::vector<std::string>{"20", "30", "40", "50", "60"}));
+  const auto bar = Texts(svg, "colourbar-tick");
+  ASSERT_GE(bar.size(), 3u);
+  EXPECT_NE(std::find(bar.begin(), bar.end(), "0"), bar.end());
+  EXPECT_LT(std::stod(bar.front()), 0);
+  EXPECT_GT(std::stod(bar.back()), 0);
+  EXPECT_EQ(Texts(svg, "colourbar-label"),
+            std::vector<std::string>{"template E_cum - E_barrier (mJ)"});
+  EXPECT_EQ(Texts(svg, "legend"),
+            (std::vector<std::string>{"template", "bullet", "mujoco",
+                                      "filled: success, open: failure", "template boundary",
+                                      "bullet boundary", "mujoco boundary", "uncertain"}));
+  // Outside the axes: every legend entry below them, the colour bar right of them.
+  const std::size_t axes = svg.find("class='axes'");
+  ASSERT_NE(axes, std::string::npos);
+  const double bottom = Attr(svg, axes, "y") + Attr(svg, axes, "height"),
+               right = Attr(svg, axes, "x") + Attr(svg, axes, "width");
+  for (std::size_t p = svg.find("<text class='legend'"); p != std::string::npos;
+       p = svg.find("<text class='legend'", p + 1))
+    EXPECT_GT(Attr(svg, p, "y"), bottom);
+  EXPECT_GT(Attr(svg, svg.find("<text class='colourbar-tick'"), "x"), right);
+
+  // The outcome grid (phase x leg amplitude): its axis values and the two outcomes.
+  const std::string grid =
+      OutcomeGridSvg("t", "phase", {0, 0.25, 0.5}, "leg (deg)", {20, 40}, {{1, 0, 1}, {0, 1, -1}});
+  EXPECT_EQ(Texts(grid, "xtick"), (std::vector<std::string>{"0", "0.25", "0.5"}));
+  EXPECT_EQ(Texts(grid, "ytick"), (std::vector<std::string>{"20", "40"}));
+  EXPECT_EQ(Texts(grid, "legend"), (std::vector<std::string>{"success", "failure"}));
+
+  // A heatmap: the colour bar's ticks and its unit.
+  const std::string heat = HeatmapSvg("t", "x", {1, 2, 3}, "y", {1, 2},
+                                      {{-0.03, 0.0, 0.041}, {0.01, 0.02, kNaN}}, "mJ", 1e3, true);
+  EXPECT_GE(Texts(heat, "colourbar-tick").size(), 3u);
+  EXPECT_EQ(Texts(heat, "colourbar-label"), std::vector<std::string>{"mJ"});
+
+  // Curves over a narrow range still get at least three y ticks, and a legend entry each.
+  const std::string curves = CurvesSvg("t", "roll (deg)", "energy (mJ)",
+                                       {{"bullet", "#e08000", false, {{0, 73.2}, {10, 74.9}}},
+                                        {"mujoco", "#2a7f3f", true, {{0, 73.6}, {10, 74.1}}}},
+                                       {});
+  EXPECT_GE(Texts(curves, "ytick").size(), 3u);
+  EXPECT_GE(Texts(curves, "xtick").size(), 3u);
+  EXPECT_EQ(Texts(curves, "legend"), (std::vector<std::string>{"bullet", "mujoco"}));
+}
+
+// A colour bar of +-41 mJ gets five round ticks, not the single 0 that a step of 50 leaves.
+TEST(NiceTicks, CountsTheTicksNotTheIntervals) {
+  EXPECT_EQ(NiceTicks(-41, 41, 5), (std::vector<double>{-40, -20, 0, 20, 40}));
+  EXPECT_EQ(NiceTicks(-25, 25, 5), (std::vector<double>{-20, -10, 0, 10, 20}));
+  EXPECT_EQ(NiceTicks(-41, 41, 4), (std::vector<double>{-25, 0, 25}));
+}
+
+// Ticks are round numbers (1, 2, 2.5 or 5 times a power of ten) covering the range, at most as many
 // as asked for.
 TEST(NiceTicks, RoundValuesCoveringTheRange) {
   const std::vector<double> t = NiceTicks(-3.7, 12.2, 6);
@@ -91,7 +195,7 @@ TEST(NiceTicks, RoundValuesCoveringTheRange) {
   const double step = t.size() > 1 ? t[1] - t[0] : 1.0;
   const double mantissa = step / std::pow(10.0, std::floor(std::log10(step)));
   EXPECT_TRUE(std::abs(mantissa - 1) < 1e-9 || std::abs(mantissa - 2) < 1e-9 ||
-              std::abs(mantissa - 5) < 1e-9)
+              std::abs(mantissa - 2.5) < 1e-9 || std::abs(mantissa - 5) < 1e-9)
       << step;
   for (double v : t) {
     EXPECT_GE(v, -3.7 - 1e-9);
