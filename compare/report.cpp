@@ -1102,7 +1102,8 @@ ReportFiles ReportBuilder::Finish() {
       sum << "certain: not established (one anchor, " << anchors[0]
           << ", and no numerical variants): every valid cell counts as certain\n";
     else
-      sum << "certain: one anchor alone defines it (" << anchors[0] << " under " << vars
+      sum << "certain: one anchor alone (" << anchors[0]
+          << ") defines it, under its numerical variants (" << vars
           << "); not comparable with a run whose certainty two anchors define\n";
   }
   out.summary = sum.str();

@@ -1,5 +1,5 @@
 #!/bin/sh
-# Reruns every issue-6 experiment into results/paper_analyses/NAME (20 to 37 min on 2 cores) and
+# Reruns every paper-analysis experiment into results/paper_analyses/NAME (16 to 37 min on 2 cores) and
 # renders the figures docs/results.md shows into docs/results/*.png. Usage, from the repository
 # root after the quick start's build:  sh docs/results/regenerate.sh [path/to/selfright [NAME ...]]
 # (NAMEs: rerun only those experiments, e.g. the ones that run an anchor; the others' folders
@@ -26,7 +26,7 @@ for p in 0.52 0.7; do
   for t in W_wing W_leg E_collision W_start W_rotation W_stop; do
     png "energy_contributions/figures/energy/template_phase_${p}_$t.svg" "contrib_template_${p}_$t"
   done
-  png "energy_budget/figures/phase_$p.svg" "budget_$p"
+  png "energy_budget/figures/single_stroke_phase_$p.svg" "budget_$p"
 done
 png control/figures/s0_phase_0.52.svg control_none_0.52
 png control/figures/s1_phase_0.52.svg control_on_0.52
