@@ -46,7 +46,7 @@ std::vector<BoundaryPoint> MarginBoundary(const OutcomeMap& m);
 
 /// The values two strictly increasing axes share (equal within kAxisMatchDeg).
 std::vector<double> SharedValues(const std::vector<double>& a, const std::vector<double>& b);
-/// Two results folders' grid values count as the same when this close: the CSV keeps 9 decimals
+/// Two results folders' grid values count as the same when this close: the CSV keeps 12 digits
 /// of each degree value and of the phase.
 inline constexpr double kAxisMatchDeg = 1e-6;
 /// The map on a sub-grid of its own (`wing` and `leg` values it has, within kAxisMatchDeg).

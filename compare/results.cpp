@@ -101,7 +101,7 @@ std::string Quote(const std::string& s) {
 std::string CsvName(const std::string& v) { return v.empty() ? kDefaultName : v; }
 std::string NameFromCsv(const std::string& f) { return f == kDefaultName ? std::string() : f; }
 
-double EchoDeg(double rad) { return std::round(model::RadToDeg(rad) * 1e9) / 1e9; }
+double EchoDeg(double rad) { return model::TrimRoundOff(model::RadToDeg(rad)); }
 
 const std::vector<CsvColumn>& ResultsCsvColumns() {
   static const std::vector<CsvColumn> kColumns = {

@@ -59,8 +59,8 @@ struct RowContext {
 /// One results.csv row. A time the trial has not (t_success_s of a failure) is an empty field.
 std::string ResultsCsvRow(const RowContext& at, const model::TrialResult& r);
 
-/// An input angle in degrees as given: the radians converted back, rounded to 1e-9 deg (a grid
-/// value of 30 deg reads 30, not 29.999999999999996).
+/// An input angle in degrees as given: the radians converted back, the conversion's round-off
+/// trimmed (model::TrimRoundOff: a grid value of 30 deg reads 30, not 29.999999999999996).
 double EchoDeg(double rad);
 
 /// A trial as the JSON object of `selfright trial --json`.

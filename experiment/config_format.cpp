@@ -57,8 +57,8 @@ std::string ValueText(const KeySpec& k, ExperimentSpec& spec) {
   switch (k.kind) {
     case Kind::kDouble: {
       double v = k.num(spec) / k.scale;
-      // Degrees round-trip through the scale; print the shortest text of the degree value.
-      if (k.scale != 1.0) v = std::round(v * 1e9) / 1e9;
+      // Degrees round-trip through the scale; print the value as the file gave it.
+      if (k.scale != 1.0) v = TrimRoundOff(v);
       return FormatDouble(v);
     }
     case Kind::kInt:
@@ -72,7 +72,7 @@ std::string ValueText(const KeySpec& k, ExperimentSpec& spec) {
       const auto& vals = k.axis(spec);
       for (std::size_t i = 0; i < vals.size(); ++i) {
         double v = vals[i] / k.scale;
-        if (k.scale != 1.0) v = std::round(v * 1e9) / 1e9;
+        if (k.scale != 1.0) v = TrimRoundOff(v);
         s += (i ? ", " : "") + FormatDouble(v);
       }
       return s + "]";

@@ -89,6 +89,20 @@ std::string NodeText(const toml::node& n) {
 /// The source name of nodes parsed from --set overrides.
 constexpr const char* kCommandLineSource = "<command line>";
 
+/// Why `v` is not an allowed value of `k` ("" when it is): outside its range, or inside an open
+/// bound by less than the round-off the results keep, so that it would read back as the bound
+/// (a wing amplitude of 89.99999999999999 deg runs and is reported as 90).
+std::string RangeProblem(const KeySpec& k, double v) {
+  if (!k.range.Contains(v)) return "outside the allowed range (allowed: " + k.range.Text() + ")";
+  const double echoed = k.scale != 1.0 ? TrimRoundOff(v) : v;
+  if (!k.range.Contains(echoed)) {
+    return "within round-off of its bound: it reads back as " + FormatDouble(echoed) +
+           " (results keep " + std::to_string(kEchoDigits) +
+           " significant digits), outside the allowed range (allowed: " + k.range.Text() + ")";
+  }
+  return "";
+}
+
 /// Collects problems against one source; nodes inserted from the command line have no source.
 class Problems {
  public:
@@ -159,11 +173,11 @@ void ReadAxis(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Probl
   std::vector<double> values;
   const std::string path = k.Path();
   auto check = [&](double v, const toml::node& where) {
-    if (!k.range.Contains(v)) {
+    const std::string why = RangeProblem(k, v);
+    if (!why.empty()) {
       const bool from_range = where.is_table();
       probs.Add(where.source(), path, from_range ? FormatDouble(v) : NodeText(where),
-                std::string(from_range ? "a value of the range is" : "is") +
-                    " outside the allowed range (allowed: " + k.range.Text() + ")");
+                std::string(from_range ? "a value of the range is " : "is ") + why);
       return false;
     }
     return true;
@@ -233,6 +247,12 @@ void ReadAxis(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Probl
                 "(stop - start) / step = " + FormatDouble(count_real) + " is not a whole number");
       return;
     }
+    if (count < 1 && stop > start) {
+      probs.Add(t->get("step")->source(), path + ".step", NodeText(*t->get("step")),
+                "is larger than stop - start = " + FormatDouble(stop - start) +
+                    " (allowed: a step that fits at least once, or start = stop)");
+      return;
+    }
     if (count > 1e6) {
       probs.Add(n.source(), path, NodeText(n), "more than 1e6 values on one axis");
       return;
@@ -289,9 +309,8 @@ void ReadKey(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Proble
                   "wrong type: expected a number (allowed: " + k.range.Text() + ")");
         return;
       }
-      if (!k.range.Contains(v)) {
-        probs.Add(n.source(), path, NodeText(n),
-                  "outside the allowed range (allowed: " + k.range.Text() + ")");
+      if (const std::string why = RangeProblem(k, v); !why.empty()) {
+        probs.Add(n.source(), path, NodeText(n), why);
         return;
       }
       k.num(spec) = v * k.scale;
@@ -711,6 +730,14 @@ ExperimentSpec LoadConfigFile(const std::string& path, const ConfigOverrides& ov
   if (std::filesystem::is_directory(path, ec)) {
     throw InputError({InputProblem{path, 0, 0, "", "",
                                    "is a directory, not a config file (give one .toml file)"}});
+  }
+  // Only a regular file: opening a FIFO blocks until a writer comes, and a device (/dev/zero)
+  // never ends.
+  const auto st = std::filesystem::status(path, ec);
+  if (!ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st)) {
+    throw InputError(
+        {InputProblem{path, 0, 0, "", "",
+                      "is not a regular file (a FIFO, device or socket; give one .toml file)"}});
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) {

@@ -107,8 +107,8 @@ std::map<compare::MapKey, compare::OutcomeMap> MapsFromCodes(const model::Experi
     r.cell = c;
     r.engine = "anchor";
     r.attempt = "whole";
-    r.wing_deg = std::round(model::RadToDeg(p.wing_amplitude) * 1e9) / 1e9;
-    r.leg_deg = std::round(model::RadToDeg(p.leg_amplitude) * 1e9) / 1e9;
+    r.wing_deg = compare::EchoDeg(p.wing_amplitude);
+    r.leg_deg = compare::EchoDeg(p.leg_amplitude);
     r.phase = p.phase;
     r.setting = model::CellSetting(spec, c);
     r.outcome = codes[c] == 1 ? "success" : codes[c] == 0 ? "failure" : "numerical_fault";
@@ -430,15 +430,14 @@ MapFlips ConvergenceStudy::FlipsOfMap(model::Engine e, const std::string& a,
     flips_sensitive += sens;
     if (sens) sensitive_offsets.push_back(c - first);
     const model::TrialPoint p = model::CellPoint(spec.grid, c);
-    jflips.push_back(
-        {{"cell", c},
-         {"wing_amplitude_deg", std::round(model::RadToDeg(p.wing_amplitude) * 1e9) / 1e9},
-         {"leg_amplitude_deg", std::round(model::RadToDeg(p.leg_amplitude) * 1e9) / 1e9},
-         {"default", base[c] == 1 ? "success" : "failure"},
-         {"variant", var[c] == 1 ? "success" : "failure"},
-         {"sensitive", sens},
-         {"sensitive_at_default", at_default},
-         {"sensitive_at_variant", at_variant}});
+    jflips.push_back({{"cell", c},
+                      {"wing_amplitude_deg", compare::EchoDeg(p.wing_amplitude)},
+                      {"leg_amplitude_deg", compare::EchoDeg(p.leg_amplitude)},
+                      {"default", base[c] == 1 ? "success" : "failure"},
+                      {"variant", var[c] == 1 ? "success" : "failure"},
+                      {"sensitive", sens},
+                      {"sensitive_at_default", at_default},
+                      {"sensitive_at_variant", at_variant}});
   }
   return mf;
 }

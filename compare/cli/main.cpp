@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
@@ -709,6 +710,9 @@ int Main(int argc, char** argv) {
 }
 
 int main(int argc, char** argv) {
+  // A file-size limit (ulimit -f) then fails a write with EFBIG, which the writer reports,
+  // instead of killing the process with no message.
+  std::signal(SIGXFSZ, SIG_IGN);
   cli::cluster::Start(&argc, &argv);
   const int rc = Main(argc, argv);
   cli::cluster::Finish();

@@ -10,6 +10,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -194,6 +195,38 @@ std::vector<std::string> CompleteLines(const std::string& text) {
   return out;
 }
 
+/// cells.partial.csv keeps each row with a checksum of its text as one more field, so a resume
+/// trusts no row that was edited or damaged: "...,row_sum=<16 hex digits of FNV-1a 64>".
+constexpr const char* kRowSumTag = "row_sum=";
+
+std::string RowSum(const std::string& row_text) {
+  std::uint64_t h = 14695981039346656037ull;  // FNV-1a 64 offset basis
+  for (unsigned char c : row_text) {
+    h ^= c;
+    h *= 1099511628211ull;  // FNV-1a 64 prime
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+/// A results row (with its newline) as cells.partial.csv keeps it.
+std::string WithRowSum(const std::string& line) {
+  const std::string text = line.substr(0, line.size() - 1);
+  return text + "," + kRowSumTag + RowSum(text) + "\n";
+}
+
+/// The results row of a cells.partial.csv line (with its newline), or "" when its checksum is
+/// missing or does not match its text.
+std::string WithoutRowSum(const std::string& line) {
+  const std::size_t comma = line.rfind(',');
+  if (comma == std::string::npos || line.compare(comma + 1, std::strlen(kRowSumTag), kRowSumTag))
+    return "";
+  const std::string text = line.substr(0, comma);
+  const std::string sum = line.substr(comma + 1 + std::strlen(kRowSumTag));
+  return sum == RowSum(text) + "\n" ? text + "\n" : "";
+}
+
 /// Why a line of cells.partial.csv is not a row this run writes ("" when it is): resume copies
 /// these rows into results.csv, so each must be of this grid, its sweeps and its cell.
 std::string PartialRowProblem(const model::ExperimentSpec& spec, const std::vector<Sweep>& sweeps,
@@ -223,7 +256,7 @@ std::string PartialRowProblem(const model::ExperimentSpec& spec, const std::vect
            "' is not a sweep of this config";
   }
   const model::TrialPoint p = model::CellPoint(spec.grid, r.cell);
-  constexpr double kPointTolerance = 1e-6;  // the row keeps 9 decimals of each degree value
+  constexpr double kPointTolerance = 1e-6;  // the row keeps 12 digits of each degree value
   if (std::abs(r.wing_deg - model::RadToDeg(p.wing_amplitude)) > kPointTolerance ||
       std::abs(r.leg_deg - model::RadToDeg(p.leg_amplitude)) > kPointTolerance ||
       std::abs(r.phase - p.phase) > kPointTolerance) {
@@ -337,6 +370,12 @@ OutputFolder::OutputFolder(const std::string& dir, Use use) : dir_(dir) {
   const fs::file_status st = fs::status(dir_, ec);
   if (fs::exists(st) && !fs::is_directory(st))
     throw FolderError(dir, "is a file, not a folder (allowed: a new folder)");
+  // Nothing is created for a resume: a folder that is not there holds nothing to resume.
+  if (use == Use::kResume && !fs::exists(st)) {
+    throw FolderError(dir,
+                      "does not exist, so there is nothing to resume (allowed: the --out "
+                      "folder of an interrupted run)");
+  }
   if (fs::is_directory(st)) {
     const bool finished = fs::exists(dir_ / "manifest.json"),
                interrupted = fs::exists(dir_ / "run.json");
@@ -611,9 +650,12 @@ std::map<RowKey, std::string> ResumedRows(const model::ExperimentSpec& spec,
   // the interruption (no newline) is dropped and its trial run again.
   const std::string header = compare::ResultsCsvHeader(SweptKeys(spec));
   std::size_t number = 0;
-  for (const std::string& line : CompleteLines(Slurp(partial))) {
+  for (const std::string& kept : CompleteLines(Slurp(partial))) {
     ++number;
-    const std::string why = PartialRowProblem(spec, sweeps, header, line);
+    const std::string line = WithoutRowSum(kept);
+    const std::string why =
+        line.empty() ? "its row_sum is missing or does not match the row (it was edited or damaged)"
+                     : PartialRowProblem(spec, sweeps, header, line);
     if (!why.empty()) {
       throw model::InputError(
           {model::InputProblem{partial.string(), static_cast<long>(number), 0, "", "",
@@ -624,7 +666,7 @@ std::map<RowKey, std::string> ResumedRows(const model::ExperimentSpec& spec,
   }
   // Rewrite the partial file with complete lines only, so appends start on a fresh line.
   std::string clean;
-  for (const auto& [k, line] : done) clean += line;
+  for (const auto& [k, line] : done) clean += WithRowSum(line);
   compare::WriteFileAtomic(partial.string(), clean);
   return done;
 }
@@ -670,6 +712,26 @@ std::vector<cluster::Job> PlanTrials(const model::ExperimentSpec& spec,
 }
 
 /// Runs the trials on worker processes (or MPI ranks), appending each one's rows to
+/// Appends `text` to `fd` (O_APPEND) whole or not at all: on a failed or short write the file is
+/// cut back to its size before. 0, or the errno of the failure.
+int AppendWhole(int fd, const std::string& text) {
+  const off_t before = ::lseek(fd, 0, SEEK_END);
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int err = n < 0 ? errno : EIO;
+      if (before >= 0 && ::ftruncate(fd, before) != 0) {
+        // The cut failed too: the first error is the one to report; resume drops a torn line.
+      }
+      return err;
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  return 0;
+}
+
 /// cells.partial.csv as it finishes and to `done`.
 void RunTrials(const model::ExperimentSpec& spec, const std::vector<Sweep>& sweeps,
                const std::vector<cluster::Job>& jobs, const std::vector<std::size_t>& mine,
@@ -677,8 +739,10 @@ void RunTrials(const model::ExperimentSpec& spec, const std::vector<Sweep>& swee
                std::map<RowKey, std::string>& done) {
   const std::set<std::size_t> mine_set(mine.begin(), mine.end());
   std::mutex mu;
-  std::ofstream append(partial, std::ios::binary | std::ios::app);
-  if (!append) throw FolderEnvironmentError(partial, "cannot append to", errno);
+  // Appended with write(2) on an O_APPEND descriptor: a write that fails part-way (a full disk,
+  // a file-size limit) is cut back to the last whole row, so the file holds whole rows only.
+  const int append = ::open(partial.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
+  if (append < 0) throw FolderEnvironmentError(partial, "cannot append to", errno);
   // A failed write (a full disk) stops the run at once: the rows on disk are then all a resume
   // can trust, and it reruns the rest.
   std::string write_error;
@@ -711,15 +775,12 @@ void RunTrials(const model::ExperimentSpec& spec, const std::vector<Sweep>& swee
       for (const std::string& line : CompleteLines(rows)) {
         const auto key = KeyOfRow(line);
         if (!key || !mine_set.count(std::get<0>(*key)) || done.count(*key)) continue;
-        text += line;
+        text += WithRowSum(line);
         fresh.emplace_back(*key, line);
       }
-      errno = 0;
-      append << text;
-      append.flush();
-      if (!append) {
+      if (const int err = AppendWhole(append, text); err != 0) {
         write_error =
-            "cannot write " + partial.string() + ": " + std::strerror(errno ? errno : EIO) +
+            "cannot write " + partial.string() + ": " + std::strerror(err) +
             " (the rows written so far are kept; free space, then run again with --resume)";
         stop = true;
         return;
@@ -742,7 +803,7 @@ void RunTrials(const model::ExperimentSpec& spec, const std::vector<Sweep>& swee
           return !stop;
         });
   }
-  append.close();
+  ::close(append);
   if (!write_error.empty()) throw std::runtime_error(write_error);
   progress.Finish();
 }
@@ -750,6 +811,12 @@ void RunTrials(const model::ExperimentSpec& spec, const std::vector<Sweep>& swee
 }  // namespace
 
 int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
+  if (opt.resume && opt.out.empty()) {
+    throw model::InputError({model::InputProblem{
+        "<command line>", 0, 0, "--resume", "",
+        "needs --out DIR, the folder of the interrupted run (without --out a run writes a new "
+        "folder, results/NAME-UTCSTAMP)"}});
+  }
   const std::string hash = model::ConfigHash(spec);
   const Shard shard = opt.shard;
   const bool sharded = shard.count > 1;

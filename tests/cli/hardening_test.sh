@@ -1,5 +1,5 @@
 #!/bin/sh
-# The thirteen cases, each as a user would meet it: the exit code (2 for input, 1 for the
+# The hardening cases, each as a user would meet it: the exit code (2 for input, 1 for the
 # environment), a one-line message naming the file or key, no hang, and nothing left behind.
 # Usage: hardening_test.sh SELFRIGHT RESUME_TOML TINY_TOML WORK
 set -u
@@ -26,6 +26,27 @@ no_tmp() {  # no scratch file of ours anywhere under the work folder
 expect 2 "is a directory, not a config file" -- "$sr" check "$work"
 expect 2 "is a directory, not a config file" -- "$sr" run "$work" --quiet
 test ! -e results || { echo "FAIL: run SOMEDIR made results/"; fails=$((fails + 1)); }
+
+# 1b. A FIFO (or any file that is not a regular file) is refused at once, not read forever.
+mkfifo fifo.toml
+expect 2 "fifo.toml: is not a regular file (a FIFO, device or socket" -- "$sr" check fifo.toml
+expect 2 "fifo.toml: is not a regular file" -- "$sr" run fifo.toml --out fifo_out --quiet
+test ! -e fifo_out || { echo "FAIL: a refused FIFO config made its folder"; fails=$((fails + 1)); }
+expect 2 "/dev/zero: is not a regular file" -- "$sr" check /dev/zero
+
+# 2a. Grid ranges are read strictly: a step longer than the range, a value within round-off of
+# an open bound (it would run and be reported as 90 deg), and a tiny value kept as given, so
+# the effective config reloads to the same grid.
+expect 2 "grid.wing_amplitude_deg.step = 1e+300: is larger than stop - start = 14" -- \
+  "$sr" check "$tiny" --set 'grid.wing_amplitude_deg={start=66, stop=80, step=1e300}'
+expect 2 "within round-off of its bound: it reads back as 90" -- \
+  "$sr" check "$tiny" --set 'grid.wing_amplitude_deg={start=66, stop=89.99999999999999, step=23.99999999999999}'
+expect 2 "within round-off of its bound: it reads back as 90" -- \
+  "$sr" check "$tiny" --set 'trial.wing_amplitude_deg=89.99999999999999'
+"$sr" check "$tiny" --set 'grid.wing_amplitude_deg=[1e-300]' > eff.toml 2>&1
+grep -q '^wing_amplitude_deg = \[1e-300\]$' eff.toml || { echo "FAIL: [1e-300] is not printed as given"; grep wing_amplitude eff.toml; fails=$((fails + 1)); }
+"$sr" check eff.toml > eff2.toml 2>&1
+cmp -s eff.toml eff2.toml || { echo "FAIL: the effective config does not reload to itself"; diff eff.toml eff2.toml | head -5; fails=$((fails + 1)); }
 
 # 2. Extreme values are refused by range; the template's steps are capped.
 printf '[robot]\nbody_mass_kg = 1e300\n' > big.toml
@@ -84,6 +105,11 @@ expect 2 "--trajectory = tdir: is a folder" -- "$sr" trial --trajectory tdir
 expect 2 "subcommand = frob: unknown (allowed: check, trial, run" -- "$sr" frob
 mkdir -p damaged && echo '{not json' > damaged/run.json
 expect 2 "damaged/run.json: is damaged" -- "$sr" run "$tiny" --out damaged --resume --quiet
+# --resume of a folder that is not there, or with no --out: refused, nothing made.
+expect 2 "--out = gone: does not exist, so there is nothing to resume" -- "$sr" run "$tiny" --out gone --resume --quiet
+test ! -e gone || { echo "FAIL: --resume made the missing folder"; fails=$((fails + 1)); }
+expect 2 "--resume: needs --out DIR, the folder of the interrupted run" -- "$sr" run "$tiny" --resume --quiet
+test ! -e results || { echo "FAIL: --resume without --out made results/"; fails=$((fails + 1)); }
 
 # An interrupted run to resume: killed once a few rows are on disk.
 "$sr" run "$cfg" --out cut --quiet --threads 1 > /dev/null 2>&1 &
@@ -101,19 +127,26 @@ kill -9 $pid; wait $pid 2> /dev/null
 # 10. --resume checks every row of cells.partial.csv against the grid.
 cp -r cut edited
 awk -F, 'NR == 1 { $5 = 80 } { print }' OFS=, cut/cells.partial.csv > edited/cells.partial.csv
-expect 2 "edited/cells.partial.csv:1: (wing, leg, phase) = (80," -- "$sr" run "$cfg" --out edited --resume --quiet
+expect 2 "edited/cells.partial.csv:1: its row_sum is missing or does not match" -- "$sr" run "$cfg" --out edited --resume --quiet
 cp -r cut short
 echo "3,template" >> short/cells.partial.csv
-expect 2 "short/cells.partial.csv:[0-9]*: not a results row" -- "$sr" run "$cfg" --out short --resume --quiet
+expect 2 "short/cells.partial.csv:[0-9]*: its row_sum is missing" -- "$sr" run "$cfg" --out short --resume --quiet
+# An outcome edited by hand no longer matches its row's checksum: not trusted.
+cp -r cut outcome
+sed '1{s/,success,true,/,SWAP,/;s/,failure,false,/,success,true,/;s/,SWAP,/,failure,false,/}' cut/cells.partial.csv > outcome/cells.partial.csv
+cmp -s cut/cells.partial.csv outcome/cells.partial.csv && { echo "FAIL: the outcome edit changed nothing"; fails=$((fails + 1)); }
+expect 2 "outcome/cells.partial.csv:1: its row_sum is missing or does not match the row (it was edited or damaged)" -- \
+  "$sr" run "$cfg" --out outcome --resume --quiet
 
-# 4. A full disk (here a file-size limit, EFBIG) stops the run at once with exit 1 naming the
-# file; the rows on disk are whole lines, and a resume once space is back loses nothing.
+# 4. A full disk (here a file-size limit: EFBIG, and SIGXFSZ, which selfright ignores so that the
+# write fails instead of the process dying with no message) stops the run at once with exit 1
+# naming the file; the write that failed part-way is cut back, so the file ends on a whole row,
+# and a resume once space is back loses nothing.
 cp -r cut disk
 limit=$(( $(wc -c < disk/cells.partial.csv) + 300 ))
-trap '' XFSZ
-expect 1 "cannot write disk/cells.partial.csv" -- prlimit --fsize=$limit:$limit "$sr" run "$cfg" --out disk --resume --quiet --threads 1
-trap - XFSZ
-test -z "$(tail -c 1 disk/cells.partial.csv | tr -d '\n')" || echo "note: a torn last line (dropped on resume)"
+expect 1 "cannot write disk/cells.partial.csv: File too large" -- prlimit --fsize=$limit:$limit "$sr" run "$cfg" --out disk --resume --quiet --threads 1
+test -z "$(tail -c 1 disk/cells.partial.csv | tr -d '\n')" || { echo "FAIL: a torn last row after the full disk"; fails=$((fails + 1)); }
+test "$(wc -c < disk/cells.partial.csv)" -le "$limit" || { echo "FAIL: the file grew past the limit"; fails=$((fails + 1)); }
 test ! -e disk/manifest.json || { echo "FAIL: a stopped run wrote a manifest"; fails=$((fails + 1)); }
 
 # 5. Scratch files of an interrupted process are removed when the folder is taken again.

@@ -8,6 +8,7 @@
 #include <set>
 #include <string>
 
+#include "model/frames.h"
 #include "model/number_format.h"
 #include "model/trial_result.h"
 
@@ -65,6 +66,17 @@ TEST(FormatDouble, ReadsBackBitForBit) {
   EXPECT_EQ(FormatDouble(76.0), "76");
   EXPECT_EQ(FormatDouble(0.1), "0.1");
   EXPECT_EQ(FormatDouble(std::numeric_limits<double>::infinity()), "inf");
+}
+
+// A value converted to radians and back reads as given: the conversion's round-off goes, every
+// digit a config holds stays, and a tiny value is not rounded to 0.
+TEST(TrimRoundOff, RemovesConversionRoundOffOnly) {
+  EXPECT_EQ(TrimRoundOff(RadToDeg(DegToRad(30.0))), 30.0);
+  EXPECT_NE(RadToDeg(DegToRad(30.0)), 30.0);  // the round-off it removes
+  for (const double deg : {66.0, 77.8, 0.1, 76.0000000001, 1e-300, 89.9999999999})
+    EXPECT_EQ(TrimRoundOff(RadToDeg(DegToRad(deg))), deg) << FormatDouble(deg);
+  EXPECT_EQ(TrimRoundOff(89.99999999999999), 90.0);  // why the config refuses it: it reads as 90
+  EXPECT_EQ(TrimRoundOff(0.0), 0.0);
 }
 
 }  // namespace
