@@ -130,6 +130,12 @@ set_tests_properties(scaleout.shards_merge PROPERTIES LABELS scaleout)
 add_test(NAME scaleout.slurm_scripts COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/cli/slurm_scripts_test.sh" ${SR}
   "${CMAKE_CURRENT_SOURCE_DIR}/cli/resume.toml" "${CMAKE_CURRENT_BINARY_DIR}/slurm_work" "${PROJECT_SOURCE_DIR}/docs/cluster")
 set_tests_properties(scaleout.slurm_scripts PROPERTIES LABELS scaleout)
+# The same scripts under a real one-node Slurm cluster started in a scratch folder (munged,
+# slurmctld, slurmd): skipped, with the reason, where Slurm or munge is missing or not root.
+add_test(NAME slurm.real_cluster COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/slurm_real_test.sh" ${SR}
+  "${CMAKE_CURRENT_SOURCE_DIR}/cli/slurm.toml" "${CMAKE_CURRENT_BINARY_DIR}/slurm_real_work" "${PROJECT_SOURCE_DIR}/docs/cluster")
+set_tests_properties(slurm.real_cluster PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+selfright_timeout(600 slurm.real_cluster)
 add_test(NAME cli.bad_shard_exits_2 COMMAND sh -c "\"$1\" run --shard 3/3 --out \"$2\"; test $? -eq 2 && test ! -e \"$2\""
   sh ${SR} "${CMAKE_CURRENT_BINARY_DIR}/bad_shard_work")
 if(SELFRIGHT_MPI)
