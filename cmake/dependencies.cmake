@@ -3,6 +3,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
+# zlib: the deflate and CRC-32 of the PNG image a map too fine for vector cells is drawn as.
+find_package(ZLIB REQUIRED)
 # Boost.Odeint (header-only, libboost-dev): the accurate template mode's Runge-Kutta-Fehlberg 7(8).
 find_package(Boost 1.74 REQUIRED CONFIG COMPONENTS headers)
 

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <functional>
 #include <map>
 #include <set>
 #include <sstream>
@@ -137,9 +139,28 @@ std::string Join(const Items& items, Text text) {
 }  // namespace
 
 std::vector<ResultRow> ParseResultsCsv(const std::string& text) {
-  std::istringstream in(text);
+  // Lines taken from `text` one at a time (an istringstream would copy the whole table first).
+  std::size_t pos = 0;
+  return ParseResultsLines([&](std::string& line) {
+    if (pos >= text.size()) return false;
+    const std::size_t nl = text.find('\n', pos);
+    const std::size_t end = nl == std::string::npos ? text.size() : nl;
+    line.assign(text, pos, end - pos);
+    pos = end + 1;
+    return true;
+  });
+}
+
+std::vector<ResultRow> ParseResultsCsvFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + path);
+  return ParseResultsLines([&](std::string& line) { return bool(std::getline(in, line)); });
+}
+
+std::vector<ResultRow> ParseResultsLines(const std::function<bool(std::string&)>& next) {
   std::string line;
-  if (!std::getline(in, line)) throw std::runtime_error("results table is empty");
+  const auto next_line = [&]() { return next(line); };
+  if (!next_line()) throw std::runtime_error("results table is empty");
   const auto head = SplitCsvLine(line);
   std::map<std::string, std::size_t> col;
   for (std::size_t i = 0; i < head.size(); ++i) col[head[i]] = i;
@@ -152,7 +173,7 @@ std::vector<ResultRow> ParseResultsCsv(const std::string& text) {
   }
   std::vector<ResultRow> rows;
   long number = 1;
-  while (std::getline(in, line)) {
+  while (next_line()) {
     ++number;
     if (line.empty()) continue;
     const auto f = SplitCsvLine(line);
@@ -400,7 +421,10 @@ struct ReportBuilder {
   const std::vector<ResultRow>& all_rows;
   const ReportContext& ctx;
   ReportFiles out;
-  std::vector<ResultRow> rows;  ///< the engines' own settings; variant rows only decide certainty
+  /// The engines' own settings (variant rows only decide certainty): `all_rows` itself when no
+  /// variant ran, else the copy in `own`, so a large run's table is not held twice.
+  std::vector<ResultRow> own;
+  const std::vector<ResultRow>& rows;
   std::set<std::string> variant_names;
   std::set<double> phases;
   std::set<std::string> settings, attempts;
@@ -417,15 +441,29 @@ struct ReportBuilder {
   char line[512];
 };
 
+/// The rows of the engines' own settings when some rows are of a numerical variant; none (the
+/// table itself is the answer) when no variant ran.
+std::vector<ResultRow> OwnSettingsRows(const std::vector<ResultRow>& all) {
+  std::vector<ResultRow> own;
+  if (std::none_of(all.begin(), all.end(), [](const ResultRow& r) { return !r.variant.empty(); }))
+    return own;
+  for (const auto& r : all) {
+    if (r.variant.empty()) own.push_back(r);
+  }
+  return own;
+}
+
 ReportBuilder::ReportBuilder(const std::vector<ResultRow>& all_rows_in, const ReportContext& ctx_in)
-    : all_rows(all_rows_in), ctx(ctx_in) {
+    : all_rows(all_rows_in),
+      ctx(ctx_in),
+      own(OwnSettingsRows(all_rows_in)),
+      rows(std::any_of(all_rows_in.begin(), all_rows_in.end(),
+                       [](const ResultRow& r) { return !r.variant.empty(); })
+               ? own
+               : all_rows_in) {
   std::set<double> wings, legs;
-  // The engines' own settings; variant rows only decide certainty.
   for (const auto& r : all_rows) {
-    if (r.variant.empty())
-      rows.push_back(r);
-    else
-      variant_names.insert(r.engine + " " + r.variant);
+    if (!r.variant.empty()) variant_names.insert(r.engine + " " + r.variant);
   }
   for (const auto& r : rows) {
     settings.insert(r.setting);

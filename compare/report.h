@@ -1,6 +1,7 @@
 // From result rows to maps, pairings, certainty, agreement.json, report.md and figures (pure).
 #pragma once
 
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -30,6 +31,10 @@ struct ResultRow {
 /// Parses results.csv text (header names the columns). Throws std::runtime_error on a malformed
 /// table, naming the line.
 std::vector<ResultRow> ParseResultsCsv(const std::string& text);
+/// The same, read from a results.csv file line by line (the table is never held as text).
+std::vector<ResultRow> ParseResultsCsvFile(const std::string& path);
+/// The same from a source of lines: `next(line)` sets the next line (no newline), false at the end.
+std::vector<ResultRow> ParseResultsLines(const std::function<bool(std::string&)>& next);
 
 /// Where a map sits: its [grid.sweep] setting and its phase.
 using MapKey = std::pair<std::string, double>;

@@ -279,7 +279,9 @@ std::string ReportHtml(const std::string& markdown,
   std::string line;
   while (std::getline(in, line)) page.Line(line);
   page.Finish();
-  const std::string json = RowsJson(rows);
+  // Rows beyond the cap stay in results.csv: the page would otherwise carry the whole table.
+  const bool embed = rows.size() <= kHtmlRowCap;
+  const std::string json = embed ? RowsJson(rows) : std::string("[]");
   std::string cfg = nlohmann::json(config_arg).dump();
   std::stringstream& body = page.body;
   const std::string& title = page.title;
@@ -296,8 +298,13 @@ std::string ReportHtml(const std::string& markdown,
        "max-height: 60vh; overflow: auto; "
        "background: #fff; border: 1px solid #888; padding: 8px; box-shadow: 0 2px 8px #0004; "
        "}\n#probe { display: none; }\n"
-    << "</style>\n</head>\n<body>\n<p><em>Click a cell of a phase map for its numbers and the "
-       "command that draws its trials.</em></p>\n";
+    << "</style>\n</head>\n<body>\n<p><em>"
+    << (embed ? std::string("Click a cell of a phase map for its numbers and the command that "
+                            "draws its trials.")
+              : "This run has " + std::to_string(rows.size()) +
+                    " rows, more than the page embeds (" + std::to_string(kHtmlRowCap) +
+                    "): read them in <a href=\"results.csv\">results.csv</a>.")
+    << "</em></p>\n";
   // The body's buffer streamed, not copied out first (an empty one would set failbit, hence the
   // test).
   if (body.tellp() > 0) h << body.rdbuf();

@@ -10,6 +10,10 @@
 
 namespace selfright::compare {
 
+/// The most rows the page embeds for its cell clicks (about 200 bytes each as JSON: 4 MB); a run
+/// with more says so at the top and points to results.csv.
+inline constexpr std::size_t kHtmlRowCap = 20000;
+
 /// `markdown` is report.md; `figures` the (path, SVG text) pairs it refers to; `rows` the
 /// results; `config_arg` what `selfright trial --config` needs to rebuild a cell ("" for the
 /// embedded default). Markdown subset: headings, tables, lists, code blocks, paragraphs,

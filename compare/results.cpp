@@ -23,6 +23,10 @@ namespace selfright::compare {
 using model::FormatDouble;
 
 void WriteFileAtomic(const std::string& path, const std::string& content) {
+  WriteFileAtomicWith(path, [&](std::ostream& out) { out << content; });
+}
+
+void WriteFileAtomicWith(const std::string& path, const std::function<void(std::ostream&)>& fill) {
   const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
   const auto fail = [&](const std::string& what, int err) {
     std::remove(tmp.c_str());  // nothing left behind
@@ -32,7 +36,7 @@ void WriteFileAtomic(const std::string& path, const std::string& content) {
     errno = 0;
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw fail("cannot write", errno);
-    out << content;
+    fill(out);
     out.flush();
     if (!out) throw fail("cannot write", errno);
     out.close();

@@ -2,7 +2,9 @@
 // column names carry units.
 #pragma once
 
+#include <functional>
 #include <nlohmann/json.hpp>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -14,6 +16,8 @@ namespace selfright::compare {
 /// Writes `content` to `path` via a temporary name in the same folder and a rename, so an
 /// interrupted run never leaves a file that looks whole. Throws std::runtime_error on I/O errors.
 void WriteFileAtomic(const std::string& path, const std::string& content);
+/// The same, the content streamed by `fill` (a table too big to hold twice in memory).
+void WriteFileAtomicWith(const std::string& path, const std::function<void(std::ostream&)>& fill);
 /// Creates a folder (and its parents) or throws std::runtime_error naming it and the reason.
 void CreateFolder(const std::string& dir);
 

@@ -8,6 +8,8 @@
 #include <limits>
 #include <sstream>
 
+#include "png.h"
+
 namespace selfright::compare {
 
 namespace {
@@ -180,6 +182,16 @@ std::vector<std::string> Labels(const std::vector<double>& v) {
   return out;
 }
 
+/// Where an axis gets its ticks: at every grid value when their labels fit, else at as many
+/// round values over the grid's range as fit (thinning a fine grid's own values would label
+/// 62.35, 64.7, ...).
+std::vector<double> TickValues(const Axis& a, std::size_t label_chars, double font_px) {
+  const std::vector<std::size_t> fit =
+      ThinTicks(a.v.size(), std::abs(a.Px(a.v.back()) - a.Px(a.v.front())), label_chars, font_px);
+  if (fit.size() == a.v.size()) return a.v;
+  return NiceTicks(a.v.front(), a.v.back(), std::max<int>(2, static_cast<int>(fit.size())));
+}
+
 /// The plot rectangle and font size the axes are drawn in (px).
 struct Frame {
   double left, right, top, bottom, fs;
@@ -191,23 +203,20 @@ void Axes(std::ostringstream& os, const Frame& L, const Axis& x, const Axis& y,
   os << "<rect class='axes' x='" << Num(L.left) << "' y='" << Num(L.top) << "' width='"
      << Num(L.right - L.left) << "' height='" << Num(L.bottom - L.top)
      << "' fill='none' stroke='black'/>\n";
-  const auto xs = Labels(x.v), ys = Labels(y.v);
-  for (std::size_t i :
-       ThinTicks(x.v.size(), std::abs(x.Px(x.v.back()) - x.Px(x.v.front())), MaxChars(xs), L.fs)) {
-    const double px = x.Px(x.v[i]);
+  for (double t : TickValues(x, MaxChars(Labels(x.v)), L.fs)) {
+    const double px = x.Px(t);
     os << "<line class='tick' x1='" << Num(px) << "' y1='" << Num(L.bottom) << "' x2='" << Num(px)
        << "' y2='" << Num(L.bottom + 0.4 * L.fs) << "' stroke='black'/><text class='xtick' x='"
        << Num(px) << "' y='" << Num(L.bottom + 1.4 * L.fs) << "' font-size='" << Num(L.fs)
-       << "' text-anchor='middle'>" << xs[i] << "</text>\n";
+       << "' text-anchor='middle'>" << Tick(t) << "</text>\n";
   }
   // Vertical labels need only their height apart: one line of text.
-  for (std::size_t i : ThinTicks(y.v.size(), std::abs(y.Px(y.v.back()) - y.Px(y.v.front())), 1,
-                                 L.fs / kCharWidth)) {
-    const double py = y.Px(y.v[i]);
+  for (double t : TickValues(y, 1, L.fs / kCharWidth)) {
+    const double py = y.Px(t);
     os << "<line class='tick' x1='" << Num(L.left - 0.4 * L.fs) << "' y1='" << Num(py) << "' x2='"
        << Num(L.left) << "' y2='" << Num(py) << "' stroke='black'/><text class='ytick' x='"
        << Num(L.left - 0.6 * L.fs) << "' y='" << Num(py + 0.35 * L.fs) << "' font-size='"
-       << Num(L.fs) << "' text-anchor='end'>" << ys[i] << "</text>\n";
+       << Num(L.fs) << "' text-anchor='end'>" << Tick(t) << "</text>\n";
   }
   os << "<text class='xlabel' x='" << Num(0.5 * (L.left + L.right)) << "' y='"
      << Num(L.bottom + 2.7 * L.fs) << "' font-size='" << Num(L.fs) << "' text-anchor='middle'>"
@@ -327,6 +336,47 @@ std::vector<std::size_t> ThinTicks(std::size_t count, double span_px, std::size_
 
 namespace {
 
+/// Whether the axis values are evenly spaced (a raster's pixels are).
+bool Uniform(const std::vector<double>& v) {
+  if (v.size() < 3) return true;
+  const double step = (v.back() - v.front()) / static_cast<double>(v.size() - 1);
+  for (std::size_t i = 1; i < v.size(); ++i) {
+    if (std::abs(v[i] - v[i - 1] - step) > 1e-6 * std::abs(step)) return false;
+  }
+  return true;
+}
+
+/// "#rrggbb" as three bytes.
+void PushHex(std::vector<std::uint8_t>& px, const std::string& hex) {
+  for (std::size_t i = 0; i < 3; ++i)
+    px.push_back(static_cast<std::uint8_t>(std::stoi(hex.substr(1 + 2 * i, 2), nullptr, 16)));
+}
+
+/// A map too fine for one rect per cell: one pixel per cell in a PNG inside the SVG, stretched
+/// over the plot area; uncertain cells are the margin's colour mixed half with grey.
+void RasterCells(std::ostringstream& os, const OverlaySpec& sp, const Axis& x, const Axis& y,
+                 double vmax) {
+  const std::size_t nx = sp.wing_deg.size(), ny = sp.leg_deg.size();
+  std::vector<std::uint8_t> px;
+  px.reserve(nx * ny * 3);
+  for (std::size_t r = 0; r < ny; ++r) {
+    const std::size_t l = ny - 1 - r;  // image rows top to bottom: the largest leg amplitude first
+    for (std::size_t w = 0; w < nx; ++w) {
+      PushHex(px, sp.has_heat ? Diverging(sp.heat[l][w], vmax) : std::string("#ffffff"));
+      if (!sp.uncertain.empty() && sp.uncertain[l][w]) {
+        for (std::size_t c = px.size() - 3; c < px.size(); ++c)
+          px[c] = static_cast<std::uint8_t>((px[c] + 0x80) / 2);
+      }
+    }
+  }
+  const double x0 = x.Px(x.lo), x1 = x.Px(x.hi), y0 = y.Px(y.hi), y1 = y.Px(y.lo);
+  os << "<image class='raster' x='" << Num(x0) << "' y='" << Num(y0) << "' width='" << Num(x1 - x0)
+     << "' height='" << Num(y1 - y0)
+     << "' preserveAspectRatio='none' style='image-rendering:pixelated' "
+        "href='data:image/png;base64,"
+     << Base64(EncodePng(nx, ny, px)) << "'/>\n";
+}
+
 /// The map's cells: white, or the margin's diverging colour, with uncertain cells hatched.
 void OverlayCells(std::ostringstream& os, const OverlaySpec& sp, const Axis& x, const Axis& y,
                   double vmax) {
@@ -419,6 +469,12 @@ void OverlayLines(std::ostringstream& os, const std::vector<const BoundaryLine*>
   }
 }
 
+/// The legend's word on a raster map: its markers are not drawn.
+std::string RasterNote(const OverlaySpec& sp) {
+  return std::to_string(sp.wing_deg.size() * sp.leg_deg.size()) +
+         " cells, drawn as an image: no outcome markers (results.csv has them)";
+}
+
 /// Where the overlay's parts go: the plot, a colour bar to its right, the legend below it in as
 /// many columns as fit. Both sit outside the axes.
 struct OverlayLayout {
@@ -501,7 +557,7 @@ void OverlayColourBar(std::ostringstream& os, const OverlayLayout& L, double vma
 /// open mean, one per drawn line, and the hatch.
 void OverlayLegend(std::ostringstream& os, const OverlaySpec& sp,
                    const std::vector<const BoundaryLine*>& lines, const OverlayLayout& L,
-                   bool any_uncertain) {
+                   bool any_uncertain, bool raster) {
   std::size_t item = 0;
   const auto entry = [&](const std::string& text) {
     os << "<text class='legend' x='" << Num(L.EntryX(item) + 2.2 * L.fs) << "' y='"
@@ -509,12 +565,13 @@ void OverlayLegend(std::ostringstream& os, const OverlaySpec& sp,
        << "</text>\n";
     ++item;
   };
-  for (const MarkerSet& m : sp.markers) {
+  if (raster && !sp.markers.empty()) entry(RasterNote(sp));
+  for (const MarkerSet& m : raster ? std::vector<MarkerSet>{} : sp.markers) {
     MarkerShape(os, m.shape, L.EntryX(item) + 0.8 * L.fs, L.EntryY(item), 0.45 * L.fs, true,
                 "legend-marker");
     entry(m.label);
   }
-  if (!sp.markers.empty()) {
+  if (!raster && !sp.markers.empty()) {
     MarkerShape(os, "circle", L.EntryX(item) + 0.3 * L.fs, L.EntryY(item), 0.4 * L.fs, true,
                 "legend-marker");
     MarkerShape(os, "circle", L.EntryX(item) + 1.3 * L.fs, L.EntryY(item), 0.4 * L.fs, false,
@@ -533,19 +590,25 @@ void OverlayLegend(std::ostringstream& os, const OverlaySpec& sp,
   if (any_uncertain) {
     const double ex = L.EntryX(item), ey = L.EntryY(item);
     os << "<rect x='" << Num(ex) << "' y='" << Num(ey - 0.5 * L.fs) << "' width='"
-       << Num(1.7 * L.fs) << "' height='" << Num(L.fs)
-       << "' fill='url(#hatch)' stroke='#555555' stroke-width='0.5'/>";
-    entry(sp.uncertain_label);
+       << Num(1.7 * L.fs) << "' height='" << Num(L.fs) << "' fill='"
+       << (raster ? "#bfbfbf" : "url(#hatch)") << "' stroke='#555555' stroke-width='0.5'/>";
+    entry(sp.uncertain_label + (raster ? " (greyed)" : ""));
   }
 }
 
 }  // namespace
 
 std::string OverlaySvg(const OverlaySpec& sp, const FigureStyle& style) {
+  const bool raster = sp.wing_deg.size() * sp.leg_deg.size() > kVectorCellCap &&
+                      Uniform(sp.wing_deg) && Uniform(sp.leg_deg);
   // Legend entries (what is drawn, and nothing else).
   std::vector<std::string> legend;
-  for (const MarkerSet& m : sp.markers) legend.push_back(m.label);
-  if (!sp.markers.empty()) legend.push_back("filled: success, open: failure");
+  if (!raster) {
+    for (const MarkerSet& m : sp.markers) legend.push_back(m.label);
+    if (!sp.markers.empty()) legend.push_back("filled: success, open: failure");
+  } else if (!sp.markers.empty()) {
+    legend.push_back(RasterNote(sp));
+  }
   std::vector<const BoundaryLine*> lines;
   for (const BoundaryLine& b : sp.lines) {
     if (Drawable(b)) {
@@ -557,7 +620,7 @@ std::string OverlaySvg(const OverlaySpec& sp, const FigureStyle& style) {
   for (const auto& row : sp.uncertain) {
     for (bool u : row) any_uncertain = any_uncertain || u;
   }
-  if (any_uncertain) legend.push_back(sp.uncertain_label);
+  if (any_uncertain) legend.push_back(sp.uncertain_label + (raster ? " (greyed)" : ""));
   double vmax = 0;
   if (sp.has_heat) {
     for (const auto& row : sp.heat) {
@@ -586,13 +649,18 @@ std::string OverlaySvg(const OverlaySpec& sp, const FigureStyle& style) {
         "<line x1='0' y1='0' x2='0' y2='6' stroke='#555555' "
         "stroke-width='1.2'/></pattern></defs>\n";
   const Axis x(sp.wing_deg, L.left, L.right), y(sp.leg_deg, L.bottom, L.top);
-  OverlayCells(os, sp, x, y, vmax);
-  OverlayLines(os, lines, sp, x, y, L.fs);
-  OverlayMarkers(os, sp, x, y, L.fs);
+  if (raster) {
+    RasterCells(os, sp, x, y, vmax);
+    OverlayLines(os, lines, sp, x, y, L.fs);
+  } else {
+    OverlayCells(os, sp, x, y, vmax);
+    OverlayLines(os, lines, sp, x, y, L.fs);
+    OverlayMarkers(os, sp, x, y, L.fs);
+  }
   Axes(os, Frame{L.left, L.right, L.top, L.bottom, L.fs}, x, y, "wing opening amplitude (deg)",
        "leg oscillation amplitude (deg)");
   if (sp.has_heat) OverlayColourBar(os, L, vmax * 1e3, sp.heat_label);
-  OverlayLegend(os, sp, lines, L, any_uncertain);
+  OverlayLegend(os, sp, lines, L, any_uncertain, raster);
   os << "</svg>\n";
   return os.str();
 }

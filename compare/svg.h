@@ -33,6 +33,12 @@ struct MarkerSet {
   OutcomeMap map;
 };
 
+/// Above this many cells (on evenly spaced axes) a map's cells are one PNG image inside the SVG,
+/// a pixel per cell, and its markers are left out: at 5,000 cells a cell is about 10 x 10 px at
+/// 7 in, a marker no longer fits, and one rect and title per cell would make a 100,000-cell
+/// figure 35 MB of SVG.
+inline constexpr std::size_t kVectorCellCap = 5000;
+
 /// A map figure: an optional heatmap of one map's margin (mJ, diverging, zero white), marker
 /// sets side by side in each cell, boundary lines, and uncertain cells hatched.
 struct OverlaySpec {

@@ -48,7 +48,7 @@ selfright_test(sweep_test LINK selfright_cli SOURCES compare/cli/sweep_test.cpp)
 selfright_test(agreement_test LINK selfright_compare SOURCES compare/agreement_test.cpp)
 selfright_test(analysis_test LINK selfright_compare SOURCES compare/analysis_test.cpp)
 selfright_test(report_test LINK selfright_compare SOURCES compare/report_test.cpp)
-selfright_test(svg_test LINK selfright_compare SOURCES compare/svg_test.cpp)
+selfright_test(svg_test LINK selfright_compare ZLIB::ZLIB SOURCES compare/svg_test.cpp)
 selfright_test(report_html_test LINK selfright_compare SOURCES compare/report_html_test.cpp)
 selfright_test(view_test LINK selfright_compare selfright_template selfright_experiment
   SOURCES compare/view_test.cpp)

@@ -201,8 +201,8 @@ constexpr const char* kRowSumTag = "row_sum=";
 
 std::string RowSum(const std::string& row_text) {
   std::uint64_t h = 14695981039346656037ull;  // FNV-1a 64 offset basis
-  for (unsigned char c : row_text) {
-    h ^= c;
+  for (const char c : row_text) {
+    h ^= static_cast<unsigned char>(c);
     h *= 1099511628211ull;  // FNV-1a 64 prime
   }
   char buf[17];
@@ -545,16 +545,17 @@ int CheckThresholds(const model::ExperimentSpec& spec, const nlohmann::json& agr
   return rc;
 }
 
-/// The comparison stage of a finished run: results.csv, maps, pairings, figures, report,
-/// thresholds, then manifest.json last (it marks the folder complete). Shared by run and merge,
-/// so a merged folder is made by the same code as a single-machine one.
-int FinishRun(const model::ExperimentSpec& spec, const fs::path& dir, const std::string& csv,
-              int refine, int threads, const std::string& started,
-              const nlohmann::json& extra_manifest, const std::vector<std::string>& header) {
-  compare::WriteFileAtomic((dir / "results.csv").string(), csv);
+/// The comparison stage of a finished run, from its results.csv (read back from the folder, so
+/// the table is never held as text): maps, pairings, figures, report, thresholds, then
+/// manifest.json last (it marks the folder complete). Shared by run and merge, so a merged
+/// folder is made by the same code as a single-machine one.
+int FinishRun(const model::ExperimentSpec& spec, const fs::path& dir, int refine, int threads,
+              const std::string& started, const nlohmann::json& extra_manifest,
+              const std::vector<std::string>& header) {
   std::ostringstream prov;
   prov << ProvenanceMarkdown(spec);
-  const std::vector<compare::ResultRow> rows = compare::ParseResultsCsv(csv);
+  const std::vector<compare::ResultRow> rows =
+      compare::ParseResultsCsvFile((dir / "results.csv").string());
   compare::ReportContext ctx;
   if (refine > 0) {
     ctx.refined = RefineAnchorBoundaries(spec, rows, refine, threads);
@@ -672,13 +673,12 @@ std::map<RowKey, std::string> ResumedRows(const model::ExperimentSpec& spec,
 }
 
 /// A shard is a table of its cells and a manifest that says which; `selfright merge` makes the
-/// report from all shards (a partial map would be misleading).
-void WriteShard(const model::ExperimentSpec& spec, const fs::path& dir, const std::string& csv,
-                int threads, const std::string& started, const nlohmann::json& extra,
-                const Shard& shard, std::size_t cells, std::size_t n_sweeps) {
+/// report from all shards (a partial map would be misleading). Its results.csv is written already.
+void WriteShard(const model::ExperimentSpec& spec, const fs::path& dir, int threads,
+                const std::string& started, const nlohmann::json& extra, const Shard& shard,
+                std::size_t cells, std::size_t n_sweeps) {
   const std::size_t n = model::CellCount(spec.grid);
   const std::string shard_text = std::to_string(shard.index) + "/" + std::to_string(shard.count);
-  compare::WriteFileAtomic((dir / "results.csv").string(), csv);
   nlohmann::json manifest =
       compare::MakeManifest(BuildInfo(), spec, threads, started, compare::UtcNow(), n);
   manifest.update(extra);
@@ -837,10 +837,18 @@ int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
   RunTrials(spec, sweeps, jobs, mine, threads, partial, out, opt.quiet, done);
 
   // results.csv in a fixed order: cell, then sweep (engine, attempt) as configured.
-  std::string csv = compare::ResultsCsvHeader(SweptKeys(spec));
-  for (std::size_t c : mine) {
-    for (const Sweep& s : sweeps) csv += done.at(KeyOf(c, s));
-  }
+  // results.csv streamed from `done`, each row dropped once written: the table is never held
+  // twice (the report reads it back from the file).
+  compare::WriteFileAtomicWith((dir / "results.csv").string(), [&](std::ostream& os) {
+    os << compare::ResultsCsvHeader(SweptKeys(spec));
+    for (std::size_t c : mine) {
+      for (const Sweep& s : sweeps) {
+        const auto it = done.find(KeyOf(c, s));
+        os << it->second;
+        done.erase(it);
+      }
+    }
+  });
   nlohmann::json extra = nlohmann::json::object();
   if (cluster::Current().size > 1) extra["mpi_ranks"] = cluster::Current().size;
   extra["config"] = opt.config_label;
@@ -848,9 +856,9 @@ int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
   extra["command_line"] = opt.command_line;
   int rc = 0;
   if (sharded) {
-    WriteShard(spec, dir, csv, threads, started, extra, shard, mine.size(), sweeps.size());
+    WriteShard(spec, dir, threads, started, extra, shard, mine.size(), sweeps.size());
   } else {
-    rc = FinishRun(spec, dir, csv, opt.refine, threads, started, extra,
+    rc = FinishRun(spec, dir, opt.refine, threads, started, extra,
                    ReportHeader(spec, opt.config_label, opt.overrides));
   }
   fs::remove(partial);
@@ -1019,7 +1027,9 @@ int MergeJob(const MergeOptions& opt) {
       if (o.is_string()) overrides.push_back(o.get<std::string>());
     }
   }
-  return FinishRun(spec, dir, csv, opt.refine, ResolveThreads(opt.threads), started,
+  compare::WriteFileAtomic((dir / "results.csv").string(), csv);
+  std::string().swap(csv);
+  return FinishRun(spec, dir, opt.refine, ResolveThreads(opt.threads), started,
                    {{"merged_from", from}},
                    ReportHeader(spec, JsonString(folders[0].manifest, "config"), overrides));
 }

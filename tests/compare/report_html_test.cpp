@@ -64,5 +64,27 @@ TEST(ReportHtml, EmbedsEveryRowAsOneJsonArrayAndEachFigureInline) {
   EXPECT_NE(html.find("</html>"), std::string::npos);
 }
 
+// A run with more rows than the page embeds says so at the top and points to results.csv; its
+// page carries none of them (a 100,000-cell run's page was 55 MB).
+TEST(ReportHtml, ARunWithMoreRowsThanTheCapLinksResultsCsvInstead) {
+  std::vector<compare::ResultRow> rows(compare::kHtmlRowCap + 1);
+  for (auto& r : rows) {
+    r.engine = "template";
+    r.attempt = "whole";
+    r.outcome = "success";
+  }
+  const std::string html = compare::ReportHtml("# big\n", {}, rows, "");
+  EXPECT_NE(html.find("const ROWS = [];"), std::string::npos);
+  EXPECT_NE(
+      html.find("This run has " + std::to_string(rows.size()) +
+                " rows, more than the page embeds (" + std::to_string(compare::kHtmlRowCap) + ")"),
+      std::string::npos);
+  EXPECT_NE(html.find("<a href=\"results.csv\">results.csv</a>"), std::string::npos);
+  EXPECT_LT(html.size(), 10000u);
+  rows.pop_back();
+  EXPECT_EQ(compare::ReportHtml("# big\n", {}, rows, "").find("const ROWS = [];"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace selfright

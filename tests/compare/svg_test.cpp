@@ -2,9 +2,12 @@
 #include "compare/svg.h"
 
 #include <gtest/gtest.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -177,6 +180,86 @@ TEST(Figures, EveryKindHasItsTickLabelsAndLegendEntries) {
   EXPECT_GE(Texts(curves, "ytick").size(), 3u);
   EXPECT_GE(Texts(curves, "xtick").size(), 3u);
   EXPECT_EQ(Texts(curves, "legend"), (std::vector<std::string>{"bullet", "mujoco"}));
+}
+
+/// The bytes of a base64 text (the test's own decoder, independent of the one under test).
+std::string FromBase64(const std::string& b64) {
+  std::string out;
+  int bits = 0;
+  unsigned v = 0;
+  for (char c : b64) {
+    const char* set = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    const char* at = std::strchr(set, c);
+    if (c == '=' || !at) break;
+    v = (v << 6) | static_cast<unsigned>(at - set);
+    bits += 6;
+    if (bits >= 8) {
+      bits -= 8;
+      out.push_back(static_cast<char>((v >> bits) & 0xff));
+    }
+  }
+  return out;
+}
+
+std::uint32_t Be32(const std::string& s, std::size_t at) {
+  std::uint32_t v = 0;
+  for (std::size_t i = 0; i < 4; ++i) v = (v << 8) | static_cast<unsigned char>(s[at + i]);
+  return v;
+}
+
+// A map finer than kVectorCellCap cells is one PNG inside the SVG, a pixel per cell (checked by
+// decoding it: signature, size, and the pixels zlib inflates back), with no per-cell rects and
+// no markers, and the legend says so; a map at the cap stays vector.
+TEST(OverlaySvg, AMapFinerThanTheCapIsOneImageWithAPixelPerCell) {
+  const auto spec_of = [](std::size_t nx, std::size_t ny) {
+    OverlaySpec sp;
+    for (std::size_t i = 0; i < nx; ++i) sp.wing_deg.push_back(60 + 0.1 * static_cast<double>(i));
+    for (std::size_t i = 0; i < ny; ++i) sp.leg_deg.push_back(10 + 0.5 * static_cast<double>(i));
+    sp.has_heat = true;
+    sp.heat.assign(ny, std::vector<double>(nx, 0.0));
+    sp.heat[ny - 1][0] = 1e-3;  // the top-left pixel: the largest leg amplitude, the first wing
+    OutcomeMap m;
+    m.wing_deg = sp.wing_deg;
+    m.leg_deg = sp.leg_deg;
+    m.outcome.assign(ny, std::vector<int>(nx, 1));
+    m.margin = sp.heat;
+    sp.markers.push_back({"template", "diamond", m});
+    return sp;
+  };
+  const std::string vec = OverlaySvg(spec_of(50, kVectorCellCap / 50));
+  EXPECT_EQ(vec.find("class='raster'"), std::string::npos);
+  EXPECT_EQ(Count(vec, "class='cell'"), kVectorCellCap);
+
+  const std::size_t nx = 101, ny = 60;  // 6,060 cells
+  const std::string svg = OverlaySvg(spec_of(nx, ny));
+  EXPECT_EQ(Count(svg, "class='cell'"), 0u);
+  EXPECT_EQ(Count(svg, "class='marker'"), 0u);
+  ASSERT_EQ(Count(svg, "class='raster'"), 1u);
+  const std::string lead = "href='data:image/png;base64,";
+  const std::size_t at = svg.find(lead) + lead.size();
+  const std::string png = FromBase64(svg.substr(at, svg.find('\'', at) - at));
+  ASSERT_GT(png.size(), 33u);
+  EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  EXPECT_EQ(png.substr(12, 4), "IHDR");
+  EXPECT_EQ(Be32(png, 16), nx);
+  EXPECT_EQ(Be32(png, 20), ny);
+  const std::size_t idat = png.find("IDAT");
+  ASSERT_NE(idat, std::string::npos);
+  const std::uint32_t len = Be32(png, idat - 4);
+  std::vector<unsigned char> raw(ny * (1 + 3 * nx));
+  uLongf raw_len = static_cast<uLongf>(raw.size());
+  ASSERT_EQ(
+      uncompress(raw.data(), &raw_len, reinterpret_cast<const Bytef*>(png.data() + idat + 4), len),
+      Z_OK);
+  ASSERT_EQ(raw_len, raw.size());
+  EXPECT_EQ(raw[0], 0);  // filter type of row 0
+  // The top-left pixel is the one positive margin: red; its neighbour (margin 0) white.
+  EXPECT_GT(raw[1], raw[2]);
+  EXPECT_EQ(raw[4], 255);
+  EXPECT_EQ(raw[5], 255);
+  const auto legend = Texts(svg, "legend");
+  ASSERT_FALSE(legend.empty());
+  EXPECT_EQ(legend[0], "6060 cells, drawn as an image: no outcome markers (results.csv has them)");
 }
 
 // A colour bar of +-41 mJ gets five round ticks, not the single 0 that a step of 50 leaves.
