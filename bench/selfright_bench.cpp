@@ -119,10 +119,10 @@ long PeakRssKiB() {
   return u.ru_maxrss;
 }
 
-/// Runs `selfright_bench --memory-probe N H` in a child and returns its peak RSS (KiB).
-long ProbeMemory(const char* self, long cells, double wing_hold) {
+/// Runs `selfright_bench --memory-probe N H P` in a child and returns its peak RSS (KiB).
+long ProbeMemory(const char* self, long cells, double wing_hold, int phases = 10) {
   const std::string cmd = std::string(self) + " --memory-probe " + std::to_string(cells) + " " +
-                          std::to_string(wing_hold);
+                          std::to_string(wing_hold) + " " + std::to_string(phases);
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return -1;
   long kib = -1;
@@ -135,14 +135,16 @@ long ProbeMemory(const char* self, long cells, double wing_hold) {
   return kib;
 }
 
-/// Child side: a template-only `selfright run` of about `cells` cells into a temporary folder.
-int MemoryProbe(long cells, double wing_hold) {
+/// Child side: a template-only `selfright run` of about `cells` cells over `phases` maps into a
+/// temporary folder.
+int MemoryProbe(long cells, double wing_hold, int phases) {
   model::ExperimentSpec e = Paper();
   e.engines = {model::Engine::kTemplate};
   e.attempts = {"whole"};
   e.actuation.wing_hold = wing_hold;
   e.actuation.wing_period = 2.0 + wing_hold;
-  const long side = std::max(1L, std::lround(std::sqrt(static_cast<double>(cells) / 10.0)));
+  const long side = std::max(
+      1L, std::lround(std::sqrt(static_cast<double>(cells) / static_cast<double>(phases))));
   e.grid.wing_amplitude.clear();
   e.grid.leg_amplitude.clear();
   e.grid.phase.clear();
@@ -152,7 +154,7 @@ int MemoryProbe(long cells, double wing_hold) {
     e.grid.leg_amplitude.push_back(
         model::DegToRad(10.0 + 50.0 * static_cast<double>(i) / static_cast<double>(side)));
   }
-  for (int i = 0; i < 10; ++i) e.grid.phase.push_back(0.1 * i);
+  for (int i = 0; i < phases; ++i) e.grid.phase.push_back(phases == 1 ? 0.5 : 1.0 * i / phases);
   const auto dir =
       std::filesystem::temp_directory_path() / ("selfright_mem_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
@@ -449,7 +451,7 @@ void CostGrowthRows() {
 void MemoryRows(const char* self) {
   // Memory: peak resident memory of template `selfright run`s, in child processes.
   const long m10 = ProbeMemory(self, 10000, 1.0), m100 = ProbeMemory(self, 100000, 1.0),
-             m10long = ProbeMemory(self, 10000, 4.0);
+             m10long = ProbeMemory(self, 10000, 4.0), m_map = ProbeMemory(self, 100000, 1.0, 1);
   std::printf(
       "| memory: peak RSS of a template run, 10k / 100k cells | %.1f MiB / %.1f MiB | grows with "
       "cells | - |\n",
@@ -460,6 +462,10 @@ void MemoryRows(const char* self) {
       static_cast<double>(m10long) / 1024.0,
       std::abs(static_cast<double>(m10long - m10)) <= 0.1 * static_cast<double>(m10) ? "yes"
                                                                                      : "no");
+  std::printf(
+      "| memory: peak RSS of a template run of one 100k-cell map (one phase) | %.1f MiB | "
+      "< 200 MiB | %s |\n",
+      static_cast<double>(m_map) / 1024.0, m_map < 200 * 1024 ? "yes" : "no");
 }
 
 int Table(const char* self) {
@@ -493,7 +499,7 @@ int Table(const char* self) {
 int main(int argc, char** argv) {
   if (argc >= 2 && std::string(argv[1]) == "--table") return Table(argv[0]);
   if (argc >= 4 && std::string(argv[1]) == "--memory-probe")
-    return MemoryProbe(std::atol(argv[2]), std::atof(argv[3]));
+    return MemoryProbe(std::atol(argv[2]), std::atof(argv[3]), argc >= 5 ? std::atoi(argv[4]) : 10);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();
