@@ -231,20 +231,22 @@ void Axes(std::ostringstream& os, const Layout& L, const Axis& x, const Axis& y,
   Axes(os, Frame{L.left, L.right, L.top, L.bottom, L.fs}, x, y, xl, yl);
 }
 
-std::string Header(const Layout& L) {
+/// The document's opening: its size (px at 96 per inch), a white page and the title's lines.
+std::string Header(double W, double H, double fs, const std::vector<std::string>& title) {
   std::ostringstream os;
-  const double w_in = L.W / kPxPerIn, h_in = L.H / kPxPerIn;
+  const double w_in = W / kPxPerIn, h_in = H / kPxPerIn;
   os << "<?xml version='1.0' encoding='UTF-8'?>\n<svg xmlns='http://www.w3.org/2000/svg' width='"
-     << Num(w_in) << "in' height='" << Num(h_in) << "in' viewBox='0 0 " << Num(L.W) << " "
-     << Num(L.H) << "' font-family='DejaVu Sans, sans-serif'>\n";
+     << Num(w_in) << "in' height='" << Num(h_in) << "in' viewBox='0 0 " << Num(W) << " " << Num(H)
+     << "' font-family='DejaVu Sans, sans-serif'>\n";
   os << "<rect width='100%' height='100%' fill='white'/>\n";
-  for (std::size_t i = 0; i < L.title.size(); ++i) {
-    os << "<text class='title' x='" << Num(0.5 * L.W) << "' y='"
-       << Num((1.4 + 1.35 * static_cast<double>(i)) * L.fs) << "' font-size='" << Num(1.1 * L.fs)
-       << "' text-anchor='middle'>" << Escape(L.title[i]) << "</text>\n";
+  for (std::size_t i = 0; i < title.size(); ++i) {
+    os << "<text class='title' x='" << Num(0.5 * W) << "' y='"
+       << Num((1.4 + 1.35 * static_cast<double>(i)) * fs) << "' font-size='" << Num(1.1 * fs)
+       << "' text-anchor='middle'>" << Escape(title[i]) << "</text>\n";
   }
   return os.str();
 }
+std::string Header(const Layout& L) { return Header(L.W, L.H, L.fs, L.title); }
 
 /// A vertical colour bar at (x, y) with round ticks; `colour(v)` paints value v (display units).
 template <typename ColourFn>
@@ -634,16 +636,7 @@ std::string OverlaySvg(const OverlaySpec& sp, const FigureStyle& style) {
                         Tick(-std::floor(vmax * 1e3)).size() + 1, sp.has_heat, sp.wing_deg.size(),
                         sp.leg_deg.size(), MaxChars(legend), legend.size());
   std::ostringstream os;
-  const double w_in = L.W / kPxPerIn, h_in = L.H / kPxPerIn;
-  os << "<?xml version='1.0' encoding='UTF-8'?>\n<svg xmlns='http://www.w3.org/2000/svg' width='"
-     << Num(w_in) << "in' height='" << Num(h_in) << "in' viewBox='0 0 " << Num(L.W) << " "
-     << Num(L.H) << "' font-family='DejaVu Sans, sans-serif'>\n";
-  os << "<rect width='100%' height='100%' fill='white'/>\n";
-  for (std::size_t i = 0; i < L.title.size(); ++i) {
-    os << "<text class='title' x='" << Num(0.5 * L.W) << "' y='"
-       << Num((1.4 + 1.35 * static_cast<double>(i)) * L.fs) << "' font-size='" << Num(1.1 * L.fs)
-       << "' text-anchor='middle'>" << Escape(L.title[i]) << "</text>\n";
-  }
+  os << Header(L.W, L.H, L.fs, L.title);
   os << "<defs><pattern id='hatch' width='6' height='6' patternUnits='userSpaceOnUse' "
         "patternTransform='rotate(45)'>"
         "<line x1='0' y1='0' x2='0' y2='6' stroke='#555555' "

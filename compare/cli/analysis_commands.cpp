@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "compare/agreement.h"
@@ -107,19 +108,12 @@ std::string CompareAttemptOfB(const CompareOptions& opt) {
                                        : opt.attempt;
 }
 
-int CmdCompare(const CompareOptions& opt) {
-  const auto a_rows = LoadRows(opt.dir_a, "DIR_A"), b_rows = LoadRows(opt.dir_b, "DIR_B");
-  const std::string att_b = CompareAttemptOfB(opt);
-  auto am = compare::MapsOf(a_rows, opt.engine_a, opt.attempt);
-  const auto bm = compare::MapsOf(b_rows, opt.engine_b, att_b);
-  if (am.empty() || bm.empty()) {
-    throw model::InputError({model::InputProblem{
-        "<command line>", 0, 0, am.empty() ? "--engine-a" : "--engine-b",
-        am.empty() ? opt.engine_a + "/" + opt.attempt : opt.engine_b + "/" + att_b,
-        "no rows of that engine and attempt in the folder"}});
-  }
-  // The --phase filter: each value must be a phase of A's maps.
-  for (double p : opt.phases) {
+namespace {
+
+/// A's maps kept by --phase (each value must be a phase of A's maps).
+void FilterPhases(const std::vector<double>& phases,
+                  std::map<compare::MapKey, compare::OutcomeMap>& am) {
+  for (double p : phases) {
     if (std::none_of(am.begin(), am.end(), [&](const auto& kv) {
           return std::abs(kv.first.second - p) <= compare::kAxisMatchDeg;
         })) {
@@ -132,8 +126,69 @@ int CmdCompare(const CompareOptions& opt) {
     }
   }
   for (auto it = am.begin(); it != am.end();) {
-    it = PhaseWanted(opt.phases, it->first.second) ? std::next(it) : am.erase(it);
+    it = PhaseWanted(phases, it->first.second) ? std::next(it) : am.erase(it);
   }
+}
+
+/// One map both folders have, on the cells both grids have: its line and shift table (appended
+/// to `table`), its agreement.json entry, and a note when the grids differ (appended to
+/// `notes`). False when the grids share no cell.
+bool CompareMap(const CompareOptions& opt, const std::string& att_b, const compare::MapKey& where,
+                const compare::OutcomeMap& a_full, const compare::OutcomeMap& b_full,
+                std::string& notes, std::ostringstream& table, nlohmann::json& maps) {
+  const auto wing = compare::SharedValues(a_full.wing_deg, b_full.wing_deg);
+  const auto leg = compare::SharedValues(a_full.leg_deg, b_full.leg_deg);
+  const std::size_t a_cells = a_full.wing_deg.size() * a_full.leg_deg.size(),
+                    b_cells = b_full.wing_deg.size() * b_full.leg_deg.size(),
+                    shared = wing.size() * leg.size();
+  if (shared == 0) {
+    notes += MapName(where) + ": the grids share no cell, not compared\n";
+    return false;
+  }
+  if (shared != a_cells || shared != b_cells) {
+    notes += MapName(where) + ": compared on the " + std::to_string(shared) +
+             " cells both grids have (A " + std::to_string(a_cells) + ", B " +
+             std::to_string(b_cells) + "): wing " + model::FormatDouble(wing.front()) + " to " +
+             model::FormatDouble(wing.back()) + " deg (" + std::to_string(wing.size()) +
+             " values), leg " + model::FormatDouble(leg.front()) + " to " +
+             model::FormatDouble(leg.back()) + " deg (" + std::to_string(leg.size()) + " values)\n";
+  }
+  const compare::OutcomeMap a = compare::OnGrid(a_full, wing, leg),
+                            b = compare::OnGrid(b_full, wing, leg);
+  const compare::Agreement g =
+      compare::Compare(a, b, BoundaryOf(a, opt.attempt), BoundaryOf(b, att_b));
+  char line[256];
+  std::snprintf(line, sizeof line, "%-8g %6zu %10s %7s %6zu %6zu %12s %s\n", where.second, g.cells,
+                Fmt(g.agreement, 3).c_str(), Fmt(g.kappa, 3).c_str(), g.a_only, g.b_only,
+                Fmt(g.mean_abs_offset_deg, 2).c_str(), where.first.c_str());
+  table << line;
+  // The signed boundary shift per leg amplitude, B against A.
+  const auto shifts =
+      compare::BoundaryShifts(a, b, opt.attempt == "prediction", att_b == "prediction");
+  table << compare::BoundaryShiftTable(shifts, opt.dir_a, opt.dir_b);
+  nlohmann::json j = AgreementJson(where.second, g);
+  j["setting"] = where.first;
+  j["a_cells"] = a_cells;
+  j["b_cells"] = b_cells;
+  j["rows"] = ShiftRowsJson(shifts);
+  maps.push_back(j);
+  return true;
+}
+
+}  // namespace
+
+int CmdCompare(const CompareOptions& opt) {
+  const auto a_rows = LoadRows(opt.dir_a, "DIR_A"), b_rows = LoadRows(opt.dir_b, "DIR_B");
+  const std::string att_b = CompareAttemptOfB(opt);
+  auto am = compare::MapsOf(a_rows, opt.engine_a, opt.attempt);
+  const auto bm = compare::MapsOf(b_rows, opt.engine_b, att_b);
+  if (am.empty() || bm.empty()) {
+    throw model::InputError({model::InputProblem{
+        "<command line>", 0, 0, am.empty() ? "--engine-a" : "--engine-b",
+        am.empty() ? opt.engine_a + "/" + opt.attempt : opt.engine_b + "/" + att_b,
+        "no rows of that engine and attempt in the folder"}});
+  }
+  FilterPhases(opt.phases, am);
   // Maps of A that B lacks, and the other way, are named and left out; shared maps are compared
   // on the cells both grids have. Everything is written once nothing can fail any more.
   std::string notes, only_a, only_b;
@@ -148,49 +203,11 @@ int CmdCompare(const CompareOptions& opt) {
   if (!only_b.empty()) notes += "only in B, not compared: " + only_b + "\n";
   nlohmann::json maps = nlohmann::json::array();
   std::ostringstream table;
-  char line[256];
   std::size_t compared = 0;
   for (const auto& [where, a_full] : am) {
-    auto it = bm.find(where);
-    if (it == bm.end()) continue;
-    const compare::OutcomeMap& b_full = it->second;
-    const auto wing = compare::SharedValues(a_full.wing_deg, b_full.wing_deg);
-    const auto leg = compare::SharedValues(a_full.leg_deg, b_full.leg_deg);
-    const std::size_t a_cells = a_full.wing_deg.size() * a_full.leg_deg.size(),
-                      b_cells = b_full.wing_deg.size() * b_full.leg_deg.size(),
-                      shared = wing.size() * leg.size();
-    if (shared == 0) {
-      notes += MapName(where) + ": the grids share no cell, not compared\n";
-      continue;
-    }
-    if (shared != a_cells || shared != b_cells) {
-      notes += MapName(where) + ": compared on the " + std::to_string(shared) +
-               " cells both grids have (A " + std::to_string(a_cells) + ", B " +
-               std::to_string(b_cells) + "): wing " + model::FormatDouble(wing.front()) + " to " +
-               model::FormatDouble(wing.back()) + " deg (" + std::to_string(wing.size()) +
-               " values), leg " + model::FormatDouble(leg.front()) + " to " +
-               model::FormatDouble(leg.back()) + " deg (" + std::to_string(leg.size()) +
-               " values)\n";
-    }
-    ++compared;
-    const compare::OutcomeMap a = compare::OnGrid(a_full, wing, leg),
-                              b = compare::OnGrid(b_full, wing, leg);
-    const auto ab = BoundaryOf(a, opt.attempt), bb = BoundaryOf(b, att_b);
-    const compare::Agreement g = compare::Compare(a, b, ab, bb);
-    std::snprintf(line, sizeof line, "%-8g %6zu %10s %7s %6zu %6zu %12s %s\n", where.second,
-                  g.cells, Fmt(g.agreement, 3).c_str(), Fmt(g.kappa, 3).c_str(), g.a_only, g.b_only,
-                  Fmt(g.mean_abs_offset_deg, 2).c_str(), where.first.c_str());
-    table << line;
-    // The signed boundary shift per leg amplitude, B against A.
-    const auto shifts =
-        compare::BoundaryShifts(a, b, opt.attempt == "prediction", att_b == "prediction");
-    table << compare::BoundaryShiftTable(shifts, opt.dir_a, opt.dir_b);
-    nlohmann::json j = AgreementJson(where.second, g);
-    j["setting"] = where.first;
-    j["a_cells"] = a_cells;
-    j["b_cells"] = b_cells;
-    j["rows"] = ShiftRowsJson(shifts);
-    maps.push_back(j);
+    const auto it = bm.find(where);
+    if (it != bm.end() && CompareMap(opt, att_b, where, a_full, it->second, notes, table, maps))
+      ++compared;
   }
   if (compared == 0) {
     throw model::InputError({model::InputProblem{
