@@ -711,7 +711,6 @@ std::vector<cluster::Job> PlanTrials(const model::ExperimentSpec& spec,
   return jobs;
 }
 
-/// Runs the trials on worker processes (or MPI ranks), appending each one's rows to
 /// Appends `text` to `fd` (O_APPEND) whole or not at all: on a failed or short write the file is
 /// cut back to its size before. 0, or the errno of the failure.
 int AppendWhole(int fd, const std::string& text) {
@@ -732,6 +731,7 @@ int AppendWhole(int fd, const std::string& text) {
   return 0;
 }
 
+/// Runs the trials on worker processes (or MPI ranks), appending each one's rows to
 /// cells.partial.csv as it finishes and to `done`.
 void RunTrials(const model::ExperimentSpec& spec, const std::vector<Sweep>& sweeps,
                const std::vector<cluster::Job>& jobs, const std::vector<std::size_t>& mine,
