@@ -451,7 +451,8 @@ void CostGrowthRows() {
 void MemoryRows(const char* self) {
   // Memory: peak resident memory of template `selfright run`s, in child processes.
   const long m10 = ProbeMemory(self, 10000, 1.0), m100 = ProbeMemory(self, 100000, 1.0),
-             m10long = ProbeMemory(self, 10000, 4.0), m_map = ProbeMemory(self, 100000, 1.0, 1);
+             m10long = ProbeMemory(self, 10000, 4.0), m_map = ProbeMemory(self, 100000, 1.0, 1),
+             m_million = ProbeMemory(self, 1000000, 1.0, 1);
   std::printf(
       "| memory: peak RSS of a template run, 10k / 100k cells | %.1f MiB / %.1f MiB | grows with "
       "cells | - |\n",
@@ -466,6 +467,10 @@ void MemoryRows(const char* self) {
       "| memory: peak RSS of a template run of one 100k-cell map (one phase) | %.1f MiB | "
       "< 200 MiB | %s |\n",
       static_cast<double>(m_map) / 1024.0, m_map < 200 * 1024 ? "yes" : "no");
+  std::printf(
+      "| memory: peak RSS of a template run of one 1,000,000-cell map (the grid cap) | %.1f MiB "
+      "| < 1024 MiB | %s |\n",
+      static_cast<double>(m_million) / 1024.0, m_million < 1024 * 1024 ? "yes" : "no");
 }
 
 int Table(const char* self) {

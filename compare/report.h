@@ -9,19 +9,20 @@
 #include <vector>
 
 #include "agreement.h"
+#include "interned.h"
 #include "svg.h"
 
 namespace selfright::compare {
 
-/// One results.csv row, the columns the comparison reads.
+/// One results.csv row, the columns the comparison reads; its texts are Interned, so a row is
+/// 168 bytes whatever its names (a million-cell map reads two million of them).
 struct ResultRow {
   std::size_t cell = 0;
-  std::string engine, attempt;  ///< "template"/"bullet"/"mujoco", "whole"/"single_stroke"
-  std::string
-      variant;  ///< "" for the engine's own settings, else an anchor variant ("time_step/2")
+  Interned engine, attempt;  ///< "template"/"bullet"/"mujoco", "whole"/"single_stroke"
+  Interned variant;  ///< "" for the engine's own settings, else an anchor variant ("time_step/2")
   double wing_deg = 0, leg_deg = 0, phase = 0;
-  std::string setting;  ///< the cell's [grid.sweep] values, "" when none
-  std::string outcome, predicted;
+  Interned setting;  ///< the cell's [grid.sweep] values, "" when none
+  Interned outcome, predicted;
   double margin_J = 0, W_wing_J = 0, W_leg_J = 0, E_collision_J = 0;
   double W_start_J = 0, W_rotation_J = 0, W_stop_J = 0, E_cum_J = 0, E_barrier_J = 0;
   /// An anchor's wing-tip lift-offs before the wing stop; NaN for the template or an older table.
