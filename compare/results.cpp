@@ -109,68 +109,75 @@ double EchoDeg(double rad) { return model::TrimRoundOff(model::RadToDeg(rad)); }
 
 const std::vector<CsvColumn>& ResultsCsvColumns() {
   static const std::vector<CsvColumn> kColumns = {
-      {"cell_index", "",
+      {"cell_index", "", "integer",
        "the cell of the grid (config order: wing fastest, then leg, phase, "
        "then the [grid.sweep] keys)"},
-      {"engine", "", "template, bullet or mujoco"},
-      {"attempt", "",
+      {"engine", "", "category", "template, bullet or mujoco"},
+      {"attempt", "", "category",
        "whole (every leg stroke) or single_stroke (the leg holds after the first "
        "stroke after wing stop)"},
-      {"variant", "",
+      {"variant", "", "category",
        "default (the engine's own settings) or an anchor's numerical variant, "
        "e.g. time_step/2; variant rows only decide certainty"},
-      {"wing_amplitude_deg", "deg", "wing opening amplitude A_W, as the config gives it"},
-      {"leg_amplitude_deg", "deg", "leg oscillation amplitude A_L, as the config gives it"},
-      {"phase", "", "phase between wing and leg motion, dt / T_leg, in [0, 1)"},
-      {"setting", "",
+      {"wing_amplitude_deg", "deg", "number", "wing opening amplitude A_W, as the config gives it"},
+      {"leg_amplitude_deg", "deg", "number",
+       "leg oscillation amplitude A_L, as the config gives it"},
+      {"phase", "", "number", "phase between wing and leg motion, dt / T_leg, in [0, 1)"},
+      {"setting", "", "category",
        "the cell's [grid.sweep] values as key=value;...; default when nothing "
        "else is swept (each swept key also has its own column after this one)"},
-      {"outcome", "",
+      {"outcome", "", "category",
        "success, success_while_closing (the roll came while the wings closed: a "
        "failure for the maps), failure, or a reason the trial has no valid "
        "outcome (numerical_fault, event_cap, ...)"},
-      {"success", "",
+      {"success", "", "boolean",
        "true for outcome success (the maps' success), false for any other valid "
        "outcome, empty when the trial has no valid outcome"},
-      {"reason", "", "why the trial ended, in words"},
-      {"side", "",
+      {"reason", "", "text", "why the trial ended, in words"},
+      {"side", "", "category",
        "the wing tip the robot rolled over (left or right); empty when it did not roll over"},
-      {"t_success_s", "s", "time the CoM passed over the tip; empty when it did not roll over"},
-      {"success_stroke", "",
+      {"t_success_s", "s", "number",
+       "time the CoM passed over the tip; empty when it did not roll over"},
+      {"success_stroke", "", "integer",
        "the leg stroke the roll came in, 1 the budget's first; empty "
        "when it did not roll over"},
-      {"predicted_outcome", "", "the Eq. 22 verdict: success when E_cum > E_barrier"},
-      {"W_wing_J", "J", "wing work, E0 - E_min - W_leg_before"},
-      {"W_leg_J", "J", "leg work of the first stroke, W_start + W_rotation + W_stop"},
-      {"W_start_J", "J", "leg motor work at the first stroke's start impulse"},
-      {"W_rotation_J", "J", "leg motor work during the first stroke's rotation"},
-      {"W_stop_J", "J", "leg motor work at the first stroke's stop impulse"},
-      {"W_leg_before_J", "J", "leg motor work before wing stop"},
-      {"E_collision_J", "J",
+      {"predicted_outcome", "", "category", "the Eq. 22 verdict: success when E_cum > E_barrier"},
+      {"W_wing_J", "J", "number", "wing work, E0 - E_min - W_leg_before"},
+      {"W_leg_J", "J", "number", "leg work of the first stroke, W_start + W_rotation + W_stop"},
+      {"W_start_J", "J", "number", "leg motor work at the first stroke's start impulse"},
+      {"W_rotation_J", "J", "number", "leg motor work during the first stroke's rotation"},
+      {"W_stop_J", "J", "number", "leg motor work at the first stroke's stop impulse"},
+      {"W_leg_before_J", "J", "number", "leg motor work before wing stop"},
+      {"E_collision_J", "J", "number",
        "energy lost at collisions from wing stop until the next stroke "
        "starts"},
-      {"E_cum_J", "J", "accumulated energy, W_wing + W_leg - E_collision (Eq. 22)"},
-      {"E_barrier_J", "J", "potential energy barrier, the lower side"},
-      {"margin_J", "J", "E_cum - E_barrier"},
-      {"E0_J", "J", "mechanical energy at wing stop"},
-      {"budget_complete", "",
+      {"E_cum_J", "J", "number", "accumulated energy, W_wing + W_leg - E_collision (Eq. 22)"},
+      {"E_barrier_J", "J", "number", "potential energy barrier, the lower side"},
+      {"margin_J", "J", "number", "E_cum - E_barrier"},
+      {"E0_J", "J", "number", "mechanical energy at wing stop"},
+      {"budget_complete", "", "boolean",
        "true, or false when the trial ended before the first stroke "
        "finished (the terms hold what had accumulated)"},
-      {"ledger_residual_J", "J", "E(end) - E(0) minus the booked work of the whole trial"},
-      {"events", "", "events of the trial (collisions, motor starts and stops, mode changes)"},
-      {"steps", "", "integrator steps (the template's accepted and rejected, an engine's own)"},
-      {"t_end_s", "s", "time the trial ended"},
-      {"ambiguous_contact_mode", "", "count: several consistent contact modes (docs/template.md)"},
-      {"no_consistent_contact_mode", "", "count: no consistent contact mode"},
-      {"ambiguous_impulse", "", "count: several consistent impulses"},
-      {"no_consistent_impulse", "", "count: no consistent impulse, Eq. 21 applied anyway"},
-      {"impulse_cone_exit", "", "count: Eq. 21 rejected for leaving the friction cone"},
-      {"pivot_slip", "", "count: a pivot that slid at an impulse"},
-      {"airborne_leg_events", "", "count: leg starts or stops in the air"},
-      {"rest_snaps", "", "count: slow impacts ended as rest on both tips"},
-      {"painleve_jam", "", "count: Painleve cases resolved by a jam"},
-      {"control_deferred", "", "count: controlled strokes deferred to a stroke's end"},
-      {"wing_tip_liftoffs_before_wing_stop", "",
+      {"ledger_residual_J", "J", "number",
+       "E(end) - E(0) minus the booked work of the whole trial"},
+      {"events", "", "integer",
+       "events of the trial (collisions, motor starts and stops, mode changes)"},
+      {"steps", "", "integer",
+       "integrator steps (the template's accepted and rejected, an engine's own)"},
+      {"t_end_s", "s", "number", "time the trial ended"},
+      {"ambiguous_contact_mode", "", "integer",
+       "count: several consistent contact modes (docs/template.md)"},
+      {"no_consistent_contact_mode", "", "integer", "count: no consistent contact mode"},
+      {"ambiguous_impulse", "", "integer", "count: several consistent impulses"},
+      {"no_consistent_impulse", "", "integer",
+       "count: no consistent impulse, Eq. 21 applied anyway"},
+      {"impulse_cone_exit", "", "integer", "count: Eq. 21 rejected for leaving the friction cone"},
+      {"pivot_slip", "", "integer", "count: a pivot that slid at an impulse"},
+      {"airborne_leg_events", "", "integer", "count: leg starts or stops in the air"},
+      {"rest_snaps", "", "integer", "count: slow impacts ended as rest on both tips"},
+      {"painleve_jam", "", "integer", "count: Painleve cases resolved by a jam"},
+      {"control_deferred", "", "integer", "count: controlled strokes deferred to a stroke's end"},
+      {"wing_tip_liftoffs_before_wing_stop", "", "integer",
        "an anchor's count of its wing tips leaving the "
        "ground while the wings open; empty for the "
        "template"},
@@ -187,12 +194,17 @@ std::string ResultsCsvColumnsMarkdown() {
       "suffix has no unit. report.md and report.html show energies in mJ; results.csv, "
       "agreement.json and `trial --json` keep J. An empty field is a missing value (pandas "
       "reads NaN); `true` and `false` are booleans. Angles are echoed as the config gives them "
-      "(rounded to 1e-9 deg).\n\n| column | unit | meaning |\n| --- | --- | --- |\n";
+      "(to 12 significant digits, so the round-off of the degree conversion does not show). "
+      "The type says how to read a column (`selfright.load` in Python types its DataFrame by "
+      "it): integer, number, boolean, category (one of a few names) or text.\n\n| column | "
+      "unit | type | meaning |\n| --- | --- | --- | --- |\n";
   for (const CsvColumn& c : ResultsCsvColumns()) {
-    md += "| `" + std::string(c.name) + "` | " + (*c.unit ? c.unit : "-") + " | " + c.meaning +
-          " |\n";
+    md += "| `" + std::string(c.name) + "` | " + (*c.unit ? c.unit : "-") + " | " + c.type + " | " +
+          c.meaning + " |\n";
     if (std::string(c.name) == "setting")
-      md += "| *each [grid.sweep] key* | its unit | the cell's value of that key |\n";
+      md +=
+          "| *each [grid.sweep] key* | its unit | number (category for a key of named choices) | "
+          "the cell's value of that key |\n";
   }
   return md;
 }
@@ -314,6 +326,106 @@ nlohmann::json TrialJson(const model::TrialPoint& p, const model::TrialResult& r
   j["t_end_s"] = r.t_end;
   j["steps"] = r.steps;
   return j;
+}
+
+const std::vector<JsonField>& TrialJsonSchema() {
+  static const std::vector<JsonField> kFields = {
+      {"engine", "string", "", "template, bullet or mujoco"},
+      {"wing_amplitude_deg", "number", "deg", "wing opening amplitude A_W, as given"},
+      {"leg_amplitude_deg", "number", "deg", "leg oscillation amplitude A_L, as given"},
+      {"phase", "number", "", "phase between wing and leg motion, dt / T_leg"},
+      {"outcome", "string", "", "as results.csv's outcome"},
+      {"reason", "string", "", "why the trial ended, in words"},
+      {"side", "string|null", "", "the tip rolled over (left, right); null without a roll-over"},
+      {"t_success_s", "number|null", "s", "time the CoM passed over the tip; null without one"},
+      {"success_stroke", "integer", "",
+       "the leg stroke of the roll-over, 1 the budget's first; 0 "
+       "without one"},
+      {"predicted_outcome", "string", "", "the Eq. 22 verdict: success when E_cum > E_barrier"},
+      {"energy", "object", "", "the Sec. V energy budget (results.csv's columns of the same name)"},
+      {"energy.W_wing_J", "number", "J", "wing work, E0 - E_min - W_leg_before"},
+      {"energy.W_leg_J", "number", "J", "leg work of the first stroke"},
+      {"energy.W_start_J", "number", "J", "leg motor work at the first stroke's start impulse"},
+      {"energy.W_rotation_J", "number", "J", "leg motor work during the first stroke's rotation"},
+      {"energy.W_stop_J", "number", "J", "leg motor work at the first stroke's stop impulse"},
+      {"energy.W_leg_before_J", "number", "J", "leg motor work before wing stop"},
+      {"energy.E_collision_J", "number", "J",
+       "energy lost at collisions from wing stop until the "
+       "next stroke starts"},
+      {"energy.E_cum_J", "number", "J", "accumulated energy, W_wing + W_leg - E_collision"},
+      {"energy.E_barrier_J", "number", "J", "potential energy barrier, the lower side"},
+      {"energy.margin_J", "number", "J", "E_cum - E_barrier"},
+      {"energy.E0_J", "number", "J", "mechanical energy at wing stop"},
+      {"energy.E_min_J", "number", "J", "potential energy at rest on both tips (Fig. 5 minimum)"},
+      {"energy.theta_L_end_deg", "number", "deg", "leg angle at the end of the first stroke"},
+      {"energy.budget_complete", "boolean", "",
+       "false when the trial ended before the first "
+       "stroke finished"},
+      {"energy.ledger_residual_J", "number", "J", "as ledger.residual_J"},
+      {"ledger", "object", "", "the energy ledger of the whole trial"},
+      {"ledger.E_initial_J", "number", "J", "mechanical energy at the start"},
+      {"ledger.E_final_J", "number", "J", "mechanical energy at the end"},
+      {"ledger.wing_motor_work_J", "number", "J", "work of the wing motor"},
+      {"ledger.leg_motor_work_J", "number", "J", "work of the leg motor"},
+      {"ledger.friction_work_J", "number", "J", "work of friction at sliding tips (negative)"},
+      {"ledger.impact_work_J", "number", "J", "work of the collision impulses (negative)"},
+      {"ledger.residual_J", "number", "J", "E_final - E_initial minus the booked work"},
+      {"events", "array", "", "the trial's events in time order"},
+      {"events[].t_s", "number", "s", "time of the event"},
+      {"events[].step", "integer", "", "the step it fell in"},
+      {"events[].kind", "string", "",
+       "collision, liftoff, slip, slide_stop, contact_mode, "
+       "painleve_jam, wing_start, wing_stop, ..., leg_start, "
+       "leg_stop, ..."},
+      {"events[].tip", "string", "", "left, right, both, or empty"},
+      {"events[].dE_J", "number", "J", "mechanical energy change across it"},
+      {"events[].contact_work_J", "number", "J", "the contact impulses' share of dE"},
+      {"events[].motor_work_J", "number", "J", "the motors' share of dE"},
+      {"events[].modes_before", "string", "", "both tips' contact modes before"},
+      {"events[].modes_after", "string", "", "both tips' contact modes after"},
+      {"counts", "object", "", "special cases met (results.csv's count columns)"},
+      {"counts.*", "integer", "", "one special case's count, by its name"},
+      {"anchor", "object", "", "an anchor engine's diagnostics (absent for the template)"},
+      {"anchor.max_tracking_error_wing_deg", "number", "deg", "worst wing joint tracking error"},
+      {"anchor.max_tracking_error_wing_left_deg", "number", "deg", "the same, left wing"},
+      {"anchor.max_tracking_error_wing_right_deg", "number", "deg", "the same, right wing"},
+      {"anchor.max_tracking_error_leg_deg", "number", "deg", "worst leg joint tracking error"},
+      {"anchor.max_penetration_m", "number", "m", "deepest tip below the ground"},
+      {"anchor.max_out_of_plane_m", "number", "m", "largest drift out of the x-z plane"},
+      {"anchor.contact_onsets", "integer", "", "tip contacts made"},
+      {"anchor.liftoffs", "integer", "", "tip contacts lost"},
+      {"anchor.wing_tip_liftoffs_before_wing_stop", "integer", "",
+       "wing tips leaving the ground while the wings open"},
+      {"anchor.wing_motor_work_J", "number", "J", "wing motor work measured from joint torques"},
+      {"anchor.leg_motor_work_J", "number", "J", "leg motor work measured from joint torques"},
+      {"anchor.contact_onset_loss_J", "number", "J", "energy lost on contact-onset steps"},
+      {"anchor.max_step_energy_residual_J", "number", "J", "worst one-step energy residual"},
+      {"anchor.solver_fallbacks", "integer", "", "steps the contact solver fell back"},
+      {"anchor.solver_unsettled", "integer", "", "steps the contact solver did not settle"},
+      {"anchor.solver_jams", "integer", "", "steps the contact solver jammed"},
+      {"anchor.solver_bracketed", "integer", "", "steps solved by bracketing"},
+      {"anchor.impact_steps", "integer", "", "steps with an impact"},
+      {"anchor.motor_ramp_s", "number", "s", "the motors' start ramp"},
+      {"t_end_s", "number", "s", "time the trial ended"},
+      {"steps", "integer", "", "integrator steps"},
+  };
+  return kFields;
+}
+
+std::string TrialJsonSchemaMarkdown() {
+  std::string md =
+      "# `selfright trial --json`\n\nGenerated by `selfright check --trial-schema`; tests keep "
+      "this page equal to its output and to what `trial --json` writes (every field listed, "
+      "nothing unlisted). `selfright.trial(...).json` in Python is the same object.\n\nOne "
+      "object per engine (an array of them for `--engine all`). Units: SI, in the key's suffix "
+      "(`_J` joules, `_s` seconds, `_m` metres, `_deg` degrees at the I/O boundary only). "
+      "`a.b` is key `b` of object `a`; `a[].b` key `b` of each element of array `a`; `a.*` "
+      "every key of `a`.\n\n| field | type | unit | meaning |\n| --- | --- | --- | --- |\n";
+  for (const JsonField& f : TrialJsonSchema()) {
+    md += "| `" + std::string(f.path) + "` | " + f.type + " | " + (*f.unit ? f.unit : "-") + " | " +
+          f.meaning + " |\n";
+  }
+  return md;
 }
 
 std::string TrajectoryCsv(const std::vector<model::TrajectorySample>& samples) {

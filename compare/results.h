@@ -41,6 +41,9 @@ std::string NameFromCsv(const std::string& field);
 struct CsvColumn {
   const char* name;
   const char* unit;
+  /// How to read it: integer, number, boolean (true/false), category (one of a few names) or
+  /// text; an empty field is a missing value whatever the type.
+  const char* type;
   const char* meaning;
 };
 /// Every column of results.csv in order; the [grid.sweep] keys come after `setting`.
@@ -69,6 +72,18 @@ double EchoDeg(double rad);
 
 /// A trial as the JSON object of `selfright trial --json`.
 nlohmann::json TrialJson(const model::TrialPoint& point, const model::TrialResult& r);
+/// One field of `trial --json`: its path ("energy.W_wing_J", "events[].kind", "counts.*" for a
+/// map of counts), JSON type (string, number, integer, boolean, object, array; "|null" when it can
+/// be null), unit and meaning. Tests keep it equal to what TrialJson writes, both ways.
+struct JsonField {
+  const char* path;
+  const char* type;
+  const char* unit;
+  const char* meaning;
+};
+const std::vector<JsonField>& TrialJsonSchema();
+/// docs/trial_json.md (`selfright check --trial-schema`).
+std::string TrialJsonSchemaMarkdown();
 
 /// Trajectory CSV (t, mode, body x, z, roll, wing and leg angles, energies).
 std::string TrajectoryCsv(const std::vector<model::TrajectorySample>& samples);

@@ -187,3 +187,24 @@ add_test(NAME docs.reference_is_current COMMAND sh -c "\"$1\" check --reference 
   sh ${SR} "${PROJECT_SOURCE_DIR}/docs/reference.md")
 add_test(NAME docs.columns_are_current COMMAND sh -c "\"$1\" check --columns | diff -u \"$2\" -"
   sh ${SR} "${PROJECT_SOURCE_DIR}/docs/columns.md")
+add_test(NAME docs.trial_schema_is_current
+  COMMAND sh -c "\"$1\" check --trial-schema | diff -u \"$2\" -"
+  sh ${SR} "${PROJECT_SOURCE_DIR}/docs/trial_json.md")
+
+# The Python module (python/): its pytest tests against the CLI, and the example notebook run end
+# to end with nbclient. Not under the sanitizers (a sanitized module cannot load into an
+# unsanitized python3); skipped with the reason where pytest, pandas or nbclient is missing.
+if(SELFRIGHT_BUILD_PYTHON AND NOT SELFRIGHT_SANITIZE)
+  set(SELFRIGHT_PY_ENV "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "SELFRIGHT_EXE=$<TARGET_FILE:selfright>"
+    "SELFRIGHT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  add_test(NAME python.api COMMAND sh -c "\"$1\" -c 'import pytest, pandas, numpy' 2>/dev/null || \
+{ echo 'skipped: needs python3-pytest, python3-pandas, python3-numpy'; exit 77; }; \
+exec \"$1\" -m pytest -q -p no:cacheprovider --basetemp=\"$3\" \"$2\""
+    sh "${Python3_EXECUTABLE}" "${PROJECT_SOURCE_DIR}/python/tests" "${CMAKE_CURRENT_BINARY_DIR}/python_work")
+  add_test(NAME python.notebook COMMAND sh -c "rm -rf \"$3\" && SELFRIGHT_NOTEBOOK_OUT=\"$3\" exec \"$1\" \"$2\" \
+\"${PROJECT_SOURCE_DIR}/examples/fig7_and_friction.ipynb\""
+    sh "${Python3_EXECUTABLE}" "${PROJECT_SOURCE_DIR}/examples/run_notebook.py" "${CMAKE_CURRENT_BINARY_DIR}/notebook_work")
+  set_tests_properties(python.api python.notebook PROPERTIES LABELS python SKIP_RETURN_CODE 77
+    ENVIRONMENT "${SELFRIGHT_PY_ENV}")
+  selfright_timeout(600 python.api python.notebook)
+endif()

@@ -14,6 +14,7 @@
 #include "compare/report.h"
 #include "compare/results.h"
 #include "experiment/config.h"
+#include "model/engines.h"
 #include "model/errors.h"
 #include "model/grid.h"
 #include "sweep.h"
@@ -177,7 +178,23 @@ bool CompareMap(const CompareOptions& opt, const std::string& att_b, const compa
 
 }  // namespace
 
-int CmdCompare(const CompareOptions& opt) {
+CompareResult CompareFolders(const CompareOptions& opt) {
+  for (const auto& [flag, v] : {std::pair<const char*, std::string>{"--engine-a", opt.engine_a},
+                                {"--engine-b", opt.engine_b}}) {
+    if (!model::FindEngine(v)) {
+      throw model::InputError(
+          {model::InputProblem{"<command line>", 0, 0, flag, v,
+                               "unknown engine (allowed: " + model::EngineNames() + ")"}});
+    }
+  }
+  for (const auto& [flag, v] : {std::pair<const char*, std::string>{"--attempt", opt.attempt},
+                                {"--attempt-b", CompareAttemptOfB(opt)}}) {
+    if (v != "whole" && v != "single_stroke" && v != "prediction") {
+      throw model::InputError({model::InputProblem{
+          "<command line>", 0, 0, flag, v,
+          std::string("unknown attempt (allowed: ") + kCompareAttempts + ")"}});
+    }
+  }
   const auto a_rows = LoadRows(opt.dir_a, "DIR_A"), b_rows = LoadRows(opt.dir_b, "DIR_B");
   const std::string att_b = CompareAttemptOfB(opt);
   auto am = compare::MapsOf(a_rows, opt.engine_a, opt.attempt);
@@ -215,19 +232,30 @@ int CmdCompare(const CompareOptions& opt) {
         "shares no map and cell with DIR_A" +
             (notes.empty() ? std::string() : " (" + notes.substr(0, notes.size() - 1) + ")")}});
   }
+  CompareResult result;
+  result.json = {{"a", {{"dir", opt.dir_a}, {"engine", opt.engine_a}, {"attempt", opt.attempt}}},
+                 {"b", {{"dir", opt.dir_b}, {"engine", opt.engine_b}, {"attempt", att_b}}},
+                 {"not_compared", notes},
+                 {"maps", maps}};
+  char head[512];
+  std::snprintf(head, sizeof head, "A = %s %s (%s), B = %s %s (%s)\n", opt.engine_a.c_str(),
+                opt.attempt.c_str(), opt.dir_a.c_str(), opt.engine_b.c_str(), att_b.c_str(),
+                opt.dir_b.c_str());
+  char columns[128];
+  std::snprintf(columns, sizeof columns, "%-8s %6s %10s %7s %6s %6s %12s\n", "phase", "cells",
+                "agreement", "kappa", "A_only", "B_only", "offset_deg");
+  result.text = head + notes + columns + table.str();
+  return result;
+}
+
+int CmdCompare(const CompareOptions& opt) {
+  const CompareResult r = CompareFolders(opt);
   if (!opt.out.empty()) {
     compare::CreateFolder(opt.out);
-    const nlohmann::json j{
-        {"a", {{"dir", opt.dir_a}, {"engine", opt.engine_a}, {"attempt", opt.attempt}}},
-        {"b", {{"dir", opt.dir_b}, {"engine", opt.engine_b}, {"attempt", att_b}}},
-        {"not_compared", notes},
-        {"maps", maps}};
-    compare::WriteFileAtomic((fs::path(opt.out) / "agreement.json").string(), j.dump(2) + "\n");
+    compare::WriteFileAtomic((fs::path(opt.out) / "agreement.json").string(),
+                             r.json.dump(2) + "\n");
   }
-  std::printf("A = %s %s (%s), B = %s %s (%s)\n%s%-8s %6s %10s %7s %6s %6s %12s\n%s",
-              opt.engine_a.c_str(), opt.attempt.c_str(), opt.dir_a.c_str(), opt.engine_b.c_str(),
-              att_b.c_str(), opt.dir_b.c_str(), notes.c_str(), "phase", "cells", "agreement",
-              "kappa", "A_only", "B_only", "offset_deg", table.str().c_str());
+  std::fputs(r.text.c_str(), stdout);
   return 0;
 }
 

@@ -65,13 +65,20 @@ model::ExperimentSpec LoadSpec(const std::string& path, const model::ConfigOverr
 }
 
 // ---------------------------------------------------------------- check
+/// The generated docs pages `check` prints instead of a config.
+enum class CheckPage { kNone, kReference, kColumns, kTrialSchema };
+
 int CmdCheck(const std::string& path, const model::ConfigOverrides& sets, bool ranges,
-             bool reference, bool columns) {
-  if (columns) {
+             CheckPage page) {
+  if (page == CheckPage::kColumns) {
     std::cout << compare::ResultsCsvColumnsMarkdown();
     return kExitOk;
   }
-  if (reference) {
+  if (page == CheckPage::kTrialSchema) {
+    std::cout << compare::TrialJsonSchemaMarkdown();
+    return kExitOk;
+  }
+  if (page == CheckPage::kReference) {
     // Every key's default is the embedded paper.toml's: the experiment run runs without a config.
     std::cout << model::FormatReference(model::LoadPaperConfig());
     return kExitOk;
@@ -353,7 +360,7 @@ struct Command {
 Command AddCheck(CLI::App& app) {
   struct Args {
     std::string config;
-    bool ranges = false, reference = false, columns = false;
+    bool ranges = false, reference = false, columns = false, trial_schema = false;
     std::vector<std::string> sets;
   };
   auto a = std::make_shared<Args>();
@@ -364,11 +371,17 @@ Command AddCheck(CLI::App& app) {
   check->add_flag("--reference", a->reference,
                   "print docs/reference.md: every key's default, allowed values and reason");
   check->add_flag("--columns", a->columns,
-                  "print docs/columns.md: every results.csv column, its unit and meaning");
+                  "print docs/columns.md: every results.csv column, its unit, type and meaning");
+  check->add_flag("--trial-schema", a->trial_schema,
+                  "print docs/trial_json.md: every field of trial --json, its type and unit");
   check->add_option("--set", a->sets,
                     "TABLE.KEY=VALUE: override a config key with a TOML value; repeatable");
   return {check, [a](const std::string&) {
-            return CmdCheck(a->config, ParseSets(a->sets), a->ranges, a->reference, a->columns);
+            const CheckPage page = a->reference      ? CheckPage::kReference
+                                   : a->columns      ? CheckPage::kColumns
+                                   : a->trial_schema ? CheckPage::kTrialSchema
+                                                     : CheckPage::kNone;
+            return CmdCheck(a->config, ParseSets(a->sets), a->ranges, page);
           }};
 }
 
@@ -443,11 +456,11 @@ Command AddRun(CLI::App& app) {
                   "array; join with merge");
   return {run, [a](const std::string& command_line) {
             cli::RunOptions ro{
-                a->out,      a->threads,
-                a->quiet,    a->resume,
-                a->refine,   a->config.empty() ? std::string("<embedded paper.toml>") : a->config,
-                {},          a->sets,
-                command_line};
+                a->out,       a->threads,
+                a->quiet,     a->resume,
+                a->refine,    a->config.empty() ? std::string("<embedded paper.toml>") : a->config,
+                {},           a->sets,
+                command_line, {}};
             if (!a->shard.empty()) ro.shard = cli::ParseShard(a->shard);
             return CmdRun(a->config, ro, ParseSets(a->sets));
           }};
@@ -468,29 +481,6 @@ Command AddMerge(CLI::App& app) {
                    "bisection steps refining the anchor boundary, in [0, 20] (0 = off)")
       ->check(CLI::Range(0, 20).description(""));
   return {merge, [m](const std::string&) { return cli::MergeJob(*m); }};
-}
-
-/// The attempts `compare` reads: each side's rows of one attempt ("prediction": the template's
-/// Eq. 22 verdicts, boundary from the margin's zero contour, as in the run's own report).
-const std::string kCompareAttempts = "whole, single_stroke, prediction";
-
-int RunCompare(const cli::CompareOptions& cmp) {
-  for (const auto& [flag, v] : {std::pair<const char*, std::string>{"--engine-a", cmp.engine_a},
-                                {"--engine-b", cmp.engine_b}}) {
-    if (!model::FindEngine(v)) {
-      throw model::InputError(
-          {model::InputProblem{"<command line>", 0, 0, flag, v,
-                               "unknown engine (allowed: " + model::EngineNames() + ")"}});
-    }
-  }
-  for (const auto& [flag, v] : {std::pair<const char*, std::string>{"--attempt", cmp.attempt},
-                                {"--attempt-b", cli::CompareAttemptOfB(cmp)}}) {
-    if (v != "whole" && v != "single_stroke" && v != "prediction") {
-      throw model::InputError({model::InputProblem{
-          "<command line>", 0, 0, flag, v, "unknown attempt (allowed: " + kCompareAttempts + ")"}});
-    }
-  }
-  return cli::CmdCompare(cmp);
 }
 
 Command AddCompare(CLI::App& app) {
@@ -516,7 +506,7 @@ Command AddCompare(CLI::App& app) {
                           "compare only this phase of A's maps; repeatable (default: every phase "
                           "both folders have)");
   compare_cmd->add_option("--out", cmp->out, "also write agreement.json into this folder");
-  return {compare_cmd, [cmp](const std::string&) { return RunCompare(*cmp); }};
+  return {compare_cmd, [cmp](const std::string&) { return cli::CmdCompare(*cmp); }};
 }
 
 Command AddConvergence(CLI::App& app) {

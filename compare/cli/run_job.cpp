@@ -735,8 +735,9 @@ int AppendWhole(int fd, const std::string& text) {
 /// cells.partial.csv as it finishes and to `done`.
 void RunTrials(const model::ExperimentSpec& spec, const std::vector<Sweep>& sweeps,
                const std::vector<cluster::Job>& jobs, const std::vector<std::size_t>& mine,
-               int threads, const fs::path& partial, const std::string& out, bool quiet,
+               int threads, const fs::path& partial, const RunOptions& opt,
                std::map<RowKey, std::string>& done) {
+  const std::string& out = opt.out;
   const std::set<std::size_t> mine_set(mine.begin(), mine.end());
   std::mutex mu;
   // Appended with write(2) on an O_APPEND descriptor: a write that fails part-way (a full disk,
@@ -761,7 +762,9 @@ void RunTrials(const model::ExperimentSpec& spec, const std::vector<Sweep>& swee
                         std::to_string(spec.anchor_variants.size()) +
                         " anchor variants) = " + std::to_string(jobs.size()) + " trials to run, " +
                         std::to_string(threads) + " workers, into " + out,
-                    totals, threads, !quiet);
+                    totals, threads, !opt.quiet);
+  std::atomic<std::size_t> finished{0};
+  std::atomic<bool> interrupted{false};
   const auto record = [&](std::size_t j, const std::string& rows, double seconds) {
     const cluster::Job job = jobs[j];
     const Sweep& s = sweeps[job.second];
@@ -788,6 +791,11 @@ void RunTrials(const model::ExperimentSpec& spec, const std::vector<Sweep>& swee
       for (auto& [key, line] : fresh) done[key] = std::move(line);
     }
     progress.Done(kind_of(s), seconds);
+    // Outside the lock: the caller's hook may take a lock of its own (Python's GIL).
+    if (opt.on_progress && !opt.on_progress(++finished, jobs.size())) {
+      interrupted = true;
+      stop = true;
+    }
   };
   if (cluster::Current().size > 1) {
     // Under mpirun: the other ranks run the cells, one at a time each; this rank writes.
@@ -805,6 +813,11 @@ void RunTrials(const model::ExperimentSpec& spec, const std::vector<Sweep>& swee
   }
   ::close(append);
   if (!write_error.empty()) throw std::runtime_error(write_error);
+  if (interrupted) {
+    throw Interrupted("run stopped after " + std::to_string(finished) + " of " +
+                      std::to_string(jobs.size()) + " trials; the finished rows are kept in " +
+                      partial.string() + " (run again with --resume to finish it)");
+  }
   progress.Finish();
 }
 
@@ -834,7 +847,9 @@ int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
   std::vector<std::size_t> mine;  // this shard's cells
   const std::vector<cluster::Job> jobs = PlanTrials(spec, sweeps, shard, done, &mine);
   const int threads = ResolveThreads(opt.threads);
-  RunTrials(spec, sweeps, jobs, mine, threads, partial, out, opt.quiet, done);
+  RunOptions trial_opt = opt;
+  trial_opt.out = out;
+  RunTrials(spec, sweeps, jobs, mine, threads, partial, trial_opt, done);
 
   // results.csv in a fixed order: cell, then sweep (engine, attempt) as configured.
   // results.csv streamed from `done`, each row dropped once written: the table is never held

@@ -5,6 +5,8 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <functional>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -35,9 +37,22 @@ struct RunOptions {
   std::vector<std::string>
       overrides;             ///< the --set texts, as typed (the report and manifest show them)
   std::string command_line;  ///< the command as run (the manifest keeps it)
+  /// Called as each trial's rows are on disk with (trials finished, trials to run), from the
+  /// thread that recorded them (several at once where trials run on threads: it must be
+  /// thread-safe). Returning false stops
+  /// the run as an interruption would: no further trial starts, the finished rows stay in
+  /// cells.partial.csv for --resume, and RunJob throws Interrupted. Empty: never asked.
+  std::function<bool(std::size_t, std::size_t)> on_progress;
 };
 
-/// Runs the job; returns the exit code (0 ok, 1 a threshold failed). Throws InputError (exit 2)
+/// A run stopped by RunOptions::on_progress; what() says how far it got and how to finish it.
+class Interrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Runs the job; returns the exit code (0 ok, 1 a threshold failed). Throws Interrupted when
+/// on_progress stopped it. Throws InputError (exit 2)
 /// for a folder that cannot be used (finished, or resumed with another config). Under mpirun
 /// this is rank 0's part: it hands the cells to the other ranks (RunJobWorker).
 int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt);

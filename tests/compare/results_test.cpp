@@ -215,6 +215,78 @@ TEST(ResultsFolder, AFailureHasNoSuccessTime) {
   EXPECT_EQ(field(ok), "0.75");
 }
 
+// Every field trial --json writes is in the schema (docs/trial_json.md) and every field the schema
+// lists is written: a template trial without a roll-over, and an anchor trial with one.
+std::set<std::string> JsonPaths(const nlohmann::json& j, const std::string& at = "") {
+  std::set<std::string> out;
+  // An array's element is not a field of its own; its keys are ("events[].kind").
+  const bool element = at.size() >= 2 && at.compare(at.size() - 2, 2, "[]") == 0;
+  if (!at.empty() && !element) out.insert(at);
+  if (j.is_object()) {
+    for (const auto& [k, v] : j.items()) {
+      const std::string key = at == "counts" ? "*" : k;
+      for (const std::string& p : JsonPaths(v, at.empty() ? key : at + "." + key)) out.insert(p);
+    }
+  } else if (j.is_array()) {
+    for (const auto& v : j) {
+      for (const std::string& p : JsonPaths(v, at + "[]")) out.insert(p);
+    }
+  }
+  return out;
+}
+
+TEST(ResultsFolder, TrialJsonWritesExactlyTheFieldsItsSchemaLists) {
+  std::set<std::string> schema, types;
+  for (const JsonField& f : TrialJsonSchema()) {
+    EXPECT_TRUE(schema.insert(f.path).second) << "listed twice: " << f.path;
+    types.insert(f.type);
+    const std::string md = TrialJsonSchemaMarkdown();
+    EXPECT_NE(md.find("| `" + std::string(f.path) + "` | " + f.type + " |"), std::string::npos);
+  }
+  for (const std::string& t : types) {
+    EXPECT_TRUE(t == "string" || t == "number" || t == "integer" || t == "boolean" ||
+                t == "object" || t == "array" || t == "string|null" || t == "number|null")
+        << t;
+  }
+  model::TrialResult plain;
+  plain.engine = "template";
+  plain.outcome = model::Outcome::kFailure;
+  plain.events.push_back(model::EventRecord{});
+  plain.counts["pivot_slip"] = 1;
+  model::TrialResult anchor = plain;
+  anchor.engine = "bullet";
+  anchor.outcome = model::Outcome::kSuccess;
+  anchor.t_success = 0.7;
+  anchor.side = "left";
+  anchor.anchor.present = true;
+  std::set<std::string> without_anchor;
+  for (const std::string& p : schema) {
+    if (p.rfind("anchor", 0) != 0) without_anchor.insert(p);
+  }
+  EXPECT_EQ(JsonPaths(TrialJson(model::TrialPoint{}, plain)), without_anchor);
+  EXPECT_EQ(JsonPaths(TrialJson(model::TrialPoint{}, anchor)), schema);
+  // A null where the schema allows one, and only there.
+  const nlohmann::json j = TrialJson(model::TrialPoint{}, plain);
+  for (const JsonField& f : TrialJsonSchema()) {
+    const std::string p = f.path;
+    if (p.find('.') != std::string::npos || p.find('[') != std::string::npos) continue;
+    if (j.contains(p) && j[p].is_null()) {
+      EXPECT_NE(std::string(f.type).find("|null"), std::string::npos) << p;
+    }
+  }
+}
+
+TEST(ResultsFolder, EveryColumnHasAType) {
+  for (const CsvColumn& c : ResultsCsvColumns()) {
+    const std::string t = c.type;
+    EXPECT_TRUE(t == "integer" || t == "number" || t == "boolean" || t == "category" || t == "text")
+        << c.name << ": " << t;
+    if (*c.unit) {
+      EXPECT_EQ(t, "number") << c.name;
+    }
+  }
+}
+
 // Bullet trials in worker processes come back whole: every CSV column and the trial's JSON (events,
 // diagnostics, counters) equal those of the same trials run in this process. A field missing from
 // the workers' encoding would come back at its default and differ here.
