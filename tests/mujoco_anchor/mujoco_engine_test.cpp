@@ -48,6 +48,38 @@ TEST(MujocoTrial, EnergyAtWingStopIsTheTemplates) {
   EXPECT_LT(std::abs(r.budget.E0 - coulomb_e0), std::abs(r.budget.E0 - paper_e0));
 }
 
+TEST(MujocoTrial, AirborneAtWingStopSoItsE0DoesNotFollowTheWingAmplitude) {
+  // docs/anchor.md, "What E0 and W_wing hold in each engine": at leg 30 deg, phase 0.5, MuJoCo's
+  // robot leaves the ground on both tips at theta_W = 64.7 deg, before the wing amplitudes 68
+  // and 72 deg part, and is still in the air when the wings stop; the last degrees of opening are
+  // then the internal motion of a body in flight, whose centre of mass follows the same ballistic
+  // path, so E0 is the same (332.41 mJ). Bullet's robot stays on its tips until about 1 deg
+  // before the stop, and its E0 rises with the amplitude.
+  const model::ExperimentSpec e = model::LoadPaperConfig();
+  std::vector<model::TrajectorySample> t68, t72;
+  const model::TrialResult r68 = RunMujocoTrial(e, Point(68, 30, 0.5), &t68, 1e-4);
+  const model::TrialResult r72 = RunMujocoTrial(e, Point(72, 30, 0.5), &t72, 1e-4);
+  std::printf("MuJoCo E0: %.5f J at 68 deg, %.5f J at 72 deg\n", r68.budget.E0, r72.budget.E0);
+  EXPECT_NEAR(r68.budget.E0, r72.budget.E0, 5e-5);
+  const double b68 = bullet_anchor::RunBulletTrial(e, Point(68, 30, 0.5)).budget.E0;
+  const double b72 = bullet_anchor::RunBulletTrial(e, Point(72, 30, 0.5)).budget.E0;
+  std::printf("Bullet E0: %.5f J at 68 deg, %.5f J at 72 deg\n", b68, b72);
+  EXPECT_GT(b72 - b68, 4e-3);
+  // In the air: no tip in contact from 10 ms before the nominal wing stop to the end of its ramp,
+  // where E0 is taken.
+  for (const auto& [traj, wing] : {std::pair{&t68, 68.0}, std::pair{&t72, 72.0}}) {
+    const double stop =
+        model::ActuationProfile(e.actuation, Point(wing, 30, 0.5), false, false).t_wing_stop();
+    long samples = 0;
+    for (const model::TrajectorySample& s : *traj) {
+      if (s.t < stop - 0.01 || s.t > stop + 0.5 * e.anchor.motor_ramp) continue;
+      ++samples;
+      EXPECT_EQ(s.mode, "off/off") << "wing " << wing << " deg, t = " << s.t;
+    }
+    EXPECT_GT(samples, 100);
+  }
+}
+
 /// Wing-tip lift-offs (more than the 10 um touch rule) before the wing opening stops, as the
 /// trial's diagnostics count them, checked against its event log.
 long WingTipLiftoffsBeforeWingStop(const model::TrialResult& r, const model::ExperimentSpec& e,
