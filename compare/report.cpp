@@ -405,6 +405,7 @@ struct ReportBuilder {
   void OneEngineRows(const MapKey& where, const SideMaps& bys);
   void MapFigure(const MapKey& where, const SideMaps& bys, const std::string& att,
                  const std::string& fig, const std::string& where_text);
+  void WhyTheyDiffer();
   void SettingsAgainstAnchors();
   void SettingsAgainstFirst();
   void SettingCurves(const std::string& e, const char* att, double phase, const std::string& s0,
@@ -585,6 +586,71 @@ void ReportBuilder::MapSection(const MapKey& where, const SideMaps& bys) {
   if (!any_pairing) OneEngineRows(where, bys);
   md << "\n";
   for (const auto& [att, f] : fig) MapFigure(where, bys, att, f, where_text);
+}
+
+/// Cells "Why they differ" explains at most: each costs a trial per engine again.
+constexpr std::size_t kWhyCap = 200;
+
+/// "Why they differ": every certain cell where the template's outcome differs from the anchors'
+/// (certain cells have one anchor outcome), each explained by ctx.explain, with the causes
+/// counted.
+void ReportBuilder::WhyTheyDiffer() {
+  if (!ctx.explain || !has_template || anchors.empty()) return;
+  // The cell index of each template row: (attempt, setting, phase, wing, leg) -> cell.
+  std::map<std::tuple<std::string, std::string, double, double, double>, std::size_t> cell_of;
+  for (const ResultRow& r : rows) {
+    if (r.engine == model::kTemplateName)
+      cell_of[{r.attempt, r.setting, r.phase, r.wing_deg, r.leg_deg}] = r.cell;
+  }
+  nlohmann::json jwhy = nlohmann::json::array();
+  std::size_t beyond_cap = 0;
+  std::map<std::string, int> causes;
+  std::string lines;
+  for (const char* att : {"whole", "single_stroke"}) {
+    for (const auto& [where, bys] : maps) {
+      const auto t = bys.find(Side{model::kTemplateName, att});
+      const auto a = bys.find(Side{anchors[0], att});
+      const CertaintyGrid* cm = CertaintyOf(att, where);
+      if (t == bys.end() || a == bys.end() || !cm) continue;
+      for (std::size_t l = 0; l < t->second.leg_deg.size(); ++l) {
+        for (std::size_t w = 0; w < t->second.wing_deg.size(); ++w) {
+          const int to = t->second.at(l, w), ao = a->second.at(l, w);
+          if (!(*cm)[l][w].certain || to < 0 || ao < 0 || to == ao) continue;
+          const auto it = cell_of.find(
+              {att, where.first, where.second, t->second.wing_deg[w], t->second.leg_deg[l]});
+          if (it == cell_of.end()) continue;
+          if (jwhy.size() >= kWhyCap) {
+            ++beyond_cap;
+            continue;
+          }
+          const CellExplanation e = ctx.explain(it->second, att);
+          ++causes[e.cause];
+          lines += "- " + e.line + "\n";
+          nlohmann::json j = e.json;
+          j["cell"] = it->second;
+          j["setting"] = where.first;
+          jwhy.push_back(j);
+        }
+      }
+    }
+  }
+  out.agreement["why_they_differ"] = jwhy;
+  md << "## Why they differ\n\nEvery certain cell where the template's outcome differs from the "
+        "anchors', its trials run again by `selfright explain` (docs/compare.md, \"Why they "
+        "differ\": the causes and how each is decided). ";
+  if (jwhy.empty()) {
+    md << "There is none.\n\n";
+    return;
+  }
+  std::string counted;
+  for (const auto& [c, n] : causes)
+    counted += (counted.empty() ? "" : ", ") + c + " " + std::to_string(n);
+  md << jwhy.size() << " cells; causes: " << counted << ".";
+  if (beyond_cap > 0)
+    md << " " << beyond_cap << " more cells differ; only the first " << kWhyCap
+       << " are explained (`selfright explain` takes any of them).";
+  md << "\n\n" << lines << "\n";
+  sum << "why they differ: " << jwhy.size() << " certain cells (" << counted << ")\n";
 }
 
 /// What certainty rests on for one map: the anchors that ran on it and each one's numerical
@@ -1154,6 +1220,7 @@ ReportFiles MakeReport(const std::vector<ResultRow>& all_rows, const ReportConte
   ReportBuilder b(all_rows, ctx);
   b.Header();
   for (const auto& [where, bys] : b.maps) b.MapSection(where, bys);
+  b.WhyTheyDiffer();
   b.SettingsAgainstAnchors();
   b.SettingsAgainstFirst();
   b.PhaseLegFigures();

@@ -64,6 +64,16 @@ CertaintyMaps Certainty(const std::vector<ResultRow>& rows, const std::string& a
 /// engine + "/" + attempt), one point per leg amplitude of the grid.
 using RefinedBoundaries = std::map<std::pair<MapKey, std::string>, std::vector<BoundaryPoint>>;
 
+/// Why the template and the anchors differ at one cell (the `explain` command's verdict): its
+/// cause, one line with the numbers behind it, and the whole explanation as JSON.
+struct CellExplanation {
+  std::string cause, line;
+  nlohmann::json json;
+};
+/// Explains cell `cell` of the run under `attempt` ("whole" or "single_stroke"): runs its trials
+/// again, so it comes from the application (compare/cli/), not from the rows.
+using CellExplainer = std::function<CellExplanation(std::size_t cell, const std::string& attempt)>;
+
 /// What the report says about how it was made, beside the rows.
 struct ReportContext {
   std::string title;  ///< e.g. "selfright: paper"
@@ -73,6 +83,9 @@ struct ReportContext {
   RefinedBoundaries refined;
   bool energy_figures = false;  ///< a heatmap of each budget term per engine, setting and phase
   FigureStyle style;
+  /// Set: a "Why they differ" section explains every certain cell where the template differs
+  /// from the anchors (agreement.json `why_they_differ`).
+  CellExplainer explain;
 };
 
 /// Everything the comparison writes.

@@ -53,6 +53,7 @@ selfright_test(report_html_test LINK selfright_compare SOURCES compare/report_ht
 selfright_test(view_test LINK selfright_compare selfright_template selfright_experiment
   SOURCES compare/view_test.cpp)
 selfright_test(trial_view_test LINK selfright_cli SOURCES compare/cli/trial_view_test.cpp)
+selfright_test(explain_test LINK selfright_cli SOURCES compare/cli/explain_test.cpp)
 
 # CLI smoke tests (plain add_test): help, version, a bad config, a tiny run end to end.
 set(SR $<TARGET_FILE:selfright>)
@@ -187,6 +188,13 @@ add_test(NAME docs.reference_is_current COMMAND sh -c "\"$1\" check --reference 
   sh ${SR} "${PROJECT_SOURCE_DIR}/docs/reference.md")
 add_test(NAME docs.columns_are_current COMMAND sh -c "\"$1\" check --columns | diff -u \"$2\" -"
   sh ${SR} "${PROJECT_SOURCE_DIR}/docs/columns.md")
+# explain names a cause and the deciding term for the paper grid's later-stroke cell, text and JSON.
+add_test(NAME cli.explain_names_cause_and_term COMMAND sh -c "\"$1\" explain --engine all \
+--wing-amplitude-deg 72 --leg-amplitude-deg 50 --phase 0.25 | grep -q '^  cause: later_stroke' && \
+\"$1\" explain --wing-amplitude-deg 72 --leg-amplitude-deg 50 --phase 0.25 --json | jq -e \
+'.cause == \"later_stroke\" and ([.comparisons[] | .deciding_term | test(\"stroke\")] | all)'" sh ${SR})
+add_test(NAME docs.explain_causes_are_current COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/cli/causes_doc_test.sh"
+  ${SR} "${PROJECT_SOURCE_DIR}/docs/compare.md")
 add_test(NAME docs.trial_schema_is_current
   COMMAND sh -c "\"$1\" check --trial-schema | diff -u \"$2\" -"
   sh ${SR} "${PROJECT_SOURCE_DIR}/docs/trial_json.md")

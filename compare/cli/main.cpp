@@ -22,6 +22,7 @@
 #include "engines.h"
 #include "experiment/config.h"
 #include "experiments.h"
+#include "explain.h"
 #include "model/errors.h"
 #include "model/grid.h"
 #include "run_job.h"
@@ -105,6 +106,7 @@ struct TrialArgs {
   std::optional<double> wing_deg, leg_deg, phase;
   std::string control, integrator, airborne;
   bool single_stroke = false, json = false;
+  bool causes = false;            ///< explain --causes: print the cause vocabulary
   std::vector<std::string> sets;  ///< --set TABLE.KEY=VALUE, applied before the flags above
   std::string command_line;       ///< as typed (the view shows it)
 };
@@ -284,6 +286,29 @@ int CmdTrial(const TrialArgs& a) {
   return kExitOk;
 }
 
+// ---------------------------------------------------------------- explain
+/// `selfright explain`: the template against the anchors --engine names (default all) at one
+/// point.
+int CmdExplain(const TrialArgs& a) {
+  if (a.causes) {
+    std::cout << cli::ExplainCausesMarkdown();
+    return kExitOk;
+  }
+  const model::ExperimentSpec spec = LoadSpec(a.config, TrialOverrides(a));
+  std::vector<model::Engine> anchors;
+  for (const model::Engine e : TrialEngines(a)) {
+    if (model::IsAnchor(e)) anchors.push_back(e);
+  }
+  if (anchors.empty()) {
+    throw TrialFlagError("--engine", a.engine,
+                         "names no anchor to hold the template against (allowed: all, " +
+                             model::EngineNames() + " but template)");
+  }
+  const cli::Explanation e = cli::ExplainPoint(spec, anchors);
+  std::cout << (a.json ? e.json.dump(2) + "\n" : e.text);
+  return kExitOk;
+}
+
 // ---------------------------------------------------------------- run
 /// --set KEY=VALUE overrides: KEY a dotted config key, VALUE a TOML value.
 model::ConfigOverrides ParseSets(const std::vector<std::string>& sets) {
@@ -385,27 +410,33 @@ Command AddCheck(CLI::App& app) {
           }};
 }
 
+/// The options that name one point, shared by trial and explain: the config, the amplitudes and
+/// phase, the attempt and --set overrides.
+void AddPointOptions(CLI::App* c, TrialArgs& a) {
+  c->add_option("--config", a.config, "experiment TOML file (default: the embedded paper.toml)");
+  c->add_option("--wing-amplitude-deg", a.wing_deg, "wing opening amplitude A_W, deg, in (0, 90)");
+  c->add_option("--leg-amplitude-deg", a.leg_deg,
+                "leg oscillation amplitude A_L, deg, in [0, 180)");
+  c->add_option("--phase", a.phase, "wing-leg phase, fraction of the leg period, in [0, 1)");
+  c->add_flag("--single-stroke", a.single_stroke,
+              "leg holds after the first stroke after wing stop (Eq. 22)");
+  c->add_option("--set", a.sets,
+                "TABLE.KEY=VALUE: override a config key with a TOML value; repeatable");
+}
+
 Command AddTrial(CLI::App& app) {
   auto ta = std::make_shared<TrialArgs>();
   auto* trial =
       app.add_subcommand("trial", "Run one trial and print its outcome and energy budget");
-  trial->add_option("--config", ta->config,
-                    "experiment TOML file (default: the embedded paper.toml)");
+  AddPointOptions(trial, *ta);
   trial->add_option("--engine", ta->engine,
                     "engine: " + model::EngineNames(" | ") + " | all (default: template)");
-  trial->add_option("--wing-amplitude-deg", ta->wing_deg,
-                    "wing opening amplitude A_W, deg, in (0, 90)");
-  trial->add_option("--leg-amplitude-deg", ta->leg_deg,
-                    "leg oscillation amplitude A_L, deg, in [0, 180)");
-  trial->add_option("--phase", ta->phase, "wing-leg phase, fraction of the leg period, in [0, 1)");
   trial->add_option("--control", ta->control,
                     "control strategy: none | leg_after_collision (Sec. VI)");
   trial->add_option("--integrator", ta->integrator,
                     "accurate | paper_euler (explicit Euler, dt = 1e-4 s)");
   trial->add_option("--airborne-leg-rule", ta->airborne,
                     "paper | angular_momentum (leg start/stop in the air)");
-  trial->add_flag("--single-stroke", ta->single_stroke,
-                  "leg holds after the first stroke after wing stop (Eq. 22)");
   trial->add_flag("--json", ta->json, "print one JSON object instead of the table");
   trial->add_option("--trajectory", ta->trajectory,
                     "write the trajectory CSV to this file (- for stdout; with --engine all, "
@@ -416,12 +447,27 @@ Command AddTrial(CLI::App& app) {
   trial->add_option(
       "--view", ta->view,
       "write a self-contained HTML page: the robot animated, time plots, the landscape");
-  trial->add_option("--set", ta->sets,
-                    "TABLE.KEY=VALUE: override a config key with a TOML value; repeatable");
   return {trial, [ta](const std::string& command_line) {
             ta->command_line = command_line;
             return CmdTrial(*ta);
           }};
+}
+
+Command AddExplain(CLI::App& app) {
+  auto ta = std::make_shared<TrialArgs>();
+  ta->engine = "all";
+  auto* ex = app.add_subcommand(
+      "explain",
+      "Why the template and the anchors differ at one point: budgets side by side, the deciding "
+      "term, the first divergence of the landings, a named cause (docs/compare.md)");
+  AddPointOptions(ex, *ta);
+  ex->add_option("--engine", ta->engine,
+                 "the anchor(s) to hold the template against: " + model::EngineNames(" | ") +
+                     " | all (default: all)");
+  ex->add_flag("--json", ta->json, "print one JSON object instead of the text");
+  ex->add_flag("--causes", ta->causes,
+               "print the causes explain can name and when each applies (docs/compare.md)");
+  return {ex, [ta](const std::string&) { return CmdExplain(*ta); }};
 }
 
 Command AddRun(CLI::App& app) {
@@ -679,7 +725,7 @@ int Main(int argc, char** argv) {
   app.require_subcommand(1);
   const std::vector<Command> commands{AddCheck(app),   AddTrial(app),   AddRun(app),
                                       AddMerge(app),   AddCompare(app), AddConvergence(app),
-                                      AddBarrier(app), AddDesign(app)};
+                                      AddBarrier(app), AddDesign(app),  AddExplain(app)};
   const CLI::App& run = *commands[2].app;
   if (UnknownSubcommand(app, argc, argv, world.rank)) return kExitBadInput;
   try {

@@ -167,6 +167,34 @@ TEST(Report, EachAttemptHasItsFigureWithEveryEnginesMarkersAndAtMostFourLines) {
 
 // The report says at the top of each map what its certainty rests on, and warns when one
 // anchor alone defines it: the same outcomes give other "certain" counts with other anchors.
+TEST(Report, WhyTheyDifferExplainsEveryCertainCellWhereTheTemplateDiffers) {
+  // Cell 0: the template succeeds where both anchors (and Bullet's variant) fail: certain, and
+  // the template differs. Cell 2: the anchors disagree, so it is uncertain and not explained.
+  std::vector<ResultRow> rows = Rows();
+  for (ResultRow& r : rows) {
+    if (r.engine == "template" && r.cell == 0) r.outcome = "success";
+  }
+  std::vector<std::pair<std::size_t, std::string>> asked;
+  ReportContext ctx;
+  ctx.explain = [&](std::size_t cell, const std::string& attempt) {
+    asked.emplace_back(cell, attempt);
+    return CellExplanation{"later_stroke", "LINE " + std::to_string(cell),
+                           nlohmann::json{{"cause", "later_stroke"}}};
+  };
+  const ReportFiles f = MakeReport(rows, ctx);
+  ASSERT_EQ(asked.size(), 1u);
+  EXPECT_EQ(asked[0], (std::pair<std::size_t, std::string>{0, "whole"}));
+  EXPECT_NE(f.markdown.find("## Why they differ"), std::string::npos);
+  EXPECT_NE(f.markdown.find("1 cells; causes: later_stroke 1."), std::string::npos) << f.markdown;
+  EXPECT_NE(f.markdown.find("- LINE 0\n"), std::string::npos);
+  ASSERT_EQ(f.agreement["why_they_differ"].size(), 1u);
+  EXPECT_EQ(f.agreement["why_they_differ"][0]["cell"], 0);
+  EXPECT_NE(f.summary.find("why they differ: 1 certain cells (later_stroke 1)"), std::string::npos);
+  // Without an explainer (the analysis alone, as `compare` runs it) there is no section.
+  EXPECT_EQ(MakeReport(rows, ReportContext{}).markdown.find("## Why they differ"),
+            std::string::npos);
+}
+
 TEST(Report, TheCertaintyLineNamesItsAnchorsAndVariants) {
   const ReportFiles both = MakeReport(Rows(), ReportContext{});
   EXPECT_NE(both.markdown.find("Certainty on this map rests on bullet (variant time_step/2) and "

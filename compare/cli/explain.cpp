@@ -1,0 +1,463 @@
+#include "explain.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <utility>
+
+#include "compare/format.h"
+#include "compare/results.h"
+#include "engines.h"
+#include "model/actuation.h"
+#include "model/frames.h"
+#include "model/number_format.h"
+
+namespace selfright::cli {
+namespace {
+
+double Mj(double joules) { return joules * 1e3; }
+
+using compare::Fmt;
+
+/// Two decimals with the sign always shown (a difference).
+std::string Signed(double x) { return (x >= 0 ? "+" : "") + Fmt(x, 2); }
+
+/// The sample nearest `t` (the trajectory is in time order).
+const model::TrajectorySample* SampleAt(const std::vector<model::TrajectorySample>& traj,
+                                        double t) {
+  if (traj.empty()) return nullptr;
+  const auto it =
+      std::lower_bound(traj.begin(), traj.end(), t,
+                       [](const model::TrajectorySample& s, double x) { return s.t < x; });
+  if (it == traj.begin()) return &*it;
+  if (it == traj.end()) return &traj.back();
+  return (it->t - t < t - std::prev(it)->t) ? &*it : &*std::prev(it);
+}
+
+nlohmann::json StateAt(const ExplainRun& run, double t) {
+  const model::TrajectorySample* s = SampleAt(run.trajectory, t);
+  if (!s) return nullptr;
+  return {{"t_s", s->t},
+          {"tips", s->mode},
+          {"roll_deg", model::RadToDeg(s->roll)},
+          {"roll_rate_deg_per_s", model::RadToDeg(s->roll_rate)},
+          {"z_B_m", s->z_B},
+          {"energy_J", s->kinetic + s->potential}};
+}
+
+std::string StateText(const nlohmann::json& s) {
+  if (s.is_null()) return "(no sample)";
+  return "tips " + s["tips"].get<std::string>() + ", roll " + Fmt(s["roll_deg"].get<double>(), 2) +
+         " deg, roll rate " + Fmt(s["roll_rate_deg_per_s"].get<double>(), 1) + " deg/s";
+}
+
+/// The parts of the margin whose differences explain compares, each with its sign in the margin.
+/// W_wing and E_collision are taken together: the template books the body's upward kinetic
+/// energy at its instant wing stop as W_wing and loses it at the landing, where an anchor's
+/// braking ramp spends part of it before E0 is taken, so the two terms move together across
+/// engines (docs/anchor.md, "What E0 and W_wing hold in each engine") and only their difference
+/// compares.
+struct Term {
+  const char* name;
+  double (*value)(const model::EnergyBudget&);
+  double sign;
+};
+constexpr Term kTerms[] = {
+    {"W_wing - E_collision", [](const model::EnergyBudget& b) { return b.W_wing - b.E_collision; },
+     1.0},
+    {"W_leg", [](const model::EnergyBudget& b) { return b.W_leg; }, 1.0},
+    {"E_barrier", [](const model::EnergyBudget& b) { return b.E_barrier; }, -1.0},
+};
+
+nlohmann::json BudgetJson(const model::EnergyBudget& b) {
+  return {{"E0_J", b.E0},
+          {"E_min_J", b.E_min},
+          {"W_wing_J", b.W_wing},
+          {"W_leg_before_J", b.W_leg_before},
+          {"W_leg_J", b.W_leg},
+          {"W_start_J", b.W_start},
+          {"W_rotation_J", b.W_rotation},
+          {"W_stop_J", b.W_stop},
+          {"E_collision_J", b.E_collision},
+          {"E_cum_J", b.E_cum},
+          {"E_barrier_J", b.E_barrier},
+          {"margin_J", b.margin}};
+}
+
+/// Mechanical energy above the engine's own rest potential E_min at the start of each leg stroke
+/// from the budget's first one, while the trial ran: index 0 is stroke 1 (the budget's). Above
+/// E_min, so the anchors' wing rods (mass the template's wings lack) do not count.
+std::vector<double> StrokeEnergies(const model::ExperimentSpec& spec, const ExplainRun& run) {
+  const model::ActuationProfile prof(spec.actuation, spec.point, spec.control.single_stroke, false);
+  std::vector<double> out;
+  const int first = run.result.budget.first_stroke;
+  if (first < 0) return out;
+  for (std::size_t k = static_cast<std::size_t>(first); k < prof.strokes().size(); ++k) {
+    const double t = prof.strokes()[k].t_start;
+    if (t > run.result.t_end) break;
+    const model::TrajectorySample* s = SampleAt(run.trajectory, t);
+    out.push_back(s ? s->kinetic + s->potential - run.result.budget.E_min : std::nan(""));
+  }
+  return out;
+}
+
+std::string LandingsText(const std::vector<Landing>& l) {
+  std::string out;
+  for (const Landing& x : l) out += (out.empty() ? "" : ", ") + Fmt(x.t, 3) + " s " + x.tip;
+  return out.empty() ? "none" : out;
+}
+
+/// The first index where the two landing sequences part: another tip, a time apart by more than
+/// kLandingToleranceS, or one engine landing where the other does not; -1 when they do not part.
+long FirstDivergence(const std::vector<Landing>& a, const std::vector<Landing>& b) {
+  const std::size_t n = std::max(a.size(), b.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i >= a.size() || i >= b.size()) return static_cast<long>(i);
+    if (a[i].tip != b[i].tip || std::abs(a[i].t - b[i].t) > kLandingToleranceS)
+      return static_cast<long>(i);
+  }
+  return -1;
+}
+
+std::string LandingText(const std::vector<Landing>& l, std::size_t i) {
+  return i < l.size() ? "lands on " + l[i].tip + " at " + Fmt(l[i].t, 3) + " s" : "lands no more";
+}
+
+/// What one anchor's difference from the template comes from.
+struct Verdict {
+  std::string cause, deciding, because;
+};
+
+/// Outcomes differ while both margins have the same sign: decided outside the budget window.
+Verdict OutsideTheWindow(const model::ExperimentSpec& spec, const ExplainRun& t,
+                         const ExplainRun& a) {
+  const ExplainRun& winner = model::IsSuccess(t.result.outcome) ? t : a;
+  const ExplainRun& loser = &winner == &t ? a : t;
+  const std::string w = model::EngineName(winner.engine), l = model::EngineName(loser.engine);
+  Verdict v;
+  const std::string margins = "margins " + Signed(Mj(t.result.budget.margin)) + " / " +
+                              Signed(Mj(a.result.budget.margin)) +
+                              " mJ (template / anchor) agree in sign";
+  const int stroke = winner.result.success_stroke;
+  if (stroke <= 1) {
+    v.cause = "margin_misses_outcome";
+    v.deciding = "none";
+    v.because = margins + ", but " + w +
+                " rolls over within the budget window against its own "
+                "Eq. 22 verdict";
+    return v;
+  }
+  const std::vector<double> ew = StrokeEnergies(spec, winner), el = StrokeEnergies(spec, loser);
+  const auto k = static_cast<std::size_t>(stroke - 1);
+  v.cause = "later_stroke";
+  v.because = margins + "; " + w + " rolls over on leg stroke " + std::to_string(stroke) +
+              ", after the budget window (stroke 1)";
+  const std::string s = std::to_string(stroke);
+  if (k < ew.size() && k < el.size()) {
+    v.because += "; energy above rest (E - E_min) at that stroke's start: " + w + " " +
+                 Fmt(Mj(ew[k]), 2) + " mJ, " + l + " " + Fmt(Mj(el[k]), 2) + " mJ";
+    // More energy going into the stroke decides it; less, and the stroke itself differs.
+    v.deciding = ew[k] > el[k] ? "energy at the start of stroke " + s
+                               : "stroke " + s + " itself (" + w + " enters it with less energy)";
+  } else {
+    v.deciding = "stroke " + s;
+  }
+  return v;
+}
+
+/// Margins of opposite sign: the term whose difference decides, and what made it differ.
+Verdict DecidingTerm(const ExplainRun& t, const ExplainRun& a, const std::vector<Landing>& lt,
+                     const std::vector<Landing>& la) {
+  const model::EnergyBudget &bt = t.result.budget, &ba = a.result.budget;
+  const double dm = ba.margin - bt.margin;
+  const Term* best = nullptr;
+  double best_c = 0;
+  for (const Term& term : kTerms) {
+    const double c = term.sign * (term.value(ba) - term.value(bt));
+    if (c * dm > 0 && std::abs(c) > std::abs(best_c)) best = &term, best_c = c;
+  }
+  Verdict v;
+  if (!best) return {"unexplained", "none", "no term moves the margin the way it moved"};
+  v.deciding = best->name;
+  const std::string an = model::EngineName(a.engine);
+  v.because = v.deciding + " " + Fmt(Mj(best->value(bt)), 2) + " mJ (template), " +
+              Fmt(Mj(best->value(ba)), 2) + " mJ (" + an + "): " + Signed(Mj(best_c)) +
+              " of the margin's " + Signed(Mj(dm)) + " mJ";
+  const std::string deciding = best->name;
+  if (deciding == "W_wing - E_collision") {
+    // What the wing phase left after the landings: rocking, another tip, or the opening itself.
+    const long extra = static_cast<long>(la.size()) - static_cast<long>(lt.size());
+    if (std::abs(extra) >= 2) {
+      v.cause = "rocks_after_landing";
+      v.because += "; landings in the budget window: template " + std::to_string(lt.size()) + ", " +
+                   an + " " + std::to_string(la.size());
+    } else if (!lt.empty() && !la.empty() && lt[0].tip != la[0].tip) {
+      v.cause = "lands_on_other_tip";
+      v.because +=
+          "; landings after the wing stop: template " +
+          LandingsText({lt.begin(), lt.begin() + std::min<std::ptrdiff_t>(
+                                                     2, static_cast<std::ptrdiff_t>(lt.size()))}) +
+          ", " + an + " " +
+          LandingsText({la.begin(), la.begin() + std::min<std::ptrdiff_t>(
+                                                     2, static_cast<std::ptrdiff_t>(la.size()))});
+    } else if (a.result.anchor.wing_tip_liftoffs_before_wing_stop > 0) {
+      v.cause = "tips_differ_while_opening";
+      v.because += "; " + an + "'s wing tips left the ground " +
+                   std::to_string(a.result.anchor.wing_tip_liftoffs_before_wing_stop) +
+                   " times while the wings opened; E0 - E_min " + Fmt(Mj(bt.E0 - bt.E_min), 2) +
+                   " / " + Fmt(Mj(ba.E0 - ba.E_min), 2) + " mJ";
+    } else {
+      v.cause = "unexplained";
+    }
+  } else if (deciding == "W_leg") {
+    const double ds = ba.W_start - bt.W_start, dr = ba.W_rotation - bt.W_rotation,
+                 dp = ba.W_stop - bt.W_stop;
+    const bool rotation = std::abs(dr) >= std::max(std::abs(ds), std::abs(dp));
+    v.cause = rotation ? "leg_rotation_work" : "motor_impulse_work";
+    v.because += "; W_start " + Signed(Mj(ds)) + ", W_rotation " + Signed(Mj(dr)) + ", W_stop " +
+                 Signed(Mj(dp)) + " mJ (" + an + " - template)";
+  } else {
+    v.cause = "barrier_differs";
+  }
+  return v;
+}
+
+}  // namespace
+
+const std::vector<CauseInfo>& ExplainCauses() {
+  static const std::vector<CauseInfo> kCauses = {
+      {"same_outcome", "the engines agree; nothing to explain"},
+      {"later_stroke",
+       "both margins have the same sign: the budget window (stroke 1) predicts the same, and one "
+       "engine rolls over on a later stroke; the deciding quantity is its energy above rest at "
+       "that stroke's start, or the stroke itself when it enters it with less than the other"},
+      {"margin_misses_outcome",
+       "both margins have the same sign, yet one engine's outcome within the window contradicts "
+       "its own Eq. 22 verdict"},
+      {"rocks_after_landing",
+       "W_wing - E_collision decides (what the wing phase leaves after the landings), and one "
+       "engine lands at least twice more in the budget window: it rocks from tip to tip"},
+      {"lands_on_other_tip",
+       "W_wing - E_collision decides, and the first landing after the wing "
+       "stop is on another tip"},
+      {"tips_differ_while_opening",
+       "W_wing - E_collision decides with the same landings, and the anchor's tips left the "
+       "ground while the wings opened: they stick, slide or hop differently there"},
+      {"motor_impulse_work",
+       "W_leg decides, most of it at the leg's start or stop impulse (the template's instant "
+       "impulse against the anchor's ramp, a tip held or slipping there)"},
+      {"leg_rotation_work", "W_leg decides, most of it during the leg's rotation"},
+      {"barrier_differs", "E_barrier decides (the anchors' wing rods have mass)"},
+      {"unexplained", "none of the above fits; the numbers are given"},
+  };
+  return kCauses;
+}
+
+std::string ExplainCausesMarkdown() {
+  std::string md = "| cause | when |\n| --- | --- |\n";
+  for (const CauseInfo& c : ExplainCauses())
+    md += "| `" + std::string(c.name) + "` | " + c.meaning + " |\n";
+  return md;
+}
+
+std::vector<Landing> LandingsOf(const model::TrialResult& r, double from, double to) {
+  std::vector<Landing> out;
+  for (const model::EventRecord& e : r.events) {
+    if (e.t < from || e.t > to) continue;
+    const bool tmpl_landing = e.kind == model::EventKind::kCollision;
+    const bool anchor_landing =
+        e.kind == model::EventKind::kContactOnset && (e.tip == "left" || e.tip == "right");
+    if (!tmpl_landing && !anchor_landing) continue;
+    if (!out.empty() && out.back().tip != "both" && out.back().tip != e.tip && e.tip != "both" &&
+        e.t - out.back().t < kSimultaneousLandingS) {
+      out.back().tip = "both";
+      continue;
+    }
+    out.push_back({e.t, e.tip});
+  }
+  return out;
+}
+
+namespace {
+
+/// The template against one anchor: the verdict and the first divergence of their landings.
+nlohmann::json ComparePair(const model::ExperimentSpec& spec, const ExplainRun& t,
+                           const ExplainRun& a, std::string& text) {
+  const std::string an = model::EngineName(a.engine);
+  const double from = std::max(0.0, t.result.budget.window_start);
+  const double window_end = std::max(t.result.budget.window_end, a.result.budget.window_end);
+  const double end = std::min(t.result.t_end, a.result.t_end);
+  const std::vector<Landing> lt = LandingsOf(t.result, from, end),
+                             la = LandingsOf(a.result, from, end);
+  const auto in_window = [&](const std::vector<Landing>& l) {
+    std::vector<Landing> w;
+    for (const Landing& x : l) {
+      if (x.t <= window_end) w.push_back(x);
+    }
+    return w;
+  };
+  const bool ts = model::IsSuccess(t.result.outcome), as = model::IsSuccess(a.result.outcome);
+  Verdict v;
+  if (ts == as) {
+    v = {"same_outcome", "none", "both " + std::string(ts ? "succeed" : "fail")};
+  } else if ((t.result.budget.margin > 0) == (a.result.budget.margin > 0)) {
+    v = OutsideTheWindow(spec, t, a);
+  } else {
+    v = DecidingTerm(t, a, in_window(lt), in_window(la));
+  }
+  nlohmann::json j{{"anchor", an},
+                   {"template_outcome", model::OutcomeName(t.result.outcome)},
+                   {"anchor_outcome", model::OutcomeName(a.result.outcome)},
+                   {"differs", ts != as},
+                   {"cause", v.cause},
+                   {"deciding_term", v.deciding},
+                   {"because", v.because}};
+  nlohmann::json diffs = nlohmann::json::object();
+  for (const Term& term : kTerms) {
+    std::string key = term.name;  // "W_wing - E_collision" -> "W_wing_minus_E_collision_J"
+    if (const auto at = key.find(" - "); at != std::string::npos) key.replace(at, 3, "_minus_");
+    diffs[key + "_J"] = term.value(a.result.budget) - term.value(t.result.budget);
+  }
+  diffs["margin_J"] = a.result.budget.margin - t.result.budget.margin;
+  diffs["W_wing_J"] = a.result.budget.W_wing - t.result.budget.W_wing;
+  diffs["E_collision_J"] = a.result.budget.E_collision - t.result.budget.E_collision;
+  j["differences_J"] = diffs;  // anchor - template
+  text += "template vs " + an + ": template " + model::OutcomeName(t.result.outcome) + ", " + an +
+          " " + model::OutcomeName(a.result.outcome) + "\n  cause: " + v.cause + " (" + v.because +
+          ")\n  deciding term: " + v.deciding + "\n";
+  const long i = FirstDivergence(lt, la);
+  if (i < 0) {
+    j["divergence"] = nullptr;
+    text += "  landings after the wing stop: the same (within " +
+            model::FormatDouble(kLandingToleranceS) + " s)\n";
+    return j;
+  }
+  const auto ui = static_cast<std::size_t>(i);
+  const double at = std::min(ui < lt.size() ? lt[ui].t : end, ui < la.size() ? la[ui].t : end);
+  const std::string what = "landing " + std::to_string(i + 1) + " after the wing stop: template " +
+                           LandingText(lt, ui) + ", " + an + " " + LandingText(la, ui);
+  j["divergence"] = {
+      {"t_s", at}, {"what", what}, {"template", StateAt(t, at)}, {"anchor", StateAt(a, at)}};
+  text += "  first divergence at " + Fmt(at, 3) + " s" + ": " + what +
+          "\n    template: " + StateText(j["divergence"]["template"]) + "\n    " + an + ": " +
+          StateText(j["divergence"]["anchor"]) + "\n";
+  return j;
+}
+
+/// The budgets side by side, in mJ.
+std::string BudgetTable(const std::vector<ExplainRun>& runs) {
+  std::string out(22, ' ');
+  char buf[64];
+  for (const ExplainRun& r : runs) {
+    std::snprintf(buf, sizeof buf, "%12s", model::EngineName(r.engine));
+    out += buf;
+  }
+  out += "\n";
+  const auto row = [&](const char* name, const std::function<std::string(const ExplainRun&)>& f) {
+    std::snprintf(buf, sizeof buf, "%-22s", name);
+    out += buf;
+    for (const ExplainRun& r : runs) {
+      std::snprintf(buf, sizeof buf, "%12s", f(r).c_str());
+      out += buf;
+    }
+    out += "\n";
+  };
+  row("outcome",
+      [](const ExplainRun& r) { return std::string(model::OutcomeName(r.result.outcome)); });
+  row("success stroke", [](const ExplainRun& r) {
+    return r.result.t_success >= 0 ? std::to_string(r.result.success_stroke) : std::string("-");
+  });
+  const std::pair<const char*, double model::EnergyBudget::*> terms[] = {
+      {"E0 (mJ)", &model::EnergyBudget::E0},
+      {"W_wing", &model::EnergyBudget::W_wing},
+      {"W_leg", &model::EnergyBudget::W_leg},
+      {"  W_start", &model::EnergyBudget::W_start},
+      {"  W_rotation", &model::EnergyBudget::W_rotation},
+      {"  W_stop", &model::EnergyBudget::W_stop},
+      {"E_collision", &model::EnergyBudget::E_collision},
+      {"E_cum", &model::EnergyBudget::E_cum},
+      {"E_barrier", &model::EnergyBudget::E_barrier},
+      {"margin", &model::EnergyBudget::margin}};
+  for (const auto& [name, member] : terms) {
+    const auto m = member;
+    row(name, [m](const ExplainRun& r) { return Fmt(Mj(r.result.budget.*m), 3); });
+  }
+  return out;
+}
+
+}  // namespace
+
+Explanation Explain(const model::ExperimentSpec& spec, const std::vector<ExplainRun>& runs) {
+  Explanation e;
+  const model::TrialPoint& p = spec.point;
+  char head[160];
+  std::snprintf(head, sizeof head, "explain: wing %g deg, leg %g deg, phase %g (%s)\n",
+                model::RadToDeg(p.wing_amplitude), model::RadToDeg(p.leg_amplitude), p.phase,
+                spec.control.single_stroke ? "single stroke" : "whole attempt");
+  e.text = head + BudgetTable(runs);
+  e.json = {{"wing_amplitude_deg", compare::EchoDeg(p.wing_amplitude)},
+            {"leg_amplitude_deg", compare::EchoDeg(p.leg_amplitude)},
+            {"phase", p.phase},
+            {"attempt", spec.control.single_stroke ? "single_stroke" : "whole"}};
+  nlohmann::json engines = nlohmann::json::array();
+  for (const ExplainRun& r : runs) {
+    const double from = std::max(0.0, r.result.budget.window_start);
+    nlohmann::json landings = nlohmann::json::array();
+    for (const Landing& l : LandingsOf(r.result, from, r.result.t_end))
+      landings.push_back({{"t_s", l.t}, {"tip", l.tip}});
+    e.text += "landings after the wing stop, " + std::string(model::EngineName(r.engine)) + ": " +
+              LandingsText(LandingsOf(r.result, from, r.result.t_end)) + "\n";
+    engines.push_back(
+        {{"engine", model::EngineName(r.engine)},
+         {"outcome", model::OutcomeName(r.result.outcome)},
+         {"success_stroke", r.result.t_success >= 0 ? nlohmann::json(r.result.success_stroke)
+                                                    : nlohmann::json(nullptr)},
+         {"budget", BudgetJson(r.result.budget)},
+         {"stroke_energy_above_rest_J", StrokeEnergies(spec, r)},
+         {"landings", landings}});
+  }
+  e.json["engines"] = engines;
+  nlohmann::json pairs = nlohmann::json::array();
+  std::string causes;
+  for (std::size_t i = 1; i < runs.size(); ++i) {
+    pairs.push_back(ComparePair(spec, runs[0], runs[i], e.text));
+    const std::string c = pairs.back()["cause"];
+    if (c != "same_outcome") causes = causes.empty() || causes == c ? c : "mixed";
+  }
+  e.json["comparisons"] = pairs;
+  e.json["cause"] = causes.empty() ? "same_outcome" : causes;
+  e.text += "cause: " + e.json["cause"].get<std::string>() + "\n";
+  return e;
+}
+
+Explanation ExplainPoint(const model::ExperimentSpec& spec,
+                         const std::vector<model::Engine>& anchors) {
+  std::vector<ExplainRun> runs(1 + anchors.size());
+  runs[0].engine = model::Engine::kTemplate;
+  for (std::size_t i = 0; i < anchors.size(); ++i) runs[i + 1].engine = anchors[i];
+  for (ExplainRun& r : runs) r.result = RunEngineTrial(r.engine, spec, spec.point, &r.trajectory);
+  return Explain(spec, runs);
+}
+
+std::string ExplanationLine(const Explanation& e) {
+  const nlohmann::json& j = e.json;
+  std::string line = "(" + model::FormatDouble(j["wing_amplitude_deg"].get<double>()) + ", " +
+                     model::FormatDouble(j["leg_amplitude_deg"].get<double>()) + ", " +
+                     model::FormatDouble(j["phase"].get<double>()) + ") " +
+                     j["attempt"].get<std::string>() + ":";
+  for (const auto& en : j["engines"]) {
+    line += " " + en["engine"].get<std::string>() + " " + en["outcome"].get<std::string>() + ";";
+  }
+  line += " cause " + j["cause"].get<std::string>();
+  for (const auto& c : j["comparisons"]) {
+    if (c["differs"].get<bool>()) {
+      line += "; " + c["anchor"].get<std::string>() + ": " + c["cause"].get<std::string>() +
+              ", deciding " + c["deciding_term"].get<std::string>() + " (" +
+              c["because"].get<std::string>() + ")";
+    }
+  }
+  return line;
+}
+
+}  // namespace selfright::cli

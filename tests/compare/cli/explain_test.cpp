@@ -1,0 +1,154 @@
+// selfright explain: landings merged and aligned, each cause decided by its rule (on trials made
+// up to isolate it), and the paper grid's (72, 50, 0.25) explained from real trials.
+#include "cli/explain.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "experiment/config.h"
+#include "model/frames.h"
+
+namespace selfright::cli {
+namespace {
+
+model::EventRecord Event(double t, model::EventKind kind, const std::string& tip) {
+  model::EventRecord e;
+  e.t = t;
+  e.kind = kind;
+  e.tip = tip;
+  return e;
+}
+
+TEST(Explain, AnAnchorsTwoTipsLandingTogetherAreOneLandingOnBoth) {
+  model::TrialResult r;
+  r.events = {Event(0.10, model::EventKind::kContactOnset, "left"),
+              Event(0.11, model::EventKind::kContactOnset, "right"),  // 10 ms later: both
+              Event(0.20, model::EventKind::kContactOnset, "left"),
+              Event(0.25, model::EventKind::kContactOnset, "right"),  // 50 ms later: another
+              Event(0.30, model::EventKind::kContactOnset, "body"),   // not a wing tip
+              Event(0.40, model::EventKind::kLiftoff, "left")};
+  const std::vector<Landing> l = LandingsOf(r, 0.0, 1.0);
+  ASSERT_EQ(l.size(), 3u);
+  EXPECT_EQ(l[0].tip, "both");
+  EXPECT_DOUBLE_EQ(l[0].t, 0.10);
+  EXPECT_EQ(l[1].tip, "left");
+  EXPECT_EQ(l[2].tip, "right");
+  EXPECT_EQ(LandingsOf(r, 0.15, 1.0).size(), 2u);  // only those from `from` on
+}
+
+/// A made-up trial: outcome, margin split into its terms, landings after a wing stop at 0.4 s.
+ExplainRun MadeUp(model::Engine engine, bool success, double w_wing, double e_coll, double w_leg,
+                  const std::vector<std::pair<double, std::string>>& landings, int stroke = 1) {
+  ExplainRun run;
+  run.engine = engine;
+  model::TrialResult& r = run.result;
+  r.outcome = success ? model::Outcome::kSuccess : model::Outcome::kFailure;
+  r.t_success = success ? 0.9 : -1;
+  r.success_stroke = success ? stroke : 0;
+  r.t_end = 1.0;
+  model::EnergyBudget& b = r.budget;
+  b.W_wing = w_wing;
+  b.E_collision = e_coll;
+  b.W_leg = w_leg;
+  b.W_rotation = w_leg;
+  b.E_barrier = 0.005;
+  b.E_cum = w_wing + w_leg - e_coll;
+  b.margin = b.E_cum - b.E_barrier;
+  b.window_start = 0.4;
+  b.window_end = 0.8;
+  const bool anchor = engine != model::Engine::kTemplate;
+  for (const auto& [t, tip] : landings) {
+    if (!anchor) {
+      r.events.push_back(Event(t, model::EventKind::kCollision, tip));
+    } else if (tip == "both") {
+      r.events.push_back(Event(t, model::EventKind::kContactOnset, "left"));
+      r.events.push_back(Event(t + 0.005, model::EventKind::kContactOnset, "right"));
+    } else {
+      r.events.push_back(Event(t, model::EventKind::kContactOnset, tip));
+    }
+  }
+  return run;
+}
+
+std::string CauseOf(const ExplainRun& t, const ExplainRun& a) {
+  const Explanation e = Explain(model::LoadPaperConfig(), {t, a});
+  return e.json["comparisons"][0]["cause"];
+}
+
+TEST(Explain, EachCauseFollowsItsRule) {
+  using model::Engine;
+  const ExplainRun tmpl = MadeUp(Engine::kTemplate, true, 0.015, 0.010, 0.004, {{0.45, "both"}});
+  // Same outcome: nothing to explain.
+  EXPECT_EQ(CauseOf(tmpl, MadeUp(Engine::kBullet, true, 0.015, 0.010, 0.004, {{0.45, "both"}})),
+            "same_outcome");
+  // The anchor rocks: four landings in the window, and what the wing phase leaves decides.
+  EXPECT_EQ(
+      CauseOf(tmpl, MadeUp(Engine::kBullet, false, 0.008, 0.012, 0.004,
+                           {{0.45, "both"}, {0.55, "left"}, {0.65, "right"}, {0.75, "left"}})),
+      "rocks_after_landing");
+  // The anchor lands on one tip where the template lands on both.
+  EXPECT_EQ(CauseOf(tmpl, MadeUp(Engine::kBullet, false, 0.008, 0.012, 0.004, {{0.45, "left"}})),
+            "lands_on_other_tip");
+  // Same landings, the anchor's tips hopped while the wings opened.
+  ExplainRun hopped = MadeUp(Engine::kBullet, false, 0.008, 0.012, 0.004, {{0.45, "both"}});
+  hopped.result.anchor.wing_tip_liftoffs_before_wing_stop = 12;
+  EXPECT_EQ(CauseOf(tmpl, hopped), "tips_differ_while_opening");
+  // The leg's work decides, at its stop impulse.
+  ExplainRun stop = MadeUp(Engine::kBullet, false, 0.015, 0.010, -0.004, {{0.45, "both"}});
+  stop.result.budget.W_rotation = 0.004;
+  stop.result.budget.W_stop = -0.008;
+  EXPECT_EQ(CauseOf(tmpl, stop), "motor_impulse_work");
+  // Both margins negative, the anchor rolls over on stroke 2: decided after the window.
+  const ExplainRun fails = MadeUp(Engine::kTemplate, false, 0.002, 0.010, 0.004, {{0.45, "both"}});
+  EXPECT_EQ(CauseOf(fails, MadeUp(Engine::kBullet, true, 0.002, 0.010, 0.004, {{0.45, "both"}}, 2)),
+            "later_stroke");
+  // Both negative, yet the anchor rolls over within the window.
+  EXPECT_EQ(CauseOf(fails, MadeUp(Engine::kBullet, true, 0.002, 0.010, 0.004, {{0.45, "both"}}, 1)),
+            "margin_misses_outcome");
+  // Every cause named is one the documented vocabulary lists.
+  for (const char* c :
+       {"same_outcome", "rocks_after_landing", "lands_on_other_tip", "tips_differ_while_opening",
+        "motor_impulse_work", "later_stroke", "margin_misses_outcome"}) {
+    bool listed = false;
+    for (const CauseInfo& i : ExplainCauses()) listed = listed || std::string(i.name) == c;
+    EXPECT_TRUE(listed) << c;
+  }
+}
+
+TEST(Explain, TheLandingsFirstDivergenceIsNamedWithBothStates) {
+  using model::Engine;
+  const ExplainRun t =
+      MadeUp(Engine::kTemplate, true, 0.015, 0.010, 0.004, {{0.45, "both"}, {0.60, "left"}});
+  const ExplainRun a = MadeUp(Engine::kBullet, false, 0.008, 0.012, 0.004,
+                              {{0.45, "both"}, {0.52, "left"}});  // 80 ms earlier
+  const Explanation e = Explain(model::LoadPaperConfig(), {t, a});
+  const nlohmann::json& d = e.json["comparisons"][0]["divergence"];
+  ASSERT_FALSE(d.is_null());
+  EXPECT_NEAR(d["t_s"].get<double>(), 0.52, 1e-12);
+  EXPECT_NE(d["what"].get<std::string>().find("landing 2 after the wing stop"), std::string::npos);
+  EXPECT_NE(e.text.find("first divergence at 0.520 s"), std::string::npos) << e.text;
+}
+
+TEST(Explain, ThePaperGridsLaterStrokeCellNamesItsCauseAndDecidingTerm) {
+  // (72, 50, 0.25), whole attempt: the template fails, both anchors roll over on a later stroke
+  // with margins of the template's sign.
+  model::ExperimentSpec spec = model::LoadPaperConfig();
+  spec.point = {model::DegToRad(72), model::DegToRad(50), 0.25};
+  const Explanation e = ExplainPoint(spec, {model::Engine::kBullet, model::Engine::kMujoco});
+  EXPECT_EQ(e.json["cause"], "later_stroke") << e.text;
+  ASSERT_EQ(e.json["comparisons"].size(), 2u);
+  for (const auto& c : e.json["comparisons"]) {
+    EXPECT_TRUE(c["differs"].get<bool>());
+    EXPECT_EQ(c["template_outcome"], "failure");
+    EXPECT_EQ(c["anchor_outcome"], "success");
+    EXPECT_NE(c["deciding_term"].get<std::string>().find("stroke"), std::string::npos);
+  }
+  EXPECT_NE(e.text.find("cause: later_stroke"), std::string::npos);
+  EXPECT_NE(e.text.find("deciding term: "), std::string::npos);
+  EXPECT_EQ(e.json["engines"][0]["budget"]["margin_J"].get<double>() < 0, true);
+}
+
+}  // namespace
+}  // namespace selfright::cli
