@@ -188,8 +188,9 @@ const std::vector<KeySpec>& Schema() {
     dbl("template", "euler_time_step_s", OpenClosed(0, 1e-2), 1,
         [](ExperimentSpec& e) -> double& { return e.template_settings.euler_time_step; });
     choice(
-        "template", "pivot_impulse_rule", {"paper", "coulomb"},
-        std::vector{PivotImpulseRule::kPaper, PivotImpulseRule::kCoulomb},
+        "template", "pivot_impulse_rule", {"paper", "coulomb", "paper_pivot"},
+        std::vector{PivotImpulseRule::kPaper, PivotImpulseRule::kCoulomb,
+                    PivotImpulseRule::kPaperPivot},
         [](auto& e) -> auto& { return e.template_settings.pivot_impulse_rule; });
     choice(
         "template", "airborne_leg_rule", {"paper", "angular_momentum"},
@@ -430,7 +431,9 @@ const std::vector<KeySpec>& Schema() {
         {"template.event_time_tolerance_s", "guard roots are refined to this"},
         {"template.euler_time_step_s", "paper_euler only, Sec. IV (1e-4 s)"},
         {"template.pivot_impulse_rule",
-         "motor events at a pivot: the paper's Eq. 21 or Coulomb (docs/template.md)"},
+         "motor events at a pivot: the paper's Eq. 21, Coulomb, or paper_pivot (Eq. 21 but at "
+         "a leg start or stop while the wings open, where the tips slide: Coulomb; "
+         "docs/template.md)"},
         {"template.airborne_leg_rule",
          "leg start/stop in the air: the paper's Eq. 17 or angular momentum"},
         {"template.max_events", "hybrid events per trial; more ends the trial as event_cap"},

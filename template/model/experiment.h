@@ -76,6 +76,9 @@ enum class PivotImpulseRule {
              ///< or lift off
   kPaper,  ///< Eq. 21: the touching tips stay fixed whatever friction that takes; a tip that would
            ///< pull lifts off
+  kPaperPivot,  ///< Eq. 21 at every motor event but a leg start or stop while the wings open,
+                ///< where the tips slide (the paper's Approximation 3) and Coulomb friction
+                ///< bounds the impulse as kCoulomb does
 };
 enum class ControlStrategy { kNone, kLegAfterCollision };
 enum class Engine { kTemplate, kBullet, kMujoco };

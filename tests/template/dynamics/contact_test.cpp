@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "model/frames.h"
 #include "tolerances.h"
@@ -158,6 +160,23 @@ TEST(ImpulseReset, LegStartAndStopConserveAngularMomentumAboutThePivot) {
     }
   }
   EXPECT_GE(fixed, 1);
+}
+
+TEST(ImpulseReset, PaperPivotRuleIsThePapersAtALegStopWithTheWingsHeld) {
+  // Pivoting on one tip with the wings held, paper_pivot's leg stop is Eq. 21, the paper's.
+  const model::RobotParams rp;
+  const ContactTolerances tol = ContactTolerances::For(rp);
+  const double tw = DegToRad(76), a = DegToRad(30), wl = 2 * a / 0.15;
+  const Kinematics kp = PivotState(rp, tw, 0.05, 0.3, a, wl);
+  const Drive before{tw, 0, a, wl}, after{tw, 0, a, 0};
+  const auto solve = [&](model::PivotImpulseRule rule) {
+    return SolveImpulse(rp, tol, kp, before, after, ImpulseKind::kActuation, -1,
+                        model::AirborneLegRule::kPaper, rule);
+  };
+  const ImpulseResult paper = solve(model::PivotImpulseRule::kPaper);
+  const ImpulseResult pivot = solve(model::PivotImpulseRule::kPaperPivot);
+  EXPECT_EQ(paper.modes, pivot.modes);
+  EXPECT_EQ(paper.qd_plus, pivot.qd_plus);
 }
 
 TEST(ImpulseReset, AirborneLegStartFollowsTheChosenRule) {

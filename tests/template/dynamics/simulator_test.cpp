@@ -33,6 +33,35 @@ double CoMz(const model::RobotParams& rp, const model::TrajectorySample& s) {
   return (M * s.z_B + m * zL) / (M + m);
 }
 
+TEST(TemplateTrial, PaperPivotRuleLetsTheTipsSlideAtALegStopWhileTheWingsOpen) {
+  // (70, 30, 0.5): the leg stops at t = 0.475 s while the wings open on two sliding tips. The
+  // paper's Eq. 21 fixes a tip there whatever friction it takes; paper_pivot (Approximation 3)
+  // lets Coulomb friction bound it, as the coulomb rule does, and the tips keep sliding.
+  model::ExperimentSpec e = model::LoadPaperConfig();
+  const model::TrialPoint p{DegToRad(70), DegToRad(30), 0.5};
+  const auto leg_stop = [&](model::PivotImpulseRule rule) {
+    e.template_settings.pivot_impulse_rule = rule;
+    const model::TrialResult r = RunTemplateTrial(MakeTrialSpec(e, p));
+    for (const model::EventRecord& ev : r.events) {
+      if (ev.kind == model::EventKind::kLegStop && std::abs(ev.t - 0.475) < 1e-9) return ev;
+    }
+    ADD_FAILURE() << "no leg stop at 0.475 s";
+    return model::EventRecord{};
+  };
+  const model::EventRecord paper = leg_stop(model::PivotImpulseRule::kPaper);
+  const model::EventRecord pivot = leg_stop(model::PivotImpulseRule::kPaperPivot);
+  const model::EventRecord coulomb = leg_stop(model::PivotImpulseRule::kCoulomb);
+  std::printf("leg stop at 0.475 s: paper %s -> %s, %.3f mJ; paper_pivot %s -> %s, %.3f mJ\n",
+              paper.modes_before.c_str(), paper.modes_after.c_str(), paper.motor_work * 1e3,
+              pivot.modes_before.c_str(), pivot.modes_after.c_str(), pivot.motor_work * 1e3);
+  EXPECT_EQ(paper.modes_before, "slide+/slide-");
+  EXPECT_NE(paper.modes_after.find("stick"), std::string::npos);
+  EXPECT_EQ(pivot.modes_after, "slide+/slide-");
+  EXPECT_EQ(pivot.modes_after, coulomb.modes_after);
+  EXPECT_DOUBLE_EQ(pivot.motor_work, coulomb.motor_work);
+  EXPECT_LT(pivot.motor_work, paper.motor_work - 5e-3);  // 5.3 against 15.8 mJ
+}
+
 TEST(TemplateTrial, FreeFlightIsAParabolaAndTheLegDoesNoWork) {
   const TrialSpec spec = Spec(76, 40, 0.5);
   std::vector<model::TrajectorySample> traj;
