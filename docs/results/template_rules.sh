@@ -1,7 +1,7 @@
 #!/bin/sh
 # Prints the numbers of docs/results.md, section 8, from a finished run of
 # configs/template_rules.toml (needs jq). Usage, from the repository root:
-#   selfright run configs/template_rules.toml --out results/template_rules   # ~18 min on 2 cores
+#   selfright run configs/template_rules.toml --out results/template_rules   # ~5 min on 2 cores
 #   sh docs/results/template_rules.sh [results/template_rules]
 set -eu
 dir="${1:-results/template_rules}"
