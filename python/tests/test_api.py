@@ -255,3 +255,31 @@ def test_the_dictionaries_are_the_docs_pages():
         assert f"    {name} (" in selfright.Results.__doc__
     for path in schema["path"]:
         assert f"    {path} (" in selfright.Trial.__doc__
+
+
+def test_without_a_callback_a_tqdm_bar_shows_the_run(tmp_path, monkeypatch):
+    # tqdm is not a Debian dependency here: a stand-in with its interface records what the run
+    # draws when tqdm is importable.
+    import sys
+    import types
+
+    bars = []
+
+    class FakeBar:
+        def __init__(self, total, unit):
+            self.total, self.unit, self.n, self.closed = total, unit, 0, False
+            bars.append(self)
+
+        def update(self, k):
+            self.n += k
+
+        def close(self):
+            self.closed = True
+
+    auto = types.ModuleType("tqdm.auto")
+    auto.tqdm = FakeBar
+    monkeypatch.setitem(sys.modules, "tqdm", types.ModuleType("tqdm"))
+    monkeypatch.setitem(sys.modules, "tqdm.auto", auto)
+    selfright.run(out=tmp_path / "bar", settings=SMALL)
+    assert len(bars) == 1
+    assert (bars[0].total, bars[0].n, bars[0].unit, bars[0].closed) == (16, 16, "trial", True)
