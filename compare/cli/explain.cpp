@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <functional>
 #include <utility>
@@ -102,9 +103,11 @@ std::vector<double> StrokeEnergies(const model::ExperimentSpec& spec, const Expl
   return out;
 }
 
-std::string LandingsText(const std::vector<Landing>& l) {
+/// The landings as "0.482 s both, 0.583 s left", the first `most` of them.
+std::string LandingsText(const std::vector<Landing>& l, std::size_t most = SIZE_MAX) {
   std::string out;
-  for (const Landing& x : l) out += (out.empty() ? "" : ", ") + Fmt(x.t, 3) + " s " + x.tip;
+  for (std::size_t i = 0; i < l.size() && i < most; ++i)
+    out += (out.empty() ? "" : ", ") + Fmt(l[i].t, 3) + " s " + l[i].tip;
   return out.empty() ? "none" : out;
 }
 
@@ -194,13 +197,8 @@ Verdict DecidingTerm(const ExplainRun& t, const ExplainRun& a, const std::vector
                    an + " " + std::to_string(la.size());
     } else if (!lt.empty() && !la.empty() && lt[0].tip != la[0].tip) {
       v.cause = "lands_on_other_tip";
-      v.because +=
-          "; landings after the wing stop: template " +
-          LandingsText({lt.begin(), lt.begin() + std::min<std::ptrdiff_t>(
-                                                     2, static_cast<std::ptrdiff_t>(lt.size()))}) +
-          ", " + an + " " +
-          LandingsText({la.begin(), la.begin() + std::min<std::ptrdiff_t>(
-                                                     2, static_cast<std::ptrdiff_t>(la.size()))});
+      v.because += "; landings after the wing stop: template " + LandingsText(lt, 2) + ", " + an +
+                   " " + LandingsText(la, 2);
     } else if (a.result.anchor.wing_tip_liftoffs_before_wing_stop > 0) {
       v.cause = "tips_differ_while_opening";
       v.because += "; " + an + "'s wing tips left the ground " +
