@@ -61,6 +61,10 @@ nlohmann::json EngineJson(const ViewEngine& e) {
           {"reason", e.result.reason},
           {"side", e.result.side},
           {"t_success", e.result.t_success},
+          {"success_stroke", e.result.success_stroke},
+          {"W_wing", b.W_wing},
+          {"W_leg", b.W_leg},
+          {"E_collision", b.E_collision},
           {"E_cum", b.E_cum},
           {"E_barrier", b.E_barrier},
           {"margin", b.margin},
@@ -162,6 +166,60 @@ function drawRobot() {
 
 // ---- time plots and landscapes: static curves, a cursor that moves
 const cursors = [];
+let firstPlot = null;
+// Full-height lines on every time plot: each engine's roll-over (solid) and, per anchor, the first
+// divergence of its landings from the template's (dashed; from explain).
+function timeMarks() {
+  const marks = [];
+  E.forEach((e, i) => {
+    if (e.t_success >= 0) marks.push({ t: e.t_success, colour: COLOURS[i % 4], dash: "", kind: "success", engine: e.name, label: e.name + " rolls over at " + e.t_success.toFixed(4) + " s (stroke " + e.success_stroke + ")" });
+  });
+  if (DATA.why) for (const c of DATA.why.comparisons) {
+    if (!c.divergence) continue;
+    const i = E.findIndex((e) => e.name === c.anchor);
+    marks.push({ t: c.divergence.t_s, colour: COLOURS[Math.max(0, i) % 4], dash: "6 3", kind: "divergence", engine: c.anchor, label: "first divergence, " + c.anchor + ": " + c.divergence.what });
+  }
+  return marks;
+}
+
+// ---- the budget bars: W_wing, W_leg and -E_collision in a waterfall to their sum, E_cum beside
+// it, E_barrier dashed across; one group per engine
+const bars = [];
+let budgetY = null;
+function buildBudget() {
+  const svg = document.getElementById("budget");
+  const W = 900, H = 260, L = 60, R = 10, T = 22, Bm = 44, gw = (W - L - R) / E.length, bw = Math.min(46, gw / 6);
+  const TERM_COLOURS = { W_wing: "#4c9be8", W_leg: "#55a868", "-E_collision": "#c44e52" };
+  let lo = 0, hi = 0;
+  const groups = E.map((e) => {
+    const s1 = 1e3 * e.W_wing, s2 = s1 + 1e3 * e.W_leg, s3 = s2 - 1e3 * e.E_collision;
+    const g = [["W_wing", 0, s1], ["W_leg", s1, s2], ["-E_collision", s2, s3], ["E_cum", 0, 1e3 * e.E_cum]];
+    for (const [, a, b] of g) { lo = Math.min(lo, a, b); hi = Math.max(hi, a, b); }
+    lo = Math.min(lo, 1e3 * e.E_barrier); hi = Math.max(hi, 1e3 * e.E_barrier);
+    return g;
+  });
+  const pad = 0.06 * (hi - lo || 1); lo -= pad; hi += pad;
+  const Y = (v) => T + (H - T - Bm) * (hi - v) / (hi - lo);
+  budgetY = (px) => hi - (px - T) * (hi - lo) / (H - T - Bm);
+  el("text", { x: L, y: 14, class: "title" }, svg).textContent = "energy budget (mJ): W_wing + W_leg - E_collision (waterfall) and E_cum, against E_barrier (dashed)";
+  for (const v of niceTicks(lo, hi, 5)) {
+    el("line", { x1: L, x2: W - R, y1: Y(v), y2: Y(v), class: v === 0 ? "zero" : "grid" }, svg);
+    el("text", { x: L - 4, y: Y(v) + 4, class: "tick", "text-anchor": "end" }, svg).textContent = fmt(v);
+  }
+  E.forEach((e, i) => {
+    const gx = L + i * gw + bw;
+    groups[i].forEach(([term, a, b], k) => {
+      const x = gx + k * 1.3 * bw;
+      const r = el("rect", { x, y: Math.min(Y(a), Y(b)), width: bw, height: Math.max(0.5, Math.abs(Y(a) - Y(b))), fill: TERM_COLOURS[term] || COLOURS[i % 4], class: "bar", "data-engine": e.name, "data-term": term, "data-from": Y(a), "data-to": Y(b) }, svg);
+      el("title", {}, r).textContent = e.name + " " + term + " = " + (b - a).toFixed(3) + " mJ";
+      el("text", { x: x + bw / 2, y: Math.min(Y(a), Y(b)) - 3, class: "tick", "text-anchor": "middle" }, svg).textContent = (b - a).toFixed(2);
+      el("text", { x: x + bw / 2, y: H - Bm + 12, class: "tick", "text-anchor": "middle" }, svg).textContent = term;
+    });
+    const ln = el("line", { x1: gx - 0.3 * bw, x2: gx + 5.2 * bw, y1: Y(1e3 * e.E_barrier), y2: Y(1e3 * e.E_barrier), stroke: "#333", "stroke-dasharray": "6 3", class: "barrier", "data-engine": e.name }, svg);
+    el("title", {}, ln).textContent = e.name + " E_barrier = " + (1e3 * e.E_barrier).toFixed(3) + " mJ";
+    el("text", { x: gx, y: H - Bm + 28, class: "axis", fill: COLOURS[i % 4] }, svg).textContent = e.name + ": " + e.outcome + ", margin " + (e.margin >= 0 ? "+" : "") + (1e3 * e.margin).toFixed(3) + " mJ";
+  });
+}
 function plot(container, title, ylabel, series, opts) {
   const W = opts.w || 900, H = opts.h || 170, L = 60, R = 10, T = 22, Bm = 30;
   const svg = el("svg", { width: W, height: H, viewBox: "0 0 " + W + " " + H, class: "plot" }, container);
@@ -193,11 +251,22 @@ function plot(container, title, ylabel, series, opts) {
     const m = el("line", { x1: X(ev.t), x2: X(ev.t), y1: T, y2: T + 8, stroke: ev.colour, "stroke-width": 1.5 }, svg);
     el("title", {}, m).textContent = ev.label;
   }
+  if (opts.bands) for (const b of opts.bands) {
+    const a = Math.max(x0, b.t_start), z = Math.min(x1, b.t_end);
+    if (!(z > a)) continue;
+    const r = el("rect", { x: X(a), y: H - Bm - 5, width: X(z) - X(a), height: 5, fill: b.number >= 1 ? "#777" : "#ccc", class: "stroke-band", "data-number": b.number }, svg);
+    el("title", {}, r).textContent = b.number >= 1 ? "leg stroke " + b.number + (b.number === 1 ? " (the budget's)" : "") : "leg stroke before the budget's";
+    if (b.number >= 1) el("text", { x: (X(a) + X(z)) / 2, y: H - Bm - 8, class: "tick", "text-anchor": "middle" }, svg).textContent = "stroke " + b.number;
+  }
+  if (opts.marks) for (const mk of opts.marks) {
+    const ln = el("line", { x1: X(mk.t), x2: X(mk.t), y1: T, y2: H - Bm, stroke: mk.colour, "stroke-width": 1.4, "stroke-dasharray": mk.dash, class: "mark", "data-kind": mk.kind, "data-engine": mk.engine }, svg);
+    el("title", {}, ln).textContent = mk.label;
+  }
   if (opts.legend) {
     let lx = L + 8;
     for (const s of series) { if (!s.legend) continue; el("line", { x1: lx, x2: lx + 18, y1: T + 14, y2: T + 14, stroke: s.colour, "stroke-dasharray": s.dash || "" }, svg); el("text", { x: lx + 22, y: T + 18, class: "tick" }, svg).textContent = s.label; lx += 30 + 6.5 * s.label.length; }
   }
-  return { svg, X, Y };
+  return { svg, X, Y, Xinv: (px) => x0 + (px - L) * (x1 - x0) / (W - L - R) };
 }
 function buildPlots() {
   const box = document.getElementById("plots");
@@ -205,7 +274,7 @@ function buildPlots() {
   const events = [];
   E.forEach((e, i) => { for (const ev of e.events) events.push({ t: ev.t, colour: COLOURS[i % 4], label: e.name + ": " + ev.kind + (ev.tip ? " (" + ev.tip + ")" : "") + " at " + ev.t.toFixed(4) + " s" }); });
   const shade = E.map((e, i) => ({ a: e.window[0], b: e.window[1], colour: COLOURS[i % 4] }));
-  const common = { x0: TMIN, x1: TMAX, xlabel: "time (s)", events, shade, legend: true };
+  const common = { x0: TMIN, x1: TMAX, xlabel: "time (s)", events, shade, legend: true, bands: DATA.strokes, marks: timeMarks() };
   const sets = [
     ["wing and leg angles: reference (dashed) and simulated", "angle (deg)", (e, c) => [
       { x: e.s.t, y: e.s.tw.map(deg), colour: c, label: e.name + " wing", legend: true }, { x: e.s.t, y: e.s.twr.map(deg), colour: c, dash: "4 3", label: e.name + " wing reference" },
@@ -220,6 +289,7 @@ function buildPlots() {
     const series = [];
     E.forEach((e, i) => series.push(...f(e, COLOURS[i % 4])));
     const p = plot(box, title, ylabel, series, common);
+    if (!firstPlot) firstPlot = p;
     const cur = el("line", { y1: 22, y2: 140, stroke: "#000", "stroke-width": 0.8 }, p.svg);
     cursors.push({ node: cur, X: p.X });
   }
@@ -279,8 +349,14 @@ function probe() {
     const k = parseInt(p.g.getAttribute("data-sample"), 10);
     out.engines.push({ name: e.name, sample: k, sample_t: e.s.t[k], body: back(p.body), left_tip: back(p.left), right_tip: back(p.right), leg_tip: back(p.leg) });
   });
+  out.bars = [...document.querySelectorAll("#budget rect.bar")].map((r) => ({ engine: r.getAttribute("data-engine"), term: r.getAttribute("data-term"), from: 1e-3 * budgetY(parseFloat(r.getAttribute("data-from"))), to: 1e-3 * budgetY(parseFloat(r.getAttribute("data-to"))) }));
+  out.barriers = [...document.querySelectorAll("#budget line.barrier")].map((l) => ({ engine: l.getAttribute("data-engine"), E_barrier: 1e-3 * budgetY(parseFloat(l.getAttribute("y1"))) }));
+  const fp = firstPlot.svg;
+  out.marks = [...fp.querySelectorAll("line.mark")].map((l) => ({ kind: l.getAttribute("data-kind"), engine: l.getAttribute("data-engine"), t: firstPlot.Xinv(parseFloat(l.getAttribute("x1"))) }));
+  out.strokes = [...fp.querySelectorAll("rect.stroke-band")].map((r) => ({ number: parseInt(r.getAttribute("data-number"), 10), t_start: firstPlot.Xinv(parseFloat(r.getAttribute("x"))), t_end: firstPlot.Xinv(parseFloat(r.getAttribute("x")) + parseFloat(r.getAttribute("width"))) }));
   document.getElementById("probe").textContent = JSON.stringify(out);
 }
+buildBudget();
 buildPlots();
 layoutRobot();
 const m = /t=([0-9.eE+-]+)/.exec(location.hash);
@@ -303,10 +379,47 @@ svg.plot { display: block; margin: 4px 0; }
 .tick { font-size: 10px; fill: #444; }
 .axis { font-size: 11px; }
 .grid { stroke: #e4e4e4; }
+.zero { stroke: #888; }
+#why li { margin: 4px 0; }
 #errors { color: #b00; }
 #probe { display: none; }
 .legend span { margin-right: 14px; }
 )CSS";
+
+/// The "Why they differ" section: the budget bars (drawn by the script) and, when the page holds
+/// the template against anchors, explain's cause and deciding term per anchor.
+std::string WhySection(const ViewInput& in) {
+  std::ostringstream h;
+  h << "<h2>Why they differ</h2>\n<svg id=\"budget\" width=\"900\" height=\"260\" viewBox=\"0 0 "
+       "900 260\"></svg>\n";
+  if (in.why.is_null()) {
+    h << "<p>No cause named: the page holds no template and anchor to compare (<code>--engine "
+         "all</code> does).</p>\n";
+    return h.str();
+  }
+  h << "<ul id=\"why\">\n";
+  for (const nlohmann::json& c : in.why["comparisons"]) {
+    const std::string an = c["anchor"].get<std::string>();
+    h << "<li><b>" << Escape(an) << "</b> " << Escape(c["anchor_outcome"].get<std::string>())
+      << ", template " << Escape(c["template_outcome"].get<std::string>()) << ": cause <code>"
+      << Escape(c["cause"].get<std::string>()) << "</code>";
+    if (c["differs"].get<bool>())
+      h << ", deciding term: " << Escape(c["deciding_term"].get<std::string>()) << ". "
+        << Escape(c["because"].get<std::string>());
+    if (!c["divergence"].is_null()) {
+      char at[32];
+      std::snprintf(at, sizeof at, "%.3f", c["divergence"]["t_s"].get<double>());
+      h << ". First divergence of the landings at " << at
+        << " s (dashed on the time plots): " << Escape(c["divergence"]["what"].get<std::string>());
+    }
+    h << ".</li>\n";
+  }
+  h << "</ul>\n<p>The causes are those of <code>selfright explain --causes</code> "
+       "(docs/compare.md); <code>selfright explain</code> prints the same with each engine's state "
+       "at the divergence. Solid lines on the time plots: each engine's roll-over; grey bars: the "
+       "leg strokes, numbered from the budget's.</p>\n";
+  return h.str();
+}
 
 }  // namespace
 
@@ -315,6 +428,11 @@ std::string TrialViewHtml(const ViewInput& in) {
   data["sample_hz"] = in.sample_hz;
   data["engines"] = nlohmann::json::array();
   for (const ViewEngine& e : in.engines) data["engines"].push_back(EngineJson(e));
+  data["strokes"] = nlohmann::json::array();
+  for (const ViewStroke& st : in.strokes)
+    data["strokes"].push_back(
+        {{"t_start", st.t_start}, {"t_end", st.t_end}, {"number", st.number}});
+  data["why"] = in.why;
   std::string json = data.dump();
   // "</" inside the script would end it: write it as "<\/", which JSON reads back as "</".
   for (std::size_t p = json.find("</"); p != std::string::npos; p = json.find("</", p + 3))
@@ -339,7 +457,7 @@ std::string TrialViewHtml(const ViewInput& in) {
       << (e.result.t_success >= 0 ? Fixed4(e.result.t_success) : std::string()) << "</td>" << row
       << "<td style=\"text-align:left\">" << Escape(e.result.reason) << "</td></tr>\n";
   }
-  h << "</table>\n";
+  h << "</table>\n" << WhySection(in);
   h << "<div id=\"controls\"><button id=\"play\">play</button><button id=\"prev\">&#9664; "
        "event</button>"
        "<button id=\"next\">event &#9654;</button> speed <select "

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 #include <vector>
@@ -33,16 +34,30 @@ struct ViewEngine {
   double barrier_top = 0;  ///< J, E_min + E_barrier: the landscape's crest on the easier side
 };
 
+/// A leg stroke of the prescribed profile, numbered as the budget counts them: 1 is the budget's
+/// first stroke (the one running at the wing stop, else the next), 2 the next; the strokes
+/// before it are numbered 0, -1, ...
+struct ViewStroke {
+  double t_start = 0, t_end = 0;  ///< s
+  int number = 0;
+};
+
 struct ViewInput {
   std::string title;    ///< e.g. "wing 76 deg, leg 40 deg, phase 0.5"
   std::string command;  ///< the command that made the page
   double sample_hz = 0;
   std::vector<ViewEngine> engines;
+  std::vector<ViewStroke> strokes;
+  /// `selfright explain --json` for these trials (the template against the anchors), or null when
+  /// the page has no template and anchor to hold against each other: the "Why they differ"
+  /// section's cause and deciding term, and the first divergence marked on the time plots.
+  nlohmann::json why;
 };
 
 /// The page: HTML with inline styles, script and data; no external URL. Opening it with
-/// "#t=SECONDS" shows that instant and writes, into the element #probe, the drawn positions
-/// read back from the drawing (for tests); script errors are listed in #errors.
+/// "#t=SECONDS" shows that instant and writes, into the element #probe, what was drawn read back
+/// from the drawing (for tests): the robots' positions, the budget bars' values and the marks on
+/// the time plots; script errors are listed in #errors.
 std::string TrialViewHtml(const ViewInput& in);
 
 }  // namespace selfright::compare

@@ -247,13 +247,17 @@ int CmdTrial(const TrialArgs& a) {
   view.title = title;
   view.command = a.command_line;
   nlohmann::json all = nlohmann::json::array();
+  std::vector<cli::ExplainRun> explain_runs;  // for the view's "Why they differ"
   for (const model::Engine engine : engines) {
     std::vector<model::TrajectorySample> traj;
     const bool want_traj = !a.trajectory.empty();
     model::TrialResult r;
     if (uniform) {
-      compare::ViewEngine v = cli::ViewOfTrial(engine, spec, hz, &traj);
+      explain_runs.push_back({engine, {}, {}});
+      compare::ViewEngine v =
+          cli::ViewOfTrial(engine, spec, hz, &traj, &explain_runs.back().trajectory);
       r = v.result;
+      explain_runs.back().result = r;
       view.engines.push_back(std::move(v));
     } else {
       r = cli::RunEngineTrial(engine, spec, spec.point, want_traj ? &traj : nullptr);
@@ -280,6 +284,8 @@ int CmdTrial(const TrialArgs& a) {
   }
   if (a.json) std::cout << (engines.size() == 1 ? all[0] : all).dump(2) << "\n";
   if (!a.view.empty()) {
+    view.strokes = cli::ViewStrokes(spec);
+    view.why = cli::ViewExplanation(spec, std::move(explain_runs));
     compare::WriteFileAtomic(a.view, compare::TrialViewHtml(view));
     if (!a.json) std::printf("view: %s\n", a.view.c_str());
   }

@@ -29,14 +29,16 @@ constexpr double kViewSlipSpeed = 1e-3;  // m/s
 }  // namespace
 
 compare::ViewEngine ViewOfTrial(model::Engine engine, const model::ExperimentSpec& spec, double hz,
-                                std::vector<model::TrajectorySample>* uniform) {
+                                std::vector<model::TrajectorySample>* uniform,
+                                std::vector<model::TrajectorySample>* raw) {
   compare::ViewEngine v;
   v.name = model::EngineName(engine);
   const bool anchor = IsAnchor(engine);
-  std::vector<model::TrajectorySample> raw;
-  v.result = RunEngineTrial(engine, spec, spec.point, &raw, 1.0 / hz);
-  const std::vector<model::TrajectorySample> samples = compare::ResampleUniform(raw, hz);
+  std::vector<model::TrajectorySample> recorded;
+  v.result = RunEngineTrial(engine, spec, spec.point, &recorded, 1.0 / hz);
+  const std::vector<model::TrajectorySample> samples = compare::ResampleUniform(recorded, hz);
   if (uniform) *uniform = samples;
+  if (raw) *raw = std::move(recorded);
 
   const model::ActuationProfile prof(spec.actuation, spec.point, spec.control.single_stroke, false);
   const double ramp = anchor ? spec.anchor.motor_ramp : 0.0;
@@ -97,6 +99,28 @@ compare::ViewEngine ViewOfTrial(model::Engine engine, const model::ExperimentSpe
   }
   v.barrier_top = v.result.budget.E_min + v.result.budget.E_barrier;
   return v;
+}
+
+std::vector<compare::ViewStroke> ViewStrokes(const model::ExperimentSpec& spec) {
+  const model::ActuationProfile prof(spec.actuation, spec.point, spec.control.single_stroke, false);
+  // Before any stroke starts at the wing stop the budget's first is the next one; -1: none.
+  const int first =
+      prof.first_stroke() >= 0 ? prof.first_stroke() : static_cast<int>(prof.strokes().size());
+  std::vector<compare::ViewStroke> out;
+  for (std::size_t k = 0; k < prof.strokes().size(); ++k) {
+    out.push_back(
+        {prof.strokes()[k].t_start, prof.strokes()[k].t_stop, static_cast<int>(k) - first + 1});
+  }
+  return out;
+}
+
+nlohmann::json ViewExplanation(const model::ExperimentSpec& spec, std::vector<ExplainRun> runs) {
+  const auto tmpl = std::find_if(runs.begin(), runs.end(), [](const ExplainRun& r) {
+    return r.engine == model::Engine::kTemplate;
+  });
+  if (tmpl == runs.end() || runs.size() < 2) return nullptr;
+  std::rotate(runs.begin(), tmpl, tmpl + 1);
+  return Explain(spec, runs).json;
 }
 
 }  // namespace selfright::cli

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "compare/view.h"
+#include "explain.h"
 #include "model/experiment.h"
 #include "model/trial_result.h"
 
@@ -13,8 +14,17 @@ namespace selfright::cli {
 
 /// One engine's trial at the experiment's point with its trajectory sampled at `hz` (positions
 /// by the template's kinematics from the recorded body pose and joint angles, for every engine,
-/// so the drawings are comparable); `uniform` (optional) receives the samples the view uses.
+/// so the drawings are comparable); `uniform` (optional) receives the samples the view uses and
+/// `raw` (optional) the trajectory as the engine recorded it (what `selfright explain` reads).
 compare::ViewEngine ViewOfTrial(model::Engine engine, const model::ExperimentSpec& spec, double hz,
-                                std::vector<model::TrajectorySample>* uniform = nullptr);
+                                std::vector<model::TrajectorySample>* uniform = nullptr,
+                                std::vector<model::TrajectorySample>* raw = nullptr);
+
+/// explain's JSON (`selfright explain --json`) for the view when `runs` hold the template and at
+/// least one anchor (the template is put first, the anchors keep their order), else null.
+nlohmann::json ViewExplanation(const model::ExperimentSpec& spec, std::vector<ExplainRun> runs);
+
+/// The leg strokes of the experiment's prescribed profile, numbered as the budget counts them.
+std::vector<compare::ViewStroke> ViewStrokes(const model::ExperimentSpec& spec);
 
 }  // namespace selfright::cli

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -43,6 +44,30 @@ std::string Capture(const std::string& cmd) {
   return out;
 }
 
+/// The page rendered by a headless browser at "#t=T": its probe, parsed (discarded JSON when the
+/// page held none).
+nlohmann::json ProbeInBrowser(const std::string& browser, const std::string& html, double t) {
+  const std::string tag = std::to_string(::getpid());
+  const std::filesystem::path file =
+      std::filesystem::temp_directory_path() / ("selfright_view_test_" + tag + ".html");
+  std::ofstream(file) << html;
+  // A profile folder of its own: a second chromium on the default profile (another test running
+  // at the same time) hands its URL to the first one and dumps nothing.
+  const std::filesystem::path profile =
+      std::filesystem::temp_directory_path() / ("selfright_view_profile_" + tag);
+  const std::string dom = Capture(
+      browser +
+      " --headless --no-sandbox --disable-gpu --disable-dev-shm-usage --virtual-time-budget=5000 "
+      "--user-data-dir='" +
+      profile.string() + "' --dump-dom 'file://" + file.string() + "#t=" + std::to_string(t) +
+      "' 2>/dev/null");
+  std::filesystem::remove(file);
+  std::filesystem::remove_all(profile);
+  const std::size_t a = dom.find("<pre id=\"probe\">"), b = dom.find("</pre>", a);
+  if (a == std::string::npos) return nlohmann::json::value_t::discarded;
+  return nlohmann::json::parse(dom.substr(a + 16, b - a - 16), nullptr, false);
+}
+
 TEST(TrialView, DrawnPositionsMatchTheTrajectoryInARealBrowser) {
   const std::string browser = FindBrowser();
   if (browser.empty())
@@ -73,26 +98,9 @@ TEST(TrialView, DrawnPositionsMatchTheTrajectoryInARealBrowser) {
        {"src=\"http", "href=\"http", "@import", "url(http", "<link", "<script src"}) {
     EXPECT_EQ(html.find(ref), std::string::npos) << ref;
   }
-  const std::filesystem::path file =
-      std::filesystem::temp_directory_path() /
-      ("selfright_view_test_" + std::to_string(::getpid()) + ".html");
-  std::ofstream(file) << html;
-  // A profile folder of its own: a second chromium on the default profile (another test running
-  // at the same time) hands its URL to the first one and dumps nothing.
-  const std::filesystem::path profile = std::filesystem::temp_directory_path() /
-                                        ("selfright_view_profile_" + std::to_string(::getpid()));
   for (const double t : {0.2, 0.45, 0.7}) {  // before the first roll-over (0.767 s) ends a trial
-    const std::string dom = Capture(
-        browser +
-        " --headless --no-sandbox --disable-gpu --disable-dev-shm-usage --virtual-time-budget=5000 "
-        "--user-data-dir='" +
-        profile.string() + "' --dump-dom 'file://" + file.string() + "#t=" + std::to_string(t) +
-        "' 2>/dev/null");
-    const std::size_t a = dom.find("<pre id=\"probe\">"), b = dom.find("</pre>", a);
-    ASSERT_NE(a, std::string::npos) << "no probe in the page the browser rendered";
-    const std::string text = dom.substr(a + 16, b - a - 16);
-    const nlohmann::json probe = nlohmann::json::parse(text, nullptr, false);
-    ASSERT_FALSE(probe.is_discarded()) << text.substr(0, 200);
+    const nlohmann::json probe = ProbeInBrowser(browser, html, t);
+    ASSERT_FALSE(probe.is_discarded()) << "no probe in the page the browser rendered";
     EXPECT_TRUE(probe["errors"].empty()) << probe["errors"].dump();
     ASSERT_EQ(probe["engines"].size(), 3u);
     for (std::size_t i = 0; i < 3; ++i) {
@@ -116,8 +124,109 @@ TEST(TrialView, DrawnPositionsMatchTheTrajectoryInARealBrowser) {
       near("leg_tip", kin.p_L);
     }
   }
-  std::filesystem::remove(file);
-  std::filesystem::remove_all(profile);
+}
+
+// The "Why they differ" section at the paper grid's later-stroke cell: the budget bars hold each
+// engine's W_wing, W_leg and -E_collision in a waterfall to their sum, E_cum beside it, E_barrier
+// across; the time plots mark each roll-over, each anchor's first divergence and the leg strokes;
+// the cause is explain's, the same JSON `selfright explain --json` prints.
+TEST(TrialView, WhyTheyDifferDrawsTheBudgetsStrokesSuccessAndDivergence) {
+  const std::string browser = FindBrowser();
+  if (browser.empty())
+    GTEST_SKIP() << "no chromium installed: the browser test of the trial view is skipped (apt-get "
+                    "install chromium)";
+  model::ExperimentSpec spec = model::LoadPaperConfig();
+  spec.point = model::TrialPoint{model::DegToRad(72), model::DegToRad(50), 0.25};
+  compare::ViewInput in;
+  in.title = "test";
+  in.sample_hz = 1000;
+  std::vector<cli::ExplainRun> runs;
+  for (const model::Engine e :
+       {model::Engine::kTemplate, model::Engine::kBullet, model::Engine::kMujoco}) {
+    runs.push_back({e, {}, {}});
+    in.engines.push_back(cli::ViewOfTrial(e, spec, in.sample_hz, nullptr, &runs.back().trajectory));
+    runs.back().result = in.engines.back().result;
+  }
+  in.strokes = cli::ViewStrokes(spec);
+  in.why = cli::ViewExplanation(spec, runs);
+  EXPECT_EQ(in.why, cli::ExplainPoint(spec, {model::Engine::kBullet, model::Engine::kMujoco}).json);
+  ASSERT_EQ(in.why["cause"], "later_stroke");
+  const std::string html = compare::TrialViewHtml(in);
+  EXPECT_NE(html.find("deciding term: energy at the start of stroke 2"), std::string::npos);
+
+  const nlohmann::json probe = ProbeInBrowser(browser, html, 0.5);
+  ASSERT_FALSE(probe.is_discarded()) << "no probe in the page the browser rendered";
+  EXPECT_TRUE(probe["errors"].empty()) << probe["errors"].dump();
+  constexpr double kDrawnJ = 1e-9;  // the drawing's coordinates are doubles: read back exactly
+  ASSERT_EQ(probe["bars"].size(), 12u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    const model::EnergyBudget& b = in.engines[i].result.budget;
+    const double expect[4][2] = {{0, b.W_wing},
+                                 {b.W_wing, b.W_wing + b.W_leg},
+                                 {b.W_wing + b.W_leg, b.W_wing + b.W_leg - b.E_collision},
+                                 {0, b.E_cum}};
+    for (std::size_t k = 0; k < 4; ++k) {
+      const nlohmann::json& bar = probe["bars"][4 * i + k];
+      EXPECT_EQ(bar["engine"], in.engines[i].name);
+      EXPECT_NEAR(bar["from"].get<double>(), expect[k][0], kDrawnJ) << bar.dump();
+      EXPECT_NEAR(bar["to"].get<double>(), expect[k][1], kDrawnJ) << bar.dump();
+    }
+    EXPECT_NEAR(probe["barriers"][i]["E_barrier"].get<double>(), b.E_barrier, kDrawnJ);
+  }
+  // Roll-overs: both anchors (Bullet on stroke 2, MuJoCo on 3), none for the template.
+  std::vector<std::string> success, divergence;
+  for (const nlohmann::json& m : probe["marks"]) {
+    const std::string name = m["engine"].get<std::string>();
+    const auto e = std::find_if(in.engines.begin(), in.engines.end(),
+                                [&](const compare::ViewEngine& v) { return v.name == name; });
+    ASSERT_NE(e, in.engines.end()) << name;
+    if (m["kind"] == "success") {
+      success.push_back(name);
+      EXPECT_NEAR(m["t"].get<double>(), e->result.t_success, 1e-9) << name;
+    } else {
+      ASSERT_EQ(m["kind"], "divergence");
+      divergence.push_back(name);
+      const auto c = std::find_if(in.why["comparisons"].begin(), in.why["comparisons"].end(),
+                                  [&](const nlohmann::json& j) { return j["anchor"] == name; });
+      EXPECT_NEAR(m["t"].get<double>(), (*c)["divergence"]["t_s"].get<double>(), 1e-9) << name;
+    }
+  }
+  EXPECT_EQ(success, (std::vector<std::string>{"bullet", "mujoco"}));
+  EXPECT_EQ(divergence, (std::vector<std::string>{"bullet", "mujoco"}));
+  // Strokes: those of the profile that start before the page's last sample, clipped to it.
+  double t_max = 0;  // the page's time axis ends with the trial that runs longest
+  for (const compare::ViewEngine& e : in.engines) t_max = std::max(t_max, e.samples.back().t);
+  std::size_t drawn = 0;
+  for (const compare::ViewStroke& st : in.strokes) {
+    if (st.t_start >= t_max) continue;
+    ASSERT_LT(drawn, probe["strokes"].size());
+    const nlohmann::json& p = probe["strokes"][drawn++];
+    EXPECT_EQ(p["number"].get<int>(), st.number);
+    EXPECT_NEAR(p["t_start"].get<double>(), st.t_start, 1e-9);
+    EXPECT_NEAR(p["t_end"].get<double>(), std::min(st.t_end, t_max), 1e-9);
+  }
+  EXPECT_EQ(drawn, probe["strokes"].size());
+  // The budget's first stroke is the one running at the wing stop: stroke 2 starts after it.
+  EXPECT_EQ(std::count_if(in.strokes.begin(), in.strokes.end(),
+                          [](const compare::ViewStroke& st) { return st.number == 1; }),
+            1);
+}
+
+// A page with no template and anchor to hold against each other says so and names no cause.
+TEST(TrialView, APageWithOneEngineNamesNoCause) {
+  model::ExperimentSpec spec = model::LoadPaperConfig();
+  spec.point = model::TrialPoint{model::DegToRad(72), model::DegToRad(50), 0.25};
+  compare::ViewInput in;
+  in.title = "test";
+  in.sample_hz = 200;
+  std::vector<cli::ExplainRun> runs(1);
+  in.engines.push_back(cli::ViewOfTrial(model::Engine::kTemplate, spec, in.sample_hz));
+  runs[0].result = in.engines[0].result;
+  in.why = cli::ViewExplanation(spec, runs);
+  EXPECT_TRUE(in.why.is_null());
+  const std::string html = compare::TrialViewHtml(in);
+  EXPECT_NE(html.find("No cause named"), std::string::npos);
+  EXPECT_EQ(html.find("<ul id=\"why\">"), std::string::npos);
 }
 
 }  // namespace
