@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "model/anchor_relaxations.h"
 #include "model/experiment.h"
 #include "model/trial_result.h"
 

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <string>
@@ -42,12 +43,51 @@ double Unwrap(double wrapped, double previous) {
   return previous + model::WrapToPi(wrapped - previous);
 }
 
-/// btMLCPSolver whose friction bounds are made Coulomb-consistent with the solution's own normal
-/// impulses (CoulombBounds).
-class CoulombMlcpSolver : public btMLCPSolver {
+/// An MLCP solver that honours a compliant contact (setContactStiffnessAndDamping): Bullet's
+/// sequential-impulse setup turns a contact's spring k and damper c into the row's CFM
+/// 1 / (dt (dt k + c)) and ERP dt k / (dt k + c), the implicit spring-damper, but btMLCPSolver
+/// puts only the global CFM on its matrix's diagonal, so the row would be rigid. The row's own CFM
+/// is added here (rigid rows are left as they are), so both solvers rest a tip as deep as F / k.
+template <class Base>
+class CompliantRows : public Base {
+ public:
+  using Base::Base;
+
+ protected:
+  void createMLCPFast(const btContactSolverInfo& info) override {
+    Base::createMLCPFast(info);
+    AddRowCompliance(info);
+  }
+  void createMLCP(const btContactSolverInfo& info) override {
+    Base::createMLCP(info);
+    AddRowCompliance(info);
+  }
+
+ private:
+  void AddRowCompliance(const btContactSolverInfo& info) {
+    const auto& normals = this->m_tmpSolverContactConstraintPool;
+    if (normals.size() == 0) return;
+    const btSolverConstraint* first = &normals[0];
+    const btSolverConstraint* end = first + normals.size();
+    const std::less<const btSolverConstraint*> before;
+    for (int i = 0; i < this->m_allConstraintPtrArray.size(); ++i) {
+      const btSolverConstraint* c = this->m_allConstraintPtrArray[i];
+      if (before(c, first) || !before(c, end) || c->m_jacDiagABInv == 0) continue;  // not a normal
+      const auto* cp = static_cast<const btManifoldPoint*>(c->m_originalContactPoint);
+      if (cp == nullptr || !(cp->m_contactPointFlags & BT_CONTACT_FLAG_CONTACT_STIFFNESS_DAMPING))
+        continue;
+      const btScalar extra = c->m_cfm / c->m_jacDiagABInv - info.m_globalCfm / info.m_timeStep;
+      if (extra > 0) this->m_A.setElem(i, i, this->m_A(i, i) + extra);
+    }
+  }
+};
+
+/// btMLCPSolver (compliant rows honoured) whose friction bounds are made Coulomb-consistent with
+/// the solution's own normal impulses (CoulombBounds).
+class CoulombMlcpSolver : public CompliantRows<btMLCPSolver> {
  public:
   CoulombMlcpSolver(btMLCPSolverInterface* lcp, bool warm_bounds)
-      : btMLCPSolver(lcp), bounds_(warm_bounds) {}
+      : CompliantRows<btMLCPSolver>(lcp), bounds_(warm_bounds) {}
   const CoulombBounds& bounds() const { return bounds_; }
 
  protected:
@@ -68,7 +108,7 @@ class CoulombMlcpSolver : public btMLCPSolver {
 /// The step's constraint solver: the iterative sequential-impulse solver or the direct MLCP
 /// (btMLCPSolver, which falls back to sequential impulse on a step whose LCP fails; counted).
 using RigidSolverBox = SolverBox<btConstraintSolver, btSequentialImpulseConstraintSolver,
-                                 btMLCPSolver, CoulombMlcpSolver>;
+                                 CompliantRows<btMLCPSolver>, CoulombMlcpSolver>;
 
 /// One robot in one world. Everything lives here so a trial owns a fresh world.
 class Scene {
@@ -81,7 +121,8 @@ class Scene {
         solver_(bullet),
         world_(&dispatcher_, &broadphase_, solver_.solver.get(), &config_),
         ground_(bullet.ground_margin),
-        shapes_(spec.anchor.tip_radius, spec.robot.wing_length) {
+        shapes_(spec.anchor.tip_radius, spec.robot.wing_length),
+        contact_(model::AnchorContactSpring(spec.robot, spec.anchor)) {
     const auto& bs = bullet;
     world_.setGravity(gravity);
     ConfigureSolverInfo(world_.getSolverInfo(), bs);
@@ -111,6 +152,9 @@ class Scene {
       if (i == kLeftWing || i == kRightWing) {
         const double I = masses_[ui] * R * R / 12.0;
         inertia = btVector3(I, I, I);
+      } else if (i == kBody) {
+        const double I = model::AnchorBodyInertia(spec.robot, spec.anchor);
+        inertia = btVector3(I, I, I);
       } else {
         shape->calculateLocalInertia(masses_[ui], inertia);
       }
@@ -126,9 +170,15 @@ class Scene {
       body->setActivationState(DISABLE_DEACTIVATION);
       body->setLinearFactor(btVector3(1, 0, 1));   // planar: x-z
       body->setAngularFactor(btVector3(0, 1, 0));  // rotation about y only
+      if (contact_.stiffness > 0)
+        body->setContactStiffnessAndDamping(contact_.stiffness, contact_.damping);
       world_.addRigidBody(body.get(), kRobotGroup, kGroundGroup);
       parts_[static_cast<std::size_t>(i)] = std::move(body);
     }
+    // A compliant contact's spring and damper are the robot part's alone: Bullet puts the two
+    // bodies' stiffnesses in series and adds their dampings, so the ground is made infinitely
+    // stiff and undamped (its defaults would add 0.1 N s/m).
+    if (contact_.stiffness > 0) ground_.body->setContactStiffnessAndDamping(BT_LARGE_FLOAT, 0.0);
     // Hinges at B, axis y; pivots in each part's frame.
     const std::array<btVector3, kParts> pivot{btVector3(0, 0, 0), btVector3(0.5 * R, 0, 0),
                                               btVector3(-0.5 * R, 0, 0), btVector3(0, 0, -r)};
@@ -193,8 +243,32 @@ class Scene {
       const double rel_rate = RelSign(j) * (rate[uj] + gain * err / dt);
       // btHingeConstraint drives (omega_A - omega_B) . axis to the target: the opposite sign of
       // our part-minus-body rate (checked by the tracking test).
-      hinges_[static_cast<std::size_t>(j)]->enableAngularMotor(true, -rel_rate, cap);
+      hinges_[static_cast<std::size_t>(j)]->enableAngularMotor(
+          !(IsWing(j) && model::HasWingSpring(spec_.anchor)), -rel_rate, cap);
     }
+  }
+
+  static bool IsWing(int j) { return j == kLeftWing || j == kRightWing; }
+  /// Joint rate of joint j in the template's convention, rad/s.
+  double JointRate(int j) const {
+    return RelSign(j) * (parts_[static_cast<std::size_t>(j)]->getAngularVelocity().y() -
+                         parts_[kBody]->getAngularVelocity().y());
+  }
+  /// With wing springs: each wing's spring torque for the next (sub)step toward the motor at
+  /// `ref` moving at `rate`, applied to wing and body (equal and opposite, about y); returns the
+  /// torques (template convention; 0 for the rigidly driven joints).
+  std::array<double, kParts> ApplyWingSprings(const std::array<double, kParts>& ref,
+                                              const std::array<double, kParts>& rate) {
+    std::array<double, kParts> tau{};
+    if (!model::HasWingSpring(spec_.anchor)) return tau;
+    for (const int j : {kLeftWing, kRightWing}) {
+      const auto u = static_cast<std::size_t>(j);
+      tau[u] = model::WingSpringTorque(spec_.anchor, ref[u], rate[u], JointAngle(j), JointRate(j));
+      const btVector3 t(0, RelSign(j) * tau[u], 0);
+      parts_[u]->applyTorque(t);
+      parts_[kBody]->applyTorque(-t);
+    }
+    return tau;
   }
 
   /// One Bullet step of length dt (the step, or a substep of it).
@@ -316,6 +390,7 @@ class Scene {
   btDiscreteDynamicsWorld world_;
   GroundPlane ground_;
   PartShapes shapes_;
+  model::ContactSpring contact_;
   std::array<double, kParts> masses_{};
   std::array<std::unique_ptr<btDefaultMotionState>, kParts> motion_;
   std::array<std::unique_ptr<btRigidBody>, kParts> parts_;
@@ -358,14 +433,24 @@ class BulletEngine final : public model::AnchorEngine {
     work_ = {};
     for (int s = 1; s <= n; ++s) {
       scene_.DriveMotors(SubstepTarget(drive_, s, n), drive_.mean_rate, h);
+      // Wing springs pull toward the motor where it is at the substep's start.
+      const std::array<double, kParts> tau =
+          scene_.ApplyWingSprings(SubstepTarget(drive_, s - 1, n), drive_.mean_rate);
       std::array<btVector3, kParts> v0, w0;
+      std::array<double, kParts> rate0{};
       for (int i = 0; i < kParts; ++i) {
         v0[static_cast<std::size_t>(i)] = scene_.part(i).getLinearVelocity();
         w0[static_cast<std::size_t>(i)] = scene_.part(i).getAngularVelocity();
+        if (i != kBody) rate0[static_cast<std::size_t>(i)] = scene_.JointRate(i);
       }
       scene_.Step(h);
-      for (int j = 1; j < kParts; ++j)
-        work_.joint[static_cast<std::size_t>(j)] += scene_.JointPower(j, v0, w0) * h;
+      for (int j = 1; j < kParts; ++j) {
+        const auto u = static_cast<std::size_t>(j);
+        // The hinge's own forces, and a spring's constant torque, both at the substep's mean
+        // velocities.
+        work_.joint[u] +=
+            (scene_.JointPower(j, v0, w0) + tau[u] * 0.5 * (rate0[u] + scene_.JointRate(j))) * h;
+      }
       work_.ground += scene_.GroundWork(v0, w0);  // from the contact impulses themselves
     }
     Observe();

@@ -195,14 +195,14 @@ class MultiBodyEngine final : public model::AnchorEngine {
       const double I = 0.4 * m * a * a;
       return btVector3(I, I, I);
     };
-    inertia_ = {sphere_inertia(masses_[kBody]).y(), I_wing, I_wing,
-                sphere_inertia(masses_[kLeg]).y()};
+    const double I_body = model::AnchorBodyInertia(spec_.robot, spec_.anchor);
+    inertia_ = {I_body, I_wing, I_wing, sphere_inertia(masses_[kLeg]).y()};
     const btVector3 zero(0, 0, 0), y(0, 1, 0);
     const btQuaternion id = btQuaternion::getIdentity();
     mb_ = std::make_unique<btMultiBody>(kLinks, 0.0, zero, /*fixedBase=*/true, /*canSleep=*/false);
     mb_->setupPrismatic(kSlideX, 0.0, zero, -1, id, btVector3(1, 0, 0), zero, zero, true);
     mb_->setupPrismatic(kSlideZ, 0.0, zero, kSlideX, id, btVector3(0, 0, 1), zero, zero, true);
-    mb_->setupRevolute(kBodyLink, masses_[kBody], sphere_inertia(masses_[kBody]), kSlideZ, id, y,
+    mb_->setupRevolute(kBodyLink, masses_[kBody], btVector3(I_body, I_body, I_body), kSlideZ, id, y,
                        zero, zero, true);
     // Wing frames at the rod's middle (x along B -> tip for the right wing, tip -> B for the left).
     mb_->setupRevolute(kLeftLink, masses_[kLeftWing], btVector3(I_wing, I_wing, I_wing), kBodyLink,

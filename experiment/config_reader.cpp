@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <optional>
 #include <set>
@@ -13,6 +14,7 @@
 
 #include "config.h"
 #include "config_schema.h"
+#include "model/anchor_relaxations.h"
 #include "model/engines.h"
 #include "model/errors.h"
 #include "model/grid.h"
@@ -503,6 +505,57 @@ void ReadSweep(const toml::node& n, ExperimentSpec& spec, Problems& probs) {
   for (auto& [line, s] : listed) spec.grid.sweep.push_back(std::move(s));
 }
 
+/// The anchors' relaxations against each other and against the engines that build them.
+void AnchorRelaxationChecks(
+    const ExperimentSpec& spec, Problems& probs,
+    const std::function<toml::source_region(const char*, const char*)>& where) {
+  const AnchorSettings& an = spec.anchor;
+  if (an.body_shape != AnchorBodyShape::kPoint && spec.robot.body_roll_inertia > 0) {
+    probs.Add(where("anchor", "body_shape"), "anchor.body_shape",
+              an.body_shape == AnchorBodyShape::kEllipse ? "ellipse" : "shell",
+              "sets the anchors' body inertia itself, so robot.body_roll_inertia_kg_m2 must be 0 "
+              "(it is " +
+                  FormatDouble(spec.robot.body_roll_inertia) +
+                  "; allowed: body_shape = \"point\")");
+  }
+  if (an.contact_model == AnchorContactModel::kChronoPaper &&
+      (an.contact_youngs_modulus != kChronoYoungsModulus ||
+       an.contact_poisson_ratio != kChronoPoissonRatio)) {
+    probs.Add(where("anchor", "contact_youngs_modulus_pa"), "anchor.contact_youngs_modulus_pa",
+              FormatDouble(an.contact_youngs_modulus) + " (Poisson " +
+                  FormatDouble(an.contact_poisson_ratio) + ")",
+              "contact_model = \"chrono_paper\" is the paper's 1e5 Pa and 0.1 (allowed: those "
+              "values, or contact_model = \"hertz\" for others)");
+  }
+  const ContactSpring spring = AnchorContactSpring(spec.robot, an);
+  if (spring.stiffness > 0 && an.max_penetration < 3.0 * spring.resting_penetration) {
+    probs.Add(where("anchor", "max_penetration_m"), "anchor.max_penetration_m",
+              FormatDouble(an.max_penetration),
+              "the compliant contact rests " + FormatDouble(spring.resting_penetration) +
+                  " m deep, so a fault threshold this low would end every trial (allowed: >= " +
+                  FormatDouble(3.0 * spring.resting_penetration) + ", three times as deep)");
+  }
+  const auto runs = [&](Engine e) {
+    return std::find(spec.engines.begin(), spec.engines.end(), e) != spec.engines.end();
+  };
+  if (spring.stiffness > 0 && runs(Engine::kMujoco)) {
+    // MuJoCo's soft contact is a spring in acceleration, its regulariser scaled by the contact's
+    // own inverse inertia (a wing tip's: the 2 g rod's), not a force per depth (docs/anchor.md).
+    probs.Add(where("anchor", "contact_model"), "anchor.contact_model",
+              an.contact_model == AnchorContactModel::kHertz ? "hertz" : "chrono_paper",
+              "MuJoCo cannot build a force-per-depth contact spring (its soft contact scales with "
+              "the tip's own inertia; docs/anchor.md), so engines.run must leave \"mujoco\" out "
+              "(allowed: contact_model = \"rigid\" with MuJoCo)");
+  }
+  const bool relaxed = HasWingSpring(an) || spring.stiffness > 0;
+  const bool bullet = runs(Engine::kBullet);
+  if (relaxed && bullet && spec.bullet.coordinates == BulletCoordinates::kReduced) {
+    probs.Add(where("bullet", "coordinates"), "bullet.coordinates", "reduced",
+              "the btMultiBody anchor builds neither wing springs nor a compliant contact "
+              "(allowed: \"maximal\" with those, or the rigid drive and contact)");
+  }
+}
+
 void CrossFieldChecks(const toml::table& root, const ExperimentSpec& spec, Problems& probs) {
   auto where = [&](const char* table, const char* key) {
     if (auto t = root.get_as<toml::table>(table)) {
@@ -564,6 +617,7 @@ void CrossFieldChecks(const toml::table& root, const ExperimentSpec& spec, Probl
               FormatDouble(anchor_duration / static_cast<double>(spec.anchor.max_steps)) + " s)");
     }
   }
+  AnchorRelaxationChecks(spec, probs, where);
   if (probs.HasProblemIn("trial") || probs.HasProblemIn("grid")) return;
   // Wing: opening + hold + closing at the largest amplitude used must fit in one wing period.
   double a_max = spec.point.wing_amplitude;

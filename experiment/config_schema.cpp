@@ -224,6 +224,28 @@ const std::vector<KeySpec>& Schema() {
         [](auto& e) -> auto& { return e.anchor.max_steps; });
     dbl("anchor", "max_trial_wall_s", Closed(1, 86400), 1,
         [](ExperimentSpec& e) -> double& { return e.anchor.max_trial_wall_s; });
+    // Relaxations of the template's approximations in the anchors (docs/anchor.md).
+    choice(
+        "anchor", "body_shape", {"point", "ellipse", "shell"},
+        std::vector{AnchorBodyShape::kPoint, AnchorBodyShape::kEllipse, AnchorBodyShape::kShell},
+        [](auto& e) -> auto& { return e.anchor.body_shape; });
+    dbl("anchor", "body_half_length_m", Closed(1e-3, 0.5), 1,
+        [](ExperimentSpec& e) -> double& { return e.anchor.body_half_length; });
+    dbl("anchor", "body_half_height_m", Closed(1e-3, 0.5), 1,
+        [](ExperimentSpec& e) -> double& { return e.anchor.body_half_height; });
+    dbl("anchor", "wing_spring_stiffness_n_m_per_rad", OpenClosed(0, kInf), 1,
+        [](ExperimentSpec& e) -> double& { return e.anchor.wing_spring_stiffness; });
+    dbl("anchor", "wing_spring_damping_n_m_s_per_rad", Closed(0, 100), 1,
+        [](ExperimentSpec& e) -> double& { return e.anchor.wing_spring_damping; });
+    choice(
+        "anchor", "contact_model", {"rigid", "hertz", "chrono_paper"},
+        std::vector{AnchorContactModel::kRigid, AnchorContactModel::kHertz,
+                    AnchorContactModel::kChronoPaper},
+        [](auto& e) -> auto& { return e.anchor.contact_model; });
+    dbl("anchor", "contact_youngs_modulus_pa", Closed(1e3, 1e12), 1,
+        [](ExperimentSpec& e) -> double& { return e.anchor.contact_youngs_modulus; });
+    dbl("anchor", "contact_poisson_ratio", ClosedOpen(0, 0.5), 1,
+        [](ExperimentSpec& e) -> double& { return e.anchor.contact_poisson_ratio; });
     // Bullet anchor.
     dbl("bullet", "time_step_s", Closed(1e-6, 1e-2), 1,
         [](ExperimentSpec& e) -> double& { return e.bullet.time_step; });
@@ -455,6 +477,27 @@ const std::vector<KeySpec>& Schema() {
          "time steps per anchor trial (duration / dt); above it the config is refused"},
         {"anchor.max_trial_wall_s",
          "wall-clock seconds per anchor trial: the same safety valve as the template's"},
+        {"anchor.body_shape",
+         "the body's mass: point (the template's; a tip-sized sphere plus "
+         "robot.body_roll_inertia_kg_m2), ellipse (a uniform plate) or shell (a thin ring) of the "
+         "same mass M"},
+        {"anchor.body_half_length_m",
+         "the body ellipse's semi-axis along the wings (ellipse, shell); not in the paper: half "
+         "the wing length"},
+        {"anchor.body_half_height_m", "its semi-axis across them (ellipse, shell)"},
+        {"anchor.wing_spring_stiffness_n_m_per_rad",
+         "a torsion spring between each wing motor and its wing (Sec. VIII's wing springs); inf: "
+         "the rigid drive"},
+        {"anchor.wing_spring_damping_n_m_s_per_rad", "damping in parallel with the wing spring"},
+        {"anchor.contact_model",
+         "rigid (each engine's stiff contact), hertz (compliant, Hertz linearised at the resting "
+         "load, critically damped: restitution 0) or chrono_paper (hertz at the paper's Chrono "
+         "values, Sec. V.C)"},
+        {"anchor.contact_youngs_modulus_pa",
+         "Young's modulus of tip and ground (hertz; chrono_paper takes 1e5, Sec. V.C)"},
+        {"anchor.contact_poisson_ratio",
+         "Poisson's ratio of tip and ground (hertz; chrono_paper "
+         "takes 0.1)"},
         {"bullet.time_step_s", "fixed step; docs/anchor.md"},
         {"bullet.solver",
          "mlcp_coulomb (default), mlcp_dantzig or sequential_impulse (the legacy iterative "

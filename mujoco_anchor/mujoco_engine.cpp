@@ -133,6 +133,11 @@ class MujocoEngine final : public model::AnchorEngine {
       }
     }
     roll_adr_ = m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, "body_roll")];
+    // Wing springs: the wings are driven by the springs' torques, not by their constraints.
+    if (model::HasWingSpring(spec_.anchor)) {
+      for (const int i : {kLeftWing, kRightWing})
+        m->eq_active[eq_[static_cast<std::size_t>(i)]] = 0;
+    }
     for (int i = 1; i < kParts; ++i) {
       m->eq_data[mjNEQDATA * eq_[static_cast<std::size_t>(i)]] =
           data_->qpos[qadr_[static_cast<std::size_t>(i)]];
@@ -157,12 +162,22 @@ class MujocoEngine final : public model::AnchorEngine {
   double time_step() const override { return mujoco_.time_step; }
 
   void Drive(const model::AnchorDrive& d) override {
+    if (model::HasWingSpring(spec_.anchor)) {
+      // The spring's torque toward the motor, held over the step (its work is booked in Step).
+      for (const int i : {kLeftWing, kRightWing}) {
+        const auto u = static_cast<std::size_t>(i);
+        spring_torque_[u] = model::WingSpringTorque(spec_.anchor, d.angle[u], d.rate[u],
+                                                    data_->qpos[qadr_[u]], data_->qvel[dadr_[u]]);
+        data_->qfrc_applied[dadr_[u]] = spring_torque_[u];
+      }
+    }
     // A drive's constraint asks for the acceleration -b v - k imp (q - target). With the target
     // led by the reference's rate and acceleration, target = q_ref + (b v_ref + a_ref) / (k imp),
     // that is a_ref - b (v - v_ref) - k imp (q - q_ref): the joint follows the moving reference
     // instead of lagging it by b v_ref / (k imp) (2 drive time constants of rate).
     for (int i = 1; i < kParts; ++i) {
       const auto u = static_cast<std::size_t>(i);
+      if (drive_k_imp_[u] == 0) continue;  // a spring-driven wing: its constraint is off
       model_->eq_data[mjNEQDATA * eq_[u]] =
           d.angle[u] + (drive_b_[u] * d.rate[u] + d.accel[u]) / drive_k_imp_[u];
     }
@@ -197,6 +212,13 @@ class MujocoEngine final : public model::AnchorEngine {
       } else {
         work_.ground += w;
       }
+    }
+    // A wing spring's torque, constant over the step, at the step's mean joint rate (as every
+    // other work here: the change of kinetic energy it makes in a semi-implicit Euler step).
+    for (int i = 1; i < kParts; ++i) {
+      const auto u = static_cast<std::size_t>(i);
+      work_.joint[u] +=
+          spring_torque_[u] * vm[static_cast<std::size_t>(dadr_[u])] * mujoco_.time_step;
     }
     // mj_step leaves positions and velocities at the step's end but the derived quantities at its
     // start: bring kinematics, inertia, velocities and contacts up to the end for the observation.
@@ -279,6 +301,7 @@ class MujocoEngine final : public model::AnchorEngine {
   std::unique_ptr<mjData, DataDeleter> data_;
   std::array<int, kParts> body_{}, geom_{}, qadr_{}, dadr_{}, eq_{};
   std::array<double, kParts> drive_k_imp_{}, drive_b_{};
+  std::array<double, kParts> spring_torque_{};  ///< N m, each wing spring's over this step
   int roll_adr_ = 0;
   std::array<int, 5> warnings_{};
   model::AnchorObservation obs_;
@@ -292,7 +315,7 @@ std::string ModelXml(const model::AnchorTrialSpec& spec, const model::MujocoSett
   const model::RobotParams& r = spec.robot;
   const model::AnchorSettings& a = spec.anchor;
   const double R = r.wing_length, L = r.leg_length, tip = a.tip_radius, mw = a.wing_mass;
-  const double i_body = 0.4 * r.body_mass * tip * tip, i_leg = 0.4 * r.leg_mass * tip * tip,
+  const double i_body = model::AnchorBodyInertia(r, a), i_leg = 0.4 * r.leg_mass * tip * tip,
                i_wing = mw * R * R / 12.0;
   std::ostringstream x;
   x << "<!-- selfright: the \"2-D\" robot of Xuan & Li (Sec. V.C) for MuJoCo " << MujocoVersion()

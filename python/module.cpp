@@ -82,7 +82,11 @@ std::pair<std::string, std::string> Trial(const std::optional<std::string>& conf
         {model::InputProblem{"<python>", 0, 0, "sample_hz", model::FormatDouble(*sample_hz),
                              "outside the allowed range (allowed: [1, 100000])"}});
   }
-  const model::ExperimentSpec spec = LoadSpec(config, settings);
+  // The config's engines.run is the engine that runs, as for `selfright trial --engine`.
+  Settings with_engine{
+      {"engines.run", "[\"" + std::string(model::EngineName(info->engine)) + "\"]", "engine"}};
+  with_engine.insert(with_engine.end(), settings.begin(), settings.end());
+  const model::ExperimentSpec spec = LoadSpec(config, with_engine);
   std::vector<model::TrajectorySample> traj;
   model::TrialResult r;
   {

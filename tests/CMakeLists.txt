@@ -175,6 +175,8 @@ selfright_timeout(180 convergence.bullet_default convergence.bullet_legacy_moves
   convergence.shift_without_sensitive)
 selfright_test(anchor_protocol_test LINK selfright_anchor selfright_bullet_anchor selfright_mujoco_anchor
   selfright_experiment SOURCES anchor/anchor_protocol_test.cpp)
+selfright_test(relaxation_test LINK selfright_anchor selfright_bullet_anchor selfright_mujoco_anchor
+  selfright_experiment SOURCES anchor/relaxation_test.cpp)
 # Figures and tables labelled from what ran, settings against settings, logs.
 add_test(NAME cli.reports_say_what_ran COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/cli/reports_test.sh" ${SR}
   "${CMAKE_CURRENT_SOURCE_DIR}/cli/tiny.toml" "${CMAKE_CURRENT_BINARY_DIR}/reports_work")

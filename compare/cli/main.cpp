@@ -171,8 +171,25 @@ void PrintTrial(const model::ExperimentSpec& spec, const model::TrialResult& r) 
 }
 
 /// The trial's flags as config overrides, after its --set ones.
-model::ConfigOverrides TrialOverrides(const TrialArgs& a) {
-  model::ConfigOverrides ov = ParseSets(a.sets);
+/// The overrides a trial's flags make. The engines it runs are the config's engines.run (so the
+/// config's rules for an engine apply to exactly those: a setting one engine cannot build is
+/// refused only when it runs), explain's with the template; --set comes after and wins.
+model::ConfigOverrides TrialOverrides(const TrialArgs& a, bool with_template) {
+  model::ConfigOverrides ov;
+  if (const model::EngineInfo* i = model::FindEngine(a.engine)) {
+    const std::string name = model::EngineName(i->engine);
+    const bool both = with_template && i->engine != model::Engine::kTemplate;
+    ov.push_back({"engines.run",
+                  both ? "[\"" + std::string(model::kTemplateName) + "\", \"" + name + "\"]"
+                       : "[\"" + name + "\"]",
+                  "--engine"});
+  } else if (a.engine == "all") {
+    std::string all;
+    for (const model::EngineInfo& e : model::kEngines)
+      all += (all.empty() ? "\"" : ", \"") + std::string(model::EngineName(e.engine)) + "\"";
+    ov.push_back({"engines.run", "[" + all + "]", "--engine"});
+  }
+  for (auto& o : ParseSets(a.sets)) ov.push_back(std::move(o));
   auto num = [&](const std::optional<double>& v, const char* key, const char* flag) {
     if (v) ov.push_back({key, model::FormatDouble(*v), flag});
   };
@@ -231,7 +248,7 @@ std::vector<model::Engine> TrialEngines(const TrialArgs& a) {
 }
 
 int CmdTrial(const TrialArgs& a) {
-  const model::ConfigOverrides ov = TrialOverrides(a);
+  const model::ConfigOverrides ov = TrialOverrides(a, false);
   const model::ExperimentSpec spec = LoadSpec(a.config, ov);
   const std::vector<model::Engine> engines = TrialEngines(a);
   // Uniform samples (with velocities) when asked, and always for a view: 1 kHz unless told.
@@ -300,7 +317,7 @@ int CmdExplain(const TrialArgs& a) {
     std::cout << cli::ExplainCausesMarkdown();
     return kExitOk;
   }
-  const model::ExperimentSpec spec = LoadSpec(a.config, TrialOverrides(a));
+  const model::ExperimentSpec spec = LoadSpec(a.config, TrialOverrides(a, true));
   std::vector<model::Engine> anchors;
   for (const model::Engine e : TrialEngines(a)) {
     if (model::IsAnchor(e)) anchors.push_back(e);
