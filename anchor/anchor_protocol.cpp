@@ -24,7 +24,7 @@ constexpr double kTimeSlack = 1e-12;
 constexpr double kRunawaySpeed = 100.0;
 
 double TotalMass(const AnchorTrialSpec& s) {
-  return s.robot.body_mass + s.robot.leg_mass + 2.0 * s.anchor.wing_mass;
+  return s.robot.body_mass + AnchorLegOf(s.robot, s.anchor).mass + 2.0 * s.anchor.wing_mass;
 }
 
 /// Joint references at t on the ramped profiles (template convention: both wings share theta_W).
@@ -89,8 +89,10 @@ AnchorTrialSpec MakeAnchorTrialSpec(const ExperimentSpec& e, const TrialPoint& p
 }
 
 double AnchorBarrier(const AnchorTrialSpec& s, double tw, double tl) {
-  const double M = s.robot.body_mass, m = s.robot.leg_mass, mw = s.anchor.wing_mass;
-  const double R = s.robot.wing_length, r = s.robot.leg_length, mt = M + m + 2 * mw;
+  // The leg as the anchors build it: its mass (m and its link's) at its centre of mass r.
+  const AnchorLeg leg = AnchorLegOf(s.robot, s.anchor);
+  const double M = s.robot.body_mass, m = leg.mass, mw = s.anchor.wing_mass;
+  const double R = s.robot.wing_length, r = leg.com, mt = M + m + 2 * mw;
   const double xc = m * r * std::sin(tl) / mt;
   // Above the tip centres; each wing rod's mass sits at its middle, (R / 2) sin(tw) up.
   const double zc = ((M + m + mw) * R * std::sin(tw) + m * r * std::cos(tl)) / mt;
@@ -463,8 +465,8 @@ void AnchorTrial::FinishBudget() {
     B.complete = res_.t_end >= s.t_stop + half_;
   }
   const double tw = spec_.point.wing_amplitude;
-  const double M = spec_.robot.body_mass, m = spec_.robot.leg_mass, R = spec_.robot.wing_length,
-               r = spec_.robot.leg_length;
+  const AnchorLeg leg = AnchorLegOf(spec_.robot, spec_.anchor);  // its mass at its CoM, r
+  const double M = spec_.robot.body_mass, m = leg.mass, R = spec_.robot.wing_length, r = leg.com;
   // The potential minimum at rest on both tips, of the anchor's own masses: the wing rods' centres
   // sit (R / 2) sin A_W above the tip centres (the template's wings are massless).
   const double mw = spec_.anchor.wing_mass;

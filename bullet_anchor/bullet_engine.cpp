@@ -121,7 +121,8 @@ class Scene {
         solver_(bullet),
         world_(&dispatcher_, &broadphase_, solver_.solver.get(), &config_),
         ground_(bullet.ground_margin),
-        shapes_(spec.anchor.tip_radius, spec.robot.wing_length),
+        leg_(model::AnchorLegOf(spec.robot, spec.anchor)),
+        shapes_(spec.anchor.tip_radius, spec.robot.wing_length, spec.robot.leg_length - leg_.com),
         contact_(model::AnchorContactSpring(spec.robot, spec.anchor)) {
     const auto& bs = bullet;
     world_.setGravity(gravity);
@@ -134,11 +135,12 @@ class Scene {
     // A wing whose mass sat in its tip sphere would have an inertia ~1e-9 kg m^2: its effective
     // mass at the hinge (I / R^2) would be 1e-7 of the body's and the solver could not lift the
     // body through it (the hinges stretch by millimetres and the ERP correction then adds energy).
-    const double a = spec.anchor.tip_radius, R = spec.robot.wing_length, r = spec.robot.leg_length;
+    // The leg's frame is at its centre of mass, leg_.com from B (its sphere r from B: at the
+    // frame when the link is massless, as in the template).
+    const double a = spec.anchor.tip_radius, R = spec.robot.wing_length, r = leg_.com;
     const double z_B = a + R * std::sin(wing_angle) + lift;
     const btVector3 pB(0, 0, z_B);
-    masses_ = {spec.robot.body_mass, spec.anchor.wing_mass, spec.anchor.wing_mass,
-               spec.robot.leg_mass};
+    masses_ = {spec.robot.body_mass, spec.anchor.wing_mass, spec.anchor.wing_mass, leg_.mass};
     // Frames (frames.h): right wing rotated by +theta_W, left by -theta_W, leg by theta_L.
     const std::array<double, kParts> angle{0.0, -wing_angle, wing_angle, leg_angle};
     const std::array<btVector3, kParts> pos{
@@ -155,6 +157,8 @@ class Scene {
       } else if (i == kBody) {
         const double I = model::AnchorBodyInertia(spec.robot, spec.anchor);
         inertia = btVector3(I, I, I);
+      } else if (spec.anchor.leg_link_mass > 0) {
+        inertia = btVector3(leg_.inertia, leg_.inertia, leg_.inertia);
       } else {
         shape->calculateLocalInertia(masses_[ui], inertia);
       }
@@ -212,6 +216,8 @@ class Scene {
   /// Centre of the contact sphere of part i (wing tips at the rod's far end).
   btVector3 ContactCentre(int i) const {
     const btRigidBody& b = *parts_[static_cast<std::size_t>(i)];
+    if (i == kLeg && spec_.anchor.leg_link_mass > 0)
+      return b.getWorldTransform() * btVector3(0, 0, spec_.robot.leg_length - leg_.com);
     if (i != kLeftWing && i != kRightWing) return b.getCenterOfMassPosition();
     const double half = 0.5 * spec_.robot.wing_length * (i == kLeftWing ? -1.0 : 1.0);
     return b.getWorldTransform() * btVector3(half, 0, 0);
@@ -389,6 +395,7 @@ class Scene {
   RigidSolverBox solver_;
   btDiscreteDynamicsWorld world_;
   GroundPlane ground_;
+  model::AnchorLeg leg_;
   PartShapes shapes_;
   model::ContactSpring contact_;
   std::array<double, kParts> masses_{};

@@ -68,8 +68,14 @@ GroundPlane::GroundPlane(double margin)
   body->setRestitution(0.0);
 }
 
-PartShapes::PartShapes(double tip_radius, double wing_length)
+PartShapes::PartShapes(double tip_radius, double wing_length, double leg_offset)
     : sphere_(std::make_unique<btSphereShape>(tip_radius)) {
+  if (leg_offset != 0) {
+    leg_ = std::make_unique<btCompoundShape>();
+    btTransform child = btTransform::getIdentity();
+    child.setOrigin(btVector3(0, 0, leg_offset));  // the leg frame's z points B -> tip
+    leg_->addChildShape(child, sphere_.get());
+  }
   for (int w = 0; w < 2; ++w) {
     wing_[static_cast<std::size_t>(w)] = std::make_unique<btCompoundShape>();
     btTransform child = btTransform::getIdentity();
@@ -82,6 +88,7 @@ PartShapes::PartShapes(double tip_radius, double wing_length)
 btCollisionShape* PartShapes::of(int part) const {
   if (part == model::kAnchorLeftWing) return wing_[0].get();
   if (part == model::kAnchorRightWing) return wing_[1].get();
+  if (part == model::kAnchorLeg && leg_) return leg_.get();
   return sphere_.get();
 }
 

@@ -33,12 +33,15 @@ struct GroundPlane {
 /// right wing, tip -> B for the left).
 class PartShapes {
  public:
-  PartShapes(double tip_radius, double wing_length);
+  /// `leg_offset`: the leg sphere's centre from the leg's centre of mass along the leg (0: the
+  /// sphere carries the leg's mass alone).
+  PartShapes(double tip_radius, double wing_length, double leg_offset = 0.0);
   btCollisionShape* of(int part) const;
 
  private:
   std::unique_ptr<btSphereShape> sphere_;
   std::array<std::unique_ptr<btCompoundShape>, 2> wing_;
+  std::unique_ptr<btCompoundShape> leg_;  ///< with a leg link's mass only
 };
 
 /// Where a part's contact sphere is against the ground at the start of a step.

@@ -47,6 +47,16 @@ std::string FormatReference(const ExperimentSpec& defaults);
 
 /// The experiment as it applies to one cell: [grid.sweep] values set on their keys.
 ExperimentSpec SpecForCell(const ExperimentSpec& spec, std::size_t cell);
+/// analysis.kind = "validity": [grid.sweep] key i alone, with the value the key has in the config
+/// itself among its values (added in order when the list leaves it out): the base its shifts are
+/// measured from, at `base` in `sweep.values`.
+struct OneKey {
+  GridSpec::Swept sweep;
+  std::size_t base = 0;
+};
+OneKey OneAtATime(const ExperimentSpec& spec, std::size_t i);
+/// The experiment validity runs for [grid.sweep] key i: that key alone (OneAtATime), as a sweep.
+ExperimentSpec ValiditySpec(const ExperimentSpec& spec, std::size_t i);
 /// "key=value;key=value" of the cell's [grid.sweep] values ("" when nothing else is swept).
 std::string CellSetting(const ExperimentSpec& spec, std::size_t cell);
 

@@ -547,12 +547,39 @@ void AnchorRelaxationChecks(
               "the tip's own inertia; docs/anchor.md), so engines.run must leave \"mujoco\" out "
               "(allowed: contact_model = \"rigid\" with MuJoCo)");
   }
-  const bool relaxed = HasWingSpring(an) || spring.stiffness > 0;
+  const bool relaxed = HasWingSpring(an) || spring.stiffness > 0 || an.leg_link_mass > 0;
   const bool bullet = runs(Engine::kBullet);
   if (relaxed && bullet && spec.bullet.coordinates == BulletCoordinates::kReduced) {
     probs.Add(where("bullet", "coordinates"), "bullet.coordinates", "reduced",
-              "the btMultiBody anchor builds neither wing springs nor a compliant contact "
-              "(allowed: \"maximal\" with those, or the rigid drive and contact)");
+              "the btMultiBody anchor builds no wing springs, compliant contact or leg link mass "
+              "(allowed: \"maximal\" with those, or the template's rigid drive, contact and "
+              "massless leg link)");
+  }
+}
+
+void CrossFieldChecks(const toml::table& root, const ExperimentSpec& spec, Problems& probs);
+
+/// analysis.kind = "validity": each [grid.sweep] key alone, each of its values with the others at
+/// the config's own, must pass the rules that hold whatever engine runs (the template's); an
+/// anchor that cannot build a value is left out of that key's runs, and the report says so.
+void ValidityChecks(const toml::table& root, const ExperimentSpec& spec, Problems& probs,
+                    const std::function<toml::source_region(const char*, const char*)>& where) {
+  if (spec.grid.sweep.empty()) {
+    probs.Add(where("analysis", "kind"), "analysis.kind", "validity",
+              "sweeps each [grid.sweep] key alone, and none is listed (allowed: a [grid.sweep] "
+              "table with the assumptions' keys and values)");
+    return;
+  }
+  for (std::size_t i = 0; i < spec.grid.sweep.size(); ++i) {
+    const ExperimentSpec one_key = ValiditySpec(spec, i);
+    for (std::size_t j = 0; j < one_key.grid.sweep[0].values.size(); ++j) {
+      ExperimentSpec one = SpecForCell(one_key, j * BaseCellCount(spec.grid));
+      one.grid.sweep.clear();
+      one.engines = {Engine::kTemplate};
+      const std::size_t before = probs.size();
+      CrossFieldChecks(root, one, probs);
+      if (probs.size() > before) return;
+    }
   }
 }
 
@@ -568,7 +595,15 @@ void CrossFieldChecks(const toml::table& root, const ExperimentSpec& spec, Probl
   {
     // The cell count in floating point: a product of axis sizes can pass 2^64.
     double cells = static_cast<double>(BaseCellCount(spec.grid));
-    for (const auto& s : spec.grid.sweep) cells *= static_cast<double>(s.values.size());
+    if (spec.analysis.kind == AnalysisKind::kValidity) {
+      // One key at a time: every key's values but its base, and the base once.
+      double settings = 1;
+      for (std::size_t i = 0; i < spec.grid.sweep.size(); ++i)
+        settings += static_cast<double>(OneAtATime(spec, i).sweep.values.size() - 1);
+      cells *= settings;
+    } else {
+      for (const auto& s : spec.grid.sweep) cells *= static_cast<double>(s.values.size());
+    }
     if (cells > static_cast<double>(spec.grid.max_cells)) {
       probs.Add(where("grid", "max_cells"), "grid.max_cells", std::to_string(spec.grid.max_cells),
                 "the grid has " + FormatDouble(cells) +
@@ -576,6 +611,10 @@ void CrossFieldChecks(const toml::table& root, const ExperimentSpec& spec, Probl
                     "raise it to run a larger grid)");
       return;
     }
+  }
+  if (spec.analysis.kind == AnalysisKind::kValidity) {
+    ValidityChecks(root, spec, probs, where);
+    return;
   }
   // Cross-field rules must hold for every swept setting: check each combination.
   std::size_t combos = 1;

@@ -225,6 +225,8 @@ const std::vector<KeySpec>& Schema() {
     dbl("anchor", "max_trial_wall_s", Closed(1, 86400), 1,
         [](ExperimentSpec& e) -> double& { return e.anchor.max_trial_wall_s; });
     // Relaxations of the template's approximations in the anchors (docs/anchor.md).
+    dbl("anchor", "leg_link_mass_kg", Closed(0, 1), 1,
+        [](ExperimentSpec& e) -> double& { return e.anchor.leg_link_mass; });
     choice(
         "anchor", "body_shape", {"point", "ellipse", "shell"},
         std::vector{AnchorBodyShape::kPoint, AnchorBodyShape::kEllipse, AnchorBodyShape::kShell},
@@ -388,9 +390,9 @@ const std::vector<KeySpec>& Schema() {
     }
     // What `selfright run` does with the config.
     choice(
-        "analysis", "kind", {"sweep", "barrier_map", "energy_landscape", "design"},
+        "analysis", "kind", {"sweep", "barrier_map", "energy_landscape", "design", "validity"},
         std::vector{AnalysisKind::kSweep, AnalysisKind::kBarrierMap, AnalysisKind::kEnergyLandscape,
-                    AnalysisKind::kDesign},
+                    AnalysisKind::kDesign, AnalysisKind::kValidity},
         [](auto& e) -> auto& { return e.analysis.kind; });
     flag("analysis", "energy_figures",
          [](ExperimentSpec& e) -> bool& { return e.analysis.energy_figures; });
@@ -477,6 +479,8 @@ const std::vector<KeySpec>& Schema() {
          "time steps per anchor trial (duration / dt); above it the config is refused"},
         {"anchor.max_trial_wall_s",
          "wall-clock seconds per anchor trial: the same safety valve as the template's"},
+        {"anchor.leg_link_mass_kg",
+         "a uniform leg link from B to the leg's point mass m (the template's link is massless)"},
         {"anchor.body_shape",
          "the body's mass: point (the template's; a tip-sized sphere plus "
          "robot.body_roll_inertia_kg_m2), ellipse (a uniform plate) or shell (a thin ring) of the "

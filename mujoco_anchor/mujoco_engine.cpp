@@ -315,7 +315,8 @@ std::string ModelXml(const model::AnchorTrialSpec& spec, const model::MujocoSett
   const model::RobotParams& r = spec.robot;
   const model::AnchorSettings& a = spec.anchor;
   const double R = r.wing_length, L = r.leg_length, tip = a.tip_radius, mw = a.wing_mass;
-  const double i_body = model::AnchorBodyInertia(r, a), i_leg = 0.4 * r.leg_mass * tip * tip,
+  const model::AnchorLeg leg = model::AnchorLegOf(r, a);
+  const double i_body = model::AnchorBodyInertia(r, a), i_leg = leg.inertia,
                i_wing = mw * R * R / 12.0;
   std::ostringstream x;
   x << "<!-- selfright: the \"2-D\" robot of Xuan & Li (Sec. V.C) for MuJoCo " << MujocoVersion()
@@ -366,7 +367,7 @@ std::string ModelXml(const model::AnchorTrialSpec& spec, const model::MujocoSett
   }
   x << "      <body name=\"leg\">\n";
   x << "        <joint name=\"leg\" type=\"hinge\" axis=\"0 1 0\"/>\n";
-  x << "        <inertial pos=\"0 0 " << F(L) << "\" mass=\"" << F(r.leg_mass)
+  x << "        <inertial pos=\"0 0 " << F(leg.com) << "\" mass=\"" << F(leg.mass)
     << "\" diaginertia=\"" << F(i_leg) << " " << F(i_leg) << " " << F(i_leg) << "\"/>\n";
   x << "        <geom name=\"leg\" pos=\"0 0 " << F(L) << "\"/>\n";
   x << "      </body>\n";

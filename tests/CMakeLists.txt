@@ -167,12 +167,18 @@ add_test(NAME convergence.sensitive_at_variant COMMAND sh -c
   "rm -rf \"$2\" && \"$1\" convergence \"$3\" --quiet --out \"$2\" > \"$2.txt\"; grep -q 'sensitive cells .*: 1 of 1 flipped' \"$2.txt\" && grep -A2 '\"sensitive\": true' \"$2/convergence.json\" | tr -d ' \\n' | grep -q '\"sensitive\":true,\"sensitive_at_default\":false,\"sensitive_at_variant\":true'"
   sh ${SR} "${CMAKE_CURRENT_BINARY_DIR}/sensitive_at_variant_work" "${CMAKE_CURRENT_SOURCE_DIR}/cli/sensitive_at_variant.toml")
 # A coin-flip cell's share of a bisected boundary shift is reported beside the shift.
+# Convergence reruns under the anchors' relaxations (docs/anchor.md, "Relaxing the template"), so
+# a relaxed anchor is itself checked: a verdict (exit 0 or 1, never refused) on the effective
+# config with them.
+add_test(NAME convergence.under_relaxations COMMAND sh -c
+  "rm -rf \"$3\"; \"$1\" convergence \"$2\" --quiet --out \"$3\" --set 'anchor.contact_model=\"chrono_paper\"' --set anchor.max_penetration_m=0.02 --set anchor.wing_spring_stiffness_n_m_per_rad=30 --set anchor.wing_spring_damping_n_m_s_per_rad=0.02 --set 'anchor.body_shape=\"shell\"' > /dev/null; rc=$?; test $rc -le 1 && grep -q 'contact_model = .*chrono_paper' \"$3/convergence.json\" && grep -q 'wing_spring_stiffness_n_m_per_rad = 30' \"$3/convergence.json\""
+  sh ${SR} "${CMAKE_CURRENT_SOURCE_DIR}/cli/convergence.toml" "${CMAKE_CURRENT_BINARY_DIR}/convergence_relaxed")
 add_test(NAME convergence.shift_without_sensitive COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/cli/sensitive_shift_test.sh" ${SR}
   "${CMAKE_CURRENT_BINARY_DIR}/sensitive_shift_work" "${CMAKE_CURRENT_SOURCE_DIR}/cli/sensitive_shift.toml")
 set_tests_properties(convergence.bullet_default convergence.bullet_legacy_moves convergence.sensitive_at_variant
-  convergence.shift_without_sensitive PROPERTIES LABELS convergence)
+  convergence.shift_without_sensitive convergence.under_relaxations PROPERTIES LABELS convergence)
 selfright_timeout(180 convergence.bullet_default convergence.bullet_legacy_moves convergence.sensitive_at_variant
-  convergence.shift_without_sensitive)
+  convergence.shift_without_sensitive convergence.under_relaxations)
 selfright_test(anchor_protocol_test LINK selfright_anchor selfright_bullet_anchor selfright_mujoco_anchor
   selfright_experiment SOURCES anchor/anchor_protocol_test.cpp)
 selfright_test(relaxation_test LINK selfright_anchor selfright_bullet_anchor selfright_mujoco_anchor

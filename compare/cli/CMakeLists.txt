@@ -2,7 +2,7 @@
 # shards, MPI, the experiment commands (a library, so tests can drive it) and the selfright
 # executable, whose main.cpp only parses the command line.
 add_library(selfright_cli STATIC engines.cpp variants.cpp convergence.cpp sweep.cpp run_job.cpp
-  analysis_commands.cpp experiments.cpp trial_view.cpp explain.cpp)
+  analysis_commands.cpp experiments.cpp trial_view.cpp explain.cpp validity.cpp)
 selfright_include_root(selfright_cli cli "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(selfright_cli
   PUBLIC selfright_experiment selfright_template selfright_bullet_anchor selfright_mujoco_anchor

@@ -24,6 +24,7 @@
 #include "model/errors.h"
 #include "model/grid.h"
 #include "sweep.h"
+#include "validity.h"
 
 namespace selfright::cli {
 
@@ -252,7 +253,8 @@ void LandscapeAtInstants(const model::ExperimentSpec& spec, model::Engine engine
     compare::Curve c{std::string("landscape at ") + in.name, colours[i], i > 0, {}};
     for (int d = -kRollWindowDeg; d <= kRollWindowDeg; ++d) {
       const double roll = model::DegToRad(d);
-      const double pe = LandscapePotential(spec.robot, tw, tl, roll, wing_mass);
+      const double pe = LandscapePotential(spec.robot, tw, tl, roll, wing_mass,
+                                           IsAnchor(engine) ? spec.anchor.leg_link_mass : 0.0);
       c.points.push_back({static_cast<double>(d), pe * 1e3});
       lcsv << model::EngineName(engine) << "," << model::FormatDouble(phase) << "," << in.name
            << "," << model::FormatDouble(in.t) << "," << d << "," << model::FormatDouble(pe)
@@ -556,7 +558,7 @@ int Design(const model::ExperimentSpec& spec, const RunOptions& opt) {
 }  // namespace
 
 double LandscapePotential(const model::RobotParams& robot, double theta_w, double theta_l,
-                          double roll, double wing_mass) {
+                          double roll, double wing_mass, double leg_link_mass) {
   const tmpl::Kinematics k = tmpl::CalcKinematics(robot, tmpl::Vec3(0, 0, roll), tmpl::Vec3::Zero(),
                                                   tmpl::Drive{theta_w, 0, theta_l, 0});
   const double lift = -std::min(k.tip[0].p.y(), k.tip[1].p.y());  // the lower tip on the ground
@@ -564,6 +566,7 @@ double LandscapePotential(const model::RobotParams& robot, double theta_w, doubl
       robot.gravity * (robot.body_mass * (k.p_B.y() + lift) + robot.leg_mass * (k.p_L.y() + lift));
   for (const auto& tip : k.tip)
     pe += robot.gravity * wing_mass * (0.5 * (k.p_B.y() + tip.p.y()) + lift);
+  pe += robot.gravity * leg_link_mass * (0.5 * (k.p_B.y() + k.p_L.y()) + lift);
   return pe;
 }
 
@@ -594,6 +597,8 @@ int RunAnalysisJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
       return EnergyLandscape(spec, opt);
     case model::AnalysisKind::kDesign:
       return Design(spec, opt);
+    case model::AnalysisKind::kValidity:
+      return Validity(spec, opt);
     case model::AnalysisKind::kSweep:
       break;  // returned above
   }

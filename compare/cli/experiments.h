@@ -13,8 +13,9 @@ int RunAnalysisJob(const model::ExperimentSpec& spec, const RunOptions& opt);
 
 /// Potential energy of the template resting on its lower wing tip at body roll `roll` with the
 /// given wing and leg angles (the landscape of Fig. 5), in J, zero at the tips' height; plus
-/// `wing_mass` per wing at mid-wing (the anchor's rods).
+/// `wing_mass` per wing at mid-wing (the anchor's rods) and `leg_link_mass` at mid-leg (an
+/// anchor's leg link).
 double LandscapePotential(const model::RobotParams& robot, double theta_w, double theta_l,
-                          double roll, double wing_mass = 0.0);
+                          double roll, double wing_mass = 0.0, double leg_link_mass = 0.0);
 
 }  // namespace selfright::cli

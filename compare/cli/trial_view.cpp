@@ -95,7 +95,8 @@ compare::ViewEngine ViewOfTrial(model::Engine engine, const model::ExperimentSpe
   for (int d = -45; d <= 45; ++d) {
     const double roll = model::DegToRad(d);
     v.landscape.push_back({roll, LandscapePotential(spec.robot, spec.point.wing_amplitude,
-                                                    v.result.budget.theta_L_end, roll, wing_mass)});
+                                                    v.result.budget.theta_L_end, roll, wing_mass,
+                                                    anchor ? spec.anchor.leg_link_mass : 0.0)});
   }
   v.barrier_top = v.result.budget.E_min + v.result.budget.E_barrier;
   return v;

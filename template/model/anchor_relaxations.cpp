@@ -32,6 +32,19 @@ double AnchorBodyInertia(const RobotParams& robot, const AnchorSettings& anchor)
   return 0.0;
 }
 
+AnchorLeg AnchorLegOf(const RobotParams& robot, const AnchorSettings& anchor) {
+  const double m = robot.leg_mass, ml = anchor.leg_link_mass, r = robot.leg_length;
+  const double sphere = 0.4 * m * anchor.tip_radius * anchor.tip_radius;
+  if (ml == 0) return {m, r, m * r, sphere};  // the template's leg, exactly
+  AnchorLeg leg;
+  leg.mass = m + ml;
+  leg.moment = m * r + ml * 0.5 * r;
+  leg.com = leg.moment / leg.mass;
+  const double tip = r - leg.com, mid = 0.5 * r - leg.com;
+  leg.inertia = m * tip * tip + sphere + ml * (r * r / 12.0 + mid * mid);
+  return leg;
+}
+
 ContactSpring AnchorContactSpring(const RobotParams& robot, const AnchorSettings& anchor) {
   ContactSpring c;
   if (anchor.contact_model == AnchorContactModel::kRigid) return c;

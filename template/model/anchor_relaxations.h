@@ -13,6 +13,16 @@ namespace selfright::model {
 /// times the mean of r^2 along it; M a^2 for a circle).
 double AnchorBodyInertia(const RobotParams& robot, const AnchorSettings& anchor);
 
+/// The anchors' leg as one body: its point mass m at the tip (a tip-sized sphere) and a uniform
+/// link of anchor.leg_link_mass_kg from B to it.
+struct AnchorLeg {
+  double mass = 0;     ///< kg, m + the link's
+  double com = 0;      ///< m, the body's centre of mass from B along the leg
+  double moment = 0;   ///< kg m, mass times com: what the potential energy and the barrier read
+  double inertia = 0;  ///< kg m^2, about its centre of mass
+};
+AnchorLeg AnchorLegOf(const RobotParams& robot, const AnchorSettings& anchor);
+
 /// A compliant ground contact as one linear spring and damper per wing tip.
 struct ContactSpring {
   double stiffness = 0;            ///< N/m; 0 for the rigid contact

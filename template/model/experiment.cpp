@@ -13,6 +13,8 @@ const char* AnalysisKindName(AnalysisKind k) {
       return "energy_landscape";
     case AnalysisKind::kDesign:
       return "design";
+    case AnalysisKind::kValidity:
+      return "validity";
   }
   return "?";
 }

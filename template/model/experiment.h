@@ -148,6 +148,8 @@ struct AnchorSettings {
 
   // Relaxations of the template's approximations (docs/anchor.md, "Relaxing the template"). Each
   // default is the robot the template describes (as closely as a rigid-body engine builds it).
+  double leg_link_mass =
+      0.0;  ///< kg, a uniform leg link from B to the leg's point mass (0: massless)
   AnchorBodyShape body_shape = AnchorBodyShape::kPoint;  ///< how the body's mass is distributed
   double body_half_length = 0.06;  ///< m, the ellipse's semi-axis along the wings (x in the body)
   double body_half_height = 0.02;  ///< m, its semi-axis across them (z in the body)
@@ -253,6 +255,8 @@ enum class AnalysisKind {
   kBarrierMap,       ///< E_barrier over wing angle x leg angle (Fig. 4B); no trials
   kEnergyLandscape,  ///< energy over the potential landscape vs body roll, per phase (Fig. 5)
   kDesign,           ///< Sec. VII sign verdicts, and finite-difference sensitivity of E_cum
+  kValidity,         ///< each [grid.sweep] key swept alone from the config's value: the anchor
+                     ///< maps' shifts and the template's agreement per assumption
 };
 struct AnalysisSettings {
   AnalysisKind kind = AnalysisKind::kSweep;

@@ -1,17 +1,22 @@
 // The anchors' relaxations of the template's approximations (docs/anchor.md, "Relaxing the
 // template"), each checked against physics computed here independently of the code under test: a
 // compliant contact rests as deep as Hertz says and takes no bounce, a wing spring sags by the
-// body's weight over its stiffness, the body's mass distribution sets how far the airborne body
-// turns when the leg swings (angular momentum), and the rules refuse what an engine cannot build.
+// body's weight over its stiffness, the body's mass distribution and the leg link's mass set how
+// far the airborne body turns when the leg swings (angular momentum), and the rules refuse what an
+// engine cannot build.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "anchor/anchor_protocol.h"
 #include "bullet_anchor/bullet_engine.h"
 #include "experiment/config.h"
+#include "model/actuation.h"
 #include "model/anchor_relaxations.h"
 #include "model/errors.h"
 #include "model/frames.h"
@@ -171,7 +176,7 @@ double RollAfterLegSwing(const AnchorEngineFactory& make, double wing, double le
   const double roll0 = engine->observation().body_roll;
   for (long k = 0; k < std::lround((T + 0.05) / dt); ++k) {
     AnchorDrive d = Hold(wing, 0.0);
-    d.t = k * dt;
+    d.t = static_cast<double>(k) * dt;
     d.t1 = d.t + dt;
     d.angle[kAnchorLeg] = at(d.t, &d.rate[kAnchorLeg], &d.accel[kAnchorLeg]);
     d.angle_end[kAnchorLeg] = at(d.t1, nullptr, nullptr);
@@ -183,42 +188,97 @@ double RollAfterLegSwing(const AnchorEngineFactory& make, double wing, double le
 }
 
 /// The same from angular momentum (zero about the CoM throughout): the body with both wing rods
-/// as one rigid base, the leg's sphere on its link; the base turns by -integral N / D over the
-/// leg angle (docs/anchor.md).
+/// as one rigid base, the leg (its sphere, and its link's mass when it has one) as the other; the
+/// base turns by -integral N / D over the leg angle (docs/anchor.md).
 double RollFromAngularMomentum(const ExperimentSpec& e, double wing, double leg) {
   const double M = e.robot.body_mass, m = e.robot.leg_mass, mw = e.anchor.wing_mass;
   const double R = e.robot.wing_length, r = e.robot.leg_length, a = e.anchor.tip_radius;
-  const double Mb = M + 2 * mw, mu = Mb * m / (Mb + m);
+  const double ml = e.anchor.leg_link_mass;
+  const double mL = m + ml, d = (m * r + ml * 0.5 * r) / mL;  // the leg's mass and CoM from B
+  const double I_leg =
+      0.4 * m * a * a + m * (r - d) * (r - d) + ml * (r * r / 12 + (0.5 * r - d) * (0.5 * r - d));
+  const double Mb = M + 2 * mw, mu = Mb * mL / (Mb + mL);
   const double zc = -2 * mw * 0.5 * R * std::sin(wing) / Mb;  // the base's CoM below B
   const double dx = 0.5 * R * std::cos(wing), dz = -0.5 * R * std::sin(wing) - zc;
   const double I_base = AnchorBodyInertia(e.robot, e.anchor) + M * zc * zc +
                         2 * (mw * R * R / 12 + mw * (dx * dx + dz * dz));
-  const double I_leg = 0.4 * m * a * a;
   double turn = 0;
   const int n = 20000;
   for (int i = 0; i < n; ++i) {
     const double th = leg * (i + 0.5) / n;
-    const double num = I_leg + mu * (r * r - zc * r * std::cos(th));
-    const double den = I_base + I_leg + mu * (r * r - 2 * r * zc * std::cos(th) + zc * zc);
+    const double num = I_leg + mu * (d * d - zc * d * std::cos(th));
+    const double den = I_base + I_leg + mu * (d * d - 2 * d * zc * std::cos(th) + zc * zc);
     turn += num / den * leg / n;
   }
   return turn;
 }
 
-TEST(BodyShape, TheAirborneBodyTurnsAsItsInertiaSays) {
+/// In both engines: the body's turn under `set` (the 40 deg swing with the wings at 70 deg) is
+/// the angular momentum's to 1 %.
+void ExpectTurnAsAngularMomentumSays(const std::string& what,
+                                     const std::function<void(ExperimentSpec&)>& set) {
   for (const EngineOf& en : kBoth) {
-    for (const AnchorBodyShape shape :
-         {AnchorBodyShape::kPoint, AnchorBodyShape::kEllipse, AnchorBodyShape::kShell}) {
+    ExperimentSpec e = LoadPaperConfig();
+    set(e);
+    const double wing = DegToRad(70), leg = DegToRad(40);
+    const AnchorTrialSpec spec = MakeAnchorTrialSpec(e, TrialPoint{wing, leg, 0});
+    const double roll = RollAfterLegSwing(en.make(spec, e), wing, leg);
+    const double expect = RollFromAngularMomentum(e, wing, leg);
+    std::printf("%s %s: body turns %.5f deg (angular momentum: %.5f deg)\n", en.name, what.c_str(),
+                RadToDeg(roll), RadToDeg(expect));
+    EXPECT_NEAR(std::abs(roll), expect, 0.01 * expect) << en.name << " " << what;
+  }
+}
+
+TEST(LegLink, TheAirborneBodyTurnsAsTheLinksMassSays) {
+  for (const double link : {0.0, 0.01, 0.05}) {
+    ExpectTurnAsAngularMomentumSays("leg link " + std::to_string(link) + " kg",
+                                    [&](ExperimentSpec& e) { e.anchor.leg_link_mass = link; });
+  }
+}
+
+TEST(WingMass, TheAirborneBodyTurnsAsTheWingRodsSay) {
+  for (const double mw : {0.0005, 0.008}) {
+    ExpectTurnAsAngularMomentumSays("wing rods " + std::to_string(mw) + " kg",
+                                    [&](ExperimentSpec& e) { e.anchor.wing_mass = mw; });
+  }
+}
+
+TEST(MotorRamp, TheWingsStopOverTheRamp) {
+  // Each motor rate change is a centred box of the ramp's width: at the profile's instant wing
+  // stop the wings turn at half the opening speed, the ramp's half-width before it at the full
+  // speed and after it not at all.
+  for (const auto& [name, run] : {std::pair{"bullet", &bullet_anchor::RunBulletTrial},
+                                  std::pair{"mujoco", &mujoco_anchor::RunMujocoTrial}}) {
+    for (const double ramp : {0.002, 0.02}) {
       ExperimentSpec e = LoadPaperConfig();
-      e.anchor.body_shape = shape;
-      const double wing = DegToRad(70), leg = DegToRad(40);
-      const AnchorTrialSpec spec = MakeAnchorTrialSpec(e, TrialPoint{wing, leg, 0});
-      const double roll = RollAfterLegSwing(en.make(spec, e), wing, leg);
-      const double expect = RollFromAngularMomentum(e, wing, leg);
-      std::printf("%s shape %d: body turns %.5f deg (angular momentum: %.5f deg)\n", en.name,
-                  static_cast<int>(shape), RadToDeg(roll), RadToDeg(expect));
-      EXPECT_NEAR(std::abs(roll), expect, 0.01 * expect) << en.name << " shape " << int(shape);
+      e.anchor.motor_ramp = ramp;
+      const TrialPoint p{DegToRad(76), DegToRad(40), 0.5};
+      std::vector<TrajectorySample> traj;
+      run(e, p, &traj, 1e-4);
+      const double t_stop = ActuationProfile(e.actuation, p, false, false).t_wing_stop();
+      const auto rate = [&](double t) {  // central difference over the nearest samples
+        std::size_t k = 1;
+        while (k + 1 < traj.size() && traj[k].t < t) ++k;
+        return (traj[k + 1].theta_W - traj[k - 1].theta_W) / (traj[k + 1].t - traj[k - 1].t);
+      };
+      const double w = e.actuation.wing_opening_speed;
+      std::printf("%s ramp %g s: wing rate %.4f / %.4f / %.4f of the opening speed\n", name, ramp,
+                  rate(t_stop - 0.5 * ramp - 2e-4) / w, rate(t_stop) / w,
+                  rate(t_stop + 0.5 * ramp + 2e-4) / w);
+      EXPECT_NEAR(rate(t_stop - 0.5 * ramp - 2e-4) / w, 1.0, 0.02) << name << " " << ramp;
+      EXPECT_NEAR(rate(t_stop) / w, 0.5, 0.05) << name << " " << ramp;
+      EXPECT_NEAR(rate(t_stop + 0.5 * ramp + 2e-4) / w, 0.0, 0.02) << name << " " << ramp;
     }
+  }
+}
+
+TEST(BodyShape, TheAirborneBodyTurnsAsItsInertiaSays) {
+  for (const auto& [name, shape] : {std::pair{"point", AnchorBodyShape::kPoint},
+                                    std::pair{"ellipse", AnchorBodyShape::kEllipse},
+                                    std::pair{"shell", AnchorBodyShape::kShell}}) {
+    ExpectTurnAsAngularMomentumSays(std::string("body ") + name,
+                                    [&](ExperimentSpec& e) { e.anchor.body_shape = shape; });
   }
 }
 

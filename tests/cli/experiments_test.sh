@@ -37,4 +37,12 @@ run control "control.strategy=leg_after_collision" 2 --set 'grid.wing_amplitude_
   --set 'grid.phase=[0.71]'
 run design "Sensitivity of E_cum" 4 --set 'grid.wing_amplitude_deg=[70.0, 76.0]' --set 'grid.leg_amplitude_deg=[30.0, 50.0]' \
   --set 'grid.phase=[0.71]' --set analysis.design_samples=50
+run validity "## Ranking" 14 --set 'grid.wing_amplitude_deg=[70.0, 76.0]' --set 'grid.leg_amplitude_deg=[30.0, 50.0]' \
+  --set 'grid.phase=[0.5]' --set 'engines.attempts=["whole"]'
+for key in anchor_motor_ramp_s anchor_wing_mass_kg anchor_leg_link_mass_kg anchor_body_shape anchor_wing_spring_stiffness_n_m_per_rad \
+  anchor_contact_model robot_friction_coefficient; do
+  test -f "$work/validity/$key/manifest.json" || { echo "validity: no finished sweep for $key"; exit 1; }
+  grep -q "^## \`$(echo "$key" | sed 's/^anchor_/anchor./; s/^robot_/robot./')\`" "$work/validity/report.md" || { echo "validity: no section for $key"; exit 1; }
+done
+grep -q "Left out: mujoco: MuJoCo cannot build" "$work/validity/report.md" || { echo "validity: MuJoCo not left out of the compliant contact"; exit 1; }
 echo "every experiment config validates; each reduced experiment ran and its figures render"

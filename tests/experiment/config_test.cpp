@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -219,6 +220,37 @@ TEST(GridSweep, ChoiceKeysCanBeSweptByName) {
       EXPECT_EQ(e.problems()[0].key.rfind("grid.sweep.", 0), 0u) << bad;
     }
   }
+}
+
+// analysis.kind = "validity": each swept key alone, with the config's own value of it as the base,
+// added in order when the list leaves it out (an infinite one too), or found in the list.
+TEST(Validity, EachKeyAloneWithTheConfigsValueAsItsBase) {
+  const std::string text =
+      "[anchor]\nmotor_ramp_s = 0.01\n[grid.sweep]\n\"anchor.motor_ramp_s\" = [0.002, 0.01, 0.02]\n"
+      "\"anchor.wing_spring_stiffness_n_m_per_rad\" = [3.0, 30.0]\n"
+      "\"anchor.body_shape\" = [\"shell\"]\n[analysis]\nkind = \"validity\"\n";
+  const ExperimentSpec s = LoadConfigText(text, "t.toml");
+  const OneKey ramp = OneAtATime(s, 0), spring = OneAtATime(s, 1), shape = OneAtATime(s, 2);
+  EXPECT_EQ(ramp.sweep.values, (std::vector<double>{0.002, 0.01, 0.02}));
+  EXPECT_EQ(ramp.base, 1u);
+  ASSERT_EQ(spring.sweep.values.size(), 3u);  // the rigid drive, inf, joins at the end
+  EXPECT_TRUE(std::isinf(spring.sweep.values[2]));
+  EXPECT_EQ(spring.base, 2u);
+  EXPECT_EQ(shape.sweep.choices, (std::vector<std::string>{"shell", "point"}));
+  EXPECT_EQ(shape.base, 1u);
+  // Each key's sweep is that key alone; the cross-field rules are checked per key and value.
+  EXPECT_EQ(ValiditySpec(s, 1).grid.sweep.size(), 1u);
+  EXPECT_EQ(ValiditySpec(s, 1).analysis.kind, AnalysisKind::kSweep);
+  try {
+    LoadConfigText(
+        "[grid.sweep]\n\"anchor.contact_model\" = [\"chrono_paper\"]\n[analysis]\n"
+        "kind = \"validity\"\n",
+        "t.toml");
+    FAIL() << "the Chrono contact with the 5 mm fault bound was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.problems()[0].key, "anchor.max_penetration_m");
+  }
+  EXPECT_THROW(LoadConfigText("[analysis]\nkind = \"validity\"\n", "t.toml"), InputError);
 }
 
 }  // namespace
