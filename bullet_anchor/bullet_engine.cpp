@@ -183,7 +183,14 @@ class Scene {
     // bodies' stiffnesses in series and adds their dampings, so the ground is made infinitely
     // stiff and undamped (its defaults would add 0.1 N s/m).
     if (contact_.stiffness > 0) ground_.body->setContactStiffnessAndDamping(BT_LARGE_FLOAT, 0.0);
-    // Hinges at B, axis y; pivots in each part's frame.
+    AddHinges(R, r);
+    for (int i = 0; i < kParts; ++i)
+      unwrapped_[static_cast<std::size_t>(i)] = angle[static_cast<std::size_t>(i)];
+  }
+
+  /// Hinges at B, axis y, joining each wing (its frame at the rod's middle, R long) and the leg
+  /// (its frame r from B) to the body; pivots in each part's frame.
+  void AddHinges(double R, double r) {
     const std::array<btVector3, kParts> pivot{btVector3(0, 0, 0), btVector3(0.5 * R, 0, 0),
                                               btVector3(-0.5 * R, 0, 0), btVector3(0, 0, -r)};
     btVector3 axis(0, 1, 0);
@@ -195,8 +202,6 @@ class Scene {
       world_.addConstraint(h.get(), true);
       hinges_[static_cast<std::size_t>(j)] = std::move(h);
     }
-    for (int i = 0; i < kParts; ++i)
-      unwrapped_[static_cast<std::size_t>(i)] = angle[static_cast<std::size_t>(i)];
   }
 
   ~Scene() {
