@@ -51,10 +51,6 @@ std::vector<std::string> SplitCsvLine(const std::string& line) {
   return out;
 }
 
-nlohmann::json JsonNum(double v) {
-  return std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v);
-}
-
 /// An engine's attempt (and which rows): "whole", "single_stroke" or "prediction".
 struct Side {
   std::string engine, attempt;

@@ -2,6 +2,7 @@
 // column names carry units.
 #pragma once
 
+#include <cmath>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <ostream>
@@ -69,6 +70,11 @@ std::string ResultsCsvRow(const RowContext& at, const model::TrialResult& r);
 /// An input angle in degrees as given: the radians converted back, the conversion's round-off
 /// trimmed (model::TrimRoundOff: a grid value of 30 deg reads 30, not 29.999999999999996).
 double EchoDeg(double rad);
+
+/// A number for the JSON files: NaN (a quantity the data do not define) as null.
+inline nlohmann::json JsonNum(double v) {
+  return std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v);
+}
 
 /// A trial as the JSON object of `selfright trial --json`.
 nlohmann::json TrialJson(const model::TrialPoint& point, const model::TrialResult& r);

@@ -164,10 +164,6 @@ compare::OutcomeMap WithoutCells(compare::OutcomeMap m, const std::vector<std::s
   return m;
 }
 
-nlohmann::json JsonNum(double v) {
-  return std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v);
-}
-
 /// One row of the convergence table: a map of `engine`'s `attempt` at `where` against another.
 void PrintRow(model::Engine engine, const std::string& attempt, const compare::MapKey& where,
               const std::string& variant, const char* kind, const std::string& settings,
@@ -400,11 +396,11 @@ void ConvergenceStudy::VariantMap(
                    {"settings", desc},
                    {"cells", g.cells},
                    {"equal", g.both_succeed + g.both_fail},
-                   {"kappa", JsonNum(g.kappa)},
-                   {"mean_abs_boundary_shift_deg", JsonNum(g.mean_abs_offset_deg)},
-                   {"refined_mean_abs_boundary_shift_deg", JsonNum(refined_shift)},
+                   {"kappa", compare::JsonNum(g.kappa)},
+                   {"mean_abs_boundary_shift_deg", compare::JsonNum(g.mean_abs_offset_deg)},
+                   {"refined_mean_abs_boundary_shift_deg", compare::JsonNum(refined_shift)},
                    {"refined_mean_abs_boundary_shift_deg_without_sensitive_flips",
-                    JsonNum(shift_without_sensitive)},
+                    compare::JsonNum(shift_without_sensitive)},
                    {"flips", jflips},
                    {"sensitive_flips", flips_sensitive},
                    {"verdict", verdict}});
@@ -466,8 +462,8 @@ nlohmann::json ConvergenceStudy::RefinementRows(model::Engine e) const {
                       {"to", "time_step/4"},
                       {"cells", g.cells},
                       {"equal", g.both_succeed + g.both_fail},
-                      {"kappa", JsonNum(g.kappa)},
-                      {"mean_abs_boundary_shift_deg", JsonNum(g.mean_abs_offset_deg)}});
+                      {"kappa", compare::JsonNum(g.kappa)},
+                      {"mean_abs_boundary_shift_deg", compare::JsonNum(g.mean_abs_offset_deg)}});
     }
   }
   return jref;
@@ -481,7 +477,7 @@ nlohmann::json ConvergenceStudy::TrackingLine(model::Engine e) const {
   for (const std::string& v : variant_names) {
     const double deg = model::RadToDeg(worst_tracking.at({e, v}));
     std::printf(" %s %s", v.empty() ? "default" : v.c_str(), Fmt(deg, 2, true).c_str());
-    jtrack[v.empty() ? "default" : v] = JsonNum(deg);
+    jtrack[v.empty() ? "default" : v] = compare::JsonNum(deg);
   }
   std::printf("\n");
   return jtrack;

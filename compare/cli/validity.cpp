@@ -53,8 +53,6 @@ struct ShiftRow {
   std::size_t certain = 0, agree = 0;  ///< the template against this anchor map, certain cells
 };
 
-nlohmann::json JsonNum(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
-
 std::string FolderOf(const std::string& key) {
   std::string f = key;
   std::replace(f.begin(), f.end(), '.', '_');
@@ -333,11 +331,11 @@ nlohmann::json RowsJson(const KeyRun& run, const std::vector<ShiftRow>& rows) {
                  {"anchor", r.anchor},
                  {"attempt", r.attempt},
                  {"phase", r.phase},
-                 {"shift_deg", JsonNum(r.shift_deg)},
+                 {"shift_deg", compare::JsonNum(r.shift_deg)},
                  {"legs_crossing", r.crossings},
                  {"gained", r.gained},
                  {"lost", r.lost},
-                 {"numerical_uncertainty_deg", JsonNum(r.uncertainty_deg)},
+                 {"numerical_uncertainty_deg", compare::JsonNum(r.uncertainty_deg)},
                  {"certain_cells", r.certain},
                  {"certain_agree", r.agree}});
   }
