@@ -16,9 +16,9 @@
 #include <vector>
 
 #include "bullet_anchor/bullet_engine.h"
-#include "cli/engines.h"
-#include "cli/run_job.h"
-#include "cli/sweep.h"
+#include "app/engines.h"
+#include "app/run_job.h"
+#include "app/sweep.h"
 #include "dynamics/simulator.h"
 #include "experiment/config.h"
 #include "model/grid.h"
@@ -158,13 +158,13 @@ int MemoryProbe(long cells, double wing_hold, int phases) {
   const auto dir =
       std::filesystem::temp_directory_path() / ("selfright_mem_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
-  cli::RunOptions ro;
+  app::RunOptions ro;
   ro.out = dir.string();
   // One worker: the whole run (its trials included) in this process, whose peak RSS is reported.
   ro.threads = 1;
   ro.quiet = true;
   ro.config_label = "memory probe";
-  cli::RunJob(e, ro);
+  app::RunJob(e, ro);
   std::filesystem::remove_all(dir);
   std::printf("peak_rss_kib %ld\n", PeakRssKiB());
   return 0;
@@ -384,15 +384,15 @@ void SweepRows() {
   for (int round = 0; round < 3; ++round) {
     for (int th = 1; th <= 2; ++th) {
       double t0 = Now();
-      for (int r = 0; r < 5; ++r) cli::RunSweep(e, model::Engine::kTemplate, {th, false});
+      for (int r = 0; r < 5; ++r) app::RunSweep(e, model::Engine::kTemplate, {th, false});
       tpl[th - 1] =
           std::max(tpl[th - 1], 5.0 * static_cast<double>(model::CellCount(e.grid)) / (Now() - t0));
       t0 = Now();
-      cli::RunSweep(ea, model::Engine::kBullet, {th, false});
+      app::RunSweep(ea, model::Engine::kBullet, {th, false});
       anc[th - 1] =
           std::max(anc[th - 1], static_cast<double>(model::CellCount(ea.grid)) / (Now() - t0));
       t0 = Now();
-      cli::RunSweep(ea, model::Engine::kMujoco, {th, false});
+      app::RunSweep(ea, model::Engine::kMujoco, {th, false});
       mjc[th - 1] =
           std::max(mjc[th - 1], static_cast<double>(model::CellCount(ea.grid)) / (Now() - t0));
     }
@@ -439,7 +439,7 @@ void CostGrowthRows() {
     g.grid.wing_amplitude = w;
     g.grid.leg_amplitude = l;
     const double t0 = Now();
-    cli::RunSweep(g, model::Engine::kTemplate, {2, false});
+    app::RunSweep(g, model::Engine::kTemplate, {2, false});
     const double t = Now() - t0;
     std::printf(
         "| cost growth, template sweep of %zu cells (2 workers) | %.3f s, %.2f ms per cell | "

@@ -10,7 +10,7 @@ namespace selfright::bullet_anchor {
 /// solve): two solves at once in two threads would read each other's flag, so a failure in one
 /// could be missed or invented in the other, and a sweep would no longer be bit-identical across
 /// thread counts. Bullet trials on threads of one process therefore take turns; selfright's
-/// sweeps run their trials in worker processes (cli::ParallelMap), each with its own flag and lock.
+/// sweeps run their trials in worker processes (app::ParallelMap), each with its own flag and lock.
 class SerializedDantzigSolver : public btDantzigSolver {
  public:
   bool solveMLCP(const btMatrixXu& A, const btVectorXu& b, btVectorXu& x, const btVectorXu& lo,

@@ -10,4 +10,3 @@ target_link_libraries(selfright_compare PUBLIC selfright_model nlohmann_json::nl
 add_library(selfright_render STATIC render.cpp)
 selfright_include_root(selfright_render compare "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(selfright_render PRIVATE PkgConfig::SELFRIGHT_RSVG selfright_warnings selfright_options)
-add_subdirectory(cli)

@@ -71,7 +71,7 @@ struct CellExplanation {
   nlohmann::json json;
 };
 /// Explains cell `cell` of the run under `attempt` ("whole" or "single_stroke"): runs its trials
-/// again, so it comes from the application (compare/cli/), not from the rows.
+/// again, so it comes from the application (app/), not from the rows.
 using CellExplainer = std::function<CellExplanation(std::size_t cell, const std::string& attempt)>;
 
 /// What the report says about how it was made, beside the rows.

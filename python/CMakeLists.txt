@@ -4,8 +4,7 @@
 # `cmake --install` puts it in PREFIX/lib/python3.X/dist-packages (on Debian python3's path for
 # PREFIX /usr/local).
 pybind11_add_module(_selfright MODULE module.cpp)
-target_link_libraries(_selfright PRIVATE selfright_cli selfright_warnings selfright_options)
-target_include_directories(_selfright PRIVATE "${PROJECT_SOURCE_DIR}/compare/cli")
+target_link_libraries(_selfright PRIVATE selfright_app selfright_warnings selfright_options)
 set(SELFRIGHT_PYTHON_PACKAGE "${PROJECT_BINARY_DIR}/python/selfright")
 set_target_properties(_selfright PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${SELFRIGHT_PYTHON_PACKAGE}")
 configure_file(selfright/__init__.py "${SELFRIGHT_PYTHON_PACKAGE}/__init__.py" COPYONLY)

@@ -1,5 +1,5 @@
 // _selfright: the C++ the command line runs, bound for Python (the selfright package wraps it).
-// Every call here is a library call of compare/cli/, experiment/ or compare/, never a subprocess,
+// Every call here is a library call of app/, experiment/ or compare/, never a subprocess,
 // so a run from Python writes the folder a `selfright run` writes, row for row.
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -12,16 +12,16 @@
 #include <utility>
 #include <vector>
 
-#include "analysis_commands.h"
+#include "app/analysis_commands.h"
+#include "app/engines.h"
+#include "app/experiments.h"
+#include "app/run_job.h"
+#include "app/trial_view.h"
 #include "compare/results.h"
-#include "engines.h"
 #include "experiment/config.h"
-#include "experiments.h"
 #include "model/engines.h"
 #include "model/errors.h"
 #include "model/grid.h"
-#include "run_job.h"
-#include "trial_view.h"
 
 namespace py = pybind11;
 using namespace selfright;
@@ -91,8 +91,8 @@ std::pair<std::string, std::string> Trial(const std::optional<std::string>& conf
   model::TrialResult r;
   {
     const py::gil_scoped_release release;
-    r = sample_hz ? cli::ViewOfTrial(info->engine, spec, *sample_hz, &traj).result
-                  : cli::RunEngineTrial(info->engine, spec, spec.point, &traj);
+    r = sample_hz ? app::ViewOfTrial(info->engine, spec, *sample_hz, &traj).result
+                  : app::RunEngineTrial(info->engine, spec, spec.point, &traj);
   }
   return {compare::TrialJson(spec.point, r).dump(), compare::TrajectoryCsv(traj)};
 }
@@ -106,9 +106,9 @@ std::pair<int, std::string> Run(const std::optional<std::string>& config, const 
                                 int refine, const std::vector<std::string>& set_texts,
                                 const py::object& progress) {
   const model::ExperimentSpec spec = LoadSpec(config, settings);
-  cli::RunOptions ro;
+  app::RunOptions ro;
   // The folder named here, so Python learns where a run without `out` went.
-  ro.out = cli::OutFolder(out, spec, compare::UtcNow());
+  ro.out = app::OutFolder(out, spec, compare::UtcNow());
   ro.threads = threads;
   ro.quiet = quiet;
   ro.resume = resume;
@@ -142,8 +142,8 @@ std::pair<int, std::string> Run(const std::optional<std::string>& config, const 
   int rc = 0;
   try {
     const py::gil_scoped_release release;
-    rc = cli::RunAnalysisJob(spec, ro);
-  } catch (const cli::Interrupted& e) {
+    rc = app::RunAnalysisJob(spec, ro);
+  } catch (const app::Interrupted& e) {
     if (raised) throw *raised;
     if (keyboard) {
       PyErr_SetString(PyExc_KeyboardInterrupt, e.what());
@@ -159,7 +159,7 @@ std::pair<std::string, std::string> Compare(const std::string& a, const std::str
                                             const std::string& engine_b, const std::string& attempt,
                                             const std::string& attempt_b,
                                             const std::vector<double>& phases) {
-  cli::CompareOptions opt;
+  app::CompareOptions opt;
   opt.dir_a = a;
   opt.dir_b = b;
   opt.engine_a = engine_a;
@@ -167,7 +167,7 @@ std::pair<std::string, std::string> Compare(const std::string& a, const std::str
   opt.attempt = attempt;
   opt.attempt_b = attempt_b;
   opt.phases = phases;
-  const cli::CompareResult r = cli::CompareFolders(opt);
+  const app::CompareResult r = app::CompareFolders(opt);
   return {r.json.dump(), r.text};
 }
 
@@ -190,13 +190,13 @@ py::list TrialSchema() {
 PYBIND11_MODULE(_selfright, m) {
   m.doc() = "selfright's C++ library (use the selfright package)";
   static py::exception<model::InputError> input_error(m, "InputError", PyExc_ValueError);
-  static py::exception<cli::Interrupted> stopped(m, "RunStopped", PyExc_RuntimeError);
+  static py::exception<app::Interrupted> stopped(m, "RunStopped", PyExc_RuntimeError);
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const model::InputError& e) {
       input_error(MessageOf(e).c_str());
-    } catch (const cli::Interrupted& e) {
+    } catch (const app::Interrupted& e) {
       stopped(e.what());
     }
   });

@@ -44,7 +44,7 @@ selfright_test(precision_test LINK selfright_bullet_anchor SOURCES bullet_anchor
 selfright_test(coulomb_bounds_test LINK selfright_bullet_anchor selfright_bullet
   SOURCES bullet_anchor/coulomb_bounds_test.cpp)
 selfright_test(results_test LINK selfright_compare selfright_experiment SOURCES compare/results_test.cpp)
-selfright_test(sweep_test LINK selfright_cli SOURCES compare/cli/sweep_test.cpp)
+selfright_test(sweep_test LINK selfright_app SOURCES app/sweep_test.cpp)
 selfright_test(agreement_test LINK selfright_compare SOURCES compare/agreement_test.cpp)
 selfright_test(analysis_test LINK selfright_compare SOURCES compare/analysis_test.cpp)
 selfright_test(report_test LINK selfright_compare SOURCES compare/report_test.cpp)
@@ -52,8 +52,8 @@ selfright_test(svg_test LINK selfright_compare ZLIB::ZLIB SOURCES compare/svg_te
 selfright_test(report_html_test LINK selfright_compare SOURCES compare/report_html_test.cpp)
 selfright_test(view_test LINK selfright_compare selfright_template selfright_experiment
   SOURCES compare/view_test.cpp)
-selfright_test(trial_view_test LINK selfright_cli SOURCES compare/cli/trial_view_test.cpp)
-selfright_test(explain_test LINK selfright_cli SOURCES compare/cli/explain_test.cpp)
+selfright_test(trial_view_test LINK selfright_app SOURCES app/trial_view_test.cpp)
+selfright_test(explain_test LINK selfright_app SOURCES app/explain_test.cpp)
 
 # CLI smoke tests (plain add_test): help, version, a bad config, a tiny run end to end.
 set(SR $<TARGET_FILE:selfright>)

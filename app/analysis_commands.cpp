@@ -19,7 +19,7 @@
 #include "model/grid.h"
 #include "sweep.h"
 
-namespace selfright::cli {
+namespace selfright::app {
 
 namespace fs = std::filesystem;
 
@@ -259,4 +259,4 @@ int CmdCompare(const CompareOptions& opt) {
   return 0;
 }
 
-}  // namespace selfright::cli
+}  // namespace selfright::app

@@ -9,7 +9,7 @@
 #include "model/experiment.h"
 #include "run_job.h"
 
-namespace selfright::cli {
+namespace selfright::app {
 
 /// Runs the keys' sweeps into OUT/KEY/ and writes OUT/report.md, OUT/validity.json,
 /// OUT/figures/validity_*.svg and OUT/manifest.json (last); exit code (1 when a key's sweep
@@ -17,4 +17,4 @@ namespace selfright::cli {
 /// refuses it) is left out of that key's sweep, and the report says which and why.
 int Validity(const model::ExperimentSpec& spec, const RunOptions& opt);
 
-}  // namespace selfright::cli
+}  // namespace selfright::app

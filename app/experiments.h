@@ -5,7 +5,7 @@
 #include "model/experiment.h"
 #include "run_job.h"
 
-namespace selfright::cli {
+namespace selfright::app {
 
 /// Writes the analysis' results folder (tables, figures/*.svg, report.md, then manifest.json
 /// last); exit code. Throws InputError for a folder that cannot be used.
@@ -18,4 +18,4 @@ int RunAnalysisJob(const model::ExperimentSpec& spec, const RunOptions& opt);
 double LandscapePotential(const model::RobotParams& robot, double theta_w, double theta_l,
                           double roll, double wing_mass = 0.0, double leg_link_mass = 0.0);
 
-}  // namespace selfright::cli
+}  // namespace selfright::app

@@ -264,7 +264,7 @@ int CmdTrial(const TrialArgs& a) {
   view.title = title;
   view.command = a.command_line;
   nlohmann::json all = nlohmann::json::array();
-  std::vector<cli::ExplainRun> explain_runs;  // for the view's "Why they differ"
+  std::vector<app::ExplainRun> explain_runs;  // for the view's "Why they differ"
   for (const model::Engine engine : engines) {
     std::vector<model::TrajectorySample> traj;
     const bool want_traj = !a.trajectory.empty();
@@ -272,12 +272,12 @@ int CmdTrial(const TrialArgs& a) {
     if (uniform) {
       explain_runs.push_back({engine, {}, {}});
       compare::ViewEngine v =
-          cli::ViewOfTrial(engine, spec, hz, &traj, &explain_runs.back().trajectory);
+          app::ViewOfTrial(engine, spec, hz, &traj, &explain_runs.back().trajectory);
       r = v.result;
       explain_runs.back().result = r;
       view.engines.push_back(std::move(v));
     } else {
-      r = cli::RunEngineTrial(engine, spec, spec.point, want_traj ? &traj : nullptr);
+      r = app::RunEngineTrial(engine, spec, spec.point, want_traj ? &traj : nullptr);
     }
     if (a.trajectory == "-") {
       std::cout << compare::TrajectoryCsv(traj);
@@ -301,8 +301,8 @@ int CmdTrial(const TrialArgs& a) {
   }
   if (a.json) std::cout << (engines.size() == 1 ? all[0] : all).dump(2) << "\n";
   if (!a.view.empty()) {
-    view.strokes = cli::ViewStrokes(spec);
-    view.why = cli::ViewExplanation(spec, std::move(explain_runs));
+    view.strokes = app::ViewStrokes(spec);
+    view.why = app::ViewExplanation(spec, std::move(explain_runs));
     compare::WriteFileAtomic(a.view, compare::TrialViewHtml(view));
     if (!a.json) std::printf("view: %s\n", a.view.c_str());
   }
@@ -314,7 +314,7 @@ int CmdTrial(const TrialArgs& a) {
 /// point.
 int CmdExplain(const TrialArgs& a) {
   if (a.causes) {
-    std::cout << cli::ExplainCausesMarkdown();
+    std::cout << app::ExplainCausesMarkdown();
     return kExitOk;
   }
   const model::ExperimentSpec spec = LoadSpec(a.config, TrialOverrides(a, true));
@@ -327,7 +327,7 @@ int CmdExplain(const TrialArgs& a) {
                          "names no anchor to hold the template against (allowed: all, " +
                              model::EngineNames() + " but template)");
   }
-  const cli::Explanation e = cli::ExplainPoint(spec, anchors);
+  const app::Explanation e = app::ExplainPoint(spec, anchors);
   std::cout << (a.json ? e.json.dump(2) + "\n" : e.text);
   return kExitOk;
 }
@@ -340,9 +340,9 @@ model::ConfigOverrides ParseSets(const std::vector<std::string>& sets) {
   return ov;
 }
 
-int CmdRun(const std::string& config, const cli::RunOptions& opt,
+int CmdRun(const std::string& config, const app::RunOptions& opt,
            const model::ConfigOverrides& sets) {
-  return cli::RunAnalysisJob(LoadSpec(config, sets), opt);
+  return app::RunAnalysisJob(LoadSpec(config, sets), opt);
 }
 
 // ---------------------------------------------------------------- barrier
@@ -524,19 +524,19 @@ Command AddRun(CLI::App& app) {
                   "K/N: run only the cells c with c % N == K (0 <= K < N), for a cluster job "
                   "array; join with merge");
   return {run, [a](const std::string& command_line) {
-            cli::RunOptions ro{
+            app::RunOptions ro{
                 a->out,       a->threads,
                 a->quiet,     a->resume,
                 a->refine,    a->config.empty() ? std::string("<embedded paper.toml>") : a->config,
                 {},           a->sets,
                 command_line, {}};
-            if (!a->shard.empty()) ro.shard = cli::ParseShard(a->shard);
+            if (!a->shard.empty()) ro.shard = app::ParseShard(a->shard);
             return CmdRun(a->config, ro, ParseSets(a->sets));
           }};
 }
 
 Command AddMerge(CLI::App& app) {
-  auto m = std::make_shared<cli::MergeOptions>();
+  auto m = std::make_shared<app::MergeOptions>();
   auto* merge = app.add_subcommand(
       "merge", "Join the shard folders of run --shard K/N into one results folder and report");
   merge->add_option("SHARD_DIR", m->shards, "finished shard folders (all N of them)")->required();
@@ -549,11 +549,11 @@ Command AddMerge(CLI::App& app) {
       ->add_option("--refine", m->refine,
                    "bisection steps refining the anchor boundary, in [0, 20] (0 = off)")
       ->check(CLI::Range(0, 20).description(""));
-  return {merge, [m](const std::string&) { return cli::MergeJob(*m); }};
+  return {merge, [m](const std::string&) { return app::MergeJob(*m); }};
 }
 
 Command AddCompare(CLI::App& app) {
-  auto cmp = std::make_shared<cli::CompareOptions>();
+  auto cmp = std::make_shared<app::CompareOptions>();
   auto* compare_cmd =
       app.add_subcommand("compare",
                          "Agreement between two results folders on the maps and cells they share, "
@@ -575,13 +575,13 @@ Command AddCompare(CLI::App& app) {
                           "compare only this phase of A's maps; repeatable (default: every phase "
                           "both folders have)");
   compare_cmd->add_option("--out", cmp->out, "also write agreement.json into this folder");
-  return {compare_cmd, [cmp](const std::string&) { return cli::CmdCompare(*cmp); }};
+  return {compare_cmd, [cmp](const std::string&) { return app::CmdCompare(*cmp); }};
 }
 
 Command AddConvergence(CLI::App& app) {
   struct Args {
     std::string config;
-    cli::ConvergenceOptions opt;
+    app::ConvergenceOptions opt;
     std::vector<std::string> sets;
   };
   auto a = std::make_shared<Args>();
@@ -606,7 +606,7 @@ Command AddConvergence(CLI::App& app) {
   convergence->add_option("--set", a->sets,
                           "TABLE.KEY=VALUE: override a config key with a TOML value; repeatable");
   return {convergence, [a](const std::string&) {
-            return cli::CmdConvergence(LoadSpec(a->config, ParseSets(a->sets)), a->opt);
+            return app::CmdConvergence(LoadSpec(a->config, ParseSets(a->sets)), a->opt);
           }};
 }
 
@@ -706,7 +706,7 @@ bool UnknownSubcommand(const CLI::App& app, int argc, char** argv, int rank) {
 /// Runs the parsed subcommand: an input error is exit 2 with every problem listed, any other
 /// error exit 1.
 int RunCommand(const std::vector<Command>& commands, const CLI::App& run,
-               const cli::cluster::World& world, const std::string& command_line) {
+               const app::cluster::World& world, const std::string& command_line) {
   try {
     if (world.size > 1 && !run) {
       throw model::InputError({model::InputProblem{
@@ -739,7 +739,7 @@ int RunCommand(const std::vector<Command>& commands, const CLI::App& run,
 
 /// The command line proper; main() wraps it in the MPI world (a world of one without mpirun).
 int Main(int argc, char** argv) {
-  const cli::cluster::World world = cli::cluster::Current();
+  const app::cluster::World world = app::cluster::Current();
   CLI::App app{
       "selfright: validation harness for Xuan & Li's self-righting template (SI units; "
       "angles in degrees only in flags ending in -deg)"};
@@ -764,7 +764,7 @@ int Main(int argc, char** argv) {
     return kExitBadInput;
   }
   // Under mpirun every rank parses the same command line; ranks > 0 only run cells for rank 0.
-  if (world.rank > 0) return run ? cli::RunJobWorker() : kExitBadInput;
+  if (world.rank > 0) return run ? app::RunJobWorker() : kExitBadInput;
   return RunCommand(commands, run, world, CommandLine(argc, argv));
 }
 
@@ -772,8 +772,8 @@ int main(int argc, char** argv) {
   // A file-size limit (ulimit -f) then fails a write with EFBIG, which the writer reports,
   // instead of killing the process with no message.
   std::signal(SIGXFSZ, SIG_IGN);
-  cli::cluster::Start(&argc, &argv);
+  app::cluster::Start(&argc, &argv);
   const int rc = Main(argc, argv);
-  cli::cluster::Finish();
+  app::cluster::Finish();
   return rc;
 }

@@ -5,7 +5,7 @@
 #include "dynamics/simulator.h"
 #include "mujoco_anchor/mujoco_engine.h"
 
-namespace selfright::cli {
+namespace selfright::app {
 
 model::TrialResult RunEngineTrial(model::Engine engine, const model::ExperimentSpec& e,
                                   const model::TrialPoint& point,
@@ -22,4 +22,4 @@ model::TrialResult RunEngineTrial(model::Engine engine, const model::ExperimentS
   return {};
 }
 
-}  // namespace selfright::cli
+}  // namespace selfright::app

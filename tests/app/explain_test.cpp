@@ -1,6 +1,6 @@
 // selfright explain: landings merged and aligned, each cause decided by its rule (on trials made
 // up to isolate it), and the paper grid's (72, 50, 0.25) explained from real trials.
-#include "cli/explain.h"
+#include "app/explain.h"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 #include "experiment/config.h"
 #include "model/frames.h"
 
-namespace selfright::cli {
+namespace selfright::app {
 namespace {
 
 model::EventRecord Event(double t, model::EventKind kind, const std::string& tip) {
@@ -151,4 +151,4 @@ TEST(Explain, ThePaperGridsLaterStrokeCellNamesItsCauseAndDecidingTerm) {
 }
 
 }  // namespace
-}  // namespace selfright::cli
+}  // namespace selfright::app

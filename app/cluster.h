@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-namespace selfright::cli::cluster {
+namespace selfright::app::cluster {
 
 struct World {
   int rank = 0;
@@ -43,4 +43,4 @@ void HandOut(const std::vector<Job>& jobs,
 /// Ranks > 0: answers each job with `run(job)` until rank 0 says stop.
 void Serve(const std::function<std::string(const Job&)>& run);
 
-}  // namespace selfright::cli::cluster
+}  // namespace selfright::app::cluster

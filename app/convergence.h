@@ -6,7 +6,7 @@
 
 #include "model/experiment.h"
 
-namespace selfright::cli {
+namespace selfright::app {
 
 struct ConvergenceOptions {
   std::string out;  ///< optional: write convergence.json there
@@ -40,4 +40,4 @@ inline constexpr double kSensitivityProbeDeg = 0.1;
 /// verdict stays on every cell.
 int CmdConvergence(const model::ExperimentSpec& spec, const ConvergenceOptions& opt);
 
-}  // namespace selfright::cli
+}  // namespace selfright::app

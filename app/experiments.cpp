@@ -26,7 +26,7 @@
 #include "sweep.h"
 #include "validity.h"
 
-namespace selfright::cli {
+namespace selfright::app {
 
 namespace fs = std::filesystem;
 
@@ -605,4 +605,4 @@ int RunAnalysisJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
   return 1;
 }
 
-}  // namespace selfright::cli
+}  // namespace selfright::app

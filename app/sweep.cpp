@@ -33,7 +33,7 @@
 #include "mujoco_anchor/mujoco_engine.h"
 #include "selfright/version.h"
 
-namespace selfright::cli {
+namespace selfright::app {
 
 int ResolveThreads(int requested) {
   if (requested > 0) return requested;
@@ -412,7 +412,7 @@ void Progress::Print(bool last) {
   }
 }
 
-}  // namespace selfright::cli
+}  // namespace selfright::app
 
 // Every field of a trial result, for the answer of a worker process (RunSweep). MessagePack keeps
 // each double's bits (NaN, infinities and -0 included), so a result read back equals the one
@@ -438,7 +438,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrialResult, engine, outcome, reason, side, t
                                    counts, anchor, t_end, steps)
 }  // namespace selfright::model
 
-namespace selfright::cli {
+namespace selfright::app {
 
 std::vector<model::TrialResult> RunSweep(const model::ExperimentSpec& spec, model::Engine engine,
                                          const SweepOptions& opt) {
@@ -538,4 +538,4 @@ nlohmann::json BuildInfo() {
                               std::to_string(NLOHMANN_JSON_VERSION_PATCH)}}}};
 }
 
-}  // namespace selfright::cli
+}  // namespace selfright::app

@@ -36,7 +36,7 @@
 #include "sweep.h"
 #include "variants.h"
 
-namespace selfright::cli {
+namespace selfright::app {
 
 namespace fs = std::filesystem;
 
@@ -1064,4 +1064,4 @@ int MergeJob(const MergeOptions& opt) {
                    ReportHeader(spec, JsonString(folders[0].manifest, "config"), overrides));
 }
 
-}  // namespace selfright::cli
+}  // namespace selfright::app

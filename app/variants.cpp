@@ -6,7 +6,7 @@
 #include "experiment/config.h"
 #include "model/errors.h"
 
-namespace selfright::cli {
+namespace selfright::app {
 
 const std::vector<AnchorVariant>& AllAnchorVariants() {
   static const std::vector<AnchorVariant> all{{"time_step/2", VariantKind::kNumerical},
@@ -84,4 +84,4 @@ std::string DescribeAnchorVariant(const model::ExperimentSpec& e_in, model::Engi
   return "baseline";
 }
 
-}  // namespace selfright::cli
+}  // namespace selfright::app

@@ -14,7 +14,7 @@
 #include "model/frames.h"
 #include "model/number_format.h"
 
-namespace selfright::cli {
+namespace selfright::app {
 namespace {
 
 double Mj(double joules) { return joules * 1e3; }
@@ -458,4 +458,4 @@ std::string ExplanationLine(const Explanation& e) {
   return line;
 }
 
-}  // namespace selfright::cli
+}  // namespace selfright::app

@@ -14,7 +14,7 @@
 #include "model/experiment.h"
 #include "model/trial_result.h"
 
-namespace selfright::cli {
+namespace selfright::app {
 
 struct SweepOptions {
   int threads = 0;       ///< 0: all hardware threads
@@ -103,4 +103,4 @@ class Progress {
 /// Provenance of this build (version, commit, compiler, libraries).
 nlohmann::json BuildInfo();
 
-}  // namespace selfright::cli
+}  // namespace selfright::app

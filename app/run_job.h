@@ -13,7 +13,7 @@
 
 #include "model/experiment.h"
 
-namespace selfright::cli {
+namespace selfright::app {
 
 /// Shard `index` of `count`: the cells c with c % count == index (a pure function of the cell
 /// index; round-robin, so every shard gets cells from all over the grid and a similar cost).
@@ -110,4 +110,4 @@ struct MergeOptions {
 /// InputError naming the shard folder and cells on a mismatch, a gap or a duplicate.
 int MergeJob(const MergeOptions& opt);
 
-}  // namespace selfright::cli
+}  // namespace selfright::app

@@ -22,7 +22,7 @@
 #include "sweep.h"
 #include "variants.h"
 
-namespace selfright::cli {
+namespace selfright::app {
 
 namespace fs = std::filesystem;
 
@@ -552,4 +552,4 @@ int CmdConvergence(const model::ExperimentSpec& spec, const ConvergenceOptions& 
   return st.rc;
 }
 
-}  // namespace selfright::cli
+}  // namespace selfright::app

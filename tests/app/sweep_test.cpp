@@ -1,5 +1,5 @@
 // Sweeps: deterministic whatever the workers, worker processes, exact doubles, shards.
-#include "cli/sweep.h"
+#include "app/sweep.h"
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -13,7 +13,7 @@
 #include <set>
 #include <thread>
 
-#include "cli/run_job.h"
+#include "app/run_job.h"
 #include "compare/results.h"
 #include "experiment/config.h"
 #include "model/errors.h"
@@ -26,7 +26,7 @@ TEST(Sweep, ResultsAreIdenticalWhateverTheThreadCount) {
   model::ExperimentSpec e = model::LoadPaperConfig();
   e.grid.wing_amplitude = {model::DegToRad(70), model::DegToRad(76)};
   auto table = [&](int threads) {
-    const auto r = cli::RunTemplateSweep(e, {threads, false});
+    const auto r = app::RunTemplateSweep(e, {threads, false});
     std::string csv = ResultsCsvHeader();
     for (std::size_t c = 0; c < r.size(); ++c) {
       RowContext at;
@@ -50,7 +50,7 @@ TEST(Sweep, BulletResultsAreIdenticalInWorkerProcesses) {
   e.grid.phase = {0.5};
   e.control.single_stroke = true;
   auto table = [&](int workers) {
-    const auto r = cli::RunSweep(e, model::Engine::kBullet, {workers, false});
+    const auto r = app::RunSweep(e, model::Engine::kBullet, {workers, false});
     std::string out;
     for (std::size_t c = 0; c < r.size(); ++c) {
       RowContext at;
@@ -73,7 +73,7 @@ TEST(ParallelMap, AnswersEveryIndexOnceFromWorkerProcesses) {
   for (int workers : {1, 2, 3}) {
     std::map<std::size_t, std::string> got;
     std::size_t calls = 0, elsewhere = 0;
-    cli::ParallelMap(
+    app::ParallelMap(
         50, workers,
         [&](std::size_t i) { return std::to_string(i * i) + " " + std::to_string(::getpid()); },
         [&](std::size_t i, const std::string& a, double seconds) {
@@ -102,7 +102,7 @@ TEST(ParallelMap, RunsOnThreadsWhereThisProcessHasOtherThreads) {
   });
   const pid_t here = ::getpid();
   std::size_t same = 0;
-  cli::ParallelMap(
+  app::ParallelMap(
       20, 2, [&](std::size_t) { return std::to_string(::getpid()); },
       [&](std::size_t, const std::string& a, double) {
         same += std::stol(a) == here;
@@ -117,19 +117,19 @@ TEST(ParallelMap, RunsOnThreadsWhereThisProcessHasOtherThreads) {
   EXPECT_EQ(same, 20u);
   // Asked for threads outright (work without Bullet), it forks nothing either.
   same = 0;
-  cli::ParallelMap(
+  app::ParallelMap(
       20, 2, [&](std::size_t) { return std::to_string(::getpid()); },
       [&](std::size_t, const std::string& a, double) {
         same += std::stol(a) == here;
         return true;
       },
-      cli::Workers::kThreads);
+      app::Workers::kThreads);
   EXPECT_EQ(same, 20u);
 }
 
 TEST(ParallelMap, AnExceptionInAWorkerIsRethrownNamingTheTrial) {
   try {
-    cli::ParallelMap(
+    app::ParallelMap(
         10, 2,
         [](std::size_t i) {
           if (i == 3) throw std::runtime_error("cell 3 went wrong");
@@ -147,7 +147,7 @@ TEST(ParallelMap, AnExceptionInAWorkerIsRethrownNamingTheTrial) {
 TEST(ParallelMap, AWorkerThatDiesIsAnError) {
   const pid_t here = ::getpid();
   try {
-    cli::ParallelMap(
+    app::ParallelMap(
         10, 2,
         [&](std::size_t i) {
           if (i == 2 && ::getpid() != here) ::raise(SIGKILL);
@@ -164,7 +164,7 @@ TEST(ParallelMap, AWorkerThatDiesIsAnError) {
 // done returning false stops the hand-out: no answer is delivered after it.
 TEST(ParallelMap, DoneReturningFalseStopsTheHandOut) {
   std::size_t calls = 0;
-  cli::ParallelMap(
+  app::ParallelMap(
       2000, 2,
       [](std::size_t i) {
         std::this_thread::sleep_for(std::chrono::milliseconds(1));
@@ -176,20 +176,20 @@ TEST(ParallelMap, DoneReturningFalseStopsTheHandOut) {
 
 TEST(ParallelMap, ExactDoubleReadsBackBitForBit) {
   for (double x : {0.1, -0.0, 1e-300, 5e-324, 70.123456789012345, -1.0 / 3.0}) {
-    const double y = cli::ReadExactDouble(cli::ExactDouble(x));
-    EXPECT_EQ(std::memcmp(&x, &y, sizeof x), 0) << cli::ExactDouble(x);
+    const double y = app::ReadExactDouble(app::ExactDouble(x));
+    EXPECT_EQ(std::memcmp(&x, &y, sizeof x), 0) << app::ExactDouble(x);
   }
 }
 
 // --shard K/N: every cell lands in exactly one shard, and malformed or out-of-range shards are
 // input errors naming --shard.
 TEST(Shards, ParseAndPartition) {
-  const cli::Shard s = cli::ParseShard("2/5");
+  const app::Shard s = app::ParseShard("2/5");
   EXPECT_EQ(s.index, 2u);
   EXPECT_EQ(s.count, 5u);
   for (const char* bad : {"5/5", "1/0", "-1/3", "1", "a/b", "1/2/3", "", "/4", "1/10000000"}) {
     try {
-      cli::ParseShard(bad);
+      app::ParseShard(bad);
       ADD_FAILURE() << "accepted --shard " << bad;
     } catch (const model::InputError& e) {
       EXPECT_EQ(e.problems().at(0).key, "--shard") << bad;

@@ -3,7 +3,7 @@
 
 #include "cluster.h"
 
-namespace selfright::cli::cluster {
+namespace selfright::app::cluster {
 
 namespace {
 const World kOne{};
@@ -21,4 +21,4 @@ void Serve(const std::function<std::string(const Job&)>&) {
   throw std::logic_error("cluster::Serve needs an MPI build started by mpirun");
 }
 
-}  // namespace selfright::cli::cluster
+}  // namespace selfright::app::cluster

@@ -10,7 +10,7 @@
 #include "model/experiment.h"
 #include "model/trial_result.h"
 
-namespace selfright::cli {
+namespace selfright::app {
 
 /// One engine's trial at the experiment's point with its trajectory sampled at `hz` (positions
 /// by the template's kinematics from the recorded body pose and joint angles, for every engine,
@@ -27,4 +27,4 @@ nlohmann::json ViewExplanation(const model::ExperimentSpec& spec, std::vector<Ex
 /// The leg strokes of the experiment's prescribed profile, numbered as the budget counts them.
 std::vector<compare::ViewStroke> ViewStrokes(const model::ExperimentSpec& spec);
 
-}  // namespace selfright::cli
+}  // namespace selfright::app

@@ -7,7 +7,7 @@
 
 #include "model/experiment.h"
 
-namespace selfright::cli {
+namespace selfright::app {
 
 enum class VariantKind {
   kNumerical,  ///< changes only how the engine solves (step, solver tolerance): must not move the
@@ -36,4 +36,4 @@ model::ExperimentSpec ApplyAnchorVariant(const model::ExperimentSpec& e, model::
 std::string DescribeAnchorVariant(const model::ExperimentSpec& e, model::Engine engine,
                                   const std::string& variant);
 
-}  // namespace selfright::cli
+}  // namespace selfright::app

@@ -14,7 +14,7 @@
 
 #include "cluster.h"
 
-namespace selfright::cli::cluster {
+namespace selfright::app::cluster {
 
 namespace {
 
@@ -137,4 +137,4 @@ void Serve(const std::function<std::string(const Job&)>& run) {
   }
 }
 
-}  // namespace selfright::cli::cluster
+}  // namespace selfright::app::cluster

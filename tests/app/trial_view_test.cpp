@@ -1,6 +1,6 @@
 // The trial view in a real browser: runs Debian's chromium headless when it is installed and is
 // skipped, saying so, when not.
-#include "cli/trial_view.h"
+#include "app/trial_view.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -82,7 +82,7 @@ TEST(TrialView, DrawnPositionsMatchTheTrajectoryInARealBrowser) {
   for (const model::Engine e :
        {model::Engine::kTemplate, model::Engine::kBullet, model::Engine::kMujoco}) {
     samples.emplace_back();
-    in.engines.push_back(cli::ViewOfTrial(e, spec, in.sample_hz, &samples.back()));
+    in.engines.push_back(app::ViewOfTrial(e, spec, in.sample_hz, &samples.back()));
     // The budget window the page shades is the engine's own: it opens at wing stop (an anchor's
     // half a ramp later) and closes after it.
     const model::ActuationProfile prof(spec.actuation, spec.point, false, false);
@@ -140,16 +140,16 @@ TEST(TrialView, WhyTheyDifferDrawsTheBudgetsStrokesSuccessAndDivergence) {
   compare::ViewInput in;
   in.title = "test";
   in.sample_hz = 1000;
-  std::vector<cli::ExplainRun> runs;
+  std::vector<app::ExplainRun> runs;
   for (const model::Engine e :
        {model::Engine::kTemplate, model::Engine::kBullet, model::Engine::kMujoco}) {
     runs.push_back({e, {}, {}});
-    in.engines.push_back(cli::ViewOfTrial(e, spec, in.sample_hz, nullptr, &runs.back().trajectory));
+    in.engines.push_back(app::ViewOfTrial(e, spec, in.sample_hz, nullptr, &runs.back().trajectory));
     runs.back().result = in.engines.back().result;
   }
-  in.strokes = cli::ViewStrokes(spec);
-  in.why = cli::ViewExplanation(spec, runs);
-  EXPECT_EQ(in.why, cli::ExplainPoint(spec, {model::Engine::kBullet, model::Engine::kMujoco}).json);
+  in.strokes = app::ViewStrokes(spec);
+  in.why = app::ViewExplanation(spec, runs);
+  EXPECT_EQ(in.why, app::ExplainPoint(spec, {model::Engine::kBullet, model::Engine::kMujoco}).json);
   ASSERT_EQ(in.why["cause"], "later_stroke");
   const std::string html = compare::TrialViewHtml(in);
   EXPECT_NE(html.find("deciding term: energy at the start of stroke 2"), std::string::npos);
@@ -219,10 +219,10 @@ TEST(TrialView, APageWithOneEngineNamesNoCause) {
   compare::ViewInput in;
   in.title = "test";
   in.sample_hz = 200;
-  std::vector<cli::ExplainRun> runs(1);
-  in.engines.push_back(cli::ViewOfTrial(model::Engine::kTemplate, spec, in.sample_hz));
+  std::vector<app::ExplainRun> runs(1);
+  in.engines.push_back(app::ViewOfTrial(model::Engine::kTemplate, spec, in.sample_hz));
   runs[0].result = in.engines[0].result;
-  in.why = cli::ViewExplanation(spec, runs);
+  in.why = app::ViewExplanation(spec, runs);
   EXPECT_TRUE(in.why.is_null());
   const std::string html = compare::TrialViewHtml(in);
   EXPECT_NE(html.find("No cause named"), std::string::npos);

@@ -10,7 +10,7 @@
 #include "experiments.h"
 #include "model/actuation.h"
 
-namespace selfright::cli {
+namespace selfright::app {
 
 namespace {
 
@@ -124,4 +124,4 @@ nlohmann::json ViewExplanation(const model::ExperimentSpec& spec, std::vector<Ex
   return Explain(spec, runs).json;
 }
 
-}  // namespace selfright::cli
+}  // namespace selfright::app

@@ -25,7 +25,7 @@
 #include "model/grid.h"
 #include "sweep.h"
 
-namespace selfright::cli {
+namespace selfright::app {
 
 namespace fs = std::filesystem;
 
@@ -427,4 +427,4 @@ int Validity(const model::ExperimentSpec& spec, const RunOptions& opt) {
   return code;
 }
 
-}  // namespace selfright::cli
+}  // namespace selfright::app

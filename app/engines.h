@@ -7,7 +7,7 @@
 #include "model/experiment.h"
 #include "model/trial_result.h"
 
-namespace selfright::cli {
+namespace selfright::app {
 
 /// Runs one trial of `engine` at `point` with the experiment's settings; `trajectory` (optional)
 /// receives samples (the template's at its steps and events, an anchor's every `sample_interval`
@@ -17,4 +17,4 @@ model::TrialResult RunEngineTrial(model::Engine engine, const model::ExperimentS
                                   std::vector<model::TrajectorySample>* trajectory = nullptr,
                                   double sample_interval = 1e-3);
 
-}  // namespace selfright::cli
+}  // namespace selfright::app

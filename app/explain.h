@@ -12,7 +12,7 @@
 #include "model/experiment.h"
 #include "model/trial_result.h"
 
-namespace selfright::cli {
+namespace selfright::app {
 
 /// The causes explain can name, each with what it means (docs/compare.md prints them).
 struct CauseInfo {
@@ -62,4 +62,4 @@ Explanation ExplainPoint(const model::ExperimentSpec& spec,
 /// One line for a report: the point, each engine's outcome and the cause with its numbers.
 std::string ExplanationLine(const Explanation& e);
 
-}  // namespace selfright::cli
+}  // namespace selfright::app

@@ -7,7 +7,7 @@
 
 #include "model/experiment.h"
 
-namespace selfright::cli {
+namespace selfright::app {
 
 struct CompareOptions {
   std::string dir_a, dir_b;
@@ -35,4 +35,4 @@ CompareResult CompareFolders(const CompareOptions& opt);
 /// stdout; exit code.
 int CmdCompare(const CompareOptions& opt);
 
-}  // namespace selfright::cli
+}  // namespace selfright::app
