@@ -5,13 +5,14 @@
 #include <string>
 #include <vector>
 
+#include "model/engines.h"
 #include "model/experiment.h"
 
 namespace selfright::app {
 
 struct CompareOptions {
   std::string dir_a, dir_b;
-  std::string engine_a = "template", engine_b = "bullet";
+  std::string engine_a = model::kTemplateName, engine_b = model::kFirstAnchorName;
   std::string attempt = "whole";  ///< whole | single_stroke | prediction (for A)
   std::string attempt_b;  ///< default: the same as A's ("single_stroke" when A is "prediction")
   std::string out;        ///< optional: write agreement.json there

@@ -15,7 +15,7 @@
 #include "compare/format.h"
 #include "compare/report.h"
 #include "compare/results.h"
-#include "engines.h"
+#include "engine_registry.h"
 #include "experiment/config.h"
 #include "model/errors.h"
 #include "model/grid.h"
@@ -237,9 +237,9 @@ ConvergenceStudy::ConvergenceStudy(const model::ExperimentSpec& spec_in,
     if (IsAnchor(e)) anchors.push_back(e);
   }
   if (anchors.empty()) {
-    throw model::InputError({model::InputProblem{
-        "<config>", 0, 0, "engines.run", "",
-        "names no anchor engine (allowed: a list with bullet and/or mujoco)"}});
+    throw model::InputError({model::InputProblem{"<config>", 0, 0, "engines.run", "",
+                                                 "names no anchor engine (allowed: a list with " +
+                                                     model::AnchorNames(", ", " and/or ") + ")"}});
   }
   threads = ResolveThreads(opt.threads);
   n = model::CellCount(spec.grid);

@@ -18,7 +18,7 @@
 #include "dynamics/barrier.h"
 #include "dynamics/kinematics.h"
 #include "dynamics/simulator.h"
-#include "engines.h"
+#include "engine_registry.h"
 #include "experiment/config.h"
 #include "model/actuation.h"
 #include "model/errors.h"

@@ -9,7 +9,7 @@
 
 #include "compare/format.h"
 #include "compare/results.h"
-#include "engines.h"
+#include "engine_registry.h"
 #include "model/actuation.h"
 #include "model/frames.h"
 #include "model/number_format.h"

@@ -19,7 +19,7 @@
 #include "convergence.h"
 #include "dynamics/barrier.h"
 #include "dynamics/simulator.h"
-#include "engines.h"
+#include "engine_registry.h"
 #include "experiment/config.h"
 #include "experiments.h"
 #include "explain.h"
@@ -116,18 +116,8 @@ model::ConfigOverrides ParseSets(const std::vector<std::string>& sets);
 /// The trial's text summary (one engine).
 void PrintTrial(const model::ExperimentSpec& spec, const model::TrialResult& r) {
   const model::EnergyBudget& b = r.budget;
-  std::string how;
-  switch (model::FindEngine(r.engine)->engine) {
-    case model::Engine::kTemplate:
-      how = model::IntegratorName(spec.template_settings.integrator);
-      break;
-    case model::Engine::kBullet:
-      how = "dt " + model::FormatDouble(spec.bullet.time_step) + " s";
-      break;
-    case model::Engine::kMujoco:
-      how = "dt " + model::FormatDouble(spec.mujoco.time_step) + " s";
-      break;
-  }
+  const std::string how =
+      app::RegistryEntry(model::FindEngine(r.engine)->engine).describe_run(spec);
   std::printf("%s trial: wing amplitude %g deg, leg amplitude %g deg, phase %g (%s%s%s)\n",
               r.engine.c_str(), model::RadToDeg(spec.point.wing_amplitude),
               model::RadToDeg(spec.point.leg_amplitude), spec.point.phase, how.c_str(),

@@ -27,12 +27,11 @@
 #include "compare/report.h"
 #include "compare/report_html.h"
 #include "compare/results.h"
-#include "engines.h"
+#include "engine_registry.h"
 #include "experiment/config.h"
 #include "explain.h"
 #include "model/errors.h"
 #include "model/grid.h"
-#include "mujoco_anchor/mujoco_engine.h"
 #include "sweep.h"
 #include "variants.h"
 
@@ -503,14 +502,9 @@ namespace {
 /// The report's settings line: what each engine ran with (every setting: manifest.json).
 std::string SettingsLine(const model::ExperimentSpec& spec) {
   std::ostringstream prov;
-  prov << "\nSettings: template integrator "
-       << model::IntegratorName(spec.template_settings.integrator) << "; Bullet "
-       << model::BulletSolverName(spec.bullet.solver) << " in "
-       << model::BulletCoordinatesName(spec.bullet.coordinates) << " coordinates, time step "
-       << model::FormatDouble(spec.bullet.time_step) << " s, landing steps in "
-       << spec.bullet.impact_substeps << " substeps; MuJoCo time step "
-       << model::FormatDouble(spec.mujoco.time_step) << " s; anchor motor ramp "
-       << model::FormatDouble(spec.anchor.motor_ramp) << " s, wing mass "
+  prov << "\nSettings: ";
+  for (const EngineEntry& e : EngineRegistry()) prov << e.settings_text(spec) << "; ";
+  prov << "anchor motor ramp " << model::FormatDouble(spec.anchor.motor_ramp) << " s, wing mass "
        << model::FormatDouble(spec.anchor.wing_mass) << " kg (every setting: manifest.json).\n";
   return prov.str();
 }
@@ -596,12 +590,10 @@ int FinishRun(const model::ExperimentSpec& spec, const fs::path& dir, int refine
     compare::WriteFileAtomic((dir / "report.html").string(),
                              compare::ReportHtml(rep.markdown, rep.figures, rows, config));
   }
-  // The MuJoCo model as MuJoCo loads it, so MuJoCo's own tools can open what ran.
-  if (std::find(spec.engines.begin(), spec.engines.end(), model::Engine::kMujoco) !=
-      spec.engines.end()) {
-    compare::WriteFileAtomic((dir / "mujoco_model.xml").string(),
-                             mujoco_anchor::ModelXml(model::MakeAnchorTrialSpec(spec, spec.point),
-                                                     spec.mujoco, {}, {0.0, -spec.robot.gravity}));
+  // Each engine's model as the engine loads it, so its own tools can open what ran.
+  for (const model::Engine e : spec.engines) {
+    if (const EngineEntry& entry = RegistryEntry(e); entry.write_model)
+      entry.write_model(spec, dir);
   }
 
   // Threshold checks (CI agreement tests): the template against each anchor, on the certain

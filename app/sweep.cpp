@@ -25,12 +25,10 @@
 #include <stdexcept>
 #include <thread>
 
-#include "bullet_anchor/precision.h"
 #include "compare/render.h"
-#include "engines.h"
+#include "engine_registry.h"
 #include "experiment/config.h"
 #include "model/grid.h"
-#include "mujoco_anchor/mujoco_engine.h"
 #include "selfright/version.h"
 
 namespace selfright::app {
@@ -479,7 +477,7 @@ std::vector<model::TrialResult> RunSweep(const model::ExperimentSpec& spec, mode
         }
         return true;
       },
-      engine == model::Engine::kBullet ? Workers::kProcesses : Workers::kThreads);
+      RegistryEntry(engine).workers);
   return results;
 }
 
@@ -512,6 +510,21 @@ nlohmann::json HostInfo() {
 nlohmann::json BuildInfo() {
   const std::string commit = kGitCommit;
   const std::string dirty = "-dirty";
+  nlohmann::json libraries{
+      {"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) +
+                    "." + std::to_string(EIGEN_MINOR_VERSION)},
+      {"tomlplusplus", model::TomlppVersion()},
+      {"boost", std::to_string(BOOST_VERSION / 100000) + "." +
+                    std::to_string(BOOST_VERSION / 100 % 1000) + "." +
+                    std::to_string(BOOST_VERSION % 100)},
+      {"cli11", CLI11_VERSION},
+      {"librsvg_cairo", compare::RenderLibraryVersions()},
+      {"nlohmann_json", std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." +
+                            std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." +
+                            std::to_string(NLOHMANN_JSON_VERSION_PATCH)}};
+  for (const EngineEntry& e : EngineRegistry()) {
+    if (const std::string v = e.library_version(); !v.empty()) libraries[e.info->name] = v;
+  }
   return {
       {"version", kVersion},
       {"git_commit", kGitCommit},
@@ -520,22 +533,7 @@ nlohmann::json BuildInfo() {
       {"compiler", kCompiler},
       {"build_type", kBuildType},
       {"machine", HostInfo()},
-      {"libraries",
-       {{"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) +
-                      "." + std::to_string(EIGEN_MINOR_VERSION)},
-        {"bullet", std::to_string(bullet_anchor::BulletVersion() / 100) + "." +
-                       std::to_string(bullet_anchor::BulletVersion() % 100) +
-                       " (double precision)"},
-        {"tomlplusplus", model::TomlppVersion()},
-        {"mujoco", mujoco_anchor::MujocoVersion()},
-        {"boost", std::to_string(BOOST_VERSION / 100000) + "." +
-                      std::to_string(BOOST_VERSION / 100 % 1000) + "." +
-                      std::to_string(BOOST_VERSION % 100)},
-        {"cli11", CLI11_VERSION},
-        {"librsvg_cairo", compare::RenderLibraryVersions()},
-        {"nlohmann_json", std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." +
-                              std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." +
-                              std::to_string(NLOHMANN_JSON_VERSION_PATCH)}}}};
+      {"libraries", libraries}};
 }
 
 }  // namespace selfright::app

@@ -13,6 +13,7 @@
 #include "compare/agreement.h"
 #include "model/experiment.h"
 #include "model/trial_result.h"
+#include "workers.h"
 
 namespace selfright::app {
 
@@ -38,9 +39,6 @@ int ResolveThreads(int requested);
 /// next index as it becomes free. body(i) must write only what belongs to i, so the result does
 /// not depend on the thread count or the order indices finish in.
 void ParallelFor(std::size_t n, int threads, const std::function<void(std::size_t)>& body);
-
-/// Where ParallelMap runs its calls (see there).
-enum class Workers { kProcesses, kThreads };
 
 /// Calls body(i) for every i in [0, n) in `workers` worker processes forked from this one, each
 /// taking the next index as it becomes free, and done(i, answer, seconds) here, in this process,

@@ -6,7 +6,7 @@
 
 #include "compare/results.h"
 #include "dynamics/kinematics.h"
-#include "engines.h"
+#include "engine_registry.h"
 #include "experiments.h"
 #include "model/actuation.h"
 

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 
+#include "engine_registry.h"
 #include "experiment/config.h"
 #include "model/errors.h"
 
@@ -30,27 +31,16 @@ AnchorVariant FindAnchorVariant(const std::string& name, const std::string& key)
 model::ExperimentSpec ApplyAnchorVariant(const model::ExperimentSpec& e_in, model::Engine engine,
                                          const std::string& variant) {
   model::ExperimentSpec e = e_in;
+  const EngineEntry& entry = RegistryEntry(engine);
   const auto scale_step = [&](double f) {
-    if (engine == model::Engine::kBullet) e.bullet.time_step *= f;
-    if (engine == model::Engine::kMujoco) e.mujoco.time_step *= f;
+    if (entry.time_step) *entry.time_step(e) *= f;
   };
   if (variant == "time_step/2") {
     scale_step(0.5);
   } else if (variant == "time_step/4") {
     scale_step(0.25);
   } else if (variant == "solver") {
-    if (engine == model::Engine::kBullet) {
-      if (e.bullet.solver != model::BulletSolver::kSequentialImpulse)
-        e.bullet.cfm *= 0.01;
-      else
-        e.bullet.solver_iterations *= 10;
-      // Impacts resolved four times finer (bounded by the key's range).
-      e.bullet.impact_substeps = std::min(4 * e.bullet.impact_substeps, 1024);
-    }
-    if (engine == model::Engine::kMujoco) {
-      e.mujoco.tolerance *= 0.01;
-      e.mujoco.iterations *= 10;
-    }
+    if (entry.tighten_solver) entry.tighten_solver(e);
   } else if (variant == "ramp/2") {
     e.anchor.motor_ramp *= 0.5;
   } else if (variant == "ramp*2") {
@@ -61,24 +51,12 @@ model::ExperimentSpec ApplyAnchorVariant(const model::ExperimentSpec& e_in, mode
 
 std::string DescribeAnchorVariant(const model::ExperimentSpec& e_in, model::Engine engine,
                                   const std::string& variant) {
-  const model::ExperimentSpec e = ApplyAnchorVariant(e_in, engine, variant);
+  model::ExperimentSpec e = ApplyAnchorVariant(e_in, engine, variant);
+  const EngineEntry& entry = RegistryEntry(engine);
   using model::FormatDouble;
-  if (variant == "time_step/2" || variant == "time_step/4") {
-    return "time step " +
-           FormatDouble(engine == model::Engine::kMujoco ? e.mujoco.time_step
-                                                         : e.bullet.time_step) +
-           " s";
-  }
-  if (variant == "solver") {
-    if (engine == model::Engine::kMujoco) {
-      return "tolerance " + FormatDouble(e.mujoco.tolerance) + ", " +
-             std::to_string(e.mujoco.iterations) + " iterations";
-    }
-    const std::string impacts = ", impact substeps " + std::to_string(e.bullet.impact_substeps);
-    if (e.bullet.solver != model::BulletSolver::kSequentialImpulse)
-      return "cfm " + FormatDouble(e.bullet.cfm) + impacts;
-    return std::to_string(e.bullet.solver_iterations) + " iterations" + impacts;
-  }
+  if ((variant == "time_step/2" || variant == "time_step/4") && entry.time_step)
+    return "time step " + FormatDouble(*entry.time_step(e)) + " s";
+  if (variant == "solver" && entry.describe_solver) return entry.describe_solver(e);
   if (variant == "ramp/2" || variant == "ramp*2")
     return "motor ramp " + FormatDouble(e.anchor.motor_ramp) + " s";
   return "baseline";

@@ -15,10 +15,10 @@
 #include <utility>
 #include <vector>
 
-#include "bullet_anchor/bullet_engine.h"
-#include "app/engines.h"
+#include "app/engine_registry.h"
 #include "app/run_job.h"
 #include "app/sweep.h"
+#include "bullet_anchor/bullet_engine.h"
 #include "dynamics/simulator.h"
 #include "experiment/config.h"
 #include "model/grid.h"

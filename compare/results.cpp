@@ -15,6 +15,7 @@
 #include <stdexcept>
 
 #include "experiment/config.h"
+#include "model/engines.h"
 #include "model/frames.h"
 #include "model/grid.h"
 
@@ -107,12 +108,18 @@ std::string NameFromCsv(const std::string& f) { return f == kDefaultName ? std::
 
 double EchoDeg(double rad) { return model::TrimRoundOff(model::RadToDeg(rad)); }
 
+/// "template, bullet or mujoco": the engine column's values, from the engine list.
+const char* EngineList() {
+  static const std::string names = model::EngineNames(", ", " or ");
+  return names.c_str();
+}
+
 const std::vector<CsvColumn>& ResultsCsvColumns() {
   static const std::vector<CsvColumn> kColumns = {
       {"cell_index", "", "integer",
        "the cell of the grid (config order: wing fastest, then leg, phase, "
        "then the [grid.sweep] keys)"},
-      {"engine", "", "category", "template, bullet or mujoco"},
+      {"engine", "", "category", EngineList()},
       {"attempt", "", "category",
        "whole (every leg stroke) or single_stroke (the leg holds after the first "
        "stroke after wing stop)"},
@@ -330,7 +337,7 @@ nlohmann::json TrialJson(const model::TrialPoint& p, const model::TrialResult& r
 
 const std::vector<JsonField>& TrialJsonSchema() {
   static const std::vector<JsonField> kFields = {
-      {"engine", "string", "", "template, bullet or mujoco"},
+      {"engine", "string", "", EngineList()},
       {"wing_amplitude_deg", "number", "deg", "wing opening amplitude A_W, as given"},
       {"leg_amplitude_deg", "number", "deg", "leg oscillation amplitude A_L, as given"},
       {"phase", "number", "", "phase between wing and leg motion, dt / T_leg"},

@@ -535,25 +535,13 @@ void AnchorRelaxationChecks(
                   " m deep, so a fault threshold this low would end every trial (allowed: >= " +
                   FormatDouble(3.0 * spring.resting_penetration) + ", three times as deep)");
   }
-  const auto runs = [&](Engine e) {
-    return std::find(spec.engines.begin(), spec.engines.end(), e) != spec.engines.end();
-  };
-  if (spring.stiffness > 0 && runs(Engine::kMujoco)) {
-    // MuJoCo's soft contact is a spring in acceleration, its regulariser scaled by the contact's
-    // own inverse inertia (a wing tip's: the 2 g rod's), not a force per depth (docs/anchor.md).
-    probs.Add(where("anchor", "contact_model"), "anchor.contact_model",
-              an.contact_model == AnchorContactModel::kHertz ? "hertz" : "chrono_paper",
-              "MuJoCo cannot build a force-per-depth contact spring (its soft contact scales with "
-              "the tip's own inertia; docs/anchor.md), so engines.run must leave \"mujoco\" out "
-              "(allowed: contact_model = \"rigid\" with MuJoCo)");
-  }
-  const bool relaxed = HasWingSpring(an) || spring.stiffness > 0 || an.leg_link_mass > 0;
-  const bool bullet = runs(Engine::kBullet);
-  if (relaxed && bullet && spec.bullet.coordinates == BulletCoordinates::kReduced) {
-    probs.Add(where("bullet", "coordinates"), "bullet.coordinates", "reduced",
-              "the btMultiBody anchor builds no wing springs, compliant contact or leg link mass "
-              "(allowed: \"maximal\" with those, or the template's rigid drive, contact and "
-              "massless leg link)");
+  // What an engine that runs cannot build (model/engines.h: each engine's own rules).
+  for (const EngineInfo& info : kEngines) {
+    if (std::find(spec.engines.begin(), spec.engines.end(), info.engine) == spec.engines.end())
+      continue;
+    for (const EngineRefusal& r : info.refusals(spec)) {
+      probs.Add(where(r.table, r.key), std::string(r.table) + "." + r.key, r.value, r.reason);
+    }
   }
 }
 
@@ -642,14 +630,14 @@ void CrossFieldChecks(const toml::table& root, const ExperimentSpec& spec, Probl
   // take more than anchor.max_steps, before anything runs.
   const double anchor_duration = a.wing_period + spec.anchor.motor_ramp;
   for (const Engine eng : spec.engines) {
-    if (eng == Engine::kTemplate) continue;
-    const bool bullet = eng == Engine::kBullet;
-    const double dt = bullet ? spec.bullet.time_step : spec.mujoco.time_step;
+    const EngineInfo& info = InfoOf(eng);
+    if (!info.time_step) continue;
+    const double dt = info.time_step(spec);
     const double steps = std::ceil(anchor_duration / dt);
     if (steps > static_cast<double>(spec.anchor.max_steps)) {
-      const char* table = bullet ? "bullet" : "mujoco";
       probs.Add(
-          where(table, "time_step_s"), std::string(table) + ".time_step_s", FormatDouble(dt),
+          where(info.name, "time_step_s"), std::string(info.name) + ".time_step_s",
+          FormatDouble(dt),
           "a trial of " + FormatDouble(anchor_duration) + " s would take " + FormatDouble(steps) +
               " steps, more than anchor.max_steps = " + std::to_string(spec.anchor.max_steps) +
               " (allowed: >= " +

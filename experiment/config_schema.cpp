@@ -27,6 +27,8 @@ const std::vector<KeySpec>& Schema() {
   static const std::vector<KeySpec> schema = [] {
     std::vector<KeySpec> s;
     const double deg = DegToRad(1.0);
+    // The engines' settings tables are named as the engines are (model/engines.h).
+    const std::string bullet = EngineName(Engine::kBullet), mujoco = EngineName(Engine::kMujoco);
     auto dbl = [&](std::string t, std::string n, Range r, double scale,
                    std::function<double&(ExperimentSpec&)> f) {
       KeySpec k{std::move(t),
@@ -249,79 +251,77 @@ const std::vector<KeySpec>& Schema() {
     dbl("anchor", "contact_poisson_ratio", ClosedOpen(0, 0.5), 1,
         [](ExperimentSpec& e) -> double& { return e.anchor.contact_poisson_ratio; });
     // Bullet anchor.
-    dbl("bullet", "time_step_s", Closed(1e-6, 1e-2), 1,
+    dbl(bullet, "time_step_s", Closed(1e-6, 1e-2), 1,
         [](ExperimentSpec& e) -> double& { return e.bullet.time_step; });
     choice(
-        "bullet", "solver", {"mlcp_dantzig", "mlcp_coulomb", "sequential_impulse"},
+        bullet, "solver", {"mlcp_dantzig", "mlcp_coulomb", "sequential_impulse"},
         std::vector{BulletSolver::kMlcpDantzig, BulletSolver::kMlcpCoulomb,
                     BulletSolver::kSequentialImpulse},
         [](auto& e) -> auto& { return e.bullet.solver; });
     choice(
-        "bullet", "coordinates", {"maximal", "reduced"},
+        bullet, "coordinates", {"maximal", "reduced"},
         std::vector{BulletCoordinates::kMaximal, BulletCoordinates::kReduced},
         [](auto& e) -> auto& { return e.bullet.coordinates; });
     integer(
-        "bullet", "solver_iterations", Closed(1, 100000),
+        bullet, "solver_iterations", Closed(1, 100000),
         [](auto& e) -> auto& { return e.bullet.solver_iterations; });
-    dbl("bullet", "solver_residual_threshold", Closed(0, 1), 1,
+    dbl(bullet, "solver_residual_threshold", Closed(0, 1), 1,
         [](ExperimentSpec& e) -> double& { return e.bullet.solver_residual_threshold; });
-    flag("bullet", "split_impulse",
+    flag(bullet, "split_impulse",
          [](ExperimentSpec& e) -> bool& { return e.bullet.split_impulse; });
-    flag("bullet", "coulomb_warm_bounds",
+    flag(bullet, "coulomb_warm_bounds",
          [](ExperimentSpec& e) -> bool& { return e.bullet.coulomb_warm_bounds; });
-    dbl("bullet", "erp", Closed(0, 1), 1,
-        [](ExperimentSpec& e) -> double& { return e.bullet.erp; });
-    dbl("bullet", "cfm", Closed(0, 1), 1,
-        [](ExperimentSpec& e) -> double& { return e.bullet.cfm; });
-    dbl("bullet", "split_impulse_penetration_threshold_m", Closed(-0.1, 0), 1,
+    dbl(bullet, "erp", Closed(0, 1), 1, [](ExperimentSpec& e) -> double& { return e.bullet.erp; });
+    dbl(bullet, "cfm", Closed(0, 1), 1, [](ExperimentSpec& e) -> double& { return e.bullet.cfm; });
+    dbl(bullet, "split_impulse_penetration_threshold_m", Closed(-0.1, 0), 1,
         [](ExperimentSpec& e) -> double& { return e.bullet.split_penetration_threshold; });
-    dbl("bullet", "ground_margin_m", Closed(0, 0.04), 1,
+    dbl(bullet, "ground_margin_m", Closed(0, 0.04), 1,
         [](ExperimentSpec& e) -> double& { return e.bullet.ground_margin; });
-    dbl("bullet", "motor_torque_cap_n_m", OpenClosed(0, kInf), 1,
+    dbl(bullet, "motor_torque_cap_n_m", OpenClosed(0, kInf), 1,
         [](ExperimentSpec& e) -> double& { return e.bullet.motor_torque_cap; });
-    dbl("bullet", "motor_position_gain", OpenClosed(0, 1), 1,
+    dbl(bullet, "motor_position_gain", OpenClosed(0, 1), 1,
         [](ExperimentSpec& e) -> double& { return e.bullet.motor_position_gain; });
     integer(
-        "bullet", "impact_substeps", Closed(1, 1024),
+        bullet, "impact_substeps", Closed(1, 1024),
         [](auto& e) -> auto& { return e.bullet.impact_substeps; });
     // MuJoCo anchor.
-    dbl("mujoco", "time_step_s", Closed(1e-7, 1e-2), 1,
+    dbl(mujoco, "time_step_s", Closed(1e-7, 1e-2), 1,
         [](ExperimentSpec& e) -> double& { return e.mujoco.time_step; });
     choice(
-        "mujoco", "integrator", {"implicit", "euler"},
+        mujoco, "integrator", {"implicit", "euler"},
         std::vector{MujocoIntegrator::kImplicit, MujocoIntegrator::kEuler},
         [](auto& e) -> auto& { return e.mujoco.integrator; });
     choice(
-        "mujoco", "cone", {"elliptic", "pyramidal"},
+        mujoco, "cone", {"elliptic", "pyramidal"},
         std::vector{MujocoCone::kElliptic, MujocoCone::kPyramidal},
         [](auto& e) -> auto& { return e.mujoco.cone; });
     choice(
-        "mujoco", "solver", {"newton", "cg", "pgs"},
+        mujoco, "solver", {"newton", "cg", "pgs"},
         std::vector{MujocoSolver::kNewton, MujocoSolver::kCG, MujocoSolver::kPGS},
         [](auto& e) -> auto& { return e.mujoco.solver; });
-    dbl("mujoco", "tolerance", Closed(0, 1e-2), 1,
+    dbl(mujoco, "tolerance", Closed(0, 1e-2), 1,
         [](ExperimentSpec& e) -> double& { return e.mujoco.tolerance; });
     integer(
-        "mujoco", "iterations", Closed(1, 100000),
+        mujoco, "iterations", Closed(1, 100000),
         [](auto& e) -> auto& { return e.mujoco.iterations; });
-    dbl("mujoco", "impratio", Closed(1e-4, 1e4), 1,
+    dbl(mujoco, "impratio", Closed(1e-4, 1e4), 1,
         [](ExperimentSpec& e) -> double& { return e.mujoco.impratio; });
     integer(
-        "mujoco", "noslip_iterations", Closed(0, 100000),
+        mujoco, "noslip_iterations", Closed(0, 100000),
         [](auto& e) -> auto& { return e.mujoco.noslip_iterations; });
-    dbl("mujoco", "contact_time_constant_s", Closed(1e-7, 1), 1,
+    dbl(mujoco, "contact_time_constant_s", Closed(1e-7, 1), 1,
         [](ExperimentSpec& e) -> double& { return e.mujoco.contact_time_constant; });
-    dbl("mujoco", "contact_damping_ratio", Closed(0.01, 100), 1,
+    dbl(mujoco, "contact_damping_ratio", Closed(0.01, 100), 1,
         [](ExperimentSpec& e) -> double& { return e.mujoco.contact_damping_ratio; });
-    dbl("mujoco", "contact_impedance_min", Open(0, 1), 1,
+    dbl(mujoco, "contact_impedance_min", Open(0, 1), 1,
         [](ExperimentSpec& e) -> double& { return e.mujoco.contact_impedance_min; });
-    dbl("mujoco", "contact_impedance_max", Open(0, 1), 1,
+    dbl(mujoco, "contact_impedance_max", Open(0, 1), 1,
         [](ExperimentSpec& e) -> double& { return e.mujoco.contact_impedance_max; });
-    dbl("mujoco", "contact_impedance_width_m", Open(0, 1), 1,
+    dbl(mujoco, "contact_impedance_width_m", Open(0, 1), 1,
         [](ExperimentSpec& e) -> double& { return e.mujoco.contact_impedance_width; });
-    dbl("mujoco", "drive_time_constant_s", Closed(1e-7, 1), 1,
+    dbl(mujoco, "drive_time_constant_s", Closed(1e-7, 1), 1,
         [](ExperimentSpec& e) -> double& { return e.mujoco.drive_time_constant; });
-    dbl("mujoco", "drive_impedance", Open(0, 1), 1,
+    dbl(mujoco, "drive_impedance", Open(0, 1), 1,
         [](ExperimentSpec& e) -> double& { return e.mujoco.drive_impedance; });
     // Control (Sec. VI) and the single-stroke counterfactual (Eq. 22).
     choice(

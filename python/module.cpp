@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "app/analysis_commands.h"
-#include "app/engines.h"
+#include "app/engine_registry.h"
 #include "app/experiments.h"
 #include "app/run_job.h"
 #include "app/trial_view.h"

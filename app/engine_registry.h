@@ -1,0 +1,55 @@
+// The engine registry: per engine, everything the application does differently for it (its
+// runner, the time step its variants scale, how its solve is tightened, the workers its trials
+// run on, the model file a run writes beside its results, its library's version). The names,
+// roles and figure styles come from the model's engine list (model/engines.h), which the config
+// reader and the analysis read; nothing else in the application branches on an engine.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "model/engines.h"
+#include "model/experiment.h"
+#include "model/trial_result.h"
+#include "workers.h"
+
+namespace selfright::app {
+
+struct EngineEntry {
+  const model::EngineInfo* info;  ///< name, anchor or not, colour and marker in figures
+  /// One trial at `point`; `trajectory` (optional) receives samples (the template's at its steps
+  /// and events, an anchor's every `sample_interval` s).
+  model::TrialResult (*run)(const model::ExperimentSpec& e, const model::TrialPoint& point,
+                            std::vector<model::TrajectorySample>* trajectory,
+                            double sample_interval);
+  /// The fixed time step the time_step/N variants divide (an anchor's); nullptr for the template.
+  double* (*time_step)(model::ExperimentSpec& e);
+  /// The "solver" variant: the same step, a tighter solve; nullptr for the template.
+  void (*tighten_solver)(model::ExperimentSpec& e);
+  /// What the "solver" variant set, in words with values ("cfm 1e-12, impact substeps 32").
+  std::string (*describe_solver)(const model::ExperimentSpec& e);
+  /// How a trial ran, for `selfright trial`'s header ("dt 0.0001 s", "accurate").
+  std::string (*describe_run)(const model::ExperimentSpec& e);
+  /// The report's settings line for this engine ("Bullet mlcp_coulomb in maximal coordinates,
+  /// ...").
+  std::string (*settings_text)(const model::ExperimentSpec& e);
+  Workers workers;  ///< where a sweep runs its trials (Bullet: processes; docs in sweep.h)
+  /// The engine's model as the engine loads it, written into a run's folder so the engine's own
+  /// tools can open what ran (MuJoCo's MJCF); nullptr where there is none.
+  void (*write_model)(const model::ExperimentSpec& e, const std::filesystem::path& dir);
+  /// The engine library's version for the manifest ("" for the template, which is selfright's).
+  std::string (*library_version)();
+};
+
+/// Every engine, in model::kEngines' order.
+const std::vector<EngineEntry>& EngineRegistry();
+const EngineEntry& RegistryEntry(model::Engine engine);
+
+/// Runs one trial of `engine` at `point` with the experiment's settings (its entry's runner).
+model::TrialResult RunEngineTrial(model::Engine engine, const model::ExperimentSpec& e,
+                                  const model::TrialPoint& point,
+                                  std::vector<model::TrajectorySample>* trajectory = nullptr,
+                                  double sample_interval = 1e-3);
+
+}  // namespace selfright::app
