@@ -2,7 +2,7 @@
 # shards, MPI, the experiment commands (a library, so tests can drive it) and the selfright
 # executable, whose main.cpp only parses the command line.
 add_library(selfright_app STATIC engine_registry.cpp variants.cpp convergence.cpp sweep.cpp run_job.cpp
-  analysis_commands.cpp experiments.cpp trial_view.cpp explain.cpp validity.cpp)
+  analysis_commands.cpp experiments.cpp trial_view.cpp explain_stage.cpp validity.cpp)
 selfright_include_root(selfright_app app "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(selfright_app
   PUBLIC selfright_experiment selfright_template selfright_bullet_anchor selfright_mujoco_anchor

@@ -22,7 +22,7 @@
 #include "engine_registry.h"
 #include "experiment/config.h"
 #include "experiments.h"
-#include "explain.h"
+#include "explain_stage.h"
 #include "model/errors.h"
 #include "model/grid.h"
 #include "run_job.h"
@@ -254,7 +254,7 @@ int CmdTrial(const TrialArgs& a) {
   view.title = title;
   view.command = a.command_line;
   nlohmann::json all = nlohmann::json::array();
-  std::vector<app::ExplainRun> explain_runs;  // for the view's "Why they differ"
+  std::vector<compare::ExplainRun> explain_runs;  // for the view's "Why they differ"
   for (const model::Engine engine : engines) {
     std::vector<model::TrajectorySample> traj;
     const bool want_traj = !a.trajectory.empty();
@@ -304,7 +304,7 @@ int CmdTrial(const TrialArgs& a) {
 /// point.
 int CmdExplain(const TrialArgs& a) {
   if (a.causes) {
-    std::cout << app::ExplainCausesMarkdown();
+    std::cout << compare::ExplainCausesMarkdown();
     return kExitOk;
   }
   const model::ExperimentSpec spec = LoadSpec(a.config, TrialOverrides(a, true));
@@ -317,7 +317,7 @@ int CmdExplain(const TrialArgs& a) {
                          "names no anchor to hold the template against (allowed: all, " +
                              model::EngineNames() + " but template)");
   }
-  const app::Explanation e = app::ExplainPoint(spec, anchors);
+  const compare::Explanation e = app::ExplainPoint(spec, anchors);
   std::cout << (a.json ? e.json.dump(2) + "\n" : e.text);
   return kExitOk;
 }

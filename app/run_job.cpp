@@ -29,7 +29,7 @@
 #include "compare/results.h"
 #include "engine_registry.h"
 #include "experiment/config.h"
-#include "explain.h"
+#include "explain_stage.h"
 #include "model/errors.h"
 #include "model/grid.h"
 #include "sweep.h"
@@ -564,20 +564,9 @@ int FinishRun(const model::ExperimentSpec& spec, const fs::path& dir, int refine
   ctx.provenance_md = prov.str();
   ctx.energy_figures = spec.analysis.energy_figures;
   ctx.style = compare::FigureStyle{spec.output.figure_width_in, spec.output.figure_font_pt};
-  std::vector<model::Engine> anchors;
-  for (const model::Engine e : spec.engines) {
-    if (model::IsAnchor(e)) anchors.push_back(e);
-  }
-  if (!anchors.empty()) {
-    ctx.explain = [&spec, anchors](std::size_t cell, const std::string& attempt) {
-      model::ExperimentSpec e = model::SpecForCell(spec, cell);
-      e.control.single_stroke = attempt == "single_stroke";
-      e.point = model::CellPoint(spec.grid, cell);
-      const Explanation x = ExplainPoint(e, anchors);
-      return compare::CellExplanation{x.json["cause"].get<std::string>(), ExplanationLine(x),
-                                      x.json};
-    };
-  }
+  // The explanation stage: the trials of each certain cell where the template differs, run again.
+  ctx.explained = std::any_of(spec.engines.begin(), spec.engines.end(), model::IsAnchor);
+  if (ctx.explained) ctx.explanations = ExplainCells(spec, rows);
   const compare::ReportFiles rep = compare::MakeReport(rows, ctx);
   WriteFigures(dir, rep.figures, spec.output);
   compare::WriteFileAtomic((dir / "agreement.json").string(), rep.agreement.dump(2) + "\n");

@@ -115,13 +115,13 @@ std::vector<compare::ViewStroke> ViewStrokes(const model::ExperimentSpec& spec) 
   return out;
 }
 
-nlohmann::json ViewExplanation(const model::ExperimentSpec& spec, std::vector<ExplainRun> runs) {
-  const auto tmpl = std::find_if(runs.begin(), runs.end(), [](const ExplainRun& r) {
+nlohmann::json ViewExplanation(const model::ExperimentSpec& spec, std::vector<compare::ExplainRun> runs) {
+  const auto tmpl = std::find_if(runs.begin(), runs.end(), [](const compare::ExplainRun& r) {
     return r.engine == model::Engine::kTemplate;
   });
   if (tmpl == runs.end() || runs.size() < 2) return nullptr;
   std::rotate(runs.begin(), tmpl, tmpl + 1);
-  return Explain(spec, runs).json;
+  return compare::Explain(spec, runs).json;
 }
 
 }  // namespace selfright::app

@@ -401,6 +401,7 @@ struct ReportBuilder {
   void OneEngineRows(const MapKey& where, const SideMaps& bys);
   void MapFigure(const MapKey& where, const SideMaps& bys, const std::string& att,
                  const std::string& fig, const std::string& where_text);
+  std::vector<CellToExplain> DifferingCells(std::size_t* beyond_cap) const;
   void WhyTheyDiffer();
   void SettingsAgainstAnchors();
   void SettingsAgainstFirst();
@@ -584,24 +585,19 @@ void ReportBuilder::MapSection(const MapKey& where, const SideMaps& bys) {
   for (const auto& [att, f] : fig) MapFigure(where, bys, att, f, where_text);
 }
 
-/// Cells "Why they differ" explains at most: each costs a trial per engine again.
-constexpr std::size_t kWhyCap = 200;
-
-/// "Why they differ": every certain cell where the template's outcome differs from the anchors'
-/// (certain cells have one anchor outcome), each explained by ctx.explain, with the causes
-/// counted.
-void ReportBuilder::WhyTheyDiffer() {
-  if (!ctx.explain || !has_template || anchors.empty()) return;
+/// Every certain cell where the template's outcome differs from the anchors' (certain cells have
+/// one anchor outcome), whole attempt first, maps in order; the first kWhyCap of them, the rest
+/// counted in `beyond_cap`.
+std::vector<CellToExplain> ReportBuilder::DifferingCells(std::size_t* beyond_cap) const {
+  std::vector<CellToExplain> cells;
+  *beyond_cap = 0;
+  if (!has_template || anchors.empty()) return cells;
   // The cell index of each template row: (attempt, setting, phase, wing, leg) -> cell.
   std::map<std::tuple<std::string, std::string, double, double, double>, std::size_t> cell_of;
   for (const ResultRow& r : rows) {
     if (r.engine == model::kTemplateName)
       cell_of[{r.attempt, r.setting, r.phase, r.wing_deg, r.leg_deg}] = r.cell;
   }
-  nlohmann::json jwhy = nlohmann::json::array();
-  std::size_t beyond_cap = 0;
-  std::map<std::string, int> causes;
-  std::string lines;
   for (const char* att : {"whole", "single_stroke"}) {
     for (const auto& [where, bys] : maps) {
       const auto t = bys.find(Side{model::kTemplateName, att});
@@ -615,20 +611,40 @@ void ReportBuilder::WhyTheyDiffer() {
           const auto it = cell_of.find(
               {att, where.first, where.second, t->second.wing_deg[w], t->second.leg_deg[l]});
           if (it == cell_of.end()) continue;
-          if (jwhy.size() >= kWhyCap) {
-            ++beyond_cap;
+          if (cells.size() >= kWhyCap) {
+            ++*beyond_cap;
             continue;
           }
-          const CellExplanation e = ctx.explain(it->second, att);
-          ++causes[e.cause];
-          lines += "- " + e.line + "\n";
-          nlohmann::json j = e.json;
-          j["cell"] = it->second;
-          j["setting"] = where.first;
-          jwhy.push_back(j);
+          cells.push_back({it->second, att, where.first});
         }
       }
     }
+  }
+  return cells;
+}
+
+/// "Why they differ": every certain cell where the template's outcome differs from the anchors',
+/// each with the explanation the application made of its trials, the causes counted.
+void ReportBuilder::WhyTheyDiffer() {
+  if (!ctx.explained || !has_template || anchors.empty()) return;
+  std::size_t beyond_cap = 0;
+  const std::vector<CellToExplain> cells = DifferingCells(&beyond_cap);
+  if (ctx.explanations.size() != cells.size())
+    throw std::logic_error("the report was handed " + std::to_string(ctx.explanations.size()) +
+                           " explanations for " + std::to_string(cells.size()) + " cells");
+  nlohmann::json jwhy = nlohmann::json::array();
+  std::map<std::string, int> causes;
+  std::string lines;
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    const CellExplanation& e = ctx.explanations[i];
+    if (e.at.cell != cells[i].cell || e.at.attempt != cells[i].attempt)
+      throw std::logic_error("explanation " + std::to_string(i) + " is of another cell");
+    ++causes[e.cause];
+    lines += "- " + e.line + "\n";
+    nlohmann::json j = e.json;
+    j["cell"] = e.at.cell;
+    j["setting"] = cells[i].setting;
+    jwhy.push_back(j);
   }
   out.agreement["why_they_differ"] = jwhy;
   md << "## Why they differ\n\nEvery certain cell where the template's outcome differs from the "
@@ -1211,6 +1227,12 @@ ReportFiles ReportBuilder::Finish() {
 }
 
 }  // namespace
+
+std::vector<CellToExplain> CellsToExplain(const std::vector<ResultRow>& rows) {
+  const ReportContext none;
+  std::size_t beyond_cap = 0;
+  return ReportBuilder(rows, none).DifferingCells(&beyond_cap);
+}
 
 ReportFiles MakeReport(const std::vector<ResultRow>& all_rows, const ReportContext& ctx) {
   ReportBuilder b(all_rows, ctx);

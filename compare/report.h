@@ -64,15 +64,27 @@ CertaintyMaps Certainty(const std::vector<ResultRow>& rows, const std::string& a
 /// engine + "/" + attempt), one point per leg amplitude of the grid.
 using RefinedBoundaries = std::map<std::pair<MapKey, std::string>, std::vector<BoundaryPoint>>;
 
-/// Why the template and the anchors differ at one cell (the `explain` command's verdict): its
-/// cause, one line with the numbers behind it, and the whole explanation as JSON.
+/// A cell the report's "Why they differ" explains: a certain cell where the template's outcome
+/// differs from the anchors', under `attempt` ("whole" or "single_stroke").
+struct CellToExplain {
+  std::size_t cell = 0;
+  std::string attempt;
+  std::string setting;  ///< the map's [grid.sweep] setting (results.csv's `setting`)
+};
+/// Cells "Why they differ" explains at most: each costs a trial per engine again.
+inline constexpr std::size_t kWhyCap = 200;
+/// The cells the report explains, in the report's order, at most kWhyCap (the rest it counts):
+/// the application runs their trials again (the explanation stage of a run) and hands the
+/// explanations to MakeReport in the same order.
+std::vector<CellToExplain> CellsToExplain(const std::vector<ResultRow>& rows);
+
+/// Why the template and the anchors differ at one cell (explain's verdict on its trials): the
+/// cell, its cause, one line with the numbers behind it, and the whole explanation as JSON.
 struct CellExplanation {
+  CellToExplain at;
   std::string cause, line;
   nlohmann::json json;
 };
-/// Explains cell `cell` of the run under `attempt` ("whole" or "single_stroke"): runs its trials
-/// again, so it comes from the application (app/), not from the rows.
-using CellExplainer = std::function<CellExplanation(std::size_t cell, const std::string& attempt)>;
 
 /// What the report says about how it was made, beside the rows.
 struct ReportContext {
@@ -83,9 +95,11 @@ struct ReportContext {
   RefinedBoundaries refined;
   bool energy_figures = false;  ///< a heatmap of each budget term per engine, setting and phase
   FigureStyle style;
-  /// Set: a "Why they differ" section explains every certain cell where the template differs
-  /// from the anchors (agreement.json `why_they_differ`).
-  CellExplainer explain;
+  /// True: a "Why they differ" section explains every certain cell where the template differs
+  /// from the anchors (agreement.json `why_they_differ`), from `explanations`: one for each of
+  /// CellsToExplain(rows), in its order.
+  bool explained = false;
+  std::vector<CellExplanation> explanations;
 };
 
 /// Everything the comparison writes.

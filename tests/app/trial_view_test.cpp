@@ -140,7 +140,7 @@ TEST(TrialView, WhyTheyDifferDrawsTheBudgetsStrokesSuccessAndDivergence) {
   compare::ViewInput in;
   in.title = "test";
   in.sample_hz = 1000;
-  std::vector<app::ExplainRun> runs;
+  std::vector<compare::ExplainRun> runs;
   for (const model::Engine e :
        {model::Engine::kTemplate, model::Engine::kBullet, model::Engine::kMujoco}) {
     runs.push_back({e, {}, {}});
@@ -219,7 +219,7 @@ TEST(TrialView, APageWithOneEngineNamesNoCause) {
   compare::ViewInput in;
   in.title = "test";
   in.sample_hz = 200;
-  std::vector<app::ExplainRun> runs(1);
+  std::vector<compare::ExplainRun> runs(1);
   in.engines.push_back(app::ViewOfTrial(model::Engine::kTemplate, spec, in.sample_hz));
   runs[0].result = in.engines[0].result;
   in.why = app::ViewExplanation(spec, runs);

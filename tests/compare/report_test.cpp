@@ -174,25 +174,31 @@ TEST(Report, WhyTheyDifferExplainsEveryCertainCellWhereTheTemplateDiffers) {
   for (ResultRow& r : rows) {
     if (r.engine == "template" && r.cell == 0) r.outcome = "success";
   }
-  std::vector<std::pair<std::size_t, std::string>> asked;
-  ReportContext ctx;
-  ctx.explain = [&](std::size_t cell, const std::string& attempt) {
-    asked.emplace_back(cell, attempt);
-    return CellExplanation{"later_stroke", "LINE " + std::to_string(cell),
-                           nlohmann::json{{"cause", "later_stroke"}}};
-  };
-  const ReportFiles f = MakeReport(rows, ctx);
+  // The cells to explain, as the application's explanation stage asks for them.
+  const std::vector<CellToExplain> asked = CellsToExplain(rows);
   ASSERT_EQ(asked.size(), 1u);
-  EXPECT_EQ(asked[0], (std::pair<std::size_t, std::string>{0, "whole"}));
+  EXPECT_EQ(asked[0].cell, 0u);
+  EXPECT_EQ(asked[0].attempt, "whole");
+  ReportContext ctx;
+  ctx.explained = true;
+  ctx.explanations = {CellExplanation{asked[0], "later_stroke", "LINE 0",
+                                      nlohmann::json{{"cause", "later_stroke"}}}};
+  const ReportFiles f = MakeReport(rows, ctx);
   EXPECT_NE(f.markdown.find("## Why they differ"), std::string::npos);
   EXPECT_NE(f.markdown.find("1 cells; causes: later_stroke 1."), std::string::npos) << f.markdown;
   EXPECT_NE(f.markdown.find("- LINE 0\n"), std::string::npos);
   ASSERT_EQ(f.agreement["why_they_differ"].size(), 1u);
   EXPECT_EQ(f.agreement["why_they_differ"][0]["cell"], 0);
   EXPECT_NE(f.summary.find("why they differ: 1 certain cells (later_stroke 1)"), std::string::npos);
-  // Without an explainer (the analysis alone, as `compare` runs it) there is no section.
+  // Without explanations (the analysis alone, as `compare` runs it) there is no section, and
+  // explanations that are not of the cells the report lists are refused.
   EXPECT_EQ(MakeReport(rows, ReportContext{}).markdown.find("## Why they differ"),
             std::string::npos);
+  ReportContext wrong = ctx;
+  wrong.explanations[0].at.cell = 2;
+  EXPECT_THROW(MakeReport(rows, wrong), std::logic_error);
+  wrong.explanations.clear();
+  EXPECT_THROW(MakeReport(rows, wrong), std::logic_error);
 }
 
 TEST(Report, TheCertaintyLineNamesItsAnchorsAndVariants) {

@@ -1,16 +1,17 @@
 // selfright explain: landings merged and aligned, each cause decided by its rule (on trials made
 // up to isolate it), and the paper grid's (72, 50, 0.25) explained from real trials.
-#include "app/explain.h"
+#include "compare/explain.h"
 
 #include <gtest/gtest.h>
 
 #include <string>
 #include <vector>
 
+#include "app/explain_stage.h"
 #include "experiment/config.h"
 #include "model/frames.h"
 
-namespace selfright::app {
+namespace selfright::compare {
 namespace {
 
 model::EventRecord Event(double t, model::EventKind kind, const std::string& tip) {
@@ -107,14 +108,39 @@ TEST(Explain, EachCauseFollowsItsRule) {
   // Both negative, yet the anchor rolls over within the window.
   EXPECT_EQ(CauseOf(fails, MadeUp(Engine::kBullet, true, 0.002, 0.010, 0.004, {{0.45, "both"}}, 1)),
             "margin_misses_outcome");
-  // Every cause named is one the documented vocabulary lists.
-  for (const char* c :
-       {"same_outcome", "rocks_after_landing", "lands_on_other_tip", "tips_differ_while_opening",
-        "motor_impulse_work", "later_stroke", "margin_misses_outcome"}) {
-    bool listed = false;
-    for (const CauseInfo& i : ExplainCauses()) listed = listed || std::string(i.name) == c;
-    EXPECT_TRUE(listed) << c;
+  // The leg's work decides, during its rotation.
+  const ExplainRun rotation =
+      MadeUp(Engine::kBullet, false, 0.015, 0.010, -0.004, {{0.45, "both"}});
+  EXPECT_EQ(CauseOf(tmpl, rotation), "leg_rotation_work");
+  // Everything the same but the barrier, which the anchor's heavier robot raises.
+  ExplainRun higher = MadeUp(Engine::kMujoco, false, 0.015, 0.010, 0.004, {{0.45, "both"}});
+  higher.result.budget.E_barrier = 0.012;
+  higher.result.budget.margin = higher.result.budget.E_cum - higher.result.budget.E_barrier;
+  EXPECT_EQ(CauseOf(tmpl, higher), "barrier_differs");
+  // What the wing phase leaves decides, with the same landings and no hop while opening: no
+  // rule of the vocabulary names why.
+  EXPECT_EQ(CauseOf(tmpl, MadeUp(Engine::kBullet, false, 0.008, 0.012, 0.004, {{0.45, "both"}})),
+            "unexplained");
+  // Two anchors that differ for different reasons: the point's cause is mixed, each its own.
+  const Explanation two = Explain(model::LoadPaperConfig(), {tmpl, rotation, higher});
+  EXPECT_EQ(two.json["cause"], "mixed");
+  EXPECT_EQ(two.json["comparisons"][0]["cause"], "leg_rotation_work");
+  EXPECT_EQ(two.json["comparisons"][1]["cause"], "barrier_differs");
+  // Two anchors that differ for the same reason: that reason.
+  EXPECT_EQ(Explain(model::LoadPaperConfig(), {tmpl, rotation, rotation}).json["cause"],
+            "leg_rotation_work");
+}
+
+TEST(Explain, TheVocabularyListsEveryCauseOnceInTheEnumsOrder) {
+  const std::vector<CauseInfo>& all = ExplainCauses();
+  ASSERT_EQ(all.size(), static_cast<std::size_t>(Cause::kMixed) + 1);
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    EXPECT_EQ(static_cast<std::size_t>(all[i].cause), i);
+    EXPECT_EQ(std::string(CauseName(all[i].cause)), all[i].name);
+    for (std::size_t j = 0; j < i; ++j) EXPECT_STRNE(all[i].name, all[j].name);
   }
+  EXPECT_STREQ(CauseName(Cause::kMixed), "mixed");
+  EXPECT_NE(ExplainCausesMarkdown().find("| `mixed` |"), std::string::npos);
 }
 
 TEST(Explain, TheLandingsFirstDivergenceIsNamedWithBothStates) {
@@ -136,7 +162,7 @@ TEST(Explain, ThePaperGridsLaterStrokeCellNamesItsCauseAndDecidingTerm) {
   // with margins of the template's sign.
   model::ExperimentSpec spec = model::LoadPaperConfig();
   spec.point = {model::DegToRad(72), model::DegToRad(50), 0.25};
-  const Explanation e = ExplainPoint(spec, {model::Engine::kBullet, model::Engine::kMujoco});
+  const Explanation e = app::ExplainPoint(spec, {model::Engine::kBullet, model::Engine::kMujoco});
   EXPECT_EQ(e.json["cause"], "later_stroke") << e.text;
   ASSERT_EQ(e.json["comparisons"].size(), 2u);
   for (const auto& c : e.json["comparisons"]) {
@@ -151,4 +177,4 @@ TEST(Explain, ThePaperGridsLaterStrokeCellNamesItsCauseAndDecidingTerm) {
 }
 
 }  // namespace
-}  // namespace selfright::app
+}  // namespace selfright::compare

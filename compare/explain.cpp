@@ -7,19 +7,17 @@
 #include <functional>
 #include <utility>
 
-#include "compare/format.h"
-#include "compare/results.h"
-#include "engine_registry.h"
+#include "format.h"
+#include "model/engines.h"
+#include "results.h"
 #include "model/actuation.h"
 #include "model/frames.h"
 #include "model/number_format.h"
 
-namespace selfright::app {
+namespace selfright::compare {
 namespace {
 
 double Mj(double joules) { return joules * 1e3; }
-
-using compare::Fmt;
 
 /// Two decimals with the sign always shown (a difference).
 std::string Signed(double x) { return (x >= 0 ? "+" : "") + Fmt(x, 2); }
@@ -59,16 +57,19 @@ std::string StateText(const nlohmann::json& s) {
 /// braking ramp spends part of it before E0 is taken, so the two terms move together across
 /// engines (docs/anchor.md, "What E0 and W_wing hold in each engine") and only their difference
 /// compares.
+enum class TermKind { kWingMinusCollision, kLeg, kBarrier };
 struct Term {
+  TermKind kind;
   const char* name;
   double (*value)(const model::EnergyBudget&);
   double sign;
 };
 constexpr Term kTerms[] = {
-    {"W_wing - E_collision", [](const model::EnergyBudget& b) { return b.W_wing - b.E_collision; },
+    {TermKind::kWingMinusCollision, "W_wing - E_collision",
+     [](const model::EnergyBudget& b) { return b.W_wing - b.E_collision; },
      1.0},
-    {"W_leg", [](const model::EnergyBudget& b) { return b.W_leg; }, 1.0},
-    {"E_barrier", [](const model::EnergyBudget& b) { return b.E_barrier; }, -1.0},
+    {TermKind::kLeg, "W_leg", [](const model::EnergyBudget& b) { return b.W_leg; }, 1.0},
+    {TermKind::kBarrier, "E_barrier", [](const model::EnergyBudget& b) { return b.E_barrier; }, -1.0},
 };
 
 nlohmann::json BudgetJson(const model::EnergyBudget& b) {
@@ -129,7 +130,8 @@ std::string LandingText(const std::vector<Landing>& l, std::size_t i) {
 
 /// What one anchor's difference from the template comes from.
 struct Verdict {
-  std::string cause, deciding, because;
+  Cause cause = Cause::kUnexplained;
+  std::string deciding, because;
 };
 
 /// Outcomes differ while both margins have the same sign: decided outside the budget window.
@@ -144,7 +146,7 @@ Verdict OutsideTheWindow(const model::ExperimentSpec& spec, const ExplainRun& t,
                               " mJ (template / anchor) agree in sign";
   const int stroke = winner.result.success_stroke;
   if (stroke <= 1) {
-    v.cause = "margin_misses_outcome";
+    v.cause = Cause::kMarginMissesOutcome;
     v.deciding = "none";
     v.because = margins + ", but " + w +
                 " rolls over within the budget window against its own "
@@ -153,7 +155,7 @@ Verdict OutsideTheWindow(const model::ExperimentSpec& spec, const ExplainRun& t,
   }
   const std::vector<double> ew = StrokeEnergies(spec, winner), el = StrokeEnergies(spec, loser);
   const auto k = static_cast<std::size_t>(stroke - 1);
-  v.cause = "later_stroke";
+  v.cause = Cause::kLaterStroke;
   v.because = margins + "; " + w + " rolls over on leg stroke " + std::to_string(stroke) +
               ", after the budget window (stroke 1)";
   const std::string s = std::to_string(stroke);
@@ -181,42 +183,41 @@ Verdict DecidingTerm(const ExplainRun& t, const ExplainRun& a, const std::vector
     if (c * dm > 0 && std::abs(c) > std::abs(best_c)) best = &term, best_c = c;
   }
   Verdict v;
-  if (!best) return {"unexplained", "none", "no term moves the margin the way it moved"};
+  if (!best) return {Cause::kUnexplained, "none", "no term moves the margin the way it moved"};
   v.deciding = best->name;
   const std::string an = model::EngineName(a.engine);
   v.because = v.deciding + " " + Fmt(Mj(best->value(bt)), 2) + " mJ (template), " +
               Fmt(Mj(best->value(ba)), 2) + " mJ (" + an + "): " + Signed(Mj(best_c)) +
               " of the margin's " + Signed(Mj(dm)) + " mJ";
-  const std::string deciding = best->name;
-  if (deciding == "W_wing - E_collision") {
+  if (best->kind == TermKind::kWingMinusCollision) {
     // What the wing phase left after the landings: rocking, another tip, or the opening itself.
     const long extra = static_cast<long>(la.size()) - static_cast<long>(lt.size());
     if (std::abs(extra) >= 2) {
-      v.cause = "rocks_after_landing";
+      v.cause = Cause::kRocksAfterLanding;
       v.because += "; landings in the budget window: template " + std::to_string(lt.size()) + ", " +
                    an + " " + std::to_string(la.size());
     } else if (!lt.empty() && !la.empty() && lt[0].tip != la[0].tip) {
-      v.cause = "lands_on_other_tip";
+      v.cause = Cause::kLandsOnOtherTip;
       v.because += "; landings after the wing stop: template " + LandingsText(lt, 2) + ", " + an +
                    " " + LandingsText(la, 2);
     } else if (a.result.anchor.wing_tip_liftoffs_before_wing_stop > 0) {
-      v.cause = "tips_differ_while_opening";
+      v.cause = Cause::kTipsDifferWhileOpening;
       v.because += "; " + an + "'s wing tips left the ground " +
                    std::to_string(a.result.anchor.wing_tip_liftoffs_before_wing_stop) +
                    " times while the wings opened; E0 - E_min " + Fmt(Mj(bt.E0 - bt.E_min), 2) +
                    " / " + Fmt(Mj(ba.E0 - ba.E_min), 2) + " mJ";
     } else {
-      v.cause = "unexplained";
+      v.cause = Cause::kUnexplained;
     }
-  } else if (deciding == "W_leg") {
+  } else if (best->kind == TermKind::kLeg) {
     const double ds = ba.W_start - bt.W_start, dr = ba.W_rotation - bt.W_rotation,
                  dp = ba.W_stop - bt.W_stop;
     const bool rotation = std::abs(dr) >= std::max(std::abs(ds), std::abs(dp));
-    v.cause = rotation ? "leg_rotation_work" : "motor_impulse_work";
+    v.cause = rotation ? Cause::kLegRotationWork : Cause::kMotorImpulseWork;
     v.because += "; W_start " + Signed(Mj(ds)) + ", W_rotation " + Signed(Mj(dr)) + ", W_stop " +
                  Signed(Mj(dp)) + " mJ (" + an + " - template)";
   } else {
-    v.cause = "barrier_differs";
+    v.cause = Cause::kBarrierDiffers;
   }
   return v;
 }
@@ -225,32 +226,37 @@ Verdict DecidingTerm(const ExplainRun& t, const ExplainRun& a, const std::vector
 
 const std::vector<CauseInfo>& ExplainCauses() {
   static const std::vector<CauseInfo> kCauses = {
-      {"same_outcome", "the engines agree; nothing to explain"},
-      {"later_stroke",
+      {Cause::kSameOutcome, "same_outcome", "the engines agree; nothing to explain"},
+      {Cause::kLaterStroke, "later_stroke",
        "both margins have the same sign: the budget window (stroke 1) predicts the same, and one "
        "engine rolls over on a later stroke; the deciding quantity is its energy above rest at "
        "that stroke's start, or the stroke itself when it enters it with less than the other"},
-      {"margin_misses_outcome",
+      {Cause::kMarginMissesOutcome, "margin_misses_outcome",
        "both margins have the same sign, yet one engine's outcome within the window contradicts "
        "its own Eq. 22 verdict"},
-      {"rocks_after_landing",
+      {Cause::kRocksAfterLanding, "rocks_after_landing",
        "W_wing - E_collision decides (what the wing phase leaves after the landings), and one "
        "engine lands at least twice more in the budget window: it rocks from tip to tip"},
-      {"lands_on_other_tip",
+      {Cause::kLandsOnOtherTip, "lands_on_other_tip",
        "W_wing - E_collision decides, and the first landing after the wing "
        "stop is on another tip"},
-      {"tips_differ_while_opening",
+      {Cause::kTipsDifferWhileOpening, "tips_differ_while_opening",
        "W_wing - E_collision decides with the same landings, and the anchor's tips left the "
        "ground while the wings opened: they stick, slide or hop differently there"},
-      {"motor_impulse_work",
+      {Cause::kMotorImpulseWork, "motor_impulse_work",
        "W_leg decides, most of it at the leg's start or stop impulse (the template's instant "
        "impulse against the anchor's ramp, a tip held or slipping there)"},
-      {"leg_rotation_work", "W_leg decides, most of it during the leg's rotation"},
-      {"barrier_differs", "E_barrier decides (the anchors' wing rods have mass)"},
-      {"unexplained", "none of the above fits; the numbers are given"},
+      {Cause::kLegRotationWork, "leg_rotation_work", "W_leg decides, most of it during the leg's rotation"},
+      {Cause::kBarrierDiffers, "barrier_differs", "E_barrier decides (the anchors' wing rods have mass)"},
+      {Cause::kUnexplained, "unexplained", "none of the above fits; the numbers are given"},
+      {Cause::kMixed, "mixed",
+       "a point's overall cause when its anchors differ from the template for different causes "
+       "(each anchor's own cause is given beside it)"},
   };
   return kCauses;
 }
+
+const char* CauseName(Cause c) { return ExplainCauses()[static_cast<std::size_t>(c)].name; }
 
 std::string ExplainCausesMarkdown() {
   std::string md = "| cause | when |\n| --- | --- |\n";
@@ -281,7 +287,7 @@ namespace {
 
 /// The template against one anchor: the verdict and the first divergence of their landings.
 nlohmann::json ComparePair(const model::ExperimentSpec& spec, const ExplainRun& t,
-                           const ExplainRun& a, std::string& text) {
+                           const ExplainRun& a, std::string& text, Cause* cause) {
   const std::string an = model::EngineName(a.engine);
   const double from = std::max(0.0, t.result.budget.window_start);
   const double window_end = std::max(t.result.budget.window_end, a.result.budget.window_end);
@@ -298,17 +304,18 @@ nlohmann::json ComparePair(const model::ExperimentSpec& spec, const ExplainRun& 
   const bool ts = model::IsSuccess(t.result.outcome), as = model::IsSuccess(a.result.outcome);
   Verdict v;
   if (ts == as) {
-    v = {"same_outcome", "none", "both " + std::string(ts ? "succeed" : "fail")};
+    v = {Cause::kSameOutcome, "none", "both " + std::string(ts ? "succeed" : "fail")};
   } else if ((t.result.budget.margin > 0) == (a.result.budget.margin > 0)) {
     v = OutsideTheWindow(spec, t, a);
   } else {
     v = DecidingTerm(t, a, in_window(lt), in_window(la));
   }
+  *cause = v.cause;
   nlohmann::json j{{"anchor", an},
                    {"template_outcome", model::OutcomeName(t.result.outcome)},
                    {"anchor_outcome", model::OutcomeName(a.result.outcome)},
                    {"differs", ts != as},
-                   {"cause", v.cause},
+                   {"cause", CauseName(v.cause)},
                    {"deciding_term", v.deciding},
                    {"because", v.because}};
   nlohmann::json diffs = nlohmann::json::object();
@@ -322,7 +329,8 @@ nlohmann::json ComparePair(const model::ExperimentSpec& spec, const ExplainRun& 
   diffs["E_collision_J"] = a.result.budget.E_collision - t.result.budget.E_collision;
   j["differences_J"] = diffs;  // anchor - template
   text += "template vs " + an + ": template " + model::OutcomeName(t.result.outcome) + ", " + an +
-          " " + model::OutcomeName(a.result.outcome) + "\n  cause: " + v.cause + " (" + v.because +
+          " " + model::OutcomeName(a.result.outcome) + "\n  cause: " + CauseName(v.cause) + " (" +
+          v.because +
           ")\n  deciding term: " + v.deciding + "\n";
   const long i = FirstDivergence(lt, la);
   if (i < 0) {
@@ -394,8 +402,8 @@ Explanation Explain(const model::ExperimentSpec& spec, const std::vector<Explain
                 model::RadToDeg(p.wing_amplitude), model::RadToDeg(p.leg_amplitude), p.phase,
                 spec.control.single_stroke ? "single stroke" : "whole attempt");
   e.text = head + BudgetTable(runs);
-  e.json = {{"wing_amplitude_deg", compare::EchoDeg(p.wing_amplitude)},
-            {"leg_amplitude_deg", compare::EchoDeg(p.leg_amplitude)},
+  e.json = {{"wing_amplitude_deg", EchoDeg(p.wing_amplitude)},
+            {"leg_amplitude_deg", EchoDeg(p.leg_amplitude)},
             {"phase", p.phase},
             {"attempt", spec.control.single_stroke ? "single_stroke" : "whole"}};
   nlohmann::json engines = nlohmann::json::array();
@@ -417,25 +425,17 @@ Explanation Explain(const model::ExperimentSpec& spec, const std::vector<Explain
   }
   e.json["engines"] = engines;
   nlohmann::json pairs = nlohmann::json::array();
-  std::string causes;
+  Cause overall = Cause::kSameOutcome;
   for (std::size_t i = 1; i < runs.size(); ++i) {
-    pairs.push_back(ComparePair(spec, runs[0], runs[i], e.text));
-    const std::string c = pairs.back()["cause"];
-    if (c != "same_outcome") causes = causes.empty() || causes == c ? c : "mixed";
+    Cause c = Cause::kSameOutcome;
+    pairs.push_back(ComparePair(spec, runs[0], runs[i], e.text, &c));
+    if (c == Cause::kSameOutcome) continue;
+    overall = overall == Cause::kSameOutcome || overall == c ? c : Cause::kMixed;
   }
   e.json["comparisons"] = pairs;
-  e.json["cause"] = causes.empty() ? "same_outcome" : causes;
+  e.json["cause"] = CauseName(overall);
   e.text += "cause: " + e.json["cause"].get<std::string>() + "\n";
   return e;
-}
-
-Explanation ExplainPoint(const model::ExperimentSpec& spec,
-                         const std::vector<model::Engine>& anchors) {
-  std::vector<ExplainRun> runs(1 + anchors.size());
-  runs[0].engine = model::Engine::kTemplate;
-  for (std::size_t i = 0; i < anchors.size(); ++i) runs[i + 1].engine = anchors[i];
-  for (ExplainRun& r : runs) r.result = RunEngineTrial(r.engine, spec, spec.point, &r.trajectory);
-  return Explain(spec, runs);
 }
 
 std::string ExplanationLine(const Explanation& e) {
@@ -458,4 +458,4 @@ std::string ExplanationLine(const Explanation& e) {
   return line;
 }
 
-}  // namespace selfright::app
+}  // namespace selfright::compare

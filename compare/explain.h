@@ -1,4 +1,4 @@
-// `selfright explain`: why the template and an anchor give different outcomes at one point: the
+// Why the template and an anchor give different outcomes at one point, from their trials: the
 // budgets side by side, the term whose difference decides, the landings after the wing stop
 // aligned with their first divergence, and a named cause from a small documented vocabulary
 // (docs/compare.md, "Why they differ").
@@ -12,14 +12,32 @@
 #include "model/experiment.h"
 #include "model/trial_result.h"
 
-namespace selfright::app {
+namespace selfright::compare {
 
-/// The causes explain can name, each with what it means (docs/compare.md prints them).
+/// The causes explain can name: one anchor's against the template, and kMixed for a point whose
+/// anchors differ from the template for different causes.
+enum class Cause {
+  kSameOutcome,
+  kLaterStroke,
+  kMarginMissesOutcome,
+  kRocksAfterLanding,
+  kLandsOnOtherTip,
+  kTipsDifferWhileOpening,
+  kMotorImpulseWork,
+  kLegRotationWork,
+  kBarrierDiffers,
+  kUnexplained,
+  kMixed,
+};
+/// Each cause with the name files and reports spell and what it means (docs/compare.md prints
+/// them), in the enum's order.
 struct CauseInfo {
+  Cause cause;
   const char* name;
   const char* meaning;
 };
 const std::vector<CauseInfo>& ExplainCauses();
+const char* CauseName(Cause c);
 /// The vocabulary as the markdown table docs/compare.md holds (`selfright explain --causes`).
 std::string ExplainCausesMarkdown();
 
@@ -55,11 +73,7 @@ struct Explanation {
 };
 Explanation Explain(const model::ExperimentSpec& spec, const std::vector<ExplainRun>& runs);
 
-/// Runs the trials (template first, then `anchors`) and explains them.
-Explanation ExplainPoint(const model::ExperimentSpec& spec,
-                         const std::vector<model::Engine>& anchors);
-
 /// One line for a report: the point, each engine's outcome and the cause with its numbers.
 std::string ExplanationLine(const Explanation& e);
 
-}  // namespace selfright::app
+}  // namespace selfright::compare

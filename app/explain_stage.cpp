@@ -1,0 +1,37 @@
+#include "explain_stage.h"
+
+#include "engine_registry.h"
+#include "experiment/config.h"
+#include "model/grid.h"
+
+namespace selfright::app {
+
+compare::Explanation ExplainPoint(const model::ExperimentSpec& spec,
+                                  const std::vector<model::Engine>& anchors) {
+  std::vector<compare::ExplainRun> runs(1 + anchors.size());
+  runs[0].engine = model::Engine::kTemplate;
+  for (std::size_t i = 0; i < anchors.size(); ++i) runs[i + 1].engine = anchors[i];
+  for (compare::ExplainRun& r : runs)
+    r.result = RunEngineTrial(r.engine, spec, spec.point, &r.trajectory);
+  return compare::Explain(spec, runs);
+}
+
+std::vector<compare::CellExplanation> ExplainCells(const model::ExperimentSpec& spec,
+                                                   const std::vector<compare::ResultRow>& rows) {
+  std::vector<model::Engine> anchors;
+  for (const model::Engine e : spec.engines) {
+    if (model::IsAnchor(e)) anchors.push_back(e);
+  }
+  std::vector<compare::CellExplanation> out;
+  if (anchors.empty()) return out;
+  for (const compare::CellToExplain& c : compare::CellsToExplain(rows)) {
+    model::ExperimentSpec e = model::SpecForCell(spec, c.cell);
+    e.control.single_stroke = c.attempt == "single_stroke";
+    e.point = model::CellPoint(spec.grid, c.cell);
+    const compare::Explanation x = ExplainPoint(e, anchors);
+    out.push_back({c, x.json["cause"].get<std::string>(), compare::ExplanationLine(x), x.json});
+  }
+  return out;
+}
+
+}  // namespace selfright::app

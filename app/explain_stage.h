@@ -1,0 +1,24 @@
+// The explanation stage of a run, and `selfright explain`'s trials: the trials of a point run
+// again by every engine (with trajectories), handed to compare::Explain, which reads them.
+#pragma once
+
+#include <vector>
+
+#include "compare/explain.h"
+#include "compare/report.h"
+#include "compare/results.h"
+#include "model/experiment.h"
+
+namespace selfright::app {
+
+/// Runs the trials at spec.point (the template first, then `anchors`) and explains them.
+compare::Explanation ExplainPoint(const model::ExperimentSpec& spec,
+                                  const std::vector<model::Engine>& anchors);
+
+/// The stage between a run's trials and its report: every cell the report's "Why they differ"
+/// lists (compare::CellsToExplain), its trials run again and explained, in the report's order.
+/// None when the run has no anchor.
+std::vector<compare::CellExplanation> ExplainCells(const model::ExperimentSpec& spec,
+                                                   const std::vector<compare::ResultRow>& rows);
+
+}  // namespace selfright::app
