@@ -727,6 +727,23 @@ int AppendWhole(int fd, const std::string& text) {
   return 0;
 }
 
+/// What a trial counts toward in the progress lines: its engine and variant.
+std::string ProgressKind(const Sweep& s) {
+  return std::string(model::EngineName(s.engine)) + (s.variant.empty() ? "" : " " + s.variant);
+}
+
+/// The run's first progress line: what it runs, on how many workers, into which folder.
+std::string StartLine(const model::ExperimentSpec& spec, const std::vector<Sweep>& sweeps,
+                      std::size_t trials, std::size_t cells, int threads, const std::string& out) {
+  std::string engines_text;
+  for (model::Engine e : spec.engines)
+    engines_text += (engines_text.empty() ? "" : ", ") + std::string(model::EngineName(e));
+  return "selfright run: " + std::to_string(cells) + " cells x " + std::to_string(sweeps.size()) +
+         " sweeps (" + engines_text + "; " + std::to_string(spec.anchor_variants.size()) +
+         " anchor variants) = " + std::to_string(trials) + " trials to run, " +
+         std::to_string(threads) + " workers, into " + out;
+}
+
 /// Runs the trials on worker processes (or MPI ranks), appending each one's rows to
 /// cells.partial.csv as it finishes and to `done`.
 void RunTrials(const model::ExperimentSpec& spec, const std::vector<Sweep>& sweeps,
@@ -745,20 +762,10 @@ void RunTrials(const model::ExperimentSpec& spec, const std::vector<Sweep>& swee
   std::string write_error;
   std::atomic<bool> stop{false};
   // Progress: a start line, then lines a log can keep; ETA per engine and variant.
-  const auto kind_of = [&](const Sweep& s) {
-    return std::string(model::EngineName(s.engine)) + (s.variant.empty() ? "" : " " + s.variant);
-  };
   std::map<std::string, std::size_t> totals;
-  for (const cluster::Job& j : jobs) ++totals[kind_of(sweeps[j.second])];
-  std::string engines_text;
-  for (model::Engine e : spec.engines)
-    engines_text += (engines_text.empty() ? "" : ", ") + std::string(model::EngineName(e));
-  Progress progress("selfright run: " + std::to_string(mine.size()) + " cells x " +
-                        std::to_string(sweeps.size()) + " sweeps (" + engines_text + "; " +
-                        std::to_string(spec.anchor_variants.size()) +
-                        " anchor variants) = " + std::to_string(jobs.size()) + " trials to run, " +
-                        std::to_string(threads) + " workers, into " + out,
-                    totals, threads, !opt.quiet);
+  for (const cluster::Job& j : jobs) ++totals[ProgressKind(sweeps[j.second])];
+  Progress progress(StartLine(spec, sweeps, jobs.size(), mine.size(), threads, out), totals,
+                    threads, !opt.quiet);
   std::atomic<std::size_t> finished{0};
   std::atomic<bool> interrupted{false};
   const auto record = [&](std::size_t j, const std::string& rows, double seconds) {
@@ -786,7 +793,7 @@ void RunTrials(const model::ExperimentSpec& spec, const std::vector<Sweep>& swee
       }
       for (auto& [key, line] : fresh) done[key] = std::move(line);
     }
-    progress.Done(kind_of(s), seconds);
+    progress.Done(ProgressKind(s), seconds);
     // Outside the lock: the caller's hook may take a lock of its own (Python's GIL).
     if (opt.on_progress && !opt.on_progress(++finished, jobs.size())) {
       interrupted = true;

@@ -171,101 +171,122 @@ bool ReadNumber(const toml::node& n, double* out) {
   return false;
 }
 
+/// An axis value's range check; one problem when it fails (`where` a table: a range's value).
+bool AxisValueInRange(const KeySpec& k, double v, const toml::node& where, Problems& probs) {
+  const std::string why = RangeProblem(k, v);
+  if (why.empty()) return true;
+  const bool from_range = where.is_table();
+  probs.Add(where.source(), k.Path(), from_range ? FormatDouble(v) : NodeText(where),
+            std::string(from_range ? "a value of the range is " : "is ") + why);
+  return false;
+}
+
+/// An axis written as a list of numbers: each in range, strictly increasing.
+void ReadAxisList(const KeySpec& k, const toml::array& arr, const toml::node& n,
+                  std::vector<double>& values, Problems& probs) {
+  const std::string path = k.Path();
+  if (arr.empty()) {
+    probs.Add(n.source(), path, "[]",
+              "empty list (allowed: a non-empty list of numbers, or {start, stop, step})");
+    return;
+  }
+  for (const toml::node& e : arr) {
+    double v = 0;
+    if (!ReadNumber(e, &v)) {
+      probs.Add(e.source(), path, NodeText(e),
+                "not a number (allowed: numbers in " + k.range.Text() + ")");
+      continue;
+    }
+    if (AxisValueInRange(k, v, e, probs)) values.push_back(v);
+  }
+  for (std::size_t i = 1; i < values.size(); ++i) {
+    if (!(values[i] > values[i - 1])) {
+      probs.Add(n.source(), path, NodeText(n), "values must be strictly increasing");
+      break;
+    }
+  }
+}
+
+/// The start, stop and step of a range table, each a number; false (problems added) otherwise.
+bool ReadRangeParts(const std::string& path, const toml::table& t, const toml::node& n,
+                    double parts[3], Problems& probs) {
+  bool ok = true;
+  for (auto&& [key, val] : t) {
+    const std::string kk(key.str());
+    if (kk != "start" && kk != "stop" && kk != "step") {
+      probs.Add(key.source(), path + "." + kk, NodeText(val),
+                "unknown key (allowed: start, stop, step)");
+      ok = false;
+    }
+  }
+  const char* names[3] = {"start", "stop", "step"};
+  for (int i = 0; i < 3; ++i) {
+    const toml::node* pn = t.get(names[i]);
+    if (!pn) {
+      probs.Add(n.source(), path + "." + names[i], "",
+                "missing (a range needs start, stop and step)");
+      ok = false;
+    } else if (!ReadNumber(*pn, &parts[i])) {
+      probs.Add(pn->source(), path + "." + names[i], NodeText(*pn), "not a number");
+      ok = false;
+    }
+  }
+  return ok;
+}
+
+/// An axis written as {start, stop, step}: values from an integer count, each in range; false
+/// when the range itself is wrong (no values).
+bool ReadAxisRange(const KeySpec& k, const toml::table& t, const toml::node& n,
+                   std::vector<double>& values, Problems& probs) {
+  const std::string path = k.Path();
+  double parts[3] = {0, 0, 0};
+  if (!ReadRangeParts(path, t, n, parts, probs)) return false;
+  const double start = parts[0], stop = parts[1], step = parts[2];
+  if (!(step > 0)) {
+    probs.Add(t.get("step")->source(), path + ".step", NodeText(*t.get("step")),
+              "must be > 0 (allowed: (0, inf))");
+    return false;
+  }
+  if (!(stop >= start)) {
+    probs.Add(t.get("stop")->source(), path + ".stop", NodeText(*t.get("stop")),
+              "must be >= start = " + FormatDouble(start));
+    return false;
+  }
+  // Values come from an integer count (start + k * step), never a running sum.
+  const double count_real = (stop - start) / step;
+  const double count = std::round(count_real);
+  if (std::abs(count_real - count) > 1e-9 * std::max(1.0, count)) {
+    probs.Add(t.get("step")->source(), path + ".step", NodeText(*t.get("step")),
+              "(stop - start) / step = " + FormatDouble(count_real) + " is not a whole number");
+    return false;
+  }
+  if (count < 1 && stop > start) {
+    probs.Add(t.get("step")->source(), path + ".step", NodeText(*t.get("step")),
+              "is larger than stop - start = " + FormatDouble(stop - start) +
+                  " (allowed: a step that fits at least once, or start = stop)");
+    return false;
+  }
+  if (count > 1e6) {
+    probs.Add(n.source(), path, NodeText(n), "more than 1e6 values on one axis");
+    return false;
+  }
+  for (long i = 0; i <= static_cast<long>(count); ++i) {
+    const double v = i == static_cast<long>(count) ? stop : start + static_cast<double>(i) * step;
+    if (!AxisValueInRange(k, v, n, probs)) break;  // one message per range is enough
+    values.push_back(v);
+  }
+  return true;
+}
+
 void ReadAxis(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Problems& probs) {
   std::vector<double> values;
-  const std::string path = k.Path();
-  auto check = [&](double v, const toml::node& where) {
-    const std::string why = RangeProblem(k, v);
-    if (!why.empty()) {
-      const bool from_range = where.is_table();
-      probs.Add(where.source(), path, from_range ? FormatDouble(v) : NodeText(where),
-                std::string(from_range ? "a value of the range is " : "is ") + why);
-      return false;
-    }
-    return true;
-  };
   if (const toml::array* arr = n.as_array()) {
-    if (arr->empty()) {
-      probs.Add(n.source(), path, "[]",
-                "empty list (allowed: a non-empty list of numbers, or {start, stop, step})");
-      return;
-    }
-    for (const toml::node& e : *arr) {
-      double v = 0;
-      if (!ReadNumber(e, &v)) {
-        probs.Add(e.source(), path, NodeText(e),
-                  "not a number (allowed: numbers in " + k.range.Text() + ")");
-        continue;
-      }
-      if (check(v, e)) values.push_back(v);
-    }
-    for (std::size_t i = 1; i < values.size(); ++i) {
-      if (!(values[i] > values[i - 1])) {
-        probs.Add(n.source(), path, NodeText(n), "values must be strictly increasing");
-        break;
-      }
-    }
+    ReadAxisList(k, *arr, n, values, probs);
+    if (arr->empty()) return;
   } else if (const toml::table* t = n.as_table()) {
-    double start = 0, stop = 0, step = 0;
-    bool ok = true;
-    for (auto&& [key, val] : *t) {
-      const std::string kk(key.str());
-      if (kk != "start" && kk != "stop" && kk != "step") {
-        probs.Add(key.source(), path + "." + kk, NodeText(val),
-                  "unknown key (allowed: start, stop, step)");
-        ok = false;
-      }
-    }
-    for (const char* part : {"start", "stop", "step"}) {
-      const toml::node* pn = t->get(part);
-      double v = 0;
-      if (!pn) {
-        probs.Add(n.source(), path + "." + part, "",
-                  "missing (a range needs start, stop and step)");
-        ok = false;
-      } else if (!ReadNumber(*pn, &v)) {
-        probs.Add(pn->source(), path + "." + part, NodeText(*pn), "not a number");
-        ok = false;
-      } else {
-        (std::string(part) == "start" ? start : std::string(part) == "stop" ? stop : step) = v;
-      }
-    }
-    if (!ok) return;
-    if (!(step > 0)) {
-      probs.Add(t->get("step")->source(), path + ".step", NodeText(*t->get("step")),
-                "must be > 0 (allowed: (0, inf))");
-      return;
-    }
-    if (!(stop >= start)) {
-      probs.Add(t->get("stop")->source(), path + ".stop", NodeText(*t->get("stop")),
-                "must be >= start = " + FormatDouble(start));
-      return;
-    }
-    // Values come from an integer count (start + k * step), never a running sum.
-    const double count_real = (stop - start) / step;
-    const double count = std::round(count_real);
-    if (std::abs(count_real - count) > 1e-9 * std::max(1.0, count)) {
-      probs.Add(t->get("step")->source(), path + ".step", NodeText(*t->get("step")),
-                "(stop - start) / step = " + FormatDouble(count_real) + " is not a whole number");
-      return;
-    }
-    if (count < 1 && stop > start) {
-      probs.Add(t->get("step")->source(), path + ".step", NodeText(*t->get("step")),
-                "is larger than stop - start = " + FormatDouble(stop - start) +
-                    " (allowed: a step that fits at least once, or start = stop)");
-      return;
-    }
-    if (count > 1e6) {
-      probs.Add(n.source(), path, NodeText(n), "more than 1e6 values on one axis");
-      return;
-    }
-    for (long i = 0; i <= static_cast<long>(count); ++i) {
-      const double v = i == static_cast<long>(count) ? stop : start + static_cast<double>(i) * step;
-      if (!check(v, n)) break;  // one message per range is enough
-      values.push_back(v);
-    }
+    if (!ReadAxisRange(k, *t, n, values, probs)) return;
   } else {
-    probs.Add(n.source(), path, NodeText(n),
+    probs.Add(n.source(), k.Path(), NodeText(n),
               "wrong type (allowed: a list of numbers, or {start, stop, step})");
     return;
   }
@@ -301,104 +322,119 @@ std::vector<std::string> ReadNameList(const KeySpec& k, const toml::node& n, Pro
   return ok ? names : std::vector<std::string>{};
 }
 
-void ReadKey(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Problems& probs) {
+void ReadDoubleKey(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Problems& probs) {
+  double v = 0;
+  if (!ReadNumber(n, &v)) {
+    probs.Add(n.source(), k.Path(), NodeText(n),
+              "wrong type: expected a number (allowed: " + k.range.Text() + ")");
+    return;
+  }
+  if (const std::string why = RangeProblem(k, v); !why.empty()) {
+    probs.Add(n.source(), k.Path(), NodeText(n), why);
+    return;
+  }
+  k.num(spec) = v * k.scale;
+}
+
+void ReadIntKey(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Problems& probs) {
   const std::string path = k.Path();
+  if (!n.is_integer()) {
+    probs.Add(n.source(), path, NodeText(n),
+              "wrong type: expected an integer (allowed: " + k.range.Text() + ")");
+    return;
+  }
+  const double v = static_cast<double>(*n.value<int64_t>());
+  if (k.name == "leg_first_direction" && v != 1 && v != -1) {
+    probs.Add(n.source(), path, NodeText(n), "not an allowed value (allowed: 1 or -1)");
+    return;
+  }
+  if (!k.range.Contains(v)) {
+    probs.Add(n.source(), path, NodeText(n),
+              "outside the allowed range (allowed: " + k.range.Text() + ")");
+    return;
+  }
+  k.set_int(spec, static_cast<long>(v));
+}
+
+void ReadStringKey(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Problems& probs) {
+  if (!n.is_string()) {
+    probs.Add(n.source(), k.Path(), NodeText(n), "wrong type: expected a string");
+    return;
+  }
+  const std::string v = *n.value<std::string>();
+  if (!k.set_text(spec, v)) {
+    std::string allowed;
+    for (const auto& c : k.choices) allowed += (allowed.empty() ? "" : ", ") + ("\"" + c + "\"");
+    if (allowed.empty())
+      allowed = "1 to 64 of the characters A-Z a-z 0-9 . _ -, not first '.' or '-'";
+    probs.Add(n.source(), k.Path(), NodeText(n), "not an allowed value (allowed: " + allowed + ")");
+  }
+}
+
+/// The list keys: output.figure_formats, engines.variants, engines.attempts, engines.run.
+void ReadListKey(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Problems& probs) {
+  if (k.kind == Kind::kVariants) {
+    // An empty list is allowed here: no variants, certainty from the anchors' agreement only.
+    if (const toml::array* arr = n.as_array(); arr && arr->empty()) {
+      spec.anchor_variants.clear();
+      return;
+    }
+  }
+  const std::vector<std::string> names = ReadNameList(k, n, probs);
+  if (names.empty()) return;
   switch (k.kind) {
-    case Kind::kDouble: {
-      double v = 0;
-      if (!ReadNumber(n, &v)) {
-        probs.Add(n.source(), path, NodeText(n),
-                  "wrong type: expected a number (allowed: " + k.range.Text() + ")");
+    case Kind::kFormats:
+      if (std::find(names.begin(), names.end(), "svg") == names.end()) {
+        probs.Add(n.source(), k.Path(), NodeText(n),
+                  "must include \"svg\" (the PNG and PDF are made from it)");
         return;
       }
-      if (const std::string why = RangeProblem(k, v); !why.empty()) {
-        probs.Add(n.source(), path, NodeText(n), why);
-        return;
-      }
-      k.num(spec) = v * k.scale;
+      spec.output.figure_formats = names;
       return;
-    }
-    case Kind::kInt: {
-      if (!n.is_integer()) {
-        probs.Add(n.source(), path, NodeText(n),
-                  "wrong type: expected an integer (allowed: " + k.range.Text() + ")");
-        return;
-      }
-      const double v = static_cast<double>(*n.value<int64_t>());
-      if (k.name == "leg_first_direction" && v != 1 && v != -1) {
-        probs.Add(n.source(), path, NodeText(n), "not an allowed value (allowed: 1 or -1)");
-        return;
-      }
-      if (!k.range.Contains(v)) {
-        probs.Add(n.source(), path, NodeText(n),
-                  "outside the allowed range (allowed: " + k.range.Text() + ")");
-        return;
-      }
-      k.set_int(spec, static_cast<long>(v));
+    case Kind::kVariants:
+      spec.anchor_variants = names;
       return;
-    }
-    case Kind::kBool: {
+    case Kind::kAttempts:
+      spec.attempts = names;
+      return;
+    case Kind::kEngines:
+      spec.engines.clear();
+      for (const auto& name : names) {
+        spec.engines.push_back(FindEngine(name)->engine);  // names checked by the schema
+      }
+      return;
+    default:
+      return;
+  }
+}
+
+void ReadKey(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Problems& probs) {
+  switch (k.kind) {
+    case Kind::kDouble:
+      ReadDoubleKey(k, n, spec, probs);
+      return;
+    case Kind::kInt:
+      ReadIntKey(k, n, spec, probs);
+      return;
+    case Kind::kBool:
       if (!n.is_boolean()) {
-        probs.Add(n.source(), path, NodeText(n), "wrong type: expected true or false");
+        probs.Add(n.source(), k.Path(), NodeText(n), "wrong type: expected true or false");
         return;
       }
       k.flag(spec) = *n.value<bool>();
       return;
-    }
-    case Kind::kString: {
-      if (!n.is_string()) {
-        probs.Add(n.source(), path, NodeText(n), "wrong type: expected a string");
-        return;
-      }
-      const std::string v = *n.value<std::string>();
-      if (!k.set_text(spec, v)) {
-        std::string allowed;
-        for (const auto& c : k.choices)
-          allowed += (allowed.empty() ? "" : ", ") + ("\"" + c + "\"");
-        if (allowed.empty())
-          allowed = "1 to 64 of the characters A-Z a-z 0-9 . _ -, not first '.' or '-'";
-        probs.Add(n.source(), path, NodeText(n), "not an allowed value (allowed: " + allowed + ")");
-      }
+    case Kind::kString:
+      ReadStringKey(k, n, spec, probs);
       return;
-    }
     case Kind::kAxis:
       ReadAxis(k, n, spec, probs);
       return;
-    case Kind::kFormats: {
-      const std::vector<std::string> names = ReadNameList(k, n, probs);
-      if (!names.empty()) {
-        if (std::find(names.begin(), names.end(), "svg") == names.end()) {
-          probs.Add(n.source(), path, NodeText(n),
-                    "must include \"svg\" (the PNG and PDF are made from it)");
-          return;
-        }
-        spec.output.figure_formats = names;
-      }
-      return;
-    }
-    case Kind::kVariants: {
-      // An empty list is allowed here: no variants, certainty from the anchors' agreement only.
-      if (const toml::array* arr = n.as_array(); arr && arr->empty()) {
-        spec.anchor_variants.clear();
-        return;
-      }
-      const std::vector<std::string> names = ReadNameList(k, n, probs);
-      if (!names.empty()) spec.anchor_variants = names;
-      return;
-    }
+    case Kind::kFormats:
+    case Kind::kVariants:
     case Kind::kAttempts:
-    case Kind::kEngines: {
-      const std::vector<std::string> names = ReadNameList(k, n, probs);
-      if (k.kind == Kind::kAttempts) {
-        if (!names.empty()) spec.attempts = names;
-      } else if (!names.empty()) {
-        spec.engines.clear();
-        for (const auto& name : names) {
-          spec.engines.push_back(FindEngine(name)->engine);  // names checked by the schema
-        }
-      }
+    case Kind::kEngines:
+      ReadListKey(k, n, spec, probs);
       return;
-    }
   }
 }
 
@@ -571,6 +607,53 @@ void ValidityChecks(const toml::table& root, const ExperimentSpec& spec, Problem
   }
 }
 
+/// An anchor trial is one wing period (plus a ramp) of fixed steps: refuse a step that would take
+/// more than anchor.max_steps, before anything runs.
+void AnchorStepChecks(const ExperimentSpec& spec, Problems& probs,
+                      const std::function<toml::source_region(const char*, const char*)>& where) {
+  const double anchor_duration = spec.actuation.wing_period + spec.anchor.motor_ramp;
+  for (const Engine eng : spec.engines) {
+    const EngineInfo& info = InfoOf(eng);
+    if (!info.time_step) continue;
+    const double dt = info.time_step(spec);
+    const double steps = std::ceil(anchor_duration / dt);
+    if (steps > static_cast<double>(spec.anchor.max_steps)) {
+      probs.Add(
+          where(info.name, "time_step_s"), std::string(info.name) + ".time_step_s",
+          FormatDouble(dt),
+          "a trial of " + FormatDouble(anchor_duration) + " s would take " + FormatDouble(steps) +
+              " steps, more than anchor.max_steps = " + std::to_string(spec.anchor.max_steps) +
+              " (allowed: >= " +
+              FormatDouble(anchor_duration / static_cast<double>(spec.anchor.max_steps)) + " s)");
+    }
+  }
+}
+
+/// The grid's cell count against grid.max_cells (in floating point: a product of axis sizes can
+/// pass 2^64); false, with the problem, when it is over.
+bool CellCountCheck(const ExperimentSpec& spec, Problems& probs,
+                    const std::function<toml::source_region(const char*, const char*)>& where) {
+  // The cell count in floating point: a product of axis sizes can pass 2^64.
+  double cells = static_cast<double>(BaseCellCount(spec.grid));
+  if (spec.analysis.kind == AnalysisKind::kValidity) {
+    // One key at a time: every key's values but its base, and the base once.
+    double settings = 1;
+    for (std::size_t i = 0; i < spec.grid.sweep.size(); ++i)
+      settings += static_cast<double>(OneAtATime(spec, i).sweep.values.size() - 1);
+    cells *= settings;
+  } else {
+    for (const auto& s : spec.grid.sweep) cells *= static_cast<double>(s.values.size());
+  }
+  if (cells > static_cast<double>(spec.grid.max_cells)) {
+    probs.Add(where("grid", "max_cells"), "grid.max_cells", std::to_string(spec.grid.max_cells),
+              "the grid has " + FormatDouble(cells) +
+                  " cells, more than the cap (allowed: at most grid.max_cells; "
+                  "raise it to run a larger grid)");
+    return false;
+  }
+  return true;
+}
+
 void CrossFieldChecks(const toml::table& root, const ExperimentSpec& spec, Problems& probs) {
   auto where = [&](const char* table, const char* key) {
     if (auto t = root.get_as<toml::table>(table)) {
@@ -580,26 +663,7 @@ void CrossFieldChecks(const toml::table& root, const ExperimentSpec& spec, Probl
     return toml::source_region{};
   };
   if (probs.HasProblemIn("actuation") || probs.HasProblemIn("grid")) return;
-  {
-    // The cell count in floating point: a product of axis sizes can pass 2^64.
-    double cells = static_cast<double>(BaseCellCount(spec.grid));
-    if (spec.analysis.kind == AnalysisKind::kValidity) {
-      // One key at a time: every key's values but its base, and the base once.
-      double settings = 1;
-      for (std::size_t i = 0; i < spec.grid.sweep.size(); ++i)
-        settings += static_cast<double>(OneAtATime(spec, i).sweep.values.size() - 1);
-      cells *= settings;
-    } else {
-      for (const auto& s : spec.grid.sweep) cells *= static_cast<double>(s.values.size());
-    }
-    if (cells > static_cast<double>(spec.grid.max_cells)) {
-      probs.Add(where("grid", "max_cells"), "grid.max_cells", std::to_string(spec.grid.max_cells),
-                "the grid has " + FormatDouble(cells) +
-                    " cells, more than the cap (allowed: at most grid.max_cells; "
-                    "raise it to run a larger grid)");
-      return;
-    }
-  }
+  if (!CellCountCheck(spec, probs, where)) return;
   if (spec.analysis.kind == AnalysisKind::kValidity) {
     ValidityChecks(root, spec, probs, where);
     return;
@@ -626,24 +690,7 @@ void CrossFieldChecks(const toml::table& root, const ExperimentSpec& spec, Probl
               "must equal 2 * (leg_stroke_duration_s + leg_hold_s) = " + FormatDouble(leg_cycle) +
                   " (a half period is one stroke then one hold)");
   }
-  // An anchor trial is one wing period (plus a ramp) of fixed steps: refuse a step that would
-  // take more than anchor.max_steps, before anything runs.
-  const double anchor_duration = a.wing_period + spec.anchor.motor_ramp;
-  for (const Engine eng : spec.engines) {
-    const EngineInfo& info = InfoOf(eng);
-    if (!info.time_step) continue;
-    const double dt = info.time_step(spec);
-    const double steps = std::ceil(anchor_duration / dt);
-    if (steps > static_cast<double>(spec.anchor.max_steps)) {
-      probs.Add(
-          where(info.name, "time_step_s"), std::string(info.name) + ".time_step_s",
-          FormatDouble(dt),
-          "a trial of " + FormatDouble(anchor_duration) + " s would take " + FormatDouble(steps) +
-              " steps, more than anchor.max_steps = " + std::to_string(spec.anchor.max_steps) +
-              " (allowed: >= " +
-              FormatDouble(anchor_duration / static_cast<double>(spec.anchor.max_steps)) + " s)");
-    }
-  }
+  AnchorStepChecks(spec, probs, where);
   AnchorRelaxationChecks(spec, probs, where);
   if (probs.HasProblemIn("trial") || probs.HasProblemIn("grid")) return;
   // Wing: opening + hold + closing at the largest amplitude used must fit in one wing period.

@@ -561,6 +561,17 @@ void KeepBetter(const ImpulseResult& r, const PriorityKey& key, ImpulseResult* b
   }
 }
 
+/// Whether a fixed tip takes whatever tangential impulse it needs (Eq. 21 at a motor event).
+/// Under kPaperPivot not at a leg start or stop while the wings open (the wing rate, positive, is
+/// the same before and after): there the tips slide (Approximation 3) and friction is bounded.
+bool UnboundedStick(const Drive& before, const Drive& after, ImpulseKind kind,
+                    model::PivotImpulseRule pivot_rule) {
+  const bool leg_event_while_opening = before.omega_w > 0 && after.omega_w == before.omega_w;
+  return kind == ImpulseKind::kActuation &&
+         (pivot_rule == model::PivotImpulseRule::kPaper ||
+          (pivot_rule == model::PivotImpulseRule::kPaperPivot && !leg_event_while_opening));
+}
+
 }  // namespace
 
 ImpulseResult SolveImpulse(const model::RobotParams& robot, const ContactTolerances& tol,
@@ -568,14 +579,7 @@ ImpulseResult SolveImpulse(const model::RobotParams& robot, const ContactToleran
                            ImpulseKind kind, int collider, model::AirborneLegRule airborne_rule,
                            model::PivotImpulseRule pivot_rule) {
   const double mu = robot.friction;
-  // Eq. 21 at a motor event: a fixed tip takes whatever tangential impulse it needs. Under
-  // kPaperPivot not at a leg start or stop while the wings open (the wing rate, positive, is the
-  // same before and after): there the tips slide (Approximation 3) and friction is bounded.
-  const bool leg_event_while_opening = before.omega_w > 0 && after.omega_w == before.omega_w;
-  const bool unbounded_stick =
-      kind == ImpulseKind::kActuation &&
-      (pivot_rule == model::PivotImpulseRule::kPaper ||
-       (pivot_rule == model::PivotImpulseRule::kPaperPivot && !leg_event_while_opening));
+  const bool unbounded_stick = UnboundedStick(before, after, kind, pivot_rule);
   const double m = robot.leg_mass;
   // Generalized momentum before, with the leg's pre-event rate: p- = mass qd- + m J_L^T b_L-.
   const Vec3 p_minus = CalcGeneralizedMomentum(robot, k);
