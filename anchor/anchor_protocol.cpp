@@ -70,19 +70,21 @@ AnchorDrive HoldDrive(double wing_angle, double leg_angle) {
 
 }  // namespace
 
-const char* AnchorPartName(int part) {
+Part AnchorPart(int part) {
   switch (part) {
     case kAnchorBody:
-      return "body";
+      return Part::kBody;
     case kAnchorLeftWing:
-      return "left";
+      return Part::kLeft;
     case kAnchorRightWing:
-      return "right";
+      return Part::kRight;
     case kAnchorLeg:
-      return "leg";
+      return Part::kLeg;
   }
-  return "?";
+  return Part::kNone;
 }
+
+const char* AnchorPartName(int part) { return Name(AnchorPart(part)); }
 
 AnchorTrialSpec MakeAnchorTrialSpec(const ExperimentSpec& e, const TrialPoint& point) {
   return AnchorTrialSpec{e.robot, e.actuation, point, e.anchor, e.control};
@@ -335,7 +337,7 @@ void AnchorTrial::ContactEvents(const StepRecord& s) {
     e.t = s.t1;
     e.step = res_.steps;
     e.kind = o.touching[ui] ? EventKind::kContactOnset : EventKind::kLiftoff;
-    e.tip = AnchorPartName(i);
+    e.tip = AnchorPart(i);
     e.dE = s.e_after - s.e_before;
     e.contact_work = w.ground;
     e.motor_work = s.motor_work;
@@ -410,7 +412,7 @@ bool AnchorTrial::Judge(const StepRecord& s) {
   if (side != 0 && side == cross_side_) {
     if (s.t1 - cross_start_ >= as_.success_hold - kTimeSlack) {
       res_.t_success = cross_start_;
-      res_.side = side > 0 ? "right" : "left";
+      res_.side = Name(side > 0 ? Part::kRight : Part::kLeft);
       res_.outcome =
           cross_start_ < prof_.t_close_start() ? Outcome::kSuccess : Outcome::kSuccessWhileClosing;
       res_.reason = "CoM passed over the " + res_.side + " wing tip and stayed beyond it " +

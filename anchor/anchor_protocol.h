@@ -30,7 +30,8 @@ inline constexpr int kAnchorParts = 4;
 /// listed contacts). A resting tip is below the ground (penetration 6e-14 m in Bullet, 6.7e-6 m in
 /// MuJoCo's soft contact, AnchorConformance.RestsOnBothTipsWithoutDrift), so it touches in both.
 inline constexpr double kAnchorTouchDistance = 1e-5;
-/// "body", "left", "right", "leg" (the event log's tip names).
+/// The part of the robot an anchor part index is (the event log's `tip`), and its name.
+Part AnchorPart(int part);
 const char* AnchorPartName(int part);
 
 /// A vector in the x-z plane (frames.h), SI units.

@@ -1,7 +1,8 @@
 # The application: engine dispatch, variants, sweeps on worker processes, results folders, resume,
 # shards, MPI, the experiment commands (a library, so tests can drive it) and the selfright
 # executable, whose main.cpp only parses the command line.
-add_library(selfright_app STATIC engine_registry.cpp variants.cpp convergence.cpp sweep.cpp run_job.cpp
+add_library(selfright_app STATIC engine_registry.cpp variants.cpp convergence.cpp sweep.cpp run_rows.cpp
+  output_folder.cpp finish_run.cpp run_job.cpp merge_job.cpp
   analysis_commands.cpp experiments.cpp trial_view.cpp explain_stage.cpp validity.cpp)
 selfright_include_root(selfright_app app "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(selfright_app

@@ -70,7 +70,8 @@ namespace {
 /// Eq. 22 prediction, the outcome boundary otherwise.
 std::vector<compare::BoundaryPoint> BoundaryOf(const compare::OutcomeMap& m,
                                                const std::string& attempt) {
-  return attempt == "prediction" ? compare::MarginBoundary(m) : compare::OutcomeBoundary(m);
+  return attempt == model::kPredictionAttempt ? compare::MarginBoundary(m)
+                                              : compare::OutcomeBoundary(m);
 }
 
 bool PhaseWanted(const std::vector<double>& phases, double phase) {
@@ -104,9 +105,9 @@ nlohmann::json ShiftRowsJson(const std::vector<compare::BoundaryShiftRow>& shift
 }  // namespace
 
 std::string CompareAttemptOfB(const CompareOptions& opt) {
-  return !opt.attempt_b.empty()        ? opt.attempt_b
-         : opt.attempt == "prediction" ? std::string("single_stroke")
-                                       : opt.attempt;
+  return !opt.attempt_b.empty()                     ? opt.attempt_b
+         : opt.attempt == model::kPredictionAttempt ? std::string(model::kSingleStrokeAttempt)
+                                                    : opt.attempt;
 }
 
 namespace {
@@ -164,8 +165,8 @@ bool CompareMap(const CompareOptions& opt, const std::string& att_b, const compa
                 Fmt(g.mean_abs_offset_deg, 2).c_str(), where.first.c_str());
   table << line;
   // The signed boundary shift per leg amplitude, B against A.
-  const auto shifts =
-      compare::BoundaryShifts(a, b, opt.attempt == "prediction", att_b == "prediction");
+  const auto shifts = compare::BoundaryShifts(a, b, opt.attempt == model::kPredictionAttempt,
+                                              att_b == model::kPredictionAttempt);
   table << compare::BoundaryShiftTable(shifts, opt.dir_a, opt.dir_b);
   nlohmann::json j = AgreementJson(where.second, g);
   j["setting"] = where.first;
@@ -189,7 +190,8 @@ CompareResult CompareFolders(const CompareOptions& opt) {
   }
   for (const auto& [flag, v] : {std::pair<const char*, std::string>{"--attempt", opt.attempt},
                                 {"--attempt-b", CompareAttemptOfB(opt)}}) {
-    if (v != "whole" && v != "single_stroke" && v != "prediction") {
+    if (v != model::kWholeAttempt && v != model::kSingleStrokeAttempt &&
+        v != model::kPredictionAttempt) {
       throw model::InputError({model::InputProblem{
           "<command line>", 0, 0, flag, v,
           std::string("unknown attempt (allowed: ") + kCompareAttempts + ")"}});

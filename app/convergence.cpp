@@ -28,6 +28,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
+/// The config's attempts as results.csv spells them.
+std::vector<std::string> AttemptNames(const model::ExperimentSpec& spec) {
+  std::vector<std::string> names;
+  for (const model::Attempt a : spec.attempts) names.emplace_back(model::Name(a));
+  return names;
+}
+
 using compare::Fmt;
 
 /// One trial to run: an anchor under a variant ("" = its default), an attempt, a cell, and an
@@ -50,7 +57,7 @@ int OutcomeCode(const model::TrialResult& r) {
 model::TrialResult RunJob(const model::ExperimentSpec& spec, const Job& j) {
   model::ExperimentSpec e = model::SpecForCell(spec, j.cell);
   if (!j.variant.empty()) e = ApplyAnchorVariant(e, j.engine, j.variant);
-  e.control.single_stroke = j.attempt == "single_stroke";
+  e.control.single_stroke = j.attempt == model::Name(model::Attempt::kSingleStroke);
   model::TrialPoint p = model::CellPoint(spec.grid, j.cell);
   p.wing_amplitude += model::DegToRad(j.d_wing_deg);
   p.leg_amplitude += model::DegToRad(j.d_leg_deg);
@@ -106,7 +113,7 @@ std::map<compare::MapKey, compare::OutcomeMap> MapsFromCodes(const model::Experi
     compare::ResultRow r;
     r.cell = c;
     r.engine = "anchor";
-    r.attempt = "whole";
+    r.attempt = model::Name(model::Attempt::kWhole);
     r.wing_deg = compare::EchoDeg(p.wing_amplitude);
     r.leg_deg = compare::EchoDeg(p.leg_amplitude);
     r.phase = p.phase;
@@ -114,7 +121,7 @@ std::map<compare::MapKey, compare::OutcomeMap> MapsFromCodes(const model::Experi
     r.outcome = codes[c] == 1 ? "success" : codes[c] == 0 ? "failure" : "numerical_fault";
     rows.push_back(r);
   }
-  return compare::MapsOf(rows, "anchor", "whole");
+  return compare::MapsOf(rows, "anchor", model::kWholeAttempt);
 }
 
 /// The first cell of the grid at a map's setting and phase (where its cell indices start).
@@ -251,7 +258,7 @@ void ConvergenceStudy::RunAll() {
   std::vector<Job> jobs;
   for (model::Engine e : anchors) {
     for (const std::string& v : variant_names) {
-      for (const std::string& a : spec.attempts) {
+      for (const std::string& a : AttemptNames(spec)) {
         for (std::size_t c = 0; c < n; ++c) jobs.push_back({e, v, a, c});
       }
     }
@@ -272,7 +279,7 @@ void ConvergenceStudy::FindFlips() {
   // under so small a change: the boundary runs through the cell at the default's settings or at
   // the variant's (docs/compare.md).
   for (model::Engine e : anchors) {
-    for (const std::string& a : spec.attempts) {
+    for (const std::string& a : AttemptNames(spec)) {
       const std::vector<int>& base = by.at({e, "", a});
       for (const AnchorVariant& v : AllAnchorVariants()) {
         if (v.kind != VariantKind::kNumerical) continue;
@@ -320,7 +327,7 @@ void ConvergenceStudy::ProbeSensitivity() {
 /// Per (attempt, map, variant) of one anchor: flips, agreement, shifts, verdict.
 nlohmann::json ConvergenceStudy::EngineRows(model::Engine e) {
   nlohmann::json jvars = nlohmann::json::array();
-  for (const std::string& a : spec.attempts) {
+  for (const std::string& a : AttemptNames(spec)) {
     const auto base_maps = MapsFromCodes(spec, by.at({e, "", a}));
     std::map<compare::MapKey, std::vector<compare::BoundaryPoint>> base_refined;
     for (const AnchorVariant& v : AllAnchorVariants()) {
@@ -354,9 +361,9 @@ void ConvergenceStudy::VariantMap(
   const std::size_t flips = mf.flips, flips_sensitive = mf.sensitive;
   const std::vector<std::size_t>& sensitive_offsets = mf.sensitive_offsets;
   const nlohmann::json& jflips = mf.json;
-  const double allowed =
-      (a == "single_stroke" ? bars.max_flip_fraction_single_stroke : bars.max_flip_fraction_whole) *
-      static_cast<double>(g.cells);
+  const double allowed = (a == model::kSingleStrokeAttempt ? bars.max_flip_fraction_single_stroke
+                                                           : bars.max_flip_fraction_whole) *
+                         static_cast<double>(g.cells);
   // The shift bar is on boundaries measured by bisection: on grid boundaries a
   // single flip next to the boundary moves a row by a whole grid step.
   const bool shift_ok =
@@ -445,7 +452,7 @@ nlohmann::json ConvergenceStudy::RefinementRows(model::Engine e) const {
   // dt / 2 and dt / 4 maps differ from each other as much as from the default is not
   // approaching a limit (MuJoCo's whole attempts, docs/anchor.md). Reported, not judged.
   nlohmann::json jref = nlohmann::json::array();
-  for (const std::string& a : spec.attempts) {
+  for (const std::string& a : AttemptNames(spec)) {
     if (!by.count({e, "time_step/2", a}) || !by.count({e, "time_step/4", a})) continue;
     const auto half = MapsFromCodes(spec, by.at({e, "time_step/2", a}));
     const auto quarter = MapsFromCodes(spec, by.at({e, "time_step/4", a}));

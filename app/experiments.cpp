@@ -294,7 +294,7 @@ void LandscapeTrial(Folder& f, const model::ExperimentSpec& spec, model::Engine 
     r = RunEngineTrial(engine, spec, p, &traj, 5e-4);
     wing_mass = spec.anchor.wing_mass;
     for (const auto& e : r.events) {
-      if (e.kind == model::EventKind::kContactOnset && (e.tip == "left" || e.tip == "right") &&
+      if (e.kind == model::EventKind::kContactOnset && model::IsWingTip(e.tip) &&
           e.t > prof.t_wing_stop() + half) {
         t_collision = e.t;
         break;

@@ -26,7 +26,7 @@ std::vector<compare::CellExplanation> ExplainCells(const model::ExperimentSpec& 
   if (anchors.empty()) return out;
   for (const compare::CellToExplain& c : compare::CellsToExplain(rows)) {
     model::ExperimentSpec e = model::SpecForCell(spec, c.cell);
-    e.control.single_stroke = c.attempt == "single_stroke";
+    e.control.single_stroke = c.attempt == model::Name(model::Attempt::kSingleStroke);
     e.point = model::CellPoint(spec.grid, c.cell);
     const compare::Explanation x = ExplainPoint(e, anchors);
     out.push_back({c, x.json["cause"].get<std::string>(), compare::ExplanationLine(x), x.json});

@@ -115,7 +115,8 @@ std::vector<compare::ViewStroke> ViewStrokes(const model::ExperimentSpec& spec) 
   return out;
 }
 
-nlohmann::json ViewExplanation(const model::ExperimentSpec& spec, std::vector<compare::ExplainRun> runs) {
+nlohmann::json ViewExplanation(const model::ExperimentSpec& spec,
+                               std::vector<compare::ExplainRun> runs) {
   const auto tmpl = std::find_if(runs.begin(), runs.end(), [](const compare::ExplainRun& r) {
     return r.engine == model::Engine::kTemplate;
   });

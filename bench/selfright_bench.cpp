@@ -140,7 +140,7 @@ long ProbeMemory(const char* self, long cells, double wing_hold, int phases = 10
 int MemoryProbe(long cells, double wing_hold, int phases) {
   model::ExperimentSpec e = Paper();
   e.engines = {model::Engine::kTemplate};
-  e.attempts = {"whole"};
+  e.attempts = {model::Attempt::kWhole};
   e.actuation.wing_hold = wing_hold;
   e.actuation.wing_period = 2.0 + wing_hold;
   const long side = std::max(

@@ -1,6 +1,7 @@
 # compare: results folders, maps, boundaries, agreement, certainty, figures and the report (a pure
 # library: no runner, no engine).
-add_library(selfright_compare STATIC results.cpp agreement.cpp svg.cpp png.cpp report.cpp interned.cpp explain.cpp
+add_library(selfright_compare STATIC results.cpp agreement.cpp maps.cpp certainty.cpp svg.cpp png.cpp
+  report.cpp interned.cpp explain.cpp validity.cpp
   analysis.cpp view.cpp report_html.cpp)
 selfright_include_root(selfright_compare compare "${CMAKE_CURRENT_SOURCE_DIR}")
 # ZLIB::ZLIB (cmake/dependencies.cmake): the deflate and CRC of the PNG a fine map is drawn as.

@@ -11,6 +11,7 @@
 
 #include "agreement.h"
 #include "format.h"
+#include "model/vocabulary.h"
 #include "svg.h"
 
 namespace selfright::compare {
@@ -127,7 +128,7 @@ std::vector<Monotonicity> CheckMonotonicity(const std::vector<ResultRow>& rows) 
   for (const auto& r : rows) {
     present.insert({r.engine, r.attempt});
     // The Eq. 22 budget's own verdict (E_cum > E_barrier) from the whole-attempt rows.
-    if (r.attempt == "whole") present.insert({r.engine, "prediction"});
+    if (r.attempt == model::kWholeAttempt) present.insert({r.engine, model::kPredictionAttempt});
   }
   std::vector<Monotonicity> out;
   for (const auto& [engine, attempt] : present) {
@@ -328,7 +329,7 @@ void EnergyFigures(const std::vector<ResultRow>& rows, std::ostringstream& md, P
            std::vector<std::vector<double>>>
       fields;
   for (const auto& r : rows) {
-    if (r.attempt != "whole") continue;
+    if (r.attempt != model::kWholeAttempt) continue;
     for (const char* t : kTerms) {
       auto& f = fields[{r.engine, r.setting, r.phase, t}];
       if (f.empty()) f.assign(lv.size(), std::vector<double>(wv.size(), kNaN));

@@ -8,11 +8,11 @@
 #include <utility>
 
 #include "format.h"
-#include "model/engines.h"
-#include "results.h"
 #include "model/actuation.h"
+#include "model/engines.h"
 #include "model/frames.h"
 #include "model/number_format.h"
+#include "results.h"
 
 namespace selfright::compare {
 namespace {
@@ -66,10 +66,10 @@ struct Term {
 };
 constexpr Term kTerms[] = {
     {TermKind::kWingMinusCollision, "W_wing - E_collision",
-     [](const model::EnergyBudget& b) { return b.W_wing - b.E_collision; },
-     1.0},
+     [](const model::EnergyBudget& b) { return b.W_wing - b.E_collision; }, 1.0},
     {TermKind::kLeg, "W_leg", [](const model::EnergyBudget& b) { return b.W_leg; }, 1.0},
-    {TermKind::kBarrier, "E_barrier", [](const model::EnergyBudget& b) { return b.E_barrier; }, -1.0},
+    {TermKind::kBarrier, "E_barrier", [](const model::EnergyBudget& b) { return b.E_barrier; },
+     -1.0},
 };
 
 nlohmann::json BudgetJson(const model::EnergyBudget& b) {
@@ -108,7 +108,7 @@ std::vector<double> StrokeEnergies(const model::ExperimentSpec& spec, const Expl
 std::string LandingsText(const std::vector<Landing>& l, std::size_t most = SIZE_MAX) {
   std::string out;
   for (std::size_t i = 0; i < l.size() && i < most; ++i)
-    out += (out.empty() ? "" : ", ") + Fmt(l[i].t, 3) + " s " + l[i].tip;
+    out += (out.empty() ? "" : ", ") + Fmt(l[i].t, 3) + " s " + model::Name(l[i].tip);
   return out.empty() ? "none" : out;
 }
 
@@ -125,7 +125,9 @@ long FirstDivergence(const std::vector<Landing>& a, const std::vector<Landing>& 
 }
 
 std::string LandingText(const std::vector<Landing>& l, std::size_t i) {
-  return i < l.size() ? "lands on " + l[i].tip + " at " + Fmt(l[i].t, 3) + " s" : "lands no more";
+  return i < l.size()
+             ? "lands on " + std::string(model::Name(l[i].tip)) + " at " + Fmt(l[i].t, 3) + " s"
+             : "lands no more";
 }
 
 /// What one anchor's difference from the template comes from.
@@ -246,8 +248,10 @@ const std::vector<CauseInfo>& ExplainCauses() {
       {Cause::kMotorImpulseWork, "motor_impulse_work",
        "W_leg decides, most of it at the leg's start or stop impulse (the template's instant "
        "impulse against the anchor's ramp, a tip held or slipping there)"},
-      {Cause::kLegRotationWork, "leg_rotation_work", "W_leg decides, most of it during the leg's rotation"},
-      {Cause::kBarrierDiffers, "barrier_differs", "E_barrier decides (the anchors' wing rods have mass)"},
+      {Cause::kLegRotationWork, "leg_rotation_work",
+       "W_leg decides, most of it during the leg's rotation"},
+      {Cause::kBarrierDiffers, "barrier_differs",
+       "E_barrier decides (the anchors' wing rods have mass)"},
       {Cause::kUnexplained, "unexplained", "none of the above fits; the numbers are given"},
       {Cause::kMixed, "mixed",
        "a point's overall cause when its anchors differ from the template for different causes "
@@ -271,11 +275,11 @@ std::vector<Landing> LandingsOf(const model::TrialResult& r, double from, double
     if (e.t < from || e.t > to) continue;
     const bool tmpl_landing = e.kind == model::EventKind::kCollision;
     const bool anchor_landing =
-        e.kind == model::EventKind::kContactOnset && (e.tip == "left" || e.tip == "right");
+        e.kind == model::EventKind::kContactOnset && model::IsWingTip(e.tip);
     if (!tmpl_landing && !anchor_landing) continue;
-    if (!out.empty() && out.back().tip != "both" && out.back().tip != e.tip && e.tip != "both" &&
-        e.t - out.back().t < kSimultaneousLandingS) {
-      out.back().tip = "both";
+    if (!out.empty() && out.back().tip != model::Part::kBoth && out.back().tip != e.tip &&
+        e.tip != model::Part::kBoth && e.t - out.back().t < kSimultaneousLandingS) {
+      out.back().tip = model::Part::kBoth;
       continue;
     }
     out.push_back({e.t, e.tip});
@@ -330,8 +334,7 @@ nlohmann::json ComparePair(const model::ExperimentSpec& spec, const ExplainRun& 
   j["differences_J"] = diffs;  // anchor - template
   text += "template vs " + an + ": template " + model::OutcomeName(t.result.outcome) + ", " + an +
           " " + model::OutcomeName(a.result.outcome) + "\n  cause: " + CauseName(v.cause) + " (" +
-          v.because +
-          ")\n  deciding term: " + v.deciding + "\n";
+          v.because + ")\n  deciding term: " + v.deciding + "\n";
   const long i = FirstDivergence(lt, la);
   if (i < 0) {
     j["divergence"] = nullptr;
@@ -402,16 +405,17 @@ Explanation Explain(const model::ExperimentSpec& spec, const std::vector<Explain
                 model::RadToDeg(p.wing_amplitude), model::RadToDeg(p.leg_amplitude), p.phase,
                 spec.control.single_stroke ? "single stroke" : "whole attempt");
   e.text = head + BudgetTable(runs);
-  e.json = {{"wing_amplitude_deg", EchoDeg(p.wing_amplitude)},
-            {"leg_amplitude_deg", EchoDeg(p.leg_amplitude)},
-            {"phase", p.phase},
-            {"attempt", spec.control.single_stroke ? "single_stroke" : "whole"}};
+  e.json = {
+      {"wing_amplitude_deg", EchoDeg(p.wing_amplitude)},
+      {"leg_amplitude_deg", EchoDeg(p.leg_amplitude)},
+      {"phase", p.phase},
+      {"attempt", spec.control.single_stroke ? model::kSingleStrokeAttempt : model::kWholeAttempt}};
   nlohmann::json engines = nlohmann::json::array();
   for (const ExplainRun& r : runs) {
     const double from = std::max(0.0, r.result.budget.window_start);
     nlohmann::json landings = nlohmann::json::array();
     for (const Landing& l : LandingsOf(r.result, from, r.result.t_end))
-      landings.push_back({{"t_s", l.t}, {"tip", l.tip}});
+      landings.push_back({{"t_s", l.t}, {"tip", model::Name(l.tip)}});
     e.text += "landings after the wing stop, " + std::string(model::EngineName(r.engine)) + ": " +
               LandingsText(LandingsOf(r.result, from, r.result.t_end)) + "\n";
     engines.push_back(

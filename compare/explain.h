@@ -56,10 +56,10 @@ struct ExplainRun {
   std::vector<model::TrajectorySample> trajectory;
 };
 
-/// A wing-tip landing: "left", "right" or "both".
+/// A wing-tip landing: on the left, the right or both tips.
 struct Landing {
   double t = 0;
-  std::string tip;
+  model::Part tip = model::Part::kNone;
 };
 /// The wing-tip landings of a trial from `from` to `to` (template collisions; an anchor's
 /// wing-tip contact onsets, those of the other tip within kSimultaneousLandingS merged to "both").

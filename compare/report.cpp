@@ -1,4 +1,6 @@
-// Maps, certainty, pairings, settings against settings, figures and the report of a results folder.
+// The report of a results folder: its maps' pairings, certainty, settings against settings,
+// figures, the cells to explain and agreement.json (the maps, certainty and shifts it reads are
+// maps.cpp and certainty.cpp; the rows, results.cpp).
 #include "report.h"
 
 #include <algorithm>
@@ -23,34 +25,6 @@ namespace selfright::compare {
 
 namespace {
 
-std::vector<std::string> SplitCsvLine(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cur;
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-        cur += '"';
-        ++i;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        cur += c;
-      }
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      out.push_back(cur);
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  out.push_back(cur);
-  return out;
-}
-
 /// An engine's attempt (and which rows): "whole", "single_stroke" or "prediction".
 struct Side {
   std::string engine, attempt;
@@ -58,8 +32,8 @@ struct Side {
     return std::tie(engine, attempt) < std::tie(o.engine, o.attempt);
   }
   std::string Name() const {
-    if (attempt == "prediction") return engine + " Eq. 22 prediction";
-    return engine + (attempt == "whole" ? " whole attempt" : " single stroke");
+    if (attempt == model::kPredictionAttempt) return engine + " Eq. 22 prediction";
+    return engine + (attempt == model::kWholeAttempt ? " whole attempt" : " single stroke");
   }
 };
 
@@ -74,44 +48,7 @@ std::string EngineShape(const std::string& e) {
   return i ? i->marker : "diamond";
 }
 
-/// Whether a cell's outcome counts: success or failure (a roll-over while closing counts as a
-/// failure here); a numerical fault or event cap has none.
-bool ValidOutcome(const std::string& o) {
-  return o == "success" || o == "failure" || o == "success_while_closing";
-}
-
-/// Cohen's kappa of an agreement restricted to a mask of cells.
-struct Counts {
-  std::size_t cells = 0, both_succeed = 0, both_fail = 0, a_only = 0, b_only = 0;
-  double agreement() const {
-    return cells ? static_cast<double>(both_succeed + both_fail) / static_cast<double>(cells)
-                 : kNaN;
-  }
-  double kappa() const { return CohensKappa(both_succeed, both_fail, a_only, b_only); }
-};
-Counts CountOn(const OutcomeMap& a, const OutcomeMap& b,
-               const std::vector<std::vector<CellCertainty>>* mask) {
-  Counts c;
-  for (std::size_t l = 0; l < a.leg_deg.size(); ++l) {
-    for (std::size_t w = 0; w < a.wing_deg.size(); ++w) {
-      if (mask && !(*mask)[l][w].certain) continue;
-      const int x = a.at(l, w), y = b.at(l, w);
-      if (x < 0 || y < 0) continue;
-      ++c.cells;
-      if (x && y)
-        ++c.both_succeed;
-      else if (!x && !y)
-        ++c.both_fail;
-      else if (x)
-        ++c.a_only;
-      else
-        ++c.b_only;
-    }
-  }
-  return c;
-}
-
-nlohmann::json CountsJson(const Counts& c) {
+nlohmann::json CountsJson(const CellCounts& c) {
   return {{"cells", c.cells},
           {"agree", c.both_succeed + c.both_fail},
           {"agreement", JsonNum(c.agreement())},
@@ -133,240 +70,6 @@ std::string Join(const Items& items, Text text) {
 }
 
 }  // namespace
-
-std::vector<ResultRow> ParseResultsCsv(const std::string& text) {
-  // Lines taken from `text` one at a time (an istringstream would copy the whole table first).
-  std::size_t pos = 0;
-  return ParseResultsLines([&](std::string& line) {
-    if (pos >= text.size()) return false;
-    const std::size_t nl = text.find('\n', pos);
-    const std::size_t end = nl == std::string::npos ? text.size() : nl;
-    line.assign(text, pos, end - pos);
-    pos = end + 1;
-    return true;
-  });
-}
-
-std::vector<ResultRow> ParseResultsCsvFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read " + path);
-  return ParseResultsLines([&](std::string& line) { return bool(std::getline(in, line)); });
-}
-
-std::vector<ResultRow> ParseResultsLines(const std::function<bool(std::string&)>& next) {
-  std::string line;
-  const auto next_line = [&]() { return next(line); };
-  if (!next_line()) throw std::runtime_error("results table is empty");
-  const auto head = SplitCsvLine(line);
-  std::map<std::string, std::size_t> col;
-  for (std::size_t i = 0; i < head.size(); ++i) col[head[i]] = i;
-  const char* need[] = {"cell_index",        "engine",   "attempt",  "wing_amplitude_deg",
-                        "leg_amplitude_deg", "phase",    "setting",  "outcome",
-                        "predicted_outcome", "margin_J", "W_wing_J", "W_leg_J",
-                        "E_collision_J"};
-  for (const char* n : need) {
-    if (!col.count(n)) throw std::runtime_error(std::string("results table has no column ") + n);
-  }
-  std::vector<ResultRow> rows;
-  long number = 1;
-  while (next_line()) {
-    ++number;
-    if (line.empty()) continue;
-    const auto f = SplitCsvLine(line);
-    if (f.size() != head.size()) {
-      throw std::runtime_error("results table line " + std::to_string(number) + " has " +
-                               std::to_string(f.size()) + " fields, not " +
-                               std::to_string(head.size()));
-    }
-    try {
-      ResultRow r;
-      r.cell = std::stoul(f[col["cell_index"]]);
-      r.engine = f[col["engine"]];
-      r.attempt = f[col["attempt"]];
-      r.variant = col.count("variant") ? NameFromCsv(f[col["variant"]]) : "";
-      r.wing_deg = std::stod(f[col["wing_amplitude_deg"]]);
-      r.leg_deg = std::stod(f[col["leg_amplitude_deg"]]);
-      r.phase = std::stod(f[col["phase"]]);
-      r.setting = NameFromCsv(f[col["setting"]]);
-      r.outcome = f[col["outcome"]];
-      r.predicted = f[col["predicted_outcome"]];
-      r.margin_J = std::stod(f[col["margin_J"]]);
-      r.W_wing_J = std::stod(f[col["W_wing_J"]]);
-      r.W_leg_J = std::stod(f[col["W_leg_J"]]);
-      r.E_collision_J = std::stod(f[col["E_collision_J"]]);
-      const auto opt = [&](const char* name) {
-        return col.count(name) ? std::stod(f[col[name]]) : kNaN;
-      };
-      r.W_start_J = opt("W_start_J");
-      r.W_rotation_J = opt("W_rotation_J");
-      r.W_stop_J = opt("W_stop_J");
-      r.E_cum_J = opt("E_cum_J");
-      r.E_barrier_J = opt("E_barrier_J");
-      // Blank for the template's rows; a table without the column reads NaN.
-      const auto tips = col.find("wing_tip_liftoffs_before_wing_stop");
-      r.tip_liftoffs =
-          tips != col.end() && !f[tips->second].empty() ? std::stod(f[tips->second]) : kNaN;
-      rows.push_back(r);
-    } catch (const std::logic_error&) {
-      throw std::runtime_error("results table line " + std::to_string(number) +
-                               " has a malformed number");
-    }
-  }
-  return rows;
-}
-
-std::map<MapKey, OutcomeMap> MapsOf(const std::vector<ResultRow>& rows, const std::string& engine,
-                                    const std::string& attempt, const std::string& variant) {
-  std::set<double> wings, legs;
-  for (const auto& r : rows) {
-    wings.insert(r.wing_deg);
-    legs.insert(r.leg_deg);
-  }
-  const std::vector<double> wv(wings.begin(), wings.end()), lv(legs.begin(), legs.end());
-  std::map<MapKey, OutcomeMap> out;
-  const bool prediction = attempt == "prediction";
-  for (const auto& r : rows) {
-    if (r.engine != engine || r.variant != variant || r.attempt != (prediction ? "whole" : attempt))
-      continue;
-    const MapKey key{r.setting, r.phase};
-    if (!out.count(key)) {
-      OutcomeMap m;
-      m.phase = r.phase;
-      m.wing_deg = wv;
-      m.leg_deg = lv;
-      m.outcome.assign(lv.size(), std::vector<int>(wv.size(), -1));
-      m.margin.assign(lv.size(), std::vector<double>(wv.size(), kNaN));
-      out[key] = m;
-    }
-    OutcomeMap& m = out[key];
-    const auto l =
-        static_cast<std::size_t>(std::lower_bound(lv.begin(), lv.end(), r.leg_deg) - lv.begin());
-    const auto w =
-        static_cast<std::size_t>(std::lower_bound(wv.begin(), wv.end(), r.wing_deg) - wv.begin());
-    m.outcome[l][w] = prediction                ? (r.predicted == "success" ? 1 : 0)
-                      : ValidOutcome(r.outcome) ? (r.outcome == "success" ? 1 : 0)
-                                                : -1;
-    m.margin[l][w] = r.margin_J;
-  }
-  return out;
-}
-
-bool IsAnchorName(const std::string& engine) { return engine != model::kTemplateName; }
-
-std::vector<std::string> EnginesOf(const std::vector<ResultRow>& rows) {
-  std::set<std::string> seen;
-  for (const auto& r : rows) seen.insert(r.engine);
-  std::vector<std::string> out;
-  for (const model::EngineInfo& e : model::kEngines) {
-    if (seen.erase(e.name)) out.push_back(e.name);
-  }
-  out.insert(out.end(), seen.begin(), seen.end());
-  return out;
-}
-
-CertaintyMaps Certainty(const std::vector<ResultRow>& rows, const std::string& attempt_in) {
-  const std::string attempt = attempt_in == "prediction" ? "single_stroke" : attempt_in;
-  std::vector<std::string> anchors;
-  for (const std::string& e : EnginesOf(rows)) {
-    if (IsAnchorName(e)) anchors.push_back(e);
-  }
-  std::map<std::string, std::set<std::string>> variants;  // anchor -> variants in the rows
-  for (const auto& r : rows) {
-    if (IsAnchorName(r.engine) && !r.variant.empty() && r.attempt == attempt)
-      variants[r.engine].insert(r.variant);
-  }
-  std::map<std::string, std::map<MapKey, OutcomeMap>> base;
-  std::map<std::pair<std::string, std::string>, std::map<MapKey, OutcomeMap>> var;
-  for (const std::string& a : anchors) {
-    base[a] = MapsOf(rows, a, attempt);
-    for (const std::string& v : variants[a]) var[{a, v}] = MapsOf(rows, a, attempt, v);
-  }
-  CertaintyMaps out;
-  std::set<MapKey> keys;
-  for (const auto& [a, maps] : base) {
-    for (const auto& [k, m] : maps) keys.insert(k);
-  }
-  for (const MapKey& k : keys) {
-    const OutcomeMap* any = nullptr;
-    for (const std::string& a : anchors) {
-      if (base[a].count(k)) any = &base[a].at(k);
-    }
-    std::vector<std::vector<CellCertainty>> c(any->leg_deg.size(),
-                                              std::vector<CellCertainty>(any->wing_deg.size()));
-    for (std::size_t l = 0; l < any->leg_deg.size(); ++l) {
-      for (std::size_t w = 0; w < any->wing_deg.size(); ++w) {
-        std::string why;
-        int first = -2;
-        for (const std::string& a : anchors) {
-          const int o = base[a].count(k) ? base[a].at(k).at(l, w) : -1;
-          if (o < 0) {
-            why += (why.empty() ? "" : "; ") + a + " has no valid outcome";
-            continue;
-          }
-          if (first == -2)
-            first = o;
-          else if (o != first && why.find("anchors disagree") == std::string::npos)
-            why += (why.empty() ? "" : "; ") + std::string("anchors disagree");
-          for (const std::string& v : variants[a]) {
-            const auto& vm = var[{a, v}];
-            const int ov = vm.count(k) ? vm.at(k).at(l, w) : -1;
-            if (ov >= 0 && ov != o) why += (why.empty() ? "" : "; ") + a + " " + v + " differs";
-          }
-        }
-        c[l][w] = CellCertainty{why.empty() && first != -2,
-                                why.empty() && first == -2 ? "no anchor" : why};
-      }
-    }
-    out[k] = c;
-  }
-  return out;
-}
-
-std::vector<BoundaryShiftRow> BoundaryShifts(const OutcomeMap& a, const OutcomeMap& b,
-                                             bool a_margin, bool b_margin) {
-  const auto ba = a_margin ? MarginBoundary(a) : OutcomeBoundary(a);
-  const auto bb = b_margin ? MarginBoundary(b) : OutcomeBoundary(b);
-  std::vector<BoundaryShiftRow> out;
-  for (std::size_t l = 0; l < a.leg_deg.size(); ++l) {
-    BoundaryShiftRow r;
-    r.leg_deg = a.leg_deg[l];
-    r.a = ba[l];
-    r.b = bb[l];
-    if (r.a.kind == "crossing" && r.b.kind == "crossing") r.shift_deg = r.b.wing_deg - r.a.wing_deg;
-    for (std::size_t w = 0; w < a.wing_deg.size() && l < b.leg_deg.size(); ++w) {
-      const int x = a.at(l, w), y = b.at(l, w);
-      if (x < 0 || y < 0) continue;
-      r.gained += (y == 1 && x == 0);
-      r.lost += (y == 0 && x == 1);
-    }
-    out.push_back(r);
-  }
-  return out;
-}
-
-std::string BoundaryShiftTable(const std::vector<BoundaryShiftRow>& rows, const std::string& a_name,
-                               const std::string& b_name) {
-  std::ostringstream os;
-  char line[256];
-  const auto where = [](const BoundaryPoint& p) {
-    return p.kind == "crossing" ? Fmt(p.wing_deg, 2) : p.kind;
-  };
-  std::snprintf(line, sizeof line, "  %8s %16s %16s %10s %7s %5s   (A = %s, B = %s)\n", "leg_deg",
-                "A_boundary_deg", "B_boundary_deg", "shift_deg", "gained", "lost", a_name.c_str(),
-                b_name.c_str());
-  os << line;
-  for (const auto& r : rows) {
-    std::snprintf(
-        line, sizeof line, "  %8s %16s %16s %10s %7zu %5zu\n", Sig(r.leg_deg).c_str(),
-        where(r.a).c_str(), where(r.b).c_str(),
-        std::isnan(r.shift_deg)
-            ? "n/a"
-            : (r.shift_deg >= 0 ? "+" + Fmt(r.shift_deg, 2) : Fmt(r.shift_deg, 2)).c_str(),
-        r.gained, r.lost);
-    os << line;
-  }
-  return os.str();
-}
 
 namespace {
 
@@ -479,29 +182,40 @@ ReportBuilder::ReportBuilder(const std::vector<ResultRow>& all_rows_in, const Re
   has_template = std::find(engines.begin(), engines.end(), model::kTemplateName) != engines.end();
   // Maps per (setting, phase) and side.
   for (const std::string& e : engines) {
-    for (const char* att : {"whole", "single_stroke", "prediction"}) {
+    for (const char* att :
+         {model::kWholeAttempt, model::kSingleStrokeAttempt, model::kPredictionAttempt}) {
       for (auto& [where, m] : MapsOf(rows, e, att)) maps[where][Side{e, att}] = m;
     }
   }
-  for (const char* att : {"whole", "single_stroke"}) certainty[att] = Certainty(all_rows, att);
+  for (const char* att : {model::kWholeAttempt, model::kSingleStrokeAttempt})
+    certainty[att] = Certainty(all_rows, att);
   for (const auto& s : settings) setting_index.emplace(s, setting_index.size());
   for (const std::string& an : anchors) {
-    pairings.push_back({"whole_attempt", {model::kTemplateName, "whole"}, {an, "whole"}});
-    pairings.push_back(
-        {"single_stroke", {model::kTemplateName, "single_stroke"}, {an, "single_stroke"}});
-    pairings.push_back({"prediction", {model::kTemplateName, "prediction"}, {an, "single_stroke"}});
+    pairings.push_back({model::kWholeAttemptPairing,
+                        {model::kTemplateName, model::kWholeAttempt},
+                        {an, model::kWholeAttempt}});
+    pairings.push_back({model::kSingleStrokePairing,
+                        {model::kTemplateName, model::kSingleStrokeAttempt},
+                        {an, model::kSingleStrokeAttempt}});
+    pairings.push_back({model::kPredictionAttempt,
+                        {model::kTemplateName, model::kPredictionAttempt},
+                        {an, model::kSingleStrokeAttempt}});
   }
   for (std::size_t i = 0; i < anchors.size(); ++i) {
     for (std::size_t j = i + 1; j < anchors.size(); ++j) {
-      pairings.push_back({"whole_attempt", {anchors[i], "whole"}, {anchors[j], "whole"}});
-      pairings.push_back(
-          {"single_stroke", {anchors[i], "single_stroke"}, {anchors[j], "single_stroke"}});
+      pairings.push_back({model::kWholeAttemptPairing,
+                          {anchors[i], model::kWholeAttempt},
+                          {anchors[j], model::kWholeAttempt}});
+      pairings.push_back({model::kSingleStrokePairing,
+                          {anchors[i], model::kSingleStrokeAttempt},
+                          {anchors[j], model::kSingleStrokeAttempt}});
     }
   }
 }
 
 const CertaintyGrid* ReportBuilder::CertaintyOf(const std::string& attempt, const MapKey& k) const {
-  const std::string a = attempt == "prediction" ? "single_stroke" : attempt;
+  const std::string a =
+      attempt == model::kPredictionAttempt ? model::kSingleStrokeAttempt : attempt;
   auto it = certainty.at(a).find(k);
   return it == certainty.at(a).end() ? nullptr : &it->second;
 }
@@ -512,7 +226,7 @@ void ReportBuilder::Header() {
   for (const std::string& h : ctx.header) md << h << "  \n";
   const auto same = [](const std::string& v) { return v; };
   const auto attempt_name = [](const std::string& a) {
-    return a == "whole" ? std::string("whole attempt") : std::string("single stroke");
+    return a == model::kWholeAttempt ? std::string("whole attempt") : std::string("single stroke");
   };
   md << "\nEngines: " << Join(engines, same) << "; attempts: " << Join(attempts, attempt_name)
      << "; grid " << wv.size() << " wing x " << lv.size() << " leg amplitudes x " << phases.size()
@@ -549,14 +263,15 @@ void ReportBuilder::MapSection(const MapKey& where, const SideMaps& bys) {
   // One figure per attempt: the whole attempt's map, and the single stroke's with the Eq. 22
   // boundary (the paper's Fig. 7), so that no panel carries more than four boundary lines.
   std::vector<std::pair<std::string, std::string>> fig;  // attempt, file; whole first
-  for (const char* att : {"whole", "single_stroke"}) {
+  for (const char* att : {model::kWholeAttempt, model::kSingleStrokeAttempt}) {
     if (attempts.count(att))
       fig.emplace_back(
-          att,
-          "figures/" + (std::string(att) == "whole" ? "" : std::string(att) + "_") + tag + ".svg");
+          att, "figures/" +
+                   (std::string(att) == model::kWholeAttempt ? "" : std::string(att) + "_") + tag +
+                   ".svg");
   }
   const auto fig_of = [&](const std::string& att) {
-    const std::string a = att == "prediction" ? "single_stroke" : att;
+    const std::string a = att == model::kPredictionAttempt ? model::kSingleStrokeAttempt : att;
     for (const auto& [x, f] : fig) {
       if (x == a) return f;
     }
@@ -567,8 +282,8 @@ void ReportBuilder::MapSection(const MapKey& where, const SideMaps& bys) {
   MapCertainty(where);
   MapHops(where);
   for (const auto& [att, f] : fig) {
-    md << "![" << where_text << ", " << (att == "whole" ? "whole attempt" : "single stroke") << "]("
-       << f << ")\n\n";
+    md << "![" << where_text << ", "
+       << (att == model::kWholeAttempt ? "whole attempt" : "single stroke") << "](" << f << ")\n\n";
   }
   md << "| A | B | cells | A successes | B successes | agreement | kappa | A only | B only | "
         "mean abs boundary offset (deg) | "
@@ -598,7 +313,7 @@ std::vector<CellToExplain> ReportBuilder::DifferingCells(std::size_t* beyond_cap
     if (r.engine == model::kTemplateName)
       cell_of[{r.attempt, r.setting, r.phase, r.wing_deg, r.leg_deg}] = r.cell;
   }
-  for (const char* att : {"whole", "single_stroke"}) {
+  for (const char* att : {model::kWholeAttempt, model::kSingleStrokeAttempt}) {
     for (const auto& [where, bys] : maps) {
       const auto t = bys.find(Side{model::kTemplateName, att});
       const auto a = bys.find(Side{anchors[0], att});
@@ -709,7 +424,7 @@ void ReportBuilder::MapCertainty(const MapKey& where) {
   nlohmann::json basis;
   md << CertaintyBasis(where, &basis);
   // Certainty of this map, per attempt.
-  for (const char* att : {"whole", "single_stroke"}) {
+  for (const char* att : {model::kWholeAttempt, model::kSingleStrokeAttempt}) {
     const auto* cm = CertaintyOf(att, where);
     if (!cm || anchors.empty()) continue;
     std::size_t n_certain = 0, n = 0;
@@ -738,8 +453,9 @@ void ReportBuilder::MapCertainty(const MapKey& where) {
                      {"certain", n_certain},
                      {"uncertain", n - n_certain},
                      {"uncertain_cells", unc}});
-    md << "Certain cells, " << (std::string(att) == "whole" ? "whole attempt" : "single stroke")
-       << ": **" << n_certain << " of " << n << "**"
+    md << "Certain cells, "
+       << (std::string(att) == model::kWholeAttempt ? "whole attempt" : "single stroke") << ": **"
+       << n_certain << " of " << n << "**"
        << (listing.empty()
                ? ""
                : "; uncertain (wing, leg deg): " + listing + (unc.size() > 12 ? ", ..." : ""))
@@ -844,11 +560,11 @@ void ReportBuilder::PairingRow(const MapKey& where, const SideMaps& bys, const P
   const std::string& setting = where.first;
   const OutcomeMap& a = bys.at(p.a);
   const OutcomeMap& b = bys.at(p.b);
-  const auto ab = p.a.attempt == "prediction" ? MarginBoundary(a) : OutcomeBoundary(a);
+  const auto ab = p.a.attempt == model::kPredictionAttempt ? MarginBoundary(a) : OutcomeBoundary(a);
   const auto bb = OutcomeBoundary(b);
   const Agreement g = Compare(a, b, ab, bb);
   const auto* cm = CertaintyOf(p.b.attempt, where);
-  const Counts all = CountOn(a, b, nullptr), cert = CountOn(a, b, cm);
+  const CellCounts all = CountOn(a, b, nullptr), cert = CountOn(a, b, cm);
   const nlohmann::json offs = OffsetsJson(g, ab, bb);
   const nlohmann::json dis = DisagreementsJson(g, p, cm);
   // Refined boundary of B (bisection along wing amplitude), when the run asked for it.
@@ -883,12 +599,12 @@ void ReportBuilder::PairingRow(const MapKey& where, const SideMaps& bys, const P
      << bs << " | " << Fmt(all.agreement()) << " | " << Fmt(all.kappa()) << " | " << all.a_only
      << " | " << all.b_only << " | " << Fmt(g.mean_abs_offset_deg, 2) << " | " << cert.cells
      << " | " << Fmt(cert.agreement()) << " | " << Fmt(cert.kappa()) << " |\n";
-  std::snprintf(line, sizeof line, "%-14s %-9s %-9s %-6s %6zu %6zu %6zu %9s %7s %10s %8zu %10s%s\n",
-                p.name.c_str(), (p.a.engine + (p.a.attempt == "prediction" ? "*" : "")).c_str(),
-                p.b.engine.c_str(), Sig(phase).c_str(), all.cells, as, bs,
-                Fmt(all.agreement()).c_str(), Fmt(all.kappa()).c_str(),
-                Fmt(g.mean_abs_offset_deg, 2).c_str(), cert.cells, Fmt(cert.agreement()).c_str(),
-                settings.size() > 1 ? ("  " + setting).c_str() : "");
+  std::snprintf(
+      line, sizeof line, "%-14s %-9s %-9s %-6s %6zu %6zu %6zu %9s %7s %10s %8zu %10s%s\n",
+      p.name.c_str(), (p.a.engine + (p.a.attempt == model::kPredictionAttempt ? "*" : "")).c_str(),
+      p.b.engine.c_str(), Sig(phase).c_str(), all.cells, as, bs, Fmt(all.agreement()).c_str(),
+      Fmt(all.kappa()).c_str(), Fmt(g.mean_abs_offset_deg, 2).c_str(), cert.cells,
+      Fmt(cert.agreement()).c_str(), settings.size() > 1 ? ("  " + setting).c_str() : "");
   sum << line;
 }
 
@@ -906,10 +622,11 @@ void ReportBuilder::OneEngineRows(const MapKey& where, const SideMaps& bys) {
     }
     md << "| " << side.Name() << " | - | " << n << " | " << s
        << " | - | - | - | - | - | - | - | - | - |\n";
-    std::snprintf(line, sizeof line, "%-14s %-9s %-9s %-6s %6zu %6zu %6s %9s %7s %10s %8s %10s%s\n",
-                  side.attempt == "whole" ? "whole_attempt" : side.attempt.c_str(),
-                  side.engine.c_str(), "-", Sig(phase).c_str(), n, s, "-", "-", "-", "-", "-", "-",
-                  settings.size() > 1 ? ("  " + setting).c_str() : "");
+    std::snprintf(
+        line, sizeof line, "%-14s %-9s %-9s %-6s %6zu %6zu %6s %9s %7s %10s %8s %10s%s\n",
+        side.attempt == model::kWholeAttempt ? model::kWholeAttemptPairing : side.attempt.c_str(),
+        side.engine.c_str(), "-", Sig(phase).c_str(), n, s, "-", "-", "-", "-", "-", "-",
+        settings.size() > 1 ? ("  " + setting).c_str() : "");
     sum << line;
   }
 }
@@ -919,7 +636,7 @@ void ReportBuilder::MapFigure(const MapKey& where, const SideMaps& bys, const st
   // One attempt's figure: the template's margin as a heatmap (Eq. 22, the same budget for both
   // attempts), every engine's outcomes as markers, every engine's boundary (and, for the single
   // stroke, the Eq. 22 boundary), that attempt's uncertain cells hatched.
-  const std::string att_name = att == "whole" ? "whole attempt" : "single stroke";
+  const std::string att_name = att == model::kWholeAttempt ? "whole attempt" : "single stroke";
   OverlaySpec spec;
   spec.wing_deg = wv;
   spec.leg_deg = lv;
@@ -935,10 +652,11 @@ void ReportBuilder::MapFigure(const MapKey& where, const SideMaps& bys, const st
     const Side s{e, att};
     if (bys.count(s)) spec.markers.push_back({e, EngineShape(e), bys.at(s)});
   }
-  if (has_template && att == "single_stroke" &&
-      bys.count(Side{model::kTemplateName, "prediction"})) {
-    spec.lines.push_back({"template Eq. 22 (margin = 0)", "#9a9a9a", false,
-                          MarginBoundary(bys.at(Side{model::kTemplateName, "prediction"}))});
+  if (has_template && att == model::kSingleStrokeAttempt &&
+      bys.count(Side{model::kTemplateName, model::kPredictionAttempt})) {
+    spec.lines.push_back(
+        {"template Eq. 22 (margin = 0)", "#9a9a9a", false,
+         MarginBoundary(bys.at(Side{model::kTemplateName, model::kPredictionAttempt}))});
   }
   for (const std::string& e : engines) {
     const Side s{e, att};
@@ -1016,8 +734,9 @@ void ReportBuilder::SettingsAgainstFirst() {
         "anchor's own numerical variants "
         "at the same leg amplitude and setting (none run: not judged).\n\n";
   for (const std::string& e : engines) {
-    for (const char* att : {"whole", "single_stroke", "prediction"}) {
-      if (std::string(att) == "prediction" && e != model::kTemplateName) continue;
+    for (const char* att :
+         {model::kWholeAttempt, model::kSingleStrokeAttempt, model::kPredictionAttempt}) {
+      if (std::string(att) == model::kPredictionAttempt && e != model::kTemplateName) continue;
       const auto em = MapsOf(rows, e, att);
       std::set<double> ph;
       for (const auto& [k, m] : em) ph.insert(k.second);
@@ -1083,7 +802,7 @@ std::vector<double> ReportBuilder::AnchorUncertainty(const std::string& e, const
 BoundaryLine ReportBuilder::SettingShift(const std::string& e, const char* att, double phase,
                                          const std::string& s0, const OutcomeMap& base,
                                          const std::string& s, const OutcomeMap& m) {
-  const bool from_margin = std::string(att) == "prediction";
+  const bool from_margin = std::string(att) == model::kPredictionAttempt;
   const auto shifts = BoundaryShifts(base, m, from_margin, from_margin);
   const std::vector<double> unc = AnchorUncertainty(e, att, s, phase, m);
   nlohmann::json jrows = nlohmann::json::array();
@@ -1145,7 +864,7 @@ void ReportBuilder::PhaseLegFigures() {
       bool any = false;
       for (std::size_t i = 0; i < pv.size(); ++i) {
         const auto& bys = maps[MapKey{only, pv[i]}];
-        const Side k{eng, "whole"};
+        const Side k{eng, model::kWholeAttempt};
         if (!bys.count(k)) continue;
         any = true;
         for (std::size_t l = 0; l < lv.size(); ++l) o[l][i] = bys.at(k).outcome[l][w_mid];
@@ -1170,7 +889,7 @@ void ReportBuilder::EnergyCsv() {
   ecsv << "\n";
   std::map<std::size_t, std::map<std::string, const ResultRow*>> per_cell;
   for (const auto& r : rows) {
-    if (r.attempt == "whole") per_cell[r.cell][r.engine] = &r;
+    if (r.attempt == model::kWholeAttempt) per_cell[r.cell][r.engine] = &r;
   }
   for (const auto& [cell, byeng] : per_cell) {
     const ResultRow& any = *byeng.begin()->second;

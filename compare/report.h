@@ -1,4 +1,4 @@
-// From result rows to maps, pairings, certainty, agreement.json, report.md and figures (pure).
+// From result rows to pairings, agreement.json, report.md and figures (pure): the report.
 #pragma once
 
 #include <functional>
@@ -9,56 +9,12 @@
 #include <vector>
 
 #include "agreement.h"
-#include "interned.h"
+#include "certainty.h"
+#include "maps.h"
+#include "results.h"
 #include "svg.h"
 
 namespace selfright::compare {
-
-/// One results.csv row, the columns the comparison reads; its texts are Interned, so a row is
-/// 168 bytes whatever its names (a million-cell map reads two million of them).
-struct ResultRow {
-  std::size_t cell = 0;
-  Interned engine, attempt;  ///< "template"/"bullet"/"mujoco", "whole"/"single_stroke"
-  Interned variant;  ///< "" for the engine's own settings, else an anchor variant ("time_step/2")
-  double wing_deg = 0, leg_deg = 0, phase = 0;
-  Interned setting;  ///< the cell's [grid.sweep] values, "" when none
-  Interned outcome, predicted;
-  double margin_J = 0, W_wing_J = 0, W_leg_J = 0, E_collision_J = 0;
-  double W_start_J = 0, W_rotation_J = 0, W_stop_J = 0, E_cum_J = 0, E_barrier_J = 0;
-  /// An anchor's wing-tip lift-offs before the wing stop; NaN for the template or an older table.
-  double tip_liftoffs = kNaN;
-};
-
-/// Parses results.csv text (header names the columns). Throws std::runtime_error on a malformed
-/// table, naming the line.
-std::vector<ResultRow> ParseResultsCsv(const std::string& text);
-/// The same, read from a results.csv file line by line (the table is never held as text).
-std::vector<ResultRow> ParseResultsCsvFile(const std::string& path);
-/// The same from a source of lines: `next(line)` sets the next line (no newline), false at the end.
-std::vector<ResultRow> ParseResultsLines(const std::function<bool(std::string&)>& next);
-
-/// Where a map sits: its [grid.sweep] setting and its phase.
-using MapKey = std::pair<std::string, double>;
-
-/// Outcome maps per (setting, phase) of the rows of one engine, attempt and variant
-/// ("prediction" gives the Eq. 22 prediction from the whole-attempt rows).
-std::map<MapKey, OutcomeMap> MapsOf(const std::vector<ResultRow>& rows, const std::string& engine,
-                                    const std::string& attempt, const std::string& variant = "");
-
-/// Engines in the rows, in the order template, bullet, mujoco (then any other, sorted).
-std::vector<std::string> EnginesOf(const std::vector<ResultRow>& rows);
-bool IsAnchorName(const std::string& engine);
-
-/// Whether the anchors are sure of a cell: certain where every anchor has a valid
-/// outcome, the anchors agree with each other and each keeps its outcome under every numerical
-/// variant in the rows; otherwise uncertain, with the reason.
-struct CellCertainty {
-  bool certain = false;
-  std::string why;  ///< empty when certain
-};
-/// Per (setting, phase): [leg][wing] of the attempt's maps ("prediction" uses single_stroke).
-using CertaintyMaps = std::map<MapKey, std::vector<std::vector<CellCertainty>>>;
-CertaintyMaps Certainty(const std::vector<ResultRow>& rows, const std::string& attempt);
 
 /// Anchor boundaries refined by bisection (`selfright run --refine`), per ((setting, phase),
 /// engine + "/" + attempt), one point per leg amplitude of the grid.
@@ -116,20 +72,5 @@ struct ReportFiles {
 /// stroke) and each anchor against each other; every one on all cells and on the certain cells;
 /// settings against the first setting when [grid.sweep] varies one; figures; the paper analyses.
 ReportFiles MakeReport(const std::vector<ResultRow>& rows, const ReportContext& context);
-
-/// One leg amplitude's boundaries in two maps and what moved between them.
-struct BoundaryShiftRow {
-  double leg_deg = 0;
-  BoundaryPoint a, b;
-  double shift_deg = kNaN;           ///< b - a (NaN unless both cross)
-  std::size_t gained = 0, lost = 0;  ///< cells that succeed in b but not a, and the other way
-};
-/// Per leg amplitude of two maps on the same grid (a margin map for "prediction" boundaries).
-std::vector<BoundaryShiftRow> BoundaryShifts(const OutcomeMap& a, const OutcomeMap& b,
-                                             bool a_from_margin = false,
-                                             bool b_from_margin = false);
-/// The rows as a fixed-width table (leg, boundary a, boundary b, signed shift, gained, lost).
-std::string BoundaryShiftTable(const std::vector<BoundaryShiftRow>& rows, const std::string& a_name,
-                               const std::string& b_name);
 
 }  // namespace selfright::compare

@@ -11,6 +11,8 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 
@@ -298,7 +300,7 @@ nlohmann::json TrialJson(const model::TrialPoint& p, const model::TrialResult& r
     ev.push_back({{"t_s", e.t},
                   {"step", e.step},
                   {"kind", model::EventKindName(e.kind)},
-                  {"tip", e.tip},
+                  {"tip", model::Name(e.tip)},
                   {"dE_J", e.dE},
                   {"contact_work_J", e.contact_work},
                   {"motor_work_J", e.motor_work},
@@ -495,6 +497,119 @@ std::vector<model::TrajectorySample> ResampleUniform(const std::vector<model::Tr
     out.push_back(s);
   }
   return out;
+}
+
+namespace {
+
+std::vector<std::string> SplitCsvLine(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cur;
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        cur += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        cur += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  out.push_back(cur);
+  return out;
+}
+
+}  // namespace
+
+std::vector<ResultRow> ParseResultsCsv(const std::string& text) {
+  // Lines taken from `text` one at a time (an istringstream would copy the whole table first).
+  std::size_t pos = 0;
+  return ParseResultsLines([&](std::string& line) {
+    if (pos >= text.size()) return false;
+    const std::size_t nl = text.find('\n', pos);
+    const std::size_t end = nl == std::string::npos ? text.size() : nl;
+    line.assign(text, pos, end - pos);
+    pos = end + 1;
+    return true;
+  });
+}
+
+std::vector<ResultRow> ParseResultsCsvFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + path);
+  return ParseResultsLines([&](std::string& line) { return bool(std::getline(in, line)); });
+}
+
+std::vector<ResultRow> ParseResultsLines(const std::function<bool(std::string&)>& next) {
+  std::string line;
+  const auto next_line = [&]() { return next(line); };
+  if (!next_line()) throw std::runtime_error("results table is empty");
+  const auto head = SplitCsvLine(line);
+  std::map<std::string, std::size_t> col;
+  for (std::size_t i = 0; i < head.size(); ++i) col[head[i]] = i;
+  const char* need[] = {"cell_index",        "engine",   "attempt",  "wing_amplitude_deg",
+                        "leg_amplitude_deg", "phase",    "setting",  "outcome",
+                        "predicted_outcome", "margin_J", "W_wing_J", "W_leg_J",
+                        "E_collision_J"};
+  for (const char* n : need) {
+    if (!col.count(n)) throw std::runtime_error(std::string("results table has no column ") + n);
+  }
+  std::vector<ResultRow> rows;
+  long number = 1;
+  while (next_line()) {
+    ++number;
+    if (line.empty()) continue;
+    const auto f = SplitCsvLine(line);
+    if (f.size() != head.size()) {
+      throw std::runtime_error("results table line " + std::to_string(number) + " has " +
+                               std::to_string(f.size()) + " fields, not " +
+                               std::to_string(head.size()));
+    }
+    try {
+      ResultRow r;
+      r.cell = std::stoul(f[col["cell_index"]]);
+      r.engine = f[col["engine"]];
+      r.attempt = f[col["attempt"]];
+      r.variant = col.count("variant") ? NameFromCsv(f[col["variant"]]) : "";
+      r.wing_deg = std::stod(f[col["wing_amplitude_deg"]]);
+      r.leg_deg = std::stod(f[col["leg_amplitude_deg"]]);
+      r.phase = std::stod(f[col["phase"]]);
+      r.setting = NameFromCsv(f[col["setting"]]);
+      r.outcome = f[col["outcome"]];
+      r.predicted = f[col["predicted_outcome"]];
+      r.margin_J = std::stod(f[col["margin_J"]]);
+      r.W_wing_J = std::stod(f[col["W_wing_J"]]);
+      r.W_leg_J = std::stod(f[col["W_leg_J"]]);
+      r.E_collision_J = std::stod(f[col["E_collision_J"]]);
+      const auto opt = [&](const char* name) {
+        return col.count(name) ? std::stod(f[col[name]]) : kNaN;
+      };
+      r.W_start_J = opt("W_start_J");
+      r.W_rotation_J = opt("W_rotation_J");
+      r.W_stop_J = opt("W_stop_J");
+      r.E_cum_J = opt("E_cum_J");
+      r.E_barrier_J = opt("E_barrier_J");
+      // Blank for the template's rows; a table without the column reads NaN.
+      const auto tips = col.find("wing_tip_liftoffs_before_wing_stop");
+      r.tip_liftoffs =
+          tips != col.end() && !f[tips->second].empty() ? std::stod(f[tips->second]) : kNaN;
+      rows.push_back(r);
+    } catch (const std::logic_error&) {
+      throw std::runtime_error("results table line " + std::to_string(number) +
+                               " has a malformed number");
+    }
+  }
+  return rows;
 }
 
 }  // namespace selfright::compare

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "agreement.h"
+#include "interned.h"
 #include "model/experiment.h"
 #include "model/trial_result.h"
 
@@ -100,5 +102,28 @@ std::string TrajectoryCsv(const std::vector<model::TrajectorySample>& samples);
 /// before t.
 std::vector<model::TrajectorySample> ResampleUniform(
     const std::vector<model::TrajectorySample>& samples, double hz);
+
+/// One results.csv row, the columns the comparison reads; its texts are Interned, so a row is
+/// 168 bytes whatever its names (a million-cell map reads two million of them).
+struct ResultRow {
+  std::size_t cell = 0;
+  Interned engine, attempt;  ///< "template"/"bullet"/"mujoco", "whole"/"single_stroke"
+  Interned variant;  ///< "" for the engine's own settings, else an anchor variant ("time_step/2")
+  double wing_deg = 0, leg_deg = 0, phase = 0;
+  Interned setting;  ///< the cell's [grid.sweep] values, "" when none
+  Interned outcome, predicted;
+  double margin_J = 0, W_wing_J = 0, W_leg_J = 0, E_collision_J = 0;
+  double W_start_J = 0, W_rotation_J = 0, W_stop_J = 0, E_cum_J = 0, E_barrier_J = 0;
+  /// An anchor's wing-tip lift-offs before the wing stop; NaN for the template or an older table.
+  double tip_liftoffs = kNaN;
+};
+
+/// Parses results.csv text (header names the columns). Throws std::runtime_error on a malformed
+/// table, naming the line.
+std::vector<ResultRow> ParseResultsCsv(const std::string& text);
+/// The same, read from a results.csv file line by line (the table is never held as text).
+std::vector<ResultRow> ParseResultsCsvFile(const std::string& path);
+/// The same from a source of lines: `next(line)` sets the next line (no newline), false at the end.
+std::vector<ResultRow> ParseResultsLines(const std::function<bool(std::string&)>& next);
 
 }  // namespace selfright::compare

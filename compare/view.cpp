@@ -51,8 +51,9 @@ nlohmann::json EngineJson(const ViewEngine& e) {
   }
   nlohmann::json events = nlohmann::json::array();
   for (const auto& ev : e.result.events)
-    events.push_back(
-        {{"t", Round9(ev.t)}, {"kind", model::EventKindName(ev.kind)}, {"tip", ev.tip}});
+    events.push_back({{"t", Round9(ev.t)},
+                      {"kind", model::EventKindName(ev.kind)},
+                      {"tip", model::Name(ev.tip)}});
   nlohmann::json land = nlohmann::json::array();
   for (const auto& [roll, pe] : e.landscape) land.push_back({Round9(roll), Round9(pe)});
   const model::EnergyBudget& b = e.result.budget;

@@ -80,7 +80,7 @@ std::string ValueText(const KeySpec& k, ExperimentSpec& spec) {
     case Kind::kEngines:
       return NameList(spec.engines, [](Engine e) { return std::string(EngineName(e)); });
     case Kind::kAttempts:
-      return NameList(spec.attempts, same);
+      return NameList(spec.attempts, [](Attempt a) { return std::string(Name(a)); });
     case Kind::kFormats:
       return NameList(spec.output.figure_formats, same);
     case Kind::kVariants:

@@ -395,7 +395,10 @@ void ReadListKey(const KeySpec& k, const toml::node& n, ExperimentSpec& spec, Pr
       spec.anchor_variants = names;
       return;
     case Kind::kAttempts:
-      spec.attempts = names;
+      spec.attempts.clear();
+      for (const auto& name : names) {
+        spec.attempts.push_back(*FindName(kAttemptNames, name));  // names checked by the schema
+      }
       return;
     case Kind::kEngines:
       spec.engines.clear();

@@ -73,26 +73,17 @@ const std::vector<KeySpec>& Schema() {
                 {}};
       s.push_back(std::move(k));
     };
-    // A key naming one of an enum's values (names[i] <-> values[i]); `field(e)` is the member,
-    // a generic lambda so the same accessor reads a const spec and writes a mutable one.
-    auto choice = [&](std::string t, std::string n, std::vector<std::string> names, auto values,
-                      auto field) {
+    // A key naming one of an enum's values, spelled by the enum's name table (model/
+    // vocabulary.h); `field(e)` is the member, a generic lambda so the same accessor reads a
+    // const spec and writes a mutable one.
+    auto choice = [&](std::string t, std::string n, const auto& table, auto field) {
       text(
-          std::move(t), std::move(n), names,
-          [=](const ExperimentSpec& e) {
-            for (std::size_t i = 0; i < values.size(); ++i) {
-              if (field(e) == values[i]) return names[i];
-            }
-            return std::string("?");
-          },
+          std::move(t), std::move(n), NamesOf(table),
+          [=](const ExperimentSpec& e) { return std::string(NameIn(table, field(e))); },
           [=](ExperimentSpec& e, const std::string& v) {
-            for (std::size_t i = 0; i < names.size(); ++i) {
-              if (v == names[i]) {
-                field(e) = values[i];
-                return true;
-              }
-            }
-            return false;
+            const auto found = FindName(table, v);
+            if (found) field(e) = *found;
+            return found.has_value();
           });
     };
     auto flag = [&](std::string t, std::string n, std::function<bool&(ExperimentSpec&)> f) {
@@ -178,8 +169,7 @@ const std::vector<KeySpec>& Schema() {
         "grid", "max_cells", Closed(1, 1e9), [](auto& e) -> auto& { return e.grid.max_cells; });
     // Template runner.
     choice(
-        "template", "integrator", {"accurate", "paper_euler"},
-        std::vector{Integrator::kAccurate, Integrator::kPaperEuler},
+        "template", "integrator", kIntegratorNames,
         [](auto& e) -> auto& { return e.template_settings.integrator; });
     dbl("template", "relative_tolerance", Closed(1e-14, 1e-3), 1,
         [](ExperimentSpec& e) -> double& { return e.template_settings.relative_tolerance; });
@@ -190,13 +180,10 @@ const std::vector<KeySpec>& Schema() {
     dbl("template", "euler_time_step_s", OpenClosed(0, 1e-2), 1,
         [](ExperimentSpec& e) -> double& { return e.template_settings.euler_time_step; });
     choice(
-        "template", "pivot_impulse_rule", {"paper", "coulomb", "paper_pivot"},
-        std::vector{PivotImpulseRule::kPaper, PivotImpulseRule::kCoulomb,
-                    PivotImpulseRule::kPaperPivot},
+        "template", "pivot_impulse_rule", kPivotImpulseRuleNames,
         [](auto& e) -> auto& { return e.template_settings.pivot_impulse_rule; });
     choice(
-        "template", "airborne_leg_rule", {"paper", "angular_momentum"},
-        std::vector{AirborneLegRule::kPaper, AirborneLegRule::kAngularMomentum},
+        "template", "airborne_leg_rule", kAirborneLegRuleNames,
         [](auto& e) -> auto& { return e.template_settings.airborne_leg_rule; });
     integer(
         "template", "max_events", Closed(10, 1e7),
@@ -230,8 +217,7 @@ const std::vector<KeySpec>& Schema() {
     dbl("anchor", "leg_link_mass_kg", Closed(0, 1), 1,
         [](ExperimentSpec& e) -> double& { return e.anchor.leg_link_mass; });
     choice(
-        "anchor", "body_shape", {"point", "ellipse", "shell"},
-        std::vector{AnchorBodyShape::kPoint, AnchorBodyShape::kEllipse, AnchorBodyShape::kShell},
+        "anchor", "body_shape", kAnchorBodyShapeNames,
         [](auto& e) -> auto& { return e.anchor.body_shape; });
     dbl("anchor", "body_half_length_m", Closed(1e-3, 0.5), 1,
         [](ExperimentSpec& e) -> double& { return e.anchor.body_half_length; });
@@ -242,9 +228,7 @@ const std::vector<KeySpec>& Schema() {
     dbl("anchor", "wing_spring_damping_n_m_s_per_rad", Closed(0, 100), 1,
         [](ExperimentSpec& e) -> double& { return e.anchor.wing_spring_damping; });
     choice(
-        "anchor", "contact_model", {"rigid", "hertz", "chrono_paper"},
-        std::vector{AnchorContactModel::kRigid, AnchorContactModel::kHertz,
-                    AnchorContactModel::kChronoPaper},
+        "anchor", "contact_model", kAnchorContactModelNames,
         [](auto& e) -> auto& { return e.anchor.contact_model; });
     dbl("anchor", "contact_youngs_modulus_pa", Closed(1e3, 1e12), 1,
         [](ExperimentSpec& e) -> double& { return e.anchor.contact_youngs_modulus; });
@@ -254,13 +238,9 @@ const std::vector<KeySpec>& Schema() {
     dbl(bullet, "time_step_s", Closed(1e-6, 1e-2), 1,
         [](ExperimentSpec& e) -> double& { return e.bullet.time_step; });
     choice(
-        bullet, "solver", {"mlcp_dantzig", "mlcp_coulomb", "sequential_impulse"},
-        std::vector{BulletSolver::kMlcpDantzig, BulletSolver::kMlcpCoulomb,
-                    BulletSolver::kSequentialImpulse},
-        [](auto& e) -> auto& { return e.bullet.solver; });
+        bullet, "solver", kBulletSolverNames, [](auto& e) -> auto& { return e.bullet.solver; });
     choice(
-        bullet, "coordinates", {"maximal", "reduced"},
-        std::vector{BulletCoordinates::kMaximal, BulletCoordinates::kReduced},
+        bullet, "coordinates", kBulletCoordinatesNames,
         [](auto& e) -> auto& { return e.bullet.coordinates; });
     integer(
         bullet, "solver_iterations", Closed(1, 100000),
@@ -288,17 +268,12 @@ const std::vector<KeySpec>& Schema() {
     dbl(mujoco, "time_step_s", Closed(1e-7, 1e-2), 1,
         [](ExperimentSpec& e) -> double& { return e.mujoco.time_step; });
     choice(
-        mujoco, "integrator", {"implicit", "euler"},
-        std::vector{MujocoIntegrator::kImplicit, MujocoIntegrator::kEuler},
+        mujoco, "integrator", kMujocoIntegratorNames,
         [](auto& e) -> auto& { return e.mujoco.integrator; });
     choice(
-        mujoco, "cone", {"elliptic", "pyramidal"},
-        std::vector{MujocoCone::kElliptic, MujocoCone::kPyramidal},
-        [](auto& e) -> auto& { return e.mujoco.cone; });
+        mujoco, "cone", kMujocoConeNames, [](auto& e) -> auto& { return e.mujoco.cone; });
     choice(
-        mujoco, "solver", {"newton", "cg", "pgs"},
-        std::vector{MujocoSolver::kNewton, MujocoSolver::kCG, MujocoSolver::kPGS},
-        [](auto& e) -> auto& { return e.mujoco.solver; });
+        mujoco, "solver", kMujocoSolverNames, [](auto& e) -> auto& { return e.mujoco.solver; });
     dbl(mujoco, "tolerance", Closed(0, 1e-2), 1,
         [](ExperimentSpec& e) -> double& { return e.mujoco.tolerance; });
     integer(
@@ -325,8 +300,7 @@ const std::vector<KeySpec>& Schema() {
         [](ExperimentSpec& e) -> double& { return e.mujoco.drive_impedance; });
     // Control (Sec. VI) and the single-stroke counterfactual (Eq. 22).
     choice(
-        "control", "strategy", {"none", "leg_after_collision"},
-        std::vector{ControlStrategy::kNone, ControlStrategy::kLegAfterCollision},
+        "control", "strategy", kControlStrategyNames,
         [](auto& e) -> auto& { return e.control.strategy; });
     flag("control", "single_stroke",
          [](ExperimentSpec& e) -> bool& { return e.control.single_stroke; });
@@ -338,7 +312,7 @@ const std::vector<KeySpec>& Schema() {
     }
     {
       KeySpec k{"engines", "attempts", Kind::kAttempts,
-                {},        1,          {"whole", "single_stroke"},
+                {},        1,          NamesOf(kAttemptNames),
                 {},        {},         {},
                 {},        {},         {},
                 {},        {}};
@@ -352,13 +326,9 @@ const std::vector<KeySpec>& Schema() {
                 {},        {}};
       s.push_back(std::move(k));
     }
-    text(
-        "thresholds", "pairing", {"whole_attempt", "single_stroke", "prediction"},
-        [](const ExperimentSpec& e) { return e.thresholds.pairing; },
-        [](ExperimentSpec& e, const std::string& v) {
-          e.thresholds.pairing = v;
-          return v == "whole_attempt" || v == "single_stroke" || v == "prediction";
-        });
+    choice(
+        "thresholds", "pairing", kPairingNames,
+        [](auto& e) -> auto& { return e.thresholds.pairing; });
     flag("thresholds", "certain_cells_only",
          [](ExperimentSpec& e) -> bool& { return e.thresholds.certain_cells_only; });
     dbl("thresholds", "min_agreement", Closed(0, 1), 1,
@@ -390,10 +360,7 @@ const std::vector<KeySpec>& Schema() {
     }
     // What `selfright run` does with the config.
     choice(
-        "analysis", "kind", {"sweep", "barrier_map", "energy_landscape", "design", "validity"},
-        std::vector{AnalysisKind::kSweep, AnalysisKind::kBarrierMap, AnalysisKind::kEnergyLandscape,
-                    AnalysisKind::kDesign, AnalysisKind::kValidity},
-        [](auto& e) -> auto& { return e.analysis.kind; });
+        "analysis", "kind", kAnalysisKindNames, [](auto& e) -> auto& { return e.analysis.kind; });
     flag("analysis", "energy_figures",
          [](ExperimentSpec& e) -> bool& { return e.analysis.energy_figures; });
     axis(

@@ -46,6 +46,7 @@ selfright_test(coulomb_bounds_test LINK selfright_bullet_anchor selfright_bullet
 selfright_test(results_test LINK selfright_compare selfright_experiment SOURCES compare/results_test.cpp)
 selfright_test(sweep_test LINK selfright_app SOURCES app/sweep_test.cpp)
 selfright_test(agreement_test LINK selfright_compare SOURCES compare/agreement_test.cpp)
+selfright_test(validity_test LINK selfright_compare SOURCES compare/validity_test.cpp)
 selfright_test(analysis_test LINK selfright_compare SOURCES compare/analysis_test.cpp)
 selfright_test(report_test LINK selfright_compare SOURCES compare/report_test.cpp)
 selfright_test(svg_test LINK selfright_compare ZLIB::ZLIB SOURCES compare/svg_test.cpp)

@@ -114,7 +114,7 @@ class Simulator {
   // --- events ---
   void SelectModes(const std::array<int, 2>& exclude);
   void ApplyImpulse(const Drive& before, const Drive& after, ImpulseKind kind, int collider,
-                    model::EventKind name, const char* tip_name);
+                    model::EventKind name, model::Part tip_name);
   void ActuationEvents(double t);
   void HandleGuard(const GuardValue& g);
   void StrokeBoundaries(double t, bool stop_side, double impulsive_leg_work);

@@ -17,7 +17,8 @@ void Simulator::SelectModes(const std::array<int, 2>& exclude) {
     // roll inertia). Resolved as an impact without collision: the touching tips are jammed by an
     // impulse (stick first), then the modes are chosen again (docs/template.md).
     Count("painleve_jam");
-    ApplyImpulse(d, d, ImpulseKind::kActuation, -1, model::EventKind::kPainleveJam, "");
+    ApplyImpulse(d, d, ImpulseKind::kActuation, -1, model::EventKind::kPainleveJam,
+                 model::Part::kNone);
     const Kinematics kj = CalcKinematics(robot_, q(), qd(), d);
     c = ChooseContactModes(robot_, tol_, kj, d, {0, 0});
     if (c.fallback) Count("no_consistent_contact_mode");
@@ -36,7 +37,7 @@ void Simulator::SelectModes(const std::array<int, 2>& exclude) {
 }
 
 void Simulator::ApplyImpulse(const Drive& before, const Drive& after, ImpulseKind kind,
-                             int collider, model::EventKind name, const char* tip_name) {
+                             int collider, model::EventKind name, model::Part tip_name) {
   const Kinematics k = CalcKinematics(robot_, q(), qd(), before);
   ImpulseResult r;
   if (grounded()) {
@@ -92,7 +93,8 @@ void Simulator::ActuationEvents(double t_bp) {
   if (l0 != 0 && l0 != l1) {
     Drive after = before;
     after.omega_l = 0;
-    ApplyImpulse(before, after, ImpulseKind::kActuation, -1, model::EventKind::kLegStop, "");
+    ApplyImpulse(before, after, ImpulseKind::kActuation, -1, model::EventKind::kLegStop,
+                 model::Part::kNone);
     stop_work = last_impulse_.motor_work_leg;
     before = after;
   }
@@ -100,7 +102,8 @@ void Simulator::ActuationEvents(double t_bp) {
   if (l1 != 0 && before.omega_l != l1) {
     Drive after = before;
     after.omega_l = l1;
-    ApplyImpulse(before, after, ImpulseKind::kActuation, -1, model::EventKind::kLegStart, "");
+    ApplyImpulse(before, after, ImpulseKind::kActuation, -1, model::EventKind::kLegStart,
+                 model::Part::kNone);
     start_work = last_impulse_.motor_work_leg;
     before = after;
   }
@@ -117,7 +120,7 @@ void Simulator::ActuationEvents(double t_bp) {
       wing_started_ = true;  // the wings lift the body off the ground (impulse at theta_W = 0)
       modes_ = {TipMode::kStick, TipMode::kStick};
     }
-    ApplyImpulse(before, after, ImpulseKind::kActuation, -1, name, "both");
+    ApplyImpulse(before, after, ImpulseKind::kActuation, -1, name, model::Part::kBoth);
     before = after;
     if (w0 > 0 && w1 == 0) {
       // Wing opening stops (Sec. IV.B.i): start of the energy budget (Sec. V.B). A stroke that
@@ -153,7 +156,8 @@ void Simulator::HandleGuard(const GuardValue& g) {
   model::EventKind event_kind = model::EventKind::kLiftoff;
   const auto ui = static_cast<std::size_t>(std::max(g.tip, 0));
   auto bit = [](TipMode m) { return 1 << static_cast<int>(m); };
-  const char* tip = g.tip >= 0 ? model::TipName(static_cast<model::Tip>(g.tip)) : "both";
+  const model::Part tip =
+      g.tip >= 0 ? model::PartOf(static_cast<model::Tip>(g.tip)) : model::Part::kBoth;
   switch (g.kind) {
     case GuardKind::kSuccess:
       Succeed(g.tip);
@@ -176,7 +180,8 @@ void Simulator::HandleGuard(const GuardValue& g) {
       const ImpulseKind kind = rest       ? ImpulseKind::kRest
                                : together ? ImpulseKind::kDoubleCollision
                                           : ImpulseKind::kCollision;
-      ApplyImpulse(d, d, kind, g.tip, model::EventKind::kCollision, together ? "both" : tip);
+      ApplyImpulse(d, d, kind, g.tip, model::EventKind::kCollision,
+                   together ? model::Part::kBoth : tip);
       if (after_wing_stop_ && window_open_ && t_ < WindowEnd())
         res_.budget.E_collision -= last_impulse_.dE;
       // Sec. VI control: the leg stroke starts right after the first collision after wing stop.

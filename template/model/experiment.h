@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "frames.h"
+#include "vocabulary.h"
 
 namespace selfright::model {
 
@@ -65,11 +66,15 @@ struct GridSpec {
 };
 
 enum class Integrator { kAccurate, kPaperEuler };
+inline constexpr NameTable<Integrator, 2> kIntegratorNames{
+    {{Integrator::kAccurate, "accurate"}, {Integrator::kPaperEuler, "paper_euler"}}};
 /// What a leg motor start or stop does while no tip touches the ground (Eq. 17 is silent).
 enum class AirborneLegRule {
   kPaper,            ///< body frame keeps its rotation rate, CoM velocity unchanged (Eq. 17)
   kAngularMomentum,  ///< angular momentum about the CoM conserved (no external impulse)
 };
+inline constexpr NameTable<AirborneLegRule, 2> kAirborneLegRuleNames{
+    {{AirborneLegRule::kPaper, "paper"}, {AirborneLegRule::kAngularMomentum, "angular_momentum"}}};
 /// What a motor start or stop does to a tip touching the ground (Eq. 21 vs Coulomb).
 enum class PivotImpulseRule {
   kCoulomb,  ///< the touching tips stay fixed only within the friction cone (mu); else they slide
@@ -80,7 +85,14 @@ enum class PivotImpulseRule {
                 ///< where the tips slide (the paper's Approximation 3) and Coulomb friction
                 ///< bounds the impulse as kCoulomb does
 };
+inline constexpr NameTable<PivotImpulseRule, 3> kPivotImpulseRuleNames{
+    {{PivotImpulseRule::kPaper, "paper"},
+     {PivotImpulseRule::kCoulomb, "coulomb"},
+     {PivotImpulseRule::kPaperPivot, "paper_pivot"}}};
 enum class ControlStrategy { kNone, kLegAfterCollision };
+inline constexpr NameTable<ControlStrategy, 2> kControlStrategyNames{
+    {{ControlStrategy::kNone, "none"},
+     {ControlStrategy::kLegAfterCollision, "leg_after_collision"}}};
 enum class Engine { kTemplate, kBullet, kMujoco };
 /// How the Bullet anchor solves its joints and contacts each step.
 enum class BulletSolver {
@@ -89,6 +101,10 @@ enum class BulletSolver {
   kMlcpDantzig,        ///< btMLCPSolver + btDantzigSolver: a direct solve of the step's mixed LCP
   kMlcpCoulomb,  ///< the same, re-solved until the friction bounds match its own normal impulses
 };
+inline constexpr NameTable<BulletSolver, 3> kBulletSolverNames{
+    {{BulletSolver::kMlcpDantzig, "mlcp_dantzig"},
+     {BulletSolver::kMlcpCoulomb, "mlcp_coulomb"},
+     {BulletSolver::kSequentialImpulse, "sequential_impulse"}}};
 /// How the Bullet anchor represents the robot.
 enum class BulletCoordinates {
   kMaximal,  ///< btRigidBody parts joined by btHingeConstraint: the joints are constraint rows of
@@ -96,6 +112,8 @@ enum class BulletCoordinates {
   kReduced,  ///< one btMultiBody (Featherstone): slide x, slide z and hinge y for the body, exact
              ///< hinges; only contacts and drives are solved
 };
+inline constexpr NameTable<BulletCoordinates, 2> kBulletCoordinatesNames{
+    {{BulletCoordinates::kMaximal, "maximal"}, {BulletCoordinates::kReduced, "reduced"}}};
 
 /// Numerical settings of the template runner. Every tolerance has its reason in docs/template.md.
 struct TemplateSettings {
@@ -120,6 +138,10 @@ enum class AnchorBodyShape {
   kEllipse,  ///< a uniform elliptical plate: I = M (a^2 + b^2) / 4
   kShell,    ///< a thin elliptical shell (a ring of uniform mass per length)
 };
+inline constexpr NameTable<AnchorBodyShape, 3> kAnchorBodyShapeNames{
+    {{AnchorBodyShape::kPoint, "point"},
+     {AnchorBodyShape::kEllipse, "ellipse"},
+     {AnchorBodyShape::kShell, "shell"}}};
 /// The paper's Chrono contact (Sec. V.C): Young's modulus (Pa) and Poisson's ratio.
 inline constexpr double kChronoYoungsModulus = 1e5;
 inline constexpr double kChronoPoissonRatio = 0.1;
@@ -129,6 +151,10 @@ enum class AnchorContactModel {
   kHertz,        ///< compliant: Hertz linearised at the resting load (docs/anchor.md)
   kChronoPaper,  ///< kHertz at the paper's Chrono values (E = 1e5 Pa, nu = 0.1, Sec. V.C)
 };
+inline constexpr NameTable<AnchorContactModel, 3> kAnchorContactModelNames{
+    {{AnchorContactModel::kRigid, "rigid"},
+     {AnchorContactModel::kHertz, "hertz"},
+     {AnchorContactModel::kChronoPaper, "chrono_paper"}}};
 
 /// The "2-D" robot that every anchor engine builds (docs/anchor.md), and the rules both anchors
 /// measure it by. Every value is recorded in the manifest.
@@ -198,6 +224,12 @@ struct BulletSettings {
 enum class MujocoIntegrator { kEuler, kImplicit };
 enum class MujocoCone { kPyramidal, kElliptic };
 enum class MujocoSolver { kNewton, kCG, kPGS };
+inline constexpr NameTable<MujocoIntegrator, 2> kMujocoIntegratorNames{
+    {{MujocoIntegrator::kImplicit, "implicit"}, {MujocoIntegrator::kEuler, "euler"}}};
+inline constexpr NameTable<MujocoCone, 2> kMujocoConeNames{
+    {{MujocoCone::kElliptic, "elliptic"}, {MujocoCone::kPyramidal, "pyramidal"}}};
+inline constexpr NameTable<MujocoSolver, 3> kMujocoSolverNames{
+    {{MujocoSolver::kNewton, "newton"}, {MujocoSolver::kCG, "cg"}, {MujocoSolver::kPGS, "pgs"}}};
 struct MujocoSettings {
   double time_step = 5e-5;  ///< s
   MujocoIntegrator integrator = MujocoIntegrator::kImplicit;
@@ -232,11 +264,10 @@ struct OutputSettings {
 /// Pass/fail thresholds `selfright run` checks after the comparison (CI agreement tests); the
 /// defaults never fail.
 struct AgreementThresholds {
-  std::string pairing = "whole_attempt";   ///< whole_attempt | single_stroke | prediction (template
-                                           ///< against each anchor)
-  bool certain_cells_only = true;          ///< judge agreement on the certain cells, else on all
-  double min_agreement = 0.0;              ///< per map, fraction of agreeing cells
-  double max_mean_abs_offset_deg = 180.0;  ///< per map, mean |boundary offset|, deg
+  Pairing pairing = Pairing::kWholeAttempt;  ///< template against each anchor
+  bool certain_cells_only = true;            ///< judge agreement on the certain cells, else on all
+  double min_agreement = 0.0;                ///< per map, fraction of agreeing cells
+  double max_mean_abs_offset_deg = 180.0;    ///< per map, mean |boundary offset|, deg
 };
 
 /// Degrees start, start + step, ..., stop (from an integer count, as config ranges are read),
@@ -258,6 +289,12 @@ enum class AnalysisKind {
   kValidity,         ///< each [grid.sweep] key swept alone from the config's value: the anchor
                      ///< maps' shifts and the template's agreement per assumption
 };
+inline constexpr NameTable<AnalysisKind, 5> kAnalysisKindNames{
+    {{AnalysisKind::kSweep, "sweep"},
+     {AnalysisKind::kBarrierMap, "barrier_map"},
+     {AnalysisKind::kEnergyLandscape, "energy_landscape"},
+     {AnalysisKind::kDesign, "design"},
+     {AnalysisKind::kValidity, "validity"}}};
 struct AnalysisSettings {
   AnalysisKind kind = AnalysisKind::kSweep;
   bool energy_figures = false;  ///< sweep: a heatmap of every budget term per engine and phase
@@ -283,7 +320,7 @@ struct ExperimentSpec {
   ControlSettings control;
   std::vector<Engine> engines{Engine::kTemplate, Engine::kBullet, Engine::kMujoco};
   /// What `selfright run` sweeps per engine: the whole attempt and/or the single stroke.
-  std::vector<std::string> attempts{"whole", "single_stroke"};
+  std::vector<Attempt> attempts{Attempt::kWhole, Attempt::kSingleStroke};
   /// Numerical variants `selfright run` adds for every anchor, to tell certain cells from
   /// uncertain ones: "time_step/2", "time_step/4", "solver".
   std::vector<std::string> anchor_variants{"time_step/2"};
@@ -292,10 +329,12 @@ struct ExperimentSpec {
   AnalysisSettings analysis;
 };
 
-const char* IntegratorName(Integrator i);
-const char* AnalysisKindName(AnalysisKind k);
+inline const char* IntegratorName(Integrator i) { return NameIn(kIntegratorNames, i); }
+inline const char* AnalysisKindName(AnalysisKind k) { return NameIn(kAnalysisKindNames, k); }
 const char* EngineName(Engine e);
-const char* BulletSolverName(BulletSolver s);
-const char* BulletCoordinatesName(BulletCoordinates c);
+inline const char* BulletSolverName(BulletSolver s) { return NameIn(kBulletSolverNames, s); }
+inline const char* BulletCoordinatesName(BulletCoordinates c) {
+  return NameIn(kBulletCoordinatesNames, c);
+}
 
 }  // namespace selfright::model

@@ -20,13 +20,16 @@
 
 #include <cmath>
 
+#include "vocabulary.h"
+
 namespace selfright::model {
 
 /// Sign of a wing tip: -1 left (the paper's wing 1), +1 right (wing 2).
 enum class Tip { kLeft = 0, kRight = 1 };
 
 inline constexpr double TipSign(Tip tip) { return tip == Tip::kLeft ? -1.0 : 1.0; }
-inline constexpr const char* TipName(Tip tip) { return tip == Tip::kLeft ? "left" : "right"; }
+inline constexpr Part PartOf(Tip tip) { return tip == Tip::kLeft ? Part::kLeft : Part::kRight; }
+inline constexpr const char* TipName(Tip tip) { return Name(PartOf(tip)); }
 
 inline constexpr double kPi = 3.14159265358979323846;
 

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "vocabulary.h"
+
 namespace selfright::model {
 
 enum class Outcome {
@@ -70,7 +72,7 @@ struct EventRecord {
   /// seen at the end of this one), the template's accepted integrator steps.
   long step = 0;
   EventKind kind = EventKind::kCollision;
-  std::string tip;          ///< "left", "right", "both" or ""
+  Part tip = Part::kNone;   ///< where it happened (vocabulary.h: "left", "right", "both", ...)
   double dE = 0;            ///< E+ - E-, J
   double contact_work = 0;  ///< work of the ground's impulse (<= 0), J
   double motor_work = 0;    ///< impulsive motor work, J

@@ -229,8 +229,7 @@ TEST_P(AnchorConformance, ControlStartsTheLegStrokeAtTheFirstCollisionAfterWingS
   const double ramp = e.anchor.motor_ramp, t_stop = prof.t_wing_stop() + 0.5 * ramp;
   double t_c = -1;
   for (const auto& ev : ctl.events) {
-    if (ev.t > t_stop && ev.kind == model::EventKind::kContactOnset &&
-        (ev.tip == "left" || ev.tip == "right")) {
+    if (ev.t > t_stop && ev.kind == model::EventKind::kContactOnset && model::IsWingTip(ev.tip)) {
       t_c = ev.t;
       break;
     }

@@ -185,7 +185,7 @@ TEST(BulletTrial, RocksTipToTipAfterTheLandingWhereTheTemplateLandsFlat) {
   int flat_landings = 0;
   for (const auto& ev : tmpl_result.events) {
     if (ev.kind == model::EventKind::kCollision && ev.t > prof.t_wing_stop() && ev.t < t_probe)
-      flat_landings += ev.tip == "both";
+      flat_landings += ev.tip == model::Part::kBoth;
   }
   EXPECT_EQ(flat_landings, 1);
   double energy[2] = {0, 0};
@@ -195,7 +195,7 @@ TEST(BulletTrial, RocksTipToTipAfterTheLandingWhereTheTemplateLandsFlat) {
     const model::TrialResult r = RunBulletTrial(e, p, &traj, e.bullet.time_step);
     int onsets = 0;
     for (const auto& ev : r.events) {
-      const bool wing_tip = ev.tip == "left" || ev.tip == "right";
+      const bool wing_tip = model::IsWingTip(ev.tip);
       if (ev.kind == model::EventKind::kContactOnset && wing_tip && ev.t > prof.t_wing_stop() &&
           ev.t < t_probe)
         ++onsets;

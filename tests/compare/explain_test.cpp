@@ -18,7 +18,7 @@ model::EventRecord Event(double t, model::EventKind kind, const std::string& tip
   model::EventRecord e;
   e.t = t;
   e.kind = kind;
-  e.tip = tip;
+  e.tip = *model::FindName(model::kPartNames, tip);
   return e;
 }
 
@@ -32,10 +32,10 @@ TEST(Explain, AnAnchorsTwoTipsLandingTogetherAreOneLandingOnBoth) {
               Event(0.40, model::EventKind::kLiftoff, "left")};
   const std::vector<Landing> l = LandingsOf(r, 0.0, 1.0);
   ASSERT_EQ(l.size(), 3u);
-  EXPECT_EQ(l[0].tip, "both");
+  EXPECT_EQ(l[0].tip, model::Part::kBoth);
   EXPECT_DOUBLE_EQ(l[0].t, 0.10);
-  EXPECT_EQ(l[1].tip, "left");
-  EXPECT_EQ(l[2].tip, "right");
+  EXPECT_EQ(l[1].tip, model::Part::kLeft);
+  EXPECT_EQ(l[2].tip, model::Part::kRight);
   EXPECT_EQ(LandingsOf(r, 0.15, 1.0).size(), 2u);  // only those from `from` on
 }
 

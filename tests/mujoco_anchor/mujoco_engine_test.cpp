@@ -87,7 +87,7 @@ long WingTipLiftoffsBeforeWingStop(const model::TrialResult& r, const model::Exp
   const model::ActuationProfile prof(e.actuation, p, false, false);
   long n = 0;
   for (const auto& ev : r.events) {
-    if (ev.kind == model::EventKind::kLiftoff && (ev.tip == "left" || ev.tip == "right") &&
+    if (ev.kind == model::EventKind::kLiftoff && model::IsWingTip(ev.tip) &&
         ev.t <= prof.t_wing_stop())
       ++n;
   }

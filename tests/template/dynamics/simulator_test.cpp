@@ -408,8 +408,8 @@ TEST(TemplateTrial, EveryCollisionIsIsolatedAtTheGround) {
     std::vector<model::TrajectorySample> traj;
     const model::TrialResult r = RunTemplateTrial(spec, &traj);
     for (const auto& ev : r.events) {
-      if (ev.kind != model::EventKind::kCollision || ev.tip == "both") continue;
-      const std::size_t tip = ev.tip == "left" ? 0 : 1;
+      if (ev.kind != model::EventKind::kCollision || ev.tip == model::Part::kBoth) continue;
+      const std::size_t tip = ev.tip == model::Part::kLeft ? 0 : 1;
       for (const auto& s : traj) {
         if (s.t != ev.t) continue;
         const Kinematics k = CalcKinematics(spec.robot, Vec3(s.x_B, s.z_B, s.roll), Vec3::Zero(),
