@@ -193,7 +193,7 @@ int FinishRun(const model::ExperimentSpec& spec, const fs::path& dir, int refine
   {
     // report.html: the same, figures inline, map cells clickable.
     std::string config = JsonString(extra_manifest, "config");
-    if (!config.empty() && config.front() == '<') config.clear();  // the embedded default
+    if (config == kEmbeddedConfigLabel) config.clear();  // the embedded default
     compare::WriteFileAtomic((dir / "report.html").string(),
                              compare::ReportHtml(rep.markdown, rep.figures, rows, config));
   }

@@ -514,12 +514,8 @@ Command AddRun(CLI::App& app) {
                   "K/N: run only the cells c with c % N == K (0 <= K < N), for a cluster job "
                   "array; join with merge");
   return {run, [a](const std::string& command_line) {
-            app::RunOptions ro{
-                a->out,       a->threads,
-                a->quiet,     a->resume,
-                a->refine,    a->config.empty() ? std::string("<embedded paper.toml>") : a->config,
-                {},           a->sets,
-                command_line, {}};
+            app::RunOptions ro = app::MakeRunOptions(a->out, a->threads, a->quiet, a->resume,
+                                                     a->refine, a->config, a->sets, command_line);
             if (!a->shard.empty()) ro.shard = app::ParseShard(a->shard);
             return CmdRun(a->config, ro, ParseSets(a->sets));
           }};

@@ -11,8 +11,10 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -238,7 +240,8 @@ void RunTrials(const model::ExperimentSpec& spec, const std::vector<Sweep>& swee
     }
     progress.Done(ProgressKind(s), seconds);
     // Outside the lock: the caller's hook may take a lock of its own (Python's GIL).
-    if (opt.on_progress && !opt.on_progress(++finished, jobs.size())) {
+    const std::size_t n = ++finished;
+    if (opt.on_progress && !opt.on_progress(n, jobs.size())) {
       interrupted = true;
       stop = true;
     }
@@ -269,7 +272,46 @@ void RunTrials(const model::ExperimentSpec& spec, const std::vector<Sweep>& swee
 
 }  // namespace
 
+RunOptions MakeRunOptions(const std::string& out, int threads, bool quiet, bool resume, int refine,
+                          const std::string& config_path, const std::vector<std::string>& overrides,
+                          const std::string& command_line) {
+  RunOptions o;
+  o.out = out;
+  o.threads = threads;
+  o.quiet = quiet;
+  o.resume = resume;
+  o.refine = refine;
+  o.config_label = config_path.empty() ? kEmbeddedConfigLabel : config_path;
+  o.overrides = overrides;
+  o.command_line = command_line;
+  return o;
+}
+
+StopPoint StopPointFromEnvironment() {
+  const char* text = std::getenv(kStopAfterTrialsVariable);
+  if (!text || !*text) return {};
+  const std::string v = text;
+  StopPoint p;
+  std::size_t used = 0;
+  long n = 0;
+  try {
+    n = std::stol(v, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  const std::string rest = used > 0 ? v.substr(used) : "";
+  if (used == 0 || n < 1 || (!rest.empty() && rest != ":STOP" && rest != ":KILL")) {
+    throw model::InputError(
+        {model::InputProblem{"<environment>", 0, 0, kStopAfterTrialsVariable, v,
+                             "not a number of trials (allowed: N, N:KILL or N:STOP, N >= 1)"}});
+  }
+  p.after = static_cast<std::size_t>(n);
+  p.signal = rest == ":STOP" ? SIGSTOP : SIGKILL;
+  return p;
+}
+
 int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
+  const StopPoint stop = StopPointFromEnvironment();
   if (opt.resume && opt.out.empty()) {
     throw model::InputError({model::InputProblem{
         "<command line>", 0, 0, "--resume", "",
@@ -295,6 +337,13 @@ int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
   const int threads = ResolveThreads(opt.threads);
   RunOptions trial_opt = opt;
   trial_opt.out = out;
+  if (stop.after > 0) {
+    // The test hook: the process ends (or freezes) right after that trial's rows are on disk.
+    trial_opt.on_progress = [stop, inner = opt.on_progress](std::size_t done, std::size_t total) {
+      if (done == stop.after) std::raise(stop.signal);
+      return inner ? inner(done, total) : true;
+    };
+  }
   RunTrials(spec, sweeps, jobs, mine, threads, partial, trial_opt, done);
 
   // results.csv in a fixed order: cell, then sweep (engine, attempt) as configured.

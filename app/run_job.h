@@ -45,6 +45,25 @@ struct RunOptions {
   std::function<bool(std::size_t, std::size_t)> on_progress;
 };
 
+/// The options of a run as the command line and Python give them: `config_path` "" for the
+/// embedded paper.toml (its label is kEmbeddedConfigLabel), the --set texts as typed.
+inline constexpr const char* kEmbeddedConfigLabel = "<embedded paper.toml>";
+RunOptions MakeRunOptions(const std::string& out, int threads, bool quiet, bool resume, int refine,
+                          const std::string& config_path, const std::vector<std::string>& overrides,
+                          const std::string& command_line);
+
+/// The one way the tests stop a run at a known point, as the Python tests' on_progress does:
+/// SELFRIGHT_STOP_AFTER_TRIALS=N (or N:KILL) makes the run's process kill itself with SIGKILL,
+/// as a crash or a preempted job would end it, once N trials' rows are on disk; N:STOP stops it
+/// with SIGSTOP there instead, still holding its folder's lock. Unset: never. Another value is
+/// refused (InputError, exit 2).
+inline constexpr const char* kStopAfterTrialsVariable = "SELFRIGHT_STOP_AFTER_TRIALS";
+struct StopPoint {
+  std::size_t after = 0;  ///< 0: no stop
+  int signal = 0;
+};
+StopPoint StopPointFromEnvironment();
+
 /// A run stopped by RunOptions::on_progress; what() says how far it got and how to finish it.
 class Interrupted : public std::runtime_error {
  public:

@@ -22,7 +22,8 @@ compare::ViewEngine ViewOfTrial(model::Engine engine, const model::ExperimentSpe
 
 /// explain's JSON (`selfright explain --json`) for the view when `runs` hold the template and at
 /// least one anchor (the template is put first, the anchors keep their order), else null.
-nlohmann::json ViewExplanation(const model::ExperimentSpec& spec, std::vector<compare::ExplainRun> runs);
+nlohmann::json ViewExplanation(const model::ExperimentSpec& spec,
+                               std::vector<compare::ExplainRun> runs);
 
 /// The leg strokes of the experiment's prescribed profile, numbered as the budget counts them.
 std::vector<compare::ViewStroke> ViewStrokes(const model::ExperimentSpec& spec);

@@ -107,7 +107,7 @@ std::vector<model::TrajectorySample> ResampleUniform(
 /// 168 bytes whatever its names (a million-cell map reads two million of them).
 struct ResultRow {
   std::size_t cell = 0;
-  Interned engine, attempt;  ///< "template"/"bullet"/"mujoco", "whole"/"single_stroke"
+  Interned engine, attempt;  ///< an engine's name (model/engines.h), an attempt's (vocabulary.h)
   Interned variant;  ///< "" for the engine's own settings, else an anchor variant ("time_step/2")
   double wing_deg = 0, leg_deg = 0, phase = 0;
   Interned setting;  ///< the cell's [grid.sweep] values, "" when none

@@ -25,7 +25,7 @@ struct ViewSample {
 };
 
 struct ViewEngine {
-  std::string name;                         ///< "template", "bullet", "mujoco"
+  std::string name;                         ///< the engine's name (model/engines.h)
   model::TrialResult result;                ///< outcome, budget, events
   std::vector<ViewSample> samples;          ///< uniform in time
   double window_start = 0, window_end = 0;  ///< s, the energy budget's window (E_collision's)

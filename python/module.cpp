@@ -106,16 +106,10 @@ std::pair<int, std::string> Run(const std::optional<std::string>& config, const 
                                 int refine, const std::vector<std::string>& set_texts,
                                 const py::object& progress) {
   const model::ExperimentSpec spec = LoadSpec(config, settings);
-  app::RunOptions ro;
   // The folder named here, so Python learns where a run without `out` went.
-  ro.out = app::OutFolder(out, spec, compare::UtcNow());
-  ro.threads = threads;
-  ro.quiet = quiet;
-  ro.resume = resume;
-  ro.refine = refine;
-  ro.config_label = config ? *config : std::string("<embedded paper.toml>");
-  ro.overrides = set_texts;
-  ro.command_line = "python: selfright.run(...)";
+  app::RunOptions ro =
+      app::MakeRunOptions(app::OutFolder(out, spec, compare::UtcNow()), threads, quiet, resume,
+                          refine, config ? *config : "", set_texts, "python: selfright.run(...)");
   std::atomic<bool> keyboard{false};
   std::optional<py::error_already_set> raised;
   ro.on_progress = [&](std::size_t done, std::size_t total) {

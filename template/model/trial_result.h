@@ -89,7 +89,8 @@ struct Ledger {
   double residual = 0;         ///< E_final - E_initial - all of the above
 };
 
-/// What only the Bullet anchor measures.
+/// What every anchor measures of its own trial (the anchor protocol fills it; the solver counts are
+/// Bullet's, and zero in an engine without that solver).
 struct AnchorDiagnostics {
   double max_tracking_error_wing = 0;  ///< rad, worst |q - q_ref| of either wing joint
   double max_tracking_error_wing_left = 0, max_tracking_error_wing_right = 0;  ///< rad, per joint
@@ -127,7 +128,7 @@ struct TrialResult {
   Ledger ledger;
   std::vector<EventRecord> events;
   std::map<std::string, long> counts;  ///< special cases, see docs/template.md
-  AnchorDiagnostics anchor;            ///< filled by the Bullet anchor only
+  AnchorDiagnostics anchor;            ///< filled by every anchor (present = true), not the template
   double t_end = 0;                    ///< s, where the simulation stopped
   long steps = 0;                      ///< integrator steps taken
 };

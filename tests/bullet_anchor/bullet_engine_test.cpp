@@ -1,6 +1,6 @@
 // What only the Bullet anchor shows: its solvers (the legacy iterative one's rebound, the MLCP's
 // planarity and fallbacks, the Coulomb solve against the converged iterative one). What every
-// anchor shows is in tests/model/anchor_protocol_test.cpp.
+// anchor shows is in tests/anchor/anchor_protocol_test.cpp.
 #include "bullet_anchor/bullet_engine.h"
 
 #include <gtest/gtest.h>

@@ -111,17 +111,21 @@ test ! -e gone || { echo "FAIL: --resume made the missing folder"; fails=$((fail
 expect 2 "--resume: needs --out DIR, the folder of the interrupted run" -- "$sr" run "$tiny" --resume --quiet
 test ! -e results || { echo "FAIL: --resume without --out made results/"; fails=$((fails + 1)); }
 
-# An interrupted run to resume: killed once a few rows are on disk.
-"$sr" run "$cfg" --out cut --quiet --threads 1 > /dev/null 2>&1 &
+# An interrupted run to resume: stopped (SIGSTOP, still holding its folder lock) once 3 trials'
+# rows are on disk, then killed.
+SELFRIGHT_STOP_AFTER_TRIALS=3:STOP "$sr" run "$cfg" --out cut --quiet --threads 1 > /dev/null 2>&1 &
 pid=$!
 i=0
-while [ "$(cat cut/cells.partial.csv 2>/dev/null | wc -l)" -lt 3 ]; do
-  i=$((i + 1)); [ $i -lt 1200 ] || { echo "FAIL: run never appended cells"; kill -9 $pid; exit 1; }
+until [ "$(ps -o stat= -p $pid | cut -c1)" = T ]; do
+  i=$((i + 1)); [ $i -lt 1200 ] || { echo "FAIL: the run never stopped"; kill -9 $pid; exit 1; }
   sleep 0.05
 done
 # 13. One writer per folder: a second process is refused while the first runs.
 expect 1 "is being written by another selfright process" -- "$sr" run "$cfg" --out cut --resume --quiet
 kill -9 $pid; wait $pid 2> /dev/null
+# A stop point that is not a number of trials is refused before anything runs.
+expect 2 "SELFRIGHT_STOP_AFTER_TRIALS = soon: not a number of trials (allowed: N, N:KILL or N:STOP, N >= 1)" -- env SELFRIGHT_STOP_AFTER_TRIALS=soon "$sr" run "$cfg" --out stop_refused --quiet
+test ! -e stop_refused || { echo "FAIL: a refused stop point made its folder"; fails=$((fails + 1)); }
 "$sr" run "$cfg" --out full --quiet > /dev/null 2>&1
 
 # 10. --resume checks every row of cells.partial.csv against the grid.

@@ -5,16 +5,12 @@ set -eu
 sr="$1"; cfg="$2"; work="$3"
 rm -rf "$work"; mkdir -p "$work"
 "$sr" run "$cfg" --out "$work/full" --quiet --threads 2 > /dev/null
-"$sr" run "$cfg" --out "$work/cut" --quiet --threads 2 > /dev/null &
-pid=$!
-# Wait until a few cells are appended, then kill the run without warning.
-i=0
-while [ "$(cat "$work/cut/cells.partial.csv" 2>/dev/null | wc -l)" -lt 4 ]; do
-  i=$((i + 1)); [ $i -lt 600 ] || { echo "run never appended cells"; kill -9 $pid; exit 1; }
-  sleep 0.05
-done
-# Its worker processes die with it (PR_SET_PDEATHSIG), so the folder lock they share is free at once.
-kill -9 $pid; wait $pid 2>/dev/null || true
+# Killed without warning once 4 trials' rows are on disk (SELFRIGHT_STOP_AFTER_TRIALS: the run
+# kills itself with SIGKILL there); its worker processes die with it (PR_SET_PDEATHSIG), so the
+# folder lock they share is free at once.
+rc=0
+SELFRIGHT_STOP_AFTER_TRIALS=4 "$sr" run "$cfg" --out "$work/cut" --quiet --threads 2 > /dev/null 2>&1 || rc=$?
+[ "$rc" -eq 137 ] || { echo "the run was to be killed after 4 trials (exit $rc, not 137)"; exit 1; }
 test ! -f "$work/cut/manifest.json" || { echo "killed run left a manifest"; exit 1; }
 test ! -f "$work/cut/results.csv" || { echo "killed run left a results table"; exit 1; }
 before=$(wc -l < "$work/cut/cells.partial.csv")

@@ -84,6 +84,10 @@ jid=$(echo "$submitted" | sed -n 's/^shards: job \([0-9]*\) .*/\1/p')
 # Requeue task 1 once it has appended a row: Slurm kills it and runs it again; run.json makes
 # the script resume the folder.
 wait_for 120 "task 1 never appended a row" test -s "$work/results/shard_1/cells.partial.csv"
+# scontrol requeues a finished task too: the test is of a task killed while it runs, so it must
+# still be running (its rows appended so far are what the resume keeps).
+state=$(squeue -h -j "${jid}_1" -o %T)
+[ "$state" = RUNNING ] || { echo "FAIL: task 1 is '$state', not RUNNING, when it is to be requeued"; exit 1; }
 scontrol requeue "${jid}_1"
 # A requeued job waits a while before it may start again (its begin time is moved on); let it
 # start now, as a site's idle queue would.
