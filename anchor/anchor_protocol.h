@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "model/actuation.h"
 #include "model/anchor_relaxations.h"
 #include "model/experiment.h"
 #include "model/trial_result.h"
@@ -30,8 +31,15 @@ inline constexpr int kAnchorParts = 4;
 /// listed contacts). A resting tip is below the ground (penetration 6e-14 m in Bullet, 6.7e-6 m in
 /// MuJoCo's soft contact, AnchorConformance.RestsOnBothTipsWithoutDrift), so it touches in both.
 inline constexpr double kAnchorTouchDistance = 1e-5;
+/// The part indices and the touch rule under the short names each engine's scene uses, written
+/// once here (`using namespace model::anchor_names;` inside an engine's own file).
+namespace anchor_names {
+inline constexpr int kBody = kAnchorBody, kLeftWing = kAnchorLeftWing,
+                     kRightWing = kAnchorRightWing, kLeg = kAnchorLeg, kParts = kAnchorParts;
+inline constexpr double kTouchDistance = kAnchorTouchDistance;
+}  // namespace anchor_names
 /// The part of the robot an anchor part index is (the event log's `tip`), and its name.
-Part AnchorPart(int part);
+Part PartOfAnchor(int part);
 const char* AnchorPartName(int part);
 
 /// A vector in the x-z plane (frames.h), SI units.
@@ -118,35 +126,15 @@ TrialResult RunAnchorTrial(const AnchorTrialSpec& spec, const std::string& engin
                            std::vector<TrajectorySample>* trajectory = nullptr,
                            double sample_interval = 1e-3);
 
-/// The same scene driven by the same joint references for `steps` steps, with nothing else per
-/// step: the baseline of the harness-overhead benchmark. Returns the body's final height.
-double BareStepLoop(const AnchorTrialSpec& spec, const AnchorEngineFactory& make, long steps);
-
 /// The barrier of the anchor's own mass distribution (wing rods included): the CoM rising from
 /// rest on both tips to straight above the lower-barrier tip (Fig. 4A), tip-sphere centres as
 /// pivots.
 double AnchorBarrier(const AnchorTrialSpec& s, double theta_w, double theta_l);
 
-/// Scene-level checks (each builds a fresh engine).
-struct SceneProbe {
-  double max_drift = 0;    ///< m, largest displacement of the body from its start
-  double max_rebound = 0;  ///< m, largest rise of the CoM above its lowest point after touch-down
-  double restitution = 0;  ///< largest upward CoM speed after touch-down / impact speed
-  double max_penetration = 0;  ///< m
-};
-/// Robot resting on both tips, wings held at `wing_angle`, leg at 0, for `duration` s.
-SceneProbe ProbeRest(const AnchorTrialSpec& spec, const AnchorEngineFactory& make,
-                     double wing_angle, double duration);
-/// Robot with wings held at `wing_angle` dropped from `height` (m) above the ground.
-SceneProbe ProbeDrop(const AnchorTrialSpec& spec, const AnchorEngineFactory& make,
-                     double wing_angle, double height, double duration);
-/// Robot resting on both tips on a slope of `incline` rad (gravity tilted, joints held): mean
-/// acceleration of the CoM along the slope over the last 80 % of `duration` (m/s^2, down-slope
-/// positive) and its displacement.
-struct SlopeProbe {
-  double acceleration = 0, displacement = 0;
-};
-SlopeProbe ProbeIncline(const AnchorTrialSpec& spec, const AnchorEngineFactory& make,
-                        double wing_angle, double incline, double duration);
+/// The joint drive of the ramped profiles over the step [t, t1]: references at t and t1, the
+/// mean rate over the step exact for the ramped profile.
+AnchorDrive DriveFor(const ActuationProfile& prof, double t, double t1, double ramp);
+/// A drive that holds the joints at fixed angles.
+AnchorDrive HoldDrive(double wing_angle, double leg_angle);
 
 }  // namespace selfright::model

@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "anchor/anchor_probes.h"
 #include "app/engine_registry.h"
 #include "app/run_job.h"
 #include "app/sweep.h"

@@ -26,11 +26,7 @@ namespace selfright::bullet_anchor {
 
 namespace {
 
-constexpr int kBody = model::kAnchorBody, kLeftWing = model::kAnchorLeftWing,
-              kRightWing = model::kAnchorRightWing, kLeg = model::kAnchorLeg,
-              kParts = model::kAnchorParts;
-/// A manifold point within this distance is a contact (the protocol's rule).
-constexpr double kTouchDistance = model::kAnchorTouchDistance;
+using namespace model::anchor_names;  // kBody, ..., kParts, kTouchDistance
 
 /// Rotation about +y of a body (clockwise as drawn, frames.h), from its basis.
 double AngleOf(const btRigidBody& b) {
@@ -357,17 +353,8 @@ class Scene {
         if (!is_a && m->getBody1() != o) continue;
         const btRigidBody& b = *parts_[ui];
         for (int c = 0; c < m->getNumContacts(); ++c) {
-          const btManifoldPoint& cp = m->getContactPoint(c);
-          // Impulse on body A is along the normal on B (pointing to A) and the friction directions.
-          btVector3 J = cp.m_normalWorldOnB * cp.getAppliedImpulse() +
-                        cp.m_lateralFrictionDir1 * cp.m_appliedImpulseLateral1 +
-                        cp.m_lateralFrictionDir2 * cp.m_appliedImpulseLateral2;
-          if (!is_a) J = -J;
-          const btVector3 p = is_a ? cp.getPositionWorldOnA() : cp.getPositionWorldOnB();
-          const btVector3 arm = p - b.getCenterOfMassPosition();
-          const btVector3 v_pre = v0[ui] + w0[ui].cross(arm),
-                          v_post = b.getLinearVelocity() + b.getAngularVelocity().cross(arm);
-          work += J.dot(0.5 * (v_pre + v_post));
+          work += ContactPointWork(m->getContactPoint(c), is_a, b.getCenterOfMassPosition(), v0[ui],
+                                   w0[ui], b.getLinearVelocity(), b.getAngularVelocity());
         }
       }
     }

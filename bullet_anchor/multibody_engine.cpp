@@ -24,10 +24,7 @@ namespace selfright::bullet_anchor {
 
 namespace {
 
-constexpr int kBody = model::kAnchorBody, kLeftWing = model::kAnchorLeftWing,
-              kRightWing = model::kAnchorRightWing, kLeg = model::kAnchorLeg,
-              kParts = model::kAnchorParts;
-constexpr double kTouchDistance = model::kAnchorTouchDistance;
+using namespace model::anchor_names;  // kBody, ..., kParts, kTouchDistance
 
 /// The multibody's links: two massless slides carry the body hinge (the planar base), then the
 /// three driven hinges. Part i of the protocol is link kLinkOf[i].
@@ -306,16 +303,9 @@ class MultiBodyEngine final : public model::AnchorEngine {
       if (part < 0) continue;
       const auto u = static_cast<std::size_t>(part);
       const btVector3 com = CentreOfMass(part);
-      for (int c = 0; c < m->getNumContacts(); ++c) {
-        const btManifoldPoint& cp = m->getContactPoint(c);
-        btVector3 J = cp.m_normalWorldOnB * cp.getAppliedImpulse() +
-                      cp.m_lateralFrictionDir1 * cp.m_appliedImpulseLateral1 +
-                      cp.m_lateralFrictionDir2 * cp.m_appliedImpulseLateral2;
-        if (!is_a) J = -J;
-        const btVector3 arm = (is_a ? cp.getPositionWorldOnA() : cp.getPositionWorldOnB()) - com;
-        const btVector3 w0(0, w0_[u], 0), w1(0, w1_[u], 0);
-        work += J.dot(0.5 * (v0_[u] + w0.cross(arm) + v1_[u] + w1.cross(arm)));
-      }
+      const btVector3 w0(0, w0_[u], 0), w1(0, w1_[u], 0);
+      for (int c = 0; c < m->getNumContacts(); ++c)
+        work += ContactPointWork(m->getContactPoint(c), is_a, com, v0_[u], w0, v1_[u], w1);
     }
     return work;
   }

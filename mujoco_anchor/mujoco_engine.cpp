@@ -22,11 +22,7 @@ namespace selfright::mujoco_anchor {
 
 namespace {
 
-constexpr int kBody = model::kAnchorBody, kLeftWing = model::kAnchorLeftWing,
-              kRightWing = model::kAnchorRightWing, kLeg = model::kAnchorLeg,
-              kParts = model::kAnchorParts;
-/// A listed contact this close touches (the protocol's rule, as Bullet's manifold points).
-constexpr double kTouchDistance = model::kAnchorTouchDistance;
+using namespace model::anchor_names;  // kBody, ..., kParts, kTouchDistance
 /// Contacts are listed from this far (the geoms' margin) but act only once the geoms touch (an
 /// equal gap: MuJoCo leaves a contact out of the solve while dist >= margin - gap = 0), so
 /// listing them changes no force. Without it MuJoCo lists a sphere-plane contact only once it

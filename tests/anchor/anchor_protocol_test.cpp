@@ -3,7 +3,7 @@
 // zero ramp, the paper's good-phase cell and the Sec. VI control. Engine-specific checks live in
 // tests/bullet_anchor/ and tests/mujoco_anchor/. Each bound is stated beside what the engine
 // measures with its default settings (docs/anchor.md).
-#include "anchor/anchor_protocol.h"
+#include "anchor/anchor_probes.h"
 
 #include <gtest/gtest.h>
 

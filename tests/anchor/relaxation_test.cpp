@@ -13,7 +13,7 @@
 #include <utility>
 #include <vector>
 
-#include "anchor/anchor_protocol.h"
+#include "anchor/anchor_probes.h"
 #include "bullet_anchor/bullet_engine.h"
 #include "experiment/config.h"
 #include "model/actuation.h"

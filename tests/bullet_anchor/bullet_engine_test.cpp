@@ -12,7 +12,7 @@
 #include <thread>
 #include <vector>
 
-#include "anchor/anchor_protocol.h"
+#include "anchor/anchor_probes.h"
 #include "bullet_anchor/scene_parts.h"
 #include "dynamics/simulator.h"
 #include "experiment/config.h"
