@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "model/actuation.h"
-#include "model/anchor_relaxations.h"
-#include "model/experiment.h"
+#include "anchor/relaxations.h"
+#include "experiment/spec.h"
 #include "model/trial_result.h"
 
 namespace selfright::model {

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "model/engines.h"
-#include "model/experiment.h"
+#include "experiment/spec.h"
 
 namespace selfright::app {
 

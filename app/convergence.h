@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "model/experiment.h"
+#include "experiment/spec.h"
 
 namespace selfright::app {
 

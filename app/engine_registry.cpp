@@ -19,7 +19,7 @@ using model::FormatDouble;
 
 model::TrialResult RunTemplate(const ExperimentSpec& e, const model::TrialPoint& point,
                                std::vector<model::TrajectorySample>* trajectory, double) {
-  return tmpl::RunTemplateTrial(tmpl::MakeTrialSpec(e, point), trajectory);
+  return tmpl::RunTemplateTrial(TemplateTrialSpec(e, point), trajectory);
 }
 
 EngineEntry TemplateEntry() {
@@ -106,6 +106,10 @@ EngineEntry MujocoEntry() {
 }
 
 }  // namespace
+
+tmpl::TrialSpec TemplateTrialSpec(const model::ExperimentSpec& e, const model::TrialPoint& point) {
+  return tmpl::TrialSpec{e.robot, e.actuation, point, e.template_settings, e.control};
+}
 
 const std::vector<EngineEntry>& EngineRegistry() {
   static const std::vector<EngineEntry> all = [] {

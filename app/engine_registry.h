@@ -9,8 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "dynamics/simulator.h"
 #include "model/engines.h"
-#include "model/experiment.h"
+#include "experiment/spec.h"
 #include "model/trial_result.h"
 #include "workers.h"
 
@@ -45,6 +46,9 @@ struct EngineEntry {
 /// Every engine, in model::kEngines' order.
 const std::vector<EngineEntry>& EngineRegistry();
 const EngineEntry& RegistryEntry(model::Engine engine);
+
+/// The template's trial of an experiment at one point of its grid.
+tmpl::TrialSpec TemplateTrialSpec(const model::ExperimentSpec& e, const model::TrialPoint& point);
 
 /// Runs one trial of `engine` at `point` with the experiment's settings (its entry's runner).
 model::TrialResult RunEngineTrial(model::Engine engine, const model::ExperimentSpec& e,

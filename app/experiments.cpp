@@ -467,13 +467,13 @@ std::vector<DesignCell> DesignCells(const model::ExperimentSpec& spec, double h,
   ParallelFor(cells.size(), threads, [&](std::size_t c) {
     const model::ExperimentSpec e = model::SpecForCell(spec, c);
     const model::TrialPoint p = model::CellPoint(spec.grid, c);
-    cells[c].base = tmpl::RunTemplateTrial(tmpl::MakeTrialSpec(e, p));
+    cells[c].base = tmpl::RunTemplateTrial(TemplateTrialSpec(e, p));
     for (const DesignParam& dp : kDesignParams) {
       for (const double s : {1.0 + h, 1.0 - h}) {
         model::ExperimentSpec x = e;
         x.robot.*dp.field *= s;
         (s > 1 ? cells[c].up : cells[c].down)
-            .push_back(tmpl::RunTemplateTrial(tmpl::MakeTrialSpec(x, p)));
+            .push_back(tmpl::RunTemplateTrial(TemplateTrialSpec(x, p)));
       }
     }
   });

@@ -2,7 +2,7 @@
 // [analysis] kind = "barrier_map" (Fig. 4B), "energy_landscape" (Fig. 5), "design" (Sec. VII).
 #pragma once
 
-#include "model/experiment.h"
+#include "experiment/spec.h"
 #include "run_job.h"
 
 namespace selfright::app {

@@ -7,7 +7,7 @@
 #include "compare/explain.h"
 #include "compare/report.h"
 #include "compare/results.h"
-#include "model/experiment.h"
+#include "experiment/spec.h"
 
 namespace selfright::app {
 

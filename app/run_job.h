@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-#include "model/experiment.h"
+#include "experiment/spec.h"
 
 namespace selfright::app {
 

@@ -15,7 +15,7 @@
 #include "compare/report.h"
 #include "compare/results.h"
 #include "model/errors.h"
-#include "model/experiment.h"
+#include "experiment/spec.h"
 #include "model/trial_result.h"
 #include "run_job.h"
 

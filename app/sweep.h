@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "compare/agreement.h"
-#include "model/experiment.h"
+#include "experiment/spec.h"
 #include "model/trial_result.h"
 #include "workers.h"
 

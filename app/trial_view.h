@@ -7,7 +7,7 @@
 
 #include "compare/view.h"
 #include "explain_stage.h"
-#include "model/experiment.h"
+#include "experiment/spec.h"
 #include "model/trial_result.h"
 
 namespace selfright::app {

@@ -6,7 +6,7 @@
 // it on the cells the anchors are sure of; a figure per key and the keys ranked by shift.
 #pragma once
 
-#include "model/experiment.h"
+#include "experiment/spec.h"
 #include "run_job.h"
 
 namespace selfright::app {

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "model/experiment.h"
+#include "experiment/spec.h"
 
 namespace selfright::app {
 

@@ -40,7 +40,7 @@ std::vector<tmpl::TrialSpec> TemplateCells(model::Integrator integrator, double 
   const model::ExperimentSpec e = Paper();
   std::vector<tmpl::TrialSpec> cells;
   for (std::size_t c = 0; c < model::CellCount(e.grid); ++c) {
-    tmpl::TrialSpec s = tmpl::MakeTrialSpec(e, model::CellPoint(e.grid, c));
+    tmpl::TrialSpec s = app::TemplateTrialSpec(e, model::CellPoint(e.grid, c));
     s.settings.integrator = integrator;
     if (rtol > 0) {
       s.settings.relative_tolerance = rtol;

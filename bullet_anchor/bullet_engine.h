@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "anchor/anchor_protocol.h"
-#include "model/experiment.h"
+#include "experiment/spec.h"
 #include "model/trial_result.h"
 
 namespace selfright::bullet_anchor {

@@ -3,7 +3,7 @@
 #pragma once
 
 #include "anchor/anchor_protocol.h"
-#include "model/experiment.h"
+#include "experiment/spec.h"
 
 namespace selfright::bullet_anchor {
 

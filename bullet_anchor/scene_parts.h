@@ -9,7 +9,7 @@
 #include <memory>
 
 #include "anchor/anchor_protocol.h"
-#include "model/experiment.h"
+#include "experiment/spec.h"
 #include "serialized_dantzig.h"
 
 namespace selfright::bullet_anchor {

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "model/engines.h"
-#include "model/experiment.h"
+#include "experiment/spec.h"
 #include "model/trial_result.h"
 
 namespace selfright::compare {

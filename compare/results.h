@@ -11,7 +11,7 @@
 
 #include "agreement.h"
 #include "interned.h"
-#include "model/experiment.h"
+#include "experiment/spec.h"
 #include "model/trial_result.h"
 
 namespace selfright::compare {

@@ -14,7 +14,8 @@
 
 #include "config.h"
 #include "config_schema.h"
-#include "model/anchor_relaxations.h"
+#include "engine_rules.h"
+#include "anchor/relaxations.h"
 #include "model/engines.h"
 #include "model/errors.h"
 #include "model/grid.h"
@@ -578,7 +579,7 @@ void AnchorRelaxationChecks(
   for (const EngineInfo& info : kEngines) {
     if (std::find(spec.engines.begin(), spec.engines.end(), info.engine) == spec.engines.end())
       continue;
-    for (const EngineRefusal& r : info.refusals(spec)) {
+    for (const EngineRefusal& r : RulesOf(info.engine).refusals(spec)) {
       probs.Add(where(r.table, r.key), std::string(r.table) + "." + r.key, r.value, r.reason);
     }
   }
@@ -617,8 +618,9 @@ void AnchorStepChecks(const ExperimentSpec& spec, Problems& probs,
   const double anchor_duration = spec.actuation.wing_period + spec.anchor.motor_ramp;
   for (const Engine eng : spec.engines) {
     const EngineInfo& info = InfoOf(eng);
-    if (!info.time_step) continue;
-    const double dt = info.time_step(spec);
+    const EngineRules& rules = RulesOf(eng);
+    if (!rules.time_step) continue;
+    const double dt = rules.time_step(spec);
     const double steps = std::ceil(anchor_duration / dt);
     if (steps > static_cast<double>(spec.anchor.max_steps)) {
       probs.Add(

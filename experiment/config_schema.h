@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "config.h"
-#include "model/experiment.h"
+#include "experiment/spec.h"
 
 namespace selfright::model::config_detail {
 

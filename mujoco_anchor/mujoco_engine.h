@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "anchor/anchor_protocol.h"
-#include "model/experiment.h"
+#include "experiment/spec.h"
 #include "model/trial_result.h"
 
 namespace selfright::mujoco_anchor {

@@ -134,10 +134,6 @@ model::TrialResult Simulator::Run() {
 
 }  // namespace detail
 
-TrialSpec MakeTrialSpec(const model::ExperimentSpec& e, const model::TrialPoint& point) {
-  return TrialSpec{e.robot, e.actuation, point, e.template_settings, e.control};
-}
-
 model::TrialResult RunTemplateTrial(const TrialSpec& spec,
                                     std::vector<model::TrajectorySample>* trajectory) {
   detail::Simulator sim(spec, trajectory);

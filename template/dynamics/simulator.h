@@ -17,9 +17,6 @@ struct TrialSpec {
   model::ControlSettings control;
 };
 
-/// Builds a TrialSpec from an experiment and one point of its grid.
-TrialSpec MakeTrialSpec(const model::ExperimentSpec& experiment, const model::TrialPoint& point);
-
 /// Runs one trial. Never throws for numerical trouble: it is reported as an outcome with a
 /// reason. `trajectory`, when given, receives one sample per integrator step and event.
 model::TrialResult RunTemplateTrial(const TrialSpec& spec,

@@ -2,8 +2,6 @@
 
 #include <cstdlib>
 
-#include "anchor_relaxations.h"
-
 namespace selfright::model {
 
 const EngineInfo& InfoOf(Engine e) {
@@ -50,30 +48,6 @@ std::string EngineNames(const char* separator, const char* last) {
 
 std::string AnchorNames(const char* separator, const char* last) {
   return JoinNames(true, separator, last);
-}
-
-std::vector<EngineRefusal> BulletRefusals(const ExperimentSpec& e) {
-  const AnchorSettings& an = e.anchor;
-  const bool relaxed =
-      HasWingSpring(an) || AnchorContactSpring(e.robot, an).stiffness > 0 || an.leg_link_mass > 0;
-  if (!relaxed || e.bullet.coordinates != BulletCoordinates::kReduced) return {};
-  return {{EngineName(Engine::kBullet), "coordinates", "reduced",
-           "the btMultiBody anchor builds no wing springs, compliant contact or leg link mass "
-           "(allowed: \"maximal\" with those, or the template's rigid drive, contact and "
-           "massless leg link)"}};
-}
-
-std::vector<EngineRefusal> MujocoRefusals(const ExperimentSpec& e) {
-  const AnchorSettings& an = e.anchor;
-  if (AnchorContactSpring(e.robot, an).stiffness <= 0) return {};
-  // MuJoCo's soft contact is a spring in acceleration, its regulariser scaled by the contact's
-  // own inverse inertia (a wing tip's: the 2 g rod's), not a force per depth (docs/anchor.md).
-  return {{"anchor", "contact_model",
-           an.contact_model == AnchorContactModel::kHertz ? "hertz" : "chrono_paper",
-           "MuJoCo cannot build a force-per-depth contact spring (its soft contact scales with "
-           "the tip's own inertia; docs/anchor.md), so engines.run must leave \"" +
-               std::string(EngineName(Engine::kMujoco)) +
-               "\" out (allowed: contact_model = \"rigid\" with MuJoCo)"}};
 }
 
 }  // namespace selfright::model

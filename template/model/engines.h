@@ -18,36 +18,25 @@ struct EngineRefusal {
 };
 
 /// One engine: its enum, the name files and options spell (also its settings table's), whether it
-/// is an anchor (a rigid-body engine with ramped motors and a time step), how every figure draws
-/// it, and what the config's rules need to know of it. What the application runs for it is its
-/// entry in app/engine_registry.h.
+/// is an anchor (a rigid-body engine with ramped motors and a time step) and how every figure
+/// draws it. What the config's rules need to know of it is experiment/engine_rules.h; what the
+/// application runs for it, its entry in app/engine_registry.h.
 struct EngineInfo {
   Engine engine;
   const char* name;
   bool anchor;
   const char* colour;  ///< SVG colour of its boundary lines
   const char* marker;  ///< SVG marker shape of its outcomes: "circle", "square", "diamond"
-  /// Its fixed time step, s (an anchor's); nullptr for the template's adaptive integrator.
-  double (*time_step)(const ExperimentSpec& e);
-  /// The anchor relaxations of `e` this engine cannot build (none for the template).
-  std::vector<EngineRefusal> (*refusals)(const ExperimentSpec& e);
 };
-
-/// The relaxations the Bullet and MuJoCo scenes cannot build (engines.cpp).
-std::vector<EngineRefusal> BulletRefusals(const ExperimentSpec& e);
-std::vector<EngineRefusal> MujocoRefusals(const ExperimentSpec& e);
-inline std::vector<EngineRefusal> NoRefusals(const ExperimentSpec&) { return {}; }
 
 /// The template's name: the engine every pairing compares the anchors against.
 inline constexpr const char* kTemplateName = "template";
 
 /// Every engine, in the order tables and figures list them.
 inline constexpr std::array<EngineInfo, 3> kEngines{{
-    {Engine::kTemplate, kTemplateName, false, "black", "diamond", nullptr, NoRefusals},
-    {Engine::kBullet, "bullet", true, "#e08000", "circle",
-     [](const ExperimentSpec& e) { return e.bullet.time_step; }, BulletRefusals},
-    {Engine::kMujoco, "mujoco", true, "#2a7f3f", "square",
-     [](const ExperimentSpec& e) { return e.mujoco.time_step; }, MujocoRefusals},
+    {Engine::kTemplate, kTemplateName, false, "black", "diamond"},
+    {Engine::kBullet, "bullet", true, "#e08000", "circle"},
+    {Engine::kMujoco, "mujoco", true, "#2a7f3f", "square"},
 }};
 
 /// The first anchor: what `selfright compare` sets beside the template when not told.

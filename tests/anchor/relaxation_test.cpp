@@ -17,7 +17,7 @@
 #include "bullet_anchor/bullet_engine.h"
 #include "experiment/config.h"
 #include "model/actuation.h"
-#include "model/anchor_relaxations.h"
+#include "anchor/relaxations.h"
 #include "model/errors.h"
 #include "model/frames.h"
 #include "mujoco_anchor/mujoco_engine.h"

@@ -181,7 +181,8 @@ TEST(BulletTrial, RocksTipToTipAfterTheLandingWhereTheTemplateLandsFlat) {
   const model::TrialPoint p = Point(70, 40, 0.25);
   const model::ActuationProfile prof(e.actuation, p, false, false);
   const double t_probe = 0.72;  // s, before the second leg stroke starts (0.725 s)
-  const model::TrialResult tmpl_result = tmpl::RunTemplateTrial(tmpl::MakeTrialSpec(e, p));
+  const model::TrialResult tmpl_result = tmpl::RunTemplateTrial(
+      tmpl::TrialSpec{e.robot, e.actuation, p, e.template_settings, e.control});
   int flat_landings = 0;
   for (const auto& ev : tmpl_result.events) {
     if (ev.kind == model::EventKind::kCollision && ev.t > prof.t_wing_stop() && ev.t < t_probe)

@@ -37,10 +37,14 @@ TEST(MujocoTrial, EnergyAtWingStopIsTheTemplates) {
   const model::TrialResult r = RunMujocoTrial(e, Point(76, 40, 0.5));
   e.template_settings.pivot_impulse_rule = model::PivotImpulseRule::kCoulomb;
   const double coulomb_e0 =
-      tmpl::RunTemplateTrial(tmpl::MakeTrialSpec(e, Point(76, 40, 0.5))).budget.E0;
+      tmpl::RunTemplateTrial(
+          tmpl::TrialSpec{e.robot, e.actuation, Point(76, 40, 0.5), e.template_settings, e.control})
+          .budget.E0;
   e.template_settings.pivot_impulse_rule = model::PivotImpulseRule::kPaper;
   const double paper_e0 =
-      tmpl::RunTemplateTrial(tmpl::MakeTrialSpec(e, Point(76, 40, 0.5))).budget.E0;
+      tmpl::RunTemplateTrial(
+          tmpl::TrialSpec{e.robot, e.actuation, Point(76, 40, 0.5), e.template_settings, e.control})
+          .budget.E0;
   std::printf("E0: MuJoCo %.5f J, template %.5f J (coulomb), %.5f J (paper)\n", r.budget.E0,
               coulomb_e0, paper_e0);
   EXPECT_NEAR(r.budget.E0, coulomb_e0, 1e-3);

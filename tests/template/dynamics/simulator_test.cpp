@@ -19,12 +19,17 @@
 namespace selfright::tmpl {
 namespace {
 
+/// The template's trial of an experiment at a point (what the application's registry builds).
+TrialSpec SpecOf(const model::ExperimentSpec& e, const model::TrialPoint& p) {
+  return TrialSpec{e.robot, e.actuation, p, e.template_settings, e.control};
+}
+
 using model::DegToRad;
 
 TrialSpec Spec(double wing_deg, double leg_deg, double phase) {
   model::ExperimentSpec e = model::LoadPaperConfig();
   model::TrialPoint p{DegToRad(wing_deg), DegToRad(leg_deg), phase};
-  return MakeTrialSpec(e, p);
+  return SpecOf(e, p);
 }
 
 double CoMz(const model::RobotParams& rp, const model::TrajectorySample& s) {
@@ -41,7 +46,7 @@ TEST(TemplateTrial, PaperPivotRuleLetsTheTipsSlideAtALegStopWhileTheWingsOpen) {
   const model::TrialPoint p{DegToRad(70), DegToRad(30), 0.5};
   const auto leg_stop = [&](model::PivotImpulseRule rule) {
     e.template_settings.pivot_impulse_rule = rule;
-    const model::TrialResult r = RunTemplateTrial(MakeTrialSpec(e, p));
+    const model::TrialResult r = RunTemplateTrial(SpecOf(e, p));
     for (const model::EventRecord& ev : r.events) {
       if (ev.kind == model::EventKind::kLegStop && std::abs(ev.t - 0.475) < 1e-9) return ev;
     }
@@ -98,7 +103,7 @@ TEST(TemplateTrial, PhaseZeroIsTheLimitFromAbove) {
         model::ExperimentSpec x = e;
         x.control.single_stroke = single;
         const auto run = [&](double phase) {
-          return RunTemplateTrial(MakeTrialSpec(x, model::TrialPoint{w, l, phase}));
+          return RunTemplateTrial(SpecOf(x, model::TrialPoint{w, l, phase}));
         };
         const model::TrialResult r0 = run(0.0), r1 = run(1e-9), rh = run(0.5);
         const std::string at = std::to_string(model::RadToDeg(w)) + ", " +
@@ -125,7 +130,7 @@ TEST(TemplateTrial, APhaseZeroCellWithCoincidentStartsGivesTheLimit) {
   model::ExperimentSpec e = model::LoadPaperConfig();
   e.control.single_stroke = true;
   const auto run = [&](double phase) {
-    return RunTemplateTrial(MakeTrialSpec(e, model::TrialPoint{DegToRad(74), DegToRad(40), phase}));
+    return RunTemplateTrial(SpecOf(e, model::TrialPoint{DegToRad(74), DegToRad(40), phase}));
   };
   const model::TrialResult r0 = run(0.0), r1 = run(1e-9);
   EXPECT_EQ(r0.outcome, r1.outcome);
@@ -246,7 +251,7 @@ TEST(TemplateTrial, PivotWithLegHeldIsARigidPendulumOfTheRightPeriod) {
 TEST(TemplateTrial, LedgerClosesOnEveryCellOfThePaperGrid) {
   const model::ExperimentSpec e = model::LoadPaperConfig();
   for (std::size_t c = 0; c < model::CellCount(e.grid); ++c) {
-    const model::TrialResult r = RunTemplateTrial(MakeTrialSpec(e, model::CellPoint(e.grid, c)));
+    const model::TrialResult r = RunTemplateTrial(SpecOf(e, model::CellPoint(e.grid, c)));
     EXPECT_LT(std::abs(r.ledger.residual), test::kLedgerJ) << "cell " << c;
     EXPECT_TRUE(r.outcome == model::Outcome::kSuccess || r.outcome == model::Outcome::kFailure ||
                 r.outcome == model::Outcome::kSuccessWhileClosing)
@@ -298,7 +303,7 @@ TEST(TemplateTrial, SingleStrokePredictionMatchesSimulationOnThePaperGrid) {
   std::size_t agree = 0;
   for (std::size_t c = 0; c < n; ++c) {
     const model::TrialPoint p = model::CellPoint(e.grid, c);
-    const model::TrialResult r = RunTemplateTrial(MakeTrialSpec(e, p));
+    const model::TrialResult r = RunTemplateTrial(SpecOf(e, p));
     const bool sim = r.outcome == model::Outcome::kSuccess;
     if (sim == r.predicted_success) {
       ++agree;
@@ -404,7 +409,7 @@ TEST(TemplateTrial, EveryCollisionIsIsolatedAtTheGround) {
   const model::ExperimentSpec e = model::LoadPaperConfig();
   int collisions = 0;
   for (std::size_t c = 0; c < model::CellCount(e.grid); ++c) {
-    const TrialSpec spec = MakeTrialSpec(e, model::CellPoint(e.grid, c));
+    const TrialSpec spec = SpecOf(e, model::CellPoint(e.grid, c));
     std::vector<model::TrajectorySample> traj;
     const model::TrialResult r = RunTemplateTrial(spec, &traj);
     for (const auto& ev : r.events) {

@@ -1,9 +1,9 @@
 // The anchors' relaxations: body inertia, compliant contact spring, wing springs.
-#include "anchor_relaxations.h"
+#include "relaxations.h"
 
 #include <cmath>
 
-#include "frames.h"
+#include "model/frames.h"
 
 namespace selfright::model {
 

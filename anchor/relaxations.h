@@ -4,6 +4,7 @@
 #pragma once
 
 #include "model/experiment.h"
+#include "settings.h"
 
 namespace selfright::model {
 

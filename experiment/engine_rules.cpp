@@ -1,0 +1,27 @@
+#include "engine_rules.h"
+
+#include <array>
+#include <cstdlib>
+
+namespace selfright::model {
+
+namespace {
+
+const std::array<EngineRules, 3> kRules{{
+    {Engine::kTemplate, nullptr, [](const ExperimentSpec&) { return std::vector<EngineRefusal>{}; }},
+    {Engine::kBullet, [](const ExperimentSpec& e) { return e.bullet.time_step; },
+     [](const ExperimentSpec& e) { return BulletRefusals(e.robot, e.anchor, e.bullet); }},
+    {Engine::kMujoco, [](const ExperimentSpec& e) { return e.mujoco.time_step; },
+     [](const ExperimentSpec& e) { return MujocoRefusals(e.robot, e.anchor, e.mujoco); }},
+}};
+
+}  // namespace
+
+const EngineRules& RulesOf(Engine engine) {
+  for (const EngineRules& r : kRules) {
+    if (r.engine == engine) return r;
+  }
+  std::abort();  // every engine has its rules above
+}
+
+}  // namespace selfright::model

@@ -1,0 +1,22 @@
+// What the config's rules need to know of each engine, from the engine's own settings header:
+// its fixed time step (an anchor trial's step count is capped) and the relaxations its scene
+// cannot build. The registry's config half; app/engine_registry.h is what runs.
+#pragma once
+
+#include <vector>
+
+#include "model/engines.h"
+#include "spec.h"
+
+namespace selfright::model {
+
+struct EngineRules {
+  Engine engine;
+  /// Its fixed time step, s (an anchor's); nullptr for the template's adaptive integrator.
+  double (*time_step)(const ExperimentSpec& e);
+  /// The anchor relaxations of `e` this engine cannot build (none for the template).
+  std::vector<EngineRefusal> (*refusals)(const ExperimentSpec& e);
+};
+const EngineRules& RulesOf(Engine engine);
+
+}  // namespace selfright::model
