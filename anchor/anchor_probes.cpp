@@ -9,7 +9,9 @@
 #include "model/actuation.h"
 #include "model/frames.h"
 
-namespace selfright::model {
+namespace selfright::anchor {
+
+using namespace model;  // the template's parameters, profiles and result records
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -124,4 +126,4 @@ SlopeProbe ProbeIncline(const AnchorTrialSpec& spec, const AnchorEngineFactory& 
   return out;
 }
 
-}  // namespace selfright::model
+}  // namespace selfright::anchor

@@ -4,7 +4,7 @@
 
 #include "anchor_protocol.h"
 
-namespace selfright::model {
+namespace selfright::anchor {
 
 /// The same scene driven by the same joint references for `steps` steps, with nothing else per
 /// step: the baseline of the harness-overhead benchmark. Returns the body's final height.
@@ -32,4 +32,4 @@ struct SlopeProbe {
 SlopeProbe ProbeIncline(const AnchorTrialSpec& spec, const AnchorEngineFactory& make,
                         double wing_angle, double incline, double duration);
 
-}  // namespace selfright::model
+}  // namespace selfright::anchor

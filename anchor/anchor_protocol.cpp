@@ -11,7 +11,9 @@
 #include "model/frames.h"
 #include "model/number_format.h"
 
-namespace selfright::model {
+namespace selfright::anchor {
+
+using namespace model;  // the template's parameters, profiles and result records
 
 namespace {
 
@@ -86,7 +88,7 @@ Part PartOfAnchor(int part) {
 
 const char* AnchorPartName(int part) { return Name(PartOfAnchor(part)); }
 
-AnchorTrialSpec MakeAnchorTrialSpec(const ExperimentSpec& e, const TrialPoint& point) {
+AnchorTrialSpec MakeAnchorTrialSpec(const experiment::ExperimentSpec& e, const TrialPoint& point) {
   return AnchorTrialSpec{e.robot, e.actuation, point, e.anchor, e.control};
 }
 
@@ -500,4 +502,4 @@ TrialResult RunAnchorTrial(const AnchorTrialSpec& spec, const std::string& engin
   return AnchorTrial(spec, engine_name, make, trajectory, sample_interval).Run();
 }
 
-}  // namespace selfright::model
+}  // namespace selfright::anchor

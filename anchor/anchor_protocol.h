@@ -11,12 +11,12 @@
 #include <string>
 #include <vector>
 
-#include "model/actuation.h"
 #include "anchor/relaxations.h"
 #include "experiment/spec.h"
+#include "model/actuation.h"
 #include "model/trial_result.h"
 
-namespace selfright::model {
+namespace selfright::anchor {
 
 /// The parts of the "2-D" robot, in the order every anchor uses (docs/anchor.md).
 enum AnchorPart : int {
@@ -32,14 +32,14 @@ inline constexpr int kAnchorParts = 4;
 /// MuJoCo's soft contact, AnchorConformance.RestsOnBothTipsWithoutDrift), so it touches in both.
 inline constexpr double kAnchorTouchDistance = 1e-5;
 /// The part indices and the touch rule under the short names each engine's scene uses, written
-/// once here (`using namespace model::anchor_names;` inside an engine's own file).
+/// once here (`using namespace anchor::anchor_names;` inside an engine's own file).
 namespace anchor_names {
 inline constexpr int kBody = kAnchorBody, kLeftWing = kAnchorLeftWing,
                      kRightWing = kAnchorRightWing, kLeg = kAnchorLeg, kParts = kAnchorParts;
 inline constexpr double kTouchDistance = kAnchorTouchDistance;
 }  // namespace anchor_names
 /// The part of the robot an anchor part index is (the event log's `tip`), and its name.
-Part PartOfAnchor(int part);
+model::Part PartOfAnchor(int part);
 const char* AnchorPartName(int part);
 
 /// A vector in the x-z plane (frames.h), SI units.
@@ -101,7 +101,7 @@ class AnchorEngine {
   virtual const AnchorObservation& observation() const = 0;
   virtual const AnchorStepWork& last_work() const = 0;
   /// Engine-specific diagnostics after a trial (e.g. solver fallbacks).
-  virtual void AddDiagnostics(AnchorDiagnostics& d) const { (void)d; }
+  virtual void AddDiagnostics(model::AnchorDiagnostics& d) const { (void)d; }
 };
 
 /// Builds a fresh engine (a new world) with the robot in `pose` under `gravity` (m/s^2).
@@ -110,21 +110,22 @@ using AnchorEngineFactory =
 
 /// Everything a trial needs beyond the engine.
 struct AnchorTrialSpec {
-  RobotParams robot;
-  ActuationParams actuation;
-  TrialPoint point;
+  model::RobotParams robot;
+  model::ActuationParams actuation;
+  model::TrialPoint point;
   AnchorSettings anchor;
-  ControlSettings control;
+  model::ControlSettings control;
 };
-AnchorTrialSpec MakeAnchorTrialSpec(const ExperimentSpec& e, const TrialPoint& point);
+AnchorTrialSpec MakeAnchorTrialSpec(const experiment::ExperimentSpec& e,
+                                    const model::TrialPoint& point);
 
 /// Runs one trial on a fresh engine from `make`. Numerical trouble is an outcome, not a crash.
 /// `trajectory` receives a sample every `sample_interval` s (at the first step at or after each
 /// multiple of it).
-TrialResult RunAnchorTrial(const AnchorTrialSpec& spec, const std::string& engine_name,
-                           const AnchorEngineFactory& make,
-                           std::vector<TrajectorySample>* trajectory = nullptr,
-                           double sample_interval = 1e-3);
+model::TrialResult RunAnchorTrial(const AnchorTrialSpec& spec, const std::string& engine_name,
+                                  const AnchorEngineFactory& make,
+                                  std::vector<model::TrajectorySample>* trajectory = nullptr,
+                                  double sample_interval = 1e-3);
 
 /// The barrier of the anchor's own mass distribution (wing rods included): the CoM rising from
 /// rest on both tips to straight above the lower-barrier tip (Fig. 4A), tip-sphere centres as
@@ -133,8 +134,8 @@ double AnchorBarrier(const AnchorTrialSpec& s, double theta_w, double theta_l);
 
 /// The joint drive of the ramped profiles over the step [t, t1]: references at t and t1, the
 /// mean rate over the step exact for the ramped profile.
-AnchorDrive DriveFor(const ActuationProfile& prof, double t, double t1, double ramp);
+AnchorDrive DriveFor(const model::ActuationProfile& prof, double t, double t1, double ramp);
 /// A drive that holds the joints at fixed angles.
 AnchorDrive HoldDrive(double wing_angle, double leg_angle);
 
-}  // namespace selfright::model
+}  // namespace selfright::anchor

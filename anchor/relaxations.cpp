@@ -5,7 +5,9 @@
 
 #include "model/frames.h"
 
-namespace selfright::model {
+namespace selfright::anchor {
+
+using namespace model;  // the template's parameters, profiles and result records
 
 double AnchorBodyInertia(const RobotParams& robot, const AnchorSettings& anchor) {
   const double M = robot.body_mass, a = anchor.body_half_length, b = anchor.body_half_height;
@@ -72,4 +74,4 @@ double WingSpringTorque(const AnchorSettings& anchor, double ref, double ref_rat
          anchor.wing_spring_damping * (ref_rate - rate);
 }
 
-}  // namespace selfright::model
+}  // namespace selfright::anchor

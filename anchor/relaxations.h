@@ -6,13 +6,13 @@
 #include "model/experiment.h"
 #include "settings.h"
 
-namespace selfright::model {
+namespace selfright::anchor {
 
 /// The anchors' body roll inertia about B, kg m^2, as anchor.body_shape distributes the mass M:
 /// a tip-sized sphere (0.4 M a^2) plus robot.body_roll_inertia_kg_m2 for "point", a uniform
 /// elliptical plate M (a^2 + b^2) / 4 or a thin elliptical ring of uniform mass per length (M
 /// times the mean of r^2 along it; M a^2 for a circle).
-double AnchorBodyInertia(const RobotParams& robot, const AnchorSettings& anchor);
+double AnchorBodyInertia(const model::RobotParams& robot, const AnchorSettings& anchor);
 
 /// The anchors' leg as one body: its point mass m at the tip (a tip-sized sphere) and a uniform
 /// link of anchor.leg_link_mass_kg from B to it.
@@ -22,7 +22,7 @@ struct AnchorLeg {
   double moment = 0;   ///< kg m, mass times com: what the potential energy and the barrier read
   double inertia = 0;  ///< kg m^2, about its centre of mass
 };
-AnchorLeg AnchorLegOf(const RobotParams& robot, const AnchorSettings& anchor);
+AnchorLeg AnchorLegOf(const model::RobotParams& robot, const AnchorSettings& anchor);
 
 /// A compliant ground contact as one linear spring and damper per wing tip.
 struct ContactSpring {
@@ -35,7 +35,7 @@ struct ContactSpring {
 /// radius a on a flat of the same material, E* = E / (2 (1 - nu^2)), F = 4/3 E* sqrt(a) d^1.5,
 /// replaced by the secant spring through its resting point (F0 = the robot's weight / 2 per
 /// tip), so the robot rests as deep as Hertz says; critically damped for F0 / g.
-ContactSpring AnchorContactSpring(const RobotParams& robot, const AnchorSettings& anchor);
+ContactSpring AnchorContactSpring(const model::RobotParams& robot, const AnchorSettings& anchor);
 
 /// True when the wings are driven through anchor.wing_spring_* (a finite stiffness).
 bool HasWingSpring(const AnchorSettings& anchor);
@@ -44,4 +44,4 @@ bool HasWingSpring(const AnchorSettings& anchor);
 double WingSpringTorque(const AnchorSettings& anchor, double ref, double ref_rate, double angle,
                         double rate);
 
-}  // namespace selfright::model
+}  // namespace selfright::anchor

@@ -6,7 +6,7 @@
 
 #include "model/vocabulary.h"
 
-namespace selfright::model {
+namespace selfright::anchor {
 
 /// How an anchor's body carries its mass M (the template's is a point).
 enum class AnchorBodyShape {
@@ -14,7 +14,7 @@ enum class AnchorBodyShape {
   kEllipse,  ///< a uniform elliptical plate: I = M (a^2 + b^2) / 4
   kShell,    ///< a thin elliptical shell (a ring of uniform mass per length)
 };
-inline constexpr NameTable<AnchorBodyShape, 3> kAnchorBodyShapeNames{
+inline constexpr model::NameTable<AnchorBodyShape, 3> kAnchorBodyShapeNames{
     {{AnchorBodyShape::kPoint, "point"},
      {AnchorBodyShape::kEllipse, "ellipse"},
      {AnchorBodyShape::kShell, "shell"}}};
@@ -27,7 +27,7 @@ enum class AnchorContactModel {
   kHertz,        ///< compliant: Hertz linearised at the resting load (docs/anchor.md)
   kChronoPaper,  ///< kHertz at the paper's Chrono values (E = 1e5 Pa, nu = 0.1, Sec. V.C)
 };
-inline constexpr NameTable<AnchorContactModel, 3> kAnchorContactModelNames{
+inline constexpr model::NameTable<AnchorContactModel, 3> kAnchorContactModelNames{
     {{AnchorContactModel::kRigid, "rigid"},
      {AnchorContactModel::kHertz, "hertz"},
      {AnchorContactModel::kChronoPaper, "chrono_paper"}}};
@@ -64,4 +64,4 @@ struct AnchorSettings {
   double contact_poisson_ratio = 0.1;   ///< hertz / chrono_paper (Sec. V.C: 0.1)
 };
 
-}  // namespace selfright::model
+}  // namespace selfright::anchor

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "model/engines.h"
 #include "experiment/spec.h"
+#include "model/engines.h"
 
 namespace selfright::app {
 

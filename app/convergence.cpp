@@ -29,7 +29,7 @@ namespace fs = std::filesystem;
 namespace {
 
 /// The config's attempts as results.csv spells them.
-std::vector<std::string> AttemptNames(const model::ExperimentSpec& spec) {
+std::vector<std::string> AttemptNames(const experiment::ExperimentSpec& spec) {
   std::vector<std::string> names;
   for (const model::Attempt a : spec.attempts) names.emplace_back(model::Name(a));
   return names;
@@ -54,8 +54,8 @@ int OutcomeCode(const model::TrialResult& r) {
   return -1;
 }
 
-model::TrialResult RunJob(const model::ExperimentSpec& spec, const Job& j) {
-  model::ExperimentSpec e = model::SpecForCell(spec, j.cell);
+model::TrialResult RunJob(const experiment::ExperimentSpec& spec, const Job& j) {
+  experiment::ExperimentSpec e = experiment::SpecForCell(spec, j.cell);
   if (!j.variant.empty()) e = ApplyAnchorVariant(e, j.engine, j.variant);
   e.control.single_stroke = j.attempt == model::Name(model::Attempt::kSingleStroke);
   model::TrialPoint p = model::CellPoint(spec.grid, j.cell);
@@ -73,7 +73,7 @@ double WorstTracking(const model::TrialResult& r) {
 
 /// Runs the jobs on the pool with progress; outcome codes in job order, and each job's worst
 /// tracking error into `tracking` when given.
-std::vector<int> RunJobs(const model::ExperimentSpec& spec, const std::vector<Job>& jobs,
+std::vector<int> RunJobs(const experiment::ExperimentSpec& spec, const std::vector<Job>& jobs,
                          int threads, bool quiet, const std::string& what,
                          std::vector<double>* tracking = nullptr) {
   std::map<std::string, std::size_t> totals;
@@ -105,7 +105,7 @@ std::vector<int> RunJobs(const model::ExperimentSpec& spec, const std::vector<Jo
 }
 
 /// Maps per (setting, phase) from outcome codes of every cell.
-std::map<compare::MapKey, compare::OutcomeMap> MapsFromCodes(const model::ExperimentSpec& spec,
+std::map<compare::MapKey, compare::OutcomeMap> MapsFromCodes(const experiment::ExperimentSpec& spec,
                                                              const std::vector<int>& codes) {
   std::vector<compare::ResultRow> rows;
   for (std::size_t c = 0; c < codes.size(); ++c) {
@@ -117,7 +117,7 @@ std::map<compare::MapKey, compare::OutcomeMap> MapsFromCodes(const model::Experi
     r.wing_deg = compare::EchoDeg(p.wing_amplitude);
     r.leg_deg = compare::EchoDeg(p.leg_amplitude);
     r.phase = p.phase;
-    r.setting = model::CellSetting(spec, c);
+    r.setting = experiment::CellSetting(spec, c);
     r.outcome = codes[c] == 1 ? "success" : codes[c] == 0 ? "failure" : "numerical_fault";
     rows.push_back(r);
   }
@@ -125,10 +125,10 @@ std::map<compare::MapKey, compare::OutcomeMap> MapsFromCodes(const model::Experi
 }
 
 /// The first cell of the grid at a map's setting and phase (where its cell indices start).
-std::size_t FirstCellOf(const model::ExperimentSpec& spec, const compare::MapKey& where) {
+std::size_t FirstCellOf(const experiment::ExperimentSpec& spec, const compare::MapKey& where) {
   const std::size_t n = model::CellCount(spec.grid);
   for (std::size_t c = 0; c < n; ++c) {
-    if (model::CellSetting(spec, c) == where.first &&
+    if (experiment::CellSetting(spec, c) == where.first &&
         model::CellPoint(spec.grid, c).phase == where.second)
       return c;
   }
@@ -137,7 +137,7 @@ std::size_t FirstCellOf(const model::ExperimentSpec& spec, const compare::MapKey
 
 /// Bisection of a map's boundary along wing amplitude at each leg amplitude: from the grid's
 /// last failure and the next amplitude, halved `steps` times with fresh trials.
-std::vector<compare::BoundaryPoint> RefineBoundary(const model::ExperimentSpec& spec,
+std::vector<compare::BoundaryPoint> RefineBoundary(const experiment::ExperimentSpec& spec,
                                                    const Job& like, const compare::OutcomeMap& m,
                                                    int steps, int threads) {
   const std::size_t nw = m.wing_deg.size();
@@ -198,7 +198,7 @@ struct MapFlips {
 /// One convergence study: every (anchor, variant, attempt) over every cell, the flipped cells
 /// probed for sensitivity, then per map a row with its verdict. One method per stage.
 struct ConvergenceStudy {
-  ConvergenceStudy(const model::ExperimentSpec& spec_in, const ConvergenceOptions& opt_in);
+  ConvergenceStudy(const experiment::ExperimentSpec& spec_in, const ConvergenceOptions& opt_in);
   void RunAll();
   void FindFlips();
   void ProbeSensitivity();
@@ -215,7 +215,7 @@ struct ConvergenceStudy {
   void Summary() const;
   void WriteJson(const nlohmann::json& jeng) const;
 
-  const model::ExperimentSpec& spec;
+  const experiment::ExperimentSpec& spec;
   const ConvergenceOptions& opt;
   std::vector<model::Engine> anchors;
   int threads = 1;
@@ -237,7 +237,7 @@ struct ConvergenceStudy {
   int rc = 0;
 };
 
-ConvergenceStudy::ConvergenceStudy(const model::ExperimentSpec& spec_in,
+ConvergenceStudy::ConvergenceStudy(const experiment::ExperimentSpec& spec_in,
                                    const ConvergenceOptions& opt_in)
     : spec(spec_in), opt(opt_in) {
   for (model::Engine e : spec.engines) {
@@ -500,7 +500,7 @@ void ConvergenceStudy::Summary() const {
   // Each of them by name: a coin flip by nature, uncertain whatever the solver.
   for (const auto& [e, a, c] : sensitive_flipped) {
     const model::TrialPoint p = model::CellPoint(spec.grid, c);
-    const std::string setting = model::CellSetting(spec, c);
+    const std::string setting = experiment::CellSetting(spec, c);
     std::printf("  uncertain (sensitive): %s %s (wing %s, leg %s deg, phase %g)%s\n",
                 model::EngineName(e), a.c_str(),
                 compare::G(model::RadToDeg(p.wing_amplitude)).c_str(),
@@ -520,8 +520,8 @@ void ConvergenceStudy::WriteJson(const nlohmann::json& jeng) const {
   if (!opt.out.empty()) {
     compare::CreateFolder(opt.out);
     const nlohmann::json j{
-        {"config_hash", model::ConfigHash(spec)},
-        {"effective_config_toml", model::FormatEffectiveConfig(spec)},
+        {"config_hash", experiment::ConfigHash(spec)},
+        {"effective_config_toml", experiment::FormatEffectiveConfig(spec)},
         {"sensitivity_probe_deg", kSensitivityProbeDeg},
         {"bars",
          {{"max_flip_fraction_single_stroke", bars.max_flip_fraction_single_stroke},
@@ -535,7 +535,7 @@ void ConvergenceStudy::WriteJson(const nlohmann::json& jeng) const {
 
 }  // namespace
 
-int CmdConvergence(const model::ExperimentSpec& spec, const ConvergenceOptions& opt) {
+int CmdConvergence(const experiment::ExperimentSpec& spec, const ConvergenceOptions& opt) {
   if (!opt.out.empty()) compare::CreateFolder(opt.out);  // before the sweeps, not after them
   ConvergenceStudy st(spec, opt);
   st.RunAll();

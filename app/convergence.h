@@ -38,6 +38,6 @@ inline constexpr double kSensitivityProbeDeg = 0.1;
 /// shift is also bisected with its sensitive flips left out of both maps and printed beside the
 /// shift on every cell (`w/o_sens`), so that a coin-flip cell's share of a shift shows; the
 /// verdict stays on every cell.
-int CmdConvergence(const model::ExperimentSpec& spec, const ConvergenceOptions& opt);
+int CmdConvergence(const experiment::ExperimentSpec& spec, const ConvergenceOptions& opt);
 
 }  // namespace selfright::app

@@ -14,7 +14,7 @@
 namespace selfright::app {
 namespace {
 
-using model::ExperimentSpec;
+using experiment::ExperimentSpec;
 using model::FormatDouble;
 
 model::TrialResult RunTemplate(const ExperimentSpec& e, const model::TrialPoint& point,
@@ -44,7 +44,7 @@ EngineEntry BulletEntry() {
   b.run = bullet_anchor::RunBulletTrial;
   b.time_step = [](ExperimentSpec& e) { return &e.bullet.time_step; };
   b.tighten_solver = [](ExperimentSpec& e) {
-    if (e.bullet.solver != model::BulletSolver::kSequentialImpulse)
+    if (e.bullet.solver != bullet_anchor::BulletSolver::kSequentialImpulse)
       e.bullet.cfm *= 0.01;
     else
       e.bullet.solver_iterations *= 10;
@@ -53,7 +53,7 @@ EngineEntry BulletEntry() {
   };
   b.describe_solver = [](const ExperimentSpec& e) {
     const std::string impacts = ", impact substeps " + std::to_string(e.bullet.impact_substeps);
-    if (e.bullet.solver != model::BulletSolver::kSequentialImpulse)
+    if (e.bullet.solver != bullet_anchor::BulletSolver::kSequentialImpulse)
       return "cfm " + FormatDouble(e.bullet.cfm) + impacts;
     return std::to_string(e.bullet.solver_iterations) + " iterations" + impacts;
   };
@@ -61,8 +61,8 @@ EngineEntry BulletEntry() {
     return "dt " + FormatDouble(e.bullet.time_step) + " s";
   };
   b.settings_text = [](const ExperimentSpec& e) {
-    return "Bullet " + std::string(model::BulletSolverName(e.bullet.solver)) + " in " +
-           model::BulletCoordinatesName(e.bullet.coordinates) + " coordinates, time step " +
+    return "Bullet " + std::string(bullet_anchor::BulletSolverName(e.bullet.solver)) + " in " +
+           bullet_anchor::BulletCoordinatesName(e.bullet.coordinates) + " coordinates, time step " +
            FormatDouble(e.bullet.time_step) + " s, landing steps in " +
            std::to_string(e.bullet.impact_substeps) + " substeps";
   };
@@ -98,7 +98,7 @@ EngineEntry MujocoEntry() {
   m.write_model = [](const ExperimentSpec& e, const std::filesystem::path& dir) {
     compare::WriteFileAtomic(
         (dir / (std::string(model::EngineName(model::Engine::kMujoco)) + "_model.xml")).string(),
-        mujoco_anchor::ModelXml(model::MakeAnchorTrialSpec(e, e.point), e.mujoco, {},
+        mujoco_anchor::ModelXml(anchor::MakeAnchorTrialSpec(e, e.point), e.mujoco, {},
                                 {0.0, -e.robot.gravity}));
   };
   m.library_version = mujoco_anchor::MujocoVersion;
@@ -107,7 +107,8 @@ EngineEntry MujocoEntry() {
 
 }  // namespace
 
-tmpl::TrialSpec TemplateTrialSpec(const model::ExperimentSpec& e, const model::TrialPoint& point) {
+tmpl::TrialSpec TemplateTrialSpec(const experiment::ExperimentSpec& e,
+                                  const model::TrialPoint& point) {
   return tmpl::TrialSpec{e.robot, e.actuation, point, e.template_settings, e.control};
 }
 
@@ -139,7 +140,7 @@ const EngineEntry& RegistryEntry(model::Engine engine) {
   std::abort();  // every engine has an entry above
 }
 
-model::TrialResult RunEngineTrial(model::Engine engine, const model::ExperimentSpec& e,
+model::TrialResult RunEngineTrial(model::Engine engine, const experiment::ExperimentSpec& e,
                                   const model::TrialPoint& point,
                                   std::vector<model::TrajectorySample>* trajectory,
                                   double sample_interval) {

@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "dynamics/simulator.h"
-#include "model/engines.h"
 #include "experiment/spec.h"
+#include "model/engines.h"
 #include "model/trial_result.h"
 #include "workers.h"
 
@@ -21,24 +21,24 @@ struct EngineEntry {
   const model::EngineInfo* info;  ///< name, anchor or not, colour and marker in figures
   /// One trial at `point`; `trajectory` (optional) receives samples (the template's at its steps
   /// and events, an anchor's every `sample_interval` s).
-  model::TrialResult (*run)(const model::ExperimentSpec& e, const model::TrialPoint& point,
+  model::TrialResult (*run)(const experiment::ExperimentSpec& e, const model::TrialPoint& point,
                             std::vector<model::TrajectorySample>* trajectory,
                             double sample_interval);
   /// The fixed time step the time_step/N variants divide (an anchor's); nullptr for the template.
-  double* (*time_step)(model::ExperimentSpec& e);
+  double* (*time_step)(experiment::ExperimentSpec& e);
   /// The "solver" variant: the same step, a tighter solve; nullptr for the template.
-  void (*tighten_solver)(model::ExperimentSpec& e);
+  void (*tighten_solver)(experiment::ExperimentSpec& e);
   /// What the "solver" variant set, in words with values ("cfm 1e-12, impact substeps 32").
-  std::string (*describe_solver)(const model::ExperimentSpec& e);
+  std::string (*describe_solver)(const experiment::ExperimentSpec& e);
   /// How a trial ran, for `selfright trial`'s header ("dt 0.0001 s", "accurate").
-  std::string (*describe_run)(const model::ExperimentSpec& e);
+  std::string (*describe_run)(const experiment::ExperimentSpec& e);
   /// The report's settings line for this engine ("Bullet mlcp_coulomb in maximal coordinates,
   /// ...").
-  std::string (*settings_text)(const model::ExperimentSpec& e);
+  std::string (*settings_text)(const experiment::ExperimentSpec& e);
   Workers workers;  ///< where a sweep runs its trials (Bullet: processes; docs in sweep.h)
   /// The engine's model as the engine loads it, written into a run's folder so the engine's own
   /// tools can open what ran (MuJoCo's MJCF); nullptr where there is none.
-  void (*write_model)(const model::ExperimentSpec& e, const std::filesystem::path& dir);
+  void (*write_model)(const experiment::ExperimentSpec& e, const std::filesystem::path& dir);
   /// The engine library's version for the manifest ("" for the template, which is selfright's).
   std::string (*library_version)();
 };
@@ -48,10 +48,11 @@ const std::vector<EngineEntry>& EngineRegistry();
 const EngineEntry& RegistryEntry(model::Engine engine);
 
 /// The template's trial of an experiment at one point of its grid.
-tmpl::TrialSpec TemplateTrialSpec(const model::ExperimentSpec& e, const model::TrialPoint& point);
+tmpl::TrialSpec TemplateTrialSpec(const experiment::ExperimentSpec& e,
+                                  const model::TrialPoint& point);
 
 /// Runs one trial of `engine` at `point` with the experiment's settings (its entry's runner).
-model::TrialResult RunEngineTrial(model::Engine engine, const model::ExperimentSpec& e,
+model::TrialResult RunEngineTrial(model::Engine engine, const experiment::ExperimentSpec& e,
                                   const model::TrialPoint& point,
                                   std::vector<model::TrajectorySample>* trajectory = nullptr,
                                   double sample_interval = 1e-3);

@@ -43,7 +43,7 @@ model::InputError CommandLineError(const std::string& key, const std::string& va
 /// The results folder of an analysis: files written as they are made, manifest.json last.
 class Folder {
  public:
-  Folder(const model::ExperimentSpec& spec, const RunOptions& opt)
+  Folder(const experiment::ExperimentSpec& spec, const RunOptions& opt)
       : spec_(spec),
         started_(compare::UtcNow()),
         folder_(OutFolder(opt.out, spec, started_), OutputFolder::Use::kNew),
@@ -62,7 +62,7 @@ class Folder {
   void Finish(std::size_t cells, int threads, const nlohmann::json& files) {
     nlohmann::json m =
         compare::MakeManifest(BuildInfo(), spec_, threads, started_, compare::UtcNow(), cells);
-    m["analysis"] = model::AnalysisKindName(spec_.analysis.kind);
+    m["analysis"] = experiment::AnalysisKindName(spec_.analysis.kind);
     m["files"] = files;
     Write("manifest.json", m.dump(2) + "\n");
   }
@@ -70,7 +70,7 @@ class Folder {
   const fs::path& dir() const { return dir_; }
 
  private:
-  const model::ExperimentSpec& spec_;
+  const experiment::ExperimentSpec& spec_;
   std::string started_;
   OutputFolder folder_;  ///< created, checked and locked before anything is written
   fs::path dir_;
@@ -117,7 +117,7 @@ BarrierSteps CountBarrierSteps(const std::vector<double>& wdeg, const std::vecto
   return st;
 }
 
-std::string BarrierReport(const model::ExperimentSpec& spec, const std::vector<double>& wdeg,
+std::string BarrierReport(const experiment::ExperimentSpec& spec, const std::vector<double>& wdeg,
                           const std::vector<double>& ldeg, const BarrierSteps& st,
                           std::size_t infeasible, const std::string& provenance) {
   std::ostringstream md;
@@ -143,7 +143,7 @@ std::string BarrierReport(const model::ExperimentSpec& spec, const std::vector<d
   return md.str();
 }
 
-int BarrierMap(const model::ExperimentSpec& spec, const RunOptions& opt) {
+int BarrierMap(const experiment::ExperimentSpec& spec, const RunOptions& opt) {
   Folder f(spec, opt);
   const auto& a = spec.analysis;
   const auto& rb = spec.robot;
@@ -232,7 +232,7 @@ StateAt Interpolate(const std::vector<model::TrajectorySample>& traj, double t) 
 
 /// The landscape at each instant of one trial (a curve each, into landscape.csv too) and the
 /// trial's energy there (a dot each).
-void LandscapeAtInstants(const model::ExperimentSpec& spec, model::Engine engine, double phase,
+void LandscapeAtInstants(const experiment::ExperimentSpec& spec, model::Engine engine, double phase,
                          const model::ActuationProfile& prof, double half, double wing_mass,
                          double collision_dE, const std::vector<model::TrajectorySample>& traj,
                          const std::vector<Instant>& instants, std::ostringstream& lcsv,
@@ -271,7 +271,7 @@ void LandscapeAtInstants(const model::ExperimentSpec& spec, model::Engine engine
 }
 
 /// One engine's trial at one phase: its figure, trajectory, report row and JSON.
-void LandscapeTrial(Folder& f, const model::ExperimentSpec& spec, model::Engine engine,
+void LandscapeTrial(Folder& f, const experiment::ExperimentSpec& spec, model::Engine engine,
                     double phase, std::ostringstream& md, std::ostringstream& lcsv,
                     nlohmann::json& trials) {
   model::TrialPoint p = spec.point;
@@ -347,7 +347,7 @@ void LandscapeTrial(Folder& f, const model::ExperimentSpec& spec, model::Engine 
   trials.push_back(j);
 }
 
-int EnergyLandscape(const model::ExperimentSpec& spec, const RunOptions& opt) {
+int EnergyLandscape(const experiment::ExperimentSpec& spec, const RunOptions& opt) {
   Folder f(spec, opt);
   std::ostringstream md, lcsv;
   md << "# selfright: " << spec.name
@@ -407,7 +407,7 @@ struct DesignCell {
 
 /// One design parameter's sensitivity over the grid: its rows of sensitivity.csv and of the
 /// report, a figure per phase, and its summary (returned).
-nlohmann::json DesignParamRows(Folder& f, const model::ExperimentSpec& spec, std::size_t k,
+nlohmann::json DesignParamRows(Folder& f, const experiment::ExperimentSpec& spec, std::size_t k,
                                const std::vector<DesignCell>& cells, const std::vector<double>& wv,
                                const std::vector<double>& lv, const std::set<double>& phases,
                                double h, std::ostringstream& csv, std::ostringstream& md) {
@@ -462,15 +462,15 @@ nlohmann::json DesignParamRows(Folder& f, const model::ExperimentSpec& spec, std
 }
 
 /// Every cell's trial at the design and with each parameter scaled by 1 +- h.
-std::vector<DesignCell> DesignCells(const model::ExperimentSpec& spec, double h, int threads) {
+std::vector<DesignCell> DesignCells(const experiment::ExperimentSpec& spec, double h, int threads) {
   std::vector<DesignCell> cells(model::CellCount(spec.grid));
   ParallelFor(cells.size(), threads, [&](std::size_t c) {
-    const model::ExperimentSpec e = model::SpecForCell(spec, c);
+    const experiment::ExperimentSpec e = experiment::SpecForCell(spec, c);
     const model::TrialPoint p = model::CellPoint(spec.grid, c);
     cells[c].base = tmpl::RunTemplateTrial(TemplateTrialSpec(e, p));
     for (const DesignParam& dp : kDesignParams) {
       for (const double s : {1.0 + h, 1.0 - h}) {
-        model::ExperimentSpec x = e;
+        experiment::ExperimentSpec x = e;
         x.robot.*dp.field *= s;
         (s > 1 ? cells[c].up : cells[c].down)
             .push_back(tmpl::RunTemplateTrial(TemplateTrialSpec(x, p)));
@@ -480,7 +480,7 @@ std::vector<DesignCell> DesignCells(const model::ExperimentSpec& spec, double h,
   return cells;
 }
 
-int Design(const model::ExperimentSpec& spec, const RunOptions& opt) {
+int Design(const experiment::ExperimentSpec& spec, const RunOptions& opt) {
   Folder f(spec, opt);
   const auto& a = spec.analysis;
   // 1. Sign verdicts of the partial derivatives of E_barrier (the paper's analysis).
@@ -570,36 +570,37 @@ double LandscapePotential(const model::RobotParams& robot, double theta_w, doubl
   return pe;
 }
 
-int RunAnalysisJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
-  if (spec.analysis.kind == model::AnalysisKind::kSweep) return RunJob(spec, opt);
+int RunAnalysisJob(const experiment::ExperimentSpec& spec, const RunOptions& opt) {
+  if (spec.analysis.kind == experiment::AnalysisKind::kSweep) return RunJob(spec, opt);
   if (opt.shard.count > 1) {
-    throw CommandLineError(
-        "--shard", std::to_string(opt.shard.index) + "/" + std::to_string(opt.shard.count),
-        std::string("shards split sweeps; analysis.kind = \"") +
-            model::AnalysisKindName(spec.analysis.kind) + "\" runs whole (allowed: no --shard)");
+    throw CommandLineError("--shard",
+                           std::to_string(opt.shard.index) + "/" + std::to_string(opt.shard.count),
+                           std::string("shards split sweeps; analysis.kind = \"") +
+                               experiment::AnalysisKindName(spec.analysis.kind) +
+                               "\" runs whole (allowed: no --shard)");
   }
   if (cluster::Current().size > 1) {
     throw CommandLineError("mpirun", std::to_string(cluster::Current().size) + " ranks",
                            std::string("MPI spreads sweeps; analysis.kind = \"") +
-                               model::AnalysisKindName(spec.analysis.kind) +
+                               experiment::AnalysisKindName(spec.analysis.kind) +
                                "\" runs in one process");
   }
   if (opt.resume || opt.refine > 0) {
     throw CommandLineError(opt.resume ? "--resume" : "--refine",
                            opt.resume ? "true" : std::to_string(opt.refine),
                            std::string("applies to sweeps only, not analysis.kind = \"") +
-                               model::AnalysisKindName(spec.analysis.kind) + "\"");
+                               experiment::AnalysisKindName(spec.analysis.kind) + "\"");
   }
   switch (spec.analysis.kind) {
-    case model::AnalysisKind::kBarrierMap:
+    case experiment::AnalysisKind::kBarrierMap:
       return BarrierMap(spec, opt);
-    case model::AnalysisKind::kEnergyLandscape:
+    case experiment::AnalysisKind::kEnergyLandscape:
       return EnergyLandscape(spec, opt);
-    case model::AnalysisKind::kDesign:
+    case experiment::AnalysisKind::kDesign:
       return Design(spec, opt);
-    case model::AnalysisKind::kValidity:
+    case experiment::AnalysisKind::kValidity:
       return Validity(spec, opt);
-    case model::AnalysisKind::kSweep:
+    case experiment::AnalysisKind::kSweep:
       break;  // returned above
   }
   return 1;

@@ -9,7 +9,7 @@ namespace selfright::app {
 
 /// Writes the analysis' results folder (tables, figures/*.svg, report.md, then manifest.json
 /// last); exit code. Throws InputError for a folder that cannot be used.
-int RunAnalysisJob(const model::ExperimentSpec& spec, const RunOptions& opt);
+int RunAnalysisJob(const experiment::ExperimentSpec& spec, const RunOptions& opt);
 
 /// Potential energy of the template resting on its lower wing tip at body roll `roll` with the
 /// given wing and leg angles (the landscape of Fig. 5), in J, zero at the tips' height; plus

@@ -6,7 +6,7 @@
 
 namespace selfright::app {
 
-compare::Explanation ExplainPoint(const model::ExperimentSpec& spec,
+compare::Explanation ExplainPoint(const experiment::ExperimentSpec& spec,
                                   const std::vector<model::Engine>& anchors) {
   std::vector<compare::ExplainRun> runs(1 + anchors.size());
   runs[0].engine = model::Engine::kTemplate;
@@ -16,7 +16,7 @@ compare::Explanation ExplainPoint(const model::ExperimentSpec& spec,
   return compare::Explain(spec, runs);
 }
 
-std::vector<compare::CellExplanation> ExplainCells(const model::ExperimentSpec& spec,
+std::vector<compare::CellExplanation> ExplainCells(const experiment::ExperimentSpec& spec,
                                                    const std::vector<compare::ResultRow>& rows) {
   std::vector<model::Engine> anchors;
   for (const model::Engine e : spec.engines) {
@@ -25,7 +25,7 @@ std::vector<compare::CellExplanation> ExplainCells(const model::ExperimentSpec& 
   std::vector<compare::CellExplanation> out;
   if (anchors.empty()) return out;
   for (const compare::CellToExplain& c : compare::CellsToExplain(rows)) {
-    model::ExperimentSpec e = model::SpecForCell(spec, c.cell);
+    experiment::ExperimentSpec e = experiment::SpecForCell(spec, c.cell);
     e.control.single_stroke = c.attempt == model::Name(model::Attempt::kSingleStroke);
     e.point = model::CellPoint(spec.grid, c.cell);
     const compare::Explanation x = ExplainPoint(e, anchors);

@@ -12,13 +12,13 @@
 namespace selfright::app {
 
 /// Runs the trials at spec.point (the template first, then `anchors`) and explains them.
-compare::Explanation ExplainPoint(const model::ExperimentSpec& spec,
+compare::Explanation ExplainPoint(const experiment::ExperimentSpec& spec,
                                   const std::vector<model::Engine>& anchors);
 
 /// The stage between a run's trials and its report: every cell the report's "Why they differ"
 /// lists (compare::CellsToExplain), its trials run again and explained, in the report's order.
 /// None when the run has no anchor.
-std::vector<compare::CellExplanation> ExplainCells(const model::ExperimentSpec& spec,
+std::vector<compare::CellExplanation> ExplainCells(const experiment::ExperimentSpec& spec,
                                                    const std::vector<compare::ResultRow>& rows);
 
 }  // namespace selfright::app

@@ -43,7 +43,7 @@ namespace fs = std::filesystem;
 /// Bisection of each anchor's success boundary along wing amplitude at each leg amplitude and
 /// phase, for each attempt: starts from the grid's last failure and the next amplitude (which
 /// succeeds) and halves the bracket `steps` times with fresh trials of that anchor.
-compare::RefinedBoundaries RefineAnchorBoundaries(const model::ExperimentSpec& spec,
+compare::RefinedBoundaries RefineAnchorBoundaries(const experiment::ExperimentSpec& spec,
                                                   const std::vector<compare::ResultRow>& rows,
                                                   int steps, int threads) {
   compare::RefinedBoundaries out;
@@ -54,16 +54,16 @@ compare::RefinedBoundaries RefineAnchorBoundaries(const model::ExperimentSpec& s
            compare::MapsOf(rows, model::EngineName(engine), model::Name(attempt))) {
         const double phase = where.second;
         // The experiment at this map's setting: the first cell of the grid that has it.
-        model::ExperimentSpec at = spec;
+        experiment::ExperimentSpec at = spec;
         for (const auto& r : rows) {
           if (r.setting == where.first) {
-            at = model::SpecForCell(spec, r.cell);
+            at = experiment::SpecForCell(spec, r.cell);
             break;
           }
         }
         const std::vector<compare::BoundaryPoint> pts =
             BisectBoundary(m, steps, threads, [&](std::size_t l, std::size_t, double wing_deg) {
-              model::ExperimentSpec e = at;
+              experiment::ExperimentSpec e = at;
               e.control.single_stroke = attempt == model::Attempt::kSingleStroke;
               const model::TrialPoint p{model::DegToRad(wing_deg), model::DegToRad(m.leg_deg[l]),
                                         phase};
@@ -78,7 +78,7 @@ compare::RefinedBoundaries RefineAnchorBoundaries(const model::ExperimentSpec& s
 
 void WriteFigures(const fs::path& dir,
                   const std::vector<std::pair<std::string, std::string>>& figures,
-                  const model::OutputSettings& output) {
+                  const experiment::OutputSettings& output) {
   const auto wants = [&](const char* f) {
     return std::find(output.figure_formats.begin(), output.figure_formats.end(), f) !=
            output.figure_formats.end();
@@ -92,7 +92,7 @@ void WriteFigures(const fs::path& dir,
   }
 }
 
-std::vector<std::string> ReportHeader(const model::ExperimentSpec& spec,
+std::vector<std::string> ReportHeader(const experiment::ExperimentSpec& spec,
                                       const std::string& config_label,
                                       const std::vector<std::string>& overrides) {
   std::vector<std::string> h;
@@ -110,15 +110,15 @@ std::vector<std::string> ReportHeader(const model::ExperimentSpec& spec,
   return h;
 }
 
-std::string ProvenanceMarkdown(const model::ExperimentSpec& spec) {
+std::string ProvenanceMarkdown(const experiment::ExperimentSpec& spec) {
   const nlohmann::json info = BuildInfo();
-  return "## Provenance\n\nconfig_hash `" + model::ConfigHash(spec) + "`; selfright " +
+  return "## Provenance\n\nconfig_hash `" + experiment::ConfigHash(spec) + "`; selfright " +
          JsonString(info, "version") + " (git " + JsonString(info, "git_commit") +
          "); effective config and library versions in `manifest.json`.\n";
 }
 
 /// The report's settings line: what each engine ran with (every setting: manifest.json).
-std::string SettingsLine(const model::ExperimentSpec& spec) {
+std::string SettingsLine(const experiment::ExperimentSpec& spec) {
   std::ostringstream prov;
   prov << "\nSettings: ";
   for (const EngineEntry& e : EngineRegistry()) prov << e.settings_text(spec) << "; ";
@@ -129,7 +129,7 @@ std::string SettingsLine(const model::ExperimentSpec& spec) {
 
 /// The config's agreement thresholds against the report's maps: 1 when one is missed, each miss
 /// a line in `lines`.
-int CheckThresholds(const model::ExperimentSpec& spec, const nlohmann::json& agreement,
+int CheckThresholds(const experiment::ExperimentSpec& spec, const nlohmann::json& agreement,
                     std::string* threshold_lines) {
   int rc = 0;
   for (const auto& m : agreement["maps"]) {
@@ -162,7 +162,7 @@ int CheckThresholds(const model::ExperimentSpec& spec, const nlohmann::json& agr
 /// the table is never held as text): maps, pairings, figures, report, thresholds, then
 /// manifest.json last (it marks the folder complete). Shared by run and merge, so a merged
 /// folder is made by the same code as a single-machine one.
-int FinishRun(const model::ExperimentSpec& spec, const fs::path& dir, int refine, int threads,
+int FinishRun(const experiment::ExperimentSpec& spec, const fs::path& dir, int refine, int threads,
               const std::string& started, const nlohmann::json& extra_manifest,
               const std::vector<std::string>& header) {
   std::ostringstream prov;

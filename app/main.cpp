@@ -61,15 +61,16 @@ std::string CommandLine(int argc, char** argv) {
 }
 
 /// Loads the config (a file, or the embedded paper.toml) with command-line overrides.
-model::ExperimentSpec LoadSpec(const std::string& path, const model::ConfigOverrides& ov) {
-  return path.empty() ? model::LoadPaperConfig(ov) : model::LoadConfigFile(path, ov);
+experiment::ExperimentSpec LoadSpec(const std::string& path,
+                                    const experiment::ConfigOverrides& ov) {
+  return path.empty() ? experiment::LoadPaperConfig(ov) : experiment::LoadConfigFile(path, ov);
 }
 
 // ---------------------------------------------------------------- check
 /// The generated docs pages `check` prints instead of a config.
 enum class CheckPage { kNone, kReference, kColumns, kTrialSchema };
 
-int CmdCheck(const std::string& path, const model::ConfigOverrides& sets, bool ranges,
+int CmdCheck(const std::string& path, const experiment::ConfigOverrides& sets, bool ranges,
              CheckPage page) {
   if (page == CheckPage::kColumns) {
     std::cout << compare::ResultsCsvColumnsMarkdown();
@@ -81,20 +82,20 @@ int CmdCheck(const std::string& path, const model::ConfigOverrides& sets, bool r
   }
   if (page == CheckPage::kReference) {
     // Every key's default is the embedded paper.toml's: the experiment run runs without a config.
-    std::cout << model::FormatReference(model::LoadPaperConfig());
+    std::cout << experiment::FormatReference(experiment::LoadPaperConfig());
     return kExitOk;
   }
   if (ranges) {
-    std::cout << model::FormatKeyRanges();
+    std::cout << experiment::FormatKeyRanges();
     if (path.empty()) return kExitOk;
     std::cout << "\n";
   } else if (path.empty()) {
     throw model::InputError({model::InputProblem{"<command line>", 0, 0, "CONFIG", "",
                                                  "missing (allowed: a TOML file; or --ranges)"}});
   }
-  const model::ExperimentSpec spec = LoadSpec(path, sets);
-  std::cout << model::FormatEffectiveConfig(spec);
-  std::cout << "# config_hash = " << model::ConfigHash(spec)
+  const experiment::ExperimentSpec spec = LoadSpec(path, sets);
+  std::cout << experiment::FormatEffectiveConfig(spec);
+  std::cout << "# config_hash = " << experiment::ConfigHash(spec)
             << ", cells = " << model::CellCount(spec.grid) << "\n";
   return kExitOk;
 }
@@ -111,10 +112,10 @@ struct TrialArgs {
   std::string command_line;       ///< as typed (the view shows it)
 };
 
-model::ConfigOverrides ParseSets(const std::vector<std::string>& sets);
+experiment::ConfigOverrides ParseSets(const std::vector<std::string>& sets);
 
 /// The trial's text summary (one engine).
-void PrintTrial(const model::ExperimentSpec& spec, const model::TrialResult& r) {
+void PrintTrial(const experiment::ExperimentSpec& spec, const model::TrialResult& r) {
   const model::EnergyBudget& b = r.budget;
   const std::string how =
       app::RegistryEntry(model::FindEngine(r.engine)->engine).describe_run(spec);
@@ -164,8 +165,8 @@ void PrintTrial(const model::ExperimentSpec& spec, const model::TrialResult& r) 
 /// The overrides a trial's flags make. The engines it runs are the config's engines.run (so the
 /// config's rules for an engine apply to exactly those: a setting one engine cannot build is
 /// refused only when it runs), explain's with the template; --set comes after and wins.
-model::ConfigOverrides TrialOverrides(const TrialArgs& a, bool with_template) {
-  model::ConfigOverrides ov;
+experiment::ConfigOverrides TrialOverrides(const TrialArgs& a, bool with_template) {
+  experiment::ConfigOverrides ov;
   if (const model::EngineInfo* i = model::FindEngine(a.engine)) {
     const std::string name = model::EngineName(i->engine);
     const bool both = with_template && i->engine != model::Engine::kTemplate;
@@ -238,8 +239,8 @@ std::vector<model::Engine> TrialEngines(const TrialArgs& a) {
 }
 
 int CmdTrial(const TrialArgs& a) {
-  const model::ConfigOverrides ov = TrialOverrides(a, false);
-  const model::ExperimentSpec spec = LoadSpec(a.config, ov);
+  const experiment::ConfigOverrides ov = TrialOverrides(a, false);
+  const experiment::ExperimentSpec spec = LoadSpec(a.config, ov);
   const std::vector<model::Engine> engines = TrialEngines(a);
   // Uniform samples (with velocities) when asked, and always for a view: 1 kHz unless told.
   const double hz = a.sample_hz ? *a.sample_hz : 1000.0;
@@ -307,7 +308,7 @@ int CmdExplain(const TrialArgs& a) {
     std::cout << compare::ExplainCausesMarkdown();
     return kExitOk;
   }
-  const model::ExperimentSpec spec = LoadSpec(a.config, TrialOverrides(a, true));
+  const experiment::ExperimentSpec spec = LoadSpec(a.config, TrialOverrides(a, true));
   std::vector<model::Engine> anchors;
   for (const model::Engine e : TrialEngines(a)) {
     if (model::IsAnchor(e)) anchors.push_back(e);
@@ -324,21 +325,21 @@ int CmdExplain(const TrialArgs& a) {
 
 // ---------------------------------------------------------------- run
 /// --set KEY=VALUE overrides: KEY a dotted config key, VALUE a TOML value.
-model::ConfigOverrides ParseSets(const std::vector<std::string>& sets) {
-  model::ConfigOverrides ov;
-  for (const std::string& s : sets) ov.push_back(model::ParseSetOverride(s));
+experiment::ConfigOverrides ParseSets(const std::vector<std::string>& sets) {
+  experiment::ConfigOverrides ov;
+  for (const std::string& s : sets) ov.push_back(experiment::ParseSetOverride(s));
   return ov;
 }
 
 int CmdRun(const std::string& config, const app::RunOptions& opt,
-           const model::ConfigOverrides& sets) {
+           const experiment::ConfigOverrides& sets) {
   return app::RunAnalysisJob(LoadSpec(config, sets), opt);
 }
 
 // ---------------------------------------------------------------- barrier
 int CmdBarrier(const std::string& config, double wing_deg, double leg_deg,
-               const model::ConfigOverrides& robot) {
-  const model::ExperimentSpec spec = LoadSpec(config, robot);
+               const experiment::ConfigOverrides& robot) {
+  const experiment::ExperimentSpec spec = LoadSpec(config, robot);
   if (!(wing_deg > 0 && wing_deg < 90)) {
     throw model::InputError({model::InputProblem{"<command line>", 0, 0, "--wing-angle-deg",
                                                  model::FormatDouble(wing_deg),
@@ -372,7 +373,7 @@ int CmdBarrier(const std::string& config, double wing_deg, double leg_deg,
 // ---------------------------------------------------------------- design
 int CmdDesign(const std::string& config, long samples, std::uint64_t seed,
               const tmpl::DesignBounds& bounds) {
-  const model::ExperimentSpec spec = LoadSpec(config, {});
+  const experiment::ExperimentSpec spec = LoadSpec(config, {});
   const tmpl::DesignVerdict v = tmpl::RunDesignAnalysis(spec.robot, bounds, samples, seed);
   std::printf("Sec. VII design analysis: %ld feasible samples (%ld rejected), seed %llu\n",
               v.samples, v.rejected, static_cast<unsigned long long>(seed));
@@ -616,7 +617,7 @@ Command AddBarrier(CLI::App& app) {
   barrier->add_option("--wing-length-m", a->R, "wing length R, m, > 0 (default: the config's)");
   barrier->add_option("--leg-length-m", a->r, "leg length r, m, > 0 (default: the config's)");
   return {barrier, [a](const std::string&) {
-            model::ConfigOverrides ov;
+            experiment::ConfigOverrides ov;
             auto add = [&](const std::optional<double>& v, const char* key, const char* flag) {
               if (v) ov.push_back({key, model::FormatDouble(*v), flag});
             };

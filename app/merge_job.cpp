@@ -95,7 +95,7 @@ std::vector<ShardFolder> ReadShardFolders(const std::vector<std::string>& shards
 }
 
 /// The config every shard ran, which must be one and the same.
-model::ExperimentSpec ShardsConfig(const std::vector<ShardFolder>& folders) {
+experiment::ExperimentSpec ShardsConfig(const std::vector<ShardFolder>& folders) {
   const auto bad = ShardError;
   const std::string hash = JsonString(folders[0].manifest, "config_hash");
   for (const auto& f : folders) {
@@ -105,9 +105,9 @@ model::ExperimentSpec ShardsConfig(const std::vector<ShardFolder>& folders) {
                            hash + "); every shard must come from the same config");
     }
   }
-  const model::ExperimentSpec spec = model::LoadConfigText(
+  const experiment::ExperimentSpec spec = experiment::LoadConfigText(
       JsonString(folders[0].manifest, "effective_config_toml"), folders[0].dir + "/manifest.json");
-  if (model::ConfigHash(spec) != hash) {
+  if (experiment::ConfigHash(spec) != hash) {
     throw bad(folders[0].dir,
               "manifest's effective config does not give its config_hash back (built by another "
               "selfright version?)");
@@ -117,7 +117,7 @@ model::ExperimentSpec ShardsConfig(const std::vector<ShardFolder>& folders) {
 
 /// Every shard's rows by key, with the rows outside the grid and the duplicates as problems.
 std::map<RowKey, std::pair<std::string, std::size_t>> ShardRows(
-    const model::ExperimentSpec& spec, const std::vector<Sweep>& sweeps,
+    const experiment::ExperimentSpec& spec, const std::vector<Sweep>& sweeps,
     const std::vector<ShardFolder>& folders, std::vector<model::InputProblem>& problems) {
   const auto bad = ShardError;
   const std::size_t n = model::CellCount(spec.grid);
@@ -170,7 +170,7 @@ int MergeJob(const MergeOptions& opt) {
                      "no shard folders given (allowed: one or more finished shard folders)");
   }
   const std::vector<ShardFolder> folders = ReadShardFolders(opt.shards);
-  const model::ExperimentSpec spec = ShardsConfig(folders);
+  const experiment::ExperimentSpec spec = ShardsConfig(folders);
   const std::vector<Sweep> sweeps = SweepsOf(spec);
   const std::size_t n = model::CellCount(spec.grid);
   std::vector<model::InputProblem> problems;

@@ -39,7 +39,7 @@ namespace selfright::app {
 
 namespace fs = std::filesystem;
 
-std::string OutFolder(const std::string& out, const model::ExperimentSpec& spec,
+std::string OutFolder(const std::string& out, const experiment::ExperimentSpec& spec,
                       const std::string& started_utc, const std::string& suffix) {
   if (!out.empty()) return out;
   std::string stamp = started_utc;

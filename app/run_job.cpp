@@ -52,7 +52,7 @@ nlohmann::json ShardJson(const Shard& s, std::size_t cells) {
 
 /// run.json: on a resume, the folder's config and shard must be this run's; on a new run it is
 /// written, marking the folder as a run in progress.
-void CheckOrWriteMarker(const model::ExperimentSpec& spec, bool resume, const fs::path& marker,
+void CheckOrWriteMarker(const experiment::ExperimentSpec& spec, bool resume, const fs::path& marker,
                         const std::string& out, const std::string& hash,
                         const std::string& shard_text, const std::string& started) {
   if (resume) {
@@ -77,14 +77,14 @@ void CheckOrWriteMarker(const model::ExperimentSpec& spec, bool resume, const fs
     const nlohmann::json m{{"config_hash", hash},
                            {"shard", shard_text},
                            {"started_utc", started},
-                           {"effective_config_toml", model::FormatEffectiveConfig(spec)}};
+                           {"effective_config_toml", experiment::FormatEffectiveConfig(spec)}};
     compare::WriteFileAtomic(marker.string(), m.dump(2) + "\n");
   }
 }
 
 /// The rows of an interrupted run's cells.partial.csv, each checked against what this run would
 /// write; the file is rewritten with complete lines only.
-std::map<RowKey, std::string> ResumedRows(const model::ExperimentSpec& spec,
+std::map<RowKey, std::string> ResumedRows(const experiment::ExperimentSpec& spec,
                                           const std::vector<Sweep>& sweeps,
                                           const fs::path& partial) {
   std::map<RowKey, std::string> done;
@@ -115,7 +115,7 @@ std::map<RowKey, std::string> ResumedRows(const model::ExperimentSpec& spec,
 
 /// A shard is a table of its cells and a manifest that says which; `selfright merge` makes the
 /// report from all shards (a partial map would be misleading). Its results.csv is written already.
-void WriteShard(const model::ExperimentSpec& spec, const fs::path& dir, int threads,
+void WriteShard(const experiment::ExperimentSpec& spec, const fs::path& dir, int threads,
                 const std::string& started, const nlohmann::json& extra, const Shard& shard,
                 std::size_t cells, std::size_t n_sweeps) {
   const std::size_t n = model::CellCount(spec.grid);
@@ -134,7 +134,7 @@ void WriteShard(const model::ExperimentSpec& spec, const fs::path& dir, int thre
 
 /// The trials this shard still has to run: one per (representative cell, sweep) not yet done.
 /// `mine` receives the shard's cells.
-std::vector<cluster::Job> PlanTrials(const model::ExperimentSpec& spec,
+std::vector<cluster::Job> PlanTrials(const experiment::ExperimentSpec& spec,
                                      const std::vector<Sweep>& sweeps, const Shard& shard,
                                      const std::map<RowKey, std::string>& done,
                                      std::vector<std::size_t>* mine) {
@@ -178,7 +178,7 @@ std::string ProgressKind(const Sweep& s) {
 }
 
 /// The run's first progress line: what it runs, on how many workers, into which folder.
-std::string StartLine(const model::ExperimentSpec& spec, const std::vector<Sweep>& sweeps,
+std::string StartLine(const experiment::ExperimentSpec& spec, const std::vector<Sweep>& sweeps,
                       std::size_t trials, std::size_t cells, int threads, const std::string& out) {
   std::string engines_text;
   for (model::Engine e : spec.engines)
@@ -191,7 +191,7 @@ std::string StartLine(const model::ExperimentSpec& spec, const std::vector<Sweep
 
 /// Runs the trials on worker processes (or MPI ranks), appending each one's rows to
 /// cells.partial.csv as it finishes and to `done`.
-void RunTrials(const model::ExperimentSpec& spec, const std::vector<Sweep>& sweeps,
+void RunTrials(const experiment::ExperimentSpec& spec, const std::vector<Sweep>& sweeps,
                const std::vector<cluster::Job>& jobs, const std::vector<std::size_t>& mine,
                int threads, const fs::path& partial, const RunOptions& opt,
                std::map<RowKey, std::string>& done) {
@@ -248,7 +248,7 @@ void RunTrials(const model::ExperimentSpec& spec, const std::vector<Sweep>& swee
   };
   if (cluster::Current().size > 1) {
     // Under mpirun: the other ranks run the cells, one at a time each; this rank writes.
-    cluster::ShareConfig(model::FormatEffectiveConfig(spec));
+    cluster::ShareConfig(experiment::FormatEffectiveConfig(spec));
     cluster::HandOut(jobs, [&](std::size_t j, const std::string& row) { record(j, row, 0.0); });
   } else {
     // Worker processes compute the rows; this process records them (ParallelMap).
@@ -310,7 +310,7 @@ StopPoint StopPointFromEnvironment() {
   return p;
 }
 
-int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
+int RunJob(const experiment::ExperimentSpec& spec, const RunOptions& opt) {
   const StopPoint stop = StopPointFromEnvironment();
   if (opt.resume && opt.out.empty()) {
     throw model::InputError({model::InputProblem{
@@ -318,7 +318,7 @@ int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
         "needs --out DIR, the folder of the interrupted run (without --out a run writes a new "
         "folder, results/NAME-UTCSTAMP)"}});
   }
-  const std::string hash = model::ConfigHash(spec);
+  const std::string hash = experiment::ConfigHash(spec);
   const Shard shard = opt.shard;
   const bool sharded = shard.count > 1;
   const std::string started = compare::UtcNow();
@@ -339,9 +339,9 @@ int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
   trial_opt.out = out;
   if (stop.after > 0) {
     // The test hook: the process ends (or freezes) right after that trial's rows are on disk.
-    trial_opt.on_progress = [stop, inner = opt.on_progress](std::size_t done, std::size_t total) {
-      if (done == stop.after) std::raise(stop.signal);
-      return inner ? inner(done, total) : true;
+    trial_opt.on_progress = [stop, inner = opt.on_progress](std::size_t trials, std::size_t total) {
+      if (trials == stop.after) std::raise(stop.signal);
+      return inner ? inner(trials, total) : true;
     };
   }
   RunTrials(spec, sweeps, jobs, mine, threads, partial, trial_opt, done);
@@ -379,7 +379,8 @@ int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt) {
 int RunJobWorker() {
   const std::string text = cluster::ShareConfig("");
   if (text.empty()) return 0;  // rank 0 stopped before handing anything out
-  const model::ExperimentSpec spec = model::LoadConfigText(text, "<effective config from rank 0>");
+  const experiment::ExperimentSpec spec =
+      experiment::LoadConfigText(text, "<effective config from rank 0>");
   const std::vector<Sweep> sweeps = SweepsOf(spec);
   cluster::Serve(
       [&](const cluster::Job& job) { return CellRows(spec, sweeps.at(job.second), job.first); });

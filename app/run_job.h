@@ -74,10 +74,10 @@ class Interrupted : public std::runtime_error {
 /// on_progress stopped it. Throws InputError (exit 2)
 /// for a folder that cannot be used (finished, or resumed with another config). Under mpirun
 /// this is rank 0's part: it hands the cells to the other ranks (RunJobWorker).
-int RunJob(const model::ExperimentSpec& spec, const RunOptions& opt);
+int RunJob(const experiment::ExperimentSpec& spec, const RunOptions& opt);
 
 /// `out`, or results/NAME-UTCSTAMP[suffix] when empty (`started_utc` as compare::UtcNow()).
-std::string OutFolder(const std::string& out, const model::ExperimentSpec& spec,
+std::string OutFolder(const std::string& out, const experiment::ExperimentSpec& spec,
                       const std::string& started_utc, const std::string& suffix = "");
 /// A results folder this process writes. Refuses, with InputError naming --out: an
 /// empty path, a file, a folder holding a finished run, and one holding files that are not a
@@ -104,14 +104,14 @@ class OutputFolder {
   int fd_ = -1;
 };
 /// The report's provenance section: config hash, version, commit.
-std::string ProvenanceMarkdown(const model::ExperimentSpec& spec);
+std::string ProvenanceMarkdown(const experiment::ExperimentSpec& spec);
 /// Writes each figure's SVG under `dir`, and its PNG and PDF when [output] figure_formats asks.
 void WriteFigures(const std::filesystem::path& dir,
                   const std::vector<std::pair<std::string, std::string>>& figures,
-                  const model::OutputSettings& output);
+                  const experiment::OutputSettings& output);
 /// The report's header lines: the experiment and its config, every --set override and every
 /// swept setting.
-std::vector<std::string> ReportHeader(const model::ExperimentSpec& spec,
+std::vector<std::string> ReportHeader(const experiment::ExperimentSpec& spec,
                                       const std::string& config_label,
                                       const std::vector<std::string>& overrides);
 

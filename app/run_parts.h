@@ -14,8 +14,8 @@
 
 #include "compare/report.h"
 #include "compare/results.h"
-#include "model/errors.h"
 #include "experiment/spec.h"
+#include "model/errors.h"
 #include "model/trial_result.h"
 #include "run_job.h"
 
@@ -39,11 +39,12 @@ model::InputError FolderError(const std::string& out, const std::string& why);
 /// A string member of a JSON object, or "" when absent.
 std::string JsonString(const nlohmann::json& j, const char* key);
 
-std::vector<Sweep> SweepsOf(const model::ExperimentSpec& spec);
+std::vector<Sweep> SweepsOf(const experiment::ExperimentSpec& spec);
 
-model::TrialResult RunCell(const model::ExperimentSpec& spec, const Sweep& s, std::size_t cell);
+model::TrialResult RunCell(const experiment::ExperimentSpec& spec, const Sweep& s,
+                           std::size_t cell);
 
-std::vector<std::string> SweptKeys(const model::ExperimentSpec& spec);
+std::vector<std::string> SweptKeys(const experiment::ExperimentSpec& spec);
 
 /// Whether a [grid.sweep] key changes what an engine computes: a key of another engine's own
 /// table ([template], [bullet], [mujoco]; [anchor] for the template) does not.
@@ -52,16 +53,16 @@ bool SweptKeyAffects(const std::string& key, model::Engine e);
 /// The cells whose trials of `engine` are the same trial as cell `c0`'s: those that differ from
 /// it only in swept keys the engine does not read (a template rule swept beside the
 /// anchors runs each anchor once). `c0` is the representative: those digits at 0.
-std::vector<std::size_t> SameTrialCells(const model::ExperimentSpec& spec, model::Engine engine,
-                                        std::size_t c0);
+std::vector<std::size_t> SameTrialCells(const experiment::ExperimentSpec& spec,
+                                        model::Engine engine, std::size_t c0);
 
 /// The representative of a cell's group (its digits of keys the engine does not read at 0).
-std::size_t RepresentativeCell(const model::ExperimentSpec& spec, model::Engine engine,
+std::size_t RepresentativeCell(const experiment::ExperimentSpec& spec, model::Engine engine,
                                std::size_t cell);
 
 /// The results.csv rows of one trial of one sweep: the representative cell's trial, one row for
 /// every cell that shares it (each with its own cell index and setting).
-std::string CellRows(const model::ExperimentSpec& spec, const Sweep& s, std::size_t c0);
+std::string CellRows(const experiment::ExperimentSpec& spec, const Sweep& s, std::size_t c0);
 
 RowKey KeyOf(std::size_t cell, const Sweep& s);
 
@@ -82,8 +83,9 @@ std::string WithoutRowSum(const std::string& line);
 
 /// Why a line of cells.partial.csv is not a row this run writes ("" when it is): resume copies
 /// these rows into results.csv, so each must be of this grid, its sweeps and its cell.
-std::string PartialRowProblem(const model::ExperimentSpec& spec, const std::vector<Sweep>& sweeps,
-                              const std::string& header, const std::string& line);
+std::string PartialRowProblem(const experiment::ExperimentSpec& spec,
+                              const std::vector<Sweep>& sweeps, const std::string& header,
+                              const std::string& line);
 
 /// "3, 7-9, 12" for sorted cell indices; the first `limit` runs, then "and N more".
 std::string CellList(const std::vector<std::size_t>& cells, std::size_t limit = 12);
@@ -100,23 +102,23 @@ std::runtime_error FolderEnvironmentError(const std::filesystem::path& p, const 
 /// Bisection of each anchor's success boundary along wing amplitude at each leg amplitude and
 /// phase, for each attempt: starts from the grid's last failure and the next amplitude (which
 /// succeeds) and halves the bracket `steps` times with fresh trials of that anchor.
-compare::RefinedBoundaries RefineAnchorBoundaries(const model::ExperimentSpec& spec,
+compare::RefinedBoundaries RefineAnchorBoundaries(const experiment::ExperimentSpec& spec,
                                                   const std::vector<compare::ResultRow>& rows,
                                                   int steps, int threads);
 
 /// The report's settings line: what each engine ran with (every setting: manifest.json).
-std::string SettingsLine(const model::ExperimentSpec& spec);
+std::string SettingsLine(const experiment::ExperimentSpec& spec);
 
 /// The config's agreement thresholds against the report's maps: 1 when one is missed, each miss
 /// a line in `lines`.
-int CheckThresholds(const model::ExperimentSpec& spec, const nlohmann::json& agreement,
+int CheckThresholds(const experiment::ExperimentSpec& spec, const nlohmann::json& agreement,
                     std::string* threshold_lines);
 
 /// The comparison stage of a finished run, from its results.csv (read back from the folder, so
 /// the table is never held as text): maps, pairings, figures, report, thresholds, then
 /// manifest.json last (it marks the folder complete). Shared by run and merge, so a merged
 /// folder is made by the same code as a single-machine one.
-int FinishRun(const model::ExperimentSpec& spec, const std::filesystem::path& dir, int refine,
+int FinishRun(const experiment::ExperimentSpec& spec, const std::filesystem::path& dir, int refine,
               int threads, const std::string& started, const nlohmann::json& extra_manifest,
               const std::vector<std::string>& header);
 

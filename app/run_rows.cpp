@@ -58,7 +58,7 @@ std::string JsonString(const nlohmann::json& j, const char* key) {
   return *it->get_ptr<const std::string*>();
 }
 
-std::vector<Sweep> SweepsOf(const model::ExperimentSpec& spec) {
+std::vector<Sweep> SweepsOf(const experiment::ExperimentSpec& spec) {
   std::vector<Sweep> sweeps;
   for (model::Engine e : spec.engines) {
     for (const model::Attempt a : spec.attempts) sweeps.push_back({e, a, ""});
@@ -73,15 +73,16 @@ std::vector<Sweep> SweepsOf(const model::ExperimentSpec& spec) {
   return sweeps;
 }
 
-model::TrialResult RunCell(const model::ExperimentSpec& spec, const Sweep& s, std::size_t cell) {
-  model::ExperimentSpec e = model::SpecForCell(spec, cell);
+model::TrialResult RunCell(const experiment::ExperimentSpec& spec, const Sweep& s,
+                           std::size_t cell) {
+  experiment::ExperimentSpec e = experiment::SpecForCell(spec, cell);
   if (!s.variant.empty()) e = ApplyAnchorVariant(e, s.engine, s.variant);
   e.control.single_stroke = s.attempt == model::Attempt::kSingleStroke;
   const model::TrialPoint p = model::CellPoint(spec.grid, cell);
   return RunEngineTrial(s.engine, e, p);
 }
 
-std::vector<std::string> SweptKeys(const model::ExperimentSpec& spec) {
+std::vector<std::string> SweptKeys(const experiment::ExperimentSpec& spec) {
   std::vector<std::string> keys;
   for (const auto& sw : spec.grid.sweep) keys.push_back(sw.key);
   return keys;
@@ -99,8 +100,8 @@ bool SweptKeyAffects(const std::string& key, model::Engine e) {
 /// The cells whose trials of `engine` are the same trial as cell `c0`'s: those that differ from
 /// it only in swept keys the engine does not read (a template rule swept beside the
 /// anchors runs each anchor once). `c0` is the representative: those digits at 0.
-std::vector<std::size_t> SameTrialCells(const model::ExperimentSpec& spec, model::Engine engine,
-                                        std::size_t c0) {
+std::vector<std::size_t> SameTrialCells(const experiment::ExperimentSpec& spec,
+                                        model::Engine engine, std::size_t c0) {
   std::vector<std::size_t> cells{c0};
   std::size_t stride = model::BaseCellCount(spec.grid);
   // Strides of the sweep digits: the last listed varies fastest (grid.h).
@@ -118,7 +119,7 @@ std::vector<std::size_t> SameTrialCells(const model::ExperimentSpec& spec, model
 }
 
 /// The representative of a cell's group (its digits of keys the engine does not read at 0).
-std::size_t RepresentativeCell(const model::ExperimentSpec& spec, model::Engine engine,
+std::size_t RepresentativeCell(const experiment::ExperimentSpec& spec, model::Engine engine,
                                std::size_t cell) {
   std::size_t stride = model::BaseCellCount(spec.grid), out = cell % stride, rest = cell / stride;
   for (std::size_t i = spec.grid.sweep.size(); i-- > 0;) {
@@ -133,7 +134,7 @@ std::size_t RepresentativeCell(const model::ExperimentSpec& spec, model::Engine 
 
 /// The results.csv rows of one trial of one sweep: the representative cell's trial, one row for
 /// every cell that shares it (each with its own cell index and setting).
-std::string CellRows(const model::ExperimentSpec& spec, const Sweep& s, std::size_t c0) {
+std::string CellRows(const experiment::ExperimentSpec& spec, const Sweep& s, std::size_t c0) {
   const model::TrialResult r = RunCell(spec, s, c0);
   std::string rows;
   for (std::size_t cell : SameTrialCells(spec, s.engine, c0)) {
@@ -141,7 +142,7 @@ std::string CellRows(const model::ExperimentSpec& spec, const Sweep& s, std::siz
     at.cell = cell;
     at.attempt = model::Name(s.attempt);
     at.variant = s.variant;
-    at.setting = model::CellSetting(spec, cell);
+    at.setting = experiment::CellSetting(spec, cell);
     at.point = model::CellPoint(spec.grid, cell);
     const std::vector<double> v = model::CellSweepValues(spec.grid, cell);
     for (std::size_t i = 0; i < v.size(); ++i) {
@@ -217,8 +218,9 @@ std::string WithoutRowSum(const std::string& line) {
 
 /// Why a line of cells.partial.csv is not a row this run writes ("" when it is): resume copies
 /// these rows into results.csv, so each must be of this grid, its sweeps and its cell.
-std::string PartialRowProblem(const model::ExperimentSpec& spec, const std::vector<Sweep>& sweeps,
-                              const std::string& header, const std::string& line) {
+std::string PartialRowProblem(const experiment::ExperimentSpec& spec,
+                              const std::vector<Sweep>& sweeps, const std::string& header,
+                              const std::string& line) {
   const auto key = KeyOfRow(line);
   if (!key)
     return "not a results row (it does not begin with cell index, engine, attempt, variant)";
@@ -255,9 +257,9 @@ std::string PartialRowProblem(const model::ExperimentSpec& spec, const std::vect
            model::FormatDouble(model::RadToDeg(p.leg_amplitude)) + ", " +
            model::FormatDouble(p.phase) + ")";
   }
-  if (r.setting != model::CellSetting(spec, r.cell)) {
+  if (r.setting != experiment::CellSetting(spec, r.cell)) {
     return "setting '" + r.setting + "' is not cell " + std::to_string(r.cell) + "'s ('" +
-           model::CellSetting(spec, r.cell) + "')";
+           experiment::CellSetting(spec, r.cell) + "')";
   }
   bool known = false;
   for (model::Outcome o :

@@ -438,8 +438,8 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrialResult, engine, outcome, reason, side, t
 
 namespace selfright::app {
 
-std::vector<model::TrialResult> RunSweep(const model::ExperimentSpec& spec, model::Engine engine,
-                                         const SweepOptions& opt) {
+std::vector<model::TrialResult> RunSweep(const experiment::ExperimentSpec& spec,
+                                         model::Engine engine, const SweepOptions& opt) {
   const std::size_t n = model::CellCount(spec.grid);
   std::vector<model::TrialResult> results(n);
   std::size_t done = 0;
@@ -454,7 +454,7 @@ std::vector<model::TrialResult> RunSweep(const model::ExperimentSpec& spec, mode
       n, threads,
       [&](std::size_t c) {
         const model::TrialPoint p = model::CellPoint(spec.grid, c);
-        const model::ExperimentSpec e = model::SpecForCell(spec, c);
+        const experiment::ExperimentSpec e = experiment::SpecForCell(spec, c);
         model::TrialResult r = RunEngineTrial(engine, e, p);
         if (::getpid() == here) {
           results[c] = std::move(r);
@@ -513,7 +513,7 @@ nlohmann::json BuildInfo() {
   nlohmann::json libraries{
       {"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) +
                     "." + std::to_string(EIGEN_MINOR_VERSION)},
-      {"tomlplusplus", model::TomlppVersion()},
+      {"tomlplusplus", experiment::TomlppVersion()},
       {"boost", std::to_string(BOOST_VERSION / 100000) + "." +
                     std::to_string(BOOST_VERSION / 100 % 1000) + "." +
                     std::to_string(BOOST_VERSION % 100)},

@@ -25,9 +25,9 @@ struct SweepOptions {
 /// Runs one engine on every cell; results[i] is cell i. Bullet's trials run on ParallelMap's
 /// worker processes, each result coming back whole (every field, bit for bit); the template's and
 /// MuJoCo's, which share no state, on threads.
-std::vector<model::TrialResult> RunSweep(const model::ExperimentSpec& spec, model::Engine engine,
-                                         const SweepOptions& opt);
-inline std::vector<model::TrialResult> RunTemplateSweep(const model::ExperimentSpec& spec,
+std::vector<model::TrialResult> RunSweep(const experiment::ExperimentSpec& spec,
+                                         model::Engine engine, const SweepOptions& opt);
+inline std::vector<model::TrialResult> RunTemplateSweep(const experiment::ExperimentSpec& spec,
                                                         const SweepOptions& opt) {
   return RunSweep(spec, model::Engine::kTemplate, opt);
 }

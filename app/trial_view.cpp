@@ -28,8 +28,8 @@ constexpr double kViewSlipSpeed = 1e-3;  // m/s
 
 }  // namespace
 
-compare::ViewEngine ViewOfTrial(model::Engine engine, const model::ExperimentSpec& spec, double hz,
-                                std::vector<model::TrajectorySample>* uniform,
+compare::ViewEngine ViewOfTrial(model::Engine engine, const experiment::ExperimentSpec& spec,
+                                double hz, std::vector<model::TrajectorySample>* uniform,
                                 std::vector<model::TrajectorySample>* raw) {
   compare::ViewEngine v;
   v.name = model::EngineName(engine);
@@ -102,7 +102,7 @@ compare::ViewEngine ViewOfTrial(model::Engine engine, const model::ExperimentSpe
   return v;
 }
 
-std::vector<compare::ViewStroke> ViewStrokes(const model::ExperimentSpec& spec) {
+std::vector<compare::ViewStroke> ViewStrokes(const experiment::ExperimentSpec& spec) {
   const model::ActuationProfile prof(spec.actuation, spec.point, spec.control.single_stroke, false);
   // Before any stroke starts at the wing stop the budget's first is the next one; -1: none.
   const int first =
@@ -115,7 +115,7 @@ std::vector<compare::ViewStroke> ViewStrokes(const model::ExperimentSpec& spec) 
   return out;
 }
 
-nlohmann::json ViewExplanation(const model::ExperimentSpec& spec,
+nlohmann::json ViewExplanation(const experiment::ExperimentSpec& spec,
                                std::vector<compare::ExplainRun> runs) {
   const auto tmpl = std::find_if(runs.begin(), runs.end(), [](const compare::ExplainRun& r) {
     return r.engine == model::Engine::kTemplate;

@@ -41,9 +41,9 @@ std::string FolderOf(const std::string& key) {
 
 /// Loads the effective config of `s` through every rule; "" when it passes, else the first
 /// problem.
-std::string RefusedBy(const model::ExperimentSpec& s) {
+std::string RefusedBy(const experiment::ExperimentSpec& s) {
   try {
-    model::LoadConfigText(model::FormatEffectiveConfig(s), "<validity>");
+    experiment::LoadConfigText(experiment::FormatEffectiveConfig(s), "<validity>");
     return "";
   } catch (const model::InputError& e) {
     return e.problems().empty() ? std::string(e.what()) : e.problems().front().message;
@@ -52,20 +52,21 @@ std::string RefusedBy(const model::ExperimentSpec& s) {
 
 /// The key's sweep with the anchors that can build every one of its values; the others are
 /// listed in `run.dropped`. Throws InputError when no anchor can.
-model::ExperimentSpec Buildable(const model::ExperimentSpec& sub, compare::ValidityKey& run) {
+experiment::ExperimentSpec Buildable(const experiment::ExperimentSpec& sub,
+                                     compare::ValidityKey& run) {
   if (RefusedBy(sub).empty()) {
     for (const model::Engine e : sub.engines)
       if (model::IsAnchor(e)) run.anchors.push_back(model::EngineName(e));
     return sub;
   }
-  model::ExperimentSpec kept = sub;
+  experiment::ExperimentSpec kept = sub;
   kept.engines.clear();
   for (const model::Engine e : sub.engines)
     if (!model::IsAnchor(e)) kept.engines.push_back(e);
   const std::vector<model::Engine> others = kept.engines;
   for (const model::Engine e : sub.engines) {
     if (!model::IsAnchor(e)) continue;
-    model::ExperimentSpec one = sub;
+    experiment::ExperimentSpec one = sub;
     one.engines = others;
     one.engines.push_back(e);
     const std::string why = RefusedBy(one);
@@ -87,24 +88,24 @@ model::ExperimentSpec Buildable(const model::ExperimentSpec& sub, compare::Valid
 }
 
 /// Runs one key's sweep into DIR/FOLDER and reads back what it measured.
-compare::ValidityKey RunKey(const model::ExperimentSpec& spec, std::size_t i, const fs::path& dir,
-                            const RunOptions& opt) {
+compare::ValidityKey RunKey(const experiment::ExperimentSpec& spec, std::size_t i,
+                            const fs::path& dir, const RunOptions& opt) {
   compare::ValidityKey run;
-  const model::OneKey one = model::OneAtATime(spec, i);
+  const experiment::OneKey one = experiment::OneAtATime(spec, i);
   const model::GridSpec::Swept& sw = one.sweep;
   run.key = sw.key;
   run.folder = FolderOf(sw.key);
-  const auto* k = model::config_detail::FindKey(sw.key);
+  const auto* k = experiment::config_detail::FindKey(sw.key);
   run.reason = k ? k->reason : "";
   if (!run.reason.empty()) run.reason[0] = static_cast<char>(std::toupper(run.reason[0]));
-  model::ExperimentSpec sub = Buildable(model::ValiditySpec(spec, i), run);
+  experiment::ExperimentSpec sub = Buildable(experiment::ValiditySpec(spec, i), run);
   sub.name = spec.name + "_" + run.folder;
   // The base first, then the others in the sweep's order.
   std::vector<std::size_t> order{one.base};
   for (std::size_t j = 0; j < sw.values.size(); ++j)
     if (j != one.base) order.push_back(j);
   for (const std::size_t j : order) {
-    const std::string s = model::CellSetting(sub, j * model::BaseCellCount(sub.grid));
+    const std::string s = experiment::CellSetting(sub, j * model::BaseCellCount(sub.grid));
     run.settings.push_back(s);
     run.values.push_back(s.substr(s.find('=') + 1));
   }
@@ -116,7 +117,7 @@ compare::ValidityKey RunKey(const model::ExperimentSpec& spec, std::size_t i, co
 
 }  // namespace
 
-int Validity(const model::ExperimentSpec& spec, const RunOptions& opt) {
+int Validity(const experiment::ExperimentSpec& spec, const RunOptions& opt) {
   const std::string started = compare::UtcNow();
   const OutputFolder folder(OutFolder(opt.out, spec, started), OutputFolder::Use::kNew);
   const fs::path& dir = folder.path();

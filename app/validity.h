@@ -15,6 +15,6 @@ namespace selfright::app {
 /// OUT/figures/validity_*.svg and OUT/manifest.json (last); exit code (1 when a key's sweep
 /// failed a threshold). An anchor that cannot build one of a key's values (a rule of the config
 /// refuses it) is left out of that key's sweep, and the report says which and why.
-int Validity(const model::ExperimentSpec& spec, const RunOptions& opt);
+int Validity(const experiment::ExperimentSpec& spec, const RunOptions& opt);
 
 }  // namespace selfright::app

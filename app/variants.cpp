@@ -28,9 +28,9 @@ AnchorVariant FindAnchorVariant(const std::string& name, const std::string& key)
                                                "unknown variant (allowed: " + allowed + ")"}});
 }
 
-model::ExperimentSpec ApplyAnchorVariant(const model::ExperimentSpec& e_in, model::Engine engine,
-                                         const std::string& variant) {
-  model::ExperimentSpec e = e_in;
+experiment::ExperimentSpec ApplyAnchorVariant(const experiment::ExperimentSpec& e_in,
+                                              model::Engine engine, const std::string& variant) {
+  experiment::ExperimentSpec e = e_in;
   const EngineEntry& entry = RegistryEntry(engine);
   const auto scale_step = [&](double f) {
     if (entry.time_step) *entry.time_step(e) *= f;
@@ -49,9 +49,9 @@ model::ExperimentSpec ApplyAnchorVariant(const model::ExperimentSpec& e_in, mode
   return e;
 }
 
-std::string DescribeAnchorVariant(const model::ExperimentSpec& e_in, model::Engine engine,
+std::string DescribeAnchorVariant(const experiment::ExperimentSpec& e_in, model::Engine engine,
                                   const std::string& variant) {
-  model::ExperimentSpec e = ApplyAnchorVariant(e_in, engine, variant);
+  experiment::ExperimentSpec e = ApplyAnchorVariant(e_in, engine, variant);
   const EngineEntry& entry = RegistryEntry(engine);
   using model::FormatDouble;
   if ((variant == "time_step/2" || variant == "time_step/4") && entry.time_step)

@@ -29,11 +29,11 @@ AnchorVariant FindAnchorVariant(const std::string& name, const std::string& key)
 /// time_step/N divides that engine's step; "solver" tightens its solve (Bullet MLCP: cfm x 0.01;
 /// Bullet sequential impulse: iterations x 10; MuJoCo: tolerance x 0.01 and iterations x 10);
 /// ramp/2 and ramp*2 change [anchor] motor_ramp_s (shared by every anchor).
-model::ExperimentSpec ApplyAnchorVariant(const model::ExperimentSpec& e, model::Engine engine,
-                                         const std::string& variant);
+experiment::ExperimentSpec ApplyAnchorVariant(const experiment::ExperimentSpec& e,
+                                              model::Engine engine, const std::string& variant);
 
 /// What the variant set, in words with values, e.g. "time step 5e-05 s" or "cfm 1e-12".
-std::string DescribeAnchorVariant(const model::ExperimentSpec& e, model::Engine engine,
+std::string DescribeAnchorVariant(const experiment::ExperimentSpec& e, model::Engine engine,
                                   const std::string& variant);
 
 }  // namespace selfright::app

@@ -33,11 +33,11 @@ double Now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-model::ExperimentSpec Paper() { return model::LoadPaperConfig(); }
+experiment::ExperimentSpec Paper() { return experiment::LoadPaperConfig(); }
 
 std::vector<tmpl::TrialSpec> TemplateCells(model::Integrator integrator, double rtol = 0,
                                            double atol = 0) {
-  const model::ExperimentSpec e = Paper();
+  const experiment::ExperimentSpec e = Paper();
   std::vector<tmpl::TrialSpec> cells;
   for (std::size_t c = 0; c < model::CellCount(e.grid); ++c) {
     tmpl::TrialSpec s = app::TemplateTrialSpec(e, model::CellPoint(e.grid, c));
@@ -57,9 +57,9 @@ model::TrialPoint Point(double wing, double leg, double phase) {
 
 /// The legacy Bullet solver: sequential impulse cut off at 100 iterations, split
 /// impulse on, cfm 0, every step whole, and the trial starting at t = 0.
-model::ExperimentSpec LegacyBullet(model::ExperimentSpec e) {
+experiment::ExperimentSpec LegacyBullet(experiment::ExperimentSpec e) {
   e.bullet.impact_substeps = 1;
-  e.bullet.solver = model::BulletSolver::kSequentialImpulse;
+  e.bullet.solver = bullet_anchor::BulletSolver::kSequentialImpulse;
   e.bullet.solver_iterations = 100;
   e.bullet.split_impulse = true;
   e.bullet.cfm = 0;
@@ -69,7 +69,7 @@ model::ExperimentSpec LegacyBullet(model::ExperimentSpec e) {
 }
 
 /// One Bullet trial of the experiment, timed (s).
-double TimeBullet(const model::ExperimentSpec& e, const model::TrialPoint& p,
+double TimeBullet(const experiment::ExperimentSpec& e, const model::TrialPoint& p,
                   model::TrialResult* out = nullptr) {
   const double t0 = Now();
   model::TrialResult r = bullet_anchor::RunBulletTrial(e, p);
@@ -93,7 +93,7 @@ void BM_TemplateTrial(benchmark::State& state) {
 BENCHMARK(BM_TemplateTrial)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_BulletTrial(benchmark::State& state) {
-  const model::ExperimentSpec e = state.range(0) == 0 ? Paper() : LegacyBullet(Paper());
+  const experiment::ExperimentSpec e = state.range(0) == 0 ? Paper() : LegacyBullet(Paper());
   for (auto _ : state)
     benchmark::DoNotOptimize(bullet_anchor::RunBulletTrial(e, Point(66, 20, 0.5)).steps);
   state.SetLabel(state.range(0) == 0 ? "Bullet default, full trial (66, 20, 0.5)"
@@ -102,12 +102,12 @@ void BM_BulletTrial(benchmark::State& state) {
 BENCHMARK(BM_BulletTrial)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_BulletBareLoop(benchmark::State& state) {
-  const model::ExperimentSpec e = Paper();
-  const model::AnchorTrialSpec s = model::MakeAnchorTrialSpec(e, Point(66, 20, 0.5));
+  const experiment::ExperimentSpec e = Paper();
+  const anchor::AnchorTrialSpec s = anchor::MakeAnchorTrialSpec(e, Point(66, 20, 0.5));
   const long steps = bullet_anchor::RunBulletTrial(e, s.point).steps;
   for (auto _ : state)
     benchmark::DoNotOptimize(
-        model::BareStepLoop(s, bullet_anchor::BulletFactory(s, e.bullet), steps));
+        anchor::BareStepLoop(s, bullet_anchor::BulletFactory(s, e.bullet), steps));
   state.SetLabel("bare Bullet step loop, same scene and steps");
 }
 BENCHMARK(BM_BulletBareLoop)->Unit(benchmark::kMillisecond);
@@ -139,7 +139,7 @@ long ProbeMemory(const char* self, long cells, double wing_hold, int phases = 10
 /// Child side: a template-only `selfright run` of about `cells` cells over `phases` maps into a
 /// temporary folder.
 int MemoryProbe(long cells, double wing_hold, int phases) {
-  model::ExperimentSpec e = Paper();
+  experiment::ExperimentSpec e = Paper();
   e.engines = {model::Engine::kTemplate};
   e.attempts = {model::Attempt::kWhole};
   e.actuation.wing_hold = wing_hold;
@@ -265,10 +265,10 @@ void ToleranceRows(const std::vector<model::TrialResult>& ref, double t_eul, dou
 }
 
 void AnchorOverheadRow() {
-  const model::ExperimentSpec pe = Paper();
+  const experiment::ExperimentSpec pe = Paper();
   const model::TrialPoint cell = FailingCell();
   // Anchor: harness overhead per step against a bare step loop on the same scene.
-  const model::AnchorTrialSpec as = model::MakeAnchorTrialSpec(pe, cell);
+  const anchor::AnchorTrialSpec as = anchor::MakeAnchorTrialSpec(pe, cell);
   double t_trial = 1e30, t_bare = 1e30;
   long steps = 0;
   for (int r = 0; r < 5; ++r) {
@@ -277,7 +277,7 @@ void AnchorOverheadRow() {
     steps = tr.steps;
     const double t0 = Now();
     benchmark::DoNotOptimize(
-        model::BareStepLoop(as, bullet_anchor::BulletFactory(as, pe.bullet), steps));
+        anchor::BareStepLoop(as, bullet_anchor::BulletFactory(as, pe.bullet), steps));
     t_bare = std::min(t_bare, Now() - t0);
   }
   const double overhead = 100.0 * (t_trial / t_bare - 1.0);
@@ -288,7 +288,7 @@ void AnchorOverheadRow() {
 }
 
 void BulletAgainstLegacyRows() {
-  const model::ExperimentSpec pe = Paper();
+  const experiment::ExperimentSpec pe = Paper();
   const model::TrialPoint cell = FailingCell();
   // Bullet default against the legacy solver, interleaved, fastest of 3, on a failing
   // cell (the whole 2.3 s attempt) and on the good-phase cell of the paper.
@@ -302,7 +302,7 @@ void BulletAgainstLegacyRows() {
     // A trial's length is its outcome's (a success ends it early), and the two solvers may end
     // the same cell at different times; the goal is judged per simulated second, which is what
     // a sweep of many cells pays. Both ratios are printed.
-    const auto simulated = [](const model::ExperimentSpec& x, const model::TrialResult& r) {
+    const auto simulated = [](const experiment::ExperimentSpec& x, const model::TrialResult& r) {
       return r.t_end + (x.anchor.start_before_ramp ? 0.5 * x.anchor.motor_ramp : 0.0);
     };
     const double sim_new = simulated(pe, rn), sim_old = simulated(LegacyBullet(pe), ro);
@@ -312,7 +312,7 @@ void BulletAgainstLegacyRows() {
         "one trial at (%g, %g, %g): "
         "per trial; per simulated second | %.3f (%.0f ms for %.2f s vs %.0f ms for %.2f s); %.3f "
         "(%.0f vs %.0f ms/s) | <= 1 per simulated second | %s |\n",
-        model::BulletSolverName(pe.bullet.solver), pe.bullet.time_step,
+        bullet_anchor::BulletSolverName(pe.bullet.solver), pe.bullet.time_step,
         model::RadToDeg(p.wing_amplitude), model::RadToDeg(p.leg_amplitude), p.phase, t_new / t_old,
         t_new * 1e3, sim_new, t_old * 1e3, sim_old, per_s, t_new / sim_new * 1e3,
         t_old / sim_old * 1e3, per_s <= 1 ? "yes" : "no");
@@ -320,14 +320,14 @@ void BulletAgainstLegacyRows() {
 }
 
 void ReducedCoordinateRows() {
-  const model::ExperimentSpec pe = Paper();
+  const experiment::ExperimentSpec pe = Paper();
   const model::TrialPoint cell = FailingCell();
   // The candidate 3 against the default: the same robot as one btMultiBody (exact hinges,
   // bullet.coordinates = "reduced"), interleaved, fastest of 3, per simulated second; no goal (the
   // default is chosen by convergence, docs/anchor.md).
   for (const model::TrialPoint& p : {cell, Point(76, 40, 0.5)}) {
-    model::ExperimentSpec reduced = pe;
-    reduced.bullet.coordinates = model::BulletCoordinates::kReduced;
+    experiment::ExperimentSpec reduced = pe;
+    reduced.bullet.coordinates = bullet_anchor::BulletCoordinates::kReduced;
     double t_max = 1e30, t_red = 1e30;
     model::TrialResult rm, rr;
     for (int r = 0; r < 3; ++r) {
@@ -345,7 +345,7 @@ void ReducedCoordinateRows() {
 }
 
 void MujocoRows() {
-  const model::ExperimentSpec pe = Paper();
+  const experiment::ExperimentSpec pe = Paper();
   const model::TrialPoint cell = FailingCell();
   // MuJoCo against Bullet at their defaults (at most 1.5x), interleaved, fastest of 3,
   // on the same two cells.
@@ -374,9 +374,9 @@ void MujocoRows() {
 void SweepRows() {
   // Sweeps: cells per second at 1 and 2 workers (RunSweep: Bullet's trials on worker processes, as
   // in `selfright run`; the template's and MuJoCo's on threads).
-  const model::ExperimentSpec e = Paper();
+  const experiment::ExperimentSpec e = Paper();
   double tpl[2], anc[2], mjc[2];
-  model::ExperimentSpec ea = e;
+  experiment::ExperimentSpec ea = e;
   ea.grid.wing_amplitude = {model::DegToRad(70), model::DegToRad(74), model::DegToRad(78),
                             model::DegToRad(80)};
   ea.grid.leg_amplitude = {model::DegToRad(30), model::DegToRad(50)};
@@ -408,7 +408,7 @@ void SweepRows() {
 }
 
 void CostGrowthRows() {
-  const model::ExperimentSpec pe = Paper(), e = Paper();
+  const experiment::ExperimentSpec pe = Paper(), e = Paper();
   const model::TrialPoint cell = FailingCell();
   // Cost growth: time per trial as the simulated time grows (longer wing hold).
   for (double hold : {0.5, 1.0, 2.0, 4.0}) {
@@ -421,7 +421,7 @@ void CostGrowthRows() {
     std::vector<model::TrialResult> rs;
     const double t = TimeTemplate(cells, 3, &rs);
     for (const auto& r : rs) sim += r.t_end / static_cast<double>(rs.size());
-    model::ExperimentSpec a = pe;
+    experiment::ExperimentSpec a = pe;
     a.actuation.wing_hold = hold;
     a.actuation.wing_period = 2.0 + hold;
     model::TrialResult ar;
@@ -433,7 +433,7 @@ void CostGrowthRows() {
   }
   // Cost growth with the grid: a template sweep of 80, 320 and 1280 cells.
   for (int k : {1, 2, 4}) {
-    model::ExperimentSpec g = e;
+    experiment::ExperimentSpec g = e;
     std::vector<double> w, l;
     for (int i = 0; i < 8 * k; ++i) w.push_back(model::DegToRad(66 + 14.0 * i / (8 * k - 1)));
     for (int i = 0; i < 5 * k; ++i) l.push_back(model::DegToRad(20 + 40.0 * i / (5 * k - 1)));

@@ -26,7 +26,7 @@ namespace selfright::bullet_anchor {
 
 namespace {
 
-using namespace model::anchor_names;  // kBody, ..., kParts, kTouchDistance
+using namespace anchor::anchor_names;  // kBody, ..., kParts, kTouchDistance
 
 /// Rotation about +y of a body (clockwise as drawn, frames.h), from its basis.
 double AngleOf(const btRigidBody& b) {
@@ -109,17 +109,17 @@ using RigidSolverBox = SolverBox<btConstraintSolver, btSequentialImpulseConstrai
 /// One robot in one world. Everything lives here so a trial owns a fresh world.
 class Scene {
  public:
-  Scene(const model::AnchorTrialSpec& spec, const model::BulletSettings& bullet, double wing_angle,
-        double leg_angle, double lift, const btVector3& gravity)
+  Scene(const anchor::AnchorTrialSpec& spec, const bullet_anchor::BulletSettings& bullet,
+        double wing_angle, double leg_angle, double lift, const btVector3& gravity)
       : spec_(spec),
         bullet_(bullet),
         dispatcher_(&config_),
         solver_(bullet),
         world_(&dispatcher_, &broadphase_, solver_.solver.get(), &config_),
         ground_(bullet.ground_margin),
-        leg_(model::AnchorLegOf(spec.robot, spec.anchor)),
+        leg_(anchor::AnchorLegOf(spec.robot, spec.anchor)),
         shapes_(spec.anchor.tip_radius, spec.robot.wing_length, spec.robot.leg_length - leg_.com),
-        contact_(model::AnchorContactSpring(spec.robot, spec.anchor)) {
+        contact_(anchor::AnchorContactSpring(spec.robot, spec.anchor)) {
     const auto& bs = bullet;
     world_.setGravity(gravity);
     ConfigureSolverInfo(world_.getSolverInfo(), bs);
@@ -151,7 +151,7 @@ class Scene {
         const double I = masses_[ui] * R * R / 12.0;
         inertia = btVector3(I, I, I);
       } else if (i == kBody) {
-        const double I = model::AnchorBodyInertia(spec.robot, spec.anchor);
+        const double I = anchor::AnchorBodyInertia(spec.robot, spec.anchor);
         inertia = btVector3(I, I, I);
       } else if (spec.anchor.leg_link_mass > 0) {
         inertia = btVector3(leg_.inertia, leg_.inertia, leg_.inertia);
@@ -251,7 +251,7 @@ class Scene {
       // btHingeConstraint drives (omega_A - omega_B) . axis to the target: the opposite sign of
       // our part-minus-body rate (checked by the tracking test).
       hinges_[static_cast<std::size_t>(j)]->enableAngularMotor(
-          !(IsWing(j) && model::HasWingSpring(spec_.anchor)), -rel_rate, cap);
+          !(IsWing(j) && anchor::HasWingSpring(spec_.anchor)), -rel_rate, cap);
     }
   }
 
@@ -267,10 +267,10 @@ class Scene {
   std::array<double, kParts> ApplyWingSprings(const std::array<double, kParts>& ref,
                                               const std::array<double, kParts>& rate) {
     std::array<double, kParts> tau{};
-    if (!model::HasWingSpring(spec_.anchor)) return tau;
+    if (!anchor::HasWingSpring(spec_.anchor)) return tau;
     for (const int j : {kLeftWing, kRightWing}) {
       const auto u = static_cast<std::size_t>(j);
-      tau[u] = model::WingSpringTorque(spec_.anchor, ref[u], rate[u], JointAngle(j), JointRate(j));
+      tau[u] = anchor::WingSpringTorque(spec_.anchor, ref[u], rate[u], JointAngle(j), JointRate(j));
       const btVector3 t(0, RelSign(j) * tau[u], 0);
       parts_[u]->applyTorque(t);
       parts_[kBody]->applyTorque(-t);
@@ -379,17 +379,17 @@ class Scene {
   }
 
  private:
-  const model::AnchorTrialSpec& spec_;
-  const model::BulletSettings& bullet_;
+  const anchor::AnchorTrialSpec& spec_;
+  const bullet_anchor::BulletSettings& bullet_;
   btDefaultCollisionConfiguration config_;
   btCollisionDispatcher dispatcher_;
   btDbvtBroadphase broadphase_;
   RigidSolverBox solver_;
   btDiscreteDynamicsWorld world_;
   GroundPlane ground_;
-  model::AnchorLeg leg_;
+  anchor::AnchorLeg leg_;
   PartShapes shapes_;
-  model::ContactSpring contact_;
+  anchor::ContactSpring contact_;
   std::array<double, kParts> masses_{};
   std::array<std::unique_ptr<btDefaultMotionState>, kParts> motion_;
   std::array<std::unique_ptr<btRigidBody>, kParts> parts_;
@@ -400,10 +400,10 @@ class Scene {
 };
 
 /// The protocol's view of a Scene: drive, step, and what it measures after each step.
-class BulletEngine final : public model::AnchorEngine {
+class BulletEngine final : public anchor::AnchorEngine {
  public:
-  BulletEngine(const model::AnchorTrialSpec& spec, const model::BulletSettings& bullet,
-               const model::AnchorPose& pose, model::PlanarVector gravity)
+  BulletEngine(const anchor::AnchorTrialSpec& spec, const bullet_anchor::BulletSettings& bullet,
+               const anchor::AnchorPose& pose, anchor::PlanarVector gravity)
       : spec_(spec),
         bullet_(bullet),
         scene_(spec_, bullet_, pose.wing_angle, pose.leg_angle, pose.lift,
@@ -413,7 +413,7 @@ class BulletEngine final : public model::AnchorEngine {
 
   double time_step() const override { return bullet_.time_step; }
 
-  void Drive(const model::AnchorDrive& d) override { drive_ = d; }
+  void Drive(const anchor::AnchorDrive& d) override { drive_ = d; }
 
   /// One protocol step: whole, or in `impact_substeps` equal substeps where a part lands in it
   /// (ImpactSubsteps). The motor rate over each substep is the reference's mean rate, its target
@@ -455,8 +455,8 @@ class BulletEngine final : public model::AnchorEngine {
     Observe();
   }
 
-  const model::AnchorObservation& observation() const override { return obs_; }
-  const model::AnchorStepWork& last_work() const override { return work_; }
+  const anchor::AnchorObservation& observation() const override { return obs_; }
+  const anchor::AnchorStepWork& last_work() const override { return work_; }
   void AddDiagnostics(model::AnchorDiagnostics& d) const override {
     scene_.solver().AddDiagnostics(d);
     d.impact_steps = scene_.landings().split();
@@ -486,32 +486,33 @@ class BulletEngine final : public model::AnchorEngine {
     obs_.out_of_plane = out_of_plane;
   }
 
-  model::AnchorTrialSpec spec_;
-  model::BulletSettings bullet_;
+  anchor::AnchorTrialSpec spec_;
+  bullet_anchor::BulletSettings bullet_;
   Scene scene_;
-  model::AnchorObservation obs_;
-  model::AnchorStepWork work_;
-  model::AnchorDrive drive_;
+  anchor::AnchorObservation obs_;
+  anchor::AnchorStepWork work_;
+  anchor::AnchorDrive drive_;
 };
 
 }  // namespace
 
-model::AnchorEngineFactory BulletFactory(const model::AnchorTrialSpec& spec,
-                                         const model::BulletSettings& bullet) {
-  if (bullet.coordinates == model::BulletCoordinates::kReduced)
+anchor::AnchorEngineFactory BulletFactory(const anchor::AnchorTrialSpec& spec,
+                                          const bullet_anchor::BulletSettings& bullet) {
+  if (bullet.coordinates == bullet_anchor::BulletCoordinates::kReduced)
     return MultiBodyFactory(spec, bullet);
-  return [spec, bullet](const model::AnchorPose& pose,
-                        model::PlanarVector gravity) -> std::unique_ptr<model::AnchorEngine> {
+  return [spec, bullet](const anchor::AnchorPose& pose,
+                        anchor::PlanarVector gravity) -> std::unique_ptr<anchor::AnchorEngine> {
     return std::make_unique<BulletEngine>(spec, bullet, pose, gravity);
   };
 }
 
-model::TrialResult RunBulletTrial(const model::ExperimentSpec& e, const model::TrialPoint& point,
+model::TrialResult RunBulletTrial(const experiment::ExperimentSpec& e,
+                                  const model::TrialPoint& point,
                                   std::vector<model::TrajectorySample>* trajectory,
                                   double sample_interval) {
-  const model::AnchorTrialSpec spec = model::MakeAnchorTrialSpec(e, point);
-  return model::RunAnchorTrial(spec, model::EngineName(model::Engine::kBullet),
-                               BulletFactory(spec, e.bullet), trajectory, sample_interval);
+  const anchor::AnchorTrialSpec spec = anchor::MakeAnchorTrialSpec(e, point);
+  return anchor::RunAnchorTrial(spec, model::EngineName(model::Engine::kBullet),
+                                BulletFactory(spec, e.bullet), trajectory, sample_interval);
 }
 
 }  // namespace selfright::bullet_anchor

@@ -12,11 +12,12 @@
 namespace selfright::bullet_anchor {
 
 /// Fresh Bullet scenes of the spec's robot with these numerical settings.
-model::AnchorEngineFactory BulletFactory(const model::AnchorTrialSpec& spec,
-                                         const model::BulletSettings& bullet);
+anchor::AnchorEngineFactory BulletFactory(const anchor::AnchorTrialSpec& spec,
+                                          const bullet_anchor::BulletSettings& bullet);
 
 /// One trial of the experiment's Bullet anchor at `point` (engine name "bullet").
-model::TrialResult RunBulletTrial(const model::ExperimentSpec& e, const model::TrialPoint& point,
+model::TrialResult RunBulletTrial(const experiment::ExperimentSpec& e,
+                                  const model::TrialPoint& point,
                                   std::vector<model::TrajectorySample>* trajectory = nullptr,
                                   double sample_interval = 1e-3);
 

@@ -24,7 +24,7 @@ namespace selfright::bullet_anchor {
 
 namespace {
 
-using namespace model::anchor_names;  // kBody, ..., kParts, kTouchDistance
+using namespace anchor::anchor_names;  // kBody, ..., kParts, kTouchDistance
 
 /// The multibody's links: two massless slides carry the body hinge (the planar base), then the
 /// three driven hinges. Part i of the protocol is link kLinkOf[i].
@@ -92,10 +92,10 @@ class CoulombMultiBodyMlcpSolver : public btMultiBodyMLCPConstraintSolver {
 using MultiBodySolverBox = SolverBox<btMultiBodyConstraintSolver, btMultiBodyConstraintSolver,
                                      btMultiBodyMLCPConstraintSolver, CoulombMultiBodyMlcpSolver>;
 
-class MultiBodyEngine final : public model::AnchorEngine {
+class MultiBodyEngine final : public anchor::AnchorEngine {
  public:
-  MultiBodyEngine(const model::AnchorTrialSpec& spec, const model::BulletSettings& bullet,
-                  const model::AnchorPose& pose, model::PlanarVector gravity)
+  MultiBodyEngine(const anchor::AnchorTrialSpec& spec, const bullet_anchor::BulletSettings& bullet,
+                  const anchor::AnchorPose& pose, anchor::PlanarVector gravity)
       : spec_(spec),
         bullet_(bullet),
         dispatcher_(&config_),
@@ -125,7 +125,7 @@ class MultiBodyEngine final : public model::AnchorEngine {
 
   double time_step() const override { return bullet_.time_step; }
 
-  void Drive(const model::AnchorDrive& d) override { drive_ = d; }
+  void Drive(const anchor::AnchorDrive& d) override { drive_ = d; }
 
   /// One protocol step, whole or in `impact_substeps` substeps where a part lands in it, as in the
   /// maximal scene (ImpactSubsteps): each substep's motor rate is the reference's mean rate plus
@@ -172,8 +172,8 @@ class MultiBodyEngine final : public model::AnchorEngine {
     Observe();
   }
 
-  const model::AnchorObservation& observation() const override { return obs_; }
-  const model::AnchorStepWork& last_work() const override { return work_; }
+  const anchor::AnchorObservation& observation() const override { return obs_; }
+  const anchor::AnchorStepWork& last_work() const override { return work_; }
   void AddDiagnostics(model::AnchorDiagnostics& d) const override {
     solver_.AddDiagnostics(d);
     d.impact_steps = landings_.split();
@@ -182,7 +182,7 @@ class MultiBodyEngine final : public model::AnchorEngine {
  private:
   /// The robot as one btMultiBody: a fixed base, x and z slides, the body's roll, and the wings
   /// and the leg as revolute links, set to the pose.
-  void BuildMultiBody(const model::AnchorPose& pose) {
+  void BuildMultiBody(const anchor::AnchorPose& pose) {
     const double a = spec_.anchor.tip_radius, R = spec_.robot.wing_length,
                  r = spec_.robot.leg_length;
     masses_ = {spec_.robot.body_mass, spec_.anchor.wing_mass, spec_.anchor.wing_mass,
@@ -192,7 +192,7 @@ class MultiBodyEngine final : public model::AnchorEngine {
       const double I = 0.4 * m * a * a;
       return btVector3(I, I, I);
     };
-    const double I_body = model::AnchorBodyInertia(spec_.robot, spec_.anchor);
+    const double I_body = anchor::AnchorBodyInertia(spec_.robot, spec_.anchor);
     inertia_ = {I_body, I_wing, I_wing, sphere_inertia(masses_[kLeg]).y()};
     const btVector3 zero(0, 0, 0), y(0, 1, 0);
     const btQuaternion id = btQuaternion::getIdentity();
@@ -350,8 +350,8 @@ class MultiBodyEngine final : public model::AnchorEngine {
     obs_.out_of_plane = out_of_plane;
   }
 
-  model::AnchorTrialSpec spec_;
-  model::BulletSettings bullet_;
+  anchor::AnchorTrialSpec spec_;
+  bullet_anchor::BulletSettings bullet_;
   btDefaultCollisionConfiguration config_;
   btCollisionDispatcher dispatcher_;
   btDbvtBroadphase broadphase_;
@@ -367,17 +367,17 @@ class MultiBodyEngine final : public model::AnchorEngine {
   std::array<double, kParts> w0_{}, w1_{};
   double roll_ = 0;
   LandingSteps landings_;
-  model::AnchorObservation obs_;
-  model::AnchorStepWork work_;
-  model::AnchorDrive drive_;
+  anchor::AnchorObservation obs_;
+  anchor::AnchorStepWork work_;
+  anchor::AnchorDrive drive_;
 };
 
 }  // namespace
 
-model::AnchorEngineFactory MultiBodyFactory(const model::AnchorTrialSpec& spec,
-                                            const model::BulletSettings& bullet) {
-  return [spec, bullet](const model::AnchorPose& pose,
-                        model::PlanarVector gravity) -> std::unique_ptr<model::AnchorEngine> {
+anchor::AnchorEngineFactory MultiBodyFactory(const anchor::AnchorTrialSpec& spec,
+                                             const bullet_anchor::BulletSettings& bullet) {
+  return [spec, bullet](const anchor::AnchorPose& pose,
+                        anchor::PlanarVector gravity) -> std::unique_ptr<anchor::AnchorEngine> {
     return std::make_unique<MultiBodyEngine>(spec, bullet, pose, gravity);
   };
 }

@@ -8,7 +8,7 @@
 namespace selfright::bullet_anchor {
 
 /// Fresh multibody scenes of the spec's robot with these numerical settings.
-model::AnchorEngineFactory MultiBodyFactory(const model::AnchorTrialSpec& spec,
-                                            const model::BulletSettings& bullet);
+anchor::AnchorEngineFactory MultiBodyFactory(const anchor::AnchorTrialSpec& spec,
+                                             const bullet_anchor::BulletSettings& bullet);
 
 }  // namespace selfright::bullet_anchor

@@ -4,7 +4,7 @@
 
 namespace selfright::bullet_anchor {
 
-void ConfigureSolverInfo(btContactSolverInfo& info, const model::BulletSettings& bullet) {
+void ConfigureSolverInfo(btContactSolverInfo& info, const bullet_anchor::BulletSettings& bullet) {
   info.m_numIterations = bullet.solver_iterations;
   info.m_leastSquaresResidualThreshold = bullet.solver_residual_threshold;
   info.m_erp = bullet.erp;
@@ -24,23 +24,23 @@ void ConfigureSolverInfo(btContactSolverInfo& info, const model::BulletSettings&
   info.m_restitution = 0;
 }
 
-int ImpactSubsteps(const std::array<ContactApproach, model::kAnchorParts>& parts, double dt,
+int ImpactSubsteps(const std::array<ContactApproach, anchor::kAnchorParts>& parts, double dt,
                    double gravity, int substeps) {
   if (substeps <= 1) return 1;
   for (const ContactApproach& p : parts) {
     const bool lands_in_air = !p.touching && p.gap + 2.0 * dt * std::min(p.normal_speed, 0.0) <
-                                                 model::kAnchorTouchDistance;
+                                                 anchor::kAnchorTouchDistance;
     const bool lands_on_ground = p.touching && p.normal_speed < -gravity * dt;
     if (lands_in_air || lands_on_ground) return substeps;
   }
   return 1;
 }
 
-std::array<double, model::kAnchorParts> SubstepTarget(const model::AnchorDrive& drive, int s,
-                                                      int n) {
+std::array<double, anchor::kAnchorParts> SubstepTarget(const anchor::AnchorDrive& drive, int s,
+                                                       int n) {
   if (s >= n) return drive.angle_end;
   const double f = static_cast<double>(s) / n;
-  std::array<double, model::kAnchorParts> target{};
+  std::array<double, anchor::kAnchorParts> target{};
   for (std::size_t j = 0; j < target.size(); ++j)
     target[j] = drive.angle[j] + f * (drive.angle_end[j] - drive.angle[j]);
   return target;
@@ -86,9 +86,9 @@ PartShapes::PartShapes(double tip_radius, double wing_length, double leg_offset)
 }
 
 btCollisionShape* PartShapes::of(int part) const {
-  if (part == model::kAnchorLeftWing) return wing_[0].get();
-  if (part == model::kAnchorRightWing) return wing_[1].get();
-  if (part == model::kAnchorLeg && leg_) return leg_.get();
+  if (part == anchor::kAnchorLeftWing) return wing_[0].get();
+  if (part == anchor::kAnchorRightWing) return wing_[1].get();
+  if (part == anchor::kAnchorLeg && leg_) return leg_.get();
   return sphere_.get();
 }
 

@@ -18,7 +18,7 @@ namespace selfright::bullet_anchor {
 inline constexpr int kGroundGroup = 1, kRobotGroup = 2;
 
 /// The step's solver settings from `[bullet]`, the same for both scenes.
-void ConfigureSolverInfo(btContactSolverInfo& info, const model::BulletSettings& bullet);
+void ConfigureSolverInfo(btContactSolverInfo& info, const bullet_anchor::BulletSettings& bullet);
 
 /// The ground: a static plane z = 0, friction 1, restitution 0 (Bullet multiplies each pair's
 /// values).
@@ -59,13 +59,13 @@ struct ContactApproach {
 /// as gravity moves a sphere by g dt^2 ~ 1e-7 m per step beyond that), or when it touches and
 /// still approaches faster than one step of gravity, g dt: a resting or sliding contact leaves
 /// every solve with a normal speed of ~1e-13 m/s, so a faster approach is an impact in progress.
-int ImpactSubsteps(const std::array<ContactApproach, model::kAnchorParts>& parts, double dt,
+int ImpactSubsteps(const std::array<ContactApproach, anchor::kAnchorParts>& parts, double dt,
                    double gravity, int substeps);
 
 /// The joint references at the end of substep s of n (1-based) of the step `drive` describes:
 /// interpolated linearly between its references at t and t1, the one at t1 at the last substep.
-std::array<double, model::kAnchorParts> SubstepTarget(const model::AnchorDrive& drive, int s,
-                                                      int n);
+std::array<double, anchor::kAnchorParts> SubstepTarget(const anchor::AnchorDrive& drive, int s,
+                                                       int n);
 
 /// Rescales the warm-start impulses Bullet keeps in the contact points by `ratio` (the new step
 /// over the last): an impulse scales with its step, and the Coulomb bounds start from the last
@@ -79,7 +79,7 @@ void RescaleWarmImpulses(btDispatcher& dispatcher, double ratio);
 /// of every Bullet step (RescaleWarmImpulses).
 class LandingSteps {
  public:
-  int Split(const std::array<ContactApproach, model::kAnchorParts>& parts, double dt,
+  int Split(const std::array<ContactApproach, anchor::kAnchorParts>& parts, double dt,
             double gravity, int substeps) {
     const int n = ImpactSubsteps(parts, dt, gravity, substeps);
     if (n > 1) ++split_;
@@ -101,19 +101,19 @@ class LandingSteps {
 /// Coulomb-consistent MLCP solvers are these types (rigid bodies or a multibody).
 template <class Solver, class Iterative, class Mlcp, class Coulomb>
 struct SolverBox {
-  explicit SolverBox(const model::BulletSettings& bullet) {
+  explicit SolverBox(const bullet_anchor::BulletSettings& bullet) {
     switch (bullet.solver) {
-      case model::BulletSolver::kSequentialImpulse:
+      case bullet_anchor::BulletSolver::kSequentialImpulse:
         solver = std::make_unique<Iterative>();
         return;
-      case model::BulletSolver::kMlcpDantzig: {
+      case bullet_anchor::BulletSolver::kMlcpDantzig: {
         lcp = std::make_unique<SerializedDantzigSolver>();
         auto m = std::make_unique<Mlcp>(lcp.get());
         mlcp = m.get();
         solver = std::move(m);
         return;
       }
-      case model::BulletSolver::kMlcpCoulomb: {
+      case bullet_anchor::BulletSolver::kMlcpCoulomb: {
         lcp = std::make_unique<SerializedDantzigSolver>();
         auto m = std::make_unique<Coulomb>(lcp.get(), bullet.coulomb_warm_bounds);
         mlcp = m.get();

@@ -11,7 +11,7 @@
 #include "model/experiment.h"
 #include "model/vocabulary.h"
 
-namespace selfright::model {
+namespace selfright::bullet_anchor {
 
 /// How the Bullet anchor solves its joints and contacts each step.
 enum class BulletSolver {
@@ -20,7 +20,7 @@ enum class BulletSolver {
   kMlcpDantzig,        ///< btMLCPSolver + btDantzigSolver: a direct solve of the step's mixed LCP
   kMlcpCoulomb,  ///< the same, re-solved until the friction bounds match its own normal impulses
 };
-inline constexpr NameTable<BulletSolver, 3> kBulletSolverNames{
+inline constexpr model::NameTable<BulletSolver, 3> kBulletSolverNames{
     {{BulletSolver::kMlcpDantzig, "mlcp_dantzig"},
      {BulletSolver::kMlcpCoulomb, "mlcp_coulomb"},
      {BulletSolver::kSequentialImpulse, "sequential_impulse"}}};
@@ -31,7 +31,7 @@ enum class BulletCoordinates {
   kReduced,  ///< one btMultiBody (Featherstone): slide x, slide z and hinge y for the body, exact
              ///< hinges; only contacts and drives are solved
 };
-inline constexpr NameTable<BulletCoordinates, 2> kBulletCoordinatesNames{
+inline constexpr model::NameTable<BulletCoordinates, 2> kBulletCoordinatesNames{
     {{BulletCoordinates::kMaximal, "maximal"}, {BulletCoordinates::kReduced, "reduced"}}};
 
 /// The Bullet anchor's numerical settings. Every value is recorded in the manifest.
@@ -66,22 +66,23 @@ struct BulletSettings {
   int impact_substeps = 8;
 };
 
-inline const char* BulletSolverName(BulletSolver s) { return NameIn(kBulletSolverNames, s); }
+inline const char* BulletSolverName(BulletSolver s) { return model::NameIn(kBulletSolverNames, s); }
 inline const char* BulletCoordinatesName(BulletCoordinates c) {
-  return NameIn(kBulletCoordinatesNames, c);
+  return model::NameIn(kBulletCoordinatesNames, c);
 }
 
 /// What the Bullet scenes cannot build of the anchor's relaxations (the config refuses it): the
 /// btMultiBody scene has no wing springs, compliant contact or leg link mass.
-inline std::vector<EngineRefusal> BulletRefusals(const RobotParams& robot, const AnchorSettings& an,
-                                                 const BulletSettings& bullet) {
-  const bool relaxed =
-      HasWingSpring(an) || AnchorContactSpring(robot, an).stiffness > 0 || an.leg_link_mass > 0;
+inline std::vector<model::EngineRefusal> BulletRefusals(const model::RobotParams& robot,
+                                                        const anchor::AnchorSettings& an,
+                                                        const BulletSettings& bullet) {
+  const bool relaxed = anchor::HasWingSpring(an) ||
+                       anchor::AnchorContactSpring(robot, an).stiffness > 0 || an.leg_link_mass > 0;
   if (!relaxed || bullet.coordinates != BulletCoordinates::kReduced) return {};
-  return {{EngineName(Engine::kBullet), "coordinates", "reduced",
+  return {{model::EngineName(model::Engine::kBullet), "coordinates", "reduced",
            "the btMultiBody anchor builds no wing springs, compliant contact or leg link mass "
            "(allowed: \"maximal\" with those, or the template's rigid drive, contact and "
            "massless leg link)"}};
 }
 
-}  // namespace selfright::model
+}  // namespace selfright::bullet_anchor

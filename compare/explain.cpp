@@ -90,7 +90,7 @@ nlohmann::json BudgetJson(const model::EnergyBudget& b) {
 /// Mechanical energy above the engine's own rest potential E_min at the start of each leg stroke
 /// from the budget's first one, while the trial ran: index 0 is stroke 1 (the budget's). Above
 /// E_min, so the anchors' wing rods (mass the template's wings lack) do not count.
-std::vector<double> StrokeEnergies(const model::ExperimentSpec& spec, const ExplainRun& run) {
+std::vector<double> StrokeEnergies(const experiment::ExperimentSpec& spec, const ExplainRun& run) {
   const model::ActuationProfile prof(spec.actuation, spec.point, spec.control.single_stroke, false);
   std::vector<double> out;
   const int first = run.result.budget.first_stroke;
@@ -137,7 +137,7 @@ struct Verdict {
 };
 
 /// Outcomes differ while both margins have the same sign: decided outside the budget window.
-Verdict OutsideTheWindow(const model::ExperimentSpec& spec, const ExplainRun& t,
+Verdict OutsideTheWindow(const experiment::ExperimentSpec& spec, const ExplainRun& t,
                          const ExplainRun& a) {
   const ExplainRun& winner = model::IsSuccess(t.result.outcome) ? t : a;
   const ExplainRun& loser = &winner == &t ? a : t;
@@ -290,7 +290,7 @@ std::vector<Landing> LandingsOf(const model::TrialResult& r, double from, double
 namespace {
 
 /// The template against one anchor: the verdict and the first divergence of their landings.
-nlohmann::json ComparePair(const model::ExperimentSpec& spec, const ExplainRun& t,
+nlohmann::json ComparePair(const experiment::ExperimentSpec& spec, const ExplainRun& t,
                            const ExplainRun& a, std::string& text, Cause* cause) {
   const std::string an = model::EngineName(a.engine);
   const double from = std::max(0.0, t.result.budget.window_start);
@@ -397,7 +397,7 @@ std::string BudgetTable(const std::vector<ExplainRun>& runs) {
 
 }  // namespace
 
-Explanation Explain(const model::ExperimentSpec& spec, const std::vector<ExplainRun>& runs) {
+Explanation Explain(const experiment::ExperimentSpec& spec, const std::vector<ExplainRun>& runs) {
   Explanation e;
   const model::TrialPoint& p = spec.point;
   char head[160];

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "model/engines.h"
 #include "experiment/spec.h"
+#include "model/engines.h"
 #include "model/trial_result.h"
 
 namespace selfright::compare {
@@ -71,7 +71,7 @@ struct Explanation {
   std::string text;
   nlohmann::json json;
 };
-Explanation Explain(const model::ExperimentSpec& spec, const std::vector<ExplainRun>& runs);
+Explanation Explain(const experiment::ExperimentSpec& spec, const std::vector<ExplainRun>& runs);
 
 /// One line for a report: the point, each engine's outcome and the cause with its numbers.
 std::string ExplanationLine(const Explanation& e);

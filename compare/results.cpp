@@ -65,13 +65,14 @@ std::string UtcNow() {
   return buf;
 }
 
-nlohmann::json MakeManifest(const nlohmann::json& build_info, const model::ExperimentSpec& spec,
-                            int threads, const std::string& started, const std::string& finished,
+nlohmann::json MakeManifest(const nlohmann::json& build_info,
+                            const experiment::ExperimentSpec& spec, int threads,
+                            const std::string& started, const std::string& finished,
                             std::size_t cells) {
   nlohmann::json m = build_info;
   m["experiment"] = spec.name;
-  m["config_hash"] = model::ConfigHash(spec);
-  m["effective_config_toml"] = model::FormatEffectiveConfig(spec);
+  m["config_hash"] = experiment::ConfigHash(spec);
+  m["effective_config_toml"] = experiment::FormatEffectiveConfig(spec);
   m["threads"] = threads;
   m["cells"] = cells;
   m["started_utc"] = started;

@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "agreement.h"
-#include "interned.h"
 #include "experiment/spec.h"
+#include "interned.h"
 #include "model/trial_result.h"
 
 namespace selfright::compare {
@@ -28,8 +28,9 @@ void CreateFolder(const std::string& dir);
 std::string UtcNow();
 
 /// manifest.json for a results folder; `build_info` is the provenance of the build (CLI side).
-nlohmann::json MakeManifest(const nlohmann::json& build_info, const model::ExperimentSpec& spec,
-                            int threads, const std::string& started, const std::string& finished,
+nlohmann::json MakeManifest(const nlohmann::json& build_info,
+                            const experiment::ExperimentSpec& spec, int threads,
+                            const std::string& started, const std::string& finished,
                             std::size_t cells);
 
 /// What the `variant` and `setting` columns hold for an engine's own settings and for a run

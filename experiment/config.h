@@ -8,7 +8,7 @@
 #include "experiment/spec.h"
 #include "model/number_format.h"
 
-namespace selfright::model {
+namespace selfright::experiment {
 
 /// A value given on the command line that overrides a config key; validated exactly like a file
 /// value and reported as "<command line>: --flag (key) = value: ...".
@@ -51,7 +51,7 @@ ExperimentSpec SpecForCell(const ExperimentSpec& spec, std::size_t cell);
 /// itself among its values (added in order when the list leaves it out): the base its shifts are
 /// measured from, at `base` in `sweep.values`.
 struct OneKey {
-  GridSpec::Swept sweep;
+  model::GridSpec::Swept sweep;
   std::size_t base = 0;
 };
 OneKey OneAtATime(const ExperimentSpec& spec, std::size_t i);
@@ -66,4 +66,4 @@ std::string ConfigHash(const ExperimentSpec& spec);
 /// The toml++ version this was built with, e.g. "3.3.0".
 std::string TomlppVersion();
 
-}  // namespace selfright::model
+}  // namespace selfright::experiment

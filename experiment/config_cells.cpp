@@ -7,7 +7,12 @@
 #include "model/errors.h"
 #include "model/grid.h"
 
-namespace selfright::model {
+namespace selfright::experiment {
+
+using namespace model;          // the template's parameters, the engine list, errors
+using namespace anchor;         // the [anchor] settings and relaxations the rules read
+using namespace bullet_anchor;  // [bullet], [mujoco]: their settings and what they refuse
+using namespace mujoco_anchor;
 
 using namespace config_detail;
 
@@ -84,4 +89,4 @@ std::string CellSetting(const ExperimentSpec& spec, std::size_t cell) {
   return s;
 }
 
-}  // namespace selfright::model
+}  // namespace selfright::experiment

@@ -10,7 +10,12 @@
 #include "config_schema.h"
 #include "model/engines.h"
 
-namespace selfright::model {
+namespace selfright::experiment {
+
+using namespace model;          // the template's parameters, the engine list, errors
+using namespace anchor;         // the [anchor] settings and relaxations the rules read
+using namespace bullet_anchor;  // [bullet], [mujoco]: their settings and what they refuse
+using namespace mujoco_anchor;
 
 using namespace config_detail;
 
@@ -177,4 +182,4 @@ std::string ConfigHash(const ExperimentSpec& spec) {
   return buf;
 }
 
-}  // namespace selfright::model
+}  // namespace selfright::experiment

@@ -12,16 +12,21 @@
 #include <sstream>
 #include <tuple>
 
+#include "anchor/relaxations.h"
 #include "config.h"
 #include "config_schema.h"
 #include "engine_rules.h"
-#include "anchor/relaxations.h"
 #include "model/engines.h"
 #include "model/errors.h"
 #include "model/grid.h"
 #include "selfright/paper_config.h"
 
-namespace selfright::model {
+namespace selfright::experiment {
+
+using namespace model;          // the template's parameters, the engine list, errors
+using namespace anchor;         // the [anchor] settings and relaxations the rules read
+using namespace bullet_anchor;  // [bullet], [mujoco]: their settings and what they refuse
+using namespace mujoco_anchor;
 
 namespace {
 
@@ -892,4 +897,4 @@ ExperimentSpec LoadPaperConfig(const ConfigOverrides& overrides) {
   return LoadConfigText(kPaperConfigToml, "<embedded paper.toml>", overrides);
 }
 
-}  // namespace selfright::model
+}  // namespace selfright::experiment

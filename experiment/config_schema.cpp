@@ -8,7 +8,12 @@
 #include "model/engines.h"
 #include "model/frames.h"
 
-namespace selfright::model::config_detail {
+namespace selfright::experiment::config_detail {
+
+using namespace model;   // the template's parameters and the engine list
+using namespace anchor;  // each engine's settings, which the schema reads and writes
+using namespace bullet_anchor;
+using namespace mujoco_anchor;
 
 bool IsExperimentName(const std::string& v) {
   // The name becomes part of a folder name (results/NAME-TIME): portable file-name characters
@@ -551,4 +556,4 @@ const KeySpec* FindKey(const std::string& path) {
   return nullptr;
 }
 
-}  // namespace selfright::model::config_detail
+}  // namespace selfright::experiment::config_detail

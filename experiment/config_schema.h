@@ -12,7 +12,7 @@
 #include "config.h"
 #include "experiment/spec.h"
 
-namespace selfright::model::config_detail {
+namespace selfright::experiment::config_detail {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -30,9 +30,9 @@ struct Range {
   }
   std::string Text() const {
     std::string s = lo_closed ? "[" : "(";
-    s += std::isfinite(lo) ? FormatDouble(lo) : "-inf";
+    s += std::isfinite(lo) ? model::FormatDouble(lo) : "-inf";
     s += ", ";
-    s += std::isfinite(hi) ? FormatDouble(hi) : "inf";
+    s += std::isfinite(hi) ? model::FormatDouble(hi) : "inf";
     s += hi_closed ? "]" : ")";
     return s;
   }
@@ -76,4 +76,4 @@ const KeySpec* FindKey(const std::string& path);
 /// and [analysis].
 bool IsSweepable(const KeySpec& k);
 
-}  // namespace selfright::model::config_detail
+}  // namespace selfright::experiment::config_detail

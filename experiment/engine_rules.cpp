@@ -3,12 +3,18 @@
 #include <array>
 #include <cstdlib>
 
-namespace selfright::model {
+namespace selfright::experiment {
+
+using namespace model;          // the template's parameters, the engine list, errors
+using namespace anchor;         // the [anchor] settings and relaxations the rules read
+using namespace bullet_anchor;  // [bullet], [mujoco]: their settings and what they refuse
+using namespace mujoco_anchor;
 
 namespace {
 
 const std::array<EngineRules, 3> kRules{{
-    {Engine::kTemplate, nullptr, [](const ExperimentSpec&) { return std::vector<EngineRefusal>{}; }},
+    {Engine::kTemplate, nullptr,
+     [](const ExperimentSpec&) { return std::vector<EngineRefusal>{}; }},
     {Engine::kBullet, [](const ExperimentSpec& e) { return e.bullet.time_step; },
      [](const ExperimentSpec& e) { return BulletRefusals(e.robot, e.anchor, e.bullet); }},
     {Engine::kMujoco, [](const ExperimentSpec& e) { return e.mujoco.time_step; },
@@ -24,4 +30,4 @@ const EngineRules& RulesOf(Engine engine) {
   std::abort();  // every engine has its rules above
 }
 
-}  // namespace selfright::model
+}  // namespace selfright::experiment

@@ -8,15 +8,15 @@
 #include "model/engines.h"
 #include "spec.h"
 
-namespace selfright::model {
+namespace selfright::experiment {
 
 struct EngineRules {
-  Engine engine;
+  model::Engine engine;
   /// Its fixed time step, s (an anchor's); nullptr for the template's adaptive integrator.
   double (*time_step)(const ExperimentSpec& e);
   /// The anchor relaxations of `e` this engine cannot build (none for the template).
-  std::vector<EngineRefusal> (*refusals)(const ExperimentSpec& e);
+  std::vector<model::EngineRefusal> (*refusals)(const ExperimentSpec& e);
 };
-const EngineRules& RulesOf(Engine engine);
+const EngineRules& RulesOf(model::Engine engine);
 
-}  // namespace selfright::model
+}  // namespace selfright::experiment

@@ -14,7 +14,7 @@
 #include "model/vocabulary.h"
 #include "mujoco_anchor/settings.h"
 
-namespace selfright::model {
+namespace selfright::experiment {
 
 struct OutputSettings {
   bool trajectories = false;     ///< write a trajectory CSV per cell (large)
@@ -27,10 +27,10 @@ struct OutputSettings {
 /// Pass/fail thresholds `selfright run` checks after the comparison (CI agreement tests); the
 /// defaults never fail.
 struct AgreementThresholds {
-  Pairing pairing = Pairing::kWholeAttempt;  ///< template against each anchor
-  bool certain_cells_only = true;            ///< judge agreement on the certain cells, else on all
-  double min_agreement = 0.0;                ///< per map, fraction of agreeing cells
-  double max_mean_abs_offset_deg = 180.0;    ///< per map, mean |boundary offset|, deg
+  model::Pairing pairing = model::Pairing::kWholeAttempt;  ///< template against each anchor
+  bool certain_cells_only = true;          ///< judge agreement on the certain cells, else on all
+  double min_agreement = 0.0;              ///< per map, fraction of agreeing cells
+  double max_mean_abs_offset_deg = 180.0;  ///< per map, mean |boundary offset|, deg
 };
 
 /// Degrees start, start + step, ..., stop (from an integer count, as config ranges are read),
@@ -39,7 +39,7 @@ inline std::vector<double> DegRange(double start, double stop, double step) {
   std::vector<double> v;
   const long n = std::lround((stop - start) / step);
   for (long i = 0; i <= n; ++i)
-    v.push_back(DegToRad(i == n ? stop : start + static_cast<double>(i) * step));
+    v.push_back(model::DegToRad(i == n ? stop : start + static_cast<double>(i) * step));
   return v;
 }
 
@@ -52,7 +52,7 @@ enum class AnalysisKind {
   kValidity,         ///< each [grid.sweep] key swept alone from the config's value: the anchor
                      ///< maps' shifts and the template's agreement per assumption
 };
-inline constexpr NameTable<AnalysisKind, 5> kAnalysisKindNames{
+inline constexpr model::NameTable<AnalysisKind, 5> kAnalysisKindNames{
     {{AnalysisKind::kSweep, "sweep"},
      {AnalysisKind::kBarrierMap, "barrier_map"},
      {AnalysisKind::kEnergyLandscape, "energy_landscape"},
@@ -72,18 +72,19 @@ struct AnalysisSettings {
 /// A whole experiment: what a config file describes once validated.
 struct ExperimentSpec {
   std::string name = "paper";
-  RobotParams robot;
-  ActuationParams actuation;
-  TrialPoint point;
-  GridSpec grid;
-  TemplateSettings template_settings;
-  AnchorSettings anchor;
-  BulletSettings bullet;
-  MujocoSettings mujoco;
-  ControlSettings control;
-  std::vector<Engine> engines{Engine::kTemplate, Engine::kBullet, Engine::kMujoco};
+  model::RobotParams robot;
+  model::ActuationParams actuation;
+  model::TrialPoint point;
+  model::GridSpec grid;
+  model::TemplateSettings template_settings;
+  anchor::AnchorSettings anchor;
+  bullet_anchor::BulletSettings bullet;
+  mujoco_anchor::MujocoSettings mujoco;
+  model::ControlSettings control;
+  std::vector<model::Engine> engines{model::Engine::kTemplate, model::Engine::kBullet,
+                                     model::Engine::kMujoco};
   /// What `selfright run` sweeps per engine: the whole attempt and/or the single stroke.
-  std::vector<Attempt> attempts{Attempt::kWhole, Attempt::kSingleStroke};
+  std::vector<model::Attempt> attempts{model::Attempt::kWhole, model::Attempt::kSingleStroke};
   /// Numerical variants `selfright run` adds for every anchor, to tell certain cells from
   /// uncertain ones: "time_step/2", "time_step/4", "solver".
   std::vector<std::string> anchor_variants{"time_step/2"};
@@ -92,6 +93,6 @@ struct ExperimentSpec {
   AnalysisSettings analysis;
 };
 
-inline const char* AnalysisKindName(AnalysisKind k) { return NameIn(kAnalysisKindNames, k); }
+inline const char* AnalysisKindName(AnalysisKind k) { return model::NameIn(kAnalysisKindNames, k); }
 
-}  // namespace selfright::model
+}  // namespace selfright::experiment

@@ -22,7 +22,7 @@ namespace selfright::mujoco_anchor {
 
 namespace {
 
-using namespace model::anchor_names;  // kBody, ..., kParts, kTouchDistance
+using namespace anchor::anchor_names;  // kBody, ..., kParts, kTouchDistance
 /// Contacts are listed from this far (the geoms' margin) but act only once the geoms touch (an
 /// equal gap: MuJoCo leaves a contact out of the solve while dist >= margin - gap = 0), so
 /// listing them changes no force. Without it MuJoCo lists a sphere-plane contact only once it
@@ -60,41 +60,41 @@ struct DataDeleter {
   void operator()(mjData* d) const { mj_deleteData(d); }
 };
 
-const char* IntegratorXml(model::MujocoIntegrator i) {
+const char* IntegratorXml(mujoco_anchor::MujocoIntegrator i) {
   switch (i) {
-    case model::MujocoIntegrator::kEuler:
+    case mujoco_anchor::MujocoIntegrator::kEuler:
       return "Euler";
-    case model::MujocoIntegrator::kImplicit:
+    case mujoco_anchor::MujocoIntegrator::kImplicit:
       return "implicit";
   }
   return "Euler";
 }
-const char* ConeXml(model::MujocoCone c) {
+const char* ConeXml(mujoco_anchor::MujocoCone c) {
   switch (c) {
-    case model::MujocoCone::kPyramidal:
+    case mujoco_anchor::MujocoCone::kPyramidal:
       return "pyramidal";
-    case model::MujocoCone::kElliptic:
+    case mujoco_anchor::MujocoCone::kElliptic:
       return "elliptic";
   }
   return "elliptic";
 }
-const char* SolverXml(model::MujocoSolver s) {
+const char* SolverXml(mujoco_anchor::MujocoSolver s) {
   switch (s) {
-    case model::MujocoSolver::kNewton:
+    case mujoco_anchor::MujocoSolver::kNewton:
       return "Newton";
-    case model::MujocoSolver::kCG:
+    case mujoco_anchor::MujocoSolver::kCG:
       return "CG";
-    case model::MujocoSolver::kPGS:
+    case mujoco_anchor::MujocoSolver::kPGS:
       return "PGS";
   }
   return "Newton";
 }
 
 /// The protocol's view of one MuJoCo model and data.
-class MujocoEngine final : public model::AnchorEngine {
+class MujocoEngine final : public anchor::AnchorEngine {
  public:
-  MujocoEngine(const model::AnchorTrialSpec& spec, const model::MujocoSettings& mujoco,
-               const model::AnchorPose& pose, model::PlanarVector gravity)
+  MujocoEngine(const anchor::AnchorTrialSpec& spec, const mujoco_anchor::MujocoSettings& mujoco,
+               const anchor::AnchorPose& pose, anchor::PlanarVector gravity)
       : spec_(spec), mujoco_(mujoco) {
     InstallHandlers();
     const std::string xml = ModelXml(spec, mujoco, pose, gravity);
@@ -130,7 +130,7 @@ class MujocoEngine final : public model::AnchorEngine {
     }
     roll_adr_ = m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, "body_roll")];
     // Wing springs: the wings are driven by the springs' torques, not by their constraints.
-    if (model::HasWingSpring(spec_.anchor)) {
+    if (anchor::HasWingSpring(spec_.anchor)) {
       for (const int i : {kLeftWing, kRightWing})
         m->eq_active[eq_[static_cast<std::size_t>(i)]] = 0;
     }
@@ -157,13 +157,13 @@ class MujocoEngine final : public model::AnchorEngine {
 
   double time_step() const override { return mujoco_.time_step; }
 
-  void Drive(const model::AnchorDrive& d) override {
-    if (model::HasWingSpring(spec_.anchor)) {
+  void Drive(const anchor::AnchorDrive& d) override {
+    if (anchor::HasWingSpring(spec_.anchor)) {
       // The spring's torque toward the motor, held over the step (its work is booked in Step).
       for (const int i : {kLeftWing, kRightWing}) {
         const auto u = static_cast<std::size_t>(i);
-        spring_torque_[u] = model::WingSpringTorque(spec_.anchor, d.angle[u], d.rate[u],
-                                                    data_->qpos[qadr_[u]], data_->qvel[dadr_[u]]);
+        spring_torque_[u] = anchor::WingSpringTorque(spec_.anchor, d.angle[u], d.rate[u],
+                                                     data_->qpos[qadr_[u]], data_->qvel[dadr_[u]]);
         data_->qfrc_applied[dadr_[u]] = spring_torque_[u];
       }
     }
@@ -232,8 +232,8 @@ class MujocoEngine final : public model::AnchorEngine {
     }
   }
 
-  const model::AnchorObservation& observation() const override { return obs_; }
-  const model::AnchorStepWork& last_work() const override { return work_; }
+  const anchor::AnchorObservation& observation() const override { return obs_; }
+  const anchor::AnchorStepWork& last_work() const override { return work_; }
 
  private:
   std::array<int, 5> CountWarnings() const {
@@ -247,7 +247,7 @@ class MujocoEngine final : public model::AnchorEngine {
     const mjModel* m = model_.get();
     const mjData* d = data_.get();
     double mass = 0;
-    model::PlanarVector com, com_v;
+    anchor::PlanarVector com, com_v;
     double potential = 0;
     for (int i = 0; i < kParts; ++i) {
       const auto u = static_cast<std::size_t>(i);
@@ -291,8 +291,8 @@ class MujocoEngine final : public model::AnchorEngine {
     obs_.out_of_plane = 0;  // generalized coordinates: the motion is planar by construction
   }
 
-  model::AnchorTrialSpec spec_;
-  model::MujocoSettings mujoco_;
+  anchor::AnchorTrialSpec spec_;
+  mujoco_anchor::MujocoSettings mujoco_;
   std::unique_ptr<mjModel, ModelDeleter> model_;
   std::unique_ptr<mjData, DataDeleter> data_;
   std::array<int, kParts> body_{}, geom_{}, qadr_{}, dadr_{}, eq_{};
@@ -300,19 +300,19 @@ class MujocoEngine final : public model::AnchorEngine {
   std::array<double, kParts> spring_torque_{};  ///< N m, each wing spring's over this step
   int roll_adr_ = 0;
   std::array<int, 5> warnings_{};
-  model::AnchorObservation obs_;
-  model::AnchorStepWork work_;
+  anchor::AnchorObservation obs_;
+  anchor::AnchorStepWork work_;
 };
 
 }  // namespace
 
-std::string ModelXml(const model::AnchorTrialSpec& spec, const model::MujocoSettings& mj,
-                     const model::AnchorPose& pose, model::PlanarVector gravity) {
+std::string ModelXml(const anchor::AnchorTrialSpec& spec, const mujoco_anchor::MujocoSettings& mj,
+                     const anchor::AnchorPose& pose, anchor::PlanarVector gravity) {
   const model::RobotParams& r = spec.robot;
-  const model::AnchorSettings& a = spec.anchor;
+  const anchor::AnchorSettings& a = spec.anchor;
   const double R = r.wing_length, L = r.leg_length, tip = a.tip_radius, mw = a.wing_mass;
-  const model::AnchorLeg leg = model::AnchorLegOf(r, a);
-  const double i_body = model::AnchorBodyInertia(r, a), i_leg = leg.inertia,
+  const anchor::AnchorLeg leg = anchor::AnchorLegOf(r, a);
+  const double i_body = anchor::AnchorBodyInertia(r, a), i_leg = leg.inertia,
                i_wing = mw * R * R / 12.0;
   std::ostringstream x;
   x << "<!-- selfright: the \"2-D\" robot of Xuan & Li (Sec. V.C) for MuJoCo " << MujocoVersion()
@@ -383,21 +383,22 @@ std::string ModelXml(const model::AnchorTrialSpec& spec, const model::MujocoSett
   return x.str();
 }
 
-model::AnchorEngineFactory MujocoFactory(const model::AnchorTrialSpec& spec,
-                                         const model::MujocoSettings& mujoco) {
-  return [spec, mujoco](const model::AnchorPose& pose,
-                        model::PlanarVector gravity) -> std::unique_ptr<model::AnchorEngine> {
+anchor::AnchorEngineFactory MujocoFactory(const anchor::AnchorTrialSpec& spec,
+                                          const mujoco_anchor::MujocoSettings& mujoco) {
+  return [spec, mujoco](const anchor::AnchorPose& pose,
+                        anchor::PlanarVector gravity) -> std::unique_ptr<anchor::AnchorEngine> {
     return std::make_unique<MujocoEngine>(spec, mujoco, pose, gravity);
   };
 }
 
-model::TrialResult RunMujocoTrial(const model::ExperimentSpec& e, const model::TrialPoint& point,
+model::TrialResult RunMujocoTrial(const experiment::ExperimentSpec& e,
+                                  const model::TrialPoint& point,
                                   std::vector<model::TrajectorySample>* trajectory,
                                   double sample_interval) {
-  const model::AnchorTrialSpec spec = model::MakeAnchorTrialSpec(e, point);
+  const anchor::AnchorTrialSpec spec = anchor::MakeAnchorTrialSpec(e, point);
   try {
-    return model::RunAnchorTrial(spec, model::EngineName(model::Engine::kMujoco),
-                                 MujocoFactory(spec, e.mujoco), trajectory, sample_interval);
+    return anchor::RunAnchorTrial(spec, model::EngineName(model::Engine::kMujoco),
+                                  MujocoFactory(spec, e.mujoco), trajectory, sample_interval);
   } catch (const std::runtime_error& err) {
     model::TrialResult r;
     r.engine = model::EngineName(model::Engine::kMujoco);

@@ -16,16 +16,18 @@ namespace selfright::mujoco_anchor {
 
 /// The MJCF of the robot in `pose` under `gravity`, as MuJoCo loads it (written into every
 /// results folder that ran MuJoCo as mujoco_model.xml, so MuJoCo's own tools can open it).
-std::string ModelXml(const model::AnchorTrialSpec& spec, const model::MujocoSettings& mujoco,
-                     const model::AnchorPose& pose = {},
-                     model::PlanarVector gravity = {0.0, -9.81});
+std::string ModelXml(const anchor::AnchorTrialSpec& spec,
+                     const mujoco_anchor::MujocoSettings& mujoco,
+                     const anchor::AnchorPose& pose = {},
+                     anchor::PlanarVector gravity = {0.0, -9.81});
 
 /// Fresh MuJoCo scenes of the spec's robot with these numerical settings.
-model::AnchorEngineFactory MujocoFactory(const model::AnchorTrialSpec& spec,
-                                         const model::MujocoSettings& mujoco);
+anchor::AnchorEngineFactory MujocoFactory(const anchor::AnchorTrialSpec& spec,
+                                          const mujoco_anchor::MujocoSettings& mujoco);
 
 /// One trial of the experiment's MuJoCo anchor at `point` (engine name "mujoco").
-model::TrialResult RunMujocoTrial(const model::ExperimentSpec& e, const model::TrialPoint& point,
+model::TrialResult RunMujocoTrial(const experiment::ExperimentSpec& e,
+                                  const model::TrialPoint& point,
                                   std::vector<model::TrajectorySample>* trajectory = nullptr,
                                   double sample_interval = 1e-3);
 

@@ -10,17 +10,17 @@
 #include "model/experiment.h"
 #include "model/vocabulary.h"
 
-namespace selfright::model {
+namespace selfright::mujoco_anchor {
 
 /// The MuJoCo anchor's numerical settings. Every value is recorded in the manifest.
 enum class MujocoIntegrator { kEuler, kImplicit };
 enum class MujocoCone { kPyramidal, kElliptic };
 enum class MujocoSolver { kNewton, kCG, kPGS };
-inline constexpr NameTable<MujocoIntegrator, 2> kMujocoIntegratorNames{
+inline constexpr model::NameTable<MujocoIntegrator, 2> kMujocoIntegratorNames{
     {{MujocoIntegrator::kImplicit, "implicit"}, {MujocoIntegrator::kEuler, "euler"}}};
-inline constexpr NameTable<MujocoCone, 2> kMujocoConeNames{
+inline constexpr model::NameTable<MujocoCone, 2> kMujocoConeNames{
     {{MujocoCone::kElliptic, "elliptic"}, {MujocoCone::kPyramidal, "pyramidal"}}};
-inline constexpr NameTable<MujocoSolver, 3> kMujocoSolverNames{
+inline constexpr model::NameTable<MujocoSolver, 3> kMujocoSolverNames{
     {{MujocoSolver::kNewton, "newton"}, {MujocoSolver::kCG, "cg"}, {MujocoSolver::kPGS, "pgs"}}};
 struct MujocoSettings {
   double time_step = 5e-5;  ///< s
@@ -43,14 +43,16 @@ struct MujocoSettings {
 /// force-per-depth contact spring. MuJoCo's soft contact is a spring in acceleration, its
 /// regulariser scaled by the contact's own inverse inertia (a wing tip's: the 2 g rod's), not a
 /// force per depth (docs/anchor.md).
-inline std::vector<EngineRefusal> MujocoRefusals(const RobotParams& robot, const AnchorSettings& an,
-                                                 const MujocoSettings&) {
-  if (AnchorContactSpring(robot, an).stiffness <= 0) return {};
-  return {{"anchor", "contact_model", NameIn(kAnchorContactModelNames, an.contact_model),
+inline std::vector<model::EngineRefusal> MujocoRefusals(const model::RobotParams& robot,
+                                                        const anchor::AnchorSettings& an,
+                                                        const MujocoSettings&) {
+  if (anchor::AnchorContactSpring(robot, an).stiffness <= 0) return {};
+  return {{"anchor", "contact_model",
+           model::NameIn(anchor::kAnchorContactModelNames, an.contact_model),
            "MuJoCo cannot build a force-per-depth contact spring (its soft contact scales with "
            "the tip's own inertia; docs/anchor.md), so engines.run must leave \"" +
-               std::string(EngineName(Engine::kMujoco)) +
+               std::string(model::EngineName(model::Engine::kMujoco)) +
                "\" out (allowed: contact_model = \"rigid\" with MuJoCo)"}};
 }
 
-}  // namespace selfright::model
+}  // namespace selfright::mujoco_anchor

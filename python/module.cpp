@@ -34,15 +34,16 @@ namespace {
 /// ("settings['robot.friction_coefficient']", "wing_amplitude_deg").
 using Settings = std::vector<std::tuple<std::string, std::string, std::string>>;
 
-model::ConfigOverrides OverridesOf(const Settings& settings) {
-  model::ConfigOverrides ov;
+experiment::ConfigOverrides OverridesOf(const Settings& settings) {
+  experiment::ConfigOverrides ov;
   for (const auto& [key, text, argument] : settings) ov.push_back({key, text, argument});
   return ov;
 }
 
-model::ExperimentSpec LoadSpec(const std::optional<std::string>& config, const Settings& settings) {
-  const model::ConfigOverrides ov = OverridesOf(settings);
-  return config ? model::LoadConfigFile(*config, ov) : model::LoadPaperConfig(ov);
+experiment::ExperimentSpec LoadSpec(const std::optional<std::string>& config,
+                                    const Settings& settings) {
+  const experiment::ConfigOverrides ov = OverridesOf(settings);
+  return config ? experiment::LoadConfigFile(*config, ov) : experiment::LoadPaperConfig(ov);
 }
 
 /// The CLI's one-line-per-problem message of an InputError; what the CLI calls the command line
@@ -57,10 +58,10 @@ std::string MessageOf(const model::InputError& e) {
 }
 
 py::dict Check(const std::optional<std::string>& config, const Settings& settings) {
-  const model::ExperimentSpec spec = LoadSpec(config, settings);
+  const experiment::ExperimentSpec spec = LoadSpec(config, settings);
   py::dict d;
-  d["toml"] = model::FormatEffectiveConfig(spec);
-  d["config_hash"] = model::ConfigHash(spec);
+  d["toml"] = experiment::FormatEffectiveConfig(spec);
+  d["config_hash"] = experiment::ConfigHash(spec);
   d["cells"] = model::CellCount(spec.grid);
   return d;
 }
@@ -86,7 +87,7 @@ std::pair<std::string, std::string> Trial(const std::optional<std::string>& conf
   Settings with_engine{
       {"engines.run", "[\"" + std::string(model::EngineName(info->engine)) + "\"]", "engine"}};
   with_engine.insert(with_engine.end(), settings.begin(), settings.end());
-  const model::ExperimentSpec spec = LoadSpec(config, with_engine);
+  const experiment::ExperimentSpec spec = LoadSpec(config, with_engine);
   std::vector<model::TrajectorySample> traj;
   model::TrialResult r;
   {
@@ -105,7 +106,7 @@ std::pair<int, std::string> Run(const std::optional<std::string>& config, const 
                                 const std::string& out, int threads, bool quiet, bool resume,
                                 int refine, const std::vector<std::string>& set_texts,
                                 const py::object& progress) {
-  const model::ExperimentSpec spec = LoadSpec(config, settings);
+  const experiment::ExperimentSpec spec = LoadSpec(config, settings);
   // The folder named here, so Python learns where a run without `out` went.
   app::RunOptions ro =
       app::MakeRunOptions(app::OutFolder(out, spec, compare::UtcNow()), threads, quiet, resume,

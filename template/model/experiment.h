@@ -114,15 +114,11 @@ struct TemplateSettings {
   double rest_speed = 1e-4;  ///< rest threshold on impact speed, in units of sqrt(g R)
 };
 
-
-
-
 struct ControlSettings {
   ControlStrategy strategy = ControlStrategy::kNone;  ///< Sec. VI
   bool single_stroke =
       false;  ///< leg holds after the first stroke after wing stop (Eq. 22's claim)
 };
-
 
 inline const char* IntegratorName(Integrator i) { return NameIn(kIntegratorNames, i); }
 const char* EngineName(Engine e);

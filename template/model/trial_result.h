@@ -128,9 +128,9 @@ struct TrialResult {
   Ledger ledger;
   std::vector<EventRecord> events;
   std::map<std::string, long> counts;  ///< special cases, see docs/template.md
-  AnchorDiagnostics anchor;            ///< filled by every anchor (present = true), not the template
-  double t_end = 0;                    ///< s, where the simulation stopped
-  long steps = 0;                      ///< integrator steps taken
+  AnchorDiagnostics anchor;  ///< filled by every anchor (present = true), not the template
+  double t_end = 0;          ///< s, where the simulation stopped
+  long steps = 0;            ///< integrator steps taken
 };
 
 /// One trajectory sample (the --trajectory CSV row).

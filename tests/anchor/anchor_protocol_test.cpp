@@ -3,8 +3,6 @@
 // zero ramp, the paper's good-phase cell and the Sec. VI control. Engine-specific checks live in
 // tests/bullet_anchor/ and tests/mujoco_anchor/. Each bound is stated beside what the engine
 // measures with its default settings (docs/anchor.md).
-#include "anchor/anchor_probes.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,14 +12,20 @@
 #include <thread>
 #include <utility>
 
+#include "anchor/anchor_probes.h"
 #include "bullet_anchor/bullet_engine.h"
 #include "experiment/config.h"
 #include "model/actuation.h"
 #include "model/frames.h"
 #include "mujoco_anchor/mujoco_engine.h"
 
-namespace selfright::model {
+namespace selfright::anchor {
 namespace {
+
+using namespace model;
+using namespace experiment;
+using namespace bullet_anchor;
+using namespace mujoco_anchor;
 
 /// One engine and the bounds its soft or hard contacts allow.
 struct EngineCase {
@@ -252,4 +256,4 @@ INSTANTIATE_TEST_SUITE_P(Engines, AnchorConformance, ::testing::ValuesIn(kEngine
                          });
 
 }  // namespace
-}  // namespace selfright::model
+}  // namespace selfright::anchor

@@ -14,16 +14,21 @@
 #include <vector>
 
 #include "anchor/anchor_probes.h"
+#include "anchor/relaxations.h"
 #include "bullet_anchor/bullet_engine.h"
 #include "experiment/config.h"
 #include "model/actuation.h"
-#include "anchor/relaxations.h"
 #include "model/errors.h"
 #include "model/frames.h"
 #include "mujoco_anchor/mujoco_engine.h"
 
-namespace selfright::model {
+namespace selfright::anchor {
 namespace {
+
+using namespace model;
+using namespace experiment;
+using namespace bullet_anchor;
+using namespace mujoco_anchor;
 
 struct EngineOf {
   const char* name;
@@ -300,4 +305,4 @@ TEST(BodyShape, InertiaOfEachDistribution) {
 }
 
 }  // namespace
-}  // namespace selfright::model
+}  // namespace selfright::anchor

@@ -23,7 +23,7 @@ namespace selfright::compare {
 namespace {
 
 TEST(Sweep, ResultsAreIdenticalWhateverTheThreadCount) {
-  model::ExperimentSpec e = model::LoadPaperConfig();
+  experiment::ExperimentSpec e = experiment::LoadPaperConfig();
   e.grid.wing_amplitude = {model::DegToRad(70), model::DegToRad(76)};
   auto table = [&](int threads) {
     const auto r = app::RunTemplateSweep(e, {threads, false});
@@ -44,7 +44,7 @@ TEST(Sweep, ResultsAreIdenticalWhateverTheThreadCount) {
 }
 
 TEST(Sweep, BulletResultsAreIdenticalInWorkerProcesses) {
-  model::ExperimentSpec e = model::LoadPaperConfig();
+  experiment::ExperimentSpec e = experiment::LoadPaperConfig();
   e.grid.wing_amplitude = {model::DegToRad(70), model::DegToRad(76)};
   e.grid.leg_amplitude = {model::DegToRad(40)};
   e.grid.phase = {0.5};

@@ -73,7 +73,7 @@ TEST(TrialView, DrawnPositionsMatchTheTrajectoryInARealBrowser) {
   if (browser.empty())
     GTEST_SKIP() << "no chromium installed: the browser test of the trial view is skipped (apt-get "
                     "install chromium)";
-  model::ExperimentSpec spec = model::LoadPaperConfig();
+  experiment::ExperimentSpec spec = experiment::LoadPaperConfig();
   spec.point = model::TrialPoint{model::DegToRad(76), model::DegToRad(40), 0.5};
   compare::ViewInput in;
   in.title = "test";
@@ -135,7 +135,7 @@ TEST(TrialView, WhyTheyDifferDrawsTheBudgetsStrokesSuccessAndDivergence) {
   if (browser.empty())
     GTEST_SKIP() << "no chromium installed: the browser test of the trial view is skipped (apt-get "
                     "install chromium)";
-  model::ExperimentSpec spec = model::LoadPaperConfig();
+  experiment::ExperimentSpec spec = experiment::LoadPaperConfig();
   spec.point = model::TrialPoint{model::DegToRad(72), model::DegToRad(50), 0.25};
   compare::ViewInput in;
   in.title = "test";
@@ -214,7 +214,7 @@ TEST(TrialView, WhyTheyDifferDrawsTheBudgetsStrokesSuccessAndDivergence) {
 
 // A page with no template and anchor to hold against each other says so and names no cause.
 TEST(TrialView, APageWithOneEngineNamesNoCause) {
-  model::ExperimentSpec spec = model::LoadPaperConfig();
+  experiment::ExperimentSpec spec = experiment::LoadPaperConfig();
   spec.point = model::TrialPoint{model::DegToRad(72), model::DegToRad(50), 0.25};
   compare::ViewInput in;
   in.title = "test";

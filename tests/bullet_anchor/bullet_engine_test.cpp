@@ -29,9 +29,9 @@ model::TrialPoint Point(double wing_deg, double leg_deg, double phase) {
 }
 
 struct Scene {
-  model::ExperimentSpec e = model::LoadPaperConfig();
-  model::AnchorTrialSpec spec = model::MakeAnchorTrialSpec(e, Point(70, 0, 0));
-  model::AnchorEngineFactory make() const { return BulletFactory(spec, e.bullet); }
+  experiment::ExperimentSpec e = experiment::LoadPaperConfig();
+  anchor::AnchorTrialSpec spec = anchor::MakeAnchorTrialSpec(e, Point(70, 0, 0));
+  anchor::AnchorEngineFactory make() const { return BulletFactory(spec, e.bullet); }
 };
 
 TEST(BulletScene, LegacySequentialImpulseSolverReboundsFromTheDrop) {
@@ -40,13 +40,13 @@ TEST(BulletScene, LegacySequentialImpulseSolverReboundsFromTheDrop) {
   // selectable so its numbers reproduce; measured effective restitution 0.13 (every step
   // whole).
   Scene s;
-  s.e.bullet.solver = model::BulletSolver::kSequentialImpulse;
+  s.e.bullet.solver = bullet_anchor::BulletSolver::kSequentialImpulse;
   s.e.bullet.solver_iterations = 100;
   s.e.bullet.solver_residual_threshold = 0;
   s.e.bullet.split_impulse = true;
   s.e.bullet.cfm = 0;
   s.e.bullet.impact_substeps = 1;  // and every step whole, as then
-  const model::SceneProbe p = model::ProbeDrop(s.spec, s.make(), DegToRad(70), 0.02, 0.5);
+  const anchor::SceneProbe p = anchor::ProbeDrop(s.spec, s.make(), DegToRad(70), 0.02, 0.5);
   std::printf("drop, sequential impulse: restitution %.3g\n", p.restitution);
   EXPECT_GT(p.restitution, 0.1);
 }
@@ -54,11 +54,12 @@ TEST(BulletScene, LegacySequentialImpulseSolverReboundsFromTheDrop) {
 TEST(BulletTrial, MotionStaysInThePlaneUnderTheMlcpSolvers) {
   // btMLCPSolver builds its matrix without the bodies' linear and angular factors, so the
   // planarity comes only from the isotropic inertias and in-plane forces: measured drift 0.
-  model::ExperimentSpec e = model::LoadPaperConfig();
-  for (const auto solver : {model::BulletSolver::kMlcpCoulomb, model::BulletSolver::kMlcpDantzig}) {
+  experiment::ExperimentSpec e = experiment::LoadPaperConfig();
+  for (const auto solver :
+       {bullet_anchor::BulletSolver::kMlcpCoulomb, bullet_anchor::BulletSolver::kMlcpDantzig}) {
     e.bullet.solver = solver;
     const model::TrialResult r = RunBulletTrial(e, Point(76, 60, 0.25));
-    EXPECT_LT(r.anchor.max_out_of_plane, 1e-12) << model::BulletSolverName(solver);
+    EXPECT_LT(r.anchor.max_out_of_plane, 1e-12) << bullet_anchor::BulletSolverName(solver);
   }
 }
 
@@ -69,14 +70,14 @@ TEST(BulletTrial, CoulombSolverMatchesTheConvergedIterativeSolver) {
   // the frictionless normals) dissipate less while the tips slide: 9 mJ more at wing stop.
   // A short attempt (phase 0, 0.1 s hold) at dt 4e-4 keeps the iterative solver to seconds (at
   // the default dt it takes 40 s for this cell; the same agreement: docs/anchor.md).
-  model::ExperimentSpec e = model::LoadPaperConfig();
+  experiment::ExperimentSpec e = experiment::LoadPaperConfig();
   e.actuation.wing_hold = 0.1;
   e.bullet.time_step = 4e-4;
   e.bullet.solver_residual_threshold = 1e-9;
   const model::TrialResult coulomb = RunBulletTrial(e, Point(76, 40, 0.0));
-  e.bullet.solver = model::BulletSolver::kSequentialImpulse;
+  e.bullet.solver = bullet_anchor::BulletSolver::kSequentialImpulse;
   const model::TrialResult si = RunBulletTrial(e, Point(76, 40, 0.0));
-  e.bullet.solver = model::BulletSolver::kMlcpDantzig;
+  e.bullet.solver = bullet_anchor::BulletSolver::kMlcpDantzig;
   const model::TrialResult dantzig = RunBulletTrial(e, Point(76, 40, 0.0));
   std::printf(
       "E0: coulomb %.5f J, sequential impulse %.5f J, dantzig %.5f J; unsettled steps %ld\n",
@@ -98,7 +99,7 @@ TEST(BulletTrial, CoulombSolverHoldsThePivotWhereTheConvergedIterativeSolverDoes
   // dt 2e-4 and residual 1e-9 keep the iterative solver to ~35 s (at the default dt: 71 s, the
   // same agreement, docs/anchor.md). Bounds from measurement: success times 0.4 ms apart (two
   // steps; 1 ms allowed), E_cum 0.05 mJ apart (0.2 allowed).
-  model::ExperimentSpec e = model::LoadPaperConfig();
+  experiment::ExperimentSpec e = experiment::LoadPaperConfig();
   e.bullet.time_step = 2e-4;
   e.bullet.solver_residual_threshold = 1e-9;
   e.control.single_stroke = true;
@@ -107,7 +108,7 @@ TEST(BulletTrial, CoulombSolverHoldsThePivotWhereTheConvergedIterativeSolverDoes
   const model::TrialResult warm = RunBulletTrial(e, p);
   e.bullet.coulomb_warm_bounds = false;
   const model::TrialResult cold = RunBulletTrial(e, p);
-  e.bullet.solver = model::BulletSolver::kSequentialImpulse;
+  e.bullet.solver = bullet_anchor::BulletSolver::kSequentialImpulse;
   const model::TrialResult si = RunBulletTrial(e, p);
   std::printf(
       "(70, 40, 0.5) single stroke: warm %s t %.4f E_cum %.3f mJ; cold %s E_cum %.3f mJ; "
@@ -132,7 +133,7 @@ TEST(BulletTrial, CoulombSolverSettlesStepsWhoseFrictionBoundStalls) {
   // (`solver_unsettled`, `solver_fallbacks`) and cost 1.6x a legacy trial. The bracketed solution
   // is the one the iterative solver reached: on the default job's 320 Bullet trials no outcome
   // changed and no energy moved by more than 6e-8 J (docs/anchor.md).
-  const model::ExperimentSpec e = model::LoadPaperConfig();
+  const experiment::ExperimentSpec e = experiment::LoadPaperConfig();
   const model::TrialResult r = RunBulletTrial(e, Point(66, 20, 0.5));
   std::printf("(66, 20, 0.5): bracketed %ld, jammed %ld, unsettled %ld, fallbacks %ld steps\n",
               r.anchor.solver_bracketed, r.anchor.solver_jams, r.anchor.solver_unsettled,
@@ -150,7 +151,7 @@ TEST(BulletTrial, DrivesDoNotYieldAtTheFinestTimeStepVariant) {
   // dt 2.5e-5 (the default's dt/4 variant) let the wings yield 0.07 deg, and the whole-attempt map
   // at phase 0.25 moved by 7 of 40 cells between dt 5e-5 and 1.25e-5 (docs/anchor.md). The default
   // drive is unbounded.
-  model::ExperimentSpec e = model::LoadPaperConfig();
+  experiment::ExperimentSpec e = experiment::LoadPaperConfig();
   EXPECT_TRUE(std::isinf(e.bullet.motor_torque_cap));
   e.bullet.time_step = e.bullet.time_step / 4;
   const model::TrialPoint p = Point(80, 20, 0.25);
@@ -177,7 +178,7 @@ TEST(BulletTrial, RocksTipToTipAfterTheLandingWhereTheTemplateLandsFlat) {
   // at dt / 4, measured at 0.72 s, with the landings in substeps; 316.29 in whole steps) but the
   // roll left when the stroke starts is a few hundredths of a degree (+0.021 and +0.091 deg), and
   // the later strokes start from it.
-  model::ExperimentSpec e = model::LoadPaperConfig();
+  experiment::ExperimentSpec e = experiment::LoadPaperConfig();
   const model::TrialPoint p = Point(70, 40, 0.25);
   const model::ActuationProfile prof(e.actuation, p, false, false);
   const double t_probe = 0.72;  // s, before the second leg stroke starts (0.725 s)
@@ -215,10 +216,10 @@ TEST(BulletTrial, RocksTipToTipAfterTheLandingWhereTheTemplateLandsFlat) {
 
 /// Largest slide (m) of either wing tip while the robot stands on both tips with the wings held at
 /// 70 deg and the leg swings 30 deg and back by a smooth (raised-cosine) profile over 0.6 s.
-double TipSlideUnderASwingingLeg(const model::ExperimentSpec& e, bool* stayed_on_both_tips) {
-  const model::AnchorTrialSpec spec = model::MakeAnchorTrialSpec(e, Point(70, 30, 0));
-  const auto engine = BulletFactory(spec, e.bullet)(model::AnchorPose{DegToRad(70), 0, 0},
-                                                    model::PlanarVector{0, -e.robot.gravity});
+double TipSlideUnderASwingingLeg(const experiment::ExperimentSpec& e, bool* stayed_on_both_tips) {
+  const anchor::AnchorTrialSpec spec = anchor::MakeAnchorTrialSpec(e, Point(70, 30, 0));
+  const auto engine = BulletFactory(spec, e.bullet)(anchor::AnchorPose{DegToRad(70), 0, 0},
+                                                    anchor::PlanarVector{0, -e.robot.gravity});
   const double dt = engine->time_step(), A = DegToRad(30), T = 0.6, kPi = std::acos(-1.0);
   const auto leg = [&](double t) { return 0.5 * A * (1 - std::cos(2 * kPi * std::min(t, T) / T)); };
   const auto leg_rate = [&](double t) {
@@ -231,7 +232,7 @@ double TipSlideUnderASwingingLeg(const model::ExperimentSpec& e, bool* stayed_on
   double slide = 0;
   *stayed_on_both_tips = true;
   for (long n = 0; static_cast<double>(n) * dt < T + 0.1; ++n) {
-    model::AnchorDrive d;
+    anchor::AnchorDrive d;
     d.t = static_cast<double>(n) * dt;
     d.t1 = d.t + dt;
     d.angle = {0.0, DegToRad(70), DegToRad(70), leg(d.t)};
@@ -240,7 +241,7 @@ double TipSlideUnderASwingingLeg(const model::ExperimentSpec& e, bool* stayed_on
     for (std::size_t j = 1; j < 4; ++j) d.mean_rate[j] = (d.angle_end[j] - d.angle[j]) / dt;
     engine->Drive(d);
     engine->Step();
-    const model::AnchorObservation& o = engine->observation();
+    const anchor::AnchorObservation& o = engine->observation();
     for (int k = 0; k < 2; ++k) {
       slide = std::max(slide, std::abs(o.contact_centre[static_cast<std::size_t>(1 + k)].x -
                                        x0[static_cast<std::size_t>(k)]));
@@ -259,15 +260,15 @@ TEST(BulletScene, TipsHeldByFrictionDoNotSlideUnderASwingingLeg) {
   // steps of the (70, 40, 0.5) single stroke, 2116 of them sliding faster than 1 um/s). Both
   // scenes ask for the second friction direction, so a stuck tip is held in x on every step.
   for (const auto coordinates :
-       {model::BulletCoordinates::kMaximal, model::BulletCoordinates::kReduced}) {
-    model::ExperimentSpec e = model::LoadPaperConfig();
+       {bullet_anchor::BulletCoordinates::kMaximal, bullet_anchor::BulletCoordinates::kReduced}) {
+    experiment::ExperimentSpec e = experiment::LoadPaperConfig();
     e.bullet.coordinates = coordinates;
     bool on_both = false;
     const double slide = TipSlideUnderASwingingLeg(e, &on_both);
     std::printf("%s coordinates: tips slide %.3g m under the swinging leg\n",
-                model::BulletCoordinatesName(coordinates), slide);
+                bullet_anchor::BulletCoordinatesName(coordinates), slide);
     EXPECT_TRUE(on_both);
-    EXPECT_LT(slide, 1e-9) << model::BulletCoordinatesName(coordinates);
+    EXPECT_LT(slide, 1e-9) << bullet_anchor::BulletCoordinatesName(coordinates);
   }
 }
 
@@ -277,11 +278,11 @@ TEST(BulletTrial, ReducedCoordinatesHoldThePivotAsTheMaximalSceneDoes) {
   // points; started cold instead, this scene took the lift-off solution at the leg stop of
   // (70, 40, 0.5) and the stroke failed (margin -11.0 mJ). Measured with the warm normals: success
   // at 1.1811 s in both scenes, E_cum 0.013 mJ apart (bounds: 1 ms, 0.2 mJ).
-  model::ExperimentSpec e = model::LoadPaperConfig();
+  experiment::ExperimentSpec e = experiment::LoadPaperConfig();
   e.control.single_stroke = true;
   const model::TrialPoint p = Point(70, 40, 0.5);
   const model::TrialResult maximal = RunBulletTrial(e, p);
-  e.bullet.coordinates = model::BulletCoordinates::kReduced;
+  e.bullet.coordinates = bullet_anchor::BulletCoordinates::kReduced;
   const model::TrialResult reduced = RunBulletTrial(e, p);
   std::printf(
       "(70, 40, 0.5) single stroke: maximal %s t %.4f E_cum %.3f mJ; reduced %s t %.4f E_cum %.3f "
@@ -300,9 +301,9 @@ TEST(BulletScene, StepsAreSubsteppedWhereAContactLandsAndNowhereElse) {
   // m/s).
   const double dt = 1e-4, g = 9.81;
   const auto substeps = [&](ContactApproach p) {
-    std::array<ContactApproach, model::kAnchorParts> parts{};
+    std::array<ContactApproach, anchor::kAnchorParts> parts{};
     for (auto& q : parts) q = {1.0, 0.0, false};  // every other part a metre up and still
-    parts[model::kAnchorLeftWing] = p;
+    parts[anchor::kAnchorLeftWing] = p;
     return ImpactSubsteps(parts, dt, g, 8);
   };
   EXPECT_EQ(substeps({0.0, 0.0, true}), 1);      // resting or sliding on the ground
@@ -313,14 +314,14 @@ TEST(BulletScene, StepsAreSubsteppedWhereAContactLandsAndNowhereElse) {
             8);  // 5 um up after two steps at 0.1 m/s: within the 10 um touch distance
   EXPECT_EQ(substeps({35e-6, -0.1, false}), 1);  // 15 um up after two steps: still outside it
   EXPECT_EQ(substeps({1e-3, -1.0, false}), 1);   // far up: lands in 10 steps, not in this one
-  std::array<ContactApproach, model::kAnchorParts> landing{};
+  std::array<ContactApproach, anchor::kAnchorParts> landing{};
   for (auto& q : landing) q = {0.0, -1.0, true};
   EXPECT_EQ(ImpactSubsteps(landing, dt, g, 1), 1);  // impact_substeps = 1: every step whole
   // Substep targets: linear between the step's ends, exactly the end at the last substep.
-  model::AnchorDrive d;
+  anchor::AnchorDrive d;
   d.angle = {0.0, 0.1, 0.2, 0.3};
   d.angle_end = {0.0, 0.5, 0.6, 0.7};
-  EXPECT_DOUBLE_EQ(SubstepTarget(d, 2, 8)[model::kAnchorLeg], 0.3 + 0.25 * 0.4);
+  EXPECT_DOUBLE_EQ(SubstepTarget(d, 2, 8)[anchor::kAnchorLeg], 0.3 + 0.25 * 0.4);
   EXPECT_EQ(SubstepTarget(d, 8, 8), d.angle_end);
   EXPECT_EQ(SubstepTarget(d, 1, 1), d.angle_end);
 }
@@ -334,23 +335,23 @@ TEST(BulletTrial, LandingsInSubstepsLoseWhatAFineStepLoses) {
   // "Impacts in substeps"). Bounds: 0.05 mJ, five times the substepped error; 0.5 mJ, half the
   // whole steps' error.
   for (const auto coordinates :
-       {model::BulletCoordinates::kMaximal, model::BulletCoordinates::kReduced}) {
-    model::ExperimentSpec e = model::LoadPaperConfig();
+       {bullet_anchor::BulletCoordinates::kMaximal, bullet_anchor::BulletCoordinates::kReduced}) {
+    experiment::ExperimentSpec e = experiment::LoadPaperConfig();
     e.bullet.coordinates = coordinates;
     e.control.single_stroke = true;
     const model::TrialPoint p = Point(80, 20, 0.5);
     ASSERT_GT(e.bullet.impact_substeps, 1);
     const model::TrialResult substepped = RunBulletTrial(e, p);
-    model::ExperimentSpec whole = e;
+    experiment::ExperimentSpec whole = e;
     whole.bullet.impact_substeps = 1;
     const model::TrialResult whole_steps = RunBulletTrial(whole, p);
-    model::ExperimentSpec fine = whole;
+    experiment::ExperimentSpec fine = whole;
     fine.bullet.time_step = e.bullet.time_step / 8;
     const model::TrialResult reference = RunBulletTrial(fine, p);
     std::printf(
         "%s: E_collision %.4f mJ in %d substeps (%ld steps substepped), %.4f in whole steps, %.4f "
         "at dt %g\n",
-        model::BulletCoordinatesName(coordinates), substepped.budget.E_collision * 1e3,
+        bullet_anchor::BulletCoordinatesName(coordinates), substepped.budget.E_collision * 1e3,
         e.bullet.impact_substeps, substepped.anchor.impact_steps,
         whole_steps.budget.E_collision * 1e3, reference.budget.E_collision * 1e3,
         fine.bullet.time_step);
@@ -365,7 +366,7 @@ TEST(BulletTrial, LandingsInSubstepsLoseWhatAFineStepLoses) {
 TEST(BulletTrial, SolverFallbacksAreCounted) {
   // At cfm 0 the LCP is singular on some steps and Bullet silently falls back to the iterative
   // solver; the count is reported. At the default cfm (1e-10) there is none on this cell.
-  model::ExperimentSpec e = model::LoadPaperConfig();
+  experiment::ExperimentSpec e = experiment::LoadPaperConfig();
   const model::TrialResult ok = RunBulletTrial(e, Point(76, 40, 0.5));
   EXPECT_EQ(ok.anchor.solver_fallbacks, 0);
   e.bullet.cfm = 0;

@@ -74,7 +74,7 @@ ExplainRun MadeUp(model::Engine engine, bool success, double w_wing, double e_co
 }
 
 std::string CauseOf(const ExplainRun& t, const ExplainRun& a) {
-  const Explanation e = Explain(model::LoadPaperConfig(), {t, a});
+  const Explanation e = Explain(experiment::LoadPaperConfig(), {t, a});
   return e.json["comparisons"][0]["cause"];
 }
 
@@ -122,12 +122,12 @@ TEST(Explain, EachCauseFollowsItsRule) {
   EXPECT_EQ(CauseOf(tmpl, MadeUp(Engine::kBullet, false, 0.008, 0.012, 0.004, {{0.45, "both"}})),
             "unexplained");
   // Two anchors that differ for different reasons: the point's cause is mixed, each its own.
-  const Explanation two = Explain(model::LoadPaperConfig(), {tmpl, rotation, higher});
+  const Explanation two = Explain(experiment::LoadPaperConfig(), {tmpl, rotation, higher});
   EXPECT_EQ(two.json["cause"], "mixed");
   EXPECT_EQ(two.json["comparisons"][0]["cause"], "leg_rotation_work");
   EXPECT_EQ(two.json["comparisons"][1]["cause"], "barrier_differs");
   // Two anchors that differ for the same reason: that reason.
-  EXPECT_EQ(Explain(model::LoadPaperConfig(), {tmpl, rotation, rotation}).json["cause"],
+  EXPECT_EQ(Explain(experiment::LoadPaperConfig(), {tmpl, rotation, rotation}).json["cause"],
             "leg_rotation_work");
 }
 
@@ -149,7 +149,7 @@ TEST(Explain, TheLandingsFirstDivergenceIsNamedWithBothStates) {
       MadeUp(Engine::kTemplate, true, 0.015, 0.010, 0.004, {{0.45, "both"}, {0.60, "left"}});
   const ExplainRun a = MadeUp(Engine::kBullet, false, 0.008, 0.012, 0.004,
                               {{0.45, "both"}, {0.52, "left"}});  // 80 ms earlier
-  const Explanation e = Explain(model::LoadPaperConfig(), {t, a});
+  const Explanation e = Explain(experiment::LoadPaperConfig(), {t, a});
   const nlohmann::json& d = e.json["comparisons"][0]["divergence"];
   ASSERT_FALSE(d.is_null());
   EXPECT_NEAR(d["t_s"].get<double>(), 0.52, 1e-12);
@@ -160,7 +160,7 @@ TEST(Explain, TheLandingsFirstDivergenceIsNamedWithBothStates) {
 TEST(Explain, ThePaperGridsLaterStrokeCellNamesItsCauseAndDecidingTerm) {
   // (72, 50, 0.25), whole attempt: the template fails, both anchors roll over on a later stroke
   // with margins of the template's sign.
-  model::ExperimentSpec spec = model::LoadPaperConfig();
+  experiment::ExperimentSpec spec = experiment::LoadPaperConfig();
   spec.point = {model::DegToRad(72), model::DegToRad(50), 0.25};
   const Explanation e = app::ExplainPoint(spec, {model::Engine::kBullet, model::Engine::kMujoco});
   EXPECT_EQ(e.json["cause"], "later_stroke") << e.text;

@@ -11,8 +11,13 @@
 #include "model/frames.h"
 #include "model/grid.h"
 
-namespace selfright::model {
+namespace selfright::experiment {
 namespace {
+
+using namespace model;
+using namespace anchor;
+using namespace bullet_anchor;
+using namespace mujoco_anchor;
 
 std::vector<InputProblem> ProblemsOf(const std::string& text) {
   try {
@@ -146,10 +151,15 @@ TEST(ConfigLoader, MissingFileIsAnInputError) {
 }
 
 }  // namespace
-}  // namespace selfright::model
+}  // namespace selfright::experiment
 
-namespace selfright::model {
+namespace selfright::experiment {
 namespace {
+
+using namespace model;
+using namespace anchor;
+using namespace bullet_anchor;
+using namespace mujoco_anchor;
 
 TEST(ConfigLoader, StructDefaultsAreThePaperConfig) {
   // A key left out of a config takes the struct default; those must be the paper's values.
@@ -158,10 +168,15 @@ TEST(ConfigLoader, StructDefaultsAreThePaperConfig) {
 }
 
 }  // namespace
-}  // namespace selfright::model
+}  // namespace selfright::experiment
 
-namespace selfright::model {
+namespace selfright::experiment {
 namespace {
+
+using namespace model;
+using namespace anchor;
+using namespace bullet_anchor;
+using namespace mujoco_anchor;
 
 TEST(GridSweep, AnyNumericKeyCanBeSweptAndVariesSlowest) {
   const std::string text =
@@ -254,4 +269,4 @@ TEST(Validity, EachKeyAloneWithTheConfigsValueAsItsBase) {
 }
 
 }  // namespace
-}  // namespace selfright::model
+}  // namespace selfright::experiment

@@ -33,7 +33,7 @@ TEST(MujocoTrial, EnergyAtWingStopIsTheTemplates) {
   // lets it slip. Measured: MuJoCo 335.66 mJ, template 334.73 mJ (coulomb), 338.49 mJ (paper).
   // The bar is against the Coulomb rule, the friction law both engines simulate; the paper
   // rule's 2.8 mJ is reported in docs/anchor.md, not hidden by a wider tolerance.
-  model::ExperimentSpec e = model::LoadPaperConfig();
+  experiment::ExperimentSpec e = experiment::LoadPaperConfig();
   const model::TrialResult r = RunMujocoTrial(e, Point(76, 40, 0.5));
   e.template_settings.pivot_impulse_rule = model::PivotImpulseRule::kCoulomb;
   const double coulomb_e0 =
@@ -59,7 +59,7 @@ TEST(MujocoTrial, AirborneAtWingStopSoItsE0DoesNotFollowTheWingAmplitude) {
   // then the internal motion of a body in flight, whose centre of mass follows the same ballistic
   // path, so E0 is the same (332.41 mJ). Bullet's robot stays on its tips until about 1 deg
   // before the stop, and its E0 rises with the amplitude.
-  const model::ExperimentSpec e = model::LoadPaperConfig();
+  const experiment::ExperimentSpec e = experiment::LoadPaperConfig();
   std::vector<model::TrajectorySample> t68, t72;
   const model::TrialResult r68 = RunMujocoTrial(e, Point(68, 30, 0.5), &t68, 1e-4);
   const model::TrialResult r72 = RunMujocoTrial(e, Point(72, 30, 0.5), &t72, 1e-4);
@@ -86,7 +86,7 @@ TEST(MujocoTrial, AirborneAtWingStopSoItsE0DoesNotFollowTheWingAmplitude) {
 
 /// Wing-tip lift-offs (more than the 10 um touch rule) before the wing opening stops, as the
 /// trial's diagnostics count them, checked against its event log.
-long WingTipLiftoffsBeforeWingStop(const model::TrialResult& r, const model::ExperimentSpec& e,
+long WingTipLiftoffsBeforeWingStop(const model::TrialResult& r, const experiment::ExperimentSpec& e,
                                    const model::TrialPoint& p) {
   const model::ActuationProfile prof(e.actuation, p, false, false);
   long n = 0;
@@ -107,7 +107,7 @@ TEST(MujocoTrial, SlidingTipsHopWithFrictionAsItsConvexContactModelSays) {
   // only where Bullet's do (2 lift-offs, both tips at 0.6295 s); at mu = 1, 97 in MuJoCo and
   // still 2 in Bullet. If a MuJoCo setting or version removes the hops, this fails and the
   // docs' account of the phase-0.5 landings must be redone.
-  model::ExperimentSpec e = model::LoadPaperConfig();
+  experiment::ExperimentSpec e = experiment::LoadPaperConfig();
   const model::TrialPoint p = Point(70, 40, 0.5);
   e.robot.friction = 0;
   const long frictionless = WingTipLiftoffsBeforeWingStop(RunMujocoTrial(e, p), e, p);
@@ -126,17 +126,18 @@ TEST(MujocoTrial, SlidingTipsHopWithFrictionAsItsConvexContactModelSays) {
 }
 
 TEST(MujocoModel, TheGeneratedModelLoadsInMujoco) {
-  const model::ExperimentSpec e = model::LoadPaperConfig();
-  const model::AnchorTrialSpec s = model::MakeAnchorTrialSpec(e, Point(76, 40, 0.5));
+  const experiment::ExperimentSpec e = experiment::LoadPaperConfig();
+  const anchor::AnchorTrialSpec s = anchor::MakeAnchorTrialSpec(e, Point(76, 40, 0.5));
   const std::string xml = ModelXml(s, e.mujoco);
   EXPECT_NE(xml.find("<mujoco model=\"selfright_robot\">"), std::string::npos);
   EXPECT_NE(xml.find("timestep=\"" + model::FormatDouble(e.mujoco.time_step) + "\""),
             std::string::npos);
-  const auto engine = MujocoFactory(s, e.mujoco)(model::AnchorPose{DegToRad(30), 0, 0}, {0, -9.81});
+  const auto engine =
+      MujocoFactory(s, e.mujoco)(anchor::AnchorPose{DegToRad(30), 0, 0}, {0, -9.81});
   // The keyframe puts the tips on the ground: the wing-tip centres at the tip radius.
-  EXPECT_NEAR(engine->observation().contact_centre[model::kAnchorLeftWing].z, e.anchor.tip_radius,
+  EXPECT_NEAR(engine->observation().contact_centre[anchor::kAnchorLeftWing].z, e.anchor.tip_radius,
               1e-12);
-  EXPECT_NEAR(engine->observation().joint_angle[model::kAnchorRightWing], DegToRad(30), 1e-12);
+  EXPECT_NEAR(engine->observation().joint_angle[anchor::kAnchorRightWing], DegToRad(30), 1e-12);
 }
 
 }  // namespace

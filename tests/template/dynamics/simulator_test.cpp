@@ -20,14 +20,14 @@ namespace selfright::tmpl {
 namespace {
 
 /// The template's trial of an experiment at a point (what the application's registry builds).
-TrialSpec SpecOf(const model::ExperimentSpec& e, const model::TrialPoint& p) {
+TrialSpec SpecOf(const experiment::ExperimentSpec& e, const model::TrialPoint& p) {
   return TrialSpec{e.robot, e.actuation, p, e.template_settings, e.control};
 }
 
 using model::DegToRad;
 
 TrialSpec Spec(double wing_deg, double leg_deg, double phase) {
-  model::ExperimentSpec e = model::LoadPaperConfig();
+  experiment::ExperimentSpec e = experiment::LoadPaperConfig();
   model::TrialPoint p{DegToRad(wing_deg), DegToRad(leg_deg), phase};
   return SpecOf(e, p);
 }
@@ -42,7 +42,7 @@ TEST(TemplateTrial, PaperPivotRuleLetsTheTipsSlideAtALegStopWhileTheWingsOpen) {
   // (70, 30, 0.5): the leg stops at t = 0.475 s while the wings open on two sliding tips. The
   // paper's Eq. 21 fixes a tip there whatever friction it takes; paper_pivot (Approximation 3)
   // lets Coulomb friction bound it, as the coulomb rule does, and the tips keep sliding.
-  model::ExperimentSpec e = model::LoadPaperConfig();
+  experiment::ExperimentSpec e = experiment::LoadPaperConfig();
   const model::TrialPoint p{DegToRad(70), DegToRad(30), 0.5};
   const auto leg_stop = [&](model::PivotImpulseRule rule) {
     e.template_settings.pivot_impulse_rule = rule;
@@ -95,12 +95,12 @@ TEST(TemplateTrial, PhaseZeroIsTheLimitFromAbove) {
   // (outcome, margin within 1e-9 J) and mirrors phase 0.5 (the leg at 0 moving toward +A_L as
   // the wings start, against toward -A_L): the other side, the same margin. On the Fig. 7 grid,
   // whole attempt and single stroke.
-  const model::ExperimentSpec e = model::LoadPaperConfig();
+  const experiment::ExperimentSpec e = experiment::LoadPaperConfig();
   int cells = 0;
   for (const bool single : {false, true}) {
     for (double w : e.grid.wing_amplitude) {
       for (double l : e.grid.leg_amplitude) {
-        model::ExperimentSpec x = e;
+        experiment::ExperimentSpec x = e;
         x.control.single_stroke = single;
         const auto run = [&](double phase) {
           return RunTemplateTrial(SpecOf(x, model::TrialPoint{w, l, phase}));
@@ -127,7 +127,7 @@ TEST(TemplateTrial, PhaseZeroIsTheLimitFromAbove) {
 TEST(TemplateTrial, APhaseZeroCellWithCoincidentStartsGivesTheLimit) {
   // `trial --phase 0 --wing-amplitude-deg 74 --leg-amplitude-deg 40 --single-stroke` failed with
   // -5.36 mJ while phase 1e-9 and 0.5 succeeded with +20.14 mJ: the same now.
-  model::ExperimentSpec e = model::LoadPaperConfig();
+  experiment::ExperimentSpec e = experiment::LoadPaperConfig();
   e.control.single_stroke = true;
   const auto run = [&](double phase) {
     return RunTemplateTrial(SpecOf(e, model::TrialPoint{DegToRad(74), DegToRad(40), phase}));
@@ -249,7 +249,7 @@ TEST(TemplateTrial, PivotWithLegHeldIsARigidPendulumOfTheRightPeriod) {
 }
 
 TEST(TemplateTrial, LedgerClosesOnEveryCellOfThePaperGrid) {
-  const model::ExperimentSpec e = model::LoadPaperConfig();
+  const experiment::ExperimentSpec e = experiment::LoadPaperConfig();
   for (std::size_t c = 0; c < model::CellCount(e.grid); ++c) {
     const model::TrialResult r = RunTemplateTrial(SpecOf(e, model::CellPoint(e.grid, c)));
     EXPECT_LT(std::abs(r.ledger.residual), test::kLedgerJ) << "cell " << c;
@@ -297,7 +297,7 @@ TEST(TemplateTrial, MirroredLegProfileGivesTheMirroredSide) {
 
 TEST(TemplateTrial, SingleStrokePredictionMatchesSimulationOnThePaperGrid) {
   // Eq. 22 claims to predict exactly the single-stroke experiment; report the cells where not.
-  model::ExperimentSpec e = model::LoadPaperConfig();
+  experiment::ExperimentSpec e = experiment::LoadPaperConfig();
   e.control.single_stroke = true;
   const std::size_t n = model::CellCount(e.grid);
   std::size_t agree = 0;
@@ -318,7 +318,7 @@ TEST(TemplateTrial, SingleStrokePredictionMatchesSimulationOnThePaperGrid) {
 }
 
 TEST(TemplateTrial, PaperEulerIsComparedNotAssumedEqual) {
-  const model::ExperimentSpec e = model::LoadPaperConfig();
+  const experiment::ExperimentSpec e = experiment::LoadPaperConfig();
   int same = 0, cells = 0;
   for (double leg : {30.0, 50.0}) {
     for (double wing : {70.0, 76.0}) {
@@ -406,7 +406,7 @@ TEST(TemplateTrial, EveryCollisionIsIsolatedAtTheGround) {
   // The state a collision is applied to comes from real steps refined to the event-time
   // tolerance: the striking tip lies at the guard (just below the ground), on every single-tip
   // collision of the paper grid.
-  const model::ExperimentSpec e = model::LoadPaperConfig();
+  const experiment::ExperimentSpec e = experiment::LoadPaperConfig();
   int collisions = 0;
   for (std::size_t c = 0; c < model::CellCount(e.grid); ++c) {
     const TrialSpec spec = SpecOf(e, model::CellPoint(e.grid, c));
