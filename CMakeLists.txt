@@ -42,3 +42,9 @@ if(PROJECT_IS_TOP_LEVEL)
   endif()
   add_subdirectory(bench)
 endif()
+
+# The arrows docs/architecture.md promises: the analysis links no engine and no runner.
+foreach(pure selfright_compare selfright_render)
+  selfright_forbid_links(${pure} selfright_template selfright_anchor selfright_bullet_anchor
+    selfright_mujoco_anchor selfright_bullet selfright_mujoco selfright_app)
+endforeach()

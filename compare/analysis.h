@@ -8,7 +8,8 @@
 #include <utility>
 #include <vector>
 
-#include "report.h"
+#include "maps.h"
+#include "results.h"
 
 namespace selfright::compare {
 

@@ -65,13 +65,12 @@ void Commit(const std::string& tmp, const std::string& path) {
   }
 }
 
-}  // namespace
-
-void RenderPng(const std::string& svg, const std::string& path, double dpi) {
-  const Svg s(svg, path);
-  const int w = static_cast<int>(std::lround(s.width_pt / 72.0 * dpi)),
-            h = static_cast<int>(std::lround(s.height_pt / 72.0 * dpi));
-  cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, w, h);
+/// The tail both renderers share: draws the figure on `surface`, writes it to `tmp` by `write`
+/// (false: it failed), frees the surface, and renames `tmp` to `path`; on any failure `tmp` is
+/// removed and the error thrown, so no half-written file is left under the figure's name.
+template <class Write>
+void DrawAndCommit(const Svg& s, cairo_surface_t* surface, double w, double h,
+                   const std::string& tmp, const std::string& path, Write write) {
   cairo_t* cr = cairo_create(surface);
   std::string error;
   try {
@@ -80,15 +79,26 @@ void RenderPng(const std::string& svg, const std::string& path, double dpi) {
     error = e.what();
   }
   cairo_destroy(cr);
-  const std::string tmp = TempName(path);
-  if (error.empty() && cairo_surface_write_to_png(surface, tmp.c_str()) != CAIRO_STATUS_SUCCESS)
-    error = "cannot write " + tmp;
+  if (error.empty() && !write()) error = "cannot write " + tmp;
   cairo_surface_destroy(surface);
   if (!error.empty()) {
     std::remove(tmp.c_str());
     throw std::runtime_error(error);
   }
   Commit(tmp, path);
+}
+
+}  // namespace
+
+void RenderPng(const std::string& svg, const std::string& path, double dpi) {
+  const Svg s(svg, path);
+  const int w = static_cast<int>(std::lround(s.width_pt / 72.0 * dpi)),
+            h = static_cast<int>(std::lround(s.height_pt / 72.0 * dpi));
+  cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, w, h);
+  const std::string tmp = TempName(path);
+  DrawAndCommit(s, surface, w, h, tmp, path, [&] {
+    return cairo_surface_write_to_png(surface, tmp.c_str()) == CAIRO_STATUS_SUCCESS;
+  });
 }
 
 void RenderPdf(const std::string& svg, const std::string& path) {
@@ -100,23 +110,10 @@ void RenderPdf(const std::string& svg, const std::string& path) {
   // The date is fixed to the Unix epoch; the run's own time is in manifest.json.
   cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_CREATE_DATE, "1970-01-01T00:00:00Z");
   cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_CREATOR, "selfright");
-  cairo_t* cr = cairo_create(surface);
-  std::string error;
-  try {
-    s.Draw(cr, s.width_pt, s.height_pt, path);
-  } catch (const std::runtime_error& e) {
-    error = e.what();
-  }
-  cairo_destroy(cr);
-  cairo_surface_finish(surface);
-  if (error.empty() && cairo_surface_status(surface) != CAIRO_STATUS_SUCCESS)
-    error = "cannot write " + tmp;
-  cairo_surface_destroy(surface);
-  if (!error.empty()) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error(error);
-  }
-  Commit(tmp, path);
+  DrawAndCommit(s, surface, s.width_pt, s.height_pt, tmp, path, [&] {
+    cairo_surface_finish(surface);
+    return cairo_surface_status(surface) == CAIRO_STATUS_SUCCESS;
+  });
 }
 
 // LeakSanitizer (the sanitizer presets only): fontconfig, which librsvg and pango load for the

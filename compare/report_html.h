@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-#include "report.h"
+#include "results.h"
 
 namespace selfright::compare {
 

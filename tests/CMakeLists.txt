@@ -35,6 +35,8 @@ endif()
 selfright_test(config_test LINK selfright_experiment SOURCES experiment/config_test.cpp)
 selfright_test(actuation_test LINK selfright_model SOURCES template/model/actuation_test.cpp)
 selfright_test(engines_test LINK selfright_model SOURCES template/model/engines_test.cpp)
+selfright_test(vocabulary_test LINK selfright_template selfright_experiment_spec
+  SOURCES template/model/vocabulary_test.cpp)
 selfright_test(contact_test LINK selfright_template SOURCES template/dynamics/contact_test.cpp)
 selfright_test(simulator_test LINK selfright_template selfright_experiment
   SOURCES template/dynamics/simulator_test.cpp)

@@ -117,20 +117,6 @@ int Unknowns(const TipModes& modes) {
 
 }  // namespace
 
-const char* TipModeName(TipMode m) {
-  switch (m) {
-    case TipMode::kOff:
-      return "off";
-    case TipMode::kStick:
-      return "stick";
-    case TipMode::kSlideNeg:
-      return "slide-";
-    case TipMode::kSlidePos:
-      return "slide+";
-  }
-  return "?";
-}
-
 std::string ModesName(const TipModes& modes) {
   return std::string(TipModeName(modes[0])) + "/" + TipModeName(modes[1]);
 }

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "kinematics.h"
+#include "model/vocabulary.h"
 
 namespace selfright::tmpl {
 
@@ -13,7 +14,13 @@ namespace selfright::tmpl {
 enum class TipMode { kOff, kStick, kSlideNeg, kSlidePos };
 using TipModes = std::array<TipMode, 2>;  ///< indexed by model::Tip (left, right)
 
-const char* TipModeName(TipMode m);
+inline constexpr model::NameTable<TipMode, 4> kTipModeNames{{
+    {TipMode::kOff, "off"},
+    {TipMode::kStick, "stick"},
+    {TipMode::kSlideNeg, "slide-"},
+    {TipMode::kSlidePos, "slide+"},
+}};
+constexpr const char* TipModeName(TipMode m) { return model::NameIn(kTipModeNames, m); }
 std::string ModesName(const TipModes& modes);  ///< "left/right", e.g. "stick/off"
 inline double SlideSign(TipMode m) { return m == TipMode::kSlidePos ? 1.0 : -1.0; }
 inline bool IsSliding(TipMode m) { return m == TipMode::kSlidePos || m == TipMode::kSlideNeg; }

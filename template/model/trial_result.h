@@ -18,7 +18,14 @@ enum class Outcome {
   kNumericalFault,       ///< NaN, blow-up, integrator failure: see reason
 };
 
-const char* OutcomeName(Outcome o);
+inline constexpr NameTable<Outcome, 5> kOutcomeNames{{
+    {Outcome::kSuccess, "success"},
+    {Outcome::kSuccessWhileClosing, "success_while_closing"},
+    {Outcome::kFailure, "failure"},
+    {Outcome::kEventCap, "event_cap"},
+    {Outcome::kNumericalFault, "numerical_fault"},
+}};
+constexpr const char* OutcomeName(Outcome o) { return NameIn(kOutcomeNames, o); }
 inline bool IsSuccess(Outcome o) { return o == Outcome::kSuccess; }
 /// A success, a success while closing or a failure: the outcomes a map can hold.
 inline bool IsValidOutcome(Outcome o) {
@@ -63,7 +70,22 @@ enum class EventKind {
   kLegStop,         ///< a leg stroke stops
   kContactOnset,    ///< an anchor's part starts touching the ground
 };
-const char* EventKindName(EventKind k);
+inline constexpr NameTable<EventKind, 13> kEventKindNames{{
+    {EventKind::kCollision, "collision"},
+    {EventKind::kLiftoff, "liftoff"},
+    {EventKind::kSlip, "slip"},
+    {EventKind::kSlideStop, "slide_stop"},
+    {EventKind::kContactMode, "contact_mode"},
+    {EventKind::kPainleveJam, "painleve_jam"},
+    {EventKind::kWingStart, "wing_start"},
+    {EventKind::kWingStop, "wing_stop"},
+    {EventKind::kWingCloseStart, "wing_close_start"},
+    {EventKind::kWingCloseStop, "wing_close_stop"},
+    {EventKind::kLegStart, "leg_start"},
+    {EventKind::kLegStop, "leg_stop"},
+    {EventKind::kContactOnset, "contact_onset"},
+}};
+constexpr const char* EventKindName(EventKind k) { return NameIn(kEventKindNames, k); }
 
 /// One hybrid event (x- / x+ notation): time, step, kind, tip, energy change and its split.
 struct EventRecord {
