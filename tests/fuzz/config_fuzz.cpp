@@ -14,6 +14,7 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace selfright::model;
+  using namespace selfright::experiment;
   const std::string input(reinterpret_cast<const char*>(data), size);
   const std::size_t split = input.find('\xff');
   const std::string text = input.substr(0, split);
