@@ -56,6 +56,7 @@ selfright_test(report_html_test LINK selfright_compare SOURCES compare/report_ht
 selfright_test(view_test LINK selfright_compare selfright_template selfright_experiment
   SOURCES compare/view_test.cpp)
 selfright_test(trial_view_test LINK selfright_app SOURCES app/trial_view_test.cpp)
+selfright_test(engine_registry_test LINK selfright_app SOURCES app/engine_registry_test.cpp)
 selfright_test(explain_test LINK selfright_app SOURCES compare/explain_test.cpp)
 
 # CLI smoke tests (plain add_test): help, version, a bad config, a tiny run end to end.
