@@ -454,7 +454,8 @@ Command AddTrial(CLI::App& app) {
   trial->add_flag("--json", ta->json, "print one JSON object instead of the table");
   trial->add_option("--trajectory", ta->trajectory,
                     "write the trajectory CSV to this file (- for stdout; with --engine all, "
-                    "FILE_ENGINE.csv each)");
+                    "FILE_ENGINE.csv each); a template event gives two rows at its instant, "
+                    "before and after it");
   trial->add_option("--sample-hz", ta->sample_hz,
                     "sample the trajectory uniformly at this rate, with velocities, in [1, 100000] "
                     "(default with --view: 1000)");

@@ -461,9 +461,23 @@ std::vector<model::TrajectorySample> ResampleUniform(const std::vector<model::Tr
   if (in.empty() || !(hz > 0)) return out;
   const double t0 = in.front().t, t1 = in.back().t;
   const auto n = static_cast<long>(std::floor((t1 - t0) * hz + 1e-9));
-  std::size_t j = 0;  // the segment [in[j], in[j + 1]] holding t
+  std::size_t j = 0;     // the segment [in[j], in[j + 1]] holding t
+  std::size_t jump = 0;  // the next record that may start a jump (records at one instant)
+  // Every jump up to `t` (or before it, strictly), each record of it at its instant, in order.
+  const auto jumps_until = [&](double t, bool including) {
+    bool at_t = false;
+    for (; jump + 1 < in.size() && (in[jump].t < t || (including && in[jump].t == t)); ++jump) {
+      if (in[jump + 1].t != in[jump].t) continue;
+      at_t = at_t || in[jump].t == t;
+      out.push_back(in[jump]);
+      while (jump + 1 < in.size() && in[jump + 1].t == in[jump].t) out.push_back(in[++jump]);
+    }
+    return at_t;
+  };
   for (long k = 0; k <= n; ++k) {
     const double t = t0 + static_cast<double>(k) / hz;
+    // An impulse is kept as both its records at its own instant, never interpolated across.
+    if (jumps_until(t, true)) continue;
     // The last record at or before t, then the next one strictly after it (an impulse records
     // the same instant twice: before and after; the later record is the state from then on).
     while (j + 1 < in.size() && in[j + 1].t <= t) ++j;
@@ -497,6 +511,7 @@ std::vector<model::TrajectorySample> ResampleUniform(const std::vector<model::Tr
     s.roll_rate = lerp(a.roll_rate, b.roll_rate);
     out.push_back(s);
   }
+  jumps_until(t1, true);  // an impulse after the last uniform sample
   return out;
 }
 

@@ -100,7 +100,8 @@ std::string TrajectoryCsv(const std::vector<model::TrajectorySample>& samples);
 /// Hermite interpolation with the recorded velocities (the integrator's own dense output for
 /// them), wing and leg angles, energies and velocities linearly (the angles are piecewise linear
 /// in time and the template's steps end at every motor breakpoint). Modes are the record's at or
-/// before t.
+/// before t. An impulse (records at one instant: before and after it) is kept as those records
+/// at its own instant, between the uniform samples around it, and never interpolated across.
 std::vector<model::TrajectorySample> ResampleUniform(
     const std::vector<model::TrajectorySample>& samples, double hz);
 

@@ -76,8 +76,13 @@ def test_a_trial_has_its_trajectory_as_arrays():
     t = selfright.trial(wing_amplitude_deg=76, leg_amplitude_deg=40, phase=0.5, sample_hz=100)
     traj = t.trajectory
     assert list(traj.columns[:3]) == ["t_s", "mode", "x_B_m"]
-    dt = np.diff(traj["t_s"].to_numpy())
-    assert np.allclose(dt, 0.01)
+    ts = traj["t_s"].to_numpy()
+    assert np.all(np.diff(ts) >= 0)
+    # Uniform samples 10 ms apart; an event's two rows (before and after it) at its own instant.
+    on_grid = np.isclose(ts * 100, np.round(ts * 100), rtol=0, atol=1e-9)
+    assert np.allclose(np.diff(np.unique(ts[on_grid])), 0.01)
+    _, counts = np.unique(ts[~on_grid], return_counts=True)
+    assert len(counts) > 0 and (counts >= 2).all()
     assert traj["t_s"].iloc[-1] <= t.t_end_s + 1e-12
     # Energy: the columns add up.
     total = traj["kinetic_J"] + traj["potential_J"]

@@ -120,6 +120,8 @@ class Simulator {
   void StrokeBoundaries(double t, bool stop_side, double impulsive_leg_work);
   bool CheckSuccessNow();
   void Record();
+  /// Records the state just after an event at the instant the last row has (its pre-event side).
+  void RecordAfterEvent();
   void Fault(const std::string& why) {
     done_ = true;
     res_.outcome = Outcome::kNumericalFault;

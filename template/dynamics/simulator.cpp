@@ -77,6 +77,14 @@ void Simulator::Record() {
                               grounded() ? "grounded" : ModesName(modes_), y_(3), y_(4), y_(5)});
 }
 
+void Simulator::RecordAfterEvent() {
+  if (!trajectory_ || trajectory_->empty() || trajectory_->back().t != t_) return;
+  // The drive rates from this instant on, as the next step will run with them.
+  phase_omega_w_ = profile_.wing().Rate(t_);
+  phase_omega_l_ = profile_.leg().Rate(t_);
+  Record();
+}
+
 model::TrialResult Simulator::Run() {
   const double t_end = profile_.t_end();
   // At rest on the ground, wings closed (theta_W = 0, so z_B = 0), leg up (Sec. IV).
@@ -84,6 +92,7 @@ model::TrialResult Simulator::Run() {
   res_.ledger.E_initial = EnergyOf(CalcKinematics(robot_, q(), qd(), Drive{}));
   Record();
   ActuationEvents(0.0);
+  RecordAfterEvent();
   while (!done_) {
     if (events_ > spec_.settings.max_events) {
       done_ = true;
@@ -127,6 +136,9 @@ model::TrialResult Simulator::Run() {
     } else {
       ActuationEvents(t_bp);
     }
+    // The state after the event, at the same instant as the step's last row (the state before
+    // it): an impulse is a jump, and the trajectory keeps both sides of it.
+    if (!done_) RecordAfterEvent();
   }
   Finalize();
   return res_;

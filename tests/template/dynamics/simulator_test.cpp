@@ -67,6 +67,42 @@ TEST(TemplateTrial, PaperPivotRuleLetsTheTipsSlideAtALegStopWhileTheWingsOpen) {
   EXPECT_LT(pivot.motor_work, paper.motor_work - 5e-3);  // 5.3 against 15.8 mJ
 }
 
+TEST(TemplateTrial, EveryImpulseKeepsBothSidesInTheTrajectory) {
+  // (76, 50, 0.25) single stroke: the leg starts at 0.325 s while the wings open, and the paper
+  // rule's impulse there adds 40 mJ. The raw trajectory has the state before and after each
+  // event at its instant, and the energy between the two is the events' own dE there.
+  const experiment::ExperimentSpec e = experiment::LoadPaperConfig();
+  experiment::ExperimentSpec one = e;
+  one.control.single_stroke = true;
+  const model::TrialPoint p{DegToRad(76), DegToRad(50), 0.25};
+  std::vector<model::TrajectorySample> traj;
+  const model::TrialResult r = RunTemplateTrial(SpecOf(one, p), &traj);
+  const auto energy = [](const model::TrajectorySample& s) { return s.kinetic + s.potential; };
+  std::size_t checked = 0;
+  for (std::size_t i = 0; i < r.events.size(); ++i) {
+    const double t = r.events[i].t;
+    if (i > 0 && r.events[i - 1].t == t) continue;  // an instant's events together
+    double dE = 0;
+    for (std::size_t k = i; k < r.events.size() && r.events[k].t == t; ++k) dE += r.events[k].dE;
+    std::vector<const model::TrajectorySample*> at;
+    for (const auto& s : traj) {
+      if (s.t == t) at.push_back(&s);
+    }
+    if (t >= r.t_end) continue;  // the trial's last instant records no state after it
+    ASSERT_GE(at.size(), 2u) << "event at t = " << t;
+    EXPECT_NEAR(energy(*at.back()) - energy(*at.front()), dE, 1e-9) << "t = " << t;
+    ++checked;
+  }
+  EXPECT_GT(checked, 5u);
+  // The leg start at 0.325 s: both rows, 40.46 mJ apart.
+  std::vector<const model::TrajectorySample*> start;
+  for (const auto& s : traj) {
+    if (std::abs(s.t - 0.325) < 1e-12) start.push_back(&s);
+  }
+  ASSERT_EQ(start.size(), 2u);
+  EXPECT_NEAR(energy(*start[1]) - energy(*start[0]), 0.04046, 5e-5);
+}
+
 TEST(TemplateTrial, FreeFlightIsAParabolaAndTheLegDoesNoWork) {
   const TrialSpec spec = Spec(76, 40, 0.5);
   std::vector<model::TrajectorySample> traj;
