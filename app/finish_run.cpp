@@ -40,6 +40,8 @@ namespace selfright::app {
 
 namespace fs = std::filesystem;
 
+namespace {
+
 /// Bisection of each anchor's success boundary along wing amplitude at each leg amplitude and
 /// phase, for each attempt: starts from the grid's last failure and the next amplitude (which
 /// succeeds) and halves the bracket `steps` times with fresh trials of that anchor.
@@ -75,6 +77,8 @@ compare::RefinedBoundaries RefineAnchorBoundaries(const experiment::ExperimentSp
   }
   return out;
 }
+
+}  // namespace
 
 void WriteFigures(const fs::path& dir,
                   const std::vector<std::pair<std::string, std::string>>& figures,
@@ -117,6 +121,8 @@ std::string ProvenanceMarkdown(const experiment::ExperimentSpec& spec) {
          "); effective config and library versions in `manifest.json`.\n";
 }
 
+namespace {
+
 /// The report's settings line: what each engine ran with (every setting: manifest.json).
 std::string SettingsLine(const experiment::ExperimentSpec& spec) {
   std::ostringstream prov;
@@ -157,6 +163,8 @@ int CheckThresholds(const experiment::ExperimentSpec& spec, const nlohmann::json
   }
   return rc;
 }
+
+}  // namespace
 
 /// The comparison stage of a finished run, from its results.csv (read back from the folder, so
 /// the table is never held as text): maps, pairings, figures, report, thresholds, then

@@ -49,6 +49,8 @@ std::string OutFolder(const std::string& out, const experiment::ExperimentSpec& 
   return "results/" + spec.name + "-" + stamp + suffix;
 }
 
+namespace {
+
 /// A name this process or an earlier one wrote while making a file (WriteFileAtomic's
 /// NAME.tmp-PID), or the folder lock: neither is a user's file.
 bool IsOurScratch(const fs::path& p) {
@@ -58,6 +60,8 @@ bool IsOurScratch(const fs::path& p) {
   return at != std::string::npos && at + 5 < name.size() &&
          name.find_first_not_of("0123456789", at + 5) == std::string::npos;
 }
+
+}  // namespace
 
 std::runtime_error FolderEnvironmentError(const fs::path& p, const std::string& what, int err) {
   return std::runtime_error(what + " " + p.string() + ": " + std::strerror(err));

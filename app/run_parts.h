@@ -41,20 +41,7 @@ std::string JsonString(const nlohmann::json& j, const char* key);
 
 std::vector<Sweep> SweepsOf(const experiment::ExperimentSpec& spec);
 
-model::TrialResult RunCell(const experiment::ExperimentSpec& spec, const Sweep& s,
-                           std::size_t cell);
-
 std::vector<std::string> SweptKeys(const experiment::ExperimentSpec& spec);
-
-/// Whether a [grid.sweep] key changes what an engine computes: a key of another engine's own
-/// table ([template], [bullet], [mujoco]; [anchor] for the template) does not.
-bool SweptKeyAffects(const std::string& key, model::Engine e);
-
-/// The cells whose trials of `engine` are the same trial as cell `c0`'s: those that differ from
-/// it only in swept keys the engine does not read (a template rule swept beside the
-/// anchors runs each anchor once). `c0` is the representative: those digits at 0.
-std::vector<std::size_t> SameTrialCells(const experiment::ExperimentSpec& spec,
-                                        model::Engine engine, std::size_t c0);
 
 /// The representative of a cell's group (its digits of keys the engine does not read at 0).
 std::size_t RepresentativeCell(const experiment::ExperimentSpec& spec, model::Engine engine,
@@ -71,8 +58,6 @@ std::optional<RowKey> KeyOfRow(const std::string& line);
 
 /// The complete lines of a text (a last line without its newline is dropped).
 std::vector<std::string> CompleteLines(const std::string& text);
-
-std::string RowSum(const std::string& row_text);
 
 /// A results row (with its newline) as cells.partial.csv keeps it.
 std::string WithRowSum(const std::string& line);
@@ -91,29 +76,10 @@ std::string PartialRowProblem(const experiment::ExperimentSpec& spec,
 std::string CellList(const std::vector<std::size_t>& cells, std::size_t limit = 12);
 
 // output_folder.cpp
-/// A name this process or an earlier one wrote while making a file (WriteFileAtomic's
-/// NAME.tmp-PID), or the folder lock: neither is a user's file.
-bool IsOurScratch(const std::filesystem::path& p);
-
 std::runtime_error FolderEnvironmentError(const std::filesystem::path& p, const std::string& what,
                                           int err);
 
 // finish_run.cpp
-/// Bisection of each anchor's success boundary along wing amplitude at each leg amplitude and
-/// phase, for each attempt: starts from the grid's last failure and the next amplitude (which
-/// succeeds) and halves the bracket `steps` times with fresh trials of that anchor.
-compare::RefinedBoundaries RefineAnchorBoundaries(const experiment::ExperimentSpec& spec,
-                                                  const std::vector<compare::ResultRow>& rows,
-                                                  int steps, int threads);
-
-/// The report's settings line: what each engine ran with (every setting: manifest.json).
-std::string SettingsLine(const experiment::ExperimentSpec& spec);
-
-/// The config's agreement thresholds against the report's maps: 1 when one is missed, each miss
-/// a line in `lines`.
-int CheckThresholds(const experiment::ExperimentSpec& spec, const nlohmann::json& agreement,
-                    std::string* threshold_lines);
-
 /// The comparison stage of a finished run, from its results.csv (read back from the folder, so
 /// the table is never held as text): maps, pairings, figures, report, thresholds, then
 /// manifest.json last (it marks the folder complete). Shared by run and merge, so a merged

@@ -73,6 +73,8 @@ std::vector<Sweep> SweepsOf(const experiment::ExperimentSpec& spec) {
   return sweeps;
 }
 
+namespace {
+
 model::TrialResult RunCell(const experiment::ExperimentSpec& spec, const Sweep& s,
                            std::size_t cell) {
   experiment::ExperimentSpec e = experiment::SpecForCell(spec, cell);
@@ -82,11 +84,15 @@ model::TrialResult RunCell(const experiment::ExperimentSpec& spec, const Sweep& 
   return RunEngineTrial(s.engine, e, p);
 }
 
+}  // namespace
+
 std::vector<std::string> SweptKeys(const experiment::ExperimentSpec& spec) {
   std::vector<std::string> keys;
   for (const auto& sw : spec.grid.sweep) keys.push_back(sw.key);
   return keys;
 }
+
+namespace {
 
 /// Whether a [grid.sweep] key changes what an engine computes: a key of another engine's own
 /// table ([template], [bullet], [mujoco]; [anchor] for the template) does not.
@@ -117,6 +123,8 @@ std::vector<std::size_t> SameTrialCells(const experiment::ExperimentSpec& spec,
   }
   return cells;
 }
+
+}  // namespace
 
 /// The representative of a cell's group (its digits of keys the engine does not read at 0).
 std::size_t RepresentativeCell(const experiment::ExperimentSpec& spec, model::Engine engine,
@@ -188,6 +196,8 @@ std::vector<std::string> CompleteLines(const std::string& text) {
 /// trusts no row that was edited or damaged: "...,row_sum=<16 hex digits of FNV-1a 64>".
 constexpr const char* kRowSumTag = "row_sum=";
 
+namespace {
+
 std::string RowSum(const std::string& row_text) {
   std::uint64_t h = 14695981039346656037ull;  // FNV-1a 64 offset basis
   for (const char c : row_text) {
@@ -198,6 +208,8 @@ std::string RowSum(const std::string& row_text) {
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
   return buf;
 }
+
+}  // namespace
 
 /// A results row (with its newline) as cells.partial.csv keeps it.
 std::string WithRowSum(const std::string& line) {
