@@ -10,6 +10,7 @@
 #include "model/actuation.h"
 #include "model/frames.h"
 #include "model/number_format.h"
+#include "physical_validity.h"
 
 namespace selfright::anchor {
 
@@ -145,6 +146,11 @@ class AnchorTrial {
   void Sample(const StepRecord& s);
   void Finish();
   void FinishBudget();
+  /// The physical-validity checks (physical_validity.h): a trial that fails one is invalid.
+  void JudgeValidity();
+  /// The potential energy of the robot at rest on both tips with its wings open and the leg at
+  /// `theta_leg` (the anchor's own masses: the wing rods' centres (R / 2) sin A_W above the tips).
+  double RestPotential(double theta_leg) const;
 
   const AnchorTrialSpec& spec_;
   const AnchorSettings& as_;
@@ -165,7 +171,11 @@ class AnchorTrial {
   TrialResult res_;
 
   std::array<double, kAnchorParts> joint_work_{};
-  double ground_work_total_ = 0, step_residual_max_ = 0;
+  double ground_work_total_ = 0, ground_normal_work_ = 0, step_residual_max_ = 0;
+  WorkTrace ground_trace_, friction_trace_;  ///< the ground's work and friction's, from the start
+  double leg_angle_at_e0_ = 0;               ///< rad, the leg's angle when the wings stopped
+  double penetration_ = 0;                   ///< m, the deepest part at the last step's end
+  double contact_store_ = 0;  ///< J, the largest normal force times depth (physical_validity.h)
   std::array<bool, kAnchorParts> touching_{};
   double cross_start_ = -1;
   int cross_side_ = 0;
@@ -208,6 +218,8 @@ AnchorTrial::AnchorTrial(const AnchorTrialSpec& spec, const std::string& engine_
   // grows as dt shrinks.
   t_begin_ = as_.start_before_ramp ? -half_ : 0.0;
   touching_ = engine_->observation().touching;
+  ground_trace_ = WorkTrace(t_begin_);
+  friction_trace_ = WorkTrace(t_begin_);
   next_sample_ = t_begin_;
   t_stop_wing_ = prof_.t_wing_stop() + half_;
   Windows();
@@ -290,13 +302,22 @@ void AnchorTrial::Observe(StepRecord& s) {
     motor_work += w.joint[static_cast<std::size_t>(j)];
   }
   s.motor_work = motor_work;
+  const double depth_before = penetration_;
   ground_work_total_ += w.ground;
+  ground_normal_work_ += w.ground_normal;
+  ground_trace_.Add(s.t1, w.ground);
+  friction_trace_.Add(s.t1, w.ground - w.ground_normal);
   step_residual_max_ =
       std::max(step_residual_max_, std::abs((s.e_after - s.e_before) - motor_work - w.ground));
   BudgetTerms(s, w.joint[kAnchorLeg], w.ground);
   ContactEvents(s);
   touching_ = engine_->observation().touching;
   Diagnostics(s);
+  penetration_ = s.penetration;
+  // The step's mean normal force on the deeper of its two ends.
+  contact_store_ =
+      std::max(contact_store_,
+               w.ground_normal_impulse / dt_ * std::max(0.0, std::max(depth_before, penetration_)));
 }
 
 void AnchorTrial::BudgetTerms(const StepRecord& s, double leg_w, double ground) {
@@ -319,7 +340,19 @@ void AnchorTrial::BudgetTerms(const StepRecord& s, double leg_w, double ground) 
   }
   if (!e0_taken_ && s.t1 >= t_stop_wing_ - kTimeSlack) {
     e0_taken_ = true;
-    B.E0 = s.e_after;
+    // What the wing springs hold is the wings' energy too: they give it to the robot after the
+    // stop (0 for the rigid drive).
+    const AnchorObservation& o = engine_->observation();
+    B.E_spring = 0;
+    if (HasWingSpring(as_)) {
+      for (const int i : {kAnchorLeftWing, kAnchorRightWing}) {
+        const auto u = static_cast<std::size_t>(i);
+        const double stretch = s.drive.angle_end[u] - o.joint_angle[u];
+        B.E_spring += 0.5 * as_.wing_spring_stiffness * stretch * stretch;
+      }
+    }
+    B.E0 = s.e_after + B.E_spring;
+    leg_angle_at_e0_ = o.joint_angle[kAnchorLeg];
     // A bad phase: the first stroke was already running when the wings stopped.
     if (k1_ >= 0 && strokes[static_cast<std::size_t>(k1_)].t_start < prof_.t_wing_stop())
       B.W_leg_before = stroke_leg_work_;
@@ -450,13 +483,60 @@ void AnchorTrial::Finish() {
   L.E_final = Energy(engine_->observation());
   L.wing_motor_work = joint_work_[kAnchorLeftWing] + joint_work_[kAnchorRightWing];
   L.leg_motor_work = joint_work_[kAnchorLeg];
-  L.impact_work = ground_work_total_;
-  L.residual = L.E_final - L.E_initial - (L.wing_motor_work + L.leg_motor_work + L.impact_work);
+  // The ground's work in its normal and its friction parts; the residual closes on their sum as
+  // the engine summed it.
+  L.impact_work = ground_normal_work_;
+  L.friction_work = ground_work_total_ - ground_normal_work_;
+  L.residual =
+      L.E_final - L.E_initial - (L.wing_motor_work + L.leg_motor_work + ground_work_total_);
+  D.ground_work_peak = ground_trace_.peak();
+  D.ground_work_rise = ground_trace_.rise();
+  D.friction_work_rise = friction_trace_.rise();
+  D.contact_store = contact_store_;
   D.wing_motor_work = L.wing_motor_work;
   D.leg_motor_work = L.leg_motor_work;
   D.max_step_residual = step_residual_max_;
   engine_->AddDiagnostics(D);
   FinishBudget();
+  JudgeValidity();
+}
+
+double AnchorTrial::RestPotential(double theta_leg) const {
+  const double tw = spec_.point.wing_amplitude;
+  const AnchorLeg leg = AnchorLegOf(spec_.robot, spec_.anchor);
+  const double M = spec_.robot.body_mass, m = leg.mass, R = spec_.robot.wing_length, r = leg.com;
+  const double mw = spec_.anchor.wing_mass;
+  return g_ * (M * R * std::sin(tw) + m * (R * std::sin(tw) + r * std::cos(theta_leg)) +
+               2.0 * mw * 0.5 * R * std::sin(tw));
+}
+
+void AnchorTrial::JudgeValidity() {
+  const EnergyBudget& B = res_.budget;
+  ValidityInput in;
+  in.ground = ground_trace_;
+  in.friction = friction_trace_;
+  in.store.rigid_tolerance = kValidityEnergyTolerance;
+  in.store.elastic = contact_store_;
+  in.e0_taken = e0_taken_;
+  in.t_wing_stop = t_stop_wing_;
+  in.E0 = B.E0;
+  in.E_rest = RestPotential(leg_angle_at_e0_);
+  const auto& strokes = prof_.strokes();
+  if (k1_ >= 0 && B.complete) {
+    const auto& st = strokes[static_cast<std::size_t>(k1_)];
+    in.stroke_stopped = true;
+    in.t_leg_stop = st.t_stop;
+    in.W_stop = B.W_stop;
+    // While the stop ramp slows the leg from its stroke rate to rest it covers rate * ramp / 2;
+    // over that angle the leg's weight (torque at most m g r) can do that much work against the
+    // motor's braking, which the motor then returns (0 for an instantaneous stop).
+    const AnchorLeg leg = AnchorLegOf(spec_.robot, spec_.anchor);
+    in.W_stop_bound = leg.moment * g_ * std::abs(prof_.leg().RateBefore(st.t_stop)) * 0.5 * ramp_;
+  }
+  const std::string why = PhysicalValidityReason(in);
+  if (why.empty() || !IsValidOutcome(res_.outcome)) return;
+  res_.reason = why + " (the trial would have been " + OutcomeName(res_.outcome) + ")";
+  res_.outcome = Outcome::kInvalid;
 }
 
 void AnchorTrial::FinishBudget() {
@@ -469,13 +549,9 @@ void AnchorTrial::FinishBudget() {
     B.complete = res_.t_end >= s.t_stop + half_;
   }
   const double tw = spec_.point.wing_amplitude;
-  const AnchorLeg leg = AnchorLegOf(spec_.robot, spec_.anchor);  // its mass at its CoM, r
-  const double M = spec_.robot.body_mass, m = leg.mass, R = spec_.robot.wing_length, r = leg.com;
-  // The potential minimum at rest on both tips, of the anchor's own masses: the wing rods' centres
-  // sit (R / 2) sin A_W above the tip centres (the template's wings are massless).
-  const double mw = spec_.anchor.wing_mass;
-  B.E_min = g_ * (M * R * std::sin(tw) + m * (R * std::sin(tw) + r * std::cos(B.theta_L_end)) +
-                  2.0 * mw * 0.5 * R * std::sin(tw));
+  // The potential minimum at rest on both tips, of the anchor's own masses (the template's wings
+  // are massless).
+  B.E_min = RestPotential(B.theta_L_end);
   B.E_barrier = AnchorBarrier(spec_, tw, B.theta_L_end);
   B.W_leg = B.W_start + B.W_rotation + B.W_stop;
   if (e0_taken_) {

@@ -74,7 +74,9 @@ struct AnchorObservation {
 /// Work done on the robot over the last step, J.
 struct AnchorStepWork {
   std::array<double, kAnchorParts> joint{};  ///< each joint drive ([kAnchorBody] unused)
-  double ground = 0;                         ///< the ground's contact forces or impulses
+  double ground = 0;                         ///< the ground's contact forces or impulses, in all
+  double ground_normal = 0;          ///< of that, their normal components; the rest is friction's
+  double ground_normal_impulse = 0;  ///< N s, the ground's normal impulse on the robot in the step
 };
 
 /// The joint references of one step from t to t1 (template convention), on the ramped profiles.

@@ -273,13 +273,8 @@ std::string PartialRowProblem(const experiment::ExperimentSpec& spec,
     return "setting '" + r.setting + "' is not cell " + std::to_string(r.cell) + "'s ('" +
            experiment::CellSetting(spec, r.cell) + "')";
   }
-  bool known = false;
-  for (model::Outcome o :
-       {model::Outcome::kSuccess, model::Outcome::kSuccessWhileClosing, model::Outcome::kFailure,
-        model::Outcome::kEventCap, model::Outcome::kNumericalFault}) {
-    known = known || r.outcome == model::OutcomeName(o);
-  }
-  if (!known) return "outcome '" + r.outcome + "' is not one selfright writes";
+  if (!model::FindName(model::kOutcomeNames, r.outcome))
+    return "outcome '" + r.outcome + "' is not one selfright writes";
   return "";
 }
 

@@ -418,8 +418,9 @@ void Progress::Print(bool last) {
 // Sweep.BulletResultsAreIdenticalInWorkerProcesses.
 namespace selfright::model {
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(EnergyBudget, W_wing, W_leg, W_start, W_rotation, W_stop,
-                                   W_leg_before, E_collision, E_cum, E_barrier, margin, E0, E_min,
-                                   theta_L_end, first_stroke, window_start, window_end, complete)
+                                   W_leg_before, E_collision, E_cum, E_barrier, margin, E0,
+                                   E_spring, E_min, theta_L_end, first_stroke, window_start,
+                                   window_end, complete)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(EventRecord, t, step, kind, tip, dE, contact_work, motor_work,
                                    modes_before, modes_after)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Ledger, E_initial, E_final, wing_motor_work, leg_motor_work,
@@ -429,8 +430,10 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(AnchorDiagnostics, max_tracking_error_wing,
                                    max_tracking_error_leg, max_penetration, max_out_of_plane,
                                    contact_onsets, liftoffs, wing_tip_liftoffs_before_wing_stop,
                                    wing_motor_work, leg_motor_work, contact_onset_loss, ramp,
-                                   max_step_residual, solver_fallbacks, solver_unsettled,
-                                   solver_jams, solver_bracketed, impact_steps, present)
+                                   max_step_residual, ground_work_peak, ground_work_rise,
+                                   friction_work_rise, contact_store, solver_fallbacks,
+                                   solver_unsettled, solver_jams, solver_bracketed, impact_steps,
+                                   present)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrialResult, engine, outcome, reason, side, t_success,
                                    success_stroke, predicted_success, budget, ledger, events,
                                    counts, anchor, t_end, steps)

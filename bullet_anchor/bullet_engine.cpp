@@ -340,9 +340,9 @@ class Scene {
   }
   /// Work of the ground's impulses on the robot over the last step: each manifold point's normal
   /// and friction impulses times the mean (pre/post) velocity of the robot point it acts on.
-  double GroundWork(const std::array<btVector3, kParts>& v0,
-                    const std::array<btVector3, kParts>& w0) {
-    double work = 0;
+  GroundWorkParts GroundWork(const std::array<btVector3, kParts>& v0,
+                             const std::array<btVector3, kParts>& w0) {
+    GroundWorkParts work;
     const int n = dispatcher_.getNumManifolds();
     for (int k = 0; k < n; ++k) {
       const btPersistentManifold* m = dispatcher_.getManifoldByIndexInternal(k);
@@ -450,7 +450,10 @@ class BulletEngine final : public anchor::AnchorEngine {
         work_.joint[u] +=
             (scene_.JointPower(j, v0, w0) + tau[u] * 0.5 * (rate0[u] + scene_.JointRate(j))) * h;
       }
-      work_.ground += scene_.GroundWork(v0, w0);  // from the contact impulses themselves
+      const GroundWorkParts g = scene_.GroundWork(v0, w0);  // from the contact impulses themselves
+      work_.ground += g.total;
+      work_.ground_normal += g.normal;
+      work_.ground_normal_impulse += g.normal_impulse;
     }
     Observe();
   }

@@ -165,7 +165,10 @@ class MultiBodyEngine final : public anchor::AnchorEngine {
             motors_[static_cast<std::size_t>(j)]->getAppliedImpulse(0) * 0.5 *
             (qd0[static_cast<std::size_t>(l)] + mb_->getJointVel(l));
       }
-      work_.ground += GroundWork();
+      const GroundWorkParts g = GroundWork();
+      work_.ground += g.total;
+      work_.ground_normal += g.normal;
+      work_.ground_normal_impulse += g.normal_impulse;
     }
     const double wrapped = AngleOf(*mb_, kBodyLink);
     roll_ += model::WrapToPi(wrapped - roll_);
@@ -292,8 +295,8 @@ class MultiBodyEngine final : public anchor::AnchorEngine {
 
   /// Work of the ground's impulses over the last step: each manifold point's normal and friction
   /// impulses times the mean (pre/post) velocity of the robot point it acts on.
-  double GroundWork() const {
-    double work = 0;
+  GroundWorkParts GroundWork() const {
+    GroundWorkParts work;
     const int n = dispatcher_.getNumManifolds();
     for (int k = 0; k < n; ++k) {
       const btPersistentManifold* m = dispatcher_.getManifoldByIndexInternal(k);

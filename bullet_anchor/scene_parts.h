@@ -139,21 +139,38 @@ struct SolverBox {
   Coulomb* coulomb = nullptr;  ///< set for the Coulomb-consistent MLCP
 };
 
+/// The work of the ground on the robot over a step, J: in all and of its normal impulses alone
+/// (the rest is friction's: total - normal, so the total keeps its own rounding).
+/// The normal impulse (N s) comes with it: what the contact's stored energy is bounded by.
+struct GroundWorkParts {
+  double total = 0, normal = 0, normal_impulse = 0;
+  GroundWorkParts& operator+=(const GroundWorkParts& o) {
+    total += o.total;
+    normal += o.normal;
+    normal_impulse += o.normal_impulse;
+    return *this;
+  }
+};
+
 /// The work of one manifold point's normal and friction impulses on the robot part it acts on, at
 /// the mean of the point's velocity before and after the step: `on_a` when that part is the
 /// manifold's body A (the impulse on A is along the normal on B, pointing to A, and the friction
 /// directions); `com` the part's centre of mass, (v0, w0) its velocity before the step and
 /// (v1, w1) after. Both Bullet scenes book their ground work with it.
-inline double ContactPointWork(const btManifoldPoint& cp, bool on_a, const btVector3& com,
-                               const btVector3& v0, const btVector3& w0, const btVector3& v1,
-                               const btVector3& w1) {
-  btVector3 J = cp.m_normalWorldOnB * cp.getAppliedImpulse() +
-                cp.m_lateralFrictionDir1 * cp.m_appliedImpulseLateral1 +
+inline GroundWorkParts ContactPointWork(const btManifoldPoint& cp, bool on_a, const btVector3& com,
+                                        const btVector3& v0, const btVector3& w0,
+                                        const btVector3& v1, const btVector3& w1) {
+  btVector3 Jn = cp.m_normalWorldOnB * cp.getAppliedImpulse();
+  btVector3 J = Jn + cp.m_lateralFrictionDir1 * cp.m_appliedImpulseLateral1 +
                 cp.m_lateralFrictionDir2 * cp.m_appliedImpulseLateral2;
-  if (!on_a) J = -J;
+  if (!on_a) {
+    J = -J;
+    Jn = -Jn;
+  }
   const btVector3 arm = (on_a ? cp.getPositionWorldOnA() : cp.getPositionWorldOnB()) - com;
   const btVector3 v_pre = v0 + w0.cross(arm), v_post = v1 + w1.cross(arm);
-  return J.dot(0.5 * (v_pre + v_post));
+  const btVector3 v_mean = 0.5 * (v_pre + v_post);
+  return {J.dot(v_mean), Jn.dot(v_mean), cp.getAppliedImpulse()};
 }
 
 }  // namespace selfright::bullet_anchor

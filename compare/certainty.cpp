@@ -4,6 +4,7 @@
 
 #include <map>
 #include <set>
+#include <tuple>
 
 #include "model/vocabulary.h"
 
@@ -17,9 +18,16 @@ CertaintyMaps Certainty(const std::vector<ResultRow>& rows, const std::string& a
     if (IsAnchorName(e)) anchors.push_back(e);
   }
   std::map<std::string, std::set<std::string>> variants;  // anchor -> variants in the rows
+  // A variant's trial with no outcome (invalid, a fault) leaves its anchor unsure of the cell,
+  // where a variant that did not run on it says nothing: (anchor, variant, map, wing, leg).
+  std::set<std::tuple<std::string, std::string, MapKey, double, double>> variant_without_outcome;
   for (const auto& r : rows) {
-    if (IsAnchorName(r.engine) && !r.variant.empty() && r.attempt == attempt)
-      variants[r.engine].insert(r.variant);
+    if (!IsAnchorName(r.engine) || r.variant.empty() || r.attempt != attempt) continue;
+    variants[r.engine].insert(r.variant);
+    if (!CountsAsOutcome(r.outcome)) {
+      variant_without_outcome.insert(
+          {r.engine, r.variant, MapKey{r.setting, r.phase}, r.wing_deg, r.leg_deg});
+    }
   }
   std::map<std::string, std::map<MapKey, OutcomeMap>> base;
   std::map<std::pair<std::string, std::string>, std::map<MapKey, OutcomeMap>> var;
@@ -57,6 +65,8 @@ CertaintyMaps Certainty(const std::vector<ResultRow>& rows, const std::string& a
             const auto& vm = var[{a, v}];
             const int ov = vm.count(k) ? vm.at(k).at(l, w) : -1;
             if (ov >= 0 && ov != o) why += (why.empty() ? "" : "; ") + a + " " + v + " differs";
+            if (variant_without_outcome.count({a, v, k, any->wing_deg[w], any->leg_deg[l]}))
+              why += (why.empty() ? "" : "; ") + a + " " + v + " has no valid outcome";
           }
         }
         c[l][w] = CellCertainty{why.empty() && first != -2,

@@ -89,6 +89,7 @@ struct ReportBuilder {
   ReportBuilder(const std::vector<ResultRow>& all_rows_in, const ReportContext& ctx_in);
   const CertaintyGrid* CertaintyOf(const std::string& attempt, const MapKey& k) const;
   void Header();
+  void PhysicalValidity();
   void MapSection(const MapKey& where, const SideMaps& bys);
   void MapCertainty(const MapKey& where);
   std::string CertaintyBasis(const MapKey& where, nlohmann::json* j) const;
@@ -139,6 +140,7 @@ struct ReportBuilder {
   nlohmann::json jmaps = nlohmann::json::array(), jcert = nlohmann::json::array(),
                  jtips = nlohmann::json::array(), jset = nlohmann::json::array();
   std::ostringstream md, sum;
+  std::string refused_line;  ///< the terminal's count of invalid anchor trials
   char line[512];
 };
 
@@ -250,6 +252,54 @@ void ReportBuilder::Header() {
                 "pairing", "A", "B", "phase", "cells", "A_succ", "B_succ", "agreement", "kappa",
                 "offset_deg", "certain", "agr_certn", settings.size() > 1 ? "  setting" : "");
   sum << line;
+}
+
+/// How many anchor trials (variants included) each physical-validity check refused, per engine:
+/// those trials are no outcome, so their cells are uncertain.
+void ReportBuilder::PhysicalValidity() {
+  if (anchors.empty()) return;
+  std::map<std::string, std::map<std::string, std::size_t>> refused;  // check -> engine -> n
+  std::map<std::string, std::size_t> trials, refused_of;              // per engine
+  std::size_t total = 0, total_refused = 0;
+  for (const ResultRow& r : all_rows) {
+    if (!IsAnchorName(r.engine)) continue;
+    ++trials[r.engine];
+    ++total;
+    if (r.outcome != model::OutcomeName(model::Outcome::kInvalid)) continue;
+    ++refused[r.invalid_check.empty() ? std::string("unnamed") : std::string(r.invalid_check)]
+             [r.engine];
+    ++refused_of[r.engine];
+    ++total_refused;
+  }
+  md << "## Physical validity\n\nEvery anchor trial is checked for energy it cannot have (the "
+        "ground's contacts giving back more than they could store, friction doing net positive "
+        "work, less energy than at rest when the wings stop, a stopping leg motor making energy; "
+        "docs/anchor.md, \"Physical validity\"). A refused trial is no outcome: never a success "
+        "or failure in a map, and its cell is uncertain. "
+     << total_refused << " of " << total << " anchor trials (variants included) were refused.\n\n";
+  nlohmann::json j = {{"anchor_trials", total}, {"refused", total_refused}};
+  nlohmann::json by_check = nlohmann::json::object();
+  md << "| check |";
+  for (const std::string& a : anchors) md << " " << a << " |";
+  md << "\n| --- |";
+  for (std::size_t i = 0; i < anchors.size(); ++i) md << " ---: |";
+  md << "\n";
+  for (const std::string& check : model::NamesOf(model::kInvalidCheckNames)) {
+    md << "| `" << check << "` |";
+    for (const std::string& a : anchors) {
+      const std::size_t n = refused.count(check) && refused[check].count(a) ? refused[check][a] : 0;
+      md << " " << n << " |";
+      by_check[check][a] = n;
+    }
+    md << "\n";
+  }
+  md << "| all refused (of the engine's trials) |";
+  for (const std::string& a : anchors) md << " " << refused_of[a] << " of " << trials[a] << " |";
+  md << "\n\n";
+  j["by_check"] = by_check;
+  out.agreement["invalid_trials"] = j;
+  refused_line = "refused as invalid: " + std::to_string(total_refused) + " of " +
+                 std::to_string(total) + " anchor trials (report.md, \"Physical validity\")\n";
 }
 
 /// One (setting, phase): its certainty, tip hops, pairing table and overlay figure.
@@ -926,6 +976,7 @@ ReportFiles ReportBuilder::Finish() {
   out.agreement["analyses"] = pa.json;
   out.markdown = md.str();
   // Under the terminal table: what its `certain` columns rest on.
+  sum << refused_line;
   if (!anchors.empty()) {
     const auto same = [](const std::string& v) { return v; };
     const std::string vars =
@@ -956,6 +1007,7 @@ std::vector<CellToExplain> CellsToExplain(const std::vector<ResultRow>& rows) {
 ReportFiles MakeReport(const std::vector<ResultRow>& all_rows, const ReportContext& ctx) {
   ReportBuilder b(all_rows, ctx);
   b.Header();
+  b.PhysicalValidity();
   for (const auto& [where, bys] : b.maps) b.MapSection(where, bys);
   b.WhyTheyDiffer();
   b.SettingsAgainstAnchors();

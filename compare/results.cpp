@@ -139,7 +139,8 @@ const std::vector<CsvColumn>& ResultsCsvColumns() {
       {"outcome", "", "category",
        "success, success_while_closing (the roll came while the wings closed: a "
        "failure for the maps), failure, or a reason the trial has no valid "
-       "outcome (numerical_fault, event_cap, ...)"},
+       "outcome (numerical_fault, event_cap, or invalid: an anchor trial that made energy it "
+       "cannot have, its reason naming the check)"},
       {"success", "", "boolean",
        "true for outcome success (the maps' success), false for any other valid "
        "outcome, empty when the trial has no valid outcome"},
@@ -285,6 +286,7 @@ nlohmann::json TrialJson(const model::TrialPoint& p, const model::TrialResult& r
                  {"E_barrier_J", b.E_barrier},
                  {"margin_J", b.margin},
                  {"E0_J", b.E0},
+                 {"E_spring_J", b.E_spring},
                  {"E_min_J", b.E_min},
                  {"theta_L_end_deg", model::RadToDeg(b.theta_L_end)},
                  {"budget_complete", b.complete},
@@ -326,6 +328,10 @@ nlohmann::json TrialJson(const model::TrialPoint& p, const model::TrialResult& r
         {"leg_motor_work_J", d.leg_motor_work},
         {"contact_onset_loss_J", d.contact_onset_loss},
         {"max_step_energy_residual_J", d.max_step_residual},
+        {"ground_work_peak_J", d.ground_work_peak},
+        {"ground_work_rise_J", d.ground_work_rise},
+        {"friction_work_rise_J", d.friction_work_rise},
+        {"contact_store_J", d.contact_store},
         {"solver_fallbacks", d.solver_fallbacks},
         {"solver_unsettled", d.solver_unsettled},
         {"solver_jams", d.solver_jams},
@@ -365,7 +371,8 @@ const std::vector<JsonField>& TrialJsonSchema() {
       {"energy.E_cum_J", "number", "J", "accumulated energy, W_wing + W_leg - E_collision"},
       {"energy.E_barrier_J", "number", "J", "potential energy barrier, the lower side"},
       {"energy.margin_J", "number", "J", "E_cum - E_barrier"},
-      {"energy.E0_J", "number", "J", "mechanical energy at wing stop"},
+      {"energy.E0_J", "number", "J", "mechanical energy at wing stop, with E_spring"},
+      {"energy.E_spring_J", "number", "J", "of E0, what an anchor's wing springs store"},
       {"energy.E_min_J", "number", "J", "potential energy at rest on both tips (Fig. 5 minimum)"},
       {"energy.theta_L_end_deg", "number", "deg", "leg angle at the end of the first stroke"},
       {"energy.budget_complete", "boolean", "",
@@ -377,8 +384,9 @@ const std::vector<JsonField>& TrialJsonSchema() {
       {"ledger.E_final_J", "number", "J", "mechanical energy at the end"},
       {"ledger.wing_motor_work_J", "number", "J", "work of the wing motor"},
       {"ledger.leg_motor_work_J", "number", "J", "work of the leg motor"},
-      {"ledger.friction_work_J", "number", "J", "work of friction at sliding tips (negative)"},
-      {"ledger.impact_work_J", "number", "J", "work of the collision impulses (negative)"},
+      {"ledger.friction_work_J", "number", "J", "work of the ground's friction at the tips (<= 0)"},
+      {"ledger.impact_work_J", "number", "J",
+       "work of the ground's normal impulses (template) or forces (anchor)"},
       {"ledger.residual_J", "number", "J", "E_final - E_initial minus the booked work"},
       {"events", "array", "", "the trial's events in time order"},
       {"events[].t_s", "number", "s", "time of the event"},
@@ -410,6 +418,12 @@ const std::vector<JsonField>& TrialJsonSchema() {
       {"anchor.leg_motor_work_J", "number", "J", "leg motor work measured from joint torques"},
       {"anchor.contact_onset_loss_J", "number", "J", "energy lost on contact-onset steps"},
       {"anchor.max_step_energy_residual_J", "number", "J", "worst one-step energy residual"},
+      {"anchor.ground_work_peak_J", "number", "J",
+       "the most the ground's work summed from the start reached"},
+      {"anchor.ground_work_rise_J", "number", "J", "that sum's largest rise over any interval"},
+      {"anchor.friction_work_rise_J", "number", "J", "the same of friction's work alone"},
+      {"anchor.contact_store_J", "number", "J",
+       "the most the contacts could store: largest normal force times depth"},
       {"anchor.solver_fallbacks", "integer", "", "steps the contact solver fell back"},
       {"anchor.solver_unsettled", "integer", "", "steps the contact solver did not settle"},
       {"anchor.solver_jams", "integer", "", "steps the contact solver jammed"},
@@ -602,6 +616,8 @@ std::vector<ResultRow> ParseResultsLines(const std::function<bool(std::string&)>
       r.phase = std::stod(f[col["phase"]]);
       r.setting = NameFromCsv(f[col["setting"]]);
       r.outcome = f[col["outcome"]];
+      if (r.outcome == model::OutcomeName(model::Outcome::kInvalid) && col.count("reason"))
+        r.invalid_check = model::InvalidCheckOf(f[col["reason"]]);
       r.predicted = f[col["predicted_outcome"]];
       r.margin_J = std::stod(f[col["margin_J"]]);
       r.W_wing_J = std::stod(f[col["W_wing_J"]]);

@@ -114,6 +114,9 @@ struct ResultRow {
   double wing_deg = 0, leg_deg = 0, phase = 0;
   Interned setting;  ///< the cell's [grid.sweep] values, "" when none
   Interned outcome, predicted;
+  /// The physical-validity check that refused an invalid trial (model::kInvalidCheckNames), ""
+  /// for every other outcome.
+  Interned invalid_check;
   double margin_J = 0, W_wing_J = 0, W_leg_J = 0, E_collision_J = 0;
   double W_start_J = 0, W_rotation_J = 0, W_stop_J = 0, E_cum_J = 0, E_barrier_J = 0;
   /// An anchor's wing-tip lift-offs before the wing stop; NaN for the template or an older table.

@@ -91,6 +91,33 @@ const char* SolverXml(mujoco_anchor::MujocoSolver s) {
 }
 
 /// The protocol's view of one MuJoCo model and data.
+/// The contacts' normal forces (N, summed) and their power (W) at the velocities `jv` of the
+/// constraint rows (the step's mean, J v): an elliptic or frictionless contact's first row is its
+/// normal; a pyramidal contact's 2 (dim - 1) rows are n +- mu_i t_i, so the normal force is their
+/// sum and the normal velocity the mean of its first pair.
+struct ContactNormal {
+  double force = 0, power = 0;
+};
+ContactNormal ContactNormals(const mjData* d, const std::vector<mjtNum>& jv) {
+  ContactNormal n;
+  for (int c = 0; c < d->ncon; ++c) {
+    const mjContact& con = d->contact[c];
+    const int a = con.efc_address;
+    if (a < 0) continue;  // a contact the solver left out
+    const auto ua = static_cast<std::size_t>(a);
+    if (d->efc_type[a] != mjCNSTR_CONTACT_PYRAMIDAL || con.dim == 1) {
+      n.force += d->efc_force[a];
+      n.power += d->efc_force[a] * jv[ua];
+      continue;
+    }
+    double f = 0;
+    for (int k = 0; k < 2 * (con.dim - 1); ++k) f += d->efc_force[a + k];
+    n.force += f;
+    n.power += f * 0.5 * (jv[ua] + jv[ua + 1]);
+  }
+  return n;
+}
+
 class MujocoEngine final : public anchor::AnchorEngine {
  public:
   MujocoEngine(const anchor::AnchorTrialSpec& spec, const mujoco_anchor::MujocoSettings& mujoco,
@@ -209,6 +236,9 @@ class MujocoEngine final : public anchor::AnchorEngine {
         work_.ground += w;
       }
     }
+    const ContactNormal n = ContactNormals(d, jv);
+    work_.ground_normal = n.power * mujoco_.time_step;
+    work_.ground_normal_impulse = n.force * mujoco_.time_step;
     // A wing spring's torque, constant over the step, at the step's mean joint rate (as every
     // other work here: the change of kinetic energy it makes in a semi-implicit Euler step).
     for (int i = 1; i < kParts; ++i) {

@@ -185,6 +185,8 @@ selfright_timeout(180 convergence.bullet_default convergence.bullet_legacy_moves
   convergence.shift_without_sensitive convergence.under_relaxations)
 selfright_test(anchor_protocol_test LINK selfright_anchor selfright_bullet_anchor selfright_mujoco_anchor
   selfright_experiment SOURCES anchor/anchor_protocol_test.cpp)
+selfright_test(physical_validity_test LINK selfright_anchor selfright_bullet_anchor
+  selfright_mujoco_anchor selfright_experiment SOURCES anchor/physical_validity_test.cpp)
 selfright_test(relaxation_test LINK selfright_anchor selfright_bullet_anchor selfright_mujoco_anchor
   selfright_experiment SOURCES anchor/relaxation_test.cpp)
 # Figures and tables labelled from what ran, settings against settings, logs.

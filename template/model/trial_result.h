@@ -16,20 +16,47 @@ enum class Outcome {
   kFailure,              ///< the attempt ended (one wing period) without rolling over
   kEventCap,             ///< more hybrid events than the cap: Zeno-like chatter
   kNumericalFault,       ///< NaN, blow-up, integrator failure: see reason
+  /// The trial made energy it cannot have (an anchor's physical-validity check failed, the
+  /// reason names which, when and how much): it is no outcome, never a success or a failure.
+  kInvalid,
 };
 
-inline constexpr NameTable<Outcome, 5> kOutcomeNames{{
+inline constexpr NameTable<Outcome, 6> kOutcomeNames{{
     {Outcome::kSuccess, "success"},
     {Outcome::kSuccessWhileClosing, "success_while_closing"},
     {Outcome::kFailure, "failure"},
     {Outcome::kEventCap, "event_cap"},
     {Outcome::kNumericalFault, "numerical_fault"},
+    {Outcome::kInvalid, "invalid"},
 }};
 constexpr const char* OutcomeName(Outcome o) { return NameIn(kOutcomeNames, o); }
 inline bool IsSuccess(Outcome o) { return o == Outcome::kSuccess; }
 /// A success, a success while closing or a failure: the outcomes a map can hold.
 inline bool IsValidOutcome(Outcome o) {
   return o == Outcome::kSuccess || o == Outcome::kSuccessWhileClosing || o == Outcome::kFailure;
+}
+
+/// The physical-validity checks of an anchor trial (docs/anchor.md, "Physical validity"): an
+/// invalid trial's reason begins with the name of the check that refused it and a colon.
+enum class InvalidCheck {
+  kContactsMakeEnergy,   ///< the ground's work on the robot rose above what it had taken
+  kFrictionMakesEnergy,  ///< friction at the tips did net positive work
+  kEnergyBelowRest,      ///< E0 below the rest on both tips: a negative W_wing for opening wings
+  kStoppingMotorMakesEnergy  ///< the leg motor made energy while stopping the leg (W_stop > 0)
+};
+inline constexpr NameTable<InvalidCheck, 4> kInvalidCheckNames{{
+    {InvalidCheck::kContactsMakeEnergy, "contacts_make_energy"},
+    {InvalidCheck::kFrictionMakesEnergy, "friction_makes_energy"},
+    {InvalidCheck::kEnergyBelowRest, "energy_below_rest"},
+    {InvalidCheck::kStoppingMotorMakesEnergy, "stopping_motor_makes_energy"},
+}};
+constexpr const char* InvalidCheckName(InvalidCheck c) { return NameIn(kInvalidCheckNames, c); }
+/// The check named at the start of an invalid trial's reason ("" when none is).
+inline std::string InvalidCheckOf(const std::string& reason) {
+  const std::size_t colon = reason.find(':');
+  if (colon == std::string::npos) return "";
+  const std::string name = reason.substr(0, colon);
+  return FindName(kInvalidCheckNames, name) ? name : "";
 }
 
 /// The paper's energy budget (Sec. V.B, Eq. 22), in J.
@@ -39,12 +66,13 @@ struct EnergyBudget {
   double W_start = 0;
   double W_rotation = 0;
   double W_stop = 0;
-  double W_leg_before = 0;   ///< leg work of the first stroke before wing opening stopped
-  double E_collision = 0;    ///< total energy lost at collisions from wing stop to the next stroke
-  double E_cum = 0;          ///< W_wing + W_leg - E_collision (Eq. 22)
-  double E_barrier = 0;      ///< lower of the left and right roll barriers (Fig. 4)
-  double margin = 0;         ///< E_cum - E_barrier
-  double E0 = 0;             ///< mechanical energy when wing opening stops
+  double W_leg_before = 0;  ///< leg work of the first stroke before wing opening stopped
+  double E_collision = 0;   ///< total energy lost at collisions from wing stop to the next stroke
+  double E_cum = 0;         ///< W_wing + W_leg - E_collision (Eq. 22)
+  double E_barrier = 0;     ///< lower of the left and right roll barriers (Fig. 4)
+  double margin = 0;        ///< E_cum - E_barrier
+  double E0 = 0;  ///< mechanical energy when wing opening stops, with what the wing springs store
+  double E_spring = 0;       ///< of E0, the energy stored in an anchor's wing springs (J)
   double E_min = 0;          ///< potential energy at rest on both tips (Fig. 5 minimum)
   double theta_L_end = 0;    ///< rad, leg angle at the end of the first stroke
   int first_stroke = -1;     ///< index of the first leg stroke in the profile
@@ -106,8 +134,8 @@ struct Ledger {
   double E_initial = 0, E_final = 0;
   double wing_motor_work = 0;  ///< continuous + impulsive
   double leg_motor_work = 0;   ///< continuous + impulsive
-  double friction_work = 0;    ///< continuous sliding (<= 0)
-  double impact_work = 0;      ///< ground impulses (<= 0)
+  double friction_work = 0;    ///< the ground's friction: continuous sliding (<= 0)
+  double impact_work = 0;      ///< the ground's normal impulses (template) or forces (anchor)
   double residual = 0;         ///< E_final - E_initial - all of the above
 };
 
@@ -126,6 +154,10 @@ struct AnchorDiagnostics {
   double contact_onset_loss = 0;  ///< J, energy change over the steps with a contact onset
   double ramp = 0;                ///< s, motor ramp used (0 = instantaneous)
   double max_step_residual = 0;   ///< J, worst one-step energy balance error
+  double ground_work_peak = 0;    ///< J, the most the ground's work summed from the start reached
+  double ground_work_rise = 0;    ///< J, that sum's largest rise over any interval
+  double friction_work_rise = 0;  ///< J, the same of friction's work alone
+  double contact_store = 0;   ///< J, the most energy the contacts could hold: largest normal F d
   long solver_fallbacks = 0;  ///< steps whose direct solve failed (Bullet fell back to iterating)
   long solver_unsettled =
       0;  ///< steps whose friction bounds did not settle (Bullet's Coulomb MLCP)

@@ -191,7 +191,12 @@ TEST_P(AnchorConformance, LedgerClosesWithinAMillijoule) {
     std::printf("%s ledger (76, %g, 0.5): residual %.3g J\n", GetParam().name.c_str(), leg,
                 r.ledger.residual);
     EXPECT_LT(std::abs(r.ledger.residual), 1e-3) << "leg " << leg;
-    EXPECT_LT(r.ledger.impact_work, 0);  // the ground only takes
+    // The ground only takes, in all. Its split depends on the engine's contact: MuJoCo's convex
+    // soft contact lifts a sliding tip, so its normal forces alone do net positive work (+0.3 to
+    // +1.8 mJ here), paid for by friction.
+    EXPECT_LT(r.ledger.impact_work + r.ledger.friction_work, 0) << "leg " << leg;
+    // The tips slide while the wings open (docs/anchor.md): friction takes energy.
+    EXPECT_LT(r.ledger.friction_work, -0.01) << "leg " << leg;
   }
 }
 

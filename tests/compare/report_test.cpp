@@ -89,6 +89,33 @@ TEST(Report, AVariantThatFlipsACellMakesItUncertain) {
   EXPECT_EQ(rep.agreement["certainty"][0]["certain"], 2);
 }
 
+// An invalid trial (physical validity) is no outcome: a variant's makes its cell uncertain, an
+// anchor's own leaves its map without that cell, and the report counts each refusal by its check.
+TEST(Report, InvalidTrialsAreNoOutcomeMakeTheirCellsUncertainAndAreCounted) {
+  std::vector<ResultRow> rows = Rows();
+  for (ResultRow& r : rows) {
+    if ((r.variant == "time_step/2" && r.cell == 1) || (r.engine == "mujoco" && r.cell == 3)) {
+      r.outcome = "invalid";
+      r.invalid_check = r.cell == 1 ? "contacts_make_energy" : "friction_makes_energy";
+    }
+  }
+  const ReportFiles rep = MakeReport(rows, ReportContext{});
+  // Certain before: cells 0, 1, 3; now only 0.
+  EXPECT_EQ(rep.agreement["certainty"][0]["certain"], 1);
+  const nlohmann::json& inv = rep.agreement["invalid_trials"];
+  EXPECT_EQ(inv["anchor_trials"], 12);
+  EXPECT_EQ(inv["refused"], 2);
+  EXPECT_EQ(inv["by_check"]["contacts_make_energy"]["bullet"], 1);
+  EXPECT_EQ(inv["by_check"]["friction_makes_energy"]["mujoco"], 1);
+  EXPECT_EQ(inv["by_check"]["energy_below_rest"]["bullet"], 0);
+  EXPECT_NE(rep.markdown.find("2 of 12 anchor trials (variants included) were refused"),
+            std::string::npos);
+  EXPECT_NE(rep.summary.find("refused as invalid: 2 of 12 anchor trials"), std::string::npos);
+  const nlohmann::json* tm = FindMap(rep.agreement["maps"], "template", "mujoco");
+  ASSERT_NE(tm, nullptr);
+  EXPECT_EQ((*tm)["b_successes"], 1);  // the invalid success at cell 3 counts as none
+}
+
 // Variant rows decide certainty only: the terminal table and the energy table hold the
 // engines' own rows, one line per cell with every engine's terms.
 TEST(Report, VariantRowsOnlyDecideCertainty) {

@@ -34,7 +34,10 @@ TEST(Vocabulary, EveryTableNamesEachValueOnce) {
   ExpectComplete(kAttemptNames, 2, "attempts");
   ExpectComplete(kPairingNames, 3, "pairings");
   ExpectComplete(kPartNames, 6, "event parts");
-  ExpectComplete(kOutcomeNames, static_cast<std::size_t>(Outcome::kNumericalFault) + 1, "outcomes");
+  ExpectComplete(kOutcomeNames, static_cast<std::size_t>(Outcome::kInvalid) + 1, "outcomes");
+  ExpectComplete(kInvalidCheckNames,
+                 static_cast<std::size_t>(InvalidCheck::kStoppingMotorMakesEnergy) + 1,
+                 "physical-validity checks");
   ExpectComplete(kEventKindNames, static_cast<std::size_t>(EventKind::kContactOnset) + 1,
                  "event kinds");
   ExpectComplete(tmpl::kTipModeNames, static_cast<std::size_t>(tmpl::TipMode::kSlidePos) + 1,
