@@ -13,7 +13,14 @@ compare::Explanation ExplainPoint(const experiment::ExperimentSpec& spec,
   for (std::size_t i = 0; i < anchors.size(); ++i) runs[i + 1].engine = anchors[i];
   for (compare::ExplainRun& r : runs)
     r.result = RunEngineTrial(r.engine, spec, spec.point, &r.trajectory);
-  return compare::Explain(spec, runs);
+  // Each cause a rerun without its mechanism tests.
+  std::vector<compare::CounterfactualRun> reruns;
+  for (const compare::Counterfactual& c : compare::CounterfactualsFor(spec, runs)) {
+    experiment::ExperimentSpec e = spec;
+    experiment::SetKeyText(e, c.key, c.value);
+    reruns.push_back({c, RunEngineTrial(c.engine, e, e.point, nullptr)});
+  }
+  return compare::Explain(spec, runs, reruns);
 }
 
 std::vector<compare::CellExplanation> ExplainCells(const experiment::ExperimentSpec& spec,

@@ -89,14 +89,17 @@ nlohmann::json BudgetJson(const model::EnergyBudget& b) {
 
 /// Mechanical energy above the engine's own rest potential E_min at the start of each leg stroke
 /// from the budget's first one, while the trial ran: index 0 is stroke 1 (the budget's). Above
-/// E_min, so the anchors' wing rods (mass the template's wings lack) do not count.
+/// E_min, so the anchors' wing rods (mass the template's wings lack) do not count. An anchor's is
+/// read where its motor ramp begins, half a ramp before the nominal start: the middle of the ramp
+/// has part of the stroke's start work in it already.
 std::vector<double> StrokeEnergies(const experiment::ExperimentSpec& spec, const ExplainRun& run) {
   const model::ActuationProfile prof(spec.actuation, spec.point, spec.control.single_stroke, false);
   std::vector<double> out;
   const int first = run.result.budget.first_stroke;
   if (first < 0) return out;
+  const double before = model::IsAnchor(run.engine) ? 0.5 * spec.anchor.motor_ramp : 0.0;
   for (std::size_t k = static_cast<std::size_t>(first); k < prof.strokes().size(); ++k) {
-    const double t = prof.strokes()[k].t_start;
+    const double t = prof.strokes()[k].t_start - before;
     if (t > run.result.t_end) break;
     const model::TrajectorySample* s = SampleAt(run.trajectory, t);
     out.push_back(s ? s->kinetic + s->potential - run.result.budget.E_min : std::nan(""));
@@ -110,24 +113,6 @@ std::string LandingsText(const std::vector<Landing>& l, std::size_t most = SIZE_
   for (std::size_t i = 0; i < l.size() && i < most; ++i)
     out += (out.empty() ? "" : ", ") + Fmt(l[i].t, 3) + " s " + model::Name(l[i].tip);
   return out.empty() ? "none" : out;
-}
-
-/// The first index where the two landing sequences part: another tip, a time apart by more than
-/// kLandingToleranceS, or one engine landing where the other does not; -1 when they do not part.
-long FirstDivergence(const std::vector<Landing>& a, const std::vector<Landing>& b) {
-  const std::size_t n = std::max(a.size(), b.size());
-  for (std::size_t i = 0; i < n; ++i) {
-    if (i >= a.size() || i >= b.size()) return static_cast<long>(i);
-    if (a[i].tip != b[i].tip || std::abs(a[i].t - b[i].t) > kLandingToleranceS)
-      return static_cast<long>(i);
-  }
-  return -1;
-}
-
-std::string LandingText(const std::vector<Landing>& l, std::size_t i) {
-  return i < l.size()
-             ? "lands on " + std::string(model::Name(l[i].tip)) + " at " + Fmt(l[i].t, 3) + " s"
-             : "lands no more";
 }
 
 /// What one anchor's difference from the template comes from.
@@ -252,6 +237,20 @@ const std::vector<CauseInfo>& ExplainCauses() {
        "W_leg decides, most of it during the leg's rotation"},
       {Cause::kBarrierDiffers, "barrier_differs",
        "E_barrier decides (the anchors' wing rods have mass)"},
+      {Cause::kPivotRuleWhileOpening, "pivot_rule_while_opening",
+       "the template's rule for a tip touching the ground at a motor start or stop "
+       "(template.pivot_impulse_rule; the paper's Eq. 21 sticks it, whatever friction that takes, "
+       "also at a leg start or stop while the wings open): only a counterfactual names it, the "
+       "template under paper_pivot (Coulomb sliding at a leg start or stop while the wings open, "
+       "Eq. 21 elsewhere) matching the anchor"},
+      {Cause::kPivotRuleAtMotorEvent, "pivot_rule_at_motor_event",
+       "the template's rule for a tip touching the ground at a motor start or stop, wherever it "
+       "happens: only a counterfactual names it, the template under coulomb (a touching tip "
+       "held only within its friction cone at every motor event) or, from another rule, under "
+       "Eq. 21 (paper) matching the anchor"},
+      {Cause::kAnchorTipsSlip, "anchor_tips_slip",
+       "the anchor's tips slip or lift where the template's hold: only a counterfactual names it, "
+       "the anchor with friction doubled matching the template"},
       {Cause::kUnexplained, "unexplained", "none of the above fits; the numbers are given"},
       {Cause::kMixed, "mixed",
        "a point's overall cause when its anchors differ from the template for different causes "
@@ -287,11 +286,178 @@ std::vector<Landing> LandingsOf(const model::TrialResult& r, double from, double
   return out;
 }
 
+std::vector<Counterfactual> CounterfactualsFor(const experiment::ExperimentSpec& spec,
+                                               const std::vector<ExplainRun>& runs) {
+  std::vector<Counterfactual> out;
+  if (runs.empty()) return out;
+  const bool ts = model::IsSuccess(runs[0].result.outcome);
+  std::vector<model::Engine> differing;
+  for (std::size_t i = 1; i < runs.size(); ++i) {
+    if (model::IsSuccess(runs[i].result.outcome) != ts) differing.push_back(runs[i].engine);
+  }
+  if (differing.empty()) return out;
+  // The narrowest change first: paper_pivot departs from Eq. 21 only at a leg start or stop while
+  // the wings open, coulomb at every motor event.
+  const model::PivotImpulseRule rule = spec.template_settings.pivot_impulse_rule;
+  for (const model::PivotImpulseRule r :
+       {model::PivotImpulseRule::kPaperPivot, model::PivotImpulseRule::kCoulomb,
+        model::PivotImpulseRule::kPaper}) {
+    if (r == rule) continue;
+    out.push_back(
+        {model::Engine::kTemplate, "template.pivot_impulse_rule",
+         model::NameIn(model::kPivotImpulseRuleNames, r),
+         r == model::PivotImpulseRule::kPaperPivot ? Cause::kPivotRuleWhileOpening
+                                                   : Cause::kPivotRuleAtMotorEvent,
+         std::string("the template's rule for touching tips at motor starts and stops (") +
+             model::NameIn(model::kPivotImpulseRuleNames, rule) + ")"});
+  }
+  for (const model::Engine e : differing) {
+    if (spec.anchor.motor_ramp > 0) {
+      out.push_back({e, "anchor.motor_ramp_s",
+                     model::FormatDouble(spec.anchor.motor_ramp * kRampCounterfactual),
+                     Cause::kMotorImpulseWork,
+                     "most of the anchor's motor ramp (the template's starts and stops are "
+                     "instant)"});
+    }
+    out.push_back({e, "robot.friction_coefficient",
+                   model::FormatDouble(spec.robot.friction * kFrictionCounterfactual),
+                   Cause::kAnchorTipsSlip, "most of the anchor's tip slip"});
+  }
+  return out;
+}
+
+std::vector<TipContact> TipContactsOf(const model::TrialResult& r) {
+  std::vector<TipContact> out{{-1e300, true, true}};
+  TipContact now = out.back();
+  for (const model::EventRecord& e : r.events) {
+    TipContact next = now;
+    if (!model::IsAnchorName(r.engine)) {
+      const std::string& m = e.modes_after;
+      const std::size_t slash = m.find('/');
+      if (slash == std::string::npos) continue;  // "grounded": both tips down before the wings move
+      next.left = m.substr(0, slash) != "off";
+      next.right = m.substr(slash + 1) != "off";
+    } else {
+      if (!model::IsWingTip(e.tip)) continue;
+      if (e.kind != model::EventKind::kContactOnset && e.kind != model::EventKind::kLiftoff)
+        continue;
+      (e.tip == model::Part::kLeft ? next.left : next.right) =
+          e.kind == model::EventKind::kContactOnset;
+    }
+    if (next == now) continue;
+    next.t = e.t;
+    now = next;
+    out.push_back(now);
+  }
+  return out;
+}
+
+double FirstContactDivergence(const std::vector<TipContact>& a, const std::vector<TipContact>& b,
+                              double end) {
+  std::vector<double> times;
+  for (const auto& x : a) times.push_back(x.t);
+  for (const auto& x : b) times.push_back(x.t);
+  std::sort(times.begin(), times.end());
+  const auto at = [](const std::vector<TipContact>& s, double t) {
+    TipContact c = s.front();
+    for (const TipContact& x : s) {
+      if (x.t <= t) c = x;
+    }
+    return c;
+  };
+  double parted = -1;
+  for (const double t : times) {
+    if (t > end) break;
+    const bool differ = !(at(a, t) == at(b, t));
+    if (differ && parted < 0) parted = t;
+    if (!differ && parted >= 0) {
+      if (t - parted > kLandingToleranceS) return std::max(parted, 0.0);
+      parted = -1;
+    }
+  }
+  return parted >= 0 && end - parted > kLandingToleranceS ? std::max(parted, 0.0) : -1;
+}
+
 namespace {
 
-/// The template against one anchor: the verdict and the first divergence of their landings.
+/// The tips touching, as the trajectories spell it ("contact/off").
+std::string ContactText(const TipContact& c) {
+  return std::string(c.left ? "contact" : "off") + "/" + (c.right ? "contact" : "off");
+}
+TipContact ContactAt(const std::vector<TipContact>& s, double t) {
+  TipContact c = s.front();
+  for (const TipContact& x : s) {
+    if (x.t <= t) c = x;
+  }
+  return c;
+}
+/// The template's motor events within kLandingToleranceS of `t` ("leg stop at 0.875 s"), the
+/// likeliest trigger of a divergence there.
+std::string MotorEventsNear(const model::TrialResult& r, double t) {
+  std::string out;
+  for (const model::EventRecord& e : r.events) {
+    const bool motor =
+        e.kind == model::EventKind::kLegStart || e.kind == model::EventKind::kLegStop ||
+        e.kind == model::EventKind::kWingStart || e.kind == model::EventKind::kWingStop;
+    if (!motor || std::abs(e.t - t) > kLandingToleranceS) continue;
+    out += (out.empty() ? "" : ", ") + std::string(model::EventKindName(e.kind)) + " at " +
+           Fmt(e.t, 3) + " s";
+  }
+  return out;
+}
+
+/// How a trial ended, as a verb: "succeeds", "fails", or no outcome.
+std::string Ends(const model::TrialResult& r) {
+  if (model::IsSuccess(r.outcome)) return "succeeds";
+  if (model::IsValidOutcome(r.outcome)) return "fails";
+  return std::string("has no outcome (") + model::OutcomeName(r.outcome) + ")";
+}
+
+/// This pair's counterfactual reruns judged (the template's and this anchor's): the JSON of each,
+/// and the one that confirms, preferring one that tests `hypothesis`; null when none does.
+const CounterfactualRun* JudgeCounterfactuals(const ExplainRun& t, const ExplainRun& a,
+                                              const std::vector<CounterfactualRun>& reruns,
+                                              Cause hypothesis, nlohmann::json& tests,
+                                              std::string& sentence) {
+  const std::string an = model::EngineName(a.engine);
+  const CounterfactualRun* confirmed = nullptr;
+  tests = nlohmann::json::array();
+  for (const CounterfactualRun& c : reruns) {
+    const bool of_template = c.what.engine == model::Engine::kTemplate;
+    if (!of_template && c.what.engine != a.engine) continue;
+    // The rerun must reach the other side's outcome.
+    const ExplainRun& other = of_template ? a : t;
+    const bool confirms =
+        model::IsValidOutcome(c.result.outcome) &&
+        model::IsSuccess(c.result.outcome) == model::IsSuccess(other.result.outcome);
+    const std::string who = of_template ? "the template" : an;
+    const std::string said =
+        "with " + c.what.key + " = " + c.what.value + " " + who + " " +
+        (confirms ? Ends(c.result) + " like " + (of_template ? an : std::string("the template"))
+                  : (Ends(c.result) == Ends(of_template ? t.result : a.result) ? "still " : "") +
+                        Ends(c.result));
+    tests.push_back({{"engine", model::EngineName(c.what.engine)},
+                     {"key", c.what.key},
+                     {"value", c.what.value},
+                     {"removes", c.what.removes},
+                     {"tests", CauseName(c.what.cause)},
+                     {"outcome", model::OutcomeName(c.result.outcome)},
+                     {"confirms", confirms},
+                     {"sentence", said}});
+    if (confirms &&
+        (!confirmed || (confirmed->what.cause != hypothesis && c.what.cause == hypothesis))) {
+      confirmed = &c;
+      sentence = said;
+    }
+  }
+  return confirmed;
+}
+
+/// The template against one anchor: the verdict, tested by the counterfactual reruns, and the
+/// first divergence of their landings.
 nlohmann::json ComparePair(const experiment::ExperimentSpec& spec, const ExplainRun& t,
-                           const ExplainRun& a, std::string& text, Cause* cause) {
+                           const ExplainRun& a, const std::vector<CounterfactualRun>& reruns,
+                           std::string& text, Cause* cause) {
   const std::string an = model::EngineName(a.engine);
   const double from = std::max(0.0, t.result.budget.window_start);
   const double window_end = std::max(t.result.budget.window_end, a.result.budget.window_end);
@@ -314,6 +480,14 @@ nlohmann::json ComparePair(const experiment::ExperimentSpec& spec, const Explain
   } else {
     v = DecidingTerm(t, a, in_window(lt), in_window(la));
   }
+  // The pattern's cause is a hypothesis; a rerun without a mechanism that removes the difference
+  // names the cause instead, and the pattern's stays beside it.
+  nlohmann::json tests = nlohmann::json::array();
+  std::string confirmed_by;
+  const CounterfactualRun* confirmed =
+      ts != as ? JudgeCounterfactuals(t, a, reruns, v.cause, tests, confirmed_by) : nullptr;
+  const Cause pattern = v.cause;
+  if (confirmed) v.cause = confirmed->what.cause;
   *cause = v.cause;
   nlohmann::json j{{"anchor", an},
                    {"template_outcome", model::OutcomeName(t.result.outcome)},
@@ -321,7 +495,10 @@ nlohmann::json ComparePair(const experiment::ExperimentSpec& spec, const Explain
                    {"differs", ts != as},
                    {"cause", CauseName(v.cause)},
                    {"deciding_term", v.deciding},
-                   {"because", v.because}};
+                   {"because", v.because},
+                   {"pattern_cause", CauseName(pattern)},
+                   {"confirmed_by", confirmed ? nlohmann::json(confirmed_by) : nullptr},
+                   {"counterfactuals", tests}};
   nlohmann::json diffs = nlohmann::json::object();
   for (const Term& term : kTerms) {
     std::string key = term.name;  // "W_wing - E_collision" -> "W_wing_minus_E_collision_J"
@@ -333,19 +510,33 @@ nlohmann::json ComparePair(const experiment::ExperimentSpec& spec, const Explain
   diffs["E_collision_J"] = a.result.budget.E_collision - t.result.budget.E_collision;
   j["differences_J"] = diffs;  // anchor - template
   text += "template vs " + an + ": template " + model::OutcomeName(t.result.outcome) + ", " + an +
-          " " + model::OutcomeName(a.result.outcome) + "\n  cause: " + CauseName(v.cause) + " (" +
-          v.because + ")\n  deciding term: " + v.deciding + "\n";
-  const long i = FirstDivergence(lt, la);
-  if (i < 0) {
+          " " + model::OutcomeName(a.result.outcome) + "\n  cause: " + CauseName(v.cause) +
+          (pattern != v.cause ? std::string(" (the pattern alone read ") + CauseName(pattern) + ")"
+                              : std::string()) +
+          " (" + v.because + ")\n  deciding term: " + v.deciding + "\n";
+  if (ts != as) {
+    text += "  confirmed by: " + (confirmed ? confirmed_by : std::string("none")) + "\n";
+    for (const auto& c : tests) {
+      if (c["sentence"].get<std::string>() == confirmed_by) continue;
+      text +=
+          std::string(c["confirms"].get<bool>() ? "  also confirming: " : "  counterfactual: ") +
+          c["sentence"].get<std::string>() + "\n";
+    }
+  }
+  // Where the tips' contacts part first, from the start: a pivot tip lifting at a leg stop as
+  // much as a landing on another tip.
+  const std::vector<TipContact> ct = TipContactsOf(t.result), ca = TipContactsOf(a.result);
+  const double at = FirstContactDivergence(ct, ca, end);
+  if (at < 0) {
     j["divergence"] = nullptr;
-    text += "  landings after the wing stop: the same (within " +
+    text += "  wing-tip contacts: the same (any difference shorter than " +
             model::FormatDouble(kLandingToleranceS) + " s)\n";
     return j;
   }
-  const auto ui = static_cast<std::size_t>(i);
-  const double at = std::min(ui < lt.size() ? lt[ui].t : end, ui < la.size() ? la[ui].t : end);
-  const std::string what = "landing " + std::to_string(i + 1) + " after the wing stop: template " +
-                           LandingText(lt, ui) + ", " + an + " " + LandingText(la, ui);
+  const std::string near = MotorEventsNear(t.result, at);
+  const std::string what = "tips touching: template " + ContactText(ContactAt(ct, at)) + ", " + an +
+                           " " + ContactText(ContactAt(ca, at)) +
+                           (near.empty() ? std::string() : " (near the template's " + near + ")");
   j["divergence"] = {
       {"t_s", at}, {"what", what}, {"template", StateAt(t, at)}, {"anchor", StateAt(a, at)}};
   text += "  first divergence at " + Fmt(at, 3) + " s" + ": " + what +
@@ -397,7 +588,8 @@ std::string BudgetTable(const std::vector<ExplainRun>& runs) {
 
 }  // namespace
 
-Explanation Explain(const experiment::ExperimentSpec& spec, const std::vector<ExplainRun>& runs) {
+Explanation Explain(const experiment::ExperimentSpec& spec, const std::vector<ExplainRun>& runs,
+                    const std::vector<CounterfactualRun>& reruns) {
   Explanation e;
   const model::TrialPoint& p = spec.point;
   char head[160];
@@ -432,7 +624,7 @@ Explanation Explain(const experiment::ExperimentSpec& spec, const std::vector<Ex
   Cause overall = Cause::kSameOutcome;
   for (std::size_t i = 1; i < runs.size(); ++i) {
     Cause c = Cause::kSameOutcome;
-    pairs.push_back(ComparePair(spec, runs[0], runs[i], e.text, &c));
+    pairs.push_back(ComparePair(spec, runs[0], runs[i], reruns, e.text, &c));
     if (c == Cause::kSameOutcome) continue;
     overall = overall == Cause::kSameOutcome || overall == c ? c : Cause::kMixed;
   }
@@ -456,7 +648,9 @@ std::string ExplanationLine(const Explanation& e) {
     if (c["differs"].get<bool>()) {
       line += "; " + c["anchor"].get<std::string>() + ": " + c["cause"].get<std::string>() +
               ", deciding " + c["deciding_term"].get<std::string>() + " (" +
-              c["because"].get<std::string>() + ")";
+              c["because"].get<std::string>() + "), " +
+              (c["confirmed_by"].is_null() ? std::string("no counterfactual confirmed")
+                                           : "confirmed: " + c["confirmed_by"].get<std::string>());
     }
   }
   return line;

@@ -26,6 +26,9 @@ enum class Cause {
   kMotorImpulseWork,
   kLegRotationWork,
   kBarrierDiffers,
+  kPivotRuleWhileOpening,
+  kPivotRuleAtMotorEvent,
+  kAnchorTipsSlip,
   kUnexplained,
   kMixed,
 };
@@ -61,17 +64,59 @@ struct Landing {
   double t = 0;
   model::Part tip = model::Part::kNone;
 };
+/// Which wing tips touch the ground from `t` on, until the next change.
+struct TipContact {
+  double t = 0;
+  bool left = true, right = true;
+  bool operator==(const TipContact& o) const { return left == o.left && right == o.right; }
+};
+/// A trial's wing-tip contact over time, one entry per change, from its start on both tips: the
+/// template's contact modes after each event (any mode but "off" touches), an anchor's contact
+/// onsets and lift-offs.
+std::vector<TipContact> TipContactsOf(const model::TrialResult& r);
+/// Where two engines' tip contacts first part: the first instant from which the tips touching
+/// differ for longer than kLandingToleranceS (so a ramp's few ms do not count); -1 when never.
+double FirstContactDivergence(const std::vector<TipContact>& a, const std::vector<TipContact>& b,
+                              double end);
+
 /// The wing-tip landings of a trial from `from` to `to` (template collisions; an anchor's
 /// wing-tip contact onsets, those of the other tip within kSimultaneousLandingS merged to "both").
 std::vector<Landing> LandingsOf(const model::TrialResult& r, double from, double to);
 
-/// The template (runs[0]) against each anchor in `runs`: text for the terminal and the JSON
-/// `explain --json` prints.
+/// A cause is a hypothesis until a rerun without it removes the difference: one engine rerun at
+/// the point with one config key changed so that a named mechanism is gone. It confirms when the
+/// rerun's outcome is the one the other side had (the template's for an anchor's rerun, the
+/// anchor's for the template's).
+struct Counterfactual {
+  model::Engine engine = model::Engine::kTemplate;  ///< the engine rerun
+  std::string key, value;  ///< the config key and its new value as a config file spells it
+  Cause cause = Cause::kUnexplained;  ///< the cause it tests
+  std::string removes;                ///< the mechanism it removes, in words
+};
+struct CounterfactualRun {
+  Counterfactual what;
+  model::TrialResult result;
+};
+/// The counterfactuals that test the differing pairs of `runs` (runs[0] the template): the
+/// template under each other template.pivot_impulse_rule; each differing anchor with its motor
+/// ramp a tenth as long (kRampCounterfactual) and with friction doubled
+/// (kFrictionCounterfactual). None where every anchor agrees with the template.
+std::vector<Counterfactual> CounterfactualsFor(const experiment::ExperimentSpec& spec,
+                                               const std::vector<ExplainRun>& runs);
+/// The anchor's ramp under the counterfactual that removes it: a tenth of the ramp, still
+/// resolved by the engines' steps (a ramp far below the step is no ramp; docs/anchor.md).
+inline constexpr double kRampCounterfactual = 0.1;
+/// The anchor's friction coefficient under the counterfactual that stops its tips slipping.
+inline constexpr double kFrictionCounterfactual = 2.0;
+
+/// The template (runs[0]) against each anchor in `runs`, with the counterfactual reruns judged:
+/// text for the terminal and the JSON `explain --json` prints.
 struct Explanation {
   std::string text;
   nlohmann::json json;
 };
-Explanation Explain(const experiment::ExperimentSpec& spec, const std::vector<ExplainRun>& runs);
+Explanation Explain(const experiment::ExperimentSpec& spec, const std::vector<ExplainRun>& runs,
+                    const std::vector<CounterfactualRun>& reruns = {});
 
 /// One line for a report: the point, each engine's outcome and the cause with its numbers.
 std::string ExplanationLine(const Explanation& e);

@@ -399,12 +399,32 @@ void ReportBuilder::WhyTheyDiffer() {
                            " explanations for " + std::to_string(cells.size()) + " cells");
   nlohmann::json jwhy = nlohmann::json::array();
   std::map<std::string, int> causes;
+  // Per counterfactual setting of the template ("template.pivot_impulse_rule = paper_pivot"): the
+  // cells whose difference from every differing anchor it removes.
+  std::map<std::string, int> removed_by;
+  int confirmed_cells = 0;
   std::string lines;
   for (std::size_t i = 0; i < cells.size(); ++i) {
     const CellExplanation& e = ctx.explanations[i];
     if (e.at.cell != cells[i].cell || e.at.attempt != cells[i].attempt)
       throw std::logic_error("explanation " + std::to_string(i) + " is of another cell");
     ++causes[e.cause];
+    std::map<std::string, int> confirms;
+    int differing = 0;
+    bool all_confirmed = true;
+    for (const auto& c : e.json.value("comparisons", nlohmann::json::array())) {
+      if (!c.value("differs", false)) continue;
+      ++differing;
+      all_confirmed = all_confirmed && !c["confirmed_by"].is_null();
+      for (const auto& t : c.value("counterfactuals", nlohmann::json::array())) {
+        if (t["engine"] == model::kTemplateName && t["confirms"].get<bool>())
+          ++confirms[t["key"].get<std::string>() + " = " + t["value"].get<std::string>()];
+      }
+    }
+    for (const auto& [what, n] : confirms) {
+      if (n == differing) ++removed_by[what];
+    }
+    confirmed_cells += differing > 0 && all_confirmed;
     lines += "- " + e.line + "\n";
     nlohmann::json j = e.json;
     j["cell"] = e.at.cell;
@@ -422,7 +442,20 @@ void ReportBuilder::WhyTheyDiffer() {
   std::string counted;
   for (const auto& [c, n] : causes)
     counted += (counted.empty() ? "" : ", ") + c + " " + std::to_string(n);
-  md << jwhy.size() << " cells; causes: " << counted << ".";
+  md << jwhy.size() << " cells; causes: " << counted
+     << ". Each cause is a hypothesis until a "
+        "rerun without it removes the difference (the counterfactuals, docs/compare.md): "
+     << confirmed_cells << " of " << jwhy.size() << " cells have every difference confirmed";
+  nlohmann::json jremoved = nlohmann::json::object();
+  std::string removed;
+  for (const auto& [what, n] : removed_by) {
+    removed += (removed.empty() ? "" : ", ") + what + " removes " + std::to_string(n);
+    jremoved[what] = n;
+  }
+  out.agreement["differences_removed_by_template_setting"] = jremoved;
+  md << (removed.empty() ? std::string("; no other template setting removes any")
+                         : "; of the differences, the template under " + removed)
+     << ".";
   if (beyond_cap > 0)
     md << " " << beyond_cap << " more cells differ; only the first " << kWhyCap
        << " are explained (`selfright explain` takes any of them).";

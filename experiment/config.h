@@ -47,6 +47,11 @@ std::string FormatReference(const ExperimentSpec& defaults);
 
 /// The experiment as it applies to one cell: [grid.sweep] values set on their keys.
 ExperimentSpec SpecForCell(const ExperimentSpec& spec, std::size_t cell);
+/// Sets one key a [grid.sweep] could vary to `text`, as a config file spells its value (a number
+/// in the key's unit, or one of its named choices), as [grid.sweep] sets its values: for a
+/// program's own changes (explain's counterfactuals), so a key or value it cannot take is a bug
+/// (SELFRIGHT_DEMAND), not an input error.
+void SetKeyText(ExperimentSpec& spec, const std::string& key, const std::string& text);
 /// analysis.kind = "validity": [grid.sweep] key i alone, with the value the key has in the config
 /// itself among its values (added in order when the list leaves it out): the base its shifts are
 /// measured from, at `base` in `sweep.values`.

@@ -34,6 +34,19 @@ ExperimentSpec SpecForCell(const ExperimentSpec& spec, std::size_t cell) {
   return e;
 }
 
+void SetKeyText(ExperimentSpec& spec, const std::string& key, const std::string& text) {
+  const KeySpec* k = FindKey(key);
+  SELFRIGHT_DEMAND(k != nullptr && IsSweepable(*k));
+  if (k->kind == Kind::kString) {
+    const bool set = k->set_text(spec, text);
+    SELFRIGHT_DEMAND(set);
+    return;
+  }
+  const double v = std::stod(text);
+  SELFRIGHT_DEMAND(k->range.Contains(v));
+  k->num(spec) = v * k->scale;
+}
+
 OneKey OneAtATime(const ExperimentSpec& spec, std::size_t i) {
   OneKey one{spec.grid.sweep.at(i), 0};
   GridSpec::Swept& sw = one.sweep;

@@ -204,9 +204,11 @@ add_test(NAME docs.columns_are_current COMMAND sh -c "\"$1\" check --columns | d
   sh ${SR} "${PROJECT_SOURCE_DIR}/docs/columns.md")
 # explain names a cause and the deciding term for the paper grid's later-stroke cell, text and JSON.
 add_test(NAME cli.explain_names_cause_and_term COMMAND sh -c "\"$1\" explain --engine all \
---wing-amplitude-deg 72 --leg-amplitude-deg 50 --phase 0.25 | grep -q '^  cause: later_stroke' && \
+--wing-amplitude-deg 72 --leg-amplitude-deg 50 --phase 0.25 | grep -q \
+'^  confirmed by: with template.pivot_impulse_rule = paper_pivot the template succeeds like' && \
 \"$1\" explain --wing-amplitude-deg 72 --leg-amplitude-deg 50 --phase 0.25 --json | jq -e \
-'.cause == \"later_stroke\" and ([.comparisons[] | .deciding_term | test(\"stroke\")] | all)'" sh ${SR})
+'.cause == \"pivot_rule_while_opening\" and ([.comparisons[] | .pattern_cause == \"later_stroke\" \
+and (.deciding_term | test(\"stroke\")) and (.confirmed_by | test(\"paper_pivot\"))] | all)'" sh ${SR})
 add_test(NAME docs.explain_causes_are_current COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/cli/causes_doc_test.sh"
   ${SR} "${PROJECT_SOURCE_DIR}/docs/compare.md")
 add_test(NAME docs.trial_schema_is_current

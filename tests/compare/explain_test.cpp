@@ -45,6 +45,7 @@ ExplainRun MadeUp(model::Engine engine, bool success, double w_wing, double e_co
   ExplainRun run;
   run.engine = engine;
   model::TrialResult& r = run.result;
+  r.engine = model::EngineName(engine);
   r.outcome = success ? model::Outcome::kSuccess : model::Outcome::kFailure;
   r.t_success = success ? 0.9 : -1;
   r.success_stroke = success ? stroke : 0;
@@ -143,37 +144,116 @@ TEST(Explain, TheVocabularyListsEveryCauseOnceInTheEnumsOrder) {
   EXPECT_NE(ExplainCausesMarkdown().find("| `mixed` |"), std::string::npos);
 }
 
-TEST(Explain, TheLandingsFirstDivergenceIsNamedWithBothStates) {
-  using model::Engine;
-  const ExplainRun t =
-      MadeUp(Engine::kTemplate, true, 0.015, 0.010, 0.004, {{0.45, "both"}, {0.60, "left"}});
-  const ExplainRun a = MadeUp(Engine::kBullet, false, 0.008, 0.012, 0.004,
-                              {{0.45, "both"}, {0.52, "left"}});  // 80 ms earlier
-  const Explanation e = Explain(experiment::LoadPaperConfig(), {t, a});
-  const nlohmann::json& d = e.json["comparisons"][0]["divergence"];
-  ASSERT_FALSE(d.is_null());
-  EXPECT_NEAR(d["t_s"].get<double>(), 0.52, 1e-12);
-  EXPECT_NE(d["what"].get<std::string>().find("landing 2 after the wing stop"), std::string::npos);
-  EXPECT_NE(e.text.find("first divergence at 0.520 s"), std::string::npos) << e.text;
+model::EventRecord Modes(double t, model::EventKind kind, const std::string& after) {
+  model::EventRecord e = Event(t, kind, "");
+  e.modes_after = after;
+  return e;
 }
 
-TEST(Explain, ThePaperGridsLaterStrokeCellNamesItsCauseAndDecidingTerm) {
+TEST(Explain, TheFirstDivergenceIsWhereTheTipsContactsPartForLongerThanARamp) {
+  // The template: airborne from the wing stop, lands on both tips at 0.48 s and keeps both down
+  // through its leg stop at 0.875 s. The anchor: the same, its landings a few ms apart (a ramp's
+  // smear, not a divergence), then its right tip lifts at 0.871 s, at the leg stop.
+  model::TrialResult t;
+  t.engine = model::kTemplateName;
+  t.events = {Modes(0.44, model::EventKind::kWingStop, "off/off"),
+              Modes(0.48, model::EventKind::kCollision, "stick/stick"),
+              Modes(0.875, model::EventKind::kLegStop, "stick/stick")};
+  model::TrialResult a;
+  a.engine = model::EngineName(model::Engine::kBullet);
+  a.events = {Event(0.445, model::EventKind::kLiftoff, "left"),
+              Event(0.446, model::EventKind::kLiftoff, "right"),
+              Event(0.470, model::EventKind::kContactOnset, "left"),
+              Event(0.482, model::EventKind::kContactOnset, "right"),
+              Event(0.871, model::EventKind::kLiftoff, "right")};
+  const std::vector<TipContact> ct = TipContactsOf(t), ca = TipContactsOf(a);
+  ASSERT_EQ(ct.size(), 3u);  // on both from the start, off at 0.44 s, both again at 0.48 s
+  EXPECT_FALSE(ct[1].left || ct[1].right);
+  EXPECT_NEAR(FirstContactDivergence(ct, ca, 1.0), 0.871, 1e-12);
+  // A difference shorter than kLandingToleranceS at the end of the trial is none.
+  EXPECT_LT(FirstContactDivergence(ct, ca, 0.88), 0.0);
+
+  ExplainRun rt = MadeUp(model::Engine::kTemplate, true, 0.015, 0.010, 0.004, {});
+  ExplainRun ra = MadeUp(model::Engine::kBullet, false, 0.008, 0.012, 0.004, {});
+  rt.result.events = t.events;
+  ra.result.events = a.events;
+  const Explanation e = Explain(experiment::LoadPaperConfig(), {rt, ra});
+  const nlohmann::json& d = e.json["comparisons"][0]["divergence"];
+  ASSERT_FALSE(d.is_null());
+  EXPECT_NEAR(d["t_s"].get<double>(), 0.871, 1e-12);
+  EXPECT_NE(d["what"].get<std::string>().find("template contact/contact, bullet contact/off"),
+            std::string::npos)
+      << d["what"];
+  EXPECT_NE(d["what"].get<std::string>().find("leg_stop at 0.875 s"), std::string::npos);
+  EXPECT_NE(e.text.find("first divergence at 0.871 s"), std::string::npos) << e.text;
+}
+
+TEST(Explain, ACauseIsConfirmedOnlyByARerunThatReachesTheOtherSidesOutcome) {
+  using model::Engine;
+  // Margins -2 and +6 mJ: W_leg's rotation decides (the pattern: leg_rotation_work).
+  const ExplainRun tmpl = MadeUp(Engine::kTemplate, false, 0.010, 0.009, 0.002, {});
+  const ExplainRun anchor = MadeUp(Engine::kBullet, true, 0.010, 0.009, 0.010, {});
+  const experiment::ExperimentSpec spec = experiment::LoadPaperConfig();
+  const std::vector<Counterfactual> cf = CounterfactualsFor(spec, {tmpl, anchor});
+  // The template under the two other pivot rules, the anchor with a shorter ramp and more friction.
+  ASSERT_EQ(cf.size(), 4u);
+  EXPECT_EQ(cf[0].engine, Engine::kTemplate);
+  EXPECT_EQ(cf[0].value, "paper_pivot");
+  EXPECT_EQ(cf[2].key, "anchor.motor_ramp_s");
+  EXPECT_EQ(cf[3].key, "robot.friction_coefficient");
+  EXPECT_TRUE(CounterfactualsFor(spec, {tmpl, tmpl}).empty());  // nothing differs
+  const auto rerun = [](const Counterfactual& c, bool success) {
+    CounterfactualRun r{c, {}};
+    r.result.outcome = success ? model::Outcome::kSuccess : model::Outcome::kFailure;
+    return r;
+  };
+  // None reaches the other side: the pattern's cause stands, unconfirmed.
+  Explanation e =
+      Explain(spec, {tmpl, anchor},
+              {rerun(cf[0], false), rerun(cf[1], false), rerun(cf[2], true), rerun(cf[3], true)});
+  EXPECT_EQ(e.json["comparisons"][0]["cause"], "leg_rotation_work");
+  EXPECT_TRUE(e.json["comparisons"][0]["confirmed_by"].is_null());
+  EXPECT_NE(e.text.find("confirmed by: none"), std::string::npos) << e.text;
+  // The shorter ramp makes the anchor fail like the template: it tests motor_impulse_work.
+  e = Explain(spec, {tmpl, anchor},
+              {rerun(cf[0], false), rerun(cf[1], false), rerun(cf[2], false), rerun(cf[3], true)});
+  EXPECT_EQ(e.json["comparisons"][0]["cause"], "motor_impulse_work");
+  EXPECT_EQ(e.json["comparisons"][0]["pattern_cause"], "leg_rotation_work");
+  EXPECT_EQ(e.json["comparisons"][0]["confirmed_by"],
+            "with anchor.motor_ramp_s = 0.001 bullet fails like the template");
+  // A rerun with no valid outcome confirms nothing.
+  CounterfactualRun invalid = rerun(cf[0], true);
+  invalid.result.outcome = model::Outcome::kInvalid;
+  e = Explain(spec, {tmpl, anchor}, {invalid});
+  EXPECT_TRUE(e.json["comparisons"][0]["confirmed_by"].is_null());
+}
+
+TEST(Explain, ThePaperGridsLaterStrokeCellIsConfirmedByThePivotRuleCounterfactual) {
   // (72, 50, 0.25), whole attempt: the template fails, both anchors roll over on a later stroke
-  // with margins of the template's sign.
+  // with margins of the template's sign (the pattern: later_stroke). The root cause is upstream:
+  // at the 0.325 s leg start while the wings open, Eq. 21 sticks a tip; under paper_pivot the
+  // template succeeds like both anchors.
   experiment::ExperimentSpec spec = experiment::LoadPaperConfig();
   spec.point = {model::DegToRad(72), model::DegToRad(50), 0.25};
   const Explanation e = app::ExplainPoint(spec, {model::Engine::kBullet, model::Engine::kMujoco});
-  EXPECT_EQ(e.json["cause"], "later_stroke") << e.text;
+  EXPECT_EQ(e.json["cause"], "pivot_rule_while_opening") << e.text;
   ASSERT_EQ(e.json["comparisons"].size(), 2u);
   for (const auto& c : e.json["comparisons"]) {
     EXPECT_TRUE(c["differs"].get<bool>());
     EXPECT_EQ(c["template_outcome"], "failure");
     EXPECT_EQ(c["anchor_outcome"], "success");
+    EXPECT_EQ(c["pattern_cause"], "later_stroke");
     EXPECT_NE(c["deciding_term"].get<std::string>().find("stroke"), std::string::npos);
+    EXPECT_EQ(c["confirmed_by"],
+              "with template.pivot_impulse_rule = paper_pivot the template "
+              "succeeds like " +
+                  c["anchor"].get<std::string>());
   }
-  EXPECT_NE(e.text.find("cause: later_stroke"), std::string::npos);
-  EXPECT_NE(e.text.find("deciding term: "), std::string::npos);
-  EXPECT_EQ(e.json["engines"][0]["budget"]["margin_J"].get<double>() < 0, true);
+  EXPECT_NE(e.text.find("confirmed by: with template.pivot_impulse_rule = paper_pivot"),
+            std::string::npos);
+  // Energies at the later stroke's start are read before the anchors' ramp: Bullet enters
+  // stroke 2 with less than the template (1.29 against 2.53 mJ).
+  EXPECT_NE(e.text.find("bullet 1.29 mJ, template 2.53 mJ"), std::string::npos) << e.text;
 }
 
 }  // namespace
