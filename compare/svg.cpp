@@ -754,7 +754,12 @@ std::string CurvesSvg(const std::string& title, const std::string& x_label,
     y_hi = std::max(y_hi, py);
   };
   for (const Curve& c : curves) {
-    for (const auto& [px, py] : c.points) take(px, py);
+    for (std::size_t i = 0; i < c.points.size(); ++i) {
+      const auto [px, py] = c.points[i];
+      take(px, py);
+      if (i < c.error.size() && std::isfinite(c.error[i]))
+        take(px, py - c.error[i]), take(px, py + c.error[i]);
+    }
   }
   for (const Dot& d : dots) take(d.x, d.y);
   if (!(x_hi > x_lo)) x_lo -= 1, x_hi += 1;
@@ -798,6 +803,17 @@ std::string CurvesSvg(const std::string& title, const std::string& x_label,
     os << "<polyline class='curve' points='" << pts.str() << "' fill='none' stroke='" << c.colour
        << "' stroke-width='" << Num(0.18 * L.fs) << "'"
        << (c.dashed ? " stroke-dasharray='6,4'" : "") << "/>\n";
+    for (std::size_t i = 0; i < c.points.size() && i < c.error.size(); ++i) {
+      const auto [px, py] = c.points[i];
+      const double e = c.error[i];
+      if (!std::isfinite(px) || !std::isfinite(py) || !std::isfinite(e)) continue;
+      const double x = PX(px), cap = 0.3 * L.fs;
+      os << "<path class='errorbar' d='M" << Num(x) << "," << Num(PY(py - e)) << " V"
+         << Num(PY(py + e)) << " M" << Num(x - cap) << "," << Num(PY(py - e)) << " H"
+         << Num(x + cap) << " M" << Num(x - cap) << "," << Num(PY(py + e)) << " H" << Num(x + cap)
+         << "' stroke='" << c.colour << "' stroke-width='" << Num(0.1 * L.fs)
+         << "' fill='none'/>\n";
+    }
     os << "<line x1='" << Num(lx) << "' y1='" << Num(ly) << "' x2='" << Num(lx + 1.5 * L.fs)
        << "' y2='" << Num(ly) << "' stroke='" << c.colour << "' stroke-width='" << Num(0.2 * L.fs)
        << "'" << (c.dashed ? " stroke-dasharray='6,4'" : "") << "/><text class='legend' x='"

@@ -76,6 +76,8 @@ struct Curve {
   std::string label, colour;
   bool dashed = false;
   std::vector<std::pair<double, double>> points;
+  /// Half-widths of an uncertainty bar at each point (empty: none; NaN: none at that point).
+  std::vector<double> error = {};
 };
 struct Dot {
   std::string label, colour;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -19,12 +20,9 @@ namespace selfright::compare {
 namespace {
 
 /// The template's agreement with `anchor` on the certain cells of the map (setting, phase): the
-/// report's own count (CountOn over Certainty's mask), from the rows.
-void CertainAgreement(const std::vector<ResultRow>& rows, const MapKey& at,
-                      const std::string& anchor, const std::string& attempt, ShiftRow& row) {
-  const auto t = MapsOf(rows, model::kTemplateName, attempt);
-  const auto a = MapsOf(rows, anchor, attempt);
-  const CertaintyMaps cert = Certainty(rows, attempt);
+/// report's own count (CountOn over Certainty's mask).
+void CertainAgreement(const std::map<MapKey, OutcomeMap>& t, const std::map<MapKey, OutcomeMap>& a,
+                      const CertaintyMaps& cert, const MapKey& at, ShiftRow& row) {
   if (!t.count(at) || !a.count(at) || !cert.count(at)) return;
   const CellCounts c = CountOn(t.at(at), a.at(at), &cert.at(at));
   row.certain = c.cells;
@@ -50,33 +48,69 @@ double VariantUncertainty(const std::vector<ResultRow>& rows, const std::string&
   return worst;
 }
 
-/// Every (value, anchor, attempt, phase) of one key's sweep against its base setting.
+/// `m` with every cell not certain in both masks left out (no outcome).
+OutcomeMap OnCertain(OutcomeMap m, const std::vector<std::vector<CellCertainty>>* a,
+                     const std::vector<std::vector<CellCertainty>>* b) {
+  for (std::size_t l = 0; l < m.leg_deg.size(); ++l) {
+    for (std::size_t w = 0; w < m.wing_deg.size(); ++w) {
+      if ((a && !(*a)[l][w].certain) || (b && !(*b)[l][w].certain)) m.outcome[l][w] = -1;
+    }
+  }
+  return m;
+}
+
+/// One map against its base, on the cells both hold: the legs' shifts, the legs where the
+/// boundary leaves the grid, the cells gained and lost.
+void MeasureShift(const OutcomeMap& base, const OutcomeMap& at, ShiftRow& row) {
+  double sum = 0;
+  for (const auto& s : BoundaryShifts(base, at)) {
+    row.gained += s.gained, row.lost += s.lost;
+    const bool a = s.a.kind == "crossing", b = s.b.kind == "crossing";
+    if (a && b) sum += s.shift_deg, ++row.crossings;
+    if (a != b && s.a.kind != "no_data" && s.b.kind != "no_data") ++row.leaves_grid;
+  }
+  for (std::size_t l = 0; l < at.leg_deg.size(); ++l) {
+    for (std::size_t w = 0; w < at.wing_deg.size(); ++w) row.cells += at.at(l, w) >= 0;
+  }
+  if (row.crossings && !row.leaves_grid) row.shift_deg = sum / static_cast<double>(row.crossings);
+}
+
 }  // namespace
+
+bool TemplateReads(const std::string& key) {
+  return key.rfind("robot.", 0) == 0 || key.rfind("template.", 0) == 0;
+}
 
 std::vector<ShiftRow> ValidityShifts(const ValidityKey& run, const std::vector<ResultRow>& rows) {
   std::vector<ShiftRow> out;
   std::set<double> phases;
   std::set<std::string> attempts;
   for (const auto& r : rows) phases.insert(r.phase), attempts.insert(r.attempt);
-  for (const std::string& anchor : run.anchors) {
-    for (const char* att : {model::kWholeAttempt, model::kSingleStrokeAttempt}) {
-      if (!attempts.count(att)) continue;
-      const auto maps = MapsOf(rows, anchor, att);
+  std::vector<std::string> engines = run.anchors;
+  if (TemplateReads(run.key)) engines.push_back(model::kTemplateName);
+  for (const char* att : {model::kWholeAttempt, model::kSingleStrokeAttempt}) {
+    if (!attempts.count(att)) continue;
+    const CertaintyMaps cert = Certainty(rows, att);
+    const auto tmaps = MapsOf(rows, model::kTemplateName, att);
+    const auto mask = [&](const MapKey& k) { return cert.count(k) ? &cert.at(k) : nullptr; };
+    for (const std::string& engine : engines) {
+      const bool anchor = engine != model::kTemplateName;
+      const auto maps = MapsOf(rows, engine, att);
       for (const double phase : phases) {
         const MapKey base{run.settings[0], phase};
         if (!maps.count(base)) continue;
         for (std::size_t i = 0; i < run.settings.size(); ++i) {
           const MapKey at{run.settings[i], phase};
           if (!maps.count(at)) continue;
-          ShiftRow row{run.values[i], anchor, att, phase};
-          double sum = 0;
-          for (const auto& s : BoundaryShifts(maps.at(base), maps.at(at))) {
-            row.gained += s.gained, row.lost += s.lost;
-            if (!std::isnan(s.shift_deg)) sum += s.shift_deg, ++row.crossings;
+          ShiftRow row{run.values[i], engine, att, phase};
+          if (anchor) {
+            MeasureShift(OnCertain(maps.at(base), mask(base), mask(at)),
+                         OnCertain(maps.at(at), mask(base), mask(at)), row);
+            row.uncertainty_deg = VariantUncertainty(rows, engine, att, at, maps.at(at));
+            CertainAgreement(tmaps, maps, cert, at, row);
+          } else {
+            MeasureShift(maps.at(base), maps.at(at), row);
           }
-          if (row.crossings) row.shift_deg = sum / static_cast<double>(row.crossings);
-          row.uncertainty_deg = VariantUncertainty(rows, anchor, att, at, maps.at(at));
-          CertainAgreement(rows, at, anchor, att, row);
           out.push_back(row);
         }
       }
@@ -92,6 +126,13 @@ std::string Deg(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%+.2f", v);
   return b;
+}
+/// A row's shift, or that its boundary leaves the grid.
+std::string ShiftText(const ShiftRow& r) {
+  if (r.leaves_grid)
+    return "the boundary leaves the grid (" + std::to_string(r.leaves_grid) +
+           (r.leaves_grid == 1 ? " leg)" : " legs)");
+  return Deg(r.shift_deg);
 }
 std::string Fraction(std::size_t a, std::size_t n) {
   if (n == 0) return "-";
@@ -114,13 +155,23 @@ std::string ValiditySection(const ValidityKey& run, const std::vector<ShiftRow>&
   for (const std::string& d : run.dropped) md << "Left out: " << d << "\n\n";
   md << "![" << run.key << ": shift](figures/validity_" << run.folder << "_shift.svg)\n!["
      << run.key << ": agreement](figures/validity_" << run.folder << "_agreement.svg)\n\n";
-  md << "| value | anchor | attempt | phase | boundary shift (deg) | legs crossing | gained | lost "
-        "| anchor's numerical uncertainty (deg) | beyond it | template agrees on certain cells "
-        "|\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  md << "Each anchor's map is compared with its base on the cells certain at both settings (both "
+        "anchors agree and keep their outcomes under their variants there; the rest left out of "
+        "both maps)"
+     << (TemplateReads(run.key) ? "; the template reads this key, so its own map's shift is given "
+                                  "too, on every cell"
+                                : "")
+     << ". A shift is the mean over the legs where both maps cross; where one map's boundary "
+        "leaves the grid at a leg, no mean is taken.\n\n";
+  md << "| value | engine | attempt | phase | boundary shift (deg) | legs crossing | cells | "
+        "gained | lost | anchor's numerical uncertainty (deg) | beyond it | template agrees on "
+        "certain cells |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- "
+        "|\n";
   for (const ShiftRow& r : rows) {
     const bool judged = !std::isnan(r.shift_deg) && !std::isnan(r.uncertainty_deg);
     md << "| " << r.value << " | " << r.anchor << " | " << r.attempt << " | " << G(r.phase) << " | "
-       << Deg(r.shift_deg) << " | " << r.crossings << " | " << r.gained << " | " << r.lost << " | "
+       << ShiftText(r) << " | " << r.crossings << " | " << r.cells << " | " << r.gained << " | "
+       << r.lost << " | "
        << (std::isnan(r.uncertainty_deg) ? std::string("-") : Fmt(r.uncertainty_deg, 2)) << " | "
        << (judged ? (std::abs(r.shift_deg) > r.uncertainty_deg ? "yes" : "no") : "-") << " | "
        << Fraction(r.agree, r.certain) << " |\n";
@@ -159,45 +210,68 @@ std::vector<std::pair<std::string, std::string>> ValidityFigures(
     const ValidityKey& run, const std::vector<ShiftRow>& rows) {
   std::string xlabel;
   const std::vector<double> x = FigureX(run, xlabel);
+  std::set<double> phases;
+  for (const ShiftRow& r : rows) phases.insert(r.phase);
+  std::vector<std::string> engines = run.anchors;
+  if (TemplateReads(run.key)) engines.push_back(model::kTemplateName);
   std::vector<Curve> shift, agree;
-  for (const std::string& anchor : run.anchors) {
+  for (const std::string& engine : engines) {
     for (const char* att : {model::kWholeAttempt, model::kSingleStrokeAttempt}) {
-      Curve s{anchor + " " + att,
-              model::FindEngine(anchor)->colour,
-              std::string(att) != model::kWholeAttempt,
-              {}};
-      Curve a = s;
-      for (std::size_t i = 0; i < run.values.size(); ++i) {
-        double sum = 0;
-        std::size_t n = 0, ag = 0, cells = 0;
-        for (const ShiftRow& r : rows) {
-          if (r.anchor != anchor || r.attempt != att || r.value != run.values[i]) continue;
-          if (!std::isnan(r.shift_deg)) sum += r.shift_deg, ++n;
-          ag += r.agree, cells += r.certain;
+      for (const double phase : phases) {
+        const model::EngineInfo* info = model::FindEngine(engine);
+        Curve s{engine + " " + att + " " + G(phase),
+                info ? info->colour : "#000000",
+                std::string(att) != model::kWholeAttempt,
+                {}};
+        Curve a = s;
+        for (std::size_t i = 0; i < run.values.size(); ++i) {
+          for (const ShiftRow& r : rows) {
+            if (r.anchor != engine || r.attempt != att || r.phase != phase ||
+                r.value != run.values[i])
+              continue;
+            if (!std::isnan(r.shift_deg)) {
+              s.points.push_back({x[i], r.shift_deg});
+              s.error.push_back(r.uncertainty_deg);
+            }
+            if (r.certain)
+              a.points.push_back(
+                  {x[i], static_cast<double>(r.agree) / static_cast<double>(r.certain)});
+          }
         }
-        if (n) s.points.push_back({x[i], sum / static_cast<double>(n)});
-        if (cells) a.points.push_back({x[i], static_cast<double>(ag) / static_cast<double>(cells)});
+        if (!s.points.empty()) shift.push_back(s);
+        if (!a.points.empty()) agree.push_back(a);
       }
-      if (!s.points.empty()) shift.push_back(s);
-      if (!a.points.empty()) agree.push_back(a);
     }
   }
-  return {{"figures/validity_" + run.folder + "_shift.svg",
-           CurvesSvg(run.key + ": anchor boundary shift from the base, mean over phases", xlabel,
-                     "boundary shift (deg of wing amplitude)", shift, {})},
-          {"figures/validity_" + run.folder + "_agreement.svg",
-           CurvesSvg(run.key + ": template agreement with the anchor, certain cells", xlabel,
-                     "agreement", agree, {}, 0.0, 1.0)}};
+  return {
+      {"figures/validity_" + run.folder + "_shift.svg",
+       CurvesSvg(run.key + ": boundary shift from the base on certain cells, per phase (bars: the "
+                           "anchor's numerical uncertainty)",
+                 xlabel, "boundary shift (deg of wing amplitude)", shift, {})},
+      {"figures/validity_" + run.folder + "_agreement.svg",
+       CurvesSvg(run.key + ": template agreement with the anchor, certain cells", xlabel,
+                 "agreement", agree, {}, 0.0, 1.0)}};
 }
 
 namespace {
 
-/// The largest |shift| of a key's rows beyond its base (NaN when no map crossed), and where.
-const ShiftRow* LargestShift(const ValidityKey& run, const std::vector<ShiftRow>& rows) {
+/// How far a row moved the boundary, for ranking: a boundary that leaves the grid moved further
+/// than the grid can show, so it ranks above any shift; else |shift| (-1 when none measured).
+double RankSize(const ShiftRow& r) {
+  if (r.leaves_grid) return 1e9 + static_cast<double>(r.gained + r.lost);
+  return std::isnan(r.shift_deg) ? -1.0 : std::abs(r.shift_deg);
+}
+
+/// The row of a key's sweep (beyond its base) that moved the boundary most; the template's rows
+/// when `engine_is_template`, else the anchors'.
+const ShiftRow* LargestShift(const ValidityKey& run, const std::vector<ShiftRow>& rows,
+                             bool engine_is_template) {
   const ShiftRow* best = nullptr;
   for (const ShiftRow& r : rows) {
-    if (r.value == run.values[0] || std::isnan(r.shift_deg)) continue;
-    if (!best || std::abs(r.shift_deg) > std::abs(best->shift_deg)) best = &r;
+    if (r.value == run.values[0] || (r.anchor == model::kTemplateName) != engine_is_template)
+      continue;
+    if (RankSize(r) < 0) continue;
+    if (!best || RankSize(r) > RankSize(*best)) best = &r;
   }
   return best;
 }
@@ -209,33 +283,52 @@ std::string ValidityRanking(const std::vector<ValidityKey>& runs,
   std::vector<std::size_t> order(runs.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   const auto size = [&](std::size_t i) {
-    const ShiftRow* r = LargestShift(runs[i], rows[i]);
-    return r ? std::abs(r->shift_deg) : -1.0;
+    const ShiftRow* r = LargestShift(runs[i], rows[i], false);
+    return r ? RankSize(*r) : -1.0;
   };
   std::stable_sort(order.begin(), order.end(),
                    [&](std::size_t a, std::size_t b) { return size(a) > size(b); });
   std::ostringstream md;
-  md << "## Ranking\n\nEach assumption by the largest mean boundary shift any of its values "
-        "causes in an anchor map (mean over the leg amplitudes where both maps cross), with the "
+  md << "## Ranking\n\nEach assumption by the largest boundary shift any of its values causes in "
+        "an anchor map, measured on the cells certain at both the value and the base (mean over "
+        "the leg amplitudes where both maps cross; a map whose boundary leaves the grid at a leg "
+        "ranks above any shift), one phase and attempt at a time (phases are never averaged), "
+        "with the cells gained and lost there, how many of the key's anchor maps have a boundary "
+        "that leaves the grid, the template's own largest shift where it reads the key, and the "
         "lowest agreement of the template with an anchor on the certain cells over its values "
-        "(at the base in brackets).\n\n| rank | key | largest shift (deg) | where (value, anchor, "
-        "attempt, phase) | anchor's numerical uncertainty there (deg) | lowest agreement "
-        "(base) |\n| --- | --- | --- | --- | --- | --- |\n";
+        "(at the base in brackets).\n\n| rank | key | largest shift (deg) | where (value, "
+        "anchor, attempt, phase) | gained / lost there | anchor's numerical uncertainty there "
+        "(deg) | maps leaving the grid | the template's own largest shift (deg) | lowest "
+        "agreement (base) |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   int rank = 0;
   for (const std::size_t i : order) {
-    const ShiftRow* big = LargestShift(runs[i], rows[i]);
+    const ShiftRow* big = LargestShift(runs[i], rows[i], false);
+    const ShiftRow* own = LargestShift(runs[i], rows[i], true);
     double low = 2, base = 2;  // above any agreement: none measured
+    std::size_t leaving = 0, maps = 0;
+    for (const ShiftRow& r : rows[i]) {
+      if (r.anchor == model::kTemplateName || r.value == runs[i].values[0]) continue;
+      ++maps;
+      leaving += r.leaves_grid > 0;
+    }
     for (const ShiftRow& r : rows[i]) {
       if (!r.certain) continue;
       const double a = static_cast<double>(r.agree) / static_cast<double>(r.certain);
       double& slot = r.value == runs[i].values[0] ? base : low;
       slot = std::min(slot, a);
     }
-    md << "| " << ++rank << " | `" << runs[i].key << "` | " << (big ? Deg(big->shift_deg) : "n/a")
+    md << "| " << ++rank << " | `" << runs[i].key << "` | " << (big ? ShiftText(*big) : "n/a")
        << " | "
        << (big ? big->value + ", " + big->anchor + ", " + big->attempt + ", " + G(big->phase)
                : std::string("-"))
+       << " | "
+       << (big ? std::to_string(big->gained) + " / " + std::to_string(big->lost) : std::string("-"))
        << " | " << (big && !std::isnan(big->uncertainty_deg) ? Fmt(big->uncertainty_deg, 2) : "-")
+       << " | " << leaving << " of " << maps << " | "
+       << (!TemplateReads(runs[i].key) ? std::string("does not read it")
+           : own ? ShiftText(*own) + " (" + own->value + ", " + own->attempt + ", " +
+                       G(own->phase) + ")"
+                 : std::string("n/a"))
        << " | " << (low <= 1 ? Fmt(low) : "-") << " (" << (base <= 1 ? Fmt(base) : "-") << ") |\n";
   }
   md << "\n";
@@ -251,6 +344,8 @@ nlohmann::json ValidityJson(const ValidityKey& run, const std::vector<ShiftRow>&
                  {"phase", r.phase},
                  {"shift_deg", JsonNum(r.shift_deg)},
                  {"legs_crossing", r.crossings},
+                 {"legs_leaving_grid", r.leaves_grid},
+                 {"cells_compared", r.cells},
                  {"gained", r.gained},
                  {"lost", r.lost},
                  {"numerical_uncertainty_deg", JsonNum(r.uncertainty_deg)},

@@ -24,12 +24,20 @@ struct ValidityKey {
   int exit_code = 0;
 };
 
-/// One anchor map against its base: (value, anchor, attempt, phase).
+/// One anchor map against its base: (value, anchor, attempt, phase), measured only on the cells
+/// certain at both settings (the report's certainty: both anchors agree and keep their outcomes
+/// under their variants), the others left out of both maps. The template's own map against its
+/// base too (anchor = "template", every cell) where the template reads the key.
 struct ShiftRow {
   std::string value, anchor, attempt;
   double phase = 0;
-  double shift_deg = kNaN;    ///< mean signed shift over the legs where both maps cross
-  std::size_t crossings = 0;  ///< legs where both cross
+  /// Mean signed shift over the legs where both maps cross; NaN when none does, or when the
+  /// boundary leaves the grid at a leg (one map crosses there, the other does not): no mean is
+  /// taken over the legs that stay.
+  double shift_deg = kNaN;
+  std::size_t crossings = 0;    ///< legs where both cross
+  std::size_t leaves_grid = 0;  ///< legs where one map crosses and the other does not
+  std::size_t cells = 0;        ///< cells the maps are compared on (certain at both settings)
   std::size_t gained = 0, lost = 0;
   double uncertainty_deg = kNaN;       ///< largest shift of the anchor's variants at this setting
   std::size_t certain = 0, agree = 0;  ///< the template against this anchor map, certain cells
@@ -39,11 +47,16 @@ struct ShiftRow {
 std::vector<ShiftRow> ValidityShifts(const ValidityKey& run, const std::vector<ResultRow>& rows);
 /// The key's section of the report: what ran, and one row per value, anchor, attempt and phase.
 std::string ValiditySection(const ValidityKey& run, const std::vector<ShiftRow>& rows);
-/// Shift and agreement against the parameter, per anchor and attempt, over the phases: the key's
-/// two figures (relative path -> SVG).
+/// Whether the template reads the key (robot.* and template.*): then its own shift is measured.
+bool TemplateReads(const std::string& key);
+/// Shift and agreement against the parameter, one curve per anchor, attempt and phase (phases
+/// are never averaged: their shifts may differ in sign), the shift with the anchor's numerical
+/// uncertainty as bars: the key's two figures (relative path -> SVG).
 std::vector<std::pair<std::string, std::string>> ValidityFigures(const ValidityKey& run,
                                                                  const std::vector<ShiftRow>& rows);
-/// The ranking: each key by the largest boundary shift it causes, with its lowest agreement.
+/// The ranking: each key by the largest boundary shift it causes on certain cells (a boundary that
+/// leaves the grid ranks above any shift it can show), with the cells gained and lost, the maps
+/// whose boundary leaves the grid, the template's own largest shift and its lowest agreement.
 std::string ValidityRanking(const std::vector<ValidityKey>& runs,
                             const std::vector<std::vector<ShiftRow>>& rows);
 /// validity.json's entry of one key.

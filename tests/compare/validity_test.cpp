@@ -48,10 +48,10 @@ ValidityKey Key() {
 }
 
 // At the base both anchors and the template succeed from 70 deg; at the heavier wings both anchors
-// need 72 deg (a shift of +2 deg at each leg, 2 cells lost), Bullet's halved step needs 70 there
-// (its numerical uncertainty: 2 deg), and the template still succeeds from 70: certain cells are
-// those where Bullet's variant agrees, and the template disagrees with the anchors on none of them.
-TEST(Validity, AMadeUpTableGivesItsKnownShiftUncertaintyAndCertainAgreement) {
+// need 72 deg, but Bullet's halved step needs 70 there: the two cells at 70 deg, where the +2 deg
+// would show, are uncertain at 0.02, so on the certain cells the boundary does not move. The
+// template agrees with the anchors on every certain cell.
+TEST(Validity, AShiftThatRestsOnUncertainCellsIsNoShift) {
   const ValidityKey k = Key();
   std::vector<ResultRow> rows;
   AddMap(rows, "template", "", k.settings[0], 70, 0);
@@ -63,44 +63,109 @@ TEST(Validity, AMadeUpTableGivesItsKnownShiftUncertaintyAndCertainAgreement) {
   AddMap(rows, "bullet", "time_step/2", k.settings[1], 70, 8);
   AddMap(rows, "mujoco", "", k.settings[1], 72, 8);
   const std::vector<ShiftRow> shifts = ValidityShifts(k, rows);
-  // (value, anchor) x phase 0.5, whole attempt only: 2 values x 2 anchors.
+  // (value, anchor) x phase 0.5, whole attempt only: 2 values x 2 anchors (the template does not
+  // read anchor.* keys).
   ASSERT_EQ(shifts.size(), 4u);
   for (const ShiftRow& r : shifts) {
     SCOPED_TRACE(r.anchor + " " + r.value);
     EXPECT_EQ(r.attempt, "whole");
-    EXPECT_EQ(r.phase, 0.5);
     EXPECT_EQ(r.crossings, 2u);
     const bool base = r.value == "0.002";
-    EXPECT_DOUBLE_EQ(r.shift_deg, base ? 0.0 : 2.0);
-    EXPECT_EQ(r.gained, 0u);
-    EXPECT_EQ(r.lost, base ? 0u : 2u);
+    EXPECT_DOUBLE_EQ(r.shift_deg, 0.0);
+    EXPECT_EQ(r.cells, base ? 8u : 6u);  // at 0.02 the cells at 70 deg are left out of both maps
+    EXPECT_EQ(r.gained + r.lost, 0u);
     if (r.anchor == "bullet") {
       // Its variant's boundary against its own at this setting: 0 at the base, 2 deg beside it.
       EXPECT_DOUBLE_EQ(r.uncertainty_deg, base ? 0.0 : 2.0);
     } else {
       EXPECT_TRUE(std::isnan(r.uncertainty_deg));  // MuJoCo ran no variant
     }
-    // Certain: every cell at the base; at 0.02 the two cells at 70 deg, where Bullet's variant
-    // succeeds and Bullet fails, are not. The template agrees on the 6 certain ones.
     EXPECT_EQ(r.certain, base ? 8u : 6u);
     EXPECT_EQ(r.agree, base ? 8u : 6u);
   }
-  // The section prints them, "beyond it" judged against the variant's shift.
+}
+
+// The same, Bullet's variant agreeing at 0.02: the +2 deg stands on certain cells, 2 lost, and the
+// section, ranking and JSON say so.
+TEST(Validity, AShiftOnCertainCellsIsMeasuredAndRanked) {
+  const ValidityKey k = Key();
+  std::vector<ResultRow> rows;
+  AddMap(rows, "template", "", k.settings[0], 70, 0);
+  AddMap(rows, "bullet", "", k.settings[0], 70, 0);
+  AddMap(rows, "bullet", "time_step/2", k.settings[0], 70, 0);
+  AddMap(rows, "mujoco", "", k.settings[0], 70, 0);
+  AddMap(rows, "template", "", k.settings[1], 70, 8);
+  AddMap(rows, "bullet", "", k.settings[1], 72, 8);
+  AddMap(rows, "bullet", "time_step/2", k.settings[1], 72, 8);
+  AddMap(rows, "mujoco", "", k.settings[1], 72, 8);
+  const std::vector<ShiftRow> shifts = ValidityShifts(k, rows);
+  ASSERT_EQ(shifts.size(), 4u);
+  for (const ShiftRow& r : shifts) {
+    SCOPED_TRACE(r.anchor + " " + r.value);
+    const bool base = r.value == "0.002";
+    EXPECT_DOUBLE_EQ(r.shift_deg, base ? 0.0 : 2.0);
+    EXPECT_EQ(r.cells, 8u);
+    EXPECT_EQ(r.lost, base ? 0u : 2u);
+    EXPECT_EQ(r.certain, 8u);
+    EXPECT_EQ(r.agree, base ? 8u : 6u);  // the template still succeeds at 70 deg
+  }
   const std::string md = ValiditySection(k, shifts);
-  EXPECT_NE(
-      md.find("| 0.02 | bullet | whole | 0.5 | +2.00 | 2 | 0 | 2 | 2.00 | no | 6 of 6 (1.000) |"),
-      std::string::npos)
-      << md;
-  EXPECT_NE(md.find("| 0.02 | mujoco | whole | 0.5 | +2.00 | 2 | 0 | 2 | - | - | 6 of 6 (1.000) |"),
+  EXPECT_NE(md.find("| 0.02 | bullet | whole | 0.5 | +2.00 | 2 | 8 | 0 | 2 | 0.00 | yes | 6 of 8 "
+                    "(0.750) |"),
             std::string::npos)
       << md;
   const std::string ranking = ValidityRanking({k}, {shifts});
-  EXPECT_NE(ranking.find("| 1 | `anchor.wing_mass_kg` | +2.00 | 0.02, bullet, whole, 0.5 | 2.00 |"),
+  EXPECT_NE(ranking.find("| 1 | `anchor.wing_mass_kg` | +2.00 | 0.02, bullet, whole, 0.5 | 0 / 2 "
+                         "| 0.00 | 0 of 2 | does not read it | 0.750 (1.000) |"),
             std::string::npos)
       << ranking;
   const nlohmann::json j = ValidityJson(k, shifts);
-  EXPECT_EQ(j["rows"].size(), 4u);
   EXPECT_EQ(j["rows"][1]["shift_deg"], 2.0);
+  EXPECT_EQ(j["rows"][1]["cells_compared"], 8);
+}
+
+// A boundary that leaves the grid at a leg is said to, not averaged over the legs that stay; the
+// template's own shift is measured where it reads the key.
+TEST(Validity, ABoundaryLeavingTheGridIsSaidAndTheTemplatesOwnShiftGiven) {
+  ValidityKey k = Key();
+  k.key = "robot.friction_coefficient";
+  k.settings = {"robot.friction_coefficient=1", "robot.friction_coefficient=0.6"};
+  k.values = {"1", "0.6"};
+  std::vector<ResultRow> rows;
+  AddMap(rows, "template", "", k.settings[0], 70, 0);
+  AddMap(rows, "bullet", "", k.settings[0], 70, 0);
+  AddMap(rows, "mujoco", "", k.settings[0], 70, 0);
+  AddMap(rows, "template", "", k.settings[1], 72, 8);
+  AddMap(rows, "bullet", "", k.settings[1], 80, 8);  // fails everywhere: leaves the grid
+  AddMap(rows, "mujoco", "", k.settings[1], 80, 8);
+  const std::vector<ShiftRow> shifts = ValidityShifts(k, rows);
+  ASSERT_EQ(shifts.size(), 6u);  // 2 values x (2 anchors + the template)
+  for (const ShiftRow& r : shifts) {
+    if (r.value != "0.6") continue;
+    SCOPED_TRACE(r.anchor);
+    if (r.anchor == "template") {
+      EXPECT_DOUBLE_EQ(r.shift_deg, 2.0);
+      EXPECT_EQ(r.leaves_grid, 0u);
+    } else {
+      EXPECT_TRUE(std::isnan(r.shift_deg));
+      EXPECT_EQ(r.leaves_grid, 2u);
+      EXPECT_EQ(r.lost, 4u);
+    }
+  }
+  const std::string md = ValiditySection(k, shifts);
+  EXPECT_NE(md.find("| 0.6 | bullet | whole | 0.5 | the boundary leaves the grid (2 legs) |"),
+            std::string::npos)
+      << md;
+  const std::string ranking = ValidityRanking({k}, {shifts});
+  EXPECT_NE(
+      ranking.find("| the boundary leaves the grid (2 legs) | 0.6, bullet, whole, 0.5 | 0 / 4 "
+                   "| - | 2 of 2 | +2.00 (0.6, whole, 0.5) |"),
+      std::string::npos)
+      << ranking;
+  // Each phase its own curve, with the uncertainty bars where a variant ran.
+  const auto figs = ValidityFigures(k, shifts);
+  ASSERT_EQ(figs.size(), 2u);
+  EXPECT_NE(figs[0].second.find("template whole 0.5"), std::string::npos);
 }
 
 // The template disagreeing with both anchors on certain cells lowers its agreement there.
