@@ -56,9 +56,9 @@ ContactSpring AnchorContactSpring(const RobotParams& robot, const AnchorSettings
   const double e_star = E / (2.0 * (1.0 - nu * nu));
   const double total = robot.body_mass + robot.leg_mass + 2.0 * anchor.wing_mass;
   const double f0 = 0.5 * total * robot.gravity;
+  c.radius = paper ? kChronoEffectiveRadius : anchor.tip_radius;
   c.tip_mass = 0.5 * total;
-  c.resting_penetration =
-      std::pow(3.0 * f0 / (4.0 * e_star * std::sqrt(anchor.tip_radius)), 2.0 / 3.0);
+  c.resting_penetration = std::pow(3.0 * f0 / (4.0 * e_star * std::sqrt(c.radius)), 2.0 / 3.0);
   c.stiffness = f0 / c.resting_penetration;
   c.damping = 2.0 * std::sqrt(c.stiffness * c.tip_mass);
   return c;

@@ -26,13 +26,15 @@ AnchorLeg AnchorLegOf(const model::RobotParams& robot, const AnchorSettings& anc
 
 /// A compliant ground contact as one linear spring and damper per wing tip.
 struct ContactSpring {
+  double radius = 0;               ///< m, the radius of curvature Hertz's law takes
   double stiffness = 0;            ///< N/m; 0 for the rigid contact
   double damping = 0;              ///< N s/m, critical for `tip_mass` (restitution 0)
   double tip_mass = 0;             ///< kg, the robot's mass per tip at rest on both tips
   double resting_penetration = 0;  ///< m, Hertz's at the resting load per tip
 };
-/// anchor.contact_model's spring (docs/anchor.md, "Compliant contact"): Hertz's sphere of the tip
-/// radius a on a flat of the same material, E* = E / (2 (1 - nu^2)), F = 4/3 E* sqrt(a) d^1.5,
+/// anchor.contact_model's spring (docs/anchor.md, "Compliant contact"): Hertz's sphere of radius
+/// R on a flat of the same material, E* = E / (2 (1 - nu^2)), F = 4/3 E* sqrt(R) d^1.5, with R
+/// the tip radius (hertz) or Chrono's effective radius of curvature (chrono_paper),
 /// replaced by the secant spring through its resting point (F0 = the robot's weight / 2 per
 /// tip), so the robot rests as deep as Hertz says; critically damped for F0 / g.
 ContactSpring AnchorContactSpring(const model::RobotParams& robot, const AnchorSettings& anchor);

@@ -21,11 +21,17 @@ inline constexpr model::NameTable<AnchorBodyShape, 3> kAnchorBodyShapeNames{
 /// The paper's Chrono contact (Sec. V.C): Young's modulus (Pa) and Poisson's ratio.
 inline constexpr double kChronoYoungsModulus = 1e5;
 inline constexpr double kChronoPoissonRatio = 0.1;
+/// m: the radius of curvature Chrono's SMC Hertz contact uses where the collision shapes give
+/// none (ChCollisionInfo's default effective radius, 0.1 m), the paper's robot a thin-edged wing
+/// tip on a flat; chrono_paper's Hertz law takes it in place of the 3 mm tip sphere's
+/// (docs/anchor.md, "What chrono_paper matches").
+inline constexpr double kChronoEffectiveRadius = 0.1;
 /// An anchor's ground contact.
 enum class AnchorContactModel {
   kRigid,        ///< each engine's own stiff contact (the template's rigid point contact)
   kHertz,        ///< compliant: Hertz linearised at the resting load (docs/anchor.md)
-  kChronoPaper,  ///< kHertz at the paper's Chrono values (E = 1e5 Pa, nu = 0.1, Sec. V.C)
+  kChronoPaper,  ///< kHertz at the paper's Chrono values (E = 1e5 Pa, nu = 0.1, Sec. V.C) and
+                 ///< Chrono's effective radius of curvature (kChronoEffectiveRadius)
 };
 inline constexpr model::NameTable<AnchorContactModel, 3> kAnchorContactModelNames{
     {{AnchorContactModel::kRigid, "rigid"},

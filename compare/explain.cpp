@@ -52,11 +52,11 @@ std::string StateText(const nlohmann::json& s) {
 }
 
 /// The parts of the margin whose differences explain compares, each with its sign in the margin.
-/// W_wing and E_collision are taken together: the template books the body's upward kinetic
-/// energy at its instant wing stop as W_wing and loses it at the landing, where an anchor's
-/// braking ramp spends part of it before E0 is taken, so the two terms move together across
-/// engines (docs/anchor.md, "What E0 and W_wing hold in each engine") and only their difference
-/// compares.
+/// W_wing and E_collision are taken together: the template books the robot's kinetic energy at
+/// its instant wing stop (the body rising, and sliding sideways after a leg event that stuck a
+/// tip) as W_wing and loses it at the landing, where an anchor's braking ramp spends part of it
+/// before E0 is taken, so the two terms move together across engines (docs/anchor.md, "What E0
+/// and W_wing hold in each engine") and only their difference compares.
 enum class TermKind { kWingMinusCollision, kLeg, kBarrier };
 struct Term {
   TermKind kind;

@@ -466,9 +466,9 @@ const std::vector<KeySpec>& Schema() {
          "the rigid drive"},
         {"anchor.wing_spring_damping_n_m_s_per_rad", "damping in parallel with the wing spring"},
         {"anchor.contact_model",
-         "rigid (each engine's stiff contact), hertz (compliant, Hertz linearised at the resting "
-         "load, critically damped: restitution 0) or chrono_paper (hertz at the paper's Chrono "
-         "values, Sec. V.C)"},
+         "rigid (each engine's stiff contact), hertz (compliant: Hertz for the tip sphere, "
+         "linearised at the resting load, critically damped: restitution 0) or chrono_paper "
+         "(Hertz at the paper's Chrono values, Sec. V.C, with Chrono's 0.1 m effective radius)"},
         {"anchor.contact_youngs_modulus_pa",
          "Young's modulus of tip and ground (hertz; chrono_paper takes 1e5, Sec. V.C)"},
         {"anchor.contact_poisson_ratio",

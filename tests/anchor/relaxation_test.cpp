@@ -113,11 +113,24 @@ TEST(CompliantContact, TheChronoPresetIsThePapersValuesAndMujocoIsRefused) {
   };
   const ConfigOverride bullet_only{"engines.run", "[\"template\", \"bullet\"]", "--set"};
   const ConfigOverride deep{"anchor.max_penetration_m", "0.02", "--set"};
-  // The paper's Chrono contact (Sec. V.C) rests 5 mm deep on the 3 mm tips.
+  // The paper's Chrono contact (Sec. V.C) with Chrono's 0.1 m effective radius rests 1.55 mm
+  // deep: 4.977 mm, the 3 mm sphere's depth under `hertz` at the same material, times
+  // (0.003 / 0.1)^(1/3).
   const ExperimentSpec chrono =
       LoadPaperConfig({bullet_only, deep, {"anchor.contact_model", "\"chrono_paper\"", "--set"}});
   const ContactSpring c = AnchorContactSpring(chrono.robot, chrono.anchor);
-  EXPECT_NEAR(c.resting_penetration, 4.977e-3, 1e-6);
+  EXPECT_EQ(c.radius, 0.1);
+  EXPECT_NEAR(c.resting_penetration, 1.5464e-3, 1e-6);
+  const ExperimentSpec sphere =
+      LoadPaperConfig({bullet_only,
+                       deep,
+                       {"anchor.contact_model", "\"hertz\"", "--set"},
+                       {"anchor.contact_youngs_modulus_pa", "1e5", "--set"},
+                       {"anchor.contact_poisson_ratio", "0.1", "--set"}});
+  const ContactSpring s = AnchorContactSpring(sphere.robot, sphere.anchor);
+  EXPECT_EQ(s.radius, sphere.anchor.tip_radius);
+  EXPECT_NEAR(s.resting_penetration, 4.977e-3, 1e-6);
+  EXPECT_NEAR(c.resting_penetration / s.resting_penetration, std::cbrt(0.003 / 0.1), 1e-12);
   // Another modulus under the preset's name, MuJoCo, or a fault bound below the resting depth.
   EXPECT_TRUE(refused({bullet_only,
                        deep,
@@ -126,7 +139,8 @@ TEST(CompliantContact, TheChronoPresetIsThePapersValuesAndMujocoIsRefused) {
                       "anchor.contact_youngs_modulus_pa"));
   EXPECT_TRUE(refused({deep, {"anchor.contact_model", "\"chrono_paper\"", "--set"}},
                       "MuJoCo cannot build"));
-  EXPECT_TRUE(refused({bullet_only, {"anchor.contact_model", "\"chrono_paper\"", "--set"}},
+  // The fault bound must leave three resting depths: the 3 mm sphere's 5 mm needs it raised.
+  EXPECT_TRUE(refused({bullet_only, {"anchor.contact_model", "\"hertz\"", "--set"}},
                       "anchor.max_penetration_m"));
 }
 
