@@ -93,7 +93,7 @@ AnchorTrialSpec MakeAnchorTrialSpec(const experiment::ExperimentSpec& e, const T
   return AnchorTrialSpec{e.robot, e.actuation, point, e.anchor, e.control};
 }
 
-double AnchorBarrier(const AnchorTrialSpec& s, double tw, double tl) {
+AnchorBarrierSides AnchorBarriers(const AnchorTrialSpec& s, double tw, double tl) {
   // The leg as the anchors build it: its mass (m and its link's) at its centre of mass r.
   const AnchorLeg leg = AnchorLegOf(s.robot, s.anchor);
   const double M = s.robot.body_mass, m = leg.mass, mw = s.anchor.wing_mass;
@@ -105,7 +105,12 @@ double AnchorBarrier(const AnchorTrialSpec& s, double tw, double tl) {
   auto side = [&](double dx) {
     return dx <= 0 ? 0.0 : mt * s.robot.gravity * (std::hypot(dx, zc) - zc);
   };
-  return std::min(side(h + xc), side(h - xc));
+  return {side(h + xc), side(h - xc)};
+}
+
+double AnchorBarrier(const AnchorTrialSpec& s, double tw, double tl) {
+  const AnchorBarrierSides b = AnchorBarriers(s, tw, tl);
+  return std::min(b.left, b.right);
 }
 
 namespace {
@@ -552,7 +557,10 @@ void AnchorTrial::FinishBudget() {
   // The potential minimum at rest on both tips, of the anchor's own masses (the template's wings
   // are massless).
   B.E_min = RestPotential(B.theta_L_end);
-  B.E_barrier = AnchorBarrier(spec_, tw, B.theta_L_end);
+  const AnchorBarrierSides sides = AnchorBarriers(spec_, tw, B.theta_L_end);
+  B.E_barrier = std::min(sides.left, sides.right);
+  B.E_barrier_left = sides.left;
+  B.E_barrier_right = sides.right;
   B.W_leg = B.W_start + B.W_rotation + B.W_stop;
   if (e0_taken_) {
     B.window_start = t_stop_wing_;

@@ -133,6 +133,12 @@ model::TrialResult RunAnchorTrial(const AnchorTrialSpec& spec, const std::string
 /// rest on both tips to straight above the lower-barrier tip (Fig. 4A), tip-sphere centres as
 /// pivots.
 double AnchorBarrier(const AnchorTrialSpec& s, double theta_w, double theta_l);
+/// Each side's barrier of the same (the CoM over the left tip, over the right); AnchorBarrier is
+/// the lower.
+struct AnchorBarrierSides {
+  double left = 0, right = 0;
+};
+AnchorBarrierSides AnchorBarriers(const AnchorTrialSpec& s, double theta_w, double theta_l);
 
 /// The joint drive of the ramped profiles over the step [t, t1]: references at t and t1, the
 /// mean rate over the step exact for the ramped profile.

@@ -1,5 +1,9 @@
 #include "explain_stage.h"
 
+#include <cmath>
+#include <map>
+#include <string>
+
 #include "engine_registry.h"
 #include "experiment/config.h"
 #include "model/grid.h"
@@ -7,7 +11,8 @@
 namespace selfright::app {
 
 compare::Explanation ExplainPoint(const experiment::ExperimentSpec& spec,
-                                  const std::vector<model::Engine>& anchors) {
+                                  const std::vector<model::Engine>& anchors,
+                                  const compare::LiftoffsOnGrid& grid) {
   std::vector<compare::ExplainRun> runs(1 + anchors.size());
   runs[0].engine = model::Engine::kTemplate;
   for (std::size_t i = 0; i < anchors.size(); ++i) runs[i + 1].engine = anchors[i];
@@ -20,7 +25,7 @@ compare::Explanation ExplainPoint(const experiment::ExperimentSpec& spec,
     experiment::SetKeyText(e, c.key, c.value);
     reruns.push_back({c, RunEngineTrial(c.engine, e, e.point, nullptr)});
   }
-  return compare::Explain(spec, runs, reruns);
+  return compare::Explain(spec, runs, reruns, grid);
 }
 
 std::vector<compare::CellExplanation> ExplainCells(const experiment::ExperimentSpec& spec,
@@ -31,11 +36,17 @@ std::vector<compare::CellExplanation> ExplainCells(const experiment::ExperimentS
   }
   std::vector<compare::CellExplanation> out;
   if (anchors.empty()) return out;
+  // Each anchor's lift-offs over the grid's trials, per attempt: what a cell's count ranks against.
+  std::map<std::string, compare::LiftoffsOnGrid> grid;
+  for (const compare::ResultRow& r : rows) {
+    if (r.variant.empty() && !std::isnan(r.tip_liftoffs))
+      grid[r.attempt][r.engine].push_back(r.tip_liftoffs);
+  }
   for (const compare::CellToExplain& c : compare::CellsToExplain(rows)) {
     experiment::ExperimentSpec e = experiment::SpecForCell(spec, c.cell);
     e.control.single_stroke = c.attempt == model::Name(model::Attempt::kSingleStroke);
     e.point = model::CellPoint(spec.grid, c.cell);
-    const compare::Explanation x = ExplainPoint(e, anchors);
+    const compare::Explanation x = ExplainPoint(e, anchors, grid[c.attempt]);
     out.push_back({c, x.json["cause"].get<std::string>(), compare::ExplanationLine(x), x.json});
   }
   return out;

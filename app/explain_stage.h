@@ -11,9 +11,11 @@
 
 namespace selfright::app {
 
-/// Runs the trials at spec.point (the template first, then `anchors`) and explains them.
+/// Runs the trials at spec.point (the template first, then `anchors`) and the counterfactuals
+/// that test their causes, and explains them; `grid` ranks their counts (compare::Explain).
 compare::Explanation ExplainPoint(const experiment::ExperimentSpec& spec,
-                                  const std::vector<model::Engine>& anchors);
+                                  const std::vector<model::Engine>& anchors,
+                                  const compare::LiftoffsOnGrid& grid = {});
 
 /// The stage between a run's trials and its report: every cell the report's "Why they differ"
 /// lists (compare::CellsToExplain), its trials run again and explained, in the report's order.

@@ -418,9 +418,9 @@ void Progress::Print(bool last) {
 // Sweep.BulletResultsAreIdenticalInWorkerProcesses.
 namespace selfright::model {
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(EnergyBudget, W_wing, W_leg, W_start, W_rotation, W_stop,
-                                   W_leg_before, E_collision, E_cum, E_barrier, margin, E0,
-                                   E_spring, E_min, theta_L_end, first_stroke, window_start,
-                                   window_end, complete)
+                                   W_leg_before, E_collision, E_cum, E_barrier, E_barrier_left,
+                                   E_barrier_right, margin, E0, E_spring, E_min, theta_L_end,
+                                   first_stroke, window_start, window_end, complete)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(EventRecord, t, step, kind, tip, dE, contact_work, motor_work,
                                    modes_before, modes_after)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Ledger, E_initial, E_final, wing_motor_work, leg_motor_work,

@@ -121,6 +121,34 @@ struct Verdict {
   std::string deciding, because;
 };
 
+/// A run that fails against its positive margin because it pivots toward the tip whose barrier
+/// is the higher: the largest roll in its budget window (positive rolls right, frames.h) beyond
+/// kPivotRollDeg, toward a side whose barrier is above E_barrier and above its E_cum.
+bool TowardHigherBarrier(const ExplainRun& run, Verdict& v) {
+  const model::EnergyBudget& b = run.result.budget;
+  if (b.margin <= 0 || b.window_start < 0 || model::IsSuccess(run.result.outcome)) return false;
+  const model::TrajectorySample* far = nullptr;
+  for (const model::TrajectorySample& s : run.trajectory) {
+    if (s.t < b.window_start || s.t > b.window_end) continue;
+    if (!far || std::abs(s.roll) > std::abs(far->roll)) far = &s;
+  }
+  if (!far || std::abs(model::RadToDeg(far->roll)) < kPivotRollDeg) return false;
+  const bool right = far->roll > 0;
+  const double toward = right ? b.E_barrier_right : b.E_barrier_left;
+  const double other = right ? b.E_barrier_left : b.E_barrier_right;
+  if (!(toward > b.E_barrier) || !(b.E_cum < toward)) return false;
+  const std::string e = model::EngineName(run.engine);
+  v.cause = Cause::kRollsTowardHigherBarrier;
+  v.deciding = "E_barrier of the " + std::string(right ? "right" : "left") + " tip";
+  v.because = e + " fails with margin " + Signed(Mj(b.margin)) +
+              " mJ: in the budget window its roll reaches " + Fmt(model::RadToDeg(far->roll), 1) +
+              " deg at " + Fmt(far->t, 3) + " s, toward the " + (right ? "right" : "left") +
+              " tip, whose barrier " + Fmt(Mj(toward), 2) + " mJ is above its E_cum " +
+              Fmt(Mj(b.E_cum), 2) + " mJ; E_barrier counts the " + (right ? "left" : "right") +
+              " tip's " + Fmt(Mj(other), 2) + " mJ";
+  return true;
+}
+
 /// Outcomes differ while both margins have the same sign: decided outside the budget window.
 Verdict OutsideTheWindow(const experiment::ExperimentSpec& spec, const ExplainRun& t,
                          const ExplainRun& a) {
@@ -128,16 +156,19 @@ Verdict OutsideTheWindow(const experiment::ExperimentSpec& spec, const ExplainRu
   const ExplainRun& loser = &winner == &t ? a : t;
   const std::string w = model::EngineName(winner.engine), l = model::EngineName(loser.engine);
   Verdict v;
+  if (TowardHigherBarrier(loser, v)) return v;
   const std::string margins = "margins " + Signed(Mj(t.result.budget.margin)) + " / " +
                               Signed(Mj(a.result.budget.margin)) +
                               " mJ (template / anchor) agree in sign";
   const int stroke = winner.result.success_stroke;
   if (stroke <= 1) {
+    // The outcome inside the window contradicts one margin: the loser's when both are positive,
+    // the winner's when both are negative.
+    const bool positive = t.result.budget.margin > 0;
     v.cause = Cause::kMarginMissesOutcome;
     v.deciding = "none";
-    v.because = margins + ", but " + w +
-                " rolls over within the budget window against its own "
-                "Eq. 22 verdict";
+    v.because = margins + ", but " + (positive ? l + " fails" : w + " rolls over") +
+                " within the budget window against its own Eq. 22 verdict";
     return v;
   }
   const std::vector<double> ew = StrokeEnergies(spec, winner), el = StrokeEnergies(spec, loser);
@@ -159,8 +190,27 @@ Verdict OutsideTheWindow(const experiment::ExperimentSpec& spec, const ExplainRu
 }
 
 /// Margins of opposite sign: the term whose difference decides, and what made it differ.
+/// Where `count` ranks among the grid's counts of `engine`: the share of them below it and their
+/// median, as words; false when there is no grid or the count is not in its top tenth.
+bool UnusualCount(const LiftoffsOnGrid& grid, const std::string& engine, double count,
+                  std::string& words) {
+  const auto it = grid.find(engine);
+  if (it == grid.end() || it->second.empty()) {
+    words = "no grid to rank that count against";
+    return false;
+  }
+  std::vector<double> v = it->second;
+  std::sort(v.begin(), v.end());
+  const double below =
+      static_cast<double>(std::lower_bound(v.begin(), v.end(), count) - v.begin()) /
+      static_cast<double>(v.size());
+  words = "more than " + Fmt(100 * below, 0) + " % of its " + std::to_string(v.size()) +
+          " trials on the grid (median " + Fmt(v[v.size() / 2], 0) + ")";
+  return below >= kUnusualCountShare;
+}
+
 Verdict DecidingTerm(const ExplainRun& t, const ExplainRun& a, const std::vector<Landing>& lt,
-                     const std::vector<Landing>& la) {
+                     const std::vector<Landing>& la, const LiftoffsOnGrid& grid) {
   const model::EnergyBudget &bt = t.result.budget, &ba = a.result.budget;
   const double dm = ba.margin - bt.margin;
   const Term* best = nullptr;
@@ -187,14 +237,16 @@ Verdict DecidingTerm(const ExplainRun& t, const ExplainRun& a, const std::vector
       v.cause = Cause::kLandsOnOtherTip;
       v.because += "; landings after the wing stop: template " + LandingsText(lt, 2) + ", " + an +
                    " " + LandingsText(la, 2);
-    } else if (a.result.anchor.wing_tip_liftoffs_before_wing_stop > 0) {
-      v.cause = Cause::kTipsDifferWhileOpening;
-      v.because += "; " + an + "'s wing tips left the ground " +
-                   std::to_string(a.result.anchor.wing_tip_liftoffs_before_wing_stop) +
-                   " times while the wings opened; E0 - E_min " + Fmt(Mj(bt.E0 - bt.E_min), 2) +
-                   " / " + Fmt(Mj(ba.E0 - ba.E_min), 2) + " mJ";
     } else {
-      v.cause = Cause::kUnexplained;
+      // The tips hopping while the wings open is evidence only where this trial's hops stand
+      // out from the grid's: every Bullet trial of the paper grid hops 2 or 3 times.
+      const double hops = static_cast<double>(a.result.anchor.wing_tip_liftoffs_before_wing_stop);
+      std::string rank;
+      const bool unusual = hops > 0 && UnusualCount(grid, an, hops, rank);
+      v.cause = unusual ? Cause::kTipsDifferWhileOpening : Cause::kUnexplained;
+      v.because += "; " + an + "'s wing tips left the ground " + Fmt(hops, 0) +
+                   " times while the wings opened, " + rank + "; E0 - E_min " +
+                   Fmt(Mj(bt.E0 - bt.E_min), 2) + " / " + Fmt(Mj(ba.E0 - ba.E_min), 2) + " mJ";
     }
   } else if (best->kind == TermKind::kLeg) {
     const double ds = ba.W_start - bt.W_start, dr = ba.W_rotation - bt.W_rotation,
@@ -229,7 +281,9 @@ const std::vector<CauseInfo>& ExplainCauses() {
        "stop is on another tip"},
       {Cause::kTipsDifferWhileOpening, "tips_differ_while_opening",
        "W_wing - E_collision decides with the same landings, and the anchor's tips left the "
-       "ground while the wings opened: they stick, slide or hop differently there"},
+       "ground while the wings opened more often than 90 % of its trials on the run's grid: they "
+       "stick, slide or hop differently there (alone, with no grid to rank the count against, "
+       "the count is no evidence)"},
       {Cause::kMotorImpulseWork, "motor_impulse_work",
        "W_leg decides, most of it at the leg's start or stop impulse (the template's instant "
        "impulse against the anchor's ramp, a tip held or slipping there)"},
@@ -251,6 +305,10 @@ const std::vector<CauseInfo>& ExplainCauses() {
       {Cause::kAnchorTipsSlip, "anchor_tips_slip",
        "the anchor's tips slip or lift where the template's hold: only a counterfactual names it, "
        "the anchor with friction doubled matching the template"},
+      {Cause::kRollsTowardHigherBarrier, "rolls_toward_higher_barrier",
+       "an engine fails against its own positive margin because in the budget window it pivots "
+       "toward the tip whose barrier is the higher one, not the lower one E_barrier counts, and "
+       "its E_cum falls short of that side's barrier"},
       {Cause::kUnexplained, "unexplained", "none of the above fits; the numbers are given"},
       {Cause::kMixed, "mixed",
        "a point's overall cause when its anchors differ from the template for different causes "
@@ -457,7 +515,7 @@ const CounterfactualRun* JudgeCounterfactuals(const ExplainRun& t, const Explain
 /// first divergence of their landings.
 nlohmann::json ComparePair(const experiment::ExperimentSpec& spec, const ExplainRun& t,
                            const ExplainRun& a, const std::vector<CounterfactualRun>& reruns,
-                           std::string& text, Cause* cause) {
+                           const LiftoffsOnGrid& grid, std::string& text, Cause* cause) {
   const std::string an = model::EngineName(a.engine);
   const double from = std::max(0.0, t.result.budget.window_start);
   const double window_end = std::max(t.result.budget.window_end, a.result.budget.window_end);
@@ -478,7 +536,7 @@ nlohmann::json ComparePair(const experiment::ExperimentSpec& spec, const Explain
   } else if ((t.result.budget.margin > 0) == (a.result.budget.margin > 0)) {
     v = OutsideTheWindow(spec, t, a);
   } else {
-    v = DecidingTerm(t, a, in_window(lt), in_window(la));
+    v = DecidingTerm(t, a, in_window(lt), in_window(la), grid);
   }
   // The pattern's cause is a hypothesis; a rerun without a mechanism that removes the difference
   // names the cause instead, and the pattern's stays beside it.
@@ -589,7 +647,7 @@ std::string BudgetTable(const std::vector<ExplainRun>& runs) {
 }  // namespace
 
 Explanation Explain(const experiment::ExperimentSpec& spec, const std::vector<ExplainRun>& runs,
-                    const std::vector<CounterfactualRun>& reruns) {
+                    const std::vector<CounterfactualRun>& reruns, const LiftoffsOnGrid& grid) {
   Explanation e;
   const model::TrialPoint& p = spec.point;
   char head[160];
@@ -624,7 +682,7 @@ Explanation Explain(const experiment::ExperimentSpec& spec, const std::vector<Ex
   Cause overall = Cause::kSameOutcome;
   for (std::size_t i = 1; i < runs.size(); ++i) {
     Cause c = Cause::kSameOutcome;
-    pairs.push_back(ComparePair(spec, runs[0], runs[i], reruns, e.text, &c));
+    pairs.push_back(ComparePair(spec, runs[0], runs[i], reruns, grid, e.text, &c));
     if (c == Cause::kSameOutcome) continue;
     overall = overall == Cause::kSameOutcome || overall == c ? c : Cause::kMixed;
   }

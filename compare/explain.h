@@ -4,6 +4,7 @@
 // (docs/compare.md, "Why they differ").
 #pragma once
 
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -29,6 +30,7 @@ enum class Cause {
   kPivotRuleWhileOpening,
   kPivotRuleAtMotorEvent,
   kAnchorTipsSlip,
+  kRollsTowardHigherBarrier,
   kUnexplained,
   kMixed,
 };
@@ -51,6 +53,9 @@ inline constexpr double kSimultaneousLandingS = 0.02;
 /// Landings of two engines further apart in time than this have diverged: twice the motor ramp
 /// over which an anchor's events are spread.
 inline constexpr double kLandingToleranceS = 0.02;
+/// A roll this large in the budget window says which tip the robot pivots toward (deg): above the
+/// tenth of a degree a robot resting on both tips rocks by.
+inline constexpr double kPivotRollDeg = 1.0;
 
 /// One engine's trial at the point, with what explain reads from it.
 struct ExplainRun {
@@ -115,8 +120,15 @@ struct Explanation {
   std::string text;
   nlohmann::json json;
 };
+/// What a point's counts are ranked against, so that evidence tells trials apart: per anchor, its
+/// wing-tip lift-offs before the wing stop on every trial of the run's grid (the rows' column);
+/// empty for a point explained alone, where no count is evidence.
+using LiftoffsOnGrid = std::map<std::string, std::vector<double>>;
+/// A count is evidence when at least this share of the grid's trials has fewer: the top tenth.
+inline constexpr double kUnusualCountShare = 0.9;
 Explanation Explain(const experiment::ExperimentSpec& spec, const std::vector<ExplainRun>& runs,
-                    const std::vector<CounterfactualRun>& reruns = {});
+                    const std::vector<CounterfactualRun>& reruns = {},
+                    const LiftoffsOnGrid& grid = {});
 
 /// One line for a report: the point, each engine's outcome and the cause with its numbers.
 std::string ExplanationLine(const Explanation& e);

@@ -87,7 +87,10 @@ void Simulator::Finalize() {
                          robot_.body_mass,           robot_.leg_mass,
                          robot_.wing_length,         robot_.leg_length};
   B.E_min = CalcRestPotential(bp, robot_.gravity);
-  B.E_barrier = CalcBarrier(bp, robot_.gravity).value;
+  const Barrier barrier = CalcBarrier(bp, robot_.gravity);
+  B.E_barrier = barrier.value;
+  B.E_barrier_left = barrier.left;
+  B.E_barrier_right = barrier.right;
   B.W_wing = B.E0 - B.E_min - B.W_leg_before;
   B.W_leg = B.W_start + B.W_rotation + B.W_stop;
   B.E_cum = B.W_wing + B.W_leg - B.E_collision;

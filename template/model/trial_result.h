@@ -70,7 +70,8 @@ struct EnergyBudget {
   double E_collision = 0;   ///< total energy lost at collisions from wing stop to the next stroke
   double E_cum = 0;         ///< W_wing + W_leg - E_collision (Eq. 22)
   double E_barrier = 0;     ///< lower of the left and right roll barriers (Fig. 4)
-  double margin = 0;        ///< E_cum - E_barrier
+  double E_barrier_left = 0, E_barrier_right = 0;  ///< each side's, over that tip
+  double margin = 0;                               ///< E_cum - E_barrier
   double E0 = 0;  ///< mechanical energy when wing opening stops, with what the wing springs store
   double E_spring = 0;       ///< of E0, the energy stored in an anchor's wing springs (J)
   double E_min = 0;          ///< potential energy at rest on both tips (Fig. 5 minimum)

@@ -93,10 +93,20 @@ TEST(Explain, EachCauseFollowsItsRule) {
   // The anchor lands on one tip where the template lands on both.
   EXPECT_EQ(CauseOf(tmpl, MadeUp(Engine::kBullet, false, 0.008, 0.012, 0.004, {{0.45, "left"}})),
             "lands_on_other_tip");
-  // Same landings, the anchor's tips hopped while the wings opened.
+  // Same landings, the anchor's tips hopped while the wings opened: evidence only where the count
+  // stands out from the grid's (its top tenth), never alone.
   ExplainRun hopped = MadeUp(Engine::kBullet, false, 0.008, 0.012, 0.004, {{0.45, "both"}});
   hopped.result.anchor.wing_tip_liftoffs_before_wing_stop = 12;
-  EXPECT_EQ(CauseOf(tmpl, hopped), "tips_differ_while_opening");
+  EXPECT_EQ(CauseOf(tmpl, hopped), "unexplained");  // no grid to rank it against
+  const auto cause_on = [&](const LiftoffsOnGrid& grid) {
+    return Explain(experiment::LoadPaperConfig(), {tmpl, hopped}, {}, grid)
+        .json["comparisons"][0]["cause"]
+        .get<std::string>();
+  };
+  std::vector<double> usual(20, 2.0);  // every trial hops twice
+  EXPECT_EQ(cause_on({{"bullet", usual}}), "tips_differ_while_opening");
+  std::vector<double> many(20, 12.0);  // every trial hops as often as this one
+  EXPECT_EQ(cause_on({{"bullet", many}}), "unexplained");
   // The leg's work decides, at its stop impulse.
   ExplainRun stop = MadeUp(Engine::kBullet, false, 0.015, 0.010, -0.004, {{0.45, "both"}});
   stop.result.budget.W_rotation = 0.004;
