@@ -119,6 +119,20 @@ TEST(Explain, EachCauseFollowsItsRule) {
   // Both negative, yet the anchor rolls over within the window.
   EXPECT_EQ(CauseOf(fails, MadeUp(Engine::kBullet, true, 0.002, 0.010, 0.004, {{0.45, "both"}}, 1)),
             "margin_misses_outcome");
+  // Both margins positive, the template fails: in its window it pivots toward the left tip, whose
+  // barrier (30 mJ) is above its E_cum (9 mJ), where E_barrier counts the right tip's 5 mJ.
+  ExplainRun toward = MadeUp(Engine::kTemplate, false, 0.015, 0.010, 0.004, {{0.45, "both"}});
+  toward.result.budget.E_barrier_left = 0.030;
+  toward.result.budget.E_barrier_right = 0.005;
+  toward.result.budget.window_end = 0.8;
+  model::TrajectorySample pivot{};
+  pivot.t = 0.6;
+  pivot.roll = model::DegToRad(-5.0);  // negative: toward the left (frames.h)
+  toward.trajectory = {pivot};
+  const ExplainRun rolls = MadeUp(Engine::kBullet, true, 0.015, 0.010, 0.004, {{0.45, "both"}});
+  EXPECT_EQ(CauseOf(toward, rolls), "rolls_toward_higher_barrier");
+  toward.result.budget.E_barrier_left = 0.008;  // below its E_cum: the roll is no reason
+  EXPECT_EQ(CauseOf(toward, rolls), "margin_misses_outcome");
   // The leg's work decides, during its rotation.
   const ExplainRun rotation =
       MadeUp(Engine::kBullet, false, 0.015, 0.010, -0.004, {{0.45, "both"}});
