@@ -204,8 +204,10 @@ bool UnusualCount(const LiftoffsOnGrid& grid, const std::string& engine, double 
   const double below =
       static_cast<double>(std::lower_bound(v.begin(), v.end(), count) - v.begin()) /
       static_cast<double>(v.size());
-  words = "more than " + Fmt(100 * below, 0) + " % of its " + std::to_string(v.size()) +
-          " trials on the grid (median " + Fmt(v[v.size() / 2], 0) + ")";
+  const auto fewer =
+      static_cast<std::size_t>(std::lower_bound(v.begin(), v.end(), count) - v.begin());
+  words = std::to_string(fewer) + " of its " + std::to_string(v.size()) +
+          " trials on the grid hop fewer times (median " + Fmt(v[v.size() / 2], 0) + ")";
   return below >= kUnusualCountShare;
 }
 
