@@ -10,6 +10,18 @@
 
 namespace selfright::app {
 
+std::vector<compare::CounterfactualRun> RunCounterfactuals(
+    const experiment::ExperimentSpec& spec, const std::vector<compare::ExplainRun>& runs) {
+  // Each cause a rerun without its mechanism tests.
+  std::vector<compare::CounterfactualRun> reruns;
+  for (const compare::Counterfactual& c : compare::CounterfactualsFor(spec, runs)) {
+    experiment::ExperimentSpec e = spec;
+    experiment::SetKeyText(e, c.key, c.value);
+    reruns.push_back({c, RunEngineTrial(c.engine, e, e.point, nullptr)});
+  }
+  return reruns;
+}
+
 compare::Explanation ExplainPoint(const experiment::ExperimentSpec& spec,
                                   const std::vector<model::Engine>& anchors,
                                   const compare::LiftoffsOnGrid& grid) {
@@ -18,14 +30,7 @@ compare::Explanation ExplainPoint(const experiment::ExperimentSpec& spec,
   for (std::size_t i = 0; i < anchors.size(); ++i) runs[i + 1].engine = anchors[i];
   for (compare::ExplainRun& r : runs)
     r.result = RunEngineTrial(r.engine, spec, spec.point, &r.trajectory);
-  // Each cause a rerun without its mechanism tests.
-  std::vector<compare::CounterfactualRun> reruns;
-  for (const compare::Counterfactual& c : compare::CounterfactualsFor(spec, runs)) {
-    experiment::ExperimentSpec e = spec;
-    experiment::SetKeyText(e, c.key, c.value);
-    reruns.push_back({c, RunEngineTrial(c.engine, e, e.point, nullptr)});
-  }
-  return compare::Explain(spec, runs, reruns, grid);
+  return compare::Explain(spec, runs, RunCounterfactuals(spec, runs), grid);
 }
 
 std::vector<compare::CellExplanation> ExplainCells(const experiment::ExperimentSpec& spec,

@@ -11,6 +11,11 @@
 
 namespace selfright::app {
 
+/// The counterfactual reruns that test the causes of `runs` (runs[0] the template), each one trial
+/// with its one setting changed (compare::CounterfactualsFor).
+std::vector<compare::CounterfactualRun> RunCounterfactuals(
+    const experiment::ExperimentSpec& spec, const std::vector<compare::ExplainRun>& runs);
+
 /// Runs the trials at spec.point (the template first, then `anchors`) and the counterfactuals
 /// that test their causes, and explains them; `grid` ranks their counts (compare::Explain).
 compare::Explanation ExplainPoint(const experiment::ExperimentSpec& spec,

@@ -8,6 +8,7 @@
 #include "dynamics/kinematics.h"
 #include "engine_registry.h"
 #include "experiments.h"
+#include "explain_stage.h"
 #include "model/actuation.h"
 
 namespace selfright::app {
@@ -122,7 +123,7 @@ nlohmann::json ViewExplanation(const experiment::ExperimentSpec& spec,
   });
   if (tmpl == runs.end() || runs.size() < 2) return nullptr;
   std::rotate(runs.begin(), tmpl, tmpl + 1);
-  return compare::Explain(spec, runs).json;
+  return compare::Explain(spec, runs, RunCounterfactuals(spec, runs)).json;
 }
 
 }  // namespace selfright::app

@@ -20,8 +20,9 @@ compare::ViewEngine ViewOfTrial(model::Engine engine, const experiment::Experime
                                 double hz, std::vector<model::TrajectorySample>* uniform = nullptr,
                                 std::vector<model::TrajectorySample>* raw = nullptr);
 
-/// explain's JSON (`selfright explain --json`) for the view when `runs` hold the template and at
-/// least one anchor (the template is put first, the anchors keep their order), else null.
+/// explain's JSON (`selfright explain --json`, its counterfactuals run) for the view when `runs`
+/// hold the template and at least one anchor (the template is put first, the anchors keep their
+/// order), else null.
 nlohmann::json ViewExplanation(const experiment::ExperimentSpec& spec,
                                std::vector<compare::ExplainRun> runs);
 

@@ -404,13 +404,17 @@ std::string WhySection(const ViewInput& in) {
     h << "<li><b>" << Escape(an) << "</b> " << Escape(c["anchor_outcome"].get<std::string>())
       << ", template " << Escape(c["template_outcome"].get<std::string>()) << ": cause <code>"
       << Escape(c["cause"].get<std::string>()) << "</code>";
-    if (c["differs"].get<bool>())
+    if (c["differs"].get<bool>()) {
       h << ", deciding term: " << Escape(c["deciding_term"].get<std::string>()) << ". "
-        << Escape(c["because"].get<std::string>());
+        << Escape(c["because"].get<std::string>()) << ". Confirmed by: "
+        << Escape(c.value("confirmed_by", nlohmann::json()).is_string()
+                      ? c["confirmed_by"].get<std::string>()
+                      : std::string("none"));
+    }
     if (!c["divergence"].is_null()) {
       char at[32];
       std::snprintf(at, sizeof at, "%.3f", c["divergence"]["t_s"].get<double>());
-      h << ". First divergence of the landings at " << at
+      h << ". First divergence of the tips' contacts at " << at
         << " s (dashed on the time plots): " << Escape(c["divergence"]["what"].get<std::string>());
     }
     h << ".</li>\n";

@@ -150,9 +150,11 @@ TEST(TrialView, WhyTheyDifferDrawsTheBudgetsStrokesSuccessAndDivergence) {
   in.strokes = app::ViewStrokes(spec);
   in.why = app::ViewExplanation(spec, runs);
   EXPECT_EQ(in.why, app::ExplainPoint(spec, {model::Engine::kBullet, model::Engine::kMujoco}).json);
-  ASSERT_EQ(in.why["cause"], "later_stroke");
+  ASSERT_EQ(in.why["cause"], "pivot_rule_while_opening");
   const std::string html = compare::TrialViewHtml(in);
-  EXPECT_NE(html.find("deciding term: energy at the start of stroke 2"), std::string::npos);
+  EXPECT_NE(html.find("deciding term: stroke 2 itself"), std::string::npos);
+  EXPECT_NE(html.find("Confirmed by: with template.pivot_impulse_rule = paper_pivot"),
+            std::string::npos);
 
   const nlohmann::json probe = ProbeInBrowser(browser, html, 0.5);
   ASSERT_FALSE(probe.is_discarded()) << "no probe in the page the browser rendered";

@@ -258,10 +258,11 @@ TEST(Validity, EachKeyAloneWithTheConfigsValueAsItsBase) {
   EXPECT_EQ(ValiditySpec(s, 1).analysis.kind, AnalysisKind::kSweep);
   try {
     LoadConfigText(
-        "[grid.sweep]\n\"anchor.contact_model\" = [\"chrono_paper\"]\n[analysis]\n"
+        "[grid.sweep]\n\"anchor.contact_model\" = [\"hertz\"]\n[analysis]\n"
         "kind = \"validity\"\n",
         "t.toml");
-    FAIL() << "the Chrono contact with the 5 mm fault bound was accepted";
+    FAIL() << "the 3 mm sphere's compliant contact (5 mm deep) with the 5 mm fault bound was "
+              "accepted";
   } catch (const InputError& e) {
     EXPECT_EQ(e.problems()[0].key, "anchor.max_penetration_m");
   }
