@@ -47,12 +47,10 @@ ValidityKey Key() {
   return k;
 }
 
-// At the base both anchors and the template succeed from 70 deg; at the heavier wings both anchors
-// need 72 deg, but Bullet's halved step needs 70 there: the two cells at 70 deg, where the +2 deg
-// would show, are uncertain at 0.02, so on the certain cells the boundary does not move. The
-// template agrees with the anchors on every certain cell.
-TEST(Validity, AShiftThatRestsOnUncertainCellsIsNoShift) {
-  const ValidityKey k = Key();
+/// At the base the template, both anchors and Bullet's halved step succeed from 70 deg; at the
+/// heavier wings the template still does, both anchors need 72 deg and Bullet's halved step
+/// `variant_from`.
+std::vector<ResultRow> HeavierWings(const ValidityKey& k, double variant_from) {
   std::vector<ResultRow> rows;
   AddMap(rows, "template", "", k.settings[0], 70, 0);
   AddMap(rows, "bullet", "", k.settings[0], 70, 0);
@@ -60,9 +58,18 @@ TEST(Validity, AShiftThatRestsOnUncertainCellsIsNoShift) {
   AddMap(rows, "mujoco", "", k.settings[0], 70, 0);
   AddMap(rows, "template", "", k.settings[1], 70, 8);
   AddMap(rows, "bullet", "", k.settings[1], 72, 8);
-  AddMap(rows, "bullet", "time_step/2", k.settings[1], 70, 8);
+  AddMap(rows, "bullet", "time_step/2", k.settings[1], variant_from, 8);
   AddMap(rows, "mujoco", "", k.settings[1], 72, 8);
-  const std::vector<ShiftRow> shifts = ValidityShifts(k, rows);
+  return rows;
+}
+
+// At the base both anchors and the template succeed from 70 deg; at the heavier wings both anchors
+// need 72 deg, but Bullet's halved step needs 70 there: the two cells at 70 deg, where the +2 deg
+// would show, are uncertain at 0.02, so on the certain cells the boundary does not move. The
+// template agrees with the anchors on every certain cell.
+TEST(Validity, AShiftThatRestsOnUncertainCellsIsNoShift) {
+  const ValidityKey k = Key();
+  const std::vector<ShiftRow> shifts = ValidityShifts(k, HeavierWings(k, 70));
   // (value, anchor) x phase 0.5, whole attempt only: 2 values x 2 anchors (the template does not
   // read anchor.* keys).
   ASSERT_EQ(shifts.size(), 4u);
@@ -89,16 +96,7 @@ TEST(Validity, AShiftThatRestsOnUncertainCellsIsNoShift) {
 // section, ranking and JSON say so.
 TEST(Validity, AShiftOnCertainCellsIsMeasuredAndRanked) {
   const ValidityKey k = Key();
-  std::vector<ResultRow> rows;
-  AddMap(rows, "template", "", k.settings[0], 70, 0);
-  AddMap(rows, "bullet", "", k.settings[0], 70, 0);
-  AddMap(rows, "bullet", "time_step/2", k.settings[0], 70, 0);
-  AddMap(rows, "mujoco", "", k.settings[0], 70, 0);
-  AddMap(rows, "template", "", k.settings[1], 70, 8);
-  AddMap(rows, "bullet", "", k.settings[1], 72, 8);
-  AddMap(rows, "bullet", "time_step/2", k.settings[1], 72, 8);
-  AddMap(rows, "mujoco", "", k.settings[1], 72, 8);
-  const std::vector<ShiftRow> shifts = ValidityShifts(k, rows);
+  const std::vector<ShiftRow> shifts = ValidityShifts(k, HeavierWings(k, 72));
   ASSERT_EQ(shifts.size(), 4u);
   for (const ShiftRow& r : shifts) {
     SCOPED_TRACE(r.anchor + " " + r.value);
