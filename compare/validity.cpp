@@ -255,25 +255,39 @@ std::vector<std::pair<std::string, std::string>> ValidityFigures(
 
 namespace {
 
-/// How far a row moved the boundary, for ranking: a boundary that leaves the grid moved further
-/// than the grid can show, so it ranks above any shift; else |shift| (-1 when none measured).
-double RankSize(const ShiftRow& r) {
-  if (r.leaves_grid) return 1e9 + static_cast<double>(r.gained + r.lost);
-  return std::isnan(r.shift_deg) ? -1.0 : std::abs(r.shift_deg);
+/// What a row changed on the certain cells, for ranking: the cells gained and lost (robust where
+/// a ragged map's boundary leaves the grid), then |shift| (0 where none is measured).
+std::pair<std::size_t, double> RankSize(const ShiftRow& r) {
+  return {r.gained + r.lost, std::isnan(r.shift_deg) ? 0.0 : std::abs(r.shift_deg)};
 }
 
-/// The row of a key's sweep (beyond its base) that moved the boundary most; the template's rows
-/// when `engine_is_template`, else the anchors'.
-const ShiftRow* LargestShift(const ValidityKey& run, const std::vector<ShiftRow>& rows,
-                             bool engine_is_template) {
+/// The row of a key's sweep (beyond its base) that changed most, by `size`; the template's rows
+/// when `engine_is_template`, else the anchors'. Null when none has a size.
+template <class Size>
+const ShiftRow* Largest(const ValidityKey& run, const std::vector<ShiftRow>& rows,
+                        bool engine_is_template, Size size) {
   const ShiftRow* best = nullptr;
   for (const ShiftRow& r : rows) {
     if (r.value == run.values[0] || (r.anchor == model::kTemplateName) != engine_is_template)
       continue;
-    if (RankSize(r) < 0) continue;
-    if (!best || RankSize(r) > RankSize(*best)) best = &r;
+    if (!best || size(r) > size(*best)) best = &r;
   }
   return best;
+}
+const ShiftRow* MostChanged(const ValidityKey& run, const std::vector<ShiftRow>& rows,
+                            bool engine_is_template) {
+  return Largest(run, rows, engine_is_template, RankSize);
+}
+/// The largest |shift| where the boundary stays on the grid (null when none was measured).
+const ShiftRow* LargestShift(const ValidityKey& run, const std::vector<ShiftRow>& rows,
+                             bool engine_is_template) {
+  const ShiftRow* r = Largest(run, rows, engine_is_template, [](const ShiftRow& x) {
+    return std::isnan(x.shift_deg) ? -1.0 : std::abs(x.shift_deg);
+  });
+  return r && !std::isnan(r->shift_deg) ? r : nullptr;
+}
+std::string Where(const ShiftRow& r) {
+  return r.value + ", " + r.anchor + ", " + r.attempt + ", " + G(r.phase);
 }
 
 }  // namespace
@@ -283,27 +297,29 @@ std::string ValidityRanking(const std::vector<ValidityKey>& runs,
   std::vector<std::size_t> order(runs.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   const auto size = [&](std::size_t i) {
-    const ShiftRow* r = LargestShift(runs[i], rows[i], false);
-    return r ? RankSize(*r) : -1.0;
+    const ShiftRow* r = MostChanged(runs[i], rows[i], false);
+    return r ? RankSize(*r) : std::pair<std::size_t, double>{0, -1.0};
   };
   std::stable_sort(order.begin(), order.end(),
                    [&](std::size_t a, std::size_t b) { return size(a) > size(b); });
   std::ostringstream md;
-  md << "## Ranking\n\nEach assumption by the largest boundary shift any of its values causes in "
-        "an anchor map, measured on the cells certain at both the value and the base (mean over "
-        "the leg amplitudes where both maps cross; a map whose boundary leaves the grid at a leg "
-        "ranks above any shift), one phase and attempt at a time (phases are never averaged), "
-        "with the cells gained and lost there, how many of the key's anchor maps have a boundary "
-        "that leaves the grid, the template's own largest shift where it reads the key, and the "
-        "lowest agreement of the template with an anchor on the certain cells over its values "
-        "(at the base in brackets).\n\n| rank | key | largest shift (deg) | where (value, "
-        "anchor, attempt, phase) | gained / lost there | anchor's numerical uncertainty there "
-        "(deg) | maps leaving the grid | the template's own largest shift (deg) | lowest "
-        "agreement (base) |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  md << "## Ranking\n\nEach assumption by the most cells any of its values changes in one anchor "
+        "map (gained and lost, then the shift), counted only on the cells certain at both the "
+        "value and the base, one phase and attempt at a time (phases are never averaged). Beside "
+        "it: that map's shift (the mean over the leg amplitudes where both maps cross, or that "
+        "its boundary leaves the grid), the key's largest shift where the boundary stays on the "
+        "grid, how many of its anchor maps have a boundary that leaves the grid, the template's "
+        "own largest shift where it reads the key, and the lowest agreement of the template with "
+        "an anchor on the certain cells over its values (at the base in brackets).\n\n| rank | "
+        "key | most cells changed (gained / lost) | where (value, anchor, attempt, phase) | its "
+        "shift (deg) | anchor's numerical uncertainty there (deg) | largest shift on the grid "
+        "(deg, where) | maps leaving the grid | the template's own largest shift (deg) | lowest "
+        "agreement (base) |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   int rank = 0;
   for (const std::size_t i : order) {
-    const ShiftRow* big = LargestShift(runs[i], rows[i], false);
-    const ShiftRow* own = LargestShift(runs[i], rows[i], true);
+    const ShiftRow* big = MostChanged(runs[i], rows[i], false);
+    const ShiftRow* far = LargestShift(runs[i], rows[i], false);
+    const ShiftRow* own = MostChanged(runs[i], rows[i], true);
     double low = 2, base = 2;  // above any agreement: none measured
     std::size_t leaving = 0, maps = 0;
     for (const ShiftRow& r : rows[i]) {
@@ -317,18 +333,20 @@ std::string ValidityRanking(const std::vector<ValidityKey>& runs,
       double& slot = r.value == runs[i].values[0] ? base : low;
       slot = std::min(slot, a);
     }
-    md << "| " << ++rank << " | `" << runs[i].key << "` | " << (big ? ShiftText(*big) : "n/a")
-       << " | "
-       << (big ? big->value + ", " + big->anchor + ", " + big->attempt + ", " + G(big->phase)
+    md << "| " << ++rank << " | `" << runs[i].key << "` | "
+       << (big ? std::to_string(big->gained + big->lost) + " (" + std::to_string(big->gained) +
+                     " / " + std::to_string(big->lost) + ")"
                : std::string("-"))
-       << " | "
-       << (big ? std::to_string(big->gained) + " / " + std::to_string(big->lost) : std::string("-"))
-       << " | " << (big && !std::isnan(big->uncertainty_deg) ? Fmt(big->uncertainty_deg, 2) : "-")
-       << " | " << leaving << " of " << maps << " | "
+       << " | " << (big ? Where(*big) : std::string("-")) << " | "
+       << (big ? ShiftText(*big) : std::string("-")) << " | "
+       << (big && !std::isnan(big->uncertainty_deg) ? Fmt(big->uncertainty_deg, 2) : "-") << " | "
+       << (far ? Deg(far->shift_deg) + " (" + Where(*far) + ")" : std::string("-")) << " | "
+       << leaving << " of " << maps << " | "
        << (!TemplateReads(runs[i].key) ? std::string("does not read it")
-           : own ? ShiftText(*own) + " (" + own->value + ", " + own->attempt + ", " +
-                       G(own->phase) + ")"
-                 : std::string("n/a"))
+           : own
+               ? ShiftText(*own) + " (" + own->value + ", " + own->attempt + ", " + G(own->phase) +
+                     "; " + std::to_string(own->gained) + " / " + std::to_string(own->lost) + ")"
+               : std::string("n/a"))
        << " | " << (low <= 1 ? Fmt(low) : "-") << " (" << (base <= 1 ? Fmt(base) : "-") << ") |\n";
   }
   md << "\n";

@@ -54,9 +54,10 @@ bool TemplateReads(const std::string& key);
 /// uncertainty as bars: the key's two figures (relative path -> SVG).
 std::vector<std::pair<std::string, std::string>> ValidityFigures(const ValidityKey& run,
                                                                  const std::vector<ShiftRow>& rows);
-/// The ranking: each key by the largest boundary shift it causes on certain cells (a boundary that
-/// leaves the grid ranks above any shift it can show), with the cells gained and lost, the maps
-/// whose boundary leaves the grid, the template's own largest shift and its lowest agreement.
+/// The ranking: each key by the most certain cells one of its values changes in one anchor map
+/// (then the shift), with that map's shift or that its boundary leaves the grid, the key's largest
+/// shift on the grid, the maps whose boundary leaves it, the template's own shift and its lowest
+/// agreement.
 std::string ValidityRanking(const std::vector<ValidityKey>& runs,
                             const std::vector<std::vector<ShiftRow>>& rows);
 /// validity.json's entry of one key.

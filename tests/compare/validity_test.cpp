@@ -113,8 +113,9 @@ TEST(Validity, AShiftOnCertainCellsIsMeasuredAndRanked) {
             std::string::npos)
       << md;
   const std::string ranking = ValidityRanking({k}, {shifts});
-  EXPECT_NE(ranking.find("| 1 | `anchor.wing_mass_kg` | +2.00 | 0.02, bullet, whole, 0.5 | 0 / 2 "
-                         "| 0.00 | 0 of 2 | does not read it | 0.750 (1.000) |"),
+  EXPECT_NE(ranking.find("| 1 | `anchor.wing_mass_kg` | 2 (0 / 2) | 0.02, bullet, whole, 0.5 | "
+                         "+2.00 | 0.00 | +2.00 (0.02, bullet, whole, 0.5) | 0 of 2 | does not "
+                         "read it | 0.750 (1.000) |"),
             std::string::npos)
       << ranking;
   const nlohmann::json j = ValidityJson(k, shifts);
@@ -156,8 +157,8 @@ TEST(Validity, ABoundaryLeavingTheGridIsSaidAndTheTemplatesOwnShiftGiven) {
       << md;
   const std::string ranking = ValidityRanking({k}, {shifts});
   EXPECT_NE(
-      ranking.find("| the boundary leaves the grid (2 legs) | 0.6, bullet, whole, 0.5 | 0 / 4 "
-                   "| - | 2 of 2 | +2.00 (0.6, whole, 0.5) |"),
+      ranking.find("| 4 (0 / 4) | 0.6, bullet, whole, 0.5 | the boundary leaves the grid (2 legs) "
+                   "| - | - | 2 of 2 | +2.00 (0.6, whole, 0.5; 0 / 2) |"),
       std::string::npos)
       << ranking;
   // Each phase its own curve, with the uncertainty bars where a variant ran.
