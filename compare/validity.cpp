@@ -296,9 +296,17 @@ std::string ValidityRanking(const std::vector<ValidityKey>& runs,
                             const std::vector<std::vector<ShiftRow>>& rows) {
   std::vector<std::size_t> order(runs.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  // A key none of whose values leaves a certain cell measured nothing: it ranks last and says so.
+  const auto compared = [&](std::size_t i) {
+    std::size_t cells = 0;
+    for (const ShiftRow& r : rows[i]) {
+      if (r.anchor != model::kTemplateName && r.value != runs[i].values[0]) cells += r.cells;
+    }
+    return cells;
+  };
   const auto size = [&](std::size_t i) {
     const ShiftRow* r = MostChanged(runs[i], rows[i], false);
-    return r ? RankSize(*r) : std::pair<std::size_t, double>{0, -1.0};
+    return r && compared(i) ? RankSize(*r) : std::pair<std::size_t, double>{0, -1.0};
   };
   std::stable_sort(order.begin(), order.end(),
                    [&](std::size_t a, std::size_t b) { return size(a) > size(b); });
@@ -317,7 +325,7 @@ std::string ValidityRanking(const std::vector<ValidityKey>& runs,
         "agreement (base) |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   int rank = 0;
   for (const std::size_t i : order) {
-    const ShiftRow* big = MostChanged(runs[i], rows[i], false);
+    const ShiftRow* big = compared(i) ? MostChanged(runs[i], rows[i], false) : nullptr;
     const ShiftRow* far = LargestShift(runs[i], rows[i], false);
     const ShiftRow* own = MostChanged(runs[i], rows[i], true);
     double low = 2, base = 2;  // above any agreement: none measured
@@ -336,7 +344,7 @@ std::string ValidityRanking(const std::vector<ValidityKey>& runs,
     md << "| " << ++rank << " | `" << runs[i].key << "` | "
        << (big ? std::to_string(big->gained + big->lost) + " (" + std::to_string(big->gained) +
                      " / " + std::to_string(big->lost) + ")"
-               : std::string("-"))
+               : std::string("none measured: no cell is certain at its values"))
        << " | " << (big ? Where(*big) : std::string("-")) << " | "
        << (big ? ShiftText(*big) : std::string("-")) << " | "
        << (big && !std::isnan(big->uncertainty_deg) ? Fmt(big->uncertainty_deg, 2) : "-") << " | "

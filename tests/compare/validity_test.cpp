@@ -167,6 +167,42 @@ TEST(Validity, ABoundaryLeavingTheGridIsSaidAndTheTemplatesOwnShiftGiven) {
   EXPECT_NE(figs[0].second.find("template whole 0.5"), std::string::npos);
 }
 
+// A key at whose values no cell is certain (here: Bullet's trials there all refused as invalid)
+// measured nothing: it says so and ranks below a key that changed no cell.
+TEST(Validity, AKeyWithNoCertainCellAtItsValuesRanksLastAndSaysSo) {
+  const ValidityKey measured = Key();
+  ValidityKey refused = Key();
+  refused.key = "anchor.wing_spring_stiffness_n_m_per_rad";
+  refused.settings = {"anchor.wing_spring_stiffness_n_m_per_rad=inf",
+                      "anchor.wing_spring_stiffness_n_m_per_rad=30"};
+  refused.values = {"inf", "30"};
+  std::vector<ResultRow> rows;
+  AddMap(rows, "template", "", refused.settings[0], 70, 0);
+  AddMap(rows, "bullet", "", refused.settings[0], 70, 0);
+  AddMap(rows, "mujoco", "", refused.settings[0], 70, 0);
+  AddMap(rows, "template", "", refused.settings[1], 70, 8);
+  AddMap(rows, "bullet", "", refused.settings[1], 66, 8);
+  AddMap(rows, "mujoco", "", refused.settings[1], 66, 8);
+  for (ResultRow& r : rows) {
+    if (r.engine == "bullet" && r.setting == refused.settings[1]) r.outcome = "invalid";
+  }
+  const std::vector<ShiftRow> none = ValidityShifts(refused, rows);
+  for (const ShiftRow& r : none) {
+    if (r.value == "30") {
+      EXPECT_EQ(r.cells, 0u) << r.anchor;
+    }
+  }
+  // The other key changes no cell: it still ranks above.
+  const std::string ranking = ValidityRanking(
+      {refused, measured}, {none, ValidityShifts(measured, HeavierWings(measured, 70))});
+  const std::size_t first = ranking.find("| 1 | `anchor.wing_mass_kg` | 0 (0 / 0) |");
+  const std::size_t second = ranking.find(
+      "| 2 | `anchor.wing_spring_stiffness_n_m_per_rad` | none measured: no cell is certain at its "
+      "values |");
+  EXPECT_NE(first, std::string::npos) << ranking;
+  EXPECT_NE(second, std::string::npos) << ranking;
+}
+
 // The template disagreeing with both anchors on certain cells lowers its agreement there.
 TEST(Validity, TheTemplatesAgreementCountsOnlyCertainCells) {
   const ValidityKey k = Key();
