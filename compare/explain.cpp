@@ -513,6 +513,29 @@ const CounterfactualRun* JudgeCounterfactuals(const ExplainRun& t, const Explain
   return confirmed;
 }
 
+/// Where the tips' contacts part first, from the start (a pivot tip lifting at a leg stop as much
+/// as a landing on another tip), with each engine's state there; null when they never part.
+nlohmann::json Divergence(const ExplainRun& t, const ExplainRun& a, double end, std::string& text) {
+  const std::string an = model::EngineName(a.engine);
+  const std::vector<TipContact> ct = TipContactsOf(t.result), ca = TipContactsOf(a.result);
+  const double at = FirstContactDivergence(ct, ca, end);
+  if (at < 0) {
+    text += "  wing-tip contacts: the same (any difference shorter than " +
+            model::FormatDouble(kLandingToleranceS) + " s)\n";
+    return nullptr;
+  }
+  const std::string near = MotorEventsNear(t.result, at);
+  const std::string what = "tips touching: template " + ContactText(ContactAt(ct, at)) + ", " + an +
+                           " " + ContactText(ContactAt(ca, at)) +
+                           (near.empty() ? std::string() : " (near the template's " + near + ")");
+  const nlohmann::json d = {
+      {"t_s", at}, {"what", what}, {"template", StateAt(t, at)}, {"anchor", StateAt(a, at)}};
+  text += "  first divergence at " + Fmt(at, 3) + " s" + ": " + what +
+          "\n    template: " + StateText(d["template"]) + "\n    " + an + ": " +
+          StateText(d["anchor"]) + "\n";
+  return d;
+}
+
 /// The template against one anchor: the verdict, tested by the counterfactual reruns, and the
 /// first divergence of their landings.
 nlohmann::json ComparePair(const experiment::ExperimentSpec& spec, const ExplainRun& t,
@@ -583,25 +606,7 @@ nlohmann::json ComparePair(const experiment::ExperimentSpec& spec, const Explain
           c["sentence"].get<std::string>() + "\n";
     }
   }
-  // Where the tips' contacts part first, from the start: a pivot tip lifting at a leg stop as
-  // much as a landing on another tip.
-  const std::vector<TipContact> ct = TipContactsOf(t.result), ca = TipContactsOf(a.result);
-  const double at = FirstContactDivergence(ct, ca, end);
-  if (at < 0) {
-    j["divergence"] = nullptr;
-    text += "  wing-tip contacts: the same (any difference shorter than " +
-            model::FormatDouble(kLandingToleranceS) + " s)\n";
-    return j;
-  }
-  const std::string near = MotorEventsNear(t.result, at);
-  const std::string what = "tips touching: template " + ContactText(ContactAt(ct, at)) + ", " + an +
-                           " " + ContactText(ContactAt(ca, at)) +
-                           (near.empty() ? std::string() : " (near the template's " + near + ")");
-  j["divergence"] = {
-      {"t_s", at}, {"what", what}, {"template", StateAt(t, at)}, {"anchor", StateAt(a, at)}};
-  text += "  first divergence at " + Fmt(at, 3) + " s" + ": " + what +
-          "\n    template: " + StateText(j["divergence"]["template"]) + "\n    " + an + ": " +
-          StateText(j["divergence"]["anchor"]) + "\n";
+  j["divergence"] = Divergence(t, a, end, text);
   return j;
 }
 

@@ -262,6 +262,38 @@ std::string ResultsCsvRow(const RowContext& at, const model::TrialResult& r) {
   return os.str();
 }
 
+namespace {
+
+/// An anchor's diagnostics as trial JSON's `anchor` object.
+nlohmann::json AnchorJson(const model::AnchorDiagnostics& d) {
+  return nlohmann::json{
+      {"max_tracking_error_wing_deg", model::RadToDeg(d.max_tracking_error_wing)},
+      {"max_tracking_error_wing_left_deg", model::RadToDeg(d.max_tracking_error_wing_left)},
+      {"max_tracking_error_wing_right_deg", model::RadToDeg(d.max_tracking_error_wing_right)},
+      {"max_tracking_error_leg_deg", model::RadToDeg(d.max_tracking_error_leg)},
+      {"max_penetration_m", d.max_penetration},
+      {"max_out_of_plane_m", d.max_out_of_plane},
+      {"contact_onsets", d.contact_onsets},
+      {"liftoffs", d.liftoffs},
+      {"wing_tip_liftoffs_before_wing_stop", d.wing_tip_liftoffs_before_wing_stop},
+      {"wing_motor_work_J", d.wing_motor_work},
+      {"leg_motor_work_J", d.leg_motor_work},
+      {"contact_onset_loss_J", d.contact_onset_loss},
+      {"max_step_energy_residual_J", d.max_step_residual},
+      {"ground_work_peak_J", d.ground_work_peak},
+      {"ground_work_rise_J", d.ground_work_rise},
+      {"friction_work_rise_J", d.friction_work_rise},
+      {"contact_store_J", d.contact_store},
+      {"solver_fallbacks", d.solver_fallbacks},
+      {"solver_unsettled", d.solver_unsettled},
+      {"solver_jams", d.solver_jams},
+      {"solver_bracketed", d.solver_bracketed},
+      {"impact_steps", d.impact_steps},
+      {"motor_ramp_s", d.ramp}};
+}
+
+}  // namespace
+
 nlohmann::json TrialJson(const model::TrialPoint& p, const model::TrialResult& r) {
   const model::EnergyBudget& b = r.budget;
   nlohmann::json j;
@@ -314,33 +346,7 @@ nlohmann::json TrialJson(const model::TrialPoint& p, const model::TrialResult& r
   }
   j["events"] = ev;
   j["counts"] = r.counts;
-  if (r.anchor.present) {
-    const auto& d = r.anchor;
-    j["anchor"] = {
-        {"max_tracking_error_wing_deg", model::RadToDeg(d.max_tracking_error_wing)},
-        {"max_tracking_error_wing_left_deg", model::RadToDeg(d.max_tracking_error_wing_left)},
-        {"max_tracking_error_wing_right_deg", model::RadToDeg(d.max_tracking_error_wing_right)},
-        {"max_tracking_error_leg_deg", model::RadToDeg(d.max_tracking_error_leg)},
-        {"max_penetration_m", d.max_penetration},
-        {"max_out_of_plane_m", d.max_out_of_plane},
-        {"contact_onsets", d.contact_onsets},
-        {"liftoffs", d.liftoffs},
-        {"wing_tip_liftoffs_before_wing_stop", d.wing_tip_liftoffs_before_wing_stop},
-        {"wing_motor_work_J", d.wing_motor_work},
-        {"leg_motor_work_J", d.leg_motor_work},
-        {"contact_onset_loss_J", d.contact_onset_loss},
-        {"max_step_energy_residual_J", d.max_step_residual},
-        {"ground_work_peak_J", d.ground_work_peak},
-        {"ground_work_rise_J", d.ground_work_rise},
-        {"friction_work_rise_J", d.friction_work_rise},
-        {"contact_store_J", d.contact_store},
-        {"solver_fallbacks", d.solver_fallbacks},
-        {"solver_unsettled", d.solver_unsettled},
-        {"solver_jams", d.solver_jams},
-        {"solver_bracketed", d.solver_bracketed},
-        {"impact_steps", d.impact_steps},
-        {"motor_ramp_s", d.ramp}};
-  }
+  if (r.anchor.present) j["anchor"] = AnchorJson(r.anchor);
   j["t_end_s"] = r.t_end;
   j["steps"] = r.steps;
   return j;

@@ -740,14 +740,12 @@ std::string HeatmapSvg(const std::string& title, const std::string& x_label,
   return os.str();
 }
 
-std::string CurvesSvg(const std::string& title, const std::string& x_label,
-                      const std::string& y_label, const std::vector<Curve>& curves,
-                      const std::vector<Dot>& dots, double y_min, double y_max,
-                      const FigureStyle& style) {
-  std::vector<std::string> legend;
-  for (const Curve& c : curves) legend.push_back(c.label);
-  for (const Dot& d : dots) legend.push_back(d.label);
-  double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo, y_lo = x_lo, y_hi = -x_lo;
+namespace {
+
+/// The range of the curves' points, their uncertainty bars and the dots (infinite when empty).
+void DataRange(const std::vector<Curve>& curves, const std::vector<Dot>& dots, double& x_lo,
+               double& x_hi, double& y_lo, double& y_hi) {
+  x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo, y_lo = x_lo, y_hi = -x_lo;
   const auto take = [&](double px, double py) {
     if (!std::isfinite(px) || !std::isfinite(py)) return;
     x_lo = std::min(x_lo, px), x_hi = std::max(x_hi, px), y_lo = std::min(y_lo, py),
@@ -762,6 +760,35 @@ std::string CurvesSvg(const std::string& title, const std::string& x_label,
     }
   }
   for (const Dot& d : dots) take(d.x, d.y);
+}
+
+/// A curve's uncertainty bars, with caps, at the figure's mapping (x_of, y_of) and font size fs.
+template <class MapX, class MapY>
+void ErrorBars(std::ostringstream& os, const Curve& c, const MapX& x_of, const MapY& y_of,
+               double fs) {
+  for (std::size_t i = 0; i < c.points.size() && i < c.error.size(); ++i) {
+    const auto [px, py] = c.points[i];
+    const double e = c.error[i];
+    if (!std::isfinite(px) || !std::isfinite(py) || !std::isfinite(e)) continue;
+    const double x = x_of(px), cap = 0.3 * fs;
+    os << "<path class='errorbar' d='M" << Num(x) << "," << Num(y_of(py - e)) << " V"
+       << Num(y_of(py + e)) << " M" << Num(x - cap) << "," << Num(y_of(py - e)) << " H"
+       << Num(x + cap) << " M" << Num(x - cap) << "," << Num(y_of(py + e)) << " H" << Num(x + cap)
+       << "' stroke='" << c.colour << "' stroke-width='" << Num(0.1 * fs) << "' fill='none'/>\n";
+  }
+}
+
+}  // namespace
+
+std::string CurvesSvg(const std::string& title, const std::string& x_label,
+                      const std::string& y_label, const std::vector<Curve>& curves,
+                      const std::vector<Dot>& dots, double y_min, double y_max,
+                      const FigureStyle& style) {
+  std::vector<std::string> legend;
+  for (const Curve& c : curves) legend.push_back(c.label);
+  for (const Dot& d : dots) legend.push_back(d.label);
+  double x_lo, x_hi, y_lo, y_hi;
+  DataRange(curves, dots, x_lo, x_hi, y_lo, y_hi);
   if (!(x_hi > x_lo)) x_lo -= 1, x_hi += 1;
   if (!(y_hi > y_lo)) y_lo -= 1, y_hi += 1;
   const double pad = 0.05 * (y_hi - y_lo);
@@ -803,17 +830,7 @@ std::string CurvesSvg(const std::string& title, const std::string& x_label,
     os << "<polyline class='curve' points='" << pts.str() << "' fill='none' stroke='" << c.colour
        << "' stroke-width='" << Num(0.18 * L.fs) << "'"
        << (c.dashed ? " stroke-dasharray='6,4'" : "") << "/>\n";
-    for (std::size_t i = 0; i < c.points.size() && i < c.error.size(); ++i) {
-      const auto [px, py] = c.points[i];
-      const double e = c.error[i];
-      if (!std::isfinite(px) || !std::isfinite(py) || !std::isfinite(e)) continue;
-      const double x = PX(px), cap = 0.3 * L.fs;
-      os << "<path class='errorbar' d='M" << Num(x) << "," << Num(PY(py - e)) << " V"
-         << Num(PY(py + e)) << " M" << Num(x - cap) << "," << Num(PY(py - e)) << " H"
-         << Num(x + cap) << " M" << Num(x - cap) << "," << Num(PY(py + e)) << " H" << Num(x + cap)
-         << "' stroke='" << c.colour << "' stroke-width='" << Num(0.1 * L.fs)
-         << "' fill='none'/>\n";
-    }
+    ErrorBars(os, c, PX, PY, L.fs);
     os << "<line x1='" << Num(lx) << "' y1='" << Num(ly) << "' x2='" << Num(lx + 1.5 * L.fs)
        << "' y2='" << Num(ly) << "' stroke='" << c.colour << "' stroke-width='" << Num(0.2 * L.fs)
        << "'" << (c.dashed ? " stroke-dasharray='6,4'" : "") << "/><text class='legend' x='"
