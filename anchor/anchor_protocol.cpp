@@ -520,8 +520,7 @@ void AnchorTrial::JudgeValidity() {
   ValidityInput in;
   in.ground = ground_trace_;
   in.friction = friction_trace_;
-  in.store.rigid_tolerance = kValidityEnergyTolerance;
-  in.store.elastic = contact_store_;
+  in.contact_store = contact_store_;
   in.e0_taken = e0_taken_;
   in.t_wing_stop = t_stop_wing_;
   in.E0 = B.E0;

@@ -43,7 +43,7 @@ std::string Refused(model::InvalidCheck c, const std::string& what) {
 
 std::string PhysicalValidityReason(const ValidityInput& in) {
   using model::InvalidCheck;
-  const double ground_allowance = in.store.rigid_tolerance + in.store.elastic;
+  const double ground_allowance = kValidityEnergyTolerance + in.contact_store;
   if (in.friction.peak() > kValidityEnergyTolerance) {
     return Refused(InvalidCheck::kFrictionMakesEnergy,
                    "friction's work summed from the start reached +" + MilliJ(in.friction.peak()) +

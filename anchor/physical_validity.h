@@ -32,20 +32,15 @@ class WorkTrace {
   double rise_ = 0, rise_from_ = -1, rise_to_ = -1;
 };
 
-/// How much energy the ground can hand back (J): a rigid contact holds none, so only the numerical
-/// allowance; a compliant one at most the elastic energy of its penetration, which for any force
-/// that grows with depth is below the normal force times the depth, F d (a linear spring holds
-/// F d / 2, Hertz's 2 F d / 5).
-struct ContactStore {
-  double rigid_tolerance = 0;  ///< J, kValidityEnergyTolerance
-  double elastic = 0;          ///< J, the largest F d of the trial
-};
-
 /// What the checks read of a finished anchor trial.
 struct ValidityInput {
-  WorkTrace ground;       ///< the ground's work, normal and friction together
-  WorkTrace friction;     ///< friction's work alone
-  ContactStore store;     ///< what the ground may hand back
+  WorkTrace ground;    ///< the ground's work, normal and friction together
+  WorkTrace friction;  ///< friction's work alone
+  /// J, the most energy the ground can hand back beyond kValidityEnergyTolerance: a rigid
+  /// contact holds none; a compliant one at most the elastic energy of its penetration, which for
+  /// any force that grows with depth is below the normal force times the depth, F d (a linear
+  /// spring holds F d / 2, Hertz's 2 F d / 5): the trial's largest F d.
+  double contact_store = 0;
   bool e0_taken = false;  ///< the wings stopped opening within the trial
   double t_wing_stop = 0, E0 = 0;
   double E_rest = 0;            ///< J, the robot at rest on both tips in its pose at the wing stop

@@ -412,23 +412,29 @@ std::vector<TipContact> TipContactsOf(const model::TrialResult& r) {
   return out;
 }
 
+namespace {
+
+/// The tips' contact at `t`: the last change at or before it.
+TipContact ContactAt(const std::vector<TipContact>& s, double t) {
+  TipContact c = s.front();
+  for (const TipContact& x : s) {
+    if (x.t <= t) c = x;
+  }
+  return c;
+}
+
+}  // namespace
+
 double FirstContactDivergence(const std::vector<TipContact>& a, const std::vector<TipContact>& b,
                               double end) {
   std::vector<double> times;
   for (const auto& x : a) times.push_back(x.t);
   for (const auto& x : b) times.push_back(x.t);
   std::sort(times.begin(), times.end());
-  const auto at = [](const std::vector<TipContact>& s, double t) {
-    TipContact c = s.front();
-    for (const TipContact& x : s) {
-      if (x.t <= t) c = x;
-    }
-    return c;
-  };
   double parted = -1;
   for (const double t : times) {
     if (t > end) break;
-    const bool differ = !(at(a, t) == at(b, t));
+    const bool differ = !(ContactAt(a, t) == ContactAt(b, t));
     if (differ && parted < 0) parted = t;
     if (!differ && parted >= 0) {
       if (t - parted > kLandingToleranceS) return std::max(parted, 0.0);
@@ -443,13 +449,6 @@ namespace {
 /// The tips touching, as the trajectories spell it ("contact/off").
 std::string ContactText(const TipContact& c) {
   return std::string(c.left ? "contact" : "off") + "/" + (c.right ? "contact" : "off");
-}
-TipContact ContactAt(const std::vector<TipContact>& s, double t) {
-  TipContact c = s.front();
-  for (const TipContact& x : s) {
-    if (x.t <= t) c = x;
-  }
-  return c;
 }
 /// The template's motor events within kLandingToleranceS of `t` ("leg stop at 0.875 s"), the
 /// likeliest trigger of a divergence there.

@@ -50,7 +50,7 @@ std::string ExplainCausesMarkdown();
 /// anchor's tips touch down apart by a few ms where the template's rigid reset lands both at once,
 /// and its motor events are smeared over a 0.01 s ramp.
 inline constexpr double kSimultaneousLandingS = 0.02;
-/// Landings of two engines further apart in time than this have diverged: twice the motor ramp
+/// Two engines' tip contacts that differ for longer than this have diverged: twice the motor ramp
 /// over which an anchor's events are spread.
 inline constexpr double kLandingToleranceS = 0.02;
 /// A roll this large in the budget window says which tip the robot pivots toward (deg): above the

@@ -35,7 +35,6 @@ ValidityInput Clean() {
   ValidityInput in;
   in.ground.Add(0.1, -0.2);
   in.friction.Add(0.1, -0.15);
-  in.store.rigid_tolerance = kValidityEnergyTolerance;
   in.e0_taken = true;
   in.t_wing_stop = 0.65;
   in.E0 = 0.33;
@@ -53,7 +52,7 @@ TEST(PhysicalValidity, EachCheckRefusesWhatItNames) {
   EXPECT_EQ(InvalidCheckOf(PhysicalValidityReason(rise)), "contacts_make_energy")
       << PhysicalValidityReason(rise);
   // The same rise within what a compliant contact could have stored passes.
-  rise.store.elastic = 0.06;
+  rise.contact_store = 0.06;
   EXPECT_EQ(PhysicalValidityReason(rise), "");
 
   ValidityInput friction;
