@@ -10,6 +10,7 @@
 #include "model/actuation.h"
 #include "model/frames.h"
 #include "model/number_format.h"
+#include "model/repeated.h"
 #include "physical_validity.h"
 
 namespace selfright::anchor {
@@ -151,6 +152,8 @@ class AnchorTrial {
   void Sample(const StepRecord& s);
   void Finish();
   void FinishBudget();
+  /// Repeated attempts: each wing cycle's phase and outcome, and the one that righted the robot.
+  void RecordAttempts();
   /// The physical-validity checks (physical_validity.h): a trial that fails one is invalid.
   void JudgeValidity();
   /// The potential energy of the robot at rest on both tips with its wings open and the leg at
@@ -206,7 +209,8 @@ AnchorTrial::AnchorTrial(const AnchorTrialSpec& spec, const std::string& engine_
       a_(spec.anchor.tip_radius),
       g_(spec.robot.gravity),
       controlled_(spec.control.strategy == ControlStrategy::kLegAfterCollision),
-      prof_(spec.actuation, spec.point, spec.control.single_stroke, controlled_),
+      prof_(spec.actuation, spec.point, spec.control.single_stroke, controlled_,
+            spec.control.wing_cycle_periods),
       engine_(make(AnchorPose{}, PlanarVector{0.0, -g_})),
       dt_(engine_->time_step()),
       pe_ref_(g_ * a_ * TotalMass(spec)) {
@@ -236,7 +240,7 @@ void AnchorTrial::Windows() {
   // plus one leg hold, so a single-stroke attempt and a whole attempt share one budget.
   const auto& strokes = prof_.strokes();
   k1_ = prof_.first_stroke();
-  t_window_end_ = prof_.t_end();
+  t_window_end_ = prof_.t_close_end();  // the first wing cycle's (repeated attempts run more)
   if (k1_ >= 0) {
     const auto u = static_cast<std::size_t>(k1_);
     t_window_end_ = std::min(t_window_end_, strokes[u].t_stop + spec_.actuation.leg_hold - half_);
@@ -258,10 +262,28 @@ TrialResult AnchorTrial::Run() {
     res_.t_end = s.t1;
   }
   if (res_.outcome == Outcome::kFailure && res_.reason.empty()) {
-    res_.reason = "wings closed without rolling over";
+    res_.reason = prof_.cycles().size() > 1
+                      ? "not righted in " + std::to_string(prof_.cycles().size()) + " wing cycles"
+                      : "wings closed without rolling over";
   }
   Finish();
+  if (!spec_.control.wing_cycle_periods.empty()) RecordAttempts();
   return res_;
+}
+
+void AnchorTrial::RecordAttempts() {
+  // Each wing cycle the trial reached, the last with the trial's outcome; the anchor's budget is
+  // its first cycle's only (the row's), so the per-cycle budget stays undefined.
+  const int last = prof_.CycleAt(res_.t_success >= 0 ? cross_start_ : res_.t_end);
+  for (int k = 0; k <= last; ++k) {
+    const WingCycle& c = prof_.cycles()[static_cast<std::size_t>(k)];
+    AttemptRecord a;
+    a.phase = LegPhaseAt(spec_.actuation, c.t_start);
+    a.t_start = c.t_start;
+    a.outcome = k < last ? Outcome::kFailure : res_.outcome;
+    res_.attempts.push_back(a);
+  }
+  if (IsRighted(res_.outcome)) res_.success_attempt = last + 1;
 }
 
 bool AnchorTrial::WallClockCapPassed(long k) {
@@ -453,8 +475,10 @@ bool AnchorTrial::Judge(const StepRecord& s) {
     if (s.t1 - cross_start_ >= as_.success_hold - kTimeSlack) {
       res_.t_success = cross_start_;
       res_.side = Name(side > 0 ? Part::kRight : Part::kLeft);
+      const WingCycle& cycle =
+          prof_.cycles()[static_cast<std::size_t>(prof_.CycleAt(cross_start_))];
       res_.outcome =
-          cross_start_ < prof_.t_close_start() ? Outcome::kSuccess : Outcome::kSuccessWhileClosing;
+          cross_start_ < cycle.t_close_start ? Outcome::kSuccess : Outcome::kSuccessWhileClosing;
       res_.reason = "CoM passed over the " + res_.side + " wing tip and stayed beyond it " +
                     std::to_string(as_.success_hold) + " s";
       res_.t_end = s.t1;

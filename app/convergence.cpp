@@ -31,7 +31,9 @@ namespace {
 /// The config's attempts as results.csv spells them.
 std::vector<std::string> AttemptNames(const experiment::ExperimentSpec& spec) {
   std::vector<std::string> names;
-  for (const model::Attempt a : spec.attempts) names.emplace_back(model::Name(a));
+  for (const model::Attempt a : spec.attempts) {
+    if (a != model::Attempt::kRepeated) names.emplace_back(model::Name(a));  // maps of one attempt
+  }
   return names;
 }
 

@@ -52,6 +52,7 @@ compare::RefinedBoundaries RefineAnchorBoundaries(const experiment::ExperimentSp
   for (model::Engine engine : spec.engines) {
     if (!IsAnchor(engine)) continue;
     for (const model::Attempt attempt : spec.attempts) {
+      if (attempt == model::Attempt::kRepeated) continue;  // compared by probability, not bisected
       for (const auto& [where, m] :
            compare::MapsOf(rows, model::EngineName(engine), model::Name(attempt))) {
         const double phase = where.second;
@@ -192,18 +193,28 @@ int FinishRun(const experiment::ExperimentSpec& spec, const fs::path& dir, int r
   ctx.style = compare::FigureStyle{spec.output.figure_width_in, spec.output.figure_font_pt};
   // The explanation stage: the trials of each certain cell where the template differs, run again.
   ctx.explained = std::any_of(spec.engines.begin(), spec.engines.end(), model::IsAnchor);
-  if (ctx.explained) ctx.explanations = ExplainCells(spec, rows);
+  ctx.measured = spec.measured.attempts;
+  ctx.measured_file = spec.measured.file;
+  // The explanation stage and the HTML report's clickable map cells read single attempts only.
+  std::vector<compare::ResultRow> single;
+  std::copy_if(rows.begin(), rows.end(), std::back_inserter(single),
+               [](const compare::ResultRow& r) { return r.attempt != model::kRepeatedAttempt; });
+  if (ctx.explained) ctx.explanations = ExplainCells(spec, single);
   const compare::ReportFiles rep = compare::MakeReport(rows, ctx);
   WriteFigures(dir, rep.figures, spec.output);
   compare::WriteFileAtomic((dir / "agreement.json").string(), rep.agreement.dump(2) + "\n");
   compare::WriteFileAtomic((dir / "energy_comparison.csv").string(), rep.energy_csv);
+  if (!rep.probabilities_csv.empty())
+    compare::WriteFileAtomic((dir / "probabilities.csv").string(), rep.probabilities_csv);
+  if (!rep.measured_csv.empty())
+    compare::WriteFileAtomic((dir / "measured_comparison.csv").string(), rep.measured_csv);
   compare::WriteFileAtomic((dir / "report.md").string(), rep.markdown);
   {
     // report.html: the same, figures inline, map cells clickable.
     std::string config = JsonString(extra_manifest, "config");
     if (config == kEmbeddedConfigLabel) config.clear();  // the embedded default
     compare::WriteFileAtomic((dir / "report.html").string(),
-                             compare::ReportHtml(rep.markdown, rep.figures, rows, config));
+                             compare::ReportHtml(rep.markdown, rep.figures, single, config));
   }
   // Each engine's model as the engine loads it, so its own tools can open what ran.
   for (const model::Engine e : spec.engines) {

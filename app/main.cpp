@@ -25,6 +25,7 @@
 #include "explain_stage.h"
 #include "model/errors.h"
 #include "model/grid.h"
+#include "model/repeated.h"
 #include "run_job.h"
 #include "selfright/version.h"
 #include "sweep.h"
@@ -107,6 +108,7 @@ struct TrialArgs {
   std::optional<double> wing_deg, leg_deg, phase;
   std::string control, integrator, airborne;
   bool single_stroke = false, json = false;
+  std::optional<long> repeated;   ///< trial --repeated R: replicate R of the repeated attempts
   bool causes = false;            ///< explain --causes: print the cause vocabulary
   std::vector<std::string> sets;  ///< --set TABLE.KEY=VALUE, applied before the flags above
   std::string command_line;       ///< as typed (the view shows it)
@@ -130,6 +132,12 @@ void PrintTrial(const experiment::ExperimentSpec& spec, const model::TrialResult
   if (r.t_success >= 0)
     std::printf(" (%s, t = %.6f s, leg stroke %d)", r.side.c_str(), r.t_success, r.success_stroke);
   std::printf("\n           %s\n", r.reason.c_str());
+  for (std::size_t k = 0; k < r.attempts.size(); ++k) {
+    const model::AttemptRecord& at = r.attempts[k];
+    std::printf("attempt %zu:  phase %.4f at t = %.4f s: %s%s\n", k + 1, at.phase, at.t_start,
+                model::OutcomeName(at.outcome),
+                std::isnan(at.margin) ? "" : (", margin " + Mj(at.margin) + " mJ").c_str());
+  }
   std::printf("predicted: %s (Eq. 22: E_cum - E_barrier = %s mJ%s)\n",
               r.predicted_success ? "success" : "failure", Mj(b.margin).c_str(),
               b.complete ? "" : ", budget window not complete");
@@ -240,7 +248,22 @@ std::vector<model::Engine> TrialEngines(const TrialArgs& a) {
 
 int CmdTrial(const TrialArgs& a) {
   const experiment::ConfigOverrides ov = TrialOverrides(a, false);
-  const experiment::ExperimentSpec spec = LoadSpec(a.config, ov);
+  experiment::ExperimentSpec spec = LoadSpec(a.config, ov);
+  if (a.repeated) {
+    if (*a.repeated < 0 || *a.repeated >= spec.repeated.replicates) {
+      throw TrialFlagError(
+          "--repeated", std::to_string(*a.repeated),
+          "outside the allowed range (allowed: [0, repeated.replicates - 1] = [0, " +
+              std::to_string(spec.repeated.replicates - 1) + "])");
+    }
+    if (spec.control.single_stroke || spec.control.strategy != model::ControlStrategy::kNone) {
+      throw TrialFlagError("--repeated", std::to_string(*a.repeated),
+                           "repeated attempts follow the open-loop profiles (allowed: without "
+                           "--single-stroke and --control)");
+    }
+    spec.control.wing_cycle_periods =
+        model::WingCyclePeriods(spec.repeated, spec.actuation, spec.point, *a.repeated);
+  }
   const std::vector<model::Engine> engines = TrialEngines(a);
   // Uniform samples (with velocities) when asked, and always for a view: 1 kHz unless told.
   const double hz = a.sample_hz ? *a.sample_hz : 1000.0;
@@ -451,6 +474,9 @@ Command AddTrial(CLI::App& app) {
                     "accurate | paper_euler (explicit Euler, dt = 1e-4 s)");
   trial->add_option("--airborne-leg-rule", ta->airborne,
                     "paper | angular_momentum (leg start/stop in the air)");
+  trial->add_option("--repeated", ta->repeated,
+                    "replicate R (from 0) of the repeated attempts: wing cycles one after another "
+                    "with [repeated]'s noise, as `engines.attempts = [\"repeated\"]` runs it");
   trial->add_flag("--json", ta->json, "print one JSON object instead of the table");
   trial->add_option("--trajectory", ta->trajectory,
                     "write the trajectory CSV to this file (- for stdout; with --engine all, "

@@ -145,7 +145,7 @@ std::vector<cluster::Job> PlanTrials(const experiment::ExperimentSpec& spec,
     mine->push_back(c);
     for (std::size_t s = 0; s < sweeps.size(); ++s) {
       if (done.count(KeyOf(c, sweeps[s]))) continue;
-      const std::size_t c0 = RepresentativeCell(spec, sweeps[s].engine, c);
+      const std::size_t c0 = RepresentativeCell(spec, sweeps[s], c);
       if (queued.insert({c0, s}).second) jobs.push_back({c0, s});
     }
   }

@@ -21,16 +21,17 @@
 
 namespace selfright::app {
 
-/// One sweep over the grid: an engine, an attempt, and an anchor variant ("" for the engine's
-/// own settings).
+/// One sweep over the grid: an engine, an attempt, an anchor variant ("" for the engine's
+/// own settings), and for repeated attempts the replicate (0 for the single-attempt kinds).
 struct Sweep {
   model::Engine engine;
   model::Attempt attempt;
   std::string variant;
+  long replicate = 0;
 };
 
-using RowKey = std::tuple<std::size_t, std::string, std::string,
-                          std::string>;  // cell, engine, attempt, variant
+using RowKey = std::tuple<std::size_t, std::string, std::string, std::string,
+                          long>;  // cell, engine, attempt, variant, replicate
 
 std::string Slurp(const std::filesystem::path& p);
 
@@ -43,8 +44,8 @@ std::vector<Sweep> SweepsOf(const experiment::ExperimentSpec& spec);
 
 std::vector<std::string> SweptKeys(const experiment::ExperimentSpec& spec);
 
-/// The representative of a cell's group (its digits of keys the engine does not read at 0).
-std::size_t RepresentativeCell(const experiment::ExperimentSpec& spec, model::Engine engine,
+/// The representative of a cell's group (its digits of keys the sweep does not read at 0).
+std::size_t RepresentativeCell(const experiment::ExperimentSpec& spec, const Sweep& sweep,
                                std::size_t cell);
 
 /// The results.csv rows of one trial of one sweep: the representative cell's trial, one row for
@@ -53,7 +54,7 @@ std::string CellRows(const experiment::ExperimentSpec& spec, const Sweep& s, std
 
 RowKey KeyOf(std::size_t cell, const Sweep& s);
 
-/// The key of a results.csv row (its first four fields), or nullopt for a damaged line.
+/// The key of a results.csv row (its first five fields), or nullopt for a damaged line.
 std::optional<RowKey> KeyOfRow(const std::string& line);
 
 /// The complete lines of a text (a last line without its newline is dropped).

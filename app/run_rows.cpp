@@ -31,6 +31,7 @@
 #include "explain_stage.h"
 #include "model/errors.h"
 #include "model/grid.h"
+#include "model/repeated.h"
 #include "run_job.h"
 #include "run_parts.h"
 #include "sweep.h"
@@ -60,14 +61,19 @@ std::string JsonString(const nlohmann::json& j, const char* key) {
 
 std::vector<Sweep> SweepsOf(const experiment::ExperimentSpec& spec) {
   std::vector<Sweep> sweeps;
+  // Repeated attempts: one sweep per replicate, so each replicate is a trial of its own.
+  const auto add = [&](model::Engine e, model::Attempt a, const std::string& v) {
+    const long n = a == model::Attempt::kRepeated ? spec.repeated.replicates : 1;
+    for (long r = 0; r < n; ++r) sweeps.push_back({e, a, v, r});
+  };
   for (model::Engine e : spec.engines) {
-    for (const model::Attempt a : spec.attempts) sweeps.push_back({e, a, ""});
+    for (const model::Attempt a : spec.attempts) add(e, a, "");
   }
   // Every anchor's numerical variants, after the engines' own sweeps.
   for (model::Engine e : spec.engines) {
     if (!IsAnchor(e)) continue;
     for (const std::string& v : spec.anchor_variants) {
-      for (const model::Attempt a : spec.attempts) sweeps.push_back({e, a, v});
+      for (const model::Attempt a : spec.attempts) add(e, a, v);
     }
   }
   return sweeps;
@@ -81,7 +87,30 @@ model::TrialResult RunCell(const experiment::ExperimentSpec& spec, const Sweep& 
   if (!s.variant.empty()) e = ApplyAnchorVariant(e, s.engine, s.variant);
   e.control.single_stroke = s.attempt == model::Attempt::kSingleStroke;
   const model::TrialPoint p = model::CellPoint(spec.grid, cell);
+  if (s.attempt == model::Attempt::kRepeated) {
+    int raised = 0;
+    e.control.wing_cycle_periods =
+        model::WingCyclePeriods(e.repeated, e.actuation, p, s.replicate, &raised);
+    model::TrialResult r = RunEngineTrial(s.engine, e, p);
+    if (raised > 0) r.counts["wing_cycles_raised"] += raised;
+    return r;
+  }
   return RunEngineTrial(s.engine, e, p);
+}
+
+/// The leg phase each wing cycle of a repeated trial opens at, all repeated.attempts of them
+/// (those after a success are drawn but not run), as results.csv's attempt_phases.
+std::vector<double> PlannedPhases(const experiment::ExperimentSpec& spec, const Sweep& s,
+                                  std::size_t cell) {
+  if (s.attempt != model::Attempt::kRepeated) return {};
+  const experiment::ExperimentSpec e = experiment::SpecForCell(spec, cell);
+  const model::TrialPoint p = model::CellPoint(spec.grid, cell);
+  std::vector<double> phases;
+  const auto starts = model::WingCycleStarts(
+      e.actuation, p.phase, model::WingCyclePeriods(e.repeated, e.actuation, p, s.replicate));
+  for (std::size_t k = 0; k < starts.size(); ++k)
+    phases.push_back(k == 0 ? p.phase : model::LegPhaseAt(e.actuation, starts[k]));
+  return phases;
 }
 
 }  // namespace
@@ -94,10 +123,13 @@ std::vector<std::string> SweptKeys(const experiment::ExperimentSpec& spec) {
 
 namespace {
 
-/// Whether a [grid.sweep] key changes what an engine computes: a key of another engine's own
-/// table ([template], [bullet], [mujoco]; [anchor] for the template) does not.
-bool SweptKeyAffects(const std::string& key, model::Engine e) {
+/// Whether a [grid.sweep] key changes what a sweep computes: a key of another engine's own
+/// table ([template], [bullet], [mujoco]; [anchor] for the template) does not, nor a
+/// [repeated] key a single attempt.
+bool SweptKeyAffects(const std::string& key, const Sweep& s) {
+  const model::Engine e = s.engine;
   const std::string table = key.substr(0, key.find('.'));
+  if (table == "repeated") return s.attempt == model::Attempt::kRepeated;
   if (const model::EngineInfo* owner = model::FindEngine(table)) return owner->engine == e;
   if (table == "anchor") return model::IsAnchor(e);
   return true;
@@ -106,8 +138,8 @@ bool SweptKeyAffects(const std::string& key, model::Engine e) {
 /// The cells whose trials of `engine` are the same trial as cell `c0`'s: those that differ from
 /// it only in swept keys the engine does not read (a template rule swept beside the
 /// anchors runs each anchor once). `c0` is the representative: those digits at 0.
-std::vector<std::size_t> SameTrialCells(const experiment::ExperimentSpec& spec,
-                                        model::Engine engine, std::size_t c0) {
+std::vector<std::size_t> SameTrialCells(const experiment::ExperimentSpec& spec, const Sweep& engine,
+                                        std::size_t c0) {
   std::vector<std::size_t> cells{c0};
   std::size_t stride = model::BaseCellCount(spec.grid);
   // Strides of the sweep digits: the last listed varies fastest (grid.h).
@@ -127,7 +159,7 @@ std::vector<std::size_t> SameTrialCells(const experiment::ExperimentSpec& spec,
 }  // namespace
 
 /// The representative of a cell's group (its digits of keys the engine does not read at 0).
-std::size_t RepresentativeCell(const experiment::ExperimentSpec& spec, model::Engine engine,
+std::size_t RepresentativeCell(const experiment::ExperimentSpec& spec, const Sweep& engine,
                                std::size_t cell) {
   std::size_t stride = model::BaseCellCount(spec.grid), out = cell % stride, rest = cell / stride;
   for (std::size_t i = spec.grid.sweep.size(); i-- > 0;) {
@@ -145,11 +177,13 @@ std::size_t RepresentativeCell(const experiment::ExperimentSpec& spec, model::En
 std::string CellRows(const experiment::ExperimentSpec& spec, const Sweep& s, std::size_t c0) {
   const model::TrialResult r = RunCell(spec, s, c0);
   std::string rows;
-  for (std::size_t cell : SameTrialCells(spec, s.engine, c0)) {
+  for (std::size_t cell : SameTrialCells(spec, s, c0)) {
     compare::RowContext at;
     at.cell = cell;
     at.attempt = model::Name(s.attempt);
     at.variant = s.variant;
+    at.replicate = s.replicate;
+    at.attempt_phases = PlannedPhases(spec, s, cell);
     at.setting = experiment::CellSetting(spec, cell);
     at.point = model::CellPoint(spec.grid, cell);
     const std::vector<double> v = model::CellSweepValues(spec.grid, cell);
@@ -164,21 +198,24 @@ std::string CellRows(const experiment::ExperimentSpec& spec, const Sweep& s, std
 }
 
 RowKey KeyOf(std::size_t cell, const Sweep& s) {
-  return {cell, model::EngineName(s.engine), model::Name(s.attempt), s.variant};
+  return {cell, model::EngineName(s.engine), model::Name(s.attempt), s.variant, s.replicate};
 }
 
 /// The key of a results.csv row (its first four fields), or nullopt for a damaged line.
 std::optional<RowKey> KeyOfRow(const std::string& line) {
   std::istringstream ls(line);
-  std::string cell, engine, attempt, variant;
+  std::string cell, engine, attempt, variant, replicate;
   std::getline(ls, cell, ',');
   std::getline(ls, engine, ',');
   std::getline(ls, attempt, ',');
   std::getline(ls, variant, ',');
-  if (cell.empty() || cell.size() > 18 ||
-      cell.find_first_not_of("0123456789") != std::string::npos || !ls)
-    return std::nullopt;
-  return RowKey{std::stoul(cell), engine, attempt, compare::NameFromCsv(variant)};
+  std::getline(ls, replicate, ',');
+  const auto digits = [](const std::string& t) {
+    return !t.empty() && t.size() <= 18 && t.find_first_not_of("0123456789") == std::string::npos;
+  };
+  if (!digits(cell) || !digits(replicate) || !ls) return std::nullopt;
+  return RowKey{std::stoul(cell), engine, attempt, compare::NameFromCsv(variant),
+                std::stol(replicate)};
 }
 
 /// The complete lines of a text (a last line without its newline is dropped).
@@ -235,7 +272,8 @@ std::string PartialRowProblem(const experiment::ExperimentSpec& spec,
                               const std::string& line) {
   const auto key = KeyOfRow(line);
   if (!key)
-    return "not a results row (it does not begin with cell index, engine, attempt, variant)";
+    return "not a results row (it does not begin with cell index, engine, attempt, variant, "
+           "replicate)";
   std::vector<compare::ResultRow> parsed;
   try {
     parsed = compare::ParseResultsCsv(header + line);
@@ -255,7 +293,7 @@ std::string PartialRowProblem(const experiment::ExperimentSpec& spec,
   if (std::none_of(sweeps.begin(), sweeps.end(),
                    [&](const Sweep& sw) { return KeyOf(r.cell, sw) == *key; })) {
     return "engine " + r.engine + ", attempt " + r.attempt + ", variant '" + r.variant +
-           "' is not a sweep of this config";
+           "', replicate " + std::to_string(std::get<4>(*key)) + " is not a sweep of this config";
   }
   const model::TrialPoint p = model::CellPoint(spec.grid, r.cell);
   constexpr double kPointTolerance = 1e-6;  // the row keeps 12 digits of each degree value

@@ -434,9 +434,10 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(AnchorDiagnostics, max_tracking_error_wing,
                                    friction_work_rise, contact_store, solver_fallbacks,
                                    solver_unsettled, solver_jams, solver_bracketed, impact_steps,
                                    present)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(AttemptRecord, phase, t_start, outcome, E_cum, margin)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrialResult, engine, outcome, reason, side, t_success,
                                    success_stroke, predicted_success, budget, ledger, events,
-                                   counts, anchor, t_end, steps)
+                                   counts, anchor, t_end, steps, attempts, success_attempt)
 }  // namespace selfright::model
 
 namespace selfright::app {

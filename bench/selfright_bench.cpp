@@ -23,6 +23,7 @@
 #include "dynamics/simulator.h"
 #include "experiment/config.h"
 #include "model/grid.h"
+#include "model/repeated.h"
 #include "mujoco_anchor/mujoco_engine.h"
 
 using namespace selfright;
@@ -371,6 +372,54 @@ void MujocoRows() {
   }
 }
 
+/// Repeated attempts: the template's five attempts against its single attempt per replicate (the
+/// 80 paper cells, 4 replicates each of uniform noise spreading the phase over a leg period, so
+/// failures run all five cycles), and Bullet's repeated trial per simulated second against its
+/// single attempt on the failing cell.
+void RepeatedRows() {
+  model::RepeatedSettings r;
+  r.noise = model::PeriodNoise::kUniform;
+  r.wing_period_noise_sd = 0.2309;
+  std::vector<tmpl::TrialSpec> single, repeated;
+  for (const tmpl::TrialSpec& s : TemplateCells(model::Integrator::kAccurate)) {
+    for (long rep = 0; rep < 4; ++rep) {
+      single.push_back(s);
+      tmpl::TrialSpec m = s;
+      m.control.wing_cycle_periods = model::WingCyclePeriods(r, s.actuation, s.point, rep);
+      repeated.push_back(m);
+    }
+  }
+  std::vector<model::TrialResult> out_single, out_repeated;
+  const auto [t_single, t_repeated] =
+      TimeInterleaved(single, repeated, 3, &out_single, &out_repeated);
+  std::size_t cycles = 0;
+  for (const model::TrialResult& res : out_repeated) cycles += res.attempts.size();
+  const double ratio = t_repeated / t_single;
+  std::printf(
+      "| template: repeated attempts (5 at most) / single attempt, per replicate, 80 paper cells x "
+      "4 replicates | %.2f (%.1f ms vs %.1f ms; %.2f cycles run per replicate) | <= 6 | %s |\n",
+      ratio, t_repeated * 1e3, t_single * 1e3,
+      static_cast<double>(cycles) / static_cast<double>(out_repeated.size()),
+      ratio <= 6 ? "yes" : "no");
+  // Bullet: cost per simulated second of a repeated trial against one attempt (fastest of 3).
+  const experiment::ExperimentSpec pe = Paper();
+  experiment::ExperimentSpec pr = pe;
+  const model::TrialPoint cell = FailingCell();
+  pr.control.wing_cycle_periods = model::WingCyclePeriods(r, pe.actuation, cell, 0);
+  double t_one = 1e30, t_rep = 1e30;
+  model::TrialResult one, rep;
+  for (int round = 0; round < 3; ++round) {
+    t_one = std::min(t_one, TimeBullet(pe, cell, &one));
+    t_rep = std::min(t_rep, TimeBullet(pr, cell, &rep));
+  }
+  const double per_s = (t_rep / rep.t_end) / (t_one / one.t_end);
+  std::printf(
+      "| Bullet: repeated trial / single attempt per simulated second, (66, 20, 0.5) | %.3f (%.0f "
+      "ms "
+      "for %.2f s vs %.0f ms for %.2f s) | <= 1.1 | %s |\n",
+      per_s, t_rep * 1e3, rep.t_end, t_one * 1e3, one.t_end, per_s <= 1.1 ? "yes" : "no");
+}
+
 void SweepRows() {
   // Sweeps: cells per second at 1 and 2 workers (RunSweep: Bullet's trials on worker processes, as
   // in `selfright run`; the template's and MuJoCo's on threads).
@@ -494,6 +543,7 @@ int Table(const char* self) {
   BulletAgainstLegacyRows();
   ReducedCoordinateRows();
   MujocoRows();
+  RepeatedRows();
   SweepRows();
   CostGrowthRows();
   MemoryRows(self);

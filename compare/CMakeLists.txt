@@ -2,7 +2,7 @@
 # library: no runner, no engine).
 add_library(selfright_compare STATIC results.cpp agreement.cpp maps.cpp certainty.cpp svg.cpp png.cpp
   report.cpp interned.cpp explain.cpp validity.cpp
-  analysis.cpp view.cpp report_html.cpp)
+  analysis.cpp view.cpp report_html.cpp probabilities.cpp report_repeated.cpp)
 selfright_include_root(selfright_compare compare "${CMAKE_CURRENT_SOURCE_DIR}")
 # ZLIB::ZLIB (cmake/dependencies.cmake): the deflate and CRC of the PNG a fine map is drawn as.
 target_link_libraries(selfright_compare PUBLIC selfright_model selfright_experiment_spec

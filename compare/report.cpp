@@ -18,6 +18,7 @@
 #include "analysis.h"
 #include "format.h"
 #include "model/engines.h"
+#include "probabilities.h"
 #include "results.h"
 #include "svg.h"
 
@@ -1038,7 +1039,17 @@ std::vector<CellToExplain> CellsToExplain(const std::vector<ResultRow>& rows) {
 }
 
 ReportFiles MakeReport(const std::vector<ResultRow>& all_rows, const ReportContext& ctx) {
-  ReportBuilder b(all_rows, ctx);
+  // Repeated attempts have many rows per cell (one per replicate): they are compared by their
+  // probabilities, and the maps, pairings and analyses read the single attempts alone.
+  const bool repeated = std::any_of(all_rows.begin(), all_rows.end(), [](const ResultRow& r) {
+    return r.attempt == model::kRepeatedAttempt;
+  });
+  std::vector<ResultRow> single;
+  if (repeated) {
+    std::copy_if(all_rows.begin(), all_rows.end(), std::back_inserter(single),
+                 [](const ResultRow& r) { return r.attempt != model::kRepeatedAttempt; });
+  }
+  ReportBuilder b(repeated ? single : all_rows, ctx);
   b.Header();
   b.PhysicalValidity();
   for (const auto& [where, bys] : b.maps) b.MapSection(where, bys);
@@ -1047,7 +1058,16 @@ ReportFiles MakeReport(const std::vector<ResultRow>& all_rows, const ReportConte
   b.SettingsAgainstFirst();
   b.PhaseLegFigures();
   b.EnergyCsv();
-  return b.Finish();
+  if (!repeated) return b.Finish();
+  const RepeatedReport rep = RepeatedSection(all_rows, ctx.measured, ctx.measured_file, ctx.style);
+  b.md << rep.markdown;
+  b.sum << rep.summary;
+  for (const auto& f : rep.figures) b.out.figures.push_back(f);
+  ReportFiles files = b.Finish();
+  files.agreement["repeated"] = rep.json;
+  files.probabilities_csv = rep.probabilities_csv;
+  files.measured_csv = rep.measured_csv;
+  return files;
 }
 
 }  // namespace selfright::compare

@@ -56,6 +56,9 @@ struct ReportContext {
   /// CellsToExplain(rows), in its order.
   bool explained = false;
   std::vector<CellExplanation> explanations;
+  /// The config's measured trials ([measured] file) and the file as named in the report.
+  std::vector<experiment::MeasuredAttempt> measured;
+  std::string measured_file;
 };
 
 /// Everything the comparison writes.
@@ -65,6 +68,8 @@ struct ReportFiles {
   std::vector<std::pair<std::string, std::string>> figures;  ///< relative path -> SVG text
   std::string energy_csv;                                    ///< energy_comparison.csv
   std::string summary;                                       ///< the short stdout table
+  std::string probabilities_csv;  ///< probabilities.csv ("" when no repeated attempts ran)
+  std::string measured_csv;       ///< measured_comparison.csv ("" without measured trials)
 };
 
 /// Maps per (setting, phase); pairings whose two sides are present: the template against each

@@ -106,6 +106,7 @@ std::string Quote(const std::string& s) {
 }
 }  // namespace
 
+std::string CsvQuote(const std::string& s) { return Quote(s); }
 std::string CsvName(const std::string& v) { return v.empty() ? kDefaultName : v; }
 std::string NameFromCsv(const std::string& f) { return f == kDefaultName ? std::string() : f; }
 
@@ -124,11 +125,14 @@ const std::vector<CsvColumn>& ResultsCsvColumns() {
        "then the [grid.sweep] keys)"},
       {"engine", "", "category", EngineList()},
       {"attempt", "", "category",
-       "whole (every leg stroke) or single_stroke (the leg holds after the first "
-       "stroke after wing stop)"},
+       "whole (every leg stroke), single_stroke (the leg holds after the first "
+       "stroke after wing stop) or repeated (wing cycles one after another, [repeated])"},
       {"variant", "", "category",
        "default (the engine's own settings) or an anchor's numerical variant, "
        "e.g. time_step/2; variant rows only decide certainty"},
+      {"replicate", "", "integer",
+       "repeated attempts: which of the cell's repeated.replicates trials (from 0), each with "
+       "its own noise; 0 for the single-attempt kinds"},
       {"wing_amplitude_deg", "deg", "number", "wing opening amplitude A_W, as the config gives it"},
       {"leg_amplitude_deg", "deg", "number",
        "leg oscillation amplitude A_L, as the config gives it"},
@@ -192,6 +196,17 @@ const std::vector<CsvColumn>& ResultsCsvColumns() {
        "an anchor's count of its wing tips leaving the "
        "ground while the wings open; empty for the "
        "template"},
+      {"success_attempt", "", "integer",
+       "repeated attempts: the wing cycle that righted the robot (1 the first; a success while "
+       "closing counts); empty when none did or the attempt kind is not repeated"},
+      {"attempt_phases", "", "list",
+       "repeated attempts: the leg phase each wing cycle opens at, ';'-separated, all "
+       "repeated.attempts the noise draws (those after success_attempt were not run)"},
+      {"attempt_E_cum_J", "J", "list",
+       "repeated attempts, the template: each cycle run's E_cum (Eq. 22), ';'-separated; "
+       "empty for an anchor (its budget columns are its first cycle's)"},
+      {"attempt_margin_J", "J", "list",
+       "repeated attempts, the template: each cycle run's E_cum - E_barrier, ';'-separated"},
   };
   return kColumns;
 }
@@ -207,7 +222,9 @@ std::string ResultsCsvColumnsMarkdown() {
       "reads NaN); `true` and `false` are booleans. Angles are echoed as the config gives them "
       "(to 12 significant digits, so the round-off of the degree conversion does not show). "
       "The type says how to read a column (`selfright.load` in Python types its DataFrame by "
-      "it): integer, number, boolean, category (one of a few names) or text.\n\n| column | "
+      "it): integer, number, boolean, category (one of a few names), text, or list (numbers "
+      "separated by `;`, one per wing cycle of a repeated trial; a Python list of floats).\n\n| "
+      "column | "
       "unit | type | meaning |\n| --- | --- | --- | --- |\n";
   for (const CsvColumn& c : ResultsCsvColumns()) {
     md += "| `" + std::string(c.name) + "` | " + (*c.unit ? c.unit : "-") + " | " + c.type + " | " +
@@ -238,8 +255,9 @@ std::string ResultsCsvRow(const RowContext& at, const model::TrialResult& r) {
   const bool failed = r.t_success < 0;
   std::ostringstream os;
   os << at.cell << "," << r.engine << "," << at.attempt << "," << Quote(CsvName(at.variant)) << ","
-     << FormatDouble(EchoDeg(p.wing_amplitude)) << "," << FormatDouble(EchoDeg(p.leg_amplitude))
-     << "," << FormatDouble(p.phase) << "," << Quote(CsvName(at.setting));
+     << at.replicate << "," << FormatDouble(EchoDeg(p.wing_amplitude)) << ","
+     << FormatDouble(EchoDeg(p.leg_amplitude)) << "," << FormatDouble(p.phase) << ","
+     << Quote(CsvName(at.setting));
   for (const std::string& v : at.swept_values) os << "," << Quote(v);
   os << "," << model::OutcomeName(r.outcome) << ","
      << (model::IsValidOutcome(r.outcome) ? (success ? "true" : "false") : "") << ","
@@ -258,7 +276,19 @@ std::string ResultsCsvRow(const RowContext& at, const model::TrialResult& r) {
   if (r.anchor.present)
     os << r.anchor.wing_tip_liftoffs_before_wing_stop;  // an anchor's diagnostic: blank for the
                                                         // template
-  os << "\n";
+  os << "," << (r.success_attempt > 0 ? std::to_string(r.success_attempt) : std::string());
+  const auto list = [&](const std::vector<double>& v) {
+    std::string t;
+    for (std::size_t i = 0; i < v.size(); ++i) t += (i ? ";" : "") + FormatDouble(v[i]);
+    return t;
+  };
+  std::vector<double> e_cum, margin;
+  for (const model::AttemptRecord& a : r.attempts) {
+    if (std::isnan(a.E_cum)) continue;
+    e_cum.push_back(a.E_cum);
+    margin.push_back(a.margin);
+  }
+  os << "," << list(at.attempt_phases) << "," << list(e_cum) << "," << list(margin) << "\n";
   return os.str();
 }
 
@@ -346,6 +376,16 @@ nlohmann::json TrialJson(const model::TrialPoint& p, const model::TrialResult& r
   }
   j["events"] = ev;
   j["counts"] = r.counts;
+  nlohmann::json att = nlohmann::json::array();
+  for (const model::AttemptRecord& a : r.attempts) {
+    att.push_back({{"phase", a.phase},
+                   {"t_start_s", a.t_start},
+                   {"outcome", model::OutcomeName(a.outcome)},
+                   {"E_cum_J", JsonNum(a.E_cum)},
+                   {"margin_J", JsonNum(a.margin)}});
+  }
+  j["attempts"] = att;
+  j["success_attempt"] = r.success_attempt;
   if (r.anchor.present) j["anchor"] = AnchorJson(r.anchor);
   j["t_end_s"] = r.t_end;
   j["steps"] = r.steps;
@@ -411,6 +451,17 @@ const std::vector<JsonField>& TrialJsonSchema() {
       {"events[].motor_work_J", "number", "J", "the motors' share of dE"},
       {"events[].modes_before", "string", "", "both tips' contact modes before"},
       {"events[].modes_after", "string", "", "both tips' contact modes after"},
+      {"attempts", "array", "",
+       "repeated attempts (trial --repeated): each wing cycle run, in order; empty for one "
+       "attempt"},
+      {"attempts[].phase", "number", "", "the leg phase its wings opened at"},
+      {"attempts[].t_start_s", "number", "s", "when they started opening"},
+      {"attempts[].outcome", "string", "", "this cycle's outcome"},
+      {"attempts[].E_cum_J", "number|null", "J",
+       "its Eq. 22 budget (template; null for an anchor)"},
+      {"attempts[].margin_J", "number|null", "J", "its E_cum - E_barrier (template)"},
+      {"success_attempt", "integer", "",
+       "repeated attempts: the cycle that righted the robot (1 the first), 0 when none did"},
       {"counts", "object", "", "special cases met (results.csv's count columns)"},
       {"counts.*", "integer", "", "one special case's count, by its name"},
       {"anchor", "object", "", "an anchor engine's diagnostics (absent for the template)"},
@@ -645,6 +696,15 @@ std::vector<ResultRow> ParseResultsLines(const std::function<bool(std::string&)>
       const auto tips = col.find("wing_tip_liftoffs_before_wing_stop");
       r.tip_liftoffs =
           tips != col.end() && !f[tips->second].empty() ? std::stod(f[tips->second]) : kNaN;
+      // Repeated attempts (absent from an older table: one attempt per row).
+      if (const auto it = col.find("replicate"); it != col.end())
+        r.replicate = std::stol(f[it->second]);
+      if (const auto it = col.find("success_attempt"); it != col.end() && !f[it->second].empty())
+        r.success_attempt = std::stoi(f[it->second]);
+      if (const auto it = col.find("attempt_phases"); it != col.end()) {
+        std::istringstream ps(f[it->second]);
+        for (std::string v; std::getline(ps, v, ';');) r.attempt_phases.push_back(std::stod(v));
+      }
       rows.push_back(r);
     } catch (const std::logic_error&) {
       throw std::runtime_error("results table line " + std::to_string(number) +

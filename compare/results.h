@@ -36,6 +36,8 @@ nlohmann::json MakeManifest(const nlohmann::json& build_info,
 /// What the `variant` and `setting` columns hold for an engine's own settings and for a run
 /// with nothing swept ("" inside: ResultRow and RowContext keep the empty string).
 inline constexpr const char* kDefaultName = "default";
+/// A CSV field: in double quotes (a quote doubled) when it holds a comma, quote or newline.
+std::string CsvQuote(const std::string& field);
 /// "" as kDefaultName, anything else unchanged (the CSV's spelling of a variant or setting).
 std::string CsvName(const std::string& variant_or_setting);
 /// kDefaultName as "", anything else unchanged (a CSV field read back).
@@ -45,8 +47,8 @@ std::string NameFromCsv(const std::string& field);
 struct CsvColumn {
   const char* name;
   const char* unit;
-  /// How to read it: integer, number, boolean (true/false), category (one of a few names) or
-  /// text; an empty field is a missing value whatever the type.
+  /// How to read it: integer, number, boolean (true/false), category (one of a few names), text,
+  /// or list (numbers separated by ';'); an empty field is a missing value whatever the type.
   const char* type;
   const char* meaning;
 };
@@ -64,6 +66,9 @@ std::string ResultsCsvHeader(const std::vector<std::string>& swept_keys = {});
 struct RowContext {
   std::size_t cell = 0;
   std::string attempt, variant, setting;
+  long replicate = 0;  ///< repeated attempts: the replicate; 0 for the single-attempt kinds
+  /// Repeated attempts: the leg phase of every wing cycle the replicate's noise draws.
+  std::vector<double> attempt_phases;
   std::vector<std::string> swept_values;
   model::TrialPoint point;
 };
@@ -121,6 +126,11 @@ struct ResultRow {
   double W_start_J = 0, W_rotation_J = 0, W_stop_J = 0, E_cum_J = 0, E_barrier_J = 0;
   /// An anchor's wing-tip lift-offs before the wing stop; NaN for the template or an older table.
   double tip_liftoffs = kNaN;
+  /// Repeated attempts: the replicate, the wing cycle that righted the robot (0: none), and
+  /// the leg phase of every cycle its noise draws (those after a success were not run).
+  long replicate = 0;
+  int success_attempt = 0;
+  std::vector<double> attempt_phases;
 };
 
 /// Parses results.csv text (header names the columns). Throws std::runtime_error on a malformed

@@ -768,12 +768,13 @@ void ErrorBars(std::ostringstream& os, const Curve& c, const MapX& x_of, const M
                double fs) {
   for (std::size_t i = 0; i < c.points.size() && i < c.error.size(); ++i) {
     const auto [px, py] = c.points[i];
-    const double e = c.error[i];
-    if (!std::isfinite(px) || !std::isfinite(py) || !std::isfinite(e)) continue;
+    const double e = c.error[i], eh = i < c.error_hi.size() ? c.error_hi[i] : e;
+    if (!std::isfinite(px) || !std::isfinite(py) || !std::isfinite(e) || !std::isfinite(eh))
+      continue;
     const double x = x_of(px), cap = 0.3 * fs;
     os << "<path class='errorbar' d='M" << Num(x) << "," << Num(y_of(py - e)) << " V"
-       << Num(y_of(py + e)) << " M" << Num(x - cap) << "," << Num(y_of(py - e)) << " H"
-       << Num(x + cap) << " M" << Num(x - cap) << "," << Num(y_of(py + e)) << " H" << Num(x + cap)
+       << Num(y_of(py + eh)) << " M" << Num(x - cap) << "," << Num(y_of(py - e)) << " H"
+       << Num(x + cap) << " M" << Num(x - cap) << "," << Num(y_of(py + eh)) << " H" << Num(x + cap)
        << "' stroke='" << c.colour << "' stroke-width='" << Num(0.1 * fs) << "' fill='none'/>\n";
   }
 }

@@ -78,6 +78,10 @@ struct Curve {
   std::vector<std::pair<double, double>> points;
   /// Half-widths of an uncertainty bar at each point (empty: none; NaN: none at that point).
   std::vector<double> error = {};
+  /// The bar's upper half-width where it differs from the lower (a binomial interval); empty:
+  /// the bar is symmetric.
+  std::vector<double> error_hi = {};
+  bool points_only = false;  ///< markers at the points, no line between them (measurements)
 };
 struct Dot {
   std::string label, colour;

@@ -16,6 +16,7 @@
 #include "config.h"
 #include "config_schema.h"
 #include "engine_rules.h"
+#include "measured.h"
 #include "model/engines.h"
 #include "model/errors.h"
 #include "model/grid.h"
@@ -616,11 +617,44 @@ void ValidityChecks(const toml::table& root, const ExperimentSpec& spec, Problem
   }
 }
 
-/// An anchor trial is one wing period (plus a ramp) of fixed steps: refuse a step that would take
-/// more than anchor.max_steps, before anything runs.
+bool RunsRepeated(const ExperimentSpec& spec) {
+  return std::find(spec.attempts.begin(), spec.attempts.end(), Attempt::kRepeated) !=
+         spec.attempts.end();
+}
+
+/// Repeated attempts: what they cannot be combined with, and noise that would be ignored.
+void RepeatedChecks(const ExperimentSpec& spec, Problems& probs,
+                    const std::function<toml::source_region(const char*, const char*)>& where) {
+  const RepeatedSettings& r = spec.repeated;
+  if (r.noise == PeriodNoise::kNone && r.wing_period_noise_sd > 0) {
+    probs.Add(where("repeated", "wing_period_noise_sd_s"), "repeated.wing_period_noise_sd_s",
+              FormatDouble(r.wing_period_noise_sd),
+              "has no effect with repeated.noise = \"none\" (allowed: 0, or noise = \"normal\" "
+              "or \"uniform\")");
+  }
+  if (RunsRepeated(spec) && spec.control.strategy != ControlStrategy::kNone) {
+    probs.Add(where("engines", "attempts"), "engines.attempts", kRepeatedAttempt,
+              "repeated attempts follow the paper's open-loop profiles, so control.strategy must "
+              "be \"none\" (it is \"" +
+                  std::string(NameIn(kControlStrategyNames, spec.control.strategy)) + "\")");
+  }
+  if (!spec.measured.file.empty() && !RunsRepeated(spec)) {
+    probs.Add(where("measured", "file"), "measured.file", spec.measured.file,
+              "measured trials are compared with repeated attempts (allowed: engines.attempts "
+              "including \"repeated\", or no measured.file)");
+  }
+}
+
+/// An anchor trial is one wing period (plus a ramp) of fixed steps, repeated attempts one per
+/// cycle: refuse a step that would take more than anchor.max_steps, before anything runs.
 void AnchorStepChecks(const ExperimentSpec& spec, Problems& probs,
                       const std::function<toml::source_region(const char*, const char*)>& where) {
-  const double anchor_duration = spec.actuation.wing_period + spec.anchor.motor_ramp;
+  // Repeated cycles: each period at most four standard deviations long (a longer draw is rarer
+  // than 1 in 15,000 of a normal, and impossible for a uniform one).
+  const double cycles = RunsRepeated(spec) ? static_cast<double>(spec.repeated.attempts) : 1.0;
+  const double anchor_duration = cycles * spec.actuation.wing_period +
+                                 (cycles - 1.0) * 4.0 * spec.repeated.wing_period_noise_sd +
+                                 spec.anchor.motor_ramp;
   for (const Engine eng : spec.engines) {
     const EngineInfo& info = InfoOf(eng);
     const EngineRules& rules = RulesOf(eng);
@@ -702,6 +736,7 @@ void CrossFieldChecks(const toml::table& root, const ExperimentSpec& spec, Probl
   }
   AnchorStepChecks(spec, probs, where);
   AnchorRelaxationChecks(spec, probs, where);
+  RepeatedChecks(spec, probs, where);
   if (probs.HasProblemIn("trial") || probs.HasProblemIn("grid")) return;
   // Wing: opening + hold + closing at the largest amplitude used must fit in one wing period.
   double a_max = spec.point.wing_amplitude;
@@ -828,6 +863,15 @@ ExperimentSpec LoadTable(toml::table root, const std::string& source,
   if (!probs.empty()) {
     probs.Sort();
     throw InputError(probs.Take());
+  }
+  if (!spec.measured.file.empty()) {
+    // Relative to the config file's folder; a config without a file (embedded, Python text, the
+    // command line) reads it from the working folder.
+    std::filesystem::path p(spec.measured.file);
+    if (p.is_relative() && !source.empty() && source.front() != '<')
+      p = std::filesystem::path(source).parent_path() / p;
+    spec.measured.path = p.lexically_normal().string();
+    spec.measured.attempts = ReadMeasuredFile(spec.measured.path, spec.measured.path);
   }
   return spec;
 }

@@ -309,6 +309,26 @@ const std::vector<KeySpec>& Schema() {
         [](auto& e) -> auto& { return e.control.strategy; });
     flag("control", "single_stroke",
          [](ExperimentSpec& e) -> bool& { return e.control.single_stroke; });
+    // Repeated attempts (model/repeated.h) and measured trials to compare them with.
+    integer(
+        "repeated", "attempts", Closed(1, 100),
+        [](auto& e) -> auto& { return e.repeated.attempts; });
+    choice(
+        "repeated", "noise", kPeriodNoiseNames, [](auto& e) -> auto& { return e.repeated.noise; });
+    dbl("repeated", "wing_period_noise_sd_s", Closed(0, 10), 1,
+        [](ExperimentSpec& e) -> double& { return e.repeated.wing_period_noise_sd; });
+    integer(
+        "repeated", "seed", Closed(0, 9007199254740992.0),
+        [](auto& e) -> auto& { return e.repeated.seed; });
+    integer(
+        "repeated", "replicates", Closed(1, 100000),
+        [](auto& e) -> auto& { return e.repeated.replicates; });
+    text(
+        "measured", "file", {}, [](const ExperimentSpec& e) { return e.measured.file; },
+        [](ExperimentSpec& e, const std::string& v) {
+          e.measured.file = v;
+          return true;
+        });
     {
       std::vector<std::string> names;
       for (const EngineInfo& i : kEngines) names.emplace_back(i.name);
@@ -515,7 +535,15 @@ const std::vector<KeySpec>& Schema() {
         {"control.single_stroke",
          "the leg holds after the first stroke after wing stop (Eq. 22's experiment)"},
         {"engines.run", "which engines run"},
-        {"engines.attempts", "whole attempt and/or single stroke"},
+        {"repeated.attempts", "wing cycles of a repeated trial at most (the robot tested: 5)"},
+        {"repeated.noise", "how each wing cycle's period is perturbed"},
+        {"repeated.wing_period_noise_sd_s",
+         "standard deviation of each cycle's period; 0.23 s spreads the phase over a leg period"},
+        {"repeated.seed", "with the cell's point and the replicate, seeds each replicate"},
+        {"repeated.replicates", "repeated trials per cell"},
+        {"measured.file",
+         "a trials.csv of measured attempts (docs/measured.md), relative to the config's folder"},
+        {"engines.attempts", "whole attempt, single stroke and/or repeated attempts"},
         {"engines.variants", "numerical variants beside every anchor, for certain cells"},
         {"thresholds.pairing", "which pairing the CI thresholds judge"},
         {"thresholds.certain_cells_only", "judge agreement on certain cells"},

@@ -11,6 +11,7 @@
 #include "anchor/settings.h"
 #include "bullet_anchor/settings.h"
 #include "model/experiment.h"
+#include "model/repeated.h"
 #include "model/vocabulary.h"
 #include "mujoco_anchor/settings.h"
 
@@ -69,6 +70,23 @@ struct AnalysisSettings {
   double design_relative_step = 0.01;  ///< central differences at p (1 +- h) for dE_cum/dp
 };
 
+/// One attempt of a measured trial ([measured] file; experiment/measured.h reads it).
+struct MeasuredAttempt {
+  double wing_amplitude_deg = 0, leg_amplitude_deg = 0;
+  double phase = -1;  ///< -1 when the file gives none (the start phase was not controlled)
+  std::string trial;  ///< the trial's label, unique per (wing, leg, phase)
+  long attempt = 0;   ///< 1-based, consecutive within a trial
+  bool righted = false;
+  long line = 0;  ///< where in the file
+};
+/// The [measured] table: a physical (or other) experiment's trials to compare the engines'
+/// repeated attempts with.
+struct MeasuredSettings {
+  std::string file;  ///< as the config gives it; "" for none
+  std::string path;  ///< the file as read: relative to the config file's folder
+  std::vector<MeasuredAttempt> attempts;  ///< its rows, read when the config loads
+};
+
 /// A whole experiment: what a config file describes once validated.
 struct ExperimentSpec {
   std::string name = "paper";
@@ -81,9 +99,12 @@ struct ExperimentSpec {
   bullet_anchor::BulletSettings bullet;
   mujoco_anchor::MujocoSettings mujoco;
   model::ControlSettings control;
+  model::RepeatedSettings repeated;
+  MeasuredSettings measured;
   std::vector<model::Engine> engines{model::Engine::kTemplate, model::Engine::kBullet,
                                      model::Engine::kMujoco};
-  /// What `selfright run` sweeps per engine: the whole attempt and/or the single stroke.
+  /// What `selfright run` sweeps per engine: the whole attempt, the single stroke, and repeated
+  /// attempts ([repeated]).
   std::vector<model::Attempt> attempts{model::Attempt::kWhole, model::Attempt::kSingleStroke};
   /// Numerical variants `selfright run` adds for every anchor, to tell certain cells from
   /// uncertain ones: "time_step/2", "time_step/4", "solver".

@@ -40,6 +40,8 @@ selfright_test(vocabulary_test LINK selfright_template selfright_experiment_spec
 selfright_test(contact_test LINK selfright_template SOURCES template/dynamics/contact_test.cpp)
 selfright_test(simulator_test LINK selfright_template selfright_experiment
   SOURCES template/dynamics/simulator_test.cpp)
+selfright_test(repeated_test LINK selfright_template selfright_experiment
+  SOURCES template/dynamics/repeated_test.cpp)
 selfright_test(barrier_test LINK selfright_template SOURCES template/dynamics/barrier_test.cpp)
 selfright_test(precision_test LINK selfright_bullet_anchor SOURCES bullet_anchor/precision_test.cpp)
 # Bullet's MLCP types appear in the test itself.
@@ -47,6 +49,8 @@ selfright_test(coulomb_bounds_test LINK selfright_bullet_anchor selfright_bullet
   SOURCES bullet_anchor/coulomb_bounds_test.cpp)
 selfright_test(results_test LINK selfright_compare selfright_experiment SOURCES compare/results_test.cpp)
 selfright_test(sweep_test LINK selfright_app SOURCES app/sweep_test.cpp)
+selfright_test(probabilities_test LINK selfright_compare selfright_experiment
+  SOURCES compare/probabilities_test.cpp)
 selfright_test(agreement_test LINK selfright_compare SOURCES compare/agreement_test.cpp)
 selfright_test(validity_test LINK selfright_compare SOURCES compare/validity_test.cpp)
 selfright_test(analysis_test LINK selfright_compare SOURCES compare/analysis_test.cpp)
@@ -194,6 +198,10 @@ add_test(NAME cli.reports_say_what_ran COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/c
   "${CMAKE_CURRENT_SOURCE_DIR}/cli/tiny.toml" "${CMAKE_CURRENT_BINARY_DIR}/reports_work")
 selfright_timeout(300 cli.reports_say_what_ran)
 # compare on any two folders: itself gives zero, different grids compare on what they share.
+# Repeated attempts and measured trials from the command line (tests/cli/repeated_test.sh says what).
+add_test(NAME cli.repeated_attempts COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/cli/repeated_test.sh" ${SR}
+  "${PROJECT_SOURCE_DIR}/configs" "${PROJECT_SOURCE_DIR}/examples" "${CMAKE_CURRENT_BINARY_DIR}/repeated_work")
+selfright_timeout(300 cli.repeated_attempts)
 add_test(NAME cli.compare_any_two_folders COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/cli/compare_test.sh" ${SR}
   "${CMAKE_CURRENT_BINARY_DIR}/compare_work")
 selfright_timeout(300 cli.compare_any_two_folders)

@@ -157,6 +157,8 @@ def _typed(frame):
             out[name] = values.astype("boolean" if missing.any() else "bool")
         elif kind == "category":
             out[name] = text.where(~missing).astype("category")
+        elif kind == "list":  # one number per wing cycle of a repeated trial
+            out[name] = text.map(lambda t: [float(v) for v in t.split(";")] if t else [])
         else:
             out[name] = text.where(~missing)
     return pd.DataFrame(out, index=frame.index)
@@ -339,6 +341,39 @@ class Results:
     @property
     def report_path(self) -> Path:
         return self.folder / "report.md"
+
+    def _table(self, name: str, what: str):
+        import pandas as pd
+
+        path = self.folder / name
+        if not path.is_file():
+            raise InputError(
+                f"<python>: folder = {os.fspath(self.folder)}: has no {name} ({what})"
+            )
+        frame = pd.read_csv(path, dtype={"setting": "string", "variant": "string"},
+                            keep_default_na=False, na_values=[""])
+        for col in ("engine", "variant", "setting", "source"):
+            if col in frame.columns:
+                frame[col] = frame[col].astype("category")
+        return frame
+
+    @property
+    def probabilities(self):
+        """probabilities.csv as a DataFrame: per engine, variant, setting, cell and attempt_k
+        = 1..repeated.attempts, the replicates (`trials`, `not_valid`), `righted`,
+        `P_righted` with its 95 % Wilson bounds `P_lo`, `P_hi`, and `P_independent`, the
+        independence prediction from the single-attempt phase map (NaN where there is none).
+        Raises InputError for a run without repeated attempts."""
+        return self._table("probabilities.csv", 'written when engines.attempts has "repeated"')
+
+    @property
+    def measured(self):
+        """measured_comparison.csv as a DataFrame: per measured cell and attempt_k, one row for
+        the measurement (`source` = "measured") and one per engine: `trials`, `righted`,
+        `P_righted`, `P_lo`, `P_hi`. The scores (Brier, log-likelihood, cells outside the
+        measured interval) are ``agreement["repeated"]["measured"]``. Raises InputError for a
+        run without a [measured] file."""
+        return self._table("measured_comparison.csv", "written when the config has [measured] file")
 
     def __repr__(self) -> str:
         return f"<selfright.Results {os.fspath(self.folder)}>"

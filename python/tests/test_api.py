@@ -251,7 +251,7 @@ def test_a_long_call_releases_the_gil():
 def test_the_dictionaries_are_the_docs_pages():
     cols = selfright.columns()
     assert {"name", "unit", "type", "meaning"} <= set(cols.columns)
-    assert set(cols["type"]) <= {"integer", "number", "boolean", "category", "text"}
+    assert set(cols["type"]) <= {"integer", "number", "boolean", "category", "text", "list"}
     schema = selfright.trial_schema()
     assert "energy.W_wing_J" in set(schema["path"])
     assert selfright.ENGINES == ("template", "bullet", "mujoco")
@@ -288,3 +288,44 @@ def test_without_a_callback_a_tqdm_bar_shows_the_run(tmp_path, monkeypatch):
     selfright.run(out=tmp_path / "bar", settings=SMALL)
     assert len(bars) == 1
     assert (bars[0].total, bars[0].n, bars[0].unit, bars[0].closed) == (16, 16, "trial", True)
+
+
+def test_repeated_attempts_and_measured_trials_as_dataframes(tmp_path):
+    """Results.probabilities and Results.measured: probabilities.csv and measured_comparison.csv,
+    P within its Wilson bounds, the replicates' phases as lists."""
+    trials = tmp_path / "trials.csv"
+    trials.write_text(
+        "wing_amplitude_deg,leg_amplitude_deg,trial,attempt,outcome\n"
+        "72,30,a,1,failure\n72,30,a,2,success\n72,30,b,1,success\n"
+    )
+    config = tmp_path / "repeated.toml"
+    config.write_text(
+        '[grid]\nwing_amplitude_deg = [72.0]\nleg_amplitude_deg = [30.0]\nphase = [0.3]\n'
+        '[engines]\nrun = ["template"]\nattempts = ["repeated"]\nvariants = []\n'
+        '[repeated]\nnoise = "uniform"\nwing_period_noise_sd_s = 0.2309\nreplicates = 6\n'
+        '[measured]\nfile = "trials.csv"\n'
+    )
+    results = selfright.run(config, out=tmp_path / "out", progress=False)
+    p = results.probabilities
+    assert list(p["attempt_k"]) == [1, 2, 3, 4, 5]
+    assert (p["trials"] == 6).all()
+    assert ((p["P_lo"] <= p["P_righted"]) & (p["P_righted"] <= p["P_hi"])).all()
+    assert p["P_righted"].is_monotonic_increasing
+    rows = results.rows
+    assert all(len(v) == 5 for v in rows["attempt_phases"])
+    assert rows["replicate"].tolist() == list(range(6))
+    m = results.measured
+    assert set(m["source"]) == {"measured", "template"}
+    got = m[(m["source"] == "measured") & (m["attempt_k"] == 2)]
+    assert got["righted"].item() == 2 and got["trials"].item() == 2
+    scores = results.agreement["repeated"]["measured"]["engines"][0]
+    assert scores["engine"] == "template" and 0 <= scores["brier"] <= 1
+    plain = selfright.run(
+        out=tmp_path / "plain",
+        settings={"engines.run": ["template"], "engines.variants": [],
+                  "grid.wing_amplitude_deg": [72], "grid.leg_amplitude_deg": [30],
+                  "grid.phase": [0.5]},
+        progress=False,
+    )
+    with pytest.raises(selfright.InputError, match="has no probabilities.csv"):
+        plain.probabilities

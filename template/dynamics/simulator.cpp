@@ -148,6 +148,7 @@ model::TrialResult Simulator::Run() {
 
 model::TrialResult RunTemplateTrial(const TrialSpec& spec,
                                     std::vector<model::TrajectorySample>* trajectory) {
+  if (!spec.control.wing_cycle_periods.empty()) return RunRepeatedTemplateTrial(spec, trajectory);
   detail::Simulator sim(spec, trajectory);
   return sim.Run();
 }

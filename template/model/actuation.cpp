@@ -106,26 +106,42 @@ void AngleSchedule::ReplaceFrom(double t, const std::vector<ProfileSegment>& tai
 }
 
 ActuationProfile::ActuationProfile(const ActuationParams& act, const TrialPoint& point,
-                                   bool hold_after_first_stroke, bool wait_for_control)
+                                   bool hold_after_first_stroke, bool wait_for_control,
+                                   const std::vector<double>& cycle_periods)
     : act_(act),
       point_(point),
       single_stroke_(hold_after_first_stroke),
       waiting_(wait_for_control) {
   // Wings (Fig. 2B, blue): start at phase * T_leg (Fig. 1E caption), open at constant speed to
-  // A_W, hold, close at constant speed, rest closed until the end of the wing period.
+  // A_W, hold, close at constant speed, rest closed until the next cycle (repeated attempts) or
+  // for ever.
   const double a_w = point.wing_amplitude;
-  t_wing_start_ = point.phase * act.leg_period;
-  t_wing_stop_ = t_wing_start_ + a_w / act.wing_opening_speed;
-  t_close_start_ = t_wing_stop_ + act.wing_hold;
-  t_close_end_ = t_close_start_ + a_w / act.wing_closing_speed;
-  // The attempt ends when the wings are closed again (the body is back on the ground).
-  t_end_ = t_close_end_;
+  double t_open = point.phase * act.leg_period;
   std::vector<ProfileSegment> w;
-  if (t_wing_start_ > 0.0) w.push_back(Hold(0.0, t_wing_start_, 0.0));
-  w.push_back(Move(t_wing_start_, t_wing_stop_, 0.0, a_w));
-  if (act.wing_hold > 0.0) w.push_back(Hold(t_wing_stop_, t_close_start_, a_w));
-  w.push_back(Move(t_close_start_, t_close_end_, a_w, 0.0));
-  w.push_back(Hold(t_close_end_, kInf, 0.0));
+  for (std::size_t k = 0; k <= cycle_periods.size(); ++k) {
+    const double rest_from = cycles_.empty() ? 0.0 : cycles_.back().t_close_end;
+    // A period of exactly MinWingCycle may land a rounding error before the closing's end.
+    constexpr double kCycleSlack = 1e-9;  // s
+    SELFRIGHT_DEMAND(t_open >= rest_from - kCycleSlack);
+    WingCycle c;
+    c.t_start = std::max(t_open, rest_from);
+    c.t_stop = c.t_start + a_w / act.wing_opening_speed;
+    c.t_close_start = c.t_stop + act.wing_hold;
+    c.t_close_end = c.t_close_start + a_w / act.wing_closing_speed;
+    if (c.t_start > rest_from) w.push_back(Hold(rest_from, c.t_start, 0.0));
+    w.push_back(Move(c.t_start, c.t_stop, 0.0, a_w));
+    if (act.wing_hold > 0.0) w.push_back(Hold(c.t_stop, c.t_close_start, a_w));
+    w.push_back(Move(c.t_close_start, c.t_close_end, a_w, 0.0));
+    cycles_.push_back(c);
+    if (k < cycle_periods.size()) t_open += cycle_periods[k];
+  }
+  t_wing_start_ = cycles_.front().t_start;
+  t_wing_stop_ = cycles_.front().t_stop;
+  t_close_start_ = cycles_.front().t_close_start;
+  t_close_end_ = cycles_.front().t_close_end;
+  // The attempt ends when the (last) wings are closed again (the body is back on the ground).
+  t_end_ = cycles_.back().t_close_end;
+  w.push_back(Hold(t_end_, kInf, 0.0));
   wing_ = AngleSchedule(std::move(w));
 
   // Leg (Fig. 2B, red): at t = 0 it is at 0 in the middle of its first stroke toward +A_L, so the
@@ -196,6 +212,14 @@ void ActuationProfile::RebuildStrokes() {
 
 double ActuationProfile::NextBreakpoint(double t) const {
   return std::min(wing_.NextBreakpoint(t), leg_.NextBreakpoint(t));
+}
+
+int ActuationProfile::CycleAt(double t) const {
+  int k = 0;
+  for (std::size_t i = 1; i < cycles_.size(); ++i) {
+    if (cycles_[i].t_start <= t) k = static_cast<int>(i);
+  }
+  return k;
 }
 
 int ActuationProfile::first_stroke() const {

@@ -59,24 +59,36 @@ struct LegStroke {
   double t_stop = 0.0;   ///< s
 };
 
+/// One wing cycle: opening, hold, closing (s).
+struct WingCycle {
+  double t_start = 0, t_stop = 0, t_close_start = 0, t_close_end = 0;
+};
+
 /// Wing and leg schedules of one trial, with the named instants the energy budget needs.
 class ActuationProfile {
  public:
   /// Builds the paper's profiles: leg starts at 0 in the middle of a stroke toward +A_L at t = 0;
   /// wings start opening at phase * T_leg. `hold_after_first_stroke` is --single-stroke;
   /// `wait_for_control` stops new leg strokes after wing stop until StartLegStrokeAt is called
-  /// (Sec. VI control).
+  /// (Sec. VI control). `cycle_periods` (repeated attempts) adds a wing cycle after each period,
+  /// the leg oscillating through them; each must be at least MinWingCycle (model/repeated.h).
   ActuationProfile(const ActuationParams& act, const TrialPoint& point,
-                   bool hold_after_first_stroke, bool wait_for_control);
+                   bool hold_after_first_stroke, bool wait_for_control,
+                   const std::vector<double>& cycle_periods = {});
 
   const AngleSchedule& wing() const { return wing_; }
   const AngleSchedule& leg() const { return leg_; }
 
+  /// The first wing cycle's instants (the budget's); t_end is the last cycle's.
   double t_wing_start() const { return t_wing_start_; }
   double t_wing_stop() const { return t_wing_stop_; }  ///< opening stops (Sec. IV.B.i)
   double t_close_start() const { return t_close_start_; }
   double t_close_end() const { return t_close_end_; }
   double t_end() const { return t_end_; }  ///< end of the attempt: wings closed again
+  /// Every wing cycle, in time order (one unless repeated).
+  const std::vector<WingCycle>& cycles() const { return cycles_; }
+  /// Index of the cycle that started last at or before t (0 before the first).
+  int CycleAt(double t) const;
 
   /// Next instant after t where any motor rate may change (infinity when none).
   double NextBreakpoint(double t) const;
@@ -103,6 +115,7 @@ class ActuationProfile {
   bool waiting_ = false;
   AngleSchedule wing_, leg_;
   double t_wing_start_ = 0, t_wing_stop_ = 0, t_close_start_ = 0, t_close_end_ = 0, t_end_ = 0;
+  std::vector<WingCycle> cycles_;
   std::vector<LegStroke> strokes_;
 };
 

@@ -118,6 +118,9 @@ struct ControlSettings {
   ControlStrategy strategy = ControlStrategy::kNone;  ///< Sec. VI
   bool single_stroke =
       false;  ///< leg holds after the first stroke after wing stop (Eq. 22's claim)
+  /// Repeated attempts (model/repeated.h): the periods of the wing cycles before attempts 2, 3,
+  /// ..., in s; empty for one attempt. The leg oscillates through them all.
+  std::vector<double> wing_cycle_periods;
 };
 
 inline const char* IntegratorName(Integrator i) { return NameIn(kIntegratorNames, i); }

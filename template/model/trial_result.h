@@ -2,6 +2,7 @@
 // ledger, event log and special-case counts.
 #pragma once
 
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -31,6 +32,11 @@ inline constexpr NameTable<Outcome, 6> kOutcomeNames{{
 }};
 constexpr const char* OutcomeName(Outcome o) { return NameIn(kOutcomeNames, o); }
 inline bool IsSuccess(Outcome o) { return o == Outcome::kSuccess; }
+/// The robot ended right side up: a success, or a success while closing (repeated attempts count
+/// both, since the robot is righted either way; the single-attempt maps count only the first).
+inline bool IsRighted(Outcome o) {
+  return o == Outcome::kSuccess || o == Outcome::kSuccessWhileClosing;
+}
 /// A success, a success while closing or a failure: the outcomes a map can hold.
 inline bool IsValidOutcome(Outcome o) {
   return o == Outcome::kSuccess || o == Outcome::kSuccessWhileClosing || o == Outcome::kFailure;
@@ -171,6 +177,16 @@ struct AnchorDiagnostics {
   bool present = false;
 };
 
+/// One wing cycle of a repeated trial (attempt kind `repeated`).
+struct AttemptRecord {
+  double phase = 0;                     ///< the leg's phase when this cycle's wings started opening
+  double t_start = 0;                   ///< s, that instant
+  Outcome outcome = Outcome::kFailure;  ///< this cycle's own
+  double E_cum = kNaN;   ///< J, the template's Eq. 22 budget of this cycle (NaN for an anchor)
+  double margin = kNaN;  ///< J, its E_cum - E_barrier
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+};
+
 struct TrialResult {
   std::string engine = "template";
   Outcome outcome = Outcome::kFailure;
@@ -186,6 +202,9 @@ struct TrialResult {
   AnchorDiagnostics anchor;  ///< filled by every anchor (present = true), not the template
   double t_end = 0;          ///< s, where the simulation stopped
   long steps = 0;            ///< integrator steps taken
+  /// Repeated attempts only: each wing cycle run, in order (the last is the success, if any).
+  std::vector<AttemptRecord> attempts;
+  int success_attempt = 0;  ///< repeated attempts: the cycle that righted the robot (1-based), 0
 };
 
 /// One trajectory sample (the --trajectory CSV row).

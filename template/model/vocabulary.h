@@ -46,12 +46,14 @@ std::vector<std::string> NamesOf(const NameTable<E, N>& table) {
 
 /// What one sweep of `selfright run` lets the leg do (engines.attempts, results.csv `attempt`).
 enum class Attempt {
-  kWhole,        ///< every leg stroke of the wing period
-  kSingleStroke  ///< the leg holds after its first stroke after the wing stop (Eq. 22's claim)
+  kWhole,         ///< every leg stroke of the wing period
+  kSingleStroke,  ///< the leg holds after its first stroke after the wing stop (Eq. 22's claim)
+  kRepeated  ///< wing cycles one after another from the state the last left ([repeated], noise)
 };
-inline constexpr NameTable<Attempt, 2> kAttemptNames{{
+inline constexpr NameTable<Attempt, 3> kAttemptNames{{
     {Attempt::kWhole, "whole"},
     {Attempt::kSingleStroke, "single_stroke"},
+    {Attempt::kRepeated, "repeated"},
 }};
 constexpr const char* Name(Attempt a) { return NameIn(kAttemptNames, a); }
 
@@ -67,7 +69,8 @@ inline constexpr NameTable<Pairing, 3> kPairingNames{{
     {Pairing::kPrediction, "prediction"},
 }};
 constexpr const char* Name(Pairing p) { return NameIn(kPairingNames, p); }
-/// The pairing of two engines' rows of one attempt.
+/// The pairing of two engines' rows of one single-attempt kind (repeated attempts are compared
+/// by their probabilities, not paired cell by cell).
 constexpr Pairing PairingOf(Attempt a) {
   return a == Attempt::kWhole ? Pairing::kWholeAttempt : Pairing::kSingleStroke;
 }
@@ -75,6 +78,7 @@ constexpr Pairing PairingOf(Attempt a) {
 /// The names as the analysis compares them with results.csv's fields.
 inline constexpr const char* kWholeAttempt = Name(Attempt::kWhole);
 inline constexpr const char* kSingleStrokeAttempt = Name(Attempt::kSingleStroke);
+inline constexpr const char* kRepeatedAttempt = Name(Attempt::kRepeated);
 inline constexpr const char* kWholeAttemptPairing = Name(Pairing::kWholeAttempt);
 inline constexpr const char* kSingleStrokePairing = Name(Pairing::kSingleStroke);
 /// The name the compare command and the report give the template's Eq. 22 verdict read as an

@@ -255,6 +255,32 @@ TEST_P(AnchorConformance, ControlStartsTheLegStrokeAtTheFirstCollisionAfterWingS
   EXPECT_NE(free_run.budget.W_start, ctl.budget.W_start);
 }
 
+// Repeated attempts: the robot goes on from the state its failed cycle left; the first cycle is
+// the single attempt itself (same profiles until the wings close), so its budget is that trial's.
+TEST_P(AnchorConformance, RepeatedAttemptsRunOnFromTheFirstCycle) {
+  const TrialPoint p = Point(66, 30, 0.25);
+  const TrialResult single = Run(p), good = Run(Point(76, 40, 0.5));
+  ASSERT_EQ(single.outcome, Outcome::kFailure);
+  e.control.wing_cycle_periods = {2.0, 2.0};
+  const TrialResult r = Run(p);
+  EXPECT_EQ(r.budget.E_cum, single.budget.E_cum);
+  EXPECT_EQ(r.budget.W_wing, single.budget.W_wing);
+  EXPECT_GT(r.t_end, 2 * 2.0 + single.t_end - 0.2) << "all three cycles ran";
+  ASSERT_EQ(r.attempts.size(),
+            IsRighted(r.outcome) ? static_cast<std::size_t>(r.success_attempt) : 3u);
+  EXPECT_NEAR(r.attempts[0].phase, 0.25, 1e-12);
+  if (r.attempts.size() > 1) {
+    EXPECT_NEAR(r.attempts[1].phase, 0.75, 1e-9);
+  }
+  for (const model::AttemptRecord& a : r.attempts) EXPECT_TRUE(std::isnan(a.E_cum));
+  std::printf("%s repeated (66, 30, 0.25): %s, success attempt %d, t_end %.3f s\n",
+              GetParam().name.c_str(), OutcomeName(r.outcome), r.success_attempt, r.t_end);
+  // A first-cycle success ends the trial where the single attempt's does.
+  const TrialResult good_repeated = Run(Point(76, 40, 0.5));
+  EXPECT_EQ(good_repeated.success_attempt, 1);
+  EXPECT_EQ(good_repeated.t_success, good.t_success);
+}
+
 INSTANTIATE_TEST_SUITE_P(Engines, AnchorConformance, ::testing::ValuesIn(kEngines),
                          [](const ::testing::TestParamInfo<EngineCase>& i) {
                            return i.param.name;

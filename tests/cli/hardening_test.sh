@@ -130,7 +130,7 @@ test ! -e stop_refused || { echo "FAIL: a refused stop point made its folder"; f
 
 # 10. --resume checks every row of cells.partial.csv against the grid.
 cp -r cut edited
-awk -F, 'NR == 1 { $5 = 80 } { print }' OFS=, cut/cells.partial.csv > edited/cells.partial.csv
+awk -F, 'NR == 1 { $6 = 80 } { print }' OFS=, cut/cells.partial.csv > edited/cells.partial.csv
 expect 2 "edited/cells.partial.csv:1: its row_sum is missing or does not match" -- "$sr" run "$cfg" --out edited --resume --quiet
 cp -r cut short
 echo "3,template" >> short/cells.partial.csv

@@ -67,7 +67,10 @@ TEST(ResultsFolder, NumericColumnsCarryUnits) {
       "budget_complete",
       "events",
       "steps",
-      "wing_tip_liftoffs_before_wing_stop"};  // counts carry no unit
+      "wing_tip_liftoffs_before_wing_stop",
+      "replicate",
+      "success_attempt",
+      "attempt_phases"};  // counts, indices and phases carry no unit
   while (std::getline(ss, col, ',')) {
     if (!col.empty() && col.back() == '\n') col.pop_back();
     if (unitless.count(col) || col.find("ambiguous") == 0 || col.find("no_") == 0 ||
@@ -253,6 +256,7 @@ TEST(ResultsFolder, TrialJsonWritesExactlyTheFieldsItsSchemaLists) {
   plain.outcome = model::Outcome::kFailure;
   plain.events.push_back(model::EventRecord{});
   plain.counts["pivot_slip"] = 1;
+  plain.attempts.push_back(model::AttemptRecord{});
   model::TrialResult anchor = plain;
   anchor.engine = "bullet";
   anchor.outcome = model::Outcome::kSuccess;
@@ -279,10 +283,11 @@ TEST(ResultsFolder, TrialJsonWritesExactlyTheFieldsItsSchemaLists) {
 TEST(ResultsFolder, EveryColumnHasAType) {
   for (const CsvColumn& c : ResultsCsvColumns()) {
     const std::string t = c.type;
-    EXPECT_TRUE(t == "integer" || t == "number" || t == "boolean" || t == "category" || t == "text")
+    EXPECT_TRUE(t == "integer" || t == "number" || t == "boolean" || t == "category" ||
+                t == "text" || t == "list")
         << c.name << ": " << t;
     if (*c.unit) {
-      EXPECT_EQ(t, "number") << c.name;
+      EXPECT_TRUE(t == "number" || t == "list") << c.name << ": a unit belongs to numbers";
     }
   }
 }

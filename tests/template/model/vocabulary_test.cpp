@@ -31,7 +31,7 @@ void ExpectComplete(const NameTable<E, N>& table, std::size_t count, const char*
 }
 
 TEST(Vocabulary, EveryTableNamesEachValueOnce) {
-  ExpectComplete(kAttemptNames, 2, "attempts");
+  ExpectComplete(kAttemptNames, 3, "attempts");
   ExpectComplete(kPairingNames, 3, "pairings");
   ExpectComplete(kPartNames, 6, "event parts");
   ExpectComplete(kOutcomeNames, static_cast<std::size_t>(Outcome::kInvalid) + 1, "outcomes");
