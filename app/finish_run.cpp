@@ -195,10 +195,17 @@ int FinishRun(const experiment::ExperimentSpec& spec, const fs::path& dir, int r
   ctx.explained = std::any_of(spec.engines.begin(), spec.engines.end(), model::IsAnchor);
   ctx.measured = spec.measured.attempts;
   ctx.measured_file = spec.measured.file;
-  // The explanation stage and the HTML report's clickable map cells read single attempts only.
-  std::vector<compare::ResultRow> single;
-  std::copy_if(rows.begin(), rows.end(), std::back_inserter(single),
-               [](const compare::ResultRow& r) { return r.attempt != model::kRepeatedAttempt; });
+  // The explanation stage and the HTML report's clickable map cells read single attempts only: a
+  // copy without the repeated rows where there are any (a million-cell map is not held twice).
+  std::vector<compare::ResultRow> single_copy;
+  const bool repeated = std::any_of(rows.begin(), rows.end(), [](const compare::ResultRow& r) {
+    return r.attempt == model::kRepeatedAttempt;
+  });
+  if (repeated) {
+    std::copy_if(rows.begin(), rows.end(), std::back_inserter(single_copy),
+                 [](const compare::ResultRow& r) { return r.attempt != model::kRepeatedAttempt; });
+  }
+  const std::vector<compare::ResultRow>& single = repeated ? single_copy : rows;
   if (ctx.explained) ctx.explanations = ExplainCells(spec, single);
   const compare::ReportFiles rep = compare::MakeReport(rows, ctx);
   WriteFigures(dir, rep.figures, spec.output);

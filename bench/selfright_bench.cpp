@@ -374,8 +374,7 @@ void MujocoRows() {
 
 /// Repeated attempts: the template's five attempts against its single attempt per replicate (the
 /// 80 paper cells, 4 replicates each of uniform noise spreading the phase over a leg period, so
-/// failures run all five cycles), and Bullet's repeated trial per simulated second against its
-/// single attempt on the failing cell.
+/// failures run all five cycles).
 void RepeatedRows() {
   model::RepeatedSettings r;
   r.noise = model::PeriodNoise::kUniform;
@@ -389,19 +388,65 @@ void RepeatedRows() {
       repeated.push_back(m);
     }
   }
-  std::vector<model::TrialResult> out_single, out_repeated;
-  const auto [t_single, t_repeated] =
-      TimeInterleaved(single, repeated, 3, &out_single, &out_repeated);
-  std::size_t cycles = 0;
-  for (const model::TrialResult& res : out_repeated) cycles += res.attempts.size();
-  const double ratio = t_repeated / t_single;
+  // Each trial timed alone, the fastest of 3 interleaved rounds: a replicate that meets the
+  // template's event cap (a chatter between its tips while the wings close, at some phases off the
+  // paper's grid: docs/template.md) costs as much as a hundred others, so it is counted apart.
+  std::vector<double> ts(single.size(), 1e30), tr(single.size(), 1e30), tp(single.size(), 1e30);
+  std::vector<model::TrialResult> out_repeated(single.size());
+  for (int round = 0; round < 3; ++round) {
+    for (std::size_t i = 0; i < single.size(); ++i) {
+      double t0 = Now();
+      tmpl::RunTemplateTrial(single[i]);
+      ts[i] = std::min(ts[i], Now() - t0);
+      t0 = Now();
+      out_repeated[i] = tmpl::RunTemplateTrial(repeated[i]);
+      tr[i] = std::min(tr[i], Now() - t0);
+      // The same cycles as single attempts at their phases: what the repeated trial adds.
+      t0 = Now();
+      for (const model::AttemptRecord& a : out_repeated[i].attempts) {
+        tmpl::TrialSpec one = single[i];
+        one.point.phase = a.phase;
+        tmpl::RunTemplateTrial(one);
+      }
+      tp[i] = std::min(tp[i], Now() - t0);
+    }
+  }
+  double t_single = 0, t_repeated = 0, t_single_ok = 0, t_repeated_ok = 0, t_phases = 0;
+  std::size_t cycles = 0, capped = 0;
+  for (std::size_t i = 0; i < single.size(); ++i) {
+    t_single += ts[i];
+    t_repeated += tr[i];
+    t_phases += tp[i];
+    cycles += out_repeated[i].attempts.size();
+    if (out_repeated[i].outcome == model::Outcome::kEventCap) {
+      ++capped;
+      continue;
+    }
+    t_single_ok += ts[i];
+    t_repeated_ok += tr[i];
+  }
+  const double ratio = t_repeated / t_single, ratio_ok = t_repeated_ok / t_single_ok;
   std::printf(
       "| template: repeated attempts (5 at most) / single attempt, per replicate, 80 paper cells x "
       "4 replicates | %.2f (%.1f ms vs %.1f ms; %.2f cycles run per replicate) | <= 6 | %s |\n",
       ratio, t_repeated * 1e3, t_single * 1e3,
       static_cast<double>(cycles) / static_cast<double>(out_repeated.size()),
       ratio <= 6 ? "yes" : "no");
-  // Bullet: cost per simulated second of a repeated trial against one attempt (fastest of 3).
+  std::printf(
+      "| template: the same without the %zu of %zu replicates that met the event cap | %.2f (%.1f "
+      "ms vs %.1f ms) | - | - |\n",
+      capped, out_repeated.size(), ratio_ok, t_repeated_ok * 1e3, t_single_ok * 1e3);
+  std::printf(
+      "| template: repeated attempts / the same cycles run as single attempts at their phases | "
+      "%.3f (%.1f ms vs %.1f ms) | - | - |\n",
+      t_repeated / t_phases, t_repeated * 1e3, t_phases * 1e3);
+}
+
+/// Bullet's repeated trial per simulated second against its single attempt (fastest of 3).
+void RepeatedBulletRow() {
+  model::RepeatedSettings r;
+  r.noise = model::PeriodNoise::kUniform;
+  r.wing_period_noise_sd = 0.2309;
   const experiment::ExperimentSpec pe = Paper();
   experiment::ExperimentSpec pr = pe;
   const model::TrialPoint cell = FailingCell();
@@ -544,6 +589,7 @@ int Table(const char* self) {
   ReducedCoordinateRows();
   MujocoRows();
   RepeatedRows();
+  RepeatedBulletRow();
   SweepRows();
   CostGrowthRows();
   MemoryRows(self);

@@ -61,7 +61,7 @@ std::vector<CellProbability> Probabilities(const std::vector<ResultRow>& rows) {
   std::size_t attempts = 0;
   for (const ResultRow& r : rows) {
     if (r.attempt == model::kRepeatedAttempt)
-      attempts = std::max(attempts, r.attempt_phases.size());
+      attempts = std::max(attempts, AttemptPhases(r).size());
   }
   if (attempts == 0) return {};
   std::map<MapKey5, PhaseMap> maps;
@@ -95,7 +95,7 @@ std::vector<CellProbability> Probabilities(const std::vector<ResultRow>& rows) {
       if (r.success_attempt > 0 && static_cast<std::size_t>(r.success_attempt) <= k)
         ++c.righted_by[k - 1];
     }
-    phases[key].push_back(r.attempt_phases);
+    phases[key].push_back(AttemptPhases(r));
   }
   std::vector<CellProbability> out;
   for (auto& [key, c] : groups) {
@@ -150,6 +150,17 @@ const CellProbability* Find(const std::vector<CellProbability>& p, const std::st
   return nullptr;
 }
 
+/// The engines of the ensembles, in the engine list's order (the template first).
+std::vector<std::string> EnginesOf(const std::vector<CellProbability>& p) {
+  std::vector<std::string> out;
+  for (const model::EngineInfo& e : model::kEngines) {
+    if (std::any_of(p.begin(), p.end(),
+                    [&](const CellProbability& c) { return c.engine == e.name; }))
+      out.push_back(e.name);
+  }
+  return out;
+}
+
 bool Overlap(const CellProbability& a, const CellProbability& b, std::size_t k) {
   if (a.trials == 0 || b.trials == 0) return false;
   const model::Interval x = model::Wilson95(a.righted_by[k - 1], a.trials);
@@ -193,14 +204,11 @@ bool ProbabilityCertain(const std::vector<CellProbability>& p, const std::string
 
 std::vector<ProbabilityComparison> CompareProbabilities(const std::vector<CellProbability>& p) {
   const std::size_t n = AttemptsOf(p);
-  std::vector<std::string> engines;
   std::set<std::string> settings;
   for (const CellProbability& c : p) {
-    if (!c.variant.empty()) continue;
-    settings.insert(c.setting);
-    if (std::find(engines.begin(), engines.end(), c.engine) == engines.end())
-      engines.push_back(c.engine);
+    if (c.variant.empty()) settings.insert(c.setting);
   }
+  const std::vector<std::string> engines = EnginesOf(p);
   std::vector<ProbabilityComparison> out;
   for (const std::string& s : settings) {
     for (std::size_t i = 0; i < engines.size(); ++i) {
@@ -222,7 +230,9 @@ std::vector<ProbabilityComparison> CompareProbabilities(const std::vector<CellPr
           sum += std::abs(d);
           sq += d * d;
           mx = std::max(mx, std::abs(d));
-          cmp.certain += ProbabilityCertain(p, s, a.cell);
+          const bool certain = ProbabilityCertain(p, s, a.cell);
+          cmp.certain += certain;
+          cmp.per_cell.push_back({a.cell, a.wing_deg, a.leg_deg, a.phase, -d, certain});
           rows[{a.leg_deg, a.phase}].first.push_back({a.wing_deg, a.P(n)});
           rows[{a.leg_deg, a.phase}].second.push_back({b->wing_deg, b->P(n)});
         }
@@ -335,12 +345,8 @@ MeasuredComparison CompareMeasured(const std::vector<CellProbability>& p,
     for (const CellProbability& c : p) settings.insert(c.setting);
     if (!settings.empty()) setting = *settings.begin();
   }
-  std::vector<std::string> engines;
-  for (const CellProbability& c : p) {
-    if (std::find(engines.begin(), engines.end(), c.engine) == engines.end())
-      engines.push_back(c.engine);
-  }
-  for (const std::string& e : engines) out.engines.push_back(EngineVsMeasured{e, 0, 0, 0, 0, {}});
+  for (const std::string& e : EnginesOf(p))
+    out.engines.push_back(EngineVsMeasured{e, 0, 0, 0, 0, {}});
   for (const auto& key : order) {
     MeasuredCell m;
     std::tie(m.wing_deg, m.leg_deg, m.phase) = key;

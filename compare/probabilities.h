@@ -44,8 +44,15 @@ std::string ProbabilitiesCsv(const std::vector<CellProbability>& p);
 std::size_t AttemptsOf(const std::vector<CellProbability>& p);
 
 /// Two engines' P(righted within N) compared on the cells both have.
+struct CellDeltaP {
+  std::size_t cell = 0;
+  double wing_deg = 0, leg_deg = 0, phase = 0;
+  double dP = 0;  ///< P_B - P_A
+  bool certain = false;
+};
 struct ProbabilityComparison {
   std::string a, b, setting;
+  std::vector<CellDeltaP> per_cell;
   std::size_t cells = 0, certain = 0;
   double mean_abs_dP = kNaN, max_abs_dP = kNaN, brier = kNaN;
   double mean_abs_contour_offset_deg = kNaN;  ///< P = 0.5 along wing amplitude, per leg and phase

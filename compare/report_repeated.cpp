@@ -83,6 +83,20 @@ void Maps(RepeatedReport& out, const std::vector<CellProbability>& p, std::size_
   }
 }
 
+/// Every cell's P_B - P_A and whether it is certain.
+nlohmann::json CellsJson(const ProbabilityComparison& c) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const CellDeltaP& d : c.per_cell) {
+    j.push_back({{"cell", d.cell},
+                 {"wing_amplitude_deg", d.wing_deg},
+                 {"leg_amplitude_deg", d.leg_deg},
+                 {"phase", d.phase},
+                 {"dP", d.dP},
+                 {"certain", d.certain}});
+  }
+  return j;
+}
+
 void Comparisons(RepeatedReport& out, std::ostringstream& md,
                  const std::vector<CellProbability>& p) {
   const std::vector<ProbabilityComparison> cmp = CompareProbabilities(p);
@@ -92,7 +106,8 @@ void Comparisons(RepeatedReport& out, std::ostringstream& md,
      << ") on the cells both ran. Certain: both anchors' 95 % intervals overlap and every "
         "numerical variant's interval overlaps its anchor's (the comparison means something "
         "there). Brier: mean (P_A - P_B)^2 over the cells. Contour: where P crosses 0.5 along "
-        "wing amplitude, per leg amplitude and phase, mean |B - A|.\n\n"
+        "wing amplitude, per leg amplitude and phase, mean |B - A|. Every cell's dP is in "
+        "agreement.json (repeated.comparisons[].cells_dP).\n\n"
         "| A | B | setting | cells | certain | mean abs dP | max abs dP | Brier | P = 0.5 contour "
         "offset (deg) |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   nlohmann::json j = nlohmann::json::array();
@@ -113,7 +128,8 @@ void Comparisons(RepeatedReport& out, std::ostringstream& md,
                  {"max_abs_dP", JsonNum(c.max_abs_dP)},
                  {"brier", JsonNum(c.brier)},
                  {"mean_abs_contour_offset_deg", JsonNum(c.mean_abs_contour_offset_deg)},
-                 {"contour_rows", c.contour_rows}});
+                 {"contour_rows", c.contour_rows},
+                 {"cells_dP", CellsJson(c)}});
   }
   out.json["comparisons"] = j;
 }
@@ -152,7 +168,7 @@ void MeasuredFigures(RepeatedReport& out, const MeasuredComparison& m,
     }
     Curve meas;
     meas.label = "measured (95 % interval)";
-    meas.colour = "#000000";
+    meas.colour = "#7a3fb0";  // no engine's colour
     meas.points_only = true;
     for (const MeasuredCell& c : m.cells) {
       if (c.wing_deg != w || c.reached[n - 1] == 0) continue;

@@ -107,6 +107,13 @@ std::string Quote(const std::string& s) {
 }  // namespace
 
 std::string CsvQuote(const std::string& s) { return Quote(s); }
+
+std::vector<double> AttemptPhases(const ResultRow& r) {
+  std::vector<double> out;
+  std::istringstream ps(r.attempt_phases.str());
+  for (std::string v; std::getline(ps, v, ';');) out.push_back(std::stod(v));
+  return out;
+}
 std::string CsvName(const std::string& v) { return v.empty() ? kDefaultName : v; }
 std::string NameFromCsv(const std::string& f) { return f == kDefaultName ? std::string() : f; }
 
@@ -698,12 +705,12 @@ std::vector<ResultRow> ParseResultsLines(const std::function<bool(std::string&)>
           tips != col.end() && !f[tips->second].empty() ? std::stod(f[tips->second]) : kNaN;
       // Repeated attempts (absent from an older table: one attempt per row).
       if (const auto it = col.find("replicate"); it != col.end())
-        r.replicate = std::stol(f[it->second]);
+        r.replicate = std::stoi(f[it->second]);
       if (const auto it = col.find("success_attempt"); it != col.end() && !f[it->second].empty())
         r.success_attempt = std::stoi(f[it->second]);
       if (const auto it = col.find("attempt_phases"); it != col.end()) {
-        std::istringstream ps(f[it->second]);
-        for (std::string v; std::getline(ps, v, ';');) r.attempt_phases.push_back(std::stod(v));
+        r.attempt_phases = f[it->second];
+        (void)AttemptPhases(r);  // a malformed list is a malformed number of this line
       }
       rows.push_back(r);
     } catch (const std::logic_error&) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <ostream>
@@ -111,7 +112,7 @@ std::vector<model::TrajectorySample> ResampleUniform(
     const std::vector<model::TrajectorySample>& samples, double hz);
 
 /// One results.csv row, the columns the comparison reads; its texts are Interned, so a row is
-/// 168 bytes whatever its names (a million-cell map reads two million of them).
+/// 184 bytes whatever its names (a million-cell map reads two million of them).
 struct ResultRow {
   std::size_t cell = 0;
   Interned engine, attempt;  ///< an engine's name (model/engines.h), an attempt's (vocabulary.h)
@@ -127,11 +128,14 @@ struct ResultRow {
   /// An anchor's wing-tip lift-offs before the wing stop; NaN for the template or an older table.
   double tip_liftoffs = kNaN;
   /// Repeated attempts: the replicate, the wing cycle that righted the robot (0: none), and
-  /// the leg phase of every cycle its noise draws (those after a success were not run).
-  long replicate = 0;
-  int success_attempt = 0;
-  std::vector<double> attempt_phases;
+  /// the leg phase of every cycle its noise draws as results.csv spells them ("0.25;0.75;...",
+  /// AttemptPhases reads them; kept as text so a million-cell map's rows stay small).
+  std::int32_t replicate = 0;
+  std::int32_t success_attempt = 0;
+  Interned attempt_phases;
 };
+/// A row's attempt_phases as numbers (empty for a single attempt).
+std::vector<double> AttemptPhases(const ResultRow& r);
 
 /// Parses results.csv text (header names the columns). Throws std::runtime_error on a malformed
 /// table, naming the line.

@@ -779,6 +779,19 @@ void ErrorBars(std::ostringstream& os, const Curve& c, const MapX& x_of, const M
   }
 }
 
+/// A curve's legend entry at (lx, ly): its line (a dot for measurements) and its label.
+void CurveLegend(std::ostringstream& os, const Curve& c, double lx, double ly, double fs) {
+  if (c.points_only)
+    os << "<circle cx='" << Num(lx + 0.7 * fs) << "' cy='" << Num(ly) << "' r='" << Num(0.35 * fs)
+       << "' fill='" << c.colour << "'/>";
+  else
+    os << "<line x1='" << Num(lx) << "' y1='" << Num(ly) << "' x2='" << Num(lx + 1.5 * fs)
+       << "' y2='" << Num(ly) << "' stroke='" << c.colour << "' stroke-width='" << Num(0.2 * fs)
+       << "'" << (c.dashed ? " stroke-dasharray='6,4'" : "") << "/>";
+  os << "<text class='legend' x='" << Num(lx + 2.0 * fs) << "' y='" << Num(ly + 0.35 * fs)
+     << "' font-size='" << Num(fs) << "'>" << Escape(c.label) << "</text>\n";
+}
+
 }  // namespace
 
 std::string CurvesSvg(const std::string& title, const std::string& x_label,
@@ -786,7 +799,9 @@ std::string CurvesSvg(const std::string& title, const std::string& x_label,
                       const std::vector<Dot>& dots, double y_min, double y_max,
                       const FigureStyle& style) {
   std::vector<std::string> legend;
-  for (const Curve& c : curves) legend.push_back(c.label);
+  for (const Curve& c : curves) {
+    if (!c.label.empty()) legend.push_back(c.label);
+  }
   for (const Dot& d : dots) legend.push_back(d.label);
   double x_lo, x_hi, y_lo, y_hi;
   DataRange(curves, dots, x_lo, x_hi, y_lo, y_hi);
@@ -826,17 +841,19 @@ std::string CurvesSvg(const std::string& title, const std::string& x_label,
   for (const Curve& c : curves) {
     std::ostringstream pts;
     for (const auto& [px, py] : c.points) {
-      if (std::isfinite(px) && std::isfinite(py)) pts << Num(PX(px)) << "," << Num(PY(py)) << " ";
+      if (!std::isfinite(px) || !std::isfinite(py)) continue;
+      pts << Num(PX(px)) << "," << Num(PY(py)) << " ";
+      if (c.points_only)
+        os << "<circle class='point' cx='" << Num(PX(px)) << "' cy='" << Num(PY(py)) << "' r='"
+           << Num(0.35 * L.fs) << "' fill='" << c.colour << "'/>\n";
     }
-    os << "<polyline class='curve' points='" << pts.str() << "' fill='none' stroke='" << c.colour
-       << "' stroke-width='" << Num(0.18 * L.fs) << "'"
-       << (c.dashed ? " stroke-dasharray='6,4'" : "") << "/>\n";
+    if (!c.points_only)
+      os << "<polyline class='curve' points='" << pts.str() << "' fill='none' stroke='" << c.colour
+         << "' stroke-width='" << Num(0.18 * L.fs) << "'"
+         << (c.dashed ? " stroke-dasharray='6,4'" : "") << "/>\n";
     ErrorBars(os, c, PX, PY, L.fs);
-    os << "<line x1='" << Num(lx) << "' y1='" << Num(ly) << "' x2='" << Num(lx + 1.5 * L.fs)
-       << "' y2='" << Num(ly) << "' stroke='" << c.colour << "' stroke-width='" << Num(0.2 * L.fs)
-       << "'" << (c.dashed ? " stroke-dasharray='6,4'" : "") << "/><text class='legend' x='"
-       << Num(lx + 2.0 * L.fs) << "' y='" << Num(ly + 0.35 * L.fs) << "' font-size='" << Num(L.fs)
-       << "'>" << Escape(c.label) << "</text>\n";
+    if (c.label.empty()) continue;  // a second line of a labelled pair (an interval's other end)
+    CurveLegend(os, c, lx, ly, L.fs);
     ly += 1.5 * L.fs;
   }
   for (const Dot& d : dots) {

@@ -708,6 +708,13 @@ void CrossFieldChecks(const toml::table& root, const ExperimentSpec& spec, Probl
   };
   if (probs.HasProblemIn("actuation") || probs.HasProblemIn("grid")) return;
   if (!CellCountCheck(spec, probs, where)) return;
+  if (RunsRepeated(spec) && spec.analysis.kind != AnalysisKind::kSweep) {
+    probs.Add(where("engines", "attempts"), "engines.attempts", kRepeatedAttempt,
+              std::string("repeated attempts are a sweep's (allowed with analysis.kind = "
+                          "\"sweep\"; it is \"") +
+                  AnalysisKindName(spec.analysis.kind) + "\")");
+    return;
+  }
   if (spec.analysis.kind == AnalysisKind::kValidity) {
     ValidityChecks(root, spec, probs, where);
     return;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -205,6 +206,17 @@ std::vector<MeasuredAttempt> ParseMeasured(const std::string& text, const std::s
 }
 
 std::vector<MeasuredAttempt> ReadMeasuredFile(const std::string& path, const std::string& shown) {
+  // Only a regular file, and not a huge one: a FIFO blocks until a writer comes and a device
+  // (/dev/zero) never ends.
+  constexpr std::uintmax_t kMaxBytes = 256u << 20;  // a million attempts take about 30 MB
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (!ec && std::filesystem::exists(st) &&
+      (!std::filesystem::is_regular_file(st) || std::filesystem::file_size(path, ec) > kMaxBytes)) {
+    throw model::InputError({InputProblem{
+        shown, 0, 0, "measured.file", path,
+        "not a regular file of at most 256 MiB (allowed: a trials.csv, docs/measured.md)"}});
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw model::InputError(

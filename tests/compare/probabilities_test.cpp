@@ -8,6 +8,7 @@
 
 #include "experiment/measured.h"
 #include "model/errors.h"
+#include "model/number_format.h"
 
 namespace selfright::compare {
 namespace {
@@ -24,7 +25,10 @@ ResultRow Row(const std::string& engine, const std::string& attempt, std::size_t
   r.phase = phase;
   r.outcome = outcome;
   r.success_attempt = success_attempt;
-  r.attempt_phases = std::move(phases);
+  std::string text;
+  for (std::size_t i = 0; i < phases.size(); ++i)
+    text += (i ? ";" : "") + model::FormatDouble(phases[i]);
+  r.attempt_phases = text;
   return r;
 }
 
@@ -90,6 +94,9 @@ TEST(Probabilities, EnginesComparedByDeltaPBrierAndTheHalfContour) {
   EXPECT_EQ(cmp[0].contour_rows, 1u);
   EXPECT_DOUBLE_EQ(cmp[0].mean_abs_contour_offset_deg, 2.0);
   EXPECT_EQ(cmp[0].certain, 0u) << "one anchor: no cell is certain";
+  ASSERT_EQ(cmp[0].per_cell.size(), 3u);
+  EXPECT_DOUBLE_EQ(cmp[0].per_cell[1].dP, -1.0) << "P_B - P_A at wing 72";
+  EXPECT_DOUBLE_EQ(cmp[0].per_cell[0].dP, 0.0);
 }
 
 const char* kTrials =

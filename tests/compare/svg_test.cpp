@@ -180,6 +180,32 @@ TEST(Figures, EveryKindHasItsTickLabelsAndLegendEntries) {
   EXPECT_GE(Texts(curves, "ytick").size(), 3u);
   EXPECT_GE(Texts(curves, "xtick").size(), 3u);
   EXPECT_EQ(Texts(curves, "legend"), (std::vector<std::string>{"bullet", "mujoco"}));
+
+  // Measurements as points with an interval that is not symmetric, and an unlabelled curve (an
+  // interval's other end) without a legend entry.
+  Curve measured;
+  measured.label = "measured";
+  measured.colour = "#7a3fb0";
+  measured.points_only = true;
+  measured.points = {{20, 0.2}, {40, 0.8}};
+  measured.error = {0.16, 0.43};
+  measured.error_hi = {0.42, 0.16};
+  Curve other_end;
+  other_end.colour = "#e08000";
+  other_end.points = {{20, 0.9}, {40, 1.0}};
+  const std::string pts = CurvesSvg("t", "leg (deg)", "P", {measured, other_end}, {}, 0.0, 1.0);
+  EXPECT_EQ(Texts(pts, "legend"), std::vector<std::string>{"measured"});
+  std::size_t circles = 0;
+  for (std::size_t at = pts.find("class='point'"); at != std::string::npos;
+       at = pts.find("class='point'", at + 1))
+    ++circles;
+  EXPECT_EQ(circles, 2u);
+  std::size_t lines = 0;
+  for (std::size_t at = pts.find("<polyline"); at != std::string::npos;
+       at = pts.find("<polyline", at + 1))
+    ++lines;
+  EXPECT_EQ(lines, 1u) << "the points are not joined; the unlabelled curve is";
+  EXPECT_EQ(pts.find("<path class='errorbar'") != std::string::npos, true);
 }
 
 /// The bytes of a base64 text (the test's own decoder, independent of the one under test).

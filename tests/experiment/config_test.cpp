@@ -116,6 +116,34 @@ TEST(ConfigLoader, CrossFieldWingMotionMustFitInItsPeriod) {
   EXPECT_EQ(p[0].key, "actuation.wing_period_s");
 }
 
+TEST(ConfigLoader, RepeatedAttemptsRefuseWhatTheyCannotBeCombinedWith) {
+  const std::string repeated = "[engines]\nattempts = [\"repeated\"]\n";
+  // Noise that would be ignored.
+  auto p = ProblemsOf("[repeated]\nwing_period_noise_sd_s = 0.1\n");
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p[0].key, "repeated.wing_period_noise_sd_s");
+  EXPECT_EQ(p[0].line, 2);
+  // The Sec. VI control, and an analysis other than a sweep.
+  p = ProblemsOf(repeated + "[control]\nstrategy = \"leg_after_collision\"\n");
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p[0].key, "engines.attempts");
+  p = ProblemsOf(repeated + "[analysis]\nkind = \"design\"\n");
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_NE(p[0].message.find("a sweep's"), std::string::npos);
+  // Measured trials need repeated attempts to be compared with.
+  p = ProblemsOf("[measured]\nfile = \"trials.csv\"\n");
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p[0].key, "measured.file");
+  // A measured file that cannot be read, named.
+  p = ProblemsOf(repeated + "[measured]\nfile = \"no_such_trials.csv\"\n");
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_NE(p[0].message.find("cannot open"), std::string::npos);
+  // And the attempt kind itself is accepted with its keys.
+  EXPECT_TRUE(ProblemsOf(repeated + "[repeated]\nnoise = \"normal\"\nwing_period_noise_sd_s = "
+                                    "0.1\nreplicates = 10\n")
+                  .empty());
+}
+
 TEST(ConfigLoader, RangeAxesExpandFromAnIntegerCount) {
   const ExperimentSpec s =
       LoadConfigText("[grid]\nphase = { start = 0.0, stop = 0.99, step = 0.01 }\n", "t.toml");
