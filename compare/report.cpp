@@ -1038,6 +1038,40 @@ std::vector<CellToExplain> CellsToExplain(const std::vector<ResultRow>& rows) {
   return ReportBuilder(rows, none).DifferingCells(&beyond_cap);
 }
 
+namespace {
+
+/// A run of repeated attempts alone: its header, the repeated attempts' sections and the
+/// provenance (no map, pairing or paper analysis reads a repeated trial).
+ReportFiles RepeatedOnlyReport(const std::vector<ResultRow>& rows, const ReportContext& ctx) {
+  std::set<std::string> engines;
+  std::set<double> wings, legs, phases;
+  for (const ResultRow& r : rows) {
+    engines.insert(r.engine);
+    wings.insert(r.wing_deg);
+    legs.insert(r.leg_deg);
+    phases.insert(r.phase);
+  }
+  std::ostringstream md;
+  md << "# " << ctx.title << "\n\n";
+  for (const std::string& h : ctx.header) md << h << "  \n";
+  md << "\nEngines: " << Join(engines, [](const std::string& e) { return e; })
+     << "; attempts: repeated only; grid " << wings.size() << " wing x " << legs.size()
+     << " leg amplitudes x " << phases.size() << " phases.\n";
+  const RepeatedReport rep = RepeatedSection(rows, ctx.measured, ctx.measured_file, ctx.style);
+  md << rep.markdown << ctx.provenance_md;
+  ReportFiles out;
+  out.markdown = md.str();
+  out.figures = rep.figures;
+  out.agreement["maps"] = nlohmann::json::array();  // no single-attempt map ran
+  out.agreement["repeated"] = rep.json;
+  out.probabilities_csv = rep.probabilities_csv;
+  out.measured_csv = rep.measured_csv;
+  out.summary = rep.summary;
+  return out;
+}
+
+}  // namespace
+
 ReportFiles MakeReport(const std::vector<ResultRow>& all_rows, const ReportContext& ctx) {
   // Repeated attempts have many rows per cell (one per replicate): they are compared by their
   // probabilities, and the maps, pairings and analyses read the single attempts alone.
@@ -1049,6 +1083,7 @@ ReportFiles MakeReport(const std::vector<ResultRow>& all_rows, const ReportConte
     std::copy_if(all_rows.begin(), all_rows.end(), std::back_inserter(single),
                  [](const ResultRow& r) { return r.attempt != model::kRepeatedAttempt; });
   }
+  if (repeated && single.empty()) return RepeatedOnlyReport(all_rows, ctx);
   ReportBuilder b(repeated ? single : all_rows, ctx);
   b.Header();
   b.PhysicalValidity();

@@ -32,6 +32,8 @@ test "$(grep -c ',repeated,' "$work/t1/results.csv")" -eq 20 || fail "not 20 rep
 awk -F, 'NR > 1 && ($13 < 0 || $14 > 1 || $13 > $12 || $12 > $14) { exit 1 }' "$work/t1/probabilities.csv" \
   || fail "P outside its Wilson interval"
 grep -q '^## Repeated attempts' "$work/t1/report.md" || fail "no report section"
+grep -q 'attempts: repeated only' "$work/t1/report.md" || fail "the header does not say repeated only"
+! grep -q '^## Paper analyses' "$work/t1/report.md" || fail "single-attempt analyses of repeated rows"
 
 # No noise at the paper's periods: (66, 30, 0.25) fails its first attempt, and every one after.
 # shellcheck disable=SC2086
