@@ -8,7 +8,9 @@
 #include "bullet_anchor/precision.h"
 #include "compare/results.h"
 #include "dynamics/simulator.h"
+#include "model/errors.h"
 #include "model/number_format.h"
+#include "model/repeated.h"
 #include "mujoco_anchor/mujoco_engine.h"
 
 namespace selfright::app {
@@ -138,6 +140,25 @@ const EngineEntry& RegistryEntry(model::Engine engine) {
     if (e.info->engine == engine) return e;
   }
   std::abort();  // every engine has an entry above
+}
+
+void UseRepeatedReplicate(experiment::ExperimentSpec& spec, long replicate,
+                          const std::string& source, const std::string& what) {
+  const auto refuse = [&](const std::string& why) {
+    return model::InputError(
+        {model::InputProblem{source, 0, 0, what, std::to_string(replicate), why}});
+  };
+  if (replicate < 0 || replicate >= spec.repeated.replicates) {
+    throw refuse("outside the allowed range (allowed: [0, repeated.replicates - 1] = [0, " +
+                 std::to_string(spec.repeated.replicates - 1) + "])");
+  }
+  if (spec.control.single_stroke || spec.control.strategy != model::ControlStrategy::kNone) {
+    throw refuse(
+        "repeated attempts follow the open-loop profiles (allowed: without the single stroke and "
+        "the Sec. VI control)");
+  }
+  spec.control.wing_cycle_periods =
+      model::WingCyclePeriods(spec.repeated, spec.actuation, spec.point, replicate);
 }
 
 model::TrialResult RunEngineTrial(model::Engine engine, const experiment::ExperimentSpec& e,

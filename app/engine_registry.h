@@ -52,6 +52,13 @@ tmpl::TrialSpec TemplateTrialSpec(const experiment::ExperimentSpec& e,
                                   const model::TrialPoint& point);
 
 /// Runs one trial of `engine` at `point` with the experiment's settings (its entry's runner).
+/// Makes `spec`'s trial replicate `replicate` of its repeated attempts (the wing cycles the
+/// [repeated] noise draws for the trial point), as `engines.attempts = ["repeated"]` runs it.
+/// Throws model::InputError naming `source` and `what` (the flag or argument) for a replicate
+/// outside [0, repeated.replicates) or with the single stroke or Sec. VI control.
+void UseRepeatedReplicate(experiment::ExperimentSpec& spec, long replicate,
+                          const std::string& source, const std::string& what);
+
 model::TrialResult RunEngineTrial(model::Engine engine, const experiment::ExperimentSpec& e,
                                   const model::TrialPoint& point,
                                   std::vector<model::TrajectorySample>* trajectory = nullptr,

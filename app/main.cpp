@@ -25,7 +25,6 @@
 #include "explain_stage.h"
 #include "model/errors.h"
 #include "model/grid.h"
-#include "model/repeated.h"
 #include "run_job.h"
 #include "selfright/version.h"
 #include "sweep.h"
@@ -249,21 +248,7 @@ std::vector<model::Engine> TrialEngines(const TrialArgs& a) {
 int CmdTrial(const TrialArgs& a) {
   const experiment::ConfigOverrides ov = TrialOverrides(a, false);
   experiment::ExperimentSpec spec = LoadSpec(a.config, ov);
-  if (a.repeated) {
-    if (*a.repeated < 0 || *a.repeated >= spec.repeated.replicates) {
-      throw TrialFlagError(
-          "--repeated", std::to_string(*a.repeated),
-          "outside the allowed range (allowed: [0, repeated.replicates - 1] = [0, " +
-              std::to_string(spec.repeated.replicates - 1) + "])");
-    }
-    if (spec.control.single_stroke || spec.control.strategy != model::ControlStrategy::kNone) {
-      throw TrialFlagError("--repeated", std::to_string(*a.repeated),
-                           "repeated attempts follow the open-loop profiles (allowed: without "
-                           "--single-stroke and --control)");
-    }
-    spec.control.wing_cycle_periods =
-        model::WingCyclePeriods(spec.repeated, spec.actuation, spec.point, *a.repeated);
-  }
+  if (a.repeated) app::UseRepeatedReplicate(spec, *a.repeated, "<command line>", "--repeated");
   const std::vector<model::Engine> engines = TrialEngines(a);
   // Uniform samples (with velocities) when asked, and always for a view: 1 kHz unless told.
   const double hz = a.sample_hz ? *a.sample_hz : 1000.0;

@@ -71,7 +71,8 @@ py::dict Check(const std::optional<std::string>& config, const Settings& setting
 /// samples (trial --trajectory).
 std::pair<std::string, std::string> Trial(const std::optional<std::string>& config,
                                           const Settings& settings, const std::string& engine,
-                                          const std::optional<double>& sample_hz) {
+                                          const std::optional<double>& sample_hz,
+                                          const std::optional<long>& repeated) {
   const model::EngineInfo* info = model::FindEngine(engine);
   if (!info) {
     throw model::InputError(
@@ -87,7 +88,8 @@ std::pair<std::string, std::string> Trial(const std::optional<std::string>& conf
   Settings with_engine{
       {"engines.run", "[\"" + std::string(model::EngineName(info->engine)) + "\"]", "engine"}};
   with_engine.insert(with_engine.end(), settings.begin(), settings.end());
-  const experiment::ExperimentSpec spec = LoadSpec(config, with_engine);
+  experiment::ExperimentSpec spec = LoadSpec(config, with_engine);
+  if (repeated) app::UseRepeatedReplicate(spec, *repeated, "<python>", "repeated");
   std::vector<model::TrajectorySample> traj;
   model::TrialResult r;
   {
@@ -197,7 +199,7 @@ PYBIND11_MODULE(_selfright, m) {
   });
   m.def("check", &Check, py::arg("config"), py::arg("settings"));
   m.def("trial", &Trial, py::arg("config"), py::arg("settings"), py::arg("engine"),
-        py::arg("sample_hz"));
+        py::arg("sample_hz"), py::arg("repeated"));
   m.def("run", &Run, py::arg("config"), py::arg("settings"), py::arg("out"), py::arg("threads"),
         py::arg("quiet"), py::arg("resume"), py::arg("refine"), py::arg("set_texts"),
         py::arg("progress"));

@@ -271,13 +271,21 @@ def trial(
     settings: Optional[Mapping[str, Any]] = None,
     sample_hz: Optional[float] = None,
     config: Optional[PathLike] = None,
+    repeated: Optional[int] = None,
 ) -> Trial:
     """One trial, as ``selfright trial``: the config's [trial] point (None: the embedded
     paper.toml's) with the amplitudes and phase given here, on one engine ("template",
     "bullet" or "mujoco"); ``single_stroke`` holds the leg after its first stroke;
     ``settings`` overrides config keys (``{'robot.friction_coefficient': 0.6}``);
-    ``sample_hz`` samples the trajectory uniformly (else the engine's own samples). The GIL is
-    released while the trial runs."""
+    ``sample_hz`` samples the trajectory uniformly (else the engine's own samples);
+    ``repeated`` = R runs replicate R of the repeated attempts (``selfright trial --repeated R``:
+    wing cycles one after another with [repeated]'s noise; ``Trial.json["attempts"]`` has each
+    cycle). The GIL is released while the trial runs."""
+    if repeated is not None and (isinstance(repeated, bool) or not isinstance(repeated, int)):
+        raise InputError(
+            f"<python>: repeated = {repeated!r}: not a replicate number (allowed: an integer "
+            "in [0, repeated.replicates - 1], or None for one attempt)"
+        )
     extra = {}
     if wing_amplitude_deg is not None:
         extra["trial.wing_amplitude_deg"] = wing_amplitude_deg
@@ -289,7 +297,9 @@ def trial(
         extra["control.single_stroke"] = True
     pairs = _settings(settings) + _settings(extra, _TRIAL_ARGUMENTS)
     hz = None if sample_hz is None else float(sample_hz)
-    data, csv = _core.trial(_config(config), pairs, engine, hz)
+    if repeated is not None and not -(2**62) < repeated < 2**62:
+        raise InputError(f"<python>: repeated = {repeated}: outside the allowed range")
+    data, csv = _core.trial(_config(config), pairs, engine, hz, repeated)
     return Trial(json.loads(data), csv)
 
 

@@ -329,3 +329,24 @@ def test_repeated_attempts_and_measured_trials_as_dataframes(tmp_path):
     )
     with pytest.raises(selfright.InputError, match="has no probabilities.csv"):
         plain.probabilities
+
+
+def test_a_trial_can_be_one_replicate_of_repeated_attempts():
+    """trial(repeated=R) is `selfright trial --repeated R`: every wing cycle in json["attempts"];
+    a replicate that is not an integer in range is refused as the CLI refuses it."""
+    point = dict(wing_amplitude_deg=66, leg_amplitude_deg=30, phase=0.25)
+    t = selfright.trial(**point, repeated=0)
+    assert [round(a["phase"], 9) for a in t.json["attempts"]] == [0.25, 0.75, 0.25, 0.75, 0.25]
+    assert t.json["success_attempt"] == 0 and t.outcome == "failure"
+    done = cli("trial", "--json", "--wing-amplitude-deg", "66", "--leg-amplitude-deg", "30",
+               "--phase", "0.25", "--repeated", "0")
+    assert done.returncode == 0, done.stderr
+    assert json.loads(done.stdout) == t.json
+    assert selfright.trial(**point).json["attempts"] == []
+    for bad in (True, 1.0, "0"):
+        with pytest.raises(selfright.InputError, match="not a replicate number"):
+            selfright.trial(**point, repeated=bad)
+    with pytest.raises(selfright.InputError, match=r"repeated = 1: outside the allowed range"):
+        selfright.trial(**point, repeated=1)
+    bad = cli("trial", "--repeated", "-1")
+    assert bad.returncode == 2 and "--repeated = -1: outside the allowed range" in bad.stderr
